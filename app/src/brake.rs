@@ -1,0 +1,112 @@
+//! The joint-2 holding brake: a state machine with release and engage lags and a finite
+//! holding torque.
+
+use underarm_control::BrakeCommand;
+
+/// What the brake is doing during a control period.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BrakeState {
+    /// No torque.
+    #[default]
+    Released,
+    /// Engage commanded, the lag still running: no torque yet.
+    Engaging,
+    /// Engaged and joint 2 at rest relative to link 1.
+    Holding,
+    /// Engaged but the torque it must transmit exceeds its holding torque: joint 2 slides.
+    Slipping,
+    /// Release commanded, the lag still running: still holding.
+    Releasing,
+}
+
+impl BrakeState {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BrakeState::Released => "released",
+            BrakeState::Engaging => "engaging",
+            BrakeState::Holding => "holding",
+            BrakeState::Slipping => "slipping",
+            BrakeState::Releasing => "releasing",
+        }
+    }
+
+    /// Whether the disk is pressed (the brake transmits up to its holding torque).
+    pub fn is_engaged(self) -> bool {
+        matches!(self, BrakeState::Holding | BrakeState::Slipping | BrakeState::Releasing)
+    }
+}
+
+/// Brake parameters (Arai Table I: 12 N m, release 10-20 ms, engage 20-50 ms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BrakeParams {
+    pub holding_torque: f64,
+    pub release_lag: f64,
+    pub engage_lag: f64,
+}
+
+/// The brake's state machine. Lags are counted in control periods from the command's change.
+#[derive(Clone, Debug)]
+pub struct Brake {
+    pub params: BrakeParams,
+    command: BrakeCommand,
+    /// Time since the command last changed.
+    since: f64,
+    engaged: bool,
+}
+
+impl Brake {
+    pub fn new(params: BrakeParams, initially_engaged: bool) -> Self {
+        let command = if initially_engaged { BrakeCommand::Engage } else { BrakeCommand::Release };
+        Brake { params, command, since: f64::INFINITY, engaged: initially_engaged }
+    }
+
+    /// Takes the command for the next period of length `dt`; returns whether the disk is
+    /// pressed during it.
+    pub fn update(&mut self, command: BrakeCommand, dt: f64) -> bool {
+        if command != self.command {
+            self.command = command;
+            self.since = 0.0;
+        }
+        let lag = match self.command {
+            BrakeCommand::Engage => self.params.engage_lag,
+            BrakeCommand::Release => self.params.release_lag,
+        };
+        // The disk changes over at the first period boundary at or after the lag.
+        if self.since >= lag - 1e-12 {
+            self.engaged = self.command == BrakeCommand::Engage;
+        }
+        self.since += dt;
+        self.engaged
+    }
+
+    /// The state for the period just updated, given whether joint 2 is sliding.
+    pub fn state(&self, sliding: bool) -> BrakeState {
+        match (self.command, self.engaged) {
+            (BrakeCommand::Engage, false) => BrakeState::Engaging,
+            (BrakeCommand::Release, false) => BrakeState::Released,
+            (BrakeCommand::Release, true) => BrakeState::Releasing,
+            (BrakeCommand::Engage, true) if sliding => BrakeState::Slipping,
+            (BrakeCommand::Engage, true) => BrakeState::Holding,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lags_delay_the_disk() {
+        let p = BrakeParams { holding_torque: 12.0, release_lag: 0.015, engage_lag: 0.035 };
+        let mut b = Brake::new(p, true);
+        let dt = 0.001;
+        let mut pressed = Vec::new();
+        for k in 0..100 {
+            let cmd = if k < 50 { BrakeCommand::Release } else { BrakeCommand::Engage };
+            pressed.push(b.update(cmd, dt));
+        }
+        assert_eq!(pressed.iter().take(50).filter(|p| **p).count(), 15);
+        assert_eq!(pressed.iter().skip(50).filter(|p| !**p).count(), 35);
+        assert_eq!(b.state(false), BrakeState::Holding);
+    }
+}

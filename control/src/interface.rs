@@ -1,0 +1,100 @@
+//! The per-step seam between a plant and a controller: what the sensors give, what the
+//! controller answers, and what it reports after the run.
+
+use crate::model::ArmState;
+
+/// What the controller sees each control period: time and the sensors' readings.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    pub t: f64,
+    pub phi: f64,
+    pub psi: f64,
+    /// Backward differences of the measured angles, as on the hardware.
+    pub phi_dot: f64,
+    pub psi_dot: f64,
+}
+
+/// The holding brake on joint 2.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BrakeCommand {
+    #[default]
+    Release,
+    Engage,
+}
+
+impl BrakeCommand {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BrakeCommand::Release => "release",
+            BrakeCommand::Engage => "engage",
+        }
+    }
+}
+
+/// The controller's answer for one control period (held for the whole period).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Joint-1 torque, N m (before the actuator's limit).
+    pub torque: f64,
+    pub brake: BrakeCommand,
+}
+
+/// A value in a controller's end-of-run report.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReportValue {
+    Number(f64),
+    Text(String),
+    Bool(bool),
+    List(Vec<ReportValue>),
+    Map(Report),
+}
+
+/// An ordered set of named results (ordered so that summaries are deterministic).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Report(pub Vec<(String, ReportValue)>);
+
+impl Report {
+    pub fn number(&mut self, key: &str, value: f64) -> &mut Self {
+        self.push(key, ReportValue::Number(value))
+    }
+
+    pub fn text(&mut self, key: &str, value: impl Into<String>) -> &mut Self {
+        self.push(key, ReportValue::Text(value.into()))
+    }
+
+    pub fn push(&mut self, key: &str, value: ReportValue) -> &mut Self {
+        self.0.push((key.to_string(), value));
+        self
+    }
+
+    pub fn get(&self, key: &str) -> Option<&ReportValue> {
+        self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+}
+
+/// A controller: a per-step system that sees measurements and returns a command.
+///
+/// Its plan (tables, schedules) is built before the run. It never sees the true state while it
+/// runs; `report` receives the recorded true states afterwards, to score the run.
+pub trait Controller: Send {
+    /// Names of the values `record` writes each step (trace columns after the fixed ones).
+    fn channels(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// One control period.
+    fn step(&mut self, m: &Measurement) -> Command;
+
+    /// The values named by `channels`, for the step just taken.
+    fn record(&self, _values: &mut Vec<f64>) {}
+
+    /// The controller's phase for the step just taken (for example a PTP period).
+    fn phase(&self) -> &'static str {
+        "run"
+    }
+
+    /// End-of-run results, given the true state at every control period (index = step).
+    fn report(&self, _truth: &[ArmState], _control_period: f64) -> Report {
+        Report::default()
+    }
+}

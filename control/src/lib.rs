@@ -1,0 +1,10 @@
+//! underarm's control crate: the arm model and the controllers. It knows nothing of the physics
+//! engine, of files or of the time of day.
+
+pub mod interface;
+pub mod model;
+pub mod open_loop;
+pub mod pd;
+
+pub use interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
+pub use model::{ArmModel, ArmParams, ArmState, Friction, Link};

@@ -1,0 +1,24 @@
+//! Joint-1 PD control to a set point: `tau = kp (phi_d - phi) - kd phi'`.
+
+use crate::interface::{BrakeCommand, Command, Controller, Measurement};
+
+pub struct Pd {
+    pub phi_d: f64,
+    pub kp: f64,
+    pub kd: f64,
+    pub brake: BrakeCommand,
+}
+
+impl Controller for Pd {
+    fn channels(&self) -> Vec<String> {
+        vec!["phi_d".into()]
+    }
+
+    fn step(&mut self, m: &Measurement) -> Command {
+        Command { torque: self.kp * (self.phi_d - m.phi) - self.kd * m.phi_dot, brake: self.brake }
+    }
+
+    fn record(&self, values: &mut Vec<f64>) {
+        values.push(self.phi_d);
+    }
+}
