@@ -1,0 +1,133 @@
+//! Axis ranges chosen from the data, and decimation that keeps a curve's extremes.
+
+/// A closed axis interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// Fraction of the data's span added on each side of an axis.
+pub const PAD: f64 = 0.05;
+
+impl Range {
+    /// The smallest interval holding every finite value, padded by [`PAD`]; a flat or empty set
+    /// gets a unit-wide interval around its value (or zero).
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Range {
+        let (lo, hi) = values
+            .into_iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        if lo > hi {
+            return Range { lo: -0.5, hi: 0.5 };
+        }
+        let span = hi - lo;
+        if span <= 1e-12 * lo.abs().max(1.0) {
+            return Range {
+                lo: lo - 0.5,
+                hi: hi + 0.5,
+            };
+        }
+        Range {
+            lo: lo - PAD * span,
+            hi: hi + PAD * span,
+        }
+    }
+
+    /// An interval exactly as given (for time axes and fixed scales).
+    pub fn exact(lo: f64, hi: f64) -> Range {
+        if hi > lo {
+            Range { lo, hi }
+        } else {
+            Range {
+                lo: lo - 0.5,
+                hi: lo + 0.5,
+            }
+        }
+    }
+
+    pub fn union(self, other: Range) -> Range {
+        Range {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// Widens the shorter of two ranges so that both have the same span (equal-aspect plots).
+    pub fn equalize(self, other: Range) -> (Range, Range) {
+        let span = (self.hi - self.lo).max(other.hi - other.lo);
+        let grow = |r: Range| {
+            let c = 0.5 * (r.lo + r.hi);
+            Range {
+                lo: c - 0.5 * span,
+                hi: c + 0.5 * span,
+            }
+        };
+        (grow(self), grow(other))
+    }
+}
+
+/// At most about `max_points` points of a curve: each bucket of consecutive points is replaced
+/// by its first, lowest, highest and last points (in their order), so peaks survive.
+pub fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+    let buckets = (max_points / 4).max(1);
+    if points.len() <= max_points {
+        return points.to_vec();
+    }
+    let size = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(4 * buckets);
+    for chunk in points.chunks(size) {
+        let (mut i_lo, mut i_hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[i_lo].1 {
+                i_lo = i;
+            }
+            if p.1 > chunk[i_hi].1 {
+                i_hi = i;
+            }
+        }
+        let mut keep = [0, i_lo.min(i_hi), i_lo.max(i_hi), chunk.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for i in keep {
+            if i != last {
+                out.push(chunk[i]);
+                last = i;
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_pads_the_data() {
+        let r = Range::of([1.0, 3.0, f64::NAN, 2.0]);
+        assert!((r.lo - 0.9).abs() < 1e-12 && (r.hi - 3.1).abs() < 1e-12);
+        assert_eq!(Range::of([2.0, 2.0]), Range { lo: 1.5, hi: 2.5 });
+    }
+
+    #[test]
+    fn decimation_keeps_extremes_and_order() {
+        let pts: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| {
+                (
+                    i as f64,
+                    (i as f64 * 0.01).sin() + if i == 4321 { 5.0 } else { 0.0 },
+                )
+            })
+            .collect();
+        let d = decimate(&pts, 400);
+        assert!(d.len() <= 400);
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0));
+        assert_eq!(d.first(), pts.first());
+        assert_eq!(d.last(), pts.last());
+        let max = d.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert_eq!(max, pts[4321].1);
+    }
+}

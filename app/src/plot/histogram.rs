@@ -1,0 +1,119 @@
+//! A histogram of repeated results (Arai's 100 repetitions of one PTP move), with reference
+//! lines (for example the encoder resolution).
+
+use super::{DrawError, FONT, Figure, Range, chart, rgb};
+use crate::style;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+#[derive(Clone, Debug, Default)]
+pub struct Histogram {
+    pub title: String,
+    pub x_label: String,
+    pub values: Vec<f64>,
+    pub bins: usize,
+    /// Vertical lines: `(x, label)`.
+    pub marks: Vec<(f64, String)>,
+}
+
+impl Histogram {
+    /// Bin edges spanning the values (and the marks) and the count in each bin.
+    pub fn counts(&self) -> (Range, Vec<usize>) {
+        let bins = self.bins.max(1);
+        let finite = self.values.iter().copied().filter(|v| v.is_finite());
+        let (lo, hi) = finite
+            .clone()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let x = if lo <= hi {
+            Range::exact(lo, hi)
+        } else {
+            Range::exact(0.0, 1.0)
+        };
+        let width = (x.hi - x.lo) / bins as f64;
+        let mut counts = vec![0; bins];
+        for v in finite {
+            let i = (((v - x.lo) / width) as usize).min(bins - 1);
+            counts[i] += 1;
+        }
+        (x, counts)
+    }
+
+    fn ranges(&self) -> (Range, Range) {
+        let (x, counts) = self.counts();
+        let x = Range::of(
+            [x.lo, x.hi]
+                .into_iter()
+                .chain(self.marks.iter().map(|m| m.0)),
+        );
+        let top = counts.iter().copied().max().unwrap_or(0) as f64;
+        (x, Range::exact(0.0, (1.1 * top).max(1.0)))
+    }
+}
+
+impl Figure for Histogram {
+    fn size(&self) -> (u32, u32) {
+        (800, 500)
+    }
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        vec![self.ranges()]
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        root.fill(&rgb(style::BACKGROUND))?;
+        let (x, y) = self.ranges();
+        let (edges, counts) = self.counts();
+        let mut c = chart(root, &self.title, &x, &y)?;
+        c.configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc("count")
+            .light_line_style(WHITE)
+            .draw()?;
+        let w = (edges.hi - edges.lo) / counts.len() as f64;
+        c.draw_series(counts.iter().enumerate().map(|(i, &n)| {
+            let x0 = edges.lo + i as f64 * w;
+            Rectangle::new(
+                [(x0, 0.0), (x0 + w, n as f64)],
+                rgb(style::PSI).mix(0.7).filled(),
+            )
+        }))?;
+        for (i, (m, label)) in self.marks.iter().enumerate() {
+            let color = Palette99::pick(i + 1).to_rgba();
+            c.draw_series(std::iter::once(PathElement::new(
+                vec![(*m, 0.0), (*m, y.hi)],
+                color.stroke_width(2),
+            )))?
+            .label(label.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        }
+        if !self.marks.is_empty() {
+            c.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_value_is_counted_once() {
+        let h = Histogram {
+            values: vec![0.0, 0.1, 0.5, 1.0, 1.0, f64::NAN],
+            bins: 4,
+            ..Default::default()
+        };
+        let (x, counts) = h.counts();
+        assert_eq!((x.lo, x.hi), (0.0, 1.0));
+        assert_eq!(counts, vec![2, 0, 1, 2]);
+    }
+}

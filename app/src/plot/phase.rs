@@ -1,0 +1,194 @@
+//! Phase portraits in the style of Hong's Figs. 2-4, 9 and 10: the full motion of joint 2 (thin),
+//! its once-per-period samples (dots), and averaged orbits (curves) on the `(y1, y2)` plane.
+
+use super::{DrawError, FONT, Figure, Range, chart, decimate, rgb};
+use crate::style;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+const MAX_POINTS: usize = 4000;
+
+#[derive(Clone, Debug, Default)]
+pub struct PhasePortrait {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// The full system's continuous motion.
+    pub full: Vec<(f64, f64)>,
+    /// The full system sampled once per vibration period.
+    pub samples: Vec<(f64, f64)>,
+    /// Averaged trajectories or orbits, each a polyline.
+    pub averaged: Vec<Vec<(f64, f64)>>,
+    pub target: Option<(f64, f64)>,
+}
+
+/// Indices of the samples nearest each whole vibration period: the phase `int omega dt` is
+/// accumulated while `alpha != 0` (the vibration runs) and a sample is taken each time it passes
+/// a multiple of `2 pi`, and at the vibration's start.
+pub fn once_per_period(t: &[f64], omega: &[f64], alpha: &[f64]) -> Vec<usize> {
+    let n = t.len().min(omega.len()).min(alpha.len());
+    let mut out = Vec::new();
+    // `phase` is the vibration's phase at `t[k]`; `last` the previous vibrating sample's.
+    let (mut phase, mut next) = (0.0, 0.0);
+    let mut last: Option<(usize, f64)> = None;
+    for k in 0..n {
+        if alpha[k] == 0.0 {
+            continue;
+        }
+        if phase >= next - 1e-9 {
+            let pick = match last {
+                Some((j, pj)) if next - pj < phase - next => j,
+                _ => k,
+            };
+            out.push(pick);
+            next += std::f64::consts::TAU;
+        }
+        last = Some((k, phase));
+        phase += omega[k] * t.get(k + 1).map_or(0.0, |t1| t1 - t[k]);
+    }
+    out
+}
+
+/// The averaged free motion's orbit through `(y1, y2)` at amplitude `alpha`: the level set of
+/// Hong's invariant H(33), `(d^2 alpha^2 / 2) cos^2 y1 + y2^2 = const`, over `y1` in `x`, as
+/// polylines (both signs of `y2`, split where the orbit does not exist).
+pub fn averaged_orbit(d: f64, alpha: f64, through: (f64, f64), x: Range) -> Vec<Vec<(f64, f64)>> {
+    let k = 0.5 * d * d * alpha * alpha;
+    let c = k * through.0.cos().powi(2) + through.1 * through.1;
+    let n = 600;
+    let mut out = Vec::new();
+    for sign in [1.0, -1.0] {
+        let mut seg = Vec::new();
+        for i in 0..=n {
+            let y1 = x.lo + (x.hi - x.lo) * i as f64 / n as f64;
+            let r = c - k * y1.cos().powi(2);
+            if r >= 0.0 {
+                seg.push((y1, sign * r.sqrt()));
+            } else if !seg.is_empty() {
+                out.push(std::mem::take(&mut seg));
+            }
+        }
+        if !seg.is_empty() {
+            out.push(seg);
+        }
+    }
+    out
+}
+
+impl PhasePortrait {
+    fn ranges(&self) -> (Range, Range) {
+        let pts = self
+            .full
+            .iter()
+            .chain(&self.samples)
+            .chain(self.target.iter());
+        let pts: Vec<(f64, f64)> = pts.copied().collect();
+        (
+            Range::of(pts.iter().map(|p| p.0)),
+            Range::of(pts.iter().map(|p| p.1)),
+        )
+    }
+}
+
+impl Figure for PhasePortrait {
+    fn size(&self) -> (u32, u32) {
+        (800, 640)
+    }
+
+    /// The axes hold the full motion, the samples and the target; averaged orbits are clipped.
+    fn panels(&self) -> Vec<(Range, Range)> {
+        vec![self.ranges()]
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        root.fill(&rgb(style::BACKGROUND))?;
+        let (x, y) = self.ranges();
+        let mut c = chart(root, &self.title, &x, &y)?;
+        c.configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .light_line_style(WHITE)
+            .draw()?;
+        let grey = RGBColor(170, 170, 170);
+        if !self.full.is_empty() {
+            c.draw_series(LineSeries::new(
+                decimate(&self.full, MAX_POINTS),
+                grey.stroke_width(1),
+            ))?
+            .label("full system")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+        }
+        let avg = rgb(style::PSI);
+        let inside = |p: &&(f64, f64)| p.0 >= x.lo && p.0 <= x.hi && p.1 >= y.lo && p.1 <= y.hi;
+        for (i, orbit) in self.averaged.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = orbit.iter().filter(inside).copied().collect();
+            let s = c.draw_series(LineSeries::new(
+                decimate(&pts, MAX_POINTS),
+                avg.stroke_width(2),
+            ))?;
+            if i == 0 {
+                s.label("averaged").legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], avg.stroke_width(2))
+                });
+            }
+        }
+        let dot = rgb(style::TORQUE);
+        if !self.samples.is_empty() {
+            c.draw_series(
+                self.samples
+                    .iter()
+                    .map(|p| Circle::new(*p, 3, dot.filled())),
+            )?
+            .label("once per period")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, dot.filled()));
+        }
+        if let Some(t) = self.target {
+            c.draw_series(std::iter::once(Cross::new(t, 7, BLACK.stroke_width(2))))?
+                .label("target")
+                .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 14))
+            .draw()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_fall_on_whole_periods() {
+        let dt = 0.001;
+        let omega = 6.0 * std::f64::consts::PI; // period 1/3 s
+        let t: Vec<f64> = (0..2000).map(|k| k as f64 * dt).collect();
+        let alpha: Vec<f64> = t
+            .iter()
+            .map(|&t| if t >= 0.1 { 1.3 } else { 0.0 })
+            .collect();
+        let idx = once_per_period(&t, &vec![omega; t.len()], &alpha);
+        let times: Vec<f64> = idx.iter().map(|&k| t[k]).collect();
+        assert_eq!(times.len(), 6, "{times:?}");
+        for (i, ti) in times.iter().enumerate() {
+            assert!(
+                (ti - (0.1 + i as f64 / 3.0)).abs() <= 0.5 * dt + 1e-12,
+                "{times:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn orbit_keeps_the_invariant() {
+        let (d, alpha) = (1.0, 0.5);
+        let orbits = averaged_orbit(d, alpha, (0.5, 0.1), Range { lo: 0.0, hi: 3.0 });
+        let c = 0.5 * d * d * alpha * alpha * 0.5f64.cos().powi(2) + 0.01;
+        for p in orbits.iter().flatten() {
+            let h = 0.5 * d * d * alpha * alpha * p.0.cos().powi(2) + p.1 * p.1;
+            assert!((h - c).abs() < 1e-12);
+        }
+        assert_eq!(orbits.len(), 2); // an open orbit: y2 never reaches 0
+    }
+}
