@@ -32,7 +32,10 @@ impl BrakeState {
 
     /// Whether the disk is pressed (the brake transmits up to its holding torque).
     pub fn is_engaged(self) -> bool {
-        matches!(self, BrakeState::Holding | BrakeState::Slipping | BrakeState::Releasing)
+        matches!(
+            self,
+            BrakeState::Holding | BrakeState::Slipping | BrakeState::Releasing
+        )
     }
 }
 
@@ -56,8 +59,17 @@ pub struct Brake {
 
 impl Brake {
     pub fn new(params: BrakeParams, initially_engaged: bool) -> Self {
-        let command = if initially_engaged { BrakeCommand::Engage } else { BrakeCommand::Release };
-        Brake { params, command, since: f64::INFINITY, engaged: initially_engaged }
+        let command = if initially_engaged {
+            BrakeCommand::Engage
+        } else {
+            BrakeCommand::Release
+        };
+        Brake {
+            params,
+            command,
+            since: f64::INFINITY,
+            engaged: initially_engaged,
+        }
     }
 
     /// Takes the command for the next period of length `dt`; returns whether the disk is
@@ -97,12 +109,20 @@ mod tests {
 
     #[test]
     fn lags_delay_the_disk() {
-        let p = BrakeParams { holding_torque: 12.0, release_lag: 0.015, engage_lag: 0.035 };
+        let p = BrakeParams {
+            holding_torque: 12.0,
+            release_lag: 0.015,
+            engage_lag: 0.035,
+        };
         let mut b = Brake::new(p, true);
         let dt = 0.001;
         let mut pressed = Vec::new();
         for k in 0..100 {
-            let cmd = if k < 50 { BrakeCommand::Release } else { BrakeCommand::Engage };
+            let cmd = if k < 50 {
+                BrakeCommand::Release
+            } else {
+                BrakeCommand::Engage
+            };
             pressed.push(b.update(cmd, dt));
         }
         assert_eq!(pressed.iter().take(50).filter(|p| **p).count(), 15);

@@ -1,0 +1,266 @@
+//! The reference plant: Arai eq. 1-2 integrated by RK4, with exact Coulomb stick/slip on both
+//! joints (stick and breakaway instants located by bisection, velocities zeroed exactly).
+
+use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
+use nalgebra::{Matrix2, Vector2};
+use underarm_control::{ArmModel, ArmState};
+
+/// How each joint moves during a stretch of integration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum JointMode {
+    /// Held by dry friction: `q' = q'' = 0`.
+    Stuck,
+    /// Sliding in this direction (`+1` or `-1`), or `0.0` for a joint without dry friction.
+    Sliding(f64),
+}
+
+/// Joint torques and dry-friction levels for one control period.
+#[derive(Clone, Copy, Debug)]
+struct Loads {
+    motor: f64,
+    /// Dry friction level at each joint (static = sliding).
+    dry: [f64; 2],
+    viscous: [f64; 2],
+}
+
+pub struct AnalyticPlant {
+    model: ArmModel,
+    cfg: PlantConfig,
+    s: ArmState,
+    modes: [JointMode; 2],
+}
+
+/// Bisection stops when the event is bracketed to this fraction of a physics step.
+const EVENT_TOLERANCE: f64 = 1e-10;
+/// A pathological stretch (chattering between modes) is cut after this many events per step.
+const MAX_EVENTS_PER_STEP: usize = 16;
+
+impl AnalyticPlant {
+    pub fn new(cfg: &PlantConfig) -> Self {
+        AnalyticPlant {
+            model: cfg.arm.model(),
+            cfg: *cfg,
+            s: cfg.initial,
+            modes: [JointMode::Sliding(0.0); 2],
+        }
+    }
+
+    fn loads(&self, input: &PlantInput) -> Loads {
+        let arm = &self.cfg.arm;
+        Loads {
+            motor: input.torque,
+            dry: [
+                arm.joint1.coulomb,
+                joint2_dry_friction(&self.cfg, input.brake_engaged),
+            ],
+            viscous: [arm.joint1.viscous, arm.joint2.viscous],
+        }
+    }
+
+    /// One physics step of length `h`, through any stick/slip events inside it.
+    fn advance(&mut self, h: f64, loads: &Loads) {
+        let mut remaining = h;
+        for _ in 0..MAX_EVENTS_PER_STEP {
+            self.modes = select_modes(&self.model, &self.s, loads);
+            let end = rk4(&self.model, &self.s, self.modes, loads, remaining);
+            if !has_event(&self.model, &self.s, &end, self.modes, loads) {
+                self.s = end;
+                return;
+            }
+            // Bracket the earliest event in (lo, hi] and step just past it.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            while hi - lo > EVENT_TOLERANCE {
+                let mid = 0.5 * (lo + hi);
+                let s_mid = rk4(&self.model, &self.s, self.modes, loads, mid * remaining);
+                if has_event(&self.model, &self.s, &s_mid, self.modes, loads) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let start = self.s;
+            self.s = rk4(&self.model, &start, self.modes, loads, hi * remaining);
+            for i in 0..2 {
+                if let JointMode::Sliding(d) = self.modes[i]
+                    && d != 0.0
+                    && velocity(&self.s, i) * d <= 0.0
+                {
+                    set_velocity(&mut self.s, i, 0.0);
+                }
+            }
+            remaining *= 1.0 - hi;
+        }
+        self.s = rk4(&self.model, &self.s, self.modes, loads, remaining);
+    }
+}
+
+impl Plant for AnalyticPlant {
+    fn state(&self) -> ArmState {
+        self.s
+    }
+
+    fn step(&mut self, input: &PlantInput) {
+        let loads = self.loads(input);
+        let h = self.cfg.control_period / self.cfg.substeps as f64;
+        for _ in 0..self.cfg.substeps {
+            self.advance(h, &loads);
+        }
+    }
+
+    fn joint2_sliding(&self) -> bool {
+        self.modes[1] != JointMode::Stuck && self.s.psi_dot != 0.0
+    }
+}
+
+fn velocity(s: &ArmState, i: usize) -> f64 {
+    if i == 0 { s.phi_dot } else { s.psi_dot }
+}
+
+fn set_velocity(s: &mut ArmState, i: usize, v: f64) {
+    if i == 0 {
+        s.phi_dot = v;
+    } else {
+        s.psi_dot = v;
+    }
+}
+
+/// Accelerations in the given modes, and the friction reaction each stuck joint needs.
+fn solve(
+    model: &ArmModel,
+    s: &ArmState,
+    modes: [JointMode; 2],
+    loads: &Loads,
+) -> (Vector2<f64>, Vector2<f64>) {
+    let m = model.mass_matrix(s.psi);
+    let v = [s.phi_dot, s.psi_dot];
+    let mut r = Vector2::new(loads.motor, 0.0) - model.bias(s);
+    for i in 0..2 {
+        r[i] -= loads.viscous[i] * v[i];
+        if let JointMode::Sliding(d) = modes[i] {
+            r[i] -= loads.dry[i] * d;
+        }
+    }
+    let stuck = modes.map(|mode| mode == JointMode::Stuck);
+    let acc = match stuck {
+        [false, false] => solve2(&m, &r),
+        [true, false] => Vector2::new(0.0, r.y / m[(1, 1)]),
+        [false, true] => Vector2::new(r.x / m[(0, 0)], 0.0),
+        [true, true] => Vector2::zeros(),
+    };
+    // M acc = r + reaction on the stuck joints.
+    let reaction =
+        (m * acc - r).zip_map(
+            &Vector2::new(stuck[0], stuck[1]),
+            |f, st| {
+                if st { f } else { 0.0 }
+            },
+        );
+    (acc, reaction)
+}
+
+fn solve2(m: &Matrix2<f64>, r: &Vector2<f64>) -> Vector2<f64> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Vector2::new(
+        (m[(1, 1)] * r.x - m[(0, 1)] * r.y) / det,
+        (m[(0, 0)] * r.y - m[(1, 0)] * r.x) / det,
+    )
+}
+
+/// The consistent modes at a state: moving joints slide their way; a joint at rest with dry
+/// friction sticks if the reaction it needs is within its friction level, else it breaks away in
+/// the direction it accelerates. The most-stuck consistent combination wins (for a positive
+/// definite mass matrix the consistent accelerations are unique).
+fn select_modes(model: &ArmModel, s: &ArmState, loads: &Loads) -> [JointMode; 2] {
+    let v = [s.phi_dot, s.psi_dot];
+    let at_rest = [0, 1].map(|i| v[i] == 0.0 && loads.dry[i] > 0.0);
+    let moving = |i: usize| {
+        if loads.dry[i] > 0.0 {
+            JointMode::Sliding(v[i].signum())
+        } else {
+            JointMode::Sliding(0.0)
+        }
+    };
+    let options = |i: usize| -> Vec<JointMode> {
+        if at_rest[i] {
+            vec![
+                JointMode::Stuck,
+                JointMode::Sliding(1.0),
+                JointMode::Sliding(-1.0),
+            ]
+        } else {
+            vec![moving(i)]
+        }
+    };
+    for m0 in options(0) {
+        for m1 in options(1) {
+            let modes = [m0, m1];
+            if consistent(model, s, modes, loads, at_rest) {
+                return modes;
+            }
+        }
+    }
+    [0, 1].map(|i| {
+        if at_rest[i] {
+            JointMode::Stuck
+        } else {
+            moving(i)
+        }
+    })
+}
+
+fn consistent(
+    model: &ArmModel,
+    s: &ArmState,
+    modes: [JointMode; 2],
+    loads: &Loads,
+    at_rest: [bool; 2],
+) -> bool {
+    let (acc, reaction) = solve(model, s, modes, loads);
+    (0..2).all(|i| match modes[i] {
+        JointMode::Stuck => reaction[i].abs() <= loads.dry[i],
+        JointMode::Sliding(d) if at_rest[i] => acc[i] * d > 0.0,
+        JointMode::Sliding(_) => true,
+    })
+}
+
+/// Whether the stretch from `start` to `end` crossed a mode boundary: a sliding joint's velocity
+/// reached zero, or a stuck joint needs more than its friction level.
+fn has_event(
+    model: &ArmModel,
+    start: &ArmState,
+    end: &ArmState,
+    modes: [JointMode; 2],
+    loads: &Loads,
+) -> bool {
+    let stuck_breaks = modes.contains(&JointMode::Stuck) && {
+        let (_, reaction) = solve(model, end, modes, loads);
+        (0..2).any(|i| modes[i] == JointMode::Stuck && reaction[i].abs() > loads.dry[i])
+    };
+    stuck_breaks
+        || (0..2).any(|i| match modes[i] {
+            JointMode::Sliding(d) if d != 0.0 => {
+                velocity(start, i) * d >= 0.0 && velocity(end, i) * d <= 0.0
+            }
+            _ => false,
+        })
+}
+
+fn derivative(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loads) -> [f64; 4] {
+    let (acc, _) = solve(model, s, modes, loads);
+    [s.phi_dot, s.psi_dot, acc.x, acc.y]
+}
+
+fn rk4(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loads, h: f64) -> ArmState {
+    let at = |s: &ArmState, k: &[f64; 4], c: f64| ArmState {
+        phi: s.phi + c * k[0],
+        psi: s.psi + c * k[1],
+        phi_dot: s.phi_dot + c * k[2],
+        psi_dot: s.psi_dot + c * k[3],
+    };
+    let k1 = derivative(model, s, modes, loads);
+    let k2 = derivative(model, &at(s, &k1, h / 2.0), modes, loads);
+    let k3 = derivative(model, &at(s, &k2, h / 2.0), modes, loads);
+    let k4 = derivative(model, &at(s, &k3, h), modes, loads);
+    let k: [f64; 4] = std::array::from_fn(|i| (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0);
+    at(s, &k, h)
+}

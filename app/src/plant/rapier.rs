@@ -1,0 +1,155 @@
+//! The arm as a Rapier 2D multibody: fixed base, link 1 on joint 1, link 2 on joint 2, no
+//! colliders, no gravity in the plane. Friction is Rapier's per-DoF implicit damping (viscous)
+//! and dry friction (Coulomb, the brake's holding torque); reflected motor inertia is the DoF's
+//! armature.
+
+use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
+use rapier2d_f64::prelude::*;
+use underarm_control::ArmState;
+
+pub struct RapierPlant {
+    world: PhysicsWorld,
+    joint: MultibodyJointHandle,
+    link1: RigidBodyHandle,
+    /// Generalized-coordinate indices of joints 1 and 2 in the multibody.
+    dof: [usize; 2],
+    /// Multibody link ids of links 1 and 2.
+    links: [usize; 2],
+    cfg: PlantConfig,
+    brake_engaged: bool,
+}
+
+impl RapierPlant {
+    pub fn new(cfg: &PlantConfig) -> Self {
+        let arm = &cfg.arm;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = cfg.control_period / cfg.substeps as f64;
+        world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
+
+        let link_body = |link: &underarm_control::Link| {
+            RigidBodyBuilder::dynamic()
+                .additional_mass_properties(MassProperties::new(
+                    Vector::new(link.com, 0.0),
+                    link.mass,
+                    link.inertia,
+                ))
+                .can_sleep(false)
+                .build()
+        };
+        let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
+        let link1 = world.bodies.insert(link_body(&arm.link1));
+        let link2 = world.bodies.insert(link_body(&arm.link2));
+        let mbj = &mut world.multibody_joints;
+        let joint1 = RevoluteJointBuilder::new()
+            .local_anchor1(Vector::ZERO)
+            .local_anchor2(Vector::ZERO);
+        let joint2 = RevoluteJointBuilder::new()
+            .local_anchor1(Vector::new(arm.link1.length, 0.0))
+            .local_anchor2(Vector::ZERO);
+        mbj.insert(base, link1, joint1, true)
+            .expect("joint 1 closes no loop");
+        let h2 = mbj
+            .insert(link1, link2, joint2, true)
+            .expect("joint 2 closes no loop");
+
+        let bodies = &world.bodies;
+        let (mb, _) = world
+            .multibody_joints
+            .get_mut(h2)
+            .expect("joint 2 was just inserted");
+        // Collapse the fixed root's DoFs before reading DoF indices (GROUND: they shift).
+        mb.forward_kinematics(bodies, true);
+        let link_of = |body| {
+            mb.links()
+                .find(|l| l.rigid_body_handle() == body)
+                .expect("the link is in the multibody")
+        };
+        let links = [link_of(link1).link_id(), link_of(link2).link_id()];
+        let dof = [link_of(link1).assembly_id(), link_of(link2).assembly_id()];
+        let n = mb.ndofs();
+        let mut disp = vec![0.0; n];
+        disp[dof[0]] = cfg.initial.phi;
+        disp[dof[1]] = cfg.initial.psi;
+        mb.apply_displacements(&disp);
+        {
+            let mut v = mb.generalized_velocity_mut();
+            v[dof[0]] = cfg.initial.phi_dot;
+            v[dof[1]] = cfg.initial.psi_dot;
+        }
+        // Rapier gives every DoF a default damping of 0.1: replace it with the arm's own.
+        mb.damping_mut().fill(0.0);
+        mb.damping_mut()[dof[0]] = arm.joint1.viscous;
+        mb.damping_mut()[dof[1]] = arm.joint2.viscous;
+        mb.armature_mut().fill(0.0);
+        mb.armature_mut()[dof[0]] = arm.rotor_inertia;
+        mb.frictions_mut().fill(0.0);
+        mb.frictions_mut()[dof[0]] = arm.joint1.coulomb;
+        mb.forward_kinematics(bodies, false);
+        mb.update_rigid_bodies(&mut world.bodies, false);
+
+        let mut plant = RapierPlant {
+            world,
+            joint: h2,
+            link1,
+            dof,
+            links,
+            cfg: *cfg,
+            brake_engaged: false,
+        };
+        plant.set_joint2_friction(false);
+        plant
+    }
+
+    fn set_joint2_friction(&mut self, brake_engaged: bool) {
+        let level = joint2_dry_friction(&self.cfg, brake_engaged);
+        let (mb, _) = self
+            .world
+            .multibody_joints
+            .get_mut(self.joint)
+            .expect("joint 2 exists");
+        mb.frictions_mut()[self.dof[1]] = level;
+        self.brake_engaged = brake_engaged;
+    }
+
+    fn multibody(&self) -> &Multibody {
+        self.world
+            .multibody_joints
+            .get(self.joint)
+            .expect("joint 2 exists")
+            .0
+    }
+}
+
+impl Plant for RapierPlant {
+    fn state(&self) -> ArmState {
+        let mb = self.multibody();
+        let angle = |i: usize| {
+            mb.link(self.links[i])
+                .map_or(f64::NAN, |l| l.joint().coords()[2])
+        };
+        let v = mb.generalized_velocity();
+        ArmState {
+            phi: angle(0),
+            psi: angle(1),
+            phi_dot: v[self.dof[0]],
+            psi_dot: v[self.dof[1]],
+        }
+    }
+
+    fn step(&mut self, input: &PlantInput) {
+        if input.brake_engaged != self.brake_engaged {
+            self.set_joint2_friction(input.brake_engaged);
+        }
+        let body = self
+            .world
+            .bodies
+            .get_mut(self.link1)
+            .expect("link 1 exists");
+        body.reset_torques(true);
+        body.add_torque(input.torque, true);
+        for _ in 0..self.cfg.substeps {
+            self.world.step();
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! `kind = "open_loop"`: torque as a function of time, and a brake schedule.
+
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{BrakeInitially, FieldError, Scene, finite, non_negative, positive};
+use serde::Deserialize;
+use std::path::PathBuf;
+use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
+use underarm_control::{BrakeCommand, Controller};
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct OpenLoopSpec {
+    pub torque: SignalSpec,
+    #[serde(default)]
+    pub brake_schedule: Vec<BrakeEventSpec>,
+}
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SignalSpec {
+    Sine {
+        amplitude: f64,
+        frequency_hz: f64,
+        #[serde(default)]
+        phase: Angle,
+    },
+    Step {
+        amplitude: f64,
+        #[serde(default)]
+        start: f64,
+        end: Option<f64>,
+    },
+    Square {
+        amplitude: f64,
+        frequency_hz: f64,
+    },
+    Chirp {
+        amplitude: f64,
+        f0: f64,
+        f1: f64,
+        duration: f64,
+    },
+    /// `t`, `tau` arrays, or a CSV `file` (relative to the scene) with a `t,tau` header.
+    Table {
+        file: Option<String>,
+        #[serde(default)]
+        t: Vec<f64>,
+        #[serde(default)]
+        tau: Vec<f64>,
+    },
+}
+
+#[derive(Deserialize, Clone, Copy, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct BrakeEventSpec {
+    pub t: f64,
+    pub command: CommandSpec,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CommandSpec {
+    Release,
+    Engage,
+}
+
+impl ControllerSettings for OpenLoopSpec {
+    fn check(&mut self, ctx: &Context) -> Result<(), FieldError> {
+        match &mut self.torque {
+            SignalSpec::Sine {
+                amplitude,
+                frequency_hz,
+                phase,
+            } => {
+                finite("torque.amplitude", *amplitude)?;
+                non_negative("torque.frequency_hz", *frequency_hz)?;
+                finite("torque.phase", phase.0)?;
+            }
+            SignalSpec::Step {
+                amplitude,
+                start,
+                end,
+            } => {
+                finite("torque.amplitude", *amplitude)?;
+                finite("torque.start", *start)?;
+                if let Some(end) = end {
+                    finite("torque.end", *end)?;
+                }
+            }
+            SignalSpec::Square {
+                amplitude,
+                frequency_hz,
+            } => {
+                finite("torque.amplitude", *amplitude)?;
+                positive("torque.frequency_hz", *frequency_hz)?;
+            }
+            SignalSpec::Chirp {
+                amplitude,
+                f0,
+                f1,
+                duration,
+            } => {
+                finite("torque.amplitude", *amplitude)?;
+                non_negative("torque.f0", *f0)?;
+                non_negative("torque.f1", *f1)?;
+                positive("torque.duration", *duration)?;
+            }
+            SignalSpec::Table { file, t, tau } => {
+                if let Some(name) = file {
+                    if !t.is_empty() || !tau.is_empty() {
+                        return Err(FieldError::new(
+                            "torque.file",
+                            "give either `file` or `t` and `tau`, not both",
+                        ));
+                    }
+                    (*t, *tau) = read_table(&ctx.dir.join(name.as_str()))
+                        .map_err(|e| FieldError::new("torque.file", e))?;
+                }
+                check_table(t, tau)?;
+            }
+        }
+        for (i, e) in self.brake_schedule.iter().enumerate() {
+            non_negative(&format!("brake_schedule[{i}].t"), e.t)?;
+        }
+        Ok(())
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+        let signal = match &self.torque {
+            SignalSpec::Sine {
+                amplitude,
+                frequency_hz,
+                phase,
+            } => Signal::Sine {
+                amplitude: *amplitude,
+                frequency_hz: *frequency_hz,
+                phase: phase.0,
+            },
+            SignalSpec::Step {
+                amplitude,
+                start,
+                end,
+            } => Signal::Step {
+                amplitude: *amplitude,
+                start: *start,
+                end: *end,
+            },
+            SignalSpec::Square {
+                amplitude,
+                frequency_hz,
+            } => Signal::Square {
+                amplitude: *amplitude,
+                frequency_hz: *frequency_hz,
+            },
+            SignalSpec::Chirp {
+                amplitude,
+                f0,
+                f1,
+                duration,
+            } => Signal::Chirp {
+                amplitude: *amplitude,
+                f0: *f0,
+                f1: *f1,
+                duration: *duration,
+            },
+            SignalSpec::Table { t, tau, .. } => Signal::Table {
+                t: t.clone(),
+                tau: tau.clone(),
+            },
+        };
+        let schedule = self
+            .brake_schedule
+            .iter()
+            .map(|e| BrakeEvent {
+                t: e.t,
+                command: command(e.command),
+            })
+            .collect();
+        let initial = match scene.brake.map(|b| b.initially) {
+            Some(BrakeInitially::Holding) => BrakeCommand::Engage,
+            _ => BrakeCommand::Release,
+        };
+        Ok(Box::new(OpenLoop::new(signal, schedule, initial)))
+    }
+}
+
+fn command(c: CommandSpec) -> BrakeCommand {
+    match c {
+        CommandSpec::Release => BrakeCommand::Release,
+        CommandSpec::Engage => BrakeCommand::Engage,
+    }
+}
+
+fn check_table(t: &[f64], tau: &[f64]) -> Result<(), FieldError> {
+    if t.is_empty() || t.len() != tau.len() {
+        return Err(FieldError::new(
+            "torque.t",
+            format!(
+                "expected `t` and `tau` of the same, non-zero length, got {} and {}",
+                t.len(),
+                tau.len()
+            ),
+        ));
+    }
+    for (i, (a, b)) in t.iter().zip(tau).enumerate() {
+        finite(&format!("torque.t[{i}]"), *a)?;
+        finite(&format!("torque.tau[{i}]"), *b)?;
+    }
+    for (i, w) in t.windows(2).enumerate() {
+        if w[1] <= w[0] {
+            return Err(FieldError::new(
+                format!("torque.t[{}]", i + 1),
+                "expected increasing times",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Reads a `t,tau` CSV (header row first); errors name the file and line.
+fn read_table(path: &PathBuf) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    match lines.next() {
+        Some((_, header)) if header.replace(' ', "") == "t,tau" => {}
+        _ => return Err(format!("{}:1: expected the header `t,tau`", path.display())),
+    }
+    let (mut t, mut tau) = (Vec::new(), Vec::new());
+    for (i, line) in lines {
+        let mut cells = line.split(',').map(|c| c.trim().parse::<f64>());
+        match (cells.next(), cells.next(), cells.next()) {
+            (Some(Ok(a)), Some(Ok(b)), None) => {
+                t.push(a);
+                tau.push(b);
+            }
+            _ => {
+                return Err(format!(
+                    "{}:{}: expected two numbers `t,tau`, got `{line}`",
+                    path.display(),
+                    i + 1
+                ));
+            }
+        }
+    }
+    Ok((t, tau))
+}

@@ -1,0 +1,42 @@
+//! `kind = "pd"`: joint-1 PD to a set point.
+
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{FieldError, Scene, finite, non_negative};
+use serde::Deserialize;
+use underarm_control::pd::Pd;
+use underarm_control::{BrakeCommand, Controller};
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct PdSpec {
+    pub setpoint: Angle,
+    pub kp: f64,
+    pub kd: f64,
+    /// Hold joint 2 with the brake throughout (default: released).
+    #[serde(default)]
+    pub hold: bool,
+}
+
+impl ControllerSettings for PdSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        finite("setpoint", self.setpoint.0)?;
+        non_negative("kp", self.kp)?;
+        non_negative("kd", self.kd)?;
+        Ok(())
+    }
+
+    fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, String> {
+        let brake = if self.hold {
+            BrakeCommand::Engage
+        } else {
+            BrakeCommand::Release
+        };
+        Ok(Box::new(Pd {
+            phi_d: self.setpoint.0,
+            kp: self.kp,
+            kd: self.kd,
+            brake,
+        }))
+    }
+}

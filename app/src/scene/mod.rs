@@ -1,0 +1,347 @@
+//! Scene files: one experiment per TOML file. Loading resolves defaults (the Arai Table I arm),
+//! checks every value, and reports problems with file, line and key.
+
+pub mod angle;
+pub mod controller;
+pub mod error;
+pub mod file;
+
+pub use controller::ControllerSpec;
+pub use error::{FieldError, SceneError, Source};
+pub use file::{BrakeInitially, Engine, Joint2Mode};
+
+use crate::brake::BrakeParams;
+use file::SceneFile;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+use underarm_control::{ArmParams, ArmState, Friction, Link};
+
+/// The embedded default experiment (`underarm run` with no scene).
+pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.toml");
+
+/// A checked experiment, every default resolved.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    /// Where it came from (for messages and relative paths).
+    pub file: String,
+    pub dir: PathBuf,
+    pub duration: f64,
+    pub control_period: f64,
+    pub seed: u64,
+    pub arm: ArmParams,
+    pub joint2_mode: Joint2Mode,
+    pub brake: Option<BrakeSpec>,
+    pub torque_limit: f64,
+    pub sensors: SensorSpec,
+    pub initial: ArmState,
+    pub engine: Engine,
+    pub substeps: usize,
+    pub solver_iterations: usize,
+    pub output_dir: Option<PathBuf>,
+    pub plots: bool,
+    pub controller: ControllerSpec,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BrakeSpec {
+    pub params: BrakeParams,
+    pub initially: BrakeInitially,
+}
+
+/// Joint sensors: encoder resolution (0 = ideal), count phase, low-pass filter, noise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorSpec {
+    pub counts_per_rev: [u64; 2],
+    /// Where, within one count, the encoder's edges fall (0.5: rounds to the nearest count).
+    pub count_phase: [f64; 2],
+    /// First-order low-pass cut-off, Hz (0 = none).
+    pub lowpass_hz: f64,
+    /// Gaussian noise standard deviation on each angle, rad.
+    pub noise: [f64; 2],
+}
+
+impl Scene {
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            file: file.clone(),
+            line: None,
+            key: None,
+            message: format!("cannot read the scene: {e}"),
+        })?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Scene::parse(&file, &text, &dir)
+    }
+
+    pub fn default_scene() -> Scene {
+        Scene::parse("<default scene>", DEFAULT_SCENE, Path::new("."))
+            .expect("the embedded default scene is valid")
+    }
+
+    /// Parses and checks a scene's text; `dir` resolves relative paths inside it.
+    pub fn parse(file: &str, text: &str, dir: &Path) -> Result<Scene, SceneError> {
+        let src = Source { file, text };
+        let mut root = DeTable::parse(text).map_err(|e| SceneError {
+            file: file.to_string(),
+            line: e.span().map(|s| src.line_of(s.start)),
+            key: None,
+            message: e.message().to_string(),
+        })?;
+        let root_span = root.span();
+        let controller = root.get_mut().remove("controller");
+        let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
+            .map_err(|e| src.serde_error("", e))?;
+        let controller = match controller {
+            Some(c) => controller_table(c, &src)?,
+            None => {
+                return Err(SceneError {
+                    file: file.to_string(),
+                    line: Some(src.line_of(root_span.end)),
+                    key: Some("controller".into()),
+                    message: "missing the [controller] table (with a `kind`)".into(),
+                });
+            }
+        };
+        let (kind, table) = controller;
+        let ctx = controller::Context { dir };
+        let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
+        resolve(raw, controller, &src, dir).map_err(|e| src.error(e))
+    }
+
+    /// The arm the controller's model is built from (the plant's own, unless a scene says
+    /// otherwise).
+    pub fn plant_config(&self) -> crate::plant::PlantConfig {
+        crate::plant::PlantConfig {
+            arm: self.arm,
+            holding_torque: self.brake.map_or(0.0, |b| b.params.holding_torque),
+            initial: self.initial,
+            control_period: self.control_period,
+            substeps: self.substeps,
+            solver_iterations: self.solver_iterations,
+        }
+    }
+
+    pub fn steps(&self) -> usize {
+        (self.duration / self.control_period).round() as usize
+    }
+}
+
+/// Splits `[controller]` into its `kind` and the rest.
+fn controller_table<'a>(
+    value: Spanned<DeValue<'a>>,
+    src: &Source,
+) -> Result<(String, Spanned<DeTable<'a>>), SceneError> {
+    let span = value.span();
+    let not_table = || {
+        src.error(FieldError::new(
+            "controller",
+            "expected a table: [controller] with a `kind`",
+        ))
+    };
+    let DeValue::Table(mut table) = value.into_inner() else {
+        return Err(not_table());
+    };
+    let kind = match table.remove("kind").map(Spanned::into_inner) {
+        Some(DeValue::String(s)) => s.into_owned(),
+        Some(_) => {
+            return Err(src.error(FieldError::new("controller.kind", "expected a string")));
+        }
+        None => {
+            return Err(src.error(FieldError::new(
+                "controller",
+                format!(
+                    "missing `kind`: one of {}",
+                    ControllerSpec::KINDS.join(", ")
+                ),
+            )));
+        }
+    };
+    Ok((kind, Spanned::new(span, table)))
+}
+
+fn resolve(
+    raw: SceneFile,
+    controller: ControllerSpec,
+    src: &Source,
+    dir: &Path,
+) -> Result<Scene, FieldError> {
+    let duration = positive("duration", raw.duration)?;
+    let control_period = positive("control_period", raw.control_period.unwrap_or(1e-3))?;
+    if control_period > duration {
+        return Err(FieldError::new(
+            "control_period",
+            format!("expected at most the duration ({duration} s), got {control_period} s"),
+        ));
+    }
+    let defaults = ArmParams::arai_table1();
+    let link = |name: &str, f: &file::LinkFile, d: &Link| -> Result<Link, FieldError> {
+        let key = |k: &str| format!("arm.{name}.{k}");
+        Ok(Link {
+            length: positive(&key("length"), f.length.unwrap_or(d.length))?,
+            mass: positive(&key("mass"), f.mass.unwrap_or(d.mass))?,
+            com: finite(&key("com"), f.com.unwrap_or(d.com))?,
+            inertia: non_negative(&key("inertia"), f.inertia.unwrap_or(d.inertia))?,
+        })
+    };
+    let j1 = &raw.arm.joint1;
+    let j2 = &raw.arm.joint2;
+    let joint2 = match j2.mode {
+        Joint2Mode::Free => {
+            for (k, v) in [("viscous", j2.viscous), ("coulomb", j2.coulomb)] {
+                if v.is_some_and(|v| v != 0.0) {
+                    return Err(FieldError::new(
+                        format!("arm.joint2.{k}"),
+                        "a free joint has no friction: set `mode = \"passive\"` to use it",
+                    ));
+                }
+            }
+            Friction::default()
+        }
+        Joint2Mode::Passive => Friction {
+            viscous: non_negative("arm.joint2.viscous", j2.viscous.unwrap_or(0.0))?,
+            coulomb: non_negative("arm.joint2.coulomb", j2.coulomb.unwrap_or(0.0))?,
+        },
+    };
+    let arm = ArmParams {
+        link1: link("link1", &raw.arm.link1, &defaults.link1)?,
+        link2: link("link2", &raw.arm.link2, &defaults.link2)?,
+        rotor_inertia: non_negative("arm.joint1.rotor_inertia", j1.rotor_inertia.unwrap_or(0.0))?,
+        joint1: Friction {
+            viscous: non_negative(
+                "arm.joint1.viscous",
+                j1.viscous.unwrap_or(defaults.joint1.viscous),
+            )?,
+            coulomb: non_negative(
+                "arm.joint1.coulomb",
+                j1.coulomb.unwrap_or(defaults.joint1.coulomb),
+            )?,
+        },
+        joint2,
+    };
+    let brake = raw
+        .brake
+        .map(|b| -> Result<BrakeSpec, FieldError> {
+            let lag = |k: &str, v: f64| -> Result<f64, FieldError> {
+                let v = non_negative(&format!("brake.{k}"), v)?;
+                if v >= duration {
+                    return Err(FieldError::new(
+                        format!("brake.{k}"),
+                        format!("expected a lag shorter than the run ({duration} s), got {v} s"),
+                    ));
+                }
+                Ok(v)
+            };
+            Ok(BrakeSpec {
+                params: BrakeParams {
+                    holding_torque: positive(
+                        "brake.holding_torque",
+                        b.holding_torque.unwrap_or(12.0),
+                    )?,
+                    release_lag: lag("release_lag", b.release_lag.unwrap_or(0.015))?,
+                    engage_lag: lag("engage_lag", b.engage_lag.unwrap_or(0.035))?,
+                },
+                initially: b.initially,
+            })
+        })
+        .transpose()?;
+    let s = &raw.sensors;
+    let phase = |k: &str, v: Option<f64>| -> Result<f64, FieldError> {
+        let v = finite(&format!("sensors.{k}"), v.unwrap_or(0.5))?;
+        if !(0.0..1.0).contains(&v) {
+            return Err(FieldError::new(
+                format!("sensors.{k}"),
+                format!("expected 0 <= phase < 1, got {v}"),
+            ));
+        }
+        Ok(v)
+    };
+    let sensors = SensorSpec {
+        counts_per_rev: [
+            s.phi_counts_per_rev.unwrap_or(200_000),
+            s.psi_counts_per_rev.unwrap_or(24_000),
+        ],
+        count_phase: [
+            phase("phi_count_phase", s.phi_count_phase)?,
+            phase("psi_count_phase", s.psi_count_phase)?,
+        ],
+        lowpass_hz: non_negative("sensors.lowpass_hz", s.lowpass_hz.unwrap_or(0.0))?,
+        noise: [
+            non_negative("sensors.phi_noise", s.phi_noise.unwrap_or(0.0))?,
+            non_negative("sensors.psi_noise", s.psi_noise.unwrap_or(0.0))?,
+        ],
+    };
+    let i = &raw.initial;
+    let initial = ArmState {
+        phi: finite("initial.phi", i.phi.unwrap_or_default().0)?,
+        psi: finite("initial.psi", i.psi.unwrap_or_default().0)?,
+        phi_dot: finite("initial.phi_dot", i.phi_dot.unwrap_or(0.0))?,
+        psi_dot: finite("initial.psi_dot", i.psi_dot.unwrap_or(0.0))?,
+    };
+    let count = |k: &str, v: Option<u64>, default: u64| -> Result<usize, FieldError> {
+        match v.unwrap_or(default) {
+            0 => Err(FieldError::new(
+                format!("plant.{k}"),
+                "expected at least 1, got 0",
+            )),
+            n => Ok(n as usize),
+        }
+    };
+    Ok(Scene {
+        name: raw.name,
+        file: src.file.to_string(),
+        dir: dir.to_path_buf(),
+        duration,
+        control_period,
+        seed: raw.seed,
+        arm,
+        joint2_mode: j2.mode,
+        brake,
+        torque_limit: positive(
+            "actuator.torque_limit",
+            raw.actuator.torque_limit.unwrap_or(12.0),
+        )?,
+        sensors,
+        initial,
+        engine: raw.plant.engine,
+        substeps: count("substeps", raw.plant.substeps, 1)?,
+        solver_iterations: count("solver_iterations", raw.plant.solver_iterations, 4)?,
+        output_dir: raw.output.dir.map(|d| dir.join(d)),
+        plots: raw.output.plots.unwrap_or(true),
+        controller,
+    })
+}
+
+pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected a finite number, got {v}"),
+        ))
+    }
+}
+
+pub fn positive(key: &str, v: f64) -> Result<f64, FieldError> {
+    if finite(key, v)? > 0.0 {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected a positive number, got {v}"),
+        ))
+    }
+}
+
+pub fn non_negative(key: &str, v: f64) -> Result<f64, FieldError> {
+    if finite(key, v)? >= 0.0 {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected zero or a positive number, got {v}"),
+        ))
+    }
+}
