@@ -4,7 +4,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn underarm(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_underarm")).args(args).current_dir(cwd).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_underarm"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -20,15 +24,33 @@ const GOOD: &str = include_str!("../scenes/default.toml");
 fn default_run_writes_trace_and_summary_and_says_where() {
     let dir = scratch("default");
     let out = underarm(&[], &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let said = String::from_utf8_lossy(&out.stdout);
     assert!(said.contains("out/open-loop-sine/trace.csv"), "{said}");
     let trace = std::fs::read_to_string(dir.join("out/open-loop-sine/trace.csv")).unwrap();
     assert!(trace.starts_with("t,phi,psi,phi_dot,psi_dot,"));
-    assert_eq!(trace.lines().count(), 3001, "header + one row per control period");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("out/open-loop-sine/summary.json")).unwrap()).unwrap();
-    for key in ["scene", "engine", "steps", "final_state", "peak_torque", "brake_slipped", "wall_time_s"] {
+    assert_eq!(
+        trace.lines().count(),
+        3001,
+        "header + one row per control period"
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/open-loop-sine/summary.json")).unwrap(),
+    )
+    .unwrap();
+    for key in [
+        "scene",
+        "engine",
+        "steps",
+        "final_state",
+        "peak_torque",
+        "brake_slipped",
+        "wall_time_s",
+    ] {
         assert!(summary.get(key).is_some(), "summary lacks {key}");
     }
     assert_eq!(summary["steps"], 3000);
@@ -38,7 +60,14 @@ fn default_run_writes_trace_and_summary_and_says_where() {
 fn same_scene_same_binary_gives_identical_traces() {
     let dir = scratch("determinism");
     let scene = dir.join("scene.toml");
-    std::fs::write(&scene, GOOD.replace("psi_counts_per_rev = 0", "psi_counts_per_rev = 24000\npsi_noise = 1e-4")).unwrap();
+    std::fs::write(
+        &scene,
+        GOOD.replace(
+            "psi_counts_per_rev = 0",
+            "psi_counts_per_rev = 24000\npsi_noise = 1e-4",
+        ),
+    )
+    .unwrap();
     let s = scene.to_str().unwrap();
     for out in ["a", "b"] {
         let o = underarm(&["run", s, "--out", out], &dir);
@@ -54,18 +83,102 @@ fn same_scene_same_binary_gives_identical_traces() {
 #[test]
 fn bad_input_is_named_by_file_line_and_key() {
     let cases: &[(&str, &str, &str, usize, &str, &str)] = &[
-        ("malformed", "[arm.link1]", "[arm.link1", 6, "", "unclosed table, expected `]`"),
-        ("unknown key", "com = 0.15\ninertia = 0.4675", "com = 0.15\ninertia = 0.4675\ncolor = 3", 11, "arm.link1.color", "unknown field `color`"),
-        ("wrong type", "mass = 1.0\ncom = 0.15\ninertia = 0.4675", "mass = \"heavy\"\ncom = 0.15\ninertia = 0.4675", 8, "arm.link1.mass", "expected f64"),
-        ("negative mass", "mass = 1.0\ncom = 0.15\ninertia = 0.0075", "mass = -1.0\ncom = 0.15\ninertia = 0.0075", 14, "arm.link2.mass", "expected a positive number"),
-        ("negative length", "length = 0.3\nmass = 1.0\ncom = 0.15\ninertia = 0.4675", "length = -0.3\nmass = 1.0\ncom = 0.15\ninertia = 0.4675", 7, "arm.link1.length", "expected a positive number"),
-        ("zero period", "control_period = 0.001", "control_period = 0.0", 4, "control_period", "expected a positive number"),
-        ("negative period", "control_period = 0.001", "control_period = -0.001", 4, "control_period", "expected a positive number"),
-        ("lag longer than the run", "engage_lag = 0.035", "engage_lag = 5.0", 30, "brake.engage_lag", "shorter than the run"),
-        ("NaN", "holding_torque = 12.0", "holding_torque = nan", 28, "brake.holding_torque", "finite"),
-        ("bad angle", "psi = 0.3", "psi = \"pi/zero\"", 42, "initial.psi", "cannot read `pi/zero` as an angle"),
-        ("unknown controller", "kind = \"open_loop\"", "kind = \"magic\"", 48, "controller.kind", "unknown controller `magic`"),
-        ("bad signal", "amplitude = 0.5,", "amplitude = 0.5, wobble = 1,", 49, "controller.torque", "unknown field `wobble`"),
+        (
+            "malformed",
+            "[arm.link1]",
+            "[arm.link1",
+            6,
+            "",
+            "unclosed table, expected `]`",
+        ),
+        (
+            "unknown key",
+            "com = 0.15\ninertia = 0.4675",
+            "com = 0.15\ninertia = 0.4675\ncolor = 3",
+            11,
+            "arm.link1.color",
+            "unknown field `color`",
+        ),
+        (
+            "wrong type",
+            "mass = 1.0\ncom = 0.15\ninertia = 0.4675",
+            "mass = \"heavy\"\ncom = 0.15\ninertia = 0.4675",
+            8,
+            "arm.link1.mass",
+            "expected f64",
+        ),
+        (
+            "negative mass",
+            "mass = 1.0\ncom = 0.15\ninertia = 0.0075",
+            "mass = -1.0\ncom = 0.15\ninertia = 0.0075",
+            14,
+            "arm.link2.mass",
+            "expected a positive number",
+        ),
+        (
+            "negative length",
+            "length = 0.3\nmass = 1.0\ncom = 0.15\ninertia = 0.4675",
+            "length = -0.3\nmass = 1.0\ncom = 0.15\ninertia = 0.4675",
+            7,
+            "arm.link1.length",
+            "expected a positive number",
+        ),
+        (
+            "zero period",
+            "control_period = 0.001",
+            "control_period = 0.0",
+            4,
+            "control_period",
+            "expected a positive number",
+        ),
+        (
+            "negative period",
+            "control_period = 0.001",
+            "control_period = -0.001",
+            4,
+            "control_period",
+            "expected a positive number",
+        ),
+        (
+            "lag longer than the run",
+            "engage_lag = 0.035",
+            "engage_lag = 5.0",
+            30,
+            "brake.engage_lag",
+            "shorter than the run",
+        ),
+        (
+            "NaN",
+            "holding_torque = 12.0",
+            "holding_torque = nan",
+            28,
+            "brake.holding_torque",
+            "finite",
+        ),
+        (
+            "bad angle",
+            "psi = 0.3",
+            "psi = \"pi/zero\"",
+            42,
+            "initial.psi",
+            "cannot read `pi/zero` as an angle",
+        ),
+        (
+            "unknown controller",
+            "kind = \"open_loop\"",
+            "kind = \"magic\"",
+            48,
+            "controller.kind",
+            "unknown controller `magic`",
+        ),
+        (
+            "bad signal",
+            "amplitude = 0.5,",
+            "amplitude = 0.5, wobble = 1,",
+            49,
+            "controller.torque",
+            "unknown field `wobble`",
+        ),
     ];
     let dir = scratch("bad");
     for (name, from, to, line, key, expected) in cases {
@@ -74,12 +187,25 @@ fn bad_input_is_named_by_file_line_and_key() {
         let path = dir.join("bad.toml");
         std::fs::write(&path, text).unwrap();
         let out_dir = dir.join(format!("out-{}", name.replace(' ', "-")));
-        let o = underarm(&["run", "bad.toml", "--out", out_dir.to_str().unwrap()], &dir);
+        let o = underarm(
+            &["run", "bad.toml", "--out", out_dir.to_str().unwrap()],
+            &dir,
+        );
         let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{name}: exit status; stderr: {err}");
-        assert!(err.contains(&format!("bad.toml:{line}:")), "{name}: line {line} in `{err}`");
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{name}: exit status; stderr: {err}"
+        );
+        assert!(
+            err.contains(&format!("bad.toml:{line}:")),
+            "{name}: line {line} in `{err}`"
+        );
         if !key.is_empty() {
-            assert!(err.contains(&format!("`{key}`")), "{name}: key {key} in `{err}`");
+            assert!(
+                err.contains(&format!("`{key}`")),
+                "{name}: key {key} in `{err}`"
+            );
         }
         assert!(err.contains(expected), "{name}: `{expected}` in `{err}`");
         assert!(!err.contains("panicked"), "{name}: {err}");
@@ -105,7 +231,14 @@ fn check_accepts_every_shipped_scene() {
         }
     }
     scenes.sort();
-    let args: Vec<&str> = std::iter::once("check").chain(scenes.iter().map(|p| p.to_str().unwrap())).collect();
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(scenes.iter().map(|p| p.to_str().unwrap()))
+        .collect();
     let o = underarm(&args, root);
-    assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

@@ -16,7 +16,10 @@ fn config(joint2: Friction, substeps: usize) -> PlantConfig {
     PlantConfig {
         arm,
         holding_torque: 12.0,
-        initial: ArmState { psi: 0.3, ..Default::default() },
+        initial: ArmState {
+            psi: 0.3,
+            ..Default::default()
+        },
         control_period: T,
         substeps,
         solver_iterations: 4,
@@ -43,11 +46,17 @@ fn run_both(
 }
 
 fn sine(t: f64) -> PlantInput {
-    PlantInput { torque: 0.5 * (TAU * 1.5 * t).sin(), brake_engaged: false }
+    PlantInput {
+        torque: 0.5 * (TAU * 1.5 * t).sin(),
+        brake_engaged: false,
+    }
 }
 
 fn max_psi_error(a: &[ArmState], r: &[ArmState]) -> f64 {
-    a.iter().zip(r).map(|(a, r)| (a.psi - r.psi).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(r)
+        .map(|(a, r)| (a.psi - r.psi).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -61,7 +70,10 @@ fn free_joint_follows_the_analytic_arm() {
     let (a4, r4) = run_both(&config(Friction::default(), 4), 3000, sine);
     let e4 = max_psi_error(&a4, &r4);
     let ratio = e1 / e4;
-    assert!((3.0..5.0).contains(&ratio), "error ratio for h/4: {ratio:.2} ({e1:.3e} / {e4:.3e})");
+    assert!(
+        (3.0..5.0).contains(&ratio),
+        "error ratio for h/4: {ratio:.2} ({e1:.3e} / {e4:.3e})"
+    );
 }
 
 /// Joint-2 motion events: breakaway from rest, sticking, reversal, at the sample where each is
@@ -79,7 +91,13 @@ const MIN_REST: usize = 5;
 fn events(h: &[ArmState]) -> Vec<(Event, usize)> {
     let class: Vec<i8> = h
         .iter()
-        .map(|s| if s.psi_dot.abs() < SLIDING_SPEED { 0 } else { s.psi_dot.signum() as i8 })
+        .map(|s| {
+            if s.psi_dot.abs() < SLIDING_SPEED {
+                0
+            } else {
+                s.psi_dot.signum() as i8
+            }
+        })
         .collect();
     let mut out = Vec::new();
     let mut last_sign = 0i8;
@@ -87,7 +105,9 @@ fn events(h: &[ArmState]) -> Vec<(Event, usize)> {
     for (k, &c) in class.iter().enumerate() {
         match (c, rest_start) {
             (0, None) => rest_start = Some(k),
-            (0, Some(start)) if k - start == MIN_REST && last_sign != 0 => out.push((Event::Stick, start)),
+            (0, Some(start)) if k - start == MIN_REST && last_sign != 0 => {
+                out.push((Event::Stick, start))
+            }
             (0, Some(_)) => {}
             (s, Some(start)) => {
                 let long = k - start >= MIN_REST;
@@ -112,7 +132,13 @@ fn events(h: &[ArmState]) -> Vec<(Event, usize)> {
 
 #[test]
 fn passive_joint_sticks_and_slips_when_the_analytic_arm_does() {
-    let cfg = config(Friction { viscous: 0.05, coulomb: 0.02 }, 1);
+    let cfg = config(
+        Friction {
+            viscous: 0.05,
+            coulomb: 0.02,
+        },
+        1,
+    );
     let (a, r) = run_both(&cfg, 3000, sine);
     let (ea, er) = (events(&a), events(&r));
     assert!(ea.len() >= 3, "the experiment shows stick/slip: {ea:?}");
@@ -131,7 +157,11 @@ fn brake_holds_slips_and_releases() {
     arm_cfg.arm = ArmParams::arai_table1();
     let bang_bang = |engaged_until: f64| {
         move |t: f64| PlantInput {
-            torque: if (TAU * 2.0 * t).sin() >= 0.0 { 40.0 } else { -40.0 },
+            torque: if (TAU * 2.0 * t).sin() >= 0.0 {
+                40.0
+            } else {
+                -40.0
+            },
             brake_engaged: t < engaged_until,
         }
     };
@@ -139,15 +169,27 @@ fn brake_holds_slips_and_releases() {
     let (a, r) = run_both(&arm_cfg, 1000, bang_bang(f64::INFINITY));
     for h in [&a, &r] {
         let drift = h.iter().map(|s| (s.psi - 0.3).abs()).fold(0.0, f64::max);
-        assert!(drift < 1e-6, "joint 2 drifted {drift:.3e} rad under a holding brake");
+        assert!(
+            drift < 1e-6,
+            "joint 2 drifted {drift:.3e} rad under a holding brake"
+        );
     }
     // Slipping: a 2 N m brake cannot hold it; both plants slide the same way.
     let mut weak = arm_cfg;
     weak.holding_torque = 2.0;
     let (a, r) = run_both(&weak, 1000, bang_bang(f64::INFINITY));
     let moved = |h: &[ArmState]| h.iter().map(|s| (s.psi - 0.3).abs()).fold(0.0, f64::max);
-    assert!(moved(&a) > 0.01 && moved(&r) > 0.01, "a weak brake slips: {} {}", moved(&a), moved(&r));
-    assert!(max_psi_error(&a, &r) < 0.02 * moved(&a), "slip agrees: {}", max_psi_error(&a, &r));
+    assert!(
+        moved(&a) > 0.01 && moved(&r) > 0.01,
+        "a weak brake slips: {} {}",
+        moved(&a),
+        moved(&r)
+    );
+    assert!(
+        max_psi_error(&a, &r) < 0.02 * moved(&a),
+        "slip agrees: {}",
+        max_psi_error(&a, &r)
+    );
     // Releasing at 0.5 s, with link 1 turning fast: joint 2 then swings freely as the analytic
     // arm does. A stale inertia or velocity would leave an error that does not shrink with the
     // step; the integrator's own error is first order, a quarter at a quarter step.
@@ -160,6 +202,12 @@ fn brake_holds_slips_and_releases() {
     fine.substeps = 4;
     let (a4, r4) = run_both(&fine, 1000, bang_bang(0.5));
     let e4 = max_psi_error(&a4, &r4);
-    assert!(e1 < 0.02 * swing, "released swing error {e1:.3e} of {swing:.3}");
-    assert!((3.0..5.0).contains(&(e1 / e4)), "error ratio for h/4: {e1:.3e} / {e4:.3e}");
+    assert!(
+        e1 < 0.02 * swing,
+        "released swing error {e1:.3e} of {swing:.3}"
+    );
+    assert!(
+        (3.0..5.0).contains(&(e1 / e4)),
+        "error ratio for h/4: {e1:.3e} / {e4:.3e}"
+    );
 }

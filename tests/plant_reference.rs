@@ -22,7 +22,15 @@ fn frictionless(initial: ArmState, substeps: usize) -> PlantConfig {
 fn analytic_free_arm_conserves_energy() {
     // RK4's energy error at 1 ms on this motion (rates of a few rad/s) is about (w h)^4 per unit
     // time, well under 1e-9 over 10 s.
-    let cfg = frictionless(ArmState { phi: 0.0, psi: 0.3, phi_dot: 1.0, psi_dot: -2.0 }, 1);
+    let cfg = frictionless(
+        ArmState {
+            phi: 0.0,
+            psi: 0.3,
+            phi_dot: 1.0,
+            psi_dot: -2.0,
+        },
+        1,
+    );
     let model = cfg.arm.model();
     let mut p = AnalyticPlant::new(&cfg);
     let e0 = model.kinetic_energy(&p.state());
@@ -50,16 +58,33 @@ fn both_plants_have_the_spec_mass_matrix() {
             let m = spec_mass_matrix(psi);
             let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
             let expect = [m[1][1] * tau / det, -m[1][0] * tau / det];
-            let cfg = frictionless(ArmState { psi, ..Default::default() }, 1);
+            let cfg = frictionless(
+                ArmState {
+                    psi,
+                    ..Default::default()
+                },
+                1,
+            );
             let h = cfg.control_period;
-            let plants: [Box<dyn Plant>; 2] = [Box::new(AnalyticPlant::new(&cfg)), Box::new(RapierPlant::new(&cfg))];
+            let plants: [Box<dyn Plant>; 2] = [
+                Box::new(AnalyticPlant::new(&cfg)),
+                Box::new(RapierPlant::new(&cfg)),
+            ];
             for mut p in plants {
-                p.step(&PlantInput { torque: tau, brake_engaged: false });
+                p.step(&PlantInput {
+                    torque: tau,
+                    brake_engaged: false,
+                });
                 let s = p.state();
                 let acc = [s.phi_dot / h, s.psi_dot / h];
                 for i in 0..2 {
                     let rel = (acc[i] - expect[i]).abs() / expect[i].abs();
-                    assert!(rel < 1e-3, "psi {psi}: acceleration {i} {} vs {}", acc[i], expect[i]);
+                    assert!(
+                        rel < 1e-3,
+                        "psi {psi}: acceleration {i} {} vs {}",
+                        acc[i],
+                        expect[i]
+                    );
                 }
             }
         }
@@ -69,19 +94,36 @@ fn both_plants_have_the_spec_mass_matrix() {
 #[test]
 fn analytic_coulomb_joint_sticks_below_its_level_and_slides_above() {
     let mut cfg = frictionless(ArmState::default(), 1);
-    cfg.arm.joint1 = Friction { viscous: 0.0, coulomb: 4.3 };
+    cfg.arm.joint1 = Friction {
+        viscous: 0.0,
+        coulomb: 4.3,
+    };
     cfg.holding_torque = 12.0;
     let mut below = AnalyticPlant::new(&cfg);
     for _ in 0..500 {
-        below.step(&PlantInput { torque: 4.2, brake_engaged: true });
+        below.step(&PlantInput {
+            torque: 4.2,
+            brake_engaged: true,
+        });
     }
-    assert_eq!(below.state(), cfg.initial, "4.2 N m cannot break 4.3 N m of friction");
+    assert_eq!(
+        below.state(),
+        cfg.initial,
+        "4.2 N m cannot break 4.3 N m of friction"
+    );
     let mut above = AnalyticPlant::new(&cfg);
     for _ in 0..500 {
-        above.step(&PlantInput { torque: 5.3, brake_engaged: true });
+        above.step(&PlantInput {
+            torque: 5.3,
+            brake_engaged: true,
+        });
     }
     // Locked by the brake, the arm is one body of inertia M11(0) = 0.70 driven by 1 N m net.
     let expect = 0.5 * (1.0 / 0.70) * 0.5f64.powi(2);
-    assert!((above.state().phi - expect).abs() < 1e-9, "{} vs {expect}", above.state().phi);
+    assert!(
+        (above.state().phi - expect).abs() < 1e-9,
+        "{} vs {expect}",
+        above.state().phi
+    );
     assert_eq!(above.state().psi, 0.0);
 }
