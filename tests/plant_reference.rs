@@ -43,34 +43,42 @@ fn analytic_free_arm_conserves_energy() {
     assert!((p.state().psi - 0.3).abs() > 1.0, "the arm moved");
 }
 
-/// SPEC §2 for the Table I arm.
-fn spec_mass_matrix(psi: f64) -> [[f64; 2]; 2] {
+/// SPEC §2 for the Table I arm, with `j_m` of reflected rotor inertia added at joint 1.
+fn spec_mass_matrix(psi: f64, j_m: f64) -> [[f64; 2]; 2] {
     let m12 = 0.030 + 0.045 * psi.cos();
-    [[0.61 + 0.090 * psi.cos(), m12], [m12, 0.030]]
+    [[0.61 + j_m + 0.090 * psi.cos(), m12], [m12, 0.030]]
 }
 
 #[test]
 fn both_plants_have_the_spec_mass_matrix() {
     // From rest the bias terms vanish, so one step's velocity change is h M^-1 tau exactly for
     // Rapier's (semi-implicit Euler) integrator and to O(h^2) for RK4.
-    for psi in [0.0, 0.5, 1.2, 2.0, -1.0] {
+    for (psi, j_m) in [
+        (0.0, 0.0),
+        (0.5, 0.0),
+        (1.2, 0.0),
+        (2.0, 0.0),
+        (-1.0, 0.0),
+        (0.7, 0.25),
+    ] {
         for tau in [1.0, -3.0] {
-            let m = spec_mass_matrix(psi);
+            let m = spec_mass_matrix(psi, j_m);
             let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
             let expect = [m[1][1] * tau / det, -m[1][0] * tau / det];
-            let cfg = frictionless(
+            let mut cfg = frictionless(
                 ArmState {
                     psi,
                     ..Default::default()
                 },
                 1,
             );
+            cfg.arm.rotor_inertia = j_m;
             let h = cfg.control_period;
             let plants: [Box<dyn Plant>; 2] = [
                 Box::new(AnalyticPlant::new(&cfg)),
                 Box::new(RapierPlant::new(&cfg)),
             ];
-            for mut p in plants {
+            for (name, mut p) in ["analytic", "rapier"].into_iter().zip(plants) {
                 p.step(&PlantInput {
                     torque: tau,
                     brake_engaged: false,
@@ -81,7 +89,7 @@ fn both_plants_have_the_spec_mass_matrix() {
                     let rel = (acc[i] - expect[i]).abs() / expect[i].abs();
                     assert!(
                         rel < 1e-3,
-                        "psi {psi}: acceleration {i} {} vs {}",
+                        "{name}, psi {psi}, j_m {j_m}: acceleration {i} {} vs {}",
                         acc[i],
                         expect[i]
                     );

@@ -1,2 +1,78 @@
-//! `underarm bench`: plant and end-to-end speed, measured in one run.
-pub fn run(_quick: bool) {}
+//! `underarm bench`: plant and end-to-end speed, measured in one run on this machine.
+
+use crate::experiment::Experiment;
+use crate::output;
+use crate::plant::analytic::AnalyticPlant;
+use crate::plant::rapier::RapierPlant;
+use crate::plant::{Plant, PlantInput};
+use crate::scene::{Engine, Scene};
+use std::f64::consts::TAU;
+use std::time::Instant;
+
+/// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
+const MUJOCO_300S_RUN: f64 = 2.75;
+
+pub fn run(quick: bool) {
+    let scene = Scene::default_scene();
+    let cfg = scene.plant_config();
+    let scale = if quick { 10 } else { 1 };
+    let rapier = steps_per_second(RapierPlant::new(&cfg), 300_000 / scale);
+    let analytic = steps_per_second(AnalyticPlant::new(&cfg), 3_000_000 / scale);
+    println!("plant steps per second (Table I arm, free elbow, 1 ms, sine torque):");
+    println!(
+        "  rapier   {:>12.0}  (aim: 150000; {} substep, {} solver iterations)",
+        rapier, cfg.substeps, cfg.solver_iterations
+    );
+    println!("  analytic {:>12.0}  (aim: 3000000)", analytic);
+    println!("  analytic / rapier = {:.1}", analytic / rapier);
+
+    let out = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
+    let three = end_to_end(&scene, &out);
+    println!(
+        "end to end, the 3 s default scene with its files written: {:.4} s",
+        three
+    );
+    let mut long = scene.clone();
+    long.duration = if quick { 30.0 } else { 300.0 };
+    let mut rows = Vec::new();
+    for engine in [Engine::Rapier, Engine::Analytic] {
+        long.engine = engine;
+        rows.push((engine, end_to_end(&long, &out)));
+    }
+    println!(
+        "end to end, a {} s free-elbow run at 1 ms, every step written:",
+        long.duration
+    );
+    for (engine, secs) in &rows {
+        let per_300 = secs * 300.0 / long.duration;
+        println!(
+            "  {:<8} {:.3} s  ({:.2} of MuJoCo's {MUJOCO_300S_RUN} s for 300 s; aim: under 0.5)",
+            format!("{engine:?}").to_lowercase(),
+            secs,
+            per_300 / MUJOCO_300S_RUN
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
+    let start = Instant::now();
+    for k in 0..steps {
+        let t = k as f64 * 1e-3;
+        plant.step(&PlantInput {
+            torque: 0.5 * (TAU * 1.5 * t).sin(),
+            brake_engaged: false,
+        });
+    }
+    std::hint::black_box(plant.state());
+    steps as f64 / start.elapsed().as_secs_f64()
+}
+
+fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
+    let start = Instant::now();
+    let result = Experiment::new(scene)
+        .expect("the default scene's plan is accepted")
+        .run();
+    output::write_run(out, &result).expect("the temporary folder is writable");
+    start.elapsed().as_secs_f64()
+}
