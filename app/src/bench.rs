@@ -26,6 +26,22 @@ pub fn run(quick: bool) {
     println!("  analytic {:>12.0}  (aim: 3000000)", analytic);
     println!("  analytic / rapier = {:.1}", analytic / rapier);
 
+    println!("rapier accuracy against cost (3 s from psi0 = 0.3, against the analytic plant):");
+    println!("  substeps x iterations   max |psi error|   steps per second   cost");
+    let mut base = None;
+    for (substeps, iterations) in [(1, 1), (2, 1), (1, 4), (4, 1)] {
+        let mut c = cfg;
+        c.substeps = substeps;
+        c.solver_iterations = iterations;
+        let error = psi_error(&c);
+        let speed = steps_per_second(RapierPlant::new(&c), 30_000 / scale);
+        let base = *base.get_or_insert(speed);
+        println!(
+            "  {substeps} x {iterations}                   {error:.2e}          {speed:>9.0}          {:.1}x",
+            base / speed
+        );
+    }
+
     let out = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
     let three = end_to_end(&scene, &out);
     println!(
@@ -66,6 +82,27 @@ fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
     }
     std::hint::black_box(plant.state());
     steps as f64 / start.elapsed().as_secs_f64()
+}
+
+/// Max |psi| difference between the Rapier and analytic plants over 3 s of the sine drive.
+fn psi_error(cfg: &crate::plant::PlantConfig) -> f64 {
+    let mut r = RapierPlant::new(cfg);
+    let mut a = AnalyticPlant::new(cfg);
+    (0..3000)
+        .map(|k| {
+            let u = sine(k);
+            r.step(&u);
+            a.step(&u);
+            (r.state().psi - a.state().psi).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+fn sine(k: usize) -> PlantInput {
+    PlantInput {
+        torque: 0.5 * (TAU * 1.5 * k as f64 * 1e-3).sin(),
+        brake_engaged: false,
+    }
 }
 
 fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
