@@ -1,8 +1,8 @@
-//! The command line: `run`, `check`, `bench`.
+//! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
-use crate::experiment::Experiment;
-use crate::output;
+use crate::experiment::{Experiment, RunResult};
 use crate::scene::Scene;
+use crate::{output, plot};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -38,6 +38,13 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Run a scene and render it off-screen: frames/, an animation and stick.png (plus the run's
+    /// files and plots).
+    #[cfg(feature = "render")]
+    Render(crate::render::cli::RenderArgs),
+    /// Open a window on a scene running live.
+    #[cfg(feature = "render")]
+    View(crate::render::cli::ViewArgs),
 }
 
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
@@ -54,6 +61,10 @@ pub fn main_with(cli: Cli) -> ExitCode {
             crate::bench::run(quick);
             ExitCode::SUCCESS
         }
+        #[cfg(feature = "render")]
+        Command::Render(args) => crate::render::cli::render(args),
+        #[cfg(feature = "render")]
+        Command::View(args) => crate::render::cli::view(args),
     }
 }
 
@@ -72,26 +83,39 @@ fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let dir = out
-        .or_else(|| scene.output_dir.clone())
-        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
-    let experiment = match Experiment::new(&scene) {
-        Ok(e) => e,
-        Err(why) => {
-            eprintln!("error: {}: plan refused: {why}", scene.file);
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
     if path.is_none() {
         println!(
             "running the default scene `{}` (give a scene file to run another)",
             scene.name
         );
     }
+    let dir = output_dir(&scene, out);
+    match run_and_write(&scene, &dir) {
+        Ok(result) => divergence_status(&result),
+        Err(code) => code,
+    }
+}
+
+/// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
+pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+    out.or_else(|| scene.output_dir.clone())
+        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
+}
+
+/// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
+/// the plots into `dir`, saying where.
+pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
+    let experiment = match Experiment::new(scene) {
+        Ok(e) => e,
+        Err(why) => {
+            eprintln!("error: {}: plan refused: {why}", scene.file);
+            return Err(ExitCode::from(EXIT_BAD_INPUT));
+        }
+    };
     let result = experiment.run();
-    if let Err(e) = output::write_run(&dir, &result) {
+    if let Err(e) = output::write_run(dir, &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
-        return ExitCode::FAILURE;
+        return Err(ExitCode::FAILURE);
     }
     let s = &result.final_state;
     println!(
@@ -113,11 +137,34 @@ fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
         dir.display(),
         dir.display()
     );
+    if scene.plots {
+        match plot::write_run_plots(dir, scene, &result.trace) {
+            Ok(files) => println!("plots: {}", file_names(&files)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return Err(ExitCode::FAILURE);
+            }
+        }
+    }
+    Ok(result)
+}
+
+/// The files' names, comma-separated.
+pub fn file_names(files: &[PathBuf]) -> String {
+    let names: Vec<String> = files
+        .iter()
+        .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    names.join(", ")
+}
+
+/// Success, or the divergence reported and a failure status.
+pub fn divergence_status(result: &RunResult) -> ExitCode {
     match &result.divergence {
         Some(d) => {
             eprintln!(
                 "error: {}: {d}; the trace up to that point is kept",
-                scene.file
+                result.scene.file
             );
             ExitCode::FAILURE
         }

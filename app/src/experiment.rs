@@ -26,6 +26,8 @@ pub struct Experiment {
     truth: Vec<ArmState>,
     steps: usize,
     first_slip: Option<f64>,
+    /// A brake command that replaces the controller's (the viewer's brake toggle).
+    brake_override: Option<BrakeCommand>,
 }
 
 /// Why a run stopped early.
@@ -81,6 +83,7 @@ impl Experiment {
             truth,
             steps,
             first_slip: None,
+            brake_override: None,
         })
     }
 
@@ -96,13 +99,22 @@ impl Experiment {
         self.plant.state()
     }
 
+    /// From the next step on, `Some` command replaces the controller's brake command; `None`
+    /// gives it back.
+    pub fn override_brake(&mut self, command: Option<BrakeCommand>) {
+        self.brake_override = command;
+    }
+
     /// One control period.
     pub fn step(&mut self) -> Result<(), Divergence> {
         let k = self.trace.samples.len();
         let t = k as f64 * self.scene.control_period;
         let truth = self.plant.state();
         let measured = self.sensors.measure(t, &truth);
-        let cmd = self.controller.step(&measured);
+        let mut cmd = self.controller.step(&measured);
+        if let Some(brake) = self.brake_override {
+            cmd.brake = brake;
+        }
         let tau = self.actuator.apply(cmd.torque);
         let dt = self.scene.control_period;
         let brake_engaged = self.brake.as_mut().is_some_and(|b| b.update(cmd.brake, dt));

@@ -15,6 +15,8 @@ pub mod output;
 pub mod plant;
 pub mod plot;
 pub mod record;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod scene;
 pub mod sensors;
 pub mod style;

@@ -16,7 +16,7 @@ mod sweep_map;
 pub use axis::{Range, decimate};
 pub use histogram::Histogram;
 pub use phase::{PhasePortrait, once_per_period};
-pub use run::{RunInfo, write_run_plots};
+pub use run::{RunInfo, write_plots, write_run_plots};
 pub use schedule::AmplitudeSchedule;
 pub use series::TimeSeries;
 pub use stick::{StickDiagram, sample_every};

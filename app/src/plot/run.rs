@@ -5,6 +5,7 @@ use super::{
     phase::averaged_orbit, write,
 };
 use crate::record::Trace;
+use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// What the plots need to know of the scene.
@@ -21,15 +22,30 @@ pub struct RunInfo {
 /// Time between the stick diagram's poses, s (Arai's Fig. 8 spacing is of this order).
 const STICK_INTERVAL: f64 = 0.05;
 
-/// Writes into `dir`: `timeseries` (always), `stick_diagram` (always), and for a vibrating controller
-/// (channels `alpha` and `omega`) `phase` (once-per-period samples over the averaged orbits
-/// H(33) at each amplitude, and the `y1`, `y2` channels when recorded) and `amplitude`. Each as
-/// PNG and SVG; returns the paths written.
+impl RunInfo {
+    pub fn of_scene(scene: &Scene) -> RunInfo {
+        RunInfo {
+            title: scene.name.clone(),
+            lengths: [scene.arm.link1.length, scene.arm.link2.length],
+            d: scene.arm.model().d(),
+        }
+    }
+}
+
+/// Writes into `dir`: `timeseries` (always), `stick_diagram` (always), and for a vibrating
+/// controller (channels `alpha` and `omega`) `phase` (once-per-period samples over the averaged
+/// orbits H(33) at each amplitude, and the `y1`, `y2` channels when recorded) and `amplitude`.
+/// Each as PNG and SVG; returns the paths written.
 pub fn write_run_plots(
     dir: &Path,
-    info: &RunInfo,
+    scene: &Scene,
     trace: &Trace,
 ) -> Result<Vec<PathBuf>, PlotError> {
+    write_plots(dir, &RunInfo::of_scene(scene), trace)
+}
+
+/// [`write_run_plots`] from the plots' own description of the scene.
+pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<PathBuf>, PlotError> {
     let mut out = write(
         &TimeSeries::from_trace(&info.title, trace),
         dir,
@@ -200,7 +216,7 @@ mod tests {
             lengths: [0.2, 0.3],
             d: 1.0,
         };
-        let files = write_run_plots(&dir, &info, &trace).unwrap();
+        let files = write_plots(&dir, &info, &trace).unwrap();
         let names: Vec<String> = files
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into())

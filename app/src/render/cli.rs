@@ -1,0 +1,168 @@
+//! The `render` and `view` verbs.
+
+use super::animation::AnimationFormat;
+use super::gpu::RenderError;
+use super::live::Live;
+use super::run::{RenderOptions, render_run};
+use super::window::{ViewOptions, run_window};
+use crate::cli::{EXIT_BAD_INPUT, divergence_status, file_names, load, output_dir, run_and_write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    /// The scene (the embedded default if none).
+    pub scene: Option<PathBuf>,
+    /// Output folder (default as for `run`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Frames per second of simulated time.
+    #[arg(long, default_value_t = 25)]
+    pub fps: u32,
+    /// The animation's format.
+    #[arg(long, value_enum, default_value_t = Format::Gif)]
+    pub format: Format,
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    #[arg(long, default_value_t = 480)]
+    pub height: u32,
+    /// Write only the animation and stick.png, not every frame.
+    #[arg(long)]
+    pub no_frames: bool,
+    /// Seconds between the stick diagram's poses.
+    #[arg(long, default_value_t = 0.05)]
+    pub stick_interval: f64,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum Format {
+    Gif,
+    Apng,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ViewArgs {
+    /// The scene (the embedded default if none).
+    pub scene: Option<PathBuf>,
+    /// Close after this many frames (a smoke test).
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Save the last frame as PNG (with --frames).
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    #[arg(long, default_value_t = 1100)]
+    pub width: u32,
+    #[arg(long, default_value_t = 700)]
+    pub height: u32,
+}
+
+/// Exit status when there is no graphics adapter (the run's files and plots are written).
+pub const EXIT_NO_ADAPTER: u8 = 2;
+
+pub fn render(args: RenderArgs) -> ExitCode {
+    let scene = match load(args.scene.as_deref()) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    if args.fps == 0
+        || args.width == 0
+        || args.height == 0
+        || args.stick_interval.is_nan()
+        || args.stick_interval <= 0.0
+    {
+        eprintln!("error: --fps, --width, --height and --stick-interval must be positive");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    let dir = output_dir(&scene, args.out);
+    let result = match run_and_write(&scene, &dir) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    let opts = RenderOptions {
+        width: args.width,
+        height: args.height,
+        fps: args.fps,
+        format: match args.format {
+            Format::Gif => AnimationFormat::Gif,
+            Format::Apng => AnimationFormat::Apng,
+        },
+        frames: !args.no_frames,
+        stick_interval: args.stick_interval,
+    };
+    let lengths = [scene.arm.link1.length, scene.arm.link2.length];
+    match render_run(&dir, lengths, scene.torque_limit, &result.trace, &opts) {
+        Ok(files) => {
+            let frames = files
+                .iter()
+                .filter(|f| f.parent().is_some_and(|p| p.ends_with("frames")))
+                .count();
+            let others: Vec<PathBuf> = files
+                .into_iter()
+                .filter(|f| !f.parent().is_some_and(|p| p.ends_with("frames")))
+                .collect();
+            println!(
+                "rendered: {frames} frames in {}, {}",
+                dir.join("frames").display(),
+                file_names(&others)
+            );
+            divergence_status(&result)
+        }
+        Err(e @ RenderError::NoAdapter(_)) => {
+            eprintln!(
+                "error: {e}; the run's files and plots are in {}",
+                dir.display()
+            );
+            ExitCode::from(EXIT_NO_ADAPTER)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+pub fn view(args: ViewArgs) -> ExitCode {
+    let scene = match load(args.scene.as_deref()) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let text = match scene_text(args.scene.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let live = match Live::new(scene, &text) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let opts = ViewOptions {
+        frames: args.frames,
+        screenshot: args.screenshot,
+        size: [args.width, args.height],
+    };
+    match run_window(live, opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e @ RenderError::NoAdapter(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_NO_ADAPTER)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn scene_text(path: Option<&Path>) -> Result<String, String> {
+    match path {
+        None => Ok(crate::scene::DEFAULT_SCENE.to_string()),
+        Some(p) => {
+            std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+        }
+    }
+}

@@ -1,0 +1,20 @@
+//! The arm on screen (feature `render`): an [`ArmPose`] painted with egui shapes and drawn by
+//! wgpu, off-screen (frames, animations, stick diagram) or in a window.
+
+mod animation;
+pub mod cli;
+mod fonts;
+mod gpu;
+mod live;
+mod offscreen;
+mod pose;
+mod run;
+mod window;
+
+pub use animation::{AnimationFormat, write_animation, write_png};
+pub use gpu::{REQUIRE_GPU_VAR, RenderError, gpu_required};
+pub use live::{BrakeMode, Live, Param};
+pub use offscreen::{Frame, Offscreen};
+pub use pose::{ArmPose, View, paint, paint_stick};
+pub use run::{RenderOptions, render_run, trail};
+pub use window::{HELP, ViewOptions, run_window};

@@ -1,0 +1,262 @@
+//! Off-screen frames: the scene painted by egui into a wgpu texture and read back as RGBA.
+
+use super::gpu::{self, RenderError};
+use super::pose::{ArmPose, paint};
+use egui_wgpu::{Renderer, RendererOptions, ScreenDescriptor};
+
+/// Colour bytes as written: egui's colours are sRGB-encoded and a non-sRGB target keeps them.
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// An RGBA8 image, rows top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+}
+
+impl Frame {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = 4 * (y * self.width + x) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+
+    /// RGB bytes (the frames are opaque).
+    pub fn rgb(&self) -> Vec<u8> {
+        self.rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    }
+}
+
+/// Uploads egui's texture changes, records its meshes into a pass that clears `view` (of
+/// `size` pixels), runs `after` on the encoder, submits, then frees the textures egui dropped.
+pub(super) fn draw_egui(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    renderer: &mut Renderer,
+    (view, size): (&wgpu::TextureView, [u32; 2]),
+    output: &mut egui::FullOutput,
+    jobs: &[egui::ClippedPrimitive],
+    after: impl FnOnce(&mut wgpu::CommandEncoder),
+) {
+    let screen = ScreenDescriptor {
+        size_in_pixels: size,
+        pixels_per_point: output.pixels_per_point,
+    };
+    for (id, deltas) in std::mem::take(&mut output.textures_delta.set) {
+        for delta in deltas {
+            renderer.update_texture(device, queue, id, &delta);
+        }
+    }
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("egui"),
+    });
+    let extra = renderer.update_buffers(device, queue, &mut encoder, jobs, &screen);
+    {
+        let mut pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("egui"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            })
+            .forget_lifetime();
+        renderer.render(&mut pass, jobs, &screen);
+    }
+    after(&mut encoder);
+    queue.submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
+    for id in std::mem::take(&mut output.textures_delta.free) {
+        renderer.free_texture(&id);
+    }
+}
+
+/// A texture to draw into and a buffer to copy it back through.
+pub(super) struct Target {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+    pub size: [u32; 2],
+    bgra: bool,
+}
+
+impl Target {
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, size: [u32; 2]) -> Target {
+        let [width, height] = size;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("frame"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (4 * width).div_ceil(align) * align;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (padded_row * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let bgra = matches!(
+            format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
+        Target {
+            texture,
+            view,
+            readback,
+            padded_row,
+            size,
+            bgra,
+        }
+    }
+
+    /// Records the copy of the texture into the read-back buffer.
+    pub fn copy(&self, encoder: &mut wgpu::CommandEncoder) {
+        let [width, height] = self.size;
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Waits for the copy and returns the image as RGBA.
+    pub fn read(&self, device: &wgpu::Device) -> Result<Frame, RenderError> {
+        let [width, height] = self.size;
+        let slice = self.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Device(e.to_string()))?;
+        let mut rgba = Vec::with_capacity((4 * width * height) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::Device(e.to_string()))?;
+            for row in data.chunks_exact(self.padded_row as usize) {
+                rgba.extend_from_slice(&row[..(4 * width) as usize]);
+            }
+        }
+        self.readback.unmap();
+        if self.bgra {
+            rgba.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+        }
+        Ok(Frame {
+            width,
+            height,
+            rgba,
+        })
+    }
+}
+
+pub struct Offscreen {
+    adapter_name: String,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    target: Target,
+    ctx: egui::Context,
+    renderer: Renderer,
+}
+
+impl Offscreen {
+    /// A `width` x `height` target on the first adapter found (no display needed).
+    pub fn new(width: u32, height: u32) -> Result<Offscreen, RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let (adapter, device, queue) = gpu::device(&instance, None)?;
+        let target = Target::new(&device, FORMAT, [width, height]);
+        let renderer = Renderer::new(
+            &device,
+            FORMAT,
+            RendererOptions {
+                dithering: false,
+                ..Default::default()
+            },
+        );
+        let ctx = egui::Context::default();
+        super::fonts::install(&ctx);
+        Ok(Offscreen {
+            adapter_name: adapter.get_info().name,
+            device,
+            queue,
+            target,
+            ctx,
+            renderer,
+        })
+    }
+
+    /// The adapter's name (for example "llvmpipe (LLVM 15.0.6, 256 bits)" for lavapipe).
+    pub fn adapter_name(&self) -> &str {
+        &self.adapter_name
+    }
+
+    /// One frame of `pose` with its end-point `trail` (metres, oldest first).
+    pub fn render(&mut self, pose: &ArmPose, trail: &[(f64, f64)]) -> Result<Frame, RenderError> {
+        self.render_with(|painter, rect| paint(painter, rect, pose, trail))
+    }
+
+    /// One frame of whatever `draw` paints over the whole target.
+    pub fn render_with(
+        &mut self,
+        draw: impl Fn(&egui::Painter, egui::Rect),
+    ) -> Result<Frame, RenderError> {
+        let [w, h] = self.target.size;
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
+        let input = egui::RawInput {
+            screen_rect: Some(rect),
+            ..Default::default()
+        };
+        let mut output = self.ctx.run_pass(input, |ctx| {
+            draw(&ctx.layer_painter(egui::LayerId::background()), rect);
+        });
+        let jobs = self
+            .ctx
+            .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
+        let target = &self.target;
+        draw_egui(
+            &self.device,
+            &self.queue,
+            &mut self.renderer,
+            (&target.view, target.size),
+            &mut output,
+            &jobs,
+            |enc| target.copy(enc),
+        );
+        self.target.read(&self.device)
+    }
+}

@@ -1,0 +1,231 @@
+//! What a frame shows, and how it is laid out and painted (as egui shapes, so the off-screen
+//! renderer and the window draw the same picture).
+
+use crate::brake::BrakeState;
+use crate::kinematics::joints;
+use crate::record::Trace;
+use crate::style::{self, Rgb};
+use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke, pos2};
+
+/// The arm as drawn: angles, geometry, brake state, torque, and the controller's desired arm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmPose {
+    /// `[L, link 2 length]`, m.
+    pub lengths: [f64; 2],
+    pub phi: f64,
+    pub psi: f64,
+    pub brake: BrakeState,
+    /// Applied joint-1 torque and the actuator's limit, N m.
+    pub torque: f64,
+    pub torque_limit: f64,
+    /// The desired `(phi_d, psi_d)`, drawn as a ghost arm.
+    pub desired: Option<(f64, f64)>,
+    pub t: f64,
+    pub phase: String,
+}
+
+impl ArmPose {
+    /// Sample `k` of a run. The ghost uses the `phi_d` / `psi_d` channels when recorded (a
+    /// missing one takes the true angle).
+    pub fn from_trace(trace: &Trace, k: usize, lengths: [f64; 2], torque_limit: f64) -> ArmPose {
+        let s = &trace.samples[k];
+        let channel = |name: &str| {
+            let i = trace.channels.iter().position(|c| c == name)?;
+            Some(trace.values_at(k)[i])
+        };
+        let desired = match (channel("phi_d"), channel("psi_d")) {
+            (None, None) => None,
+            (phi_d, psi_d) => Some((phi_d.unwrap_or(s.truth.phi), psi_d.unwrap_or(s.truth.psi))),
+        };
+        ArmPose {
+            lengths,
+            phi: s.truth.phi,
+            psi: s.truth.psi,
+            brake: s.brake,
+            torque: s.tau,
+            torque_limit,
+            desired,
+            t: trace.time(k),
+            phase: s.phase.to_string(),
+        }
+    }
+
+    /// Base, elbow and end point in metres.
+    pub fn joints(&self) -> [(f64, f64); 3] {
+        joints(self.lengths, self.phi, self.psi)
+    }
+}
+
+/// World (metres, y up) to screen (pixels, y down): the base at the rect's centre, the full
+/// reach filling 45 % of the shorter side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub centre: Pos2,
+    /// Pixels per metre.
+    pub scale: f32,
+}
+
+impl View {
+    pub fn fit(rect: Rect, lengths: [f64; 2]) -> View {
+        let reach = (lengths[0] + lengths[1]).max(1e-6) as f32;
+        View {
+            centre: rect.center(),
+            scale: 0.45 * rect.width().min(rect.height()) / reach,
+        }
+    }
+
+    pub fn to_screen(&self, p: (f64, f64)) -> Pos2 {
+        pos2(
+            self.centre.x + self.scale * p.0 as f32,
+            self.centre.y - self.scale * p.1 as f32,
+        )
+    }
+
+    pub fn to_world(&self, p: Pos2) -> (f64, f64) {
+        (
+            ((p.x - self.centre.x) / self.scale) as f64,
+            ((self.centre.y - p.y) / self.scale) as f64,
+        )
+    }
+
+    /// Link width in pixels (28 mm drawn, at least 4 px).
+    pub fn link_width(&self) -> f32 {
+        (0.028 * self.scale).max(4.0)
+    }
+}
+
+pub fn color(c: Rgb) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
+
+fn faded(c: Rgb, alpha: f32) -> Color32 {
+    Color32::from_rgba_unmultiplied(c[0], c[1], c[2], (alpha * 255.0) as u8)
+}
+
+/// Paints the background, workspace, trail (end points in metres, oldest first), ghost arm,
+/// torque arc, arm and text overlay into `rect`.
+pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]) {
+    let view = View::fit(rect, pose.lengths);
+    let w = view.link_width();
+    painter.rect_filled(rect, 0.0, color(style::BACKGROUND));
+    let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
+    painter.circle_stroke(
+        view.centre,
+        reach,
+        Stroke::new(1.0, faded(style::DESIRED, 0.35)),
+    );
+
+    if trail.len() > 1 {
+        let n = trail.len() as f32;
+        for (i, seg) in trail.windows(2).enumerate() {
+            let a = 0.15 + 0.7 * (i as f32 + 1.0) / n;
+            let pts = [view.to_screen(seg[0]), view.to_screen(seg[1])];
+            painter.line_segment(pts, Stroke::new(2.0, faded(style::TRAIL, a)));
+        }
+    }
+
+    if let Some((phi_d, psi_d)) = pose.desired {
+        let [b, e, p] = joints(pose.lengths, phi_d, psi_d).map(|q| view.to_screen(q));
+        let ghost = Stroke::new(w, faded(style::DESIRED, 0.45));
+        painter.line_segment([b, e], ghost);
+        painter.line_segment([e, p], ghost);
+        painter.circle_filled(p, 0.5 * w, faded(style::DESIRED, 0.45));
+    }
+
+    paint_torque_arc(painter, &view, pose);
+
+    let [base, elbow, end] = pose.joints().map(|q| view.to_screen(q));
+    painter.line_segment([base, elbow], Stroke::new(w, color(style::LINK1)));
+    painter.line_segment([elbow, end], Stroke::new(w, color(style::LINK2)));
+    painter.circle_filled(end, 0.5 * w, color(style::LINK2));
+    painter.circle_filled(base, 0.9 * w, color(style::JOINT));
+    // The brake disk at joint 2, coloured by its state.
+    painter.circle_filled(elbow, 0.95 * w, color(style::JOINT));
+    painter.circle_filled(elbow, 0.75 * w, color(style::brake(pose.brake)));
+
+    let text = format!(
+        "t = {:.3} s   phase: {}\nphi = {:+.4} rad   psi = {:+.4} rad\ntau = {:+.2} N m   brake: {}",
+        pose.t,
+        pose.phase,
+        pose.phi,
+        pose.psi,
+        pose.torque,
+        pose.brake.as_str()
+    );
+    painter.text(
+        rect.left_top() + egui::vec2(8.0, 6.0),
+        Align2::LEFT_TOP,
+        text,
+        FontId::proportional(14.0),
+        color(style::JOINT),
+    );
+}
+
+/// An arc about joint 1 starting along link 1, of angle `pi * tau / tau_max` (a half turn at
+/// the limit), counter-clockwise for positive torque, with an arrowhead.
+fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
+    let r = 1.9 * view.link_width() + 6.0;
+    let limit = pose.torque_limit.abs().max(1e-9);
+    let sweep = std::f64::consts::PI * (pose.torque / limit).clamp(-1.0, 1.0);
+    painter.circle_stroke(view.centre, r, Stroke::new(1.0, faded(style::TORQUE, 0.25)));
+    if sweep.abs() < 1e-3 {
+        return;
+    }
+    let n = ((sweep.abs() * 24.0).ceil() as usize).max(2);
+    let at = |a: f64, rr: f32| {
+        pos2(
+            view.centre.x + rr * a.cos() as f32,
+            view.centre.y - rr * a.sin() as f32,
+        )
+    };
+    let pts: Vec<Pos2> = (0..=n)
+        .map(|i| at(pose.phi + sweep * i as f64 / n as f64, r))
+        .collect();
+    painter.add(Shape::line(pts, Stroke::new(3.0, color(style::TORQUE))));
+    let tip = pose.phi + sweep;
+    let back = tip - sweep.signum() * 0.35;
+    painter.add(Shape::convex_polygon(
+        vec![at(tip, r), at(back, r + 6.0), at(back, r - 6.0)],
+        color(style::TORQUE),
+        Stroke::NONE,
+    ));
+}
+
+/// Arai's Fig. 8 as a frame: every pose superimposed (first and last bold), link 2 in the
+/// brake's colour.
+pub fn paint_stick(painter: &Painter, rect: Rect, poses: &[ArmPose], interval: f64) {
+    painter.rect_filled(rect, 0.0, color(style::BACKGROUND));
+    let Some(first) = poses.first() else { return };
+    let view = View::fit(rect, first.lengths);
+    let w = view.link_width();
+    let last = poses.len() - 1;
+    for (i, pose) in poses.iter().enumerate() {
+        let (width, alpha) = if i == 0 || i == last {
+            (w, 1.0)
+        } else {
+            (0.3 * w, 0.6)
+        };
+        let [b, e, p] = pose.joints().map(|q| view.to_screen(q));
+        painter.line_segment([b, e], Stroke::new(width, faded(style::LINK1, alpha)));
+        painter.line_segment(
+            [e, p],
+            Stroke::new(width, faded(style::brake(pose.brake), alpha)),
+        );
+        painter.circle_filled(p, 0.5 * width + 1.0, faded(style::JOINT, alpha));
+    }
+    painter.circle_filled(view.centre, 0.9 * w, color(style::JOINT));
+    let text = format!(
+        "stick diagram: {} poses every {:.0} ms, t = {:.2}..{:.2} s\nlink 2 green: brake released, red: held",
+        poses.len(),
+        1e3 * interval,
+        first.t,
+        poses[last].t
+    );
+    painter.text(
+        rect.left_top() + egui::vec2(8.0, 6.0),
+        Align2::LEFT_TOP,
+        text,
+        FontId::proportional(14.0),
+        color(style::JOINT),
+    );
+}

@@ -1,0 +1,102 @@
+//! `underarm render`: a recorded run as PNG frames, an animation and a stick diagram.
+
+use super::animation::{AnimationFormat, write_animation, write_png};
+use super::gpu::RenderError;
+use super::offscreen::Offscreen;
+use super::pose::{ArmPose, paint_stick};
+use crate::plot::sample_every;
+use crate::record::Trace;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Frames per second of simulated time.
+    pub fps: u32,
+    pub format: AnimationFormat,
+    /// Also write every frame as `frames/frame_NNNNN.png`.
+    pub frames: bool,
+    /// Time between the stick diagram's poses, s.
+    pub stick_interval: f64,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            width: 640,
+            height: 480,
+            fps: 25,
+            format: AnimationFormat::Gif,
+            frames: true,
+            stick_interval: 0.05,
+        }
+    }
+}
+
+/// How much of the end point's past the trail shows, s.
+const TRAIL_SECONDS: f64 = 1.0;
+/// Spacing of the trail's points, s.
+const TRAIL_STEP: f64 = 0.01;
+
+/// The end point's positions over the trail before sample `k`, oldest first.
+pub fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64)> {
+    let step = ((TRAIL_STEP / trace.control_period).round() as usize).max(1);
+    let span = (TRAIL_SECONDS / trace.control_period).round() as usize;
+    let start = k.saturating_sub(span);
+    let mut idx: Vec<usize> = (start..=k).step_by(step).collect();
+    if idx.last() != Some(&k) {
+        idx.push(k);
+    }
+    idx.into_iter()
+        .map(|j| {
+            let s = &trace.samples[j].truth;
+            crate::kinematics::joints(lengths, s.phi, s.psi)[2]
+        })
+        .collect()
+}
+
+/// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
+/// (APNG) and `stick.png`. Returns the files written.
+pub fn render_run(
+    dir: &Path,
+    lengths: [f64; 2],
+    torque_limit: f64,
+    trace: &Trace,
+    opts: &RenderOptions,
+) -> Result<Vec<PathBuf>, RenderError> {
+    let mut gpu = Offscreen::new(opts.width, opts.height)?;
+    let mut written = Vec::new();
+    let frames_dir = dir.join("frames");
+    if opts.frames {
+        std::fs::create_dir_all(&frames_dir).map_err(|e| RenderError::write(&frames_dir, e))?;
+    }
+    let mut frames = Vec::new();
+    for (i, k) in sample_every(trace, 1.0 / opts.fps as f64)
+        .into_iter()
+        .enumerate()
+    {
+        let pose = ArmPose::from_trace(trace, k, lengths, torque_limit);
+        let frame = gpu.render(&pose, &trail(trace, k, lengths))?;
+        if opts.frames {
+            let path = frames_dir.join(format!("frame_{i:05}.png"));
+            write_png(&frame, &path)?;
+            written.push(path);
+        }
+        frames.push(frame);
+    }
+    let anim = dir.join(format!("animation.{}", opts.format.extension()));
+    write_animation(&frames, opts.fps, opts.format, &anim)?;
+    written.push(anim);
+
+    let poses: Vec<ArmPose> = sample_every(trace, opts.stick_interval)
+        .into_iter()
+        .map(|k| ArmPose::from_trace(trace, k, lengths, torque_limit))
+        .collect();
+    let stick =
+        gpu.render_with(|painter, rect| paint_stick(painter, rect, &poses, opts.stick_interval))?;
+    let path = dir.join("stick.png");
+    write_png(&stick, &path)?;
+    written.push(path);
+    Ok(written)
+}
