@@ -35,19 +35,26 @@ impl Frame {
     }
 }
 
-/// Uploads egui's texture changes, records its meshes into a pass that clears `view` (of
-/// `size` pixels), runs `after` on the encoder, submits, then frees the textures egui dropped.
+/// Where a pass draws: a texture view of `size` pixels, cleared to `clear` (sRGB bytes).
+pub(super) struct Dest<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub size: [u32; 2],
+    pub clear: crate::style::Rgb,
+}
+
+/// Uploads egui's texture changes, records its meshes into a pass that clears the destination,
+/// runs `after` on the encoder, submits, then frees the textures egui dropped.
 pub(super) fn draw_egui(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     renderer: &mut Renderer,
-    (view, size): (&wgpu::TextureView, [u32; 2]),
+    dest: Dest<'_>,
     output: &mut egui::FullOutput,
     jobs: &[egui::ClippedPrimitive],
     after: impl FnOnce(&mut wgpu::CommandEncoder),
 ) {
     let screen = ScreenDescriptor {
-        size_in_pixels: size,
+        size_in_pixels: dest.size,
         pixels_per_point: output.pixels_per_point,
     };
     for (id, deltas) in std::mem::take(&mut output.textures_delta.set) {
@@ -64,11 +71,11 @@ pub(super) fn draw_egui(
             .begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("egui"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
+                    view: dest.view,
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        load: wgpu::LoadOp::Clear(unorm(dest.clear)),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -81,6 +88,17 @@ pub(super) fn draw_egui(
     queue.submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
     for id in std::mem::take(&mut output.textures_delta.free) {
         renderer.free_texture(&id);
+    }
+}
+
+/// A colour for a clear of a non-sRGB target: the bytes as they are.
+fn unorm(c: crate::style::Rgb) -> wgpu::Color {
+    let f = |v: u8| v as f64 / 255.0;
+    wgpu::Color {
+        r: f(c[0]),
+        g: f(c[1]),
+        b: f(c[2]),
+        a: 1.0,
     }
 }
 
@@ -205,6 +223,7 @@ impl Offscreen {
             FORMAT,
             RendererOptions {
                 dithering: false,
+                predictable_texture_filtering: true,
                 ..Default::default()
             },
         );
@@ -252,7 +271,11 @@ impl Offscreen {
             &self.device,
             &self.queue,
             &mut self.renderer,
-            (&target.view, target.size),
+            Dest {
+                view: &target.view,
+                size: target.size,
+                clear: crate::style::BACKGROUND,
+            },
             &mut output,
             &jobs,
             |enc| target.copy(enc),

@@ -102,12 +102,12 @@ fn faded(c: Rgb, alpha: f32) -> Color32 {
     Color32::from_rgba_unmultiplied(c[0], c[1], c[2], (alpha * 255.0) as u8)
 }
 
-/// Paints the background, workspace, trail (end points in metres, oldest first), ghost arm,
-/// torque arc, arm and text overlay into `rect`.
+/// Paints the workspace, trail (end points in metres, oldest first), ghost arm, torque arc, arm
+/// and text overlay into `rect`, over a background of `style::BACKGROUND` (the caller's: a
+/// full-size fill costs a CPU renderer far more than clearing to that colour).
 pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]) {
     let view = View::fit(rect, pose.lengths);
     let w = view.link_width();
-    painter.rect_filled(rect, 0.0, color(style::BACKGROUND));
     let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
     painter.circle_stroke(
         view.centre,
@@ -192,9 +192,8 @@ fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
 }
 
 /// Arai's Fig. 8 as a frame: every pose superimposed (first and last bold), link 2 in the
-/// brake's colour.
+/// brake's colour (over the background, as for [`paint`]).
 pub fn paint_stick(painter: &Painter, rect: Rect, poses: &[ArmPose], interval: f64) {
-    painter.rect_filled(rect, 0.0, color(style::BACKGROUND));
     let Some(first) = poses.first() else { return };
     let view = View::fit(rect, first.lengths);
     let w = view.link_width();

@@ -2,7 +2,7 @@
 
 use super::gpu::{self, RenderError};
 use super::live::Live;
-use super::offscreen::{Target, draw_egui};
+use super::offscreen::{Dest, Target, draw_egui};
 use super::pose::{View, color, paint};
 use crate::style;
 use egui::{Color32, Key, Sense, Stroke, Ui};
@@ -256,7 +256,11 @@ impl App {
             &gfx.device,
             &gfx.queue,
             &mut gfx.renderer,
-            (&view, size),
+            Dest {
+                view: &view,
+                size,
+                clear: style::BACKGROUND,
+            },
             &mut output,
             &jobs,
             |_| {},
@@ -266,7 +270,11 @@ impl App {
                 &gfx.device,
                 &gfx.queue,
                 &mut gfx.renderer,
-                (&target.view, size),
+                Dest {
+                    view: &target.view,
+                    size,
+                    clear: style::BACKGROUND,
+                },
                 &mut shot_output,
                 &jobs,
                 |enc| target.copy(enc),
@@ -324,6 +332,7 @@ fn panel_ui(ui: &mut Ui, live: &mut Live, controls: &mut Controls) -> bool {
         } else {
             Vec::new()
         };
+        painter.rect_filled(response.rect, 0.0, color(style::BACKGROUND));
         paint(&painter, response.rect, &pose, &trail);
         let view = View::fit(response.rect, lengths);
         if let Some(p) = response.interact_pointer_pos() {
