@@ -32,10 +32,11 @@ impl RunInfo {
     }
 }
 
-/// Writes into `dir`: `timeseries` (always), `stick_diagram` (always), and for a vibrating
-/// controller (channels `alpha` and `omega`) `phase` (once-per-period samples over the averaged
-/// orbits H(33) at each amplitude, and the `y1`, `y2` channels when recorded) and `amplitude`.
-/// Each as PNG and SVG; returns the paths written.
+/// Writes into `dir`: `timeseries` (always), `stick_diagram` (always), for a vibrating
+/// controller (a `boundary` channel flagging whole periods, or `alpha` and `omega`) `phase`
+/// (once-per-period samples over the averaged orbits H(33) at each amplitude, and the `y1`,
+/// `y2` channels when recorded), and with `alpha` and `omega` `amplitude`. Each as PNG and SVG;
+/// returns the paths written.
 pub fn write_run_plots(
     dir: &Path,
     scene: &Scene,
@@ -58,13 +59,25 @@ pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<Path
         STICK_INTERVAL,
     );
     out.extend(write(&stick, dir, "stick_diagram")?);
-    if let (Some(alpha), Some(omega)) = (trace.channel("alpha"), trace.channel("omega")) {
-        out.extend(write(
-            &vibration_portrait(info, trace, &alpha, &omega),
-            dir,
-            "phase",
-        )?);
-        let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
+    let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
+    let (alpha, omega) = (trace.channel("alpha"), trace.channel("omega"));
+    // Whole vibration periods: the controller's `boundary` flags, else counted from `omega`.
+    let periods = match (trace.channel("boundary"), &alpha, &omega) {
+        (Some(b), _, _) => Some(
+            b.iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(k, _)| k)
+                .collect(),
+        ),
+        (None, Some(a), Some(w)) => Some(once_per_period(&t, w, a)),
+        _ => None,
+    };
+    if let Some(periods) = periods {
+        let portrait = vibration_portrait(info, trace, &periods, alpha.as_deref());
+        out.extend(write(&portrait, dir, "phase")?);
+    }
+    if let (Some(alpha), Some(omega)) = (alpha, omega) {
         let schedule = AmplitudeSchedule {
             title: format!("{}: amplitude schedule", info.title),
             alpha: t.iter().copied().zip(alpha).collect(),
@@ -80,22 +93,22 @@ pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<Path
 fn vibration_portrait(
     info: &RunInfo,
     trace: &Trace,
-    alpha: &[f64],
-    omega: &[f64],
+    periods: &[usize],
+    alpha: Option<&[f64]>,
 ) -> PhasePortrait {
-    let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
     let state = |k: usize| (trace.samples[k].truth.psi, trace.samples[k].truth.psi_dot);
-    let full: Vec<(f64, f64)> = (0..t.len()).map(state).collect();
-    let periods = once_per_period(&t, omega, alpha);
+    let full: Vec<(f64, f64)> = (0..trace.samples.len()).map(state).collect();
     let samples: Vec<(f64, f64)> = periods.iter().map(|&k| state(k)).collect();
     let x = Range::of(full.iter().map(|p| p.0));
     // One orbit per amplitude, through the first sample taken at it.
     let mut averaged = Vec::new();
-    let mut last_alpha = None;
-    for &k in &periods {
-        if last_alpha != Some(alpha[k]) {
-            last_alpha = Some(alpha[k]);
-            averaged.extend(averaged_orbit(info.d, alpha[k], state(k), x));
+    if let Some(alpha) = alpha {
+        let mut last = None;
+        for &k in periods {
+            if alpha[k] != 0.0 && last != Some(alpha[k]) {
+                last = Some(alpha[k]);
+                averaged.extend(averaged_orbit(info.d, alpha[k], state(k), x));
+            }
         }
     }
     if let (Some(y1), Some(y2)) = (trace.channel("y1"), trace.channel("y2")) {
@@ -284,12 +297,10 @@ mod tests {
             lengths: [0.2, 0.3],
             d: 1.0,
         };
-        let p = vibration_portrait(
-            &info,
-            &trace,
-            &trace.channel("alpha").unwrap(),
-            &trace.channel("omega").unwrap(),
-        );
+        let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
+        let alpha = trace.channel("alpha").unwrap();
+        let periods = once_per_period(&t, &trace.channel("omega").unwrap(), &alpha);
+        let p = vibration_portrait(&info, &trace, &periods, Some(&alpha));
         assert_eq!(p.samples.len(), 6); // 2 periods per second, from t = 0 to 3 s (t = 3 excluded)
         let h = |(y1, y2): (f64, f64)| 0.125 * y1.cos().powi(2) + y2 * y2;
         let c = h(p.samples[0]);
@@ -300,5 +311,46 @@ mod tests {
                 h(*s)
             );
         }
+    }
+
+    #[test]
+    fn a_boundary_channel_gives_the_portrait_without_a_schedule() {
+        // The averaging scene's channels: period flags and the averaged state, no alpha/omega.
+        let mut trace = vibrating_trace(1.0, 0.5, 4.0 * std::f64::consts::PI, 2.0);
+        let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
+        let periods = once_per_period(
+            &t,
+            &trace.channel("omega").unwrap(),
+            &trace.channel("alpha").unwrap(),
+        );
+        trace.channels = vec!["boundary".into(), "y1".into(), "y2".into()];
+        trace.values = (0..t.len())
+            .flat_map(|k| {
+                [
+                    f64::from(u8::from(periods.contains(&k))),
+                    trace.samples[k].truth.psi,
+                    0.0,
+                ]
+            })
+            .collect();
+        let dir =
+            std::env::temp_dir().join(format!("underarm-plot-boundary-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let info = RunInfo {
+            title: "avg".into(),
+            lengths: [0.2, 0.3],
+            d: 1.0,
+        };
+        let files = write_plots(&dir, &info, &trace).unwrap();
+        let names: Vec<_> = files
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            names.contains(&"phase.png".to_string())
+                && !names.contains(&"amplitude.png".to_string()),
+            "{names:?}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
