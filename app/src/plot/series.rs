@@ -97,7 +97,7 @@ impl TimeSeries {
             ));
         }
         TimeSeries {
-            title: title.to_string(),
+            title: format!("{title} (shaded: brake engaged, magenta while slipping)"),
             t: Range::exact(
                 t.first().copied().unwrap_or(0.0),
                 t.last().copied().unwrap_or(1.0),

@@ -5,7 +5,7 @@ use super::pose::ArmPose;
 use crate::experiment::Experiment;
 use crate::kinematics;
 use crate::record::Trace;
-use crate::scene::{Scene, angle};
+use crate::scene::{Joint2Mode, Scene, angle};
 use std::path::PathBuf;
 use toml::{Table, Value};
 use underarm_control::BrakeCommand;
@@ -98,6 +98,29 @@ impl Live {
         for root in EDITABLE {
             if let Some(Value::Table(t)) = lookup(&self.table, root) {
                 collect(t, root, &mut out);
+            }
+        }
+        // Friction the file leaves at its default is offered too (joint 2's only when passive).
+        let arm = &self.scene.arm;
+        let mut friction = vec![
+            ("arm.joint1.viscous", arm.joint1.viscous),
+            ("arm.joint1.coulomb", arm.joint1.coulomb),
+        ];
+        if self.scene.joint2_mode == Joint2Mode::Passive {
+            friction.extend([
+                ("arm.joint2.viscous", arm.joint2.viscous),
+                ("arm.joint2.coulomb", arm.joint2.coulomb),
+            ]);
+        }
+        for (key, value) in friction {
+            if !out.iter().any(|p| p.key == key) {
+                let max = if value > 0.0 { 2.0 * value } else { 1.0 };
+                out.push(Param {
+                    key: key.into(),
+                    value,
+                    min: 0.0,
+                    max,
+                });
             }
         }
         out
@@ -239,7 +262,8 @@ fn set(table: &mut Table, dotted: &str, value: f64) {
     let Some(last) = parts.pop() else { return };
     let mut t = table;
     for p in parts {
-        match t.get_mut(p).and_then(Value::as_table_mut) {
+        let entry = t.entry(p).or_insert_with(|| Value::Table(Table::new()));
+        match entry.as_table_mut() {
             Some(next) => t = next,
             None => return,
         }
@@ -310,12 +334,16 @@ mod tests {
                 .value,
             0.8
         );
-        // A negative viscous friction is refused by the loader and the edit undone.
+        // Joint-1 friction is offered; a negative value is refused by the loader and the edit
+        // undone.
         let j = live
             .params
             .iter()
             .position(|p| p.key == "arm.joint1.viscous")
             .unwrap();
+        live.set_param(j, 1.5);
+        assert!(live.message.is_none(), "{:?}", live.message);
+        assert_eq!(live.scene.arm.joint1.viscous, 1.5);
         live.set_param(j, -1.0);
         assert!(
             live.message
@@ -324,7 +352,31 @@ mod tests {
             "{:?}",
             live.message
         );
-        assert_eq!(live.params[j].value, 0.0);
+        assert_eq!(live.params[j].value, 1.5);
+        assert_eq!(live.scene.arm.joint1.viscous, 1.5);
+        // A scene that leaves friction at its default still offers it, and the edit creates the
+        // table.
+        let text = "name = \"x\"\nduration = 0.1\n[controller]\nkind = \"pd\"\nsetpoint = \"pi/4\"\nkp = 5.0\nkd = 1.0\n";
+        let scene = Scene::parse("x.toml", text, std::path::Path::new(".")).unwrap();
+        let mut pd = Live::new(scene, text).unwrap();
+        let c = pd
+            .params
+            .iter()
+            .position(|p| p.key == "arm.joint1.coulomb")
+            .unwrap();
+        assert_eq!(pd.params[c].value, 4.3);
+        pd.set_param(c, 2.0);
+        assert!(pd.message.is_none(), "{:?}", pd.message);
+        assert_eq!(pd.scene.arm.joint1.coulomb, 2.0);
+        // Dragging sets the PD set point to the angle putting the end point there.
+        pd.set_target((0.0, 0.6));
+        let sp = pd
+            .params
+            .iter()
+            .find(|p| p.key == "controller.setpoint")
+            .unwrap()
+            .value;
+        assert!((sp - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{sp}");
         // The open-loop controller has no target.
         live.set_target((0.3, 0.3));
         assert!(
