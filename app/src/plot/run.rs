@@ -99,16 +99,23 @@ fn vibration_portrait(
     let state = |k: usize| (trace.samples[k].truth.psi, trace.samples[k].truth.psi_dot);
     let full: Vec<(f64, f64)> = (0..trace.samples.len()).map(state).collect();
     let samples: Vec<(f64, f64)> = periods.iter().map(|&k| state(k)).collect();
-    let x = Range::of(full.iter().map(|p| p.0));
-    // One orbit per amplitude, through the first sample taken at it.
+    // For each stretch of periods at one amplitude (two or more), the orbit through its first
+    // sample, over the angles and on the side(s) of psi' = 0 those samples visit.
     let mut averaged = Vec::new();
     if let Some(alpha) = alpha {
-        let mut last = None;
-        for &k in periods {
-            if alpha[k] != 0.0 && last != Some(alpha[k]) {
-                last = Some(alpha[k]);
-                averaged.extend(averaged_orbit(info.d, alpha[k], state(k), x));
+        for run in periods.chunk_by(|a, b| alpha[*a] == alpha[*b]) {
+            let a = alpha[run[0]];
+            if a == 0.0 || run.len() < 2 {
+                continue;
             }
+            let pts: Vec<(f64, f64)> = run.iter().map(|&k| state(k)).collect();
+            let x = Range::of(pts.iter().map(|p| p.0));
+            let sides = |up: bool| pts.iter().any(|p| (p.1 >= 0.0) == up);
+            averaged.extend(
+                averaged_orbit(info.d, a, pts[0], x)
+                    .into_iter()
+                    .filter(|seg| sides(seg[0].1 >= 0.0)),
+            );
         }
     }
     if let (Some(y1), Some(y2)) = (trace.channel("y1"), trace.channel("y2")) {
