@@ -138,8 +138,7 @@ fn view_opens_a_window_draws_and_saves_a_screenshot() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("(60 frames)"));
     let (w, h, _) = png_info(&shot);
     assert_eq!((w, h), (1100, 700));
-    // The arm view (left of the 330 px panel) is painted in the scene background colour, the
-    // panel in egui's dark grey.
+    // The window is cleared to the scene background colour (the panels are unfilled).
     let img = image::open(&shot).unwrap().to_rgb8();
     let distinct: std::collections::BTreeSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
     assert!(
@@ -148,6 +147,5 @@ fn view_opens_a_window_draws_and_saves_a_screenshot() {
         distinct.len()
     );
     assert_eq!(img.get_pixel(100, 600).0, underarm::style::BACKGROUND);
-    let dark = img.get_pixel(1090, 600).0;
-    assert!(dark.iter().all(|&c| c < 60), "panel background {dark:?}");
+    assert_eq!(img.get_pixel(1090, 600).0, underarm::style::BACKGROUND);
 }

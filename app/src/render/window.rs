@@ -127,6 +127,7 @@ impl Gfx {
         surface.configure(&device, &config);
         let ctx = egui::Context::default();
         super::fonts::install(&ctx);
+        ctx.set_visuals(egui::Visuals::light());
         let egui = egui_winit::State::new(
             ctx,
             egui::ViewportId::ROOT,
@@ -316,46 +317,52 @@ fn panel_ui(ui: &mut Ui, live: &mut Live, controls: &mut Controls) -> bool {
     }
     let quit = pressed(Key::Escape);
 
-    egui::Panel::bottom("help").show(ui, |ui| {
+    // Light theme, panels unfilled: the whole window is the pass's clear colour.
+    let panel = egui::Frame::NONE.inner_margin(8.0);
+    egui::Panel::bottom("help").frame(panel).show(ui, |ui| {
         ui.label(HELP);
     });
     egui::Panel::right("controls")
+        .frame(panel)
         .exact_size(330.0)
         .show(ui, |ui| side_panel(ui, live, controls));
-    egui::CentralPanel::default().show(ui, |ui| {
-        let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
-        let pose = live.pose();
-        let lengths = pose.lengths;
-        let n = live.trace().samples.len();
-        let trail = if n > 0 {
-            super::trail(live.trace(), n - 1, lengths)
-        } else {
-            Vec::new()
-        };
-        painter.rect_filled(response.rect, 0.0, color(style::BACKGROUND));
-        paint(&painter, response.rect, &pose, &trail);
-        let view = View::fit(response.rect, lengths);
-        if let Some(p) = response.interact_pointer_pos() {
-            controls.drag = Some(view.to_world(p));
-        }
-        if let Some(target) = controls.drag {
-            let at = view.to_screen(target);
-            let stroke = Stroke::new(2.0, color(style::TORQUE));
-            painter.line_segment(
-                [at - egui::vec2(8.0, 8.0), at + egui::vec2(8.0, 8.0)],
-                stroke,
-            );
-            painter.line_segment(
-                [at - egui::vec2(8.0, -8.0), at + egui::vec2(8.0, -8.0)],
-                stroke,
-            );
-            if response.drag_stopped() || response.clicked() {
-                live.set_target(target);
-                controls.drag = None;
-                controls.playing = true;
+    // (A CPU renderer pays dearly for window-sized fills.)
+    egui::CentralPanel::default()
+        .frame(egui::Frame::NONE)
+        .show(ui, |ui| {
+            let (response, painter) =
+                ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+            let pose = live.pose();
+            let lengths = pose.lengths;
+            let n = live.trace().samples.len();
+            let trail = if n > 0 {
+                super::trail(live.trace(), n - 1, lengths)
+            } else {
+                Vec::new()
+            };
+            paint(&painter, response.rect, &pose, &trail);
+            let view = View::fit(response.rect, lengths);
+            if let Some(p) = response.interact_pointer_pos() {
+                controls.drag = Some(view.to_world(p));
             }
-        }
-    });
+            if let Some(target) = controls.drag {
+                let at = view.to_screen(target);
+                let stroke = Stroke::new(2.0, color(style::TORQUE));
+                painter.line_segment(
+                    [at - egui::vec2(8.0, 8.0), at + egui::vec2(8.0, 8.0)],
+                    stroke,
+                );
+                painter.line_segment(
+                    [at - egui::vec2(8.0, -8.0), at + egui::vec2(8.0, -8.0)],
+                    stroke,
+                );
+                if response.drag_stopped() || response.clicked() {
+                    live.set_target(target);
+                    controls.drag = None;
+                    controls.playing = true;
+                }
+            }
+        });
     quit
 }
 
@@ -452,7 +459,12 @@ type Curve = (&'static str, Vec<(f64, f64)>, Color32);
 fn mini_plot(ui: &mut Ui, unit: &str, curves: &[Curve]) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), 110.0), Sense::hover());
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 2.0, Color32::from_gray(250));
+    painter.rect_stroke(
+        rect,
+        2.0,
+        Stroke::new(1.0, Color32::from_gray(200)),
+        egui::StrokeKind::Inside,
+    );
     let pts = curves.iter().flat_map(|c| c.1.iter());
     let (mut t0, mut t1, mut lo, mut hi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(t, v) in pts {
