@@ -1,0 +1,56 @@
+//! Why a plan is refused before the run.
+
+use thiserror::Error;
+
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum PlanError {
+    #[error(
+        "joint 2 would pass psi = {psi:.4} rad, where |M21| = {m21:.5} kg m^2 is below the \
+         controllability margin {margin:.5} kg m^2 by {short:.5} (M21 = 0 at |psi| = {singular:.4} rad)",
+        short = margin - m21.abs()
+    )]
+    NearUncontrollable {
+        psi: f64,
+        m21: f64,
+        margin: f64,
+        singular: f64,
+    },
+    #[error(
+        "the plan needs {needed:.3} N m of joint-1 torque at t = {t:.3} s ({period}), over the \
+         actuator's limit of {limit:.3} N m by {excess:.3} N m",
+        excess = needed.abs() - limit
+    )]
+    TorqueLimit {
+        needed: f64,
+        limit: f64,
+        t: f64,
+        period: &'static str,
+    },
+    #[error(
+        "the plan loads the brake with {needed:.3} N m at t = {t:.3} s ({period}), over its \
+         holding torque of {limit:.3} N m by {excess:.3} N m: joint 2 would slip",
+        excess = needed.abs() - limit
+    )]
+    BrakeSlip {
+        needed: f64,
+        limit: f64,
+        t: f64,
+        period: &'static str,
+    },
+    #[error(
+        "the motion of joint 2 from {psi0:.4} to {psi_end:.4} rad would take {motion:.3} s, leaving no time for it within {duration:.3} s (the brake windows take {windows:.3} s)"
+    )]
+    TooShort {
+        psi0: f64,
+        psi_end: f64,
+        motion: f64,
+        duration: f64,
+        windows: f64,
+    },
+    #[error("{what} must be {expected}, got {got}")]
+    BadParameter {
+        what: &'static str,
+        expected: &'static str,
+        got: f64,
+    },
+}

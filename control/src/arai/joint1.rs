@@ -1,0 +1,40 @@
+//! Ordinary joint-1 feedback for the periods with the brake engaged (Arai Sec. III-D periods
+//! (i), (iii)): inverse dynamics of the one-joint arm of inertia `M11(psi)` plus PID with a
+//! triple pole.
+
+use super::profile::PhiPoint;
+use crate::interface::Measurement;
+use crate::model::ArmModel;
+
+#[derive(Clone, Debug)]
+pub struct Joint1Feedback {
+    model: ArmModel,
+    pole: f64,
+    dt: f64,
+    integral: f64,
+}
+
+impl Joint1Feedback {
+    pub fn new(model: ArmModel, pole: f64, dt: f64) -> Self {
+        Joint1Feedback {
+            model,
+            pole,
+            dt,
+            integral: 0.0,
+        }
+    }
+
+    /// `tau = M11 phi''_d + c_phi phi'_d + C_phis sgn(phi'_d) + Kv e' + Kp e + Ki int e` with
+    /// `Kv = 3 p M11, Kp = 3 p^2 M11, Ki = p^3 M11`.
+    pub fn torque(&mut self, d: &PhiPoint, m: &Measurement) -> f64 {
+        let m11 = self.model.m11(m.psi);
+        let p = self.pole;
+        let e = d.phi - m.phi;
+        self.integral += e * self.dt;
+        m11 * d.phi_dd
+            + self.model.joint1.torque(d.phi_dot)
+            + 3.0 * p * m11 * (d.phi_dot - m.phi_dot)
+            + 3.0 * p * p * m11 * e
+            + p.powi(3) * m11 * self.integral
+    }
+}
