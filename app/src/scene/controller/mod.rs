@@ -1,6 +1,10 @@
 //! The `[controller]` table: one variant per `kind`, each in its own file, each turning its
 //! settings into a [`Controller`] for a scene.
 
+mod arai_common;
+mod arai_ptp;
+mod arai_step;
+mod arai_track;
 mod open_loop;
 mod pd;
 
@@ -12,6 +16,9 @@ use toml::Spanned;
 use toml::de::DeTable;
 use underarm_control::Controller;
 
+pub use arai_ptp::AraiPtpSpec;
+pub use arai_step::AraiStepSpec;
+pub use arai_track::AraiTrackSpec;
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 
@@ -34,15 +41,21 @@ pub trait ControllerSettings: DeserializeOwned {
 pub enum ControllerSpec {
     OpenLoop(OpenLoopSpec),
     Pd(PdSpec),
+    AraiPtp(AraiPtpSpec),
+    AraiTrack(AraiTrackSpec),
+    AraiStep(AraiStepSpec),
 }
 
 impl ControllerSpec {
-    pub const KINDS: &[&str] = &["open_loop", "pd"];
+    pub const KINDS: &[&str] = &["open_loop", "pd", "arai_ptp", "arai_track", "arai_step"];
 
     pub fn kind(&self) -> &'static str {
         match self {
             ControllerSpec::OpenLoop(_) => "open_loop",
             ControllerSpec::Pd(_) => "pd",
+            ControllerSpec::AraiPtp(_) => "arai_ptp",
+            ControllerSpec::AraiTrack(_) => "arai_track",
+            ControllerSpec::AraiStep(_) => "arai_step",
         }
     }
 
@@ -55,6 +68,9 @@ impl ControllerSpec {
         match kind {
             "open_loop" => settings(table, ctx, src).map(ControllerSpec::OpenLoop),
             "pd" => settings(table, ctx, src).map(ControllerSpec::Pd),
+            "arai_ptp" => settings(table, ctx, src).map(ControllerSpec::AraiPtp),
+            "arai_track" => settings(table, ctx, src).map(ControllerSpec::AraiTrack),
+            "arai_step" => settings(table, ctx, src).map(ControllerSpec::AraiStep),
             other => Err(src.error(FieldError::new(
                 "controller.kind",
                 format!(
@@ -69,6 +85,9 @@ impl ControllerSpec {
         match self {
             ControllerSpec::OpenLoop(s) => s.build(scene),
             ControllerSpec::Pd(s) => s.build(scene),
+            ControllerSpec::AraiPtp(s) => s.build(scene),
+            ControllerSpec::AraiTrack(s) => s.build(scene),
+            ControllerSpec::AraiStep(s) => s.build(scene),
         }
     }
 }

@@ -1,0 +1,77 @@
+//! Settings shared by the Arai controllers: the feedback law, the gain schedule and the arm
+//! the controller's model is built from.
+
+use crate::scene::{FieldError, Scene, non_negative, positive};
+use serde::Deserialize;
+use underarm_control::ArmParams;
+use underarm_control::arai::{GainSchedule, Law};
+use underarm_control::model::ArmModel;
+
+/// `law = "5" | "8" | "observer"` (Arai eq. 5, eq. 8, eq. 5 with the observer of eq. 12).
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
+pub enum LawSpec {
+    #[serde(rename = "5")]
+    A5,
+    #[default]
+    #[serde(rename = "8")]
+    A8,
+    #[serde(rename = "observer")]
+    Observer,
+}
+
+/// `gains = "scheduled"` (with `A(psi)`, the default) or `"fixed"` (at the start's `psi`).
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum GainsSpec {
+    #[default]
+    Scheduled,
+    Fixed,
+}
+
+/// `model = "plant"` (the scene's arm, the default) or `"arai_table1"` (Table I, whatever the
+/// plant is: a model-mismatch experiment).
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelSpec {
+    #[default]
+    Plant,
+    AraiTable1,
+}
+
+impl ModelSpec {
+    pub fn model(self, scene: &Scene) -> ArmModel {
+        match self {
+            ModelSpec::Plant => scene.arm.model(),
+            ModelSpec::AraiTable1 => ArmParams::arai_table1().model(),
+        }
+    }
+}
+
+pub fn law(spec: LawSpec, h2: f64) -> Law {
+    match spec {
+        LawSpec::A5 => Law::A5,
+        LawSpec::A8 => Law::A8,
+        LawSpec::Observer => Law::Observer { h2 },
+    }
+}
+
+pub fn schedule(spec: GainsSpec, model: &ArmModel, psi0: f64, pole: f64) -> GainSchedule {
+    match spec {
+        GainsSpec::Scheduled => GainSchedule::Scheduled { pole },
+        GainsSpec::Fixed => GainSchedule::fixed_at(model, psi0, pole),
+    }
+}
+
+pub fn check_pole(pole: f64) -> Result<(), FieldError> {
+    positive("pole", pole).map(|_| ())
+}
+
+pub fn check_h2(h2: f64) -> Result<(), FieldError> {
+    non_negative("h2", h2).map(|_| ())
+}
+
+/// The paper's observer pole when none is given, rad/s: a 100 rad/s (16 Hz) cut-off sits above
+/// the closed loop's -34.2 and below the 1 kHz sampling.
+pub fn default_h2() -> f64 {
+    100.0
+}

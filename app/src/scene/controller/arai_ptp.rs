@@ -1,0 +1,103 @@
+//! `kind = "arai_ptp"`: the three-period PTP move of Arai Sec. III-D (Fig. 8), with
+//! `phi_d(T1), phi'_d(T1)` chosen to minimise the positioning time.
+
+use super::arai_common::{
+    GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
+};
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{BrakeInitially, FieldError, Scene, finite, positive};
+use serde::Deserialize;
+use underarm_control::Controller;
+use underarm_control::arai::{PtpController, PtpRequest, plan};
+
+#[derive(Deserialize, Clone, Copy, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    pub phi: Angle,
+    pub psi: Angle,
+}
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct AraiPtpSpec {
+    pub target: Target,
+    /// Bound on the inertial part of the joint-1 torque (Arai eq. 15), N m.
+    #[serde(default = "default_tau_max")]
+    pub tau_max: f64,
+    /// Triple pole of the passive-joint law and of joint-1 feedback, rad/s.
+    #[serde(default = "default_pole")]
+    pub pole: f64,
+    #[serde(default)]
+    pub law: LawSpec,
+    #[serde(default)]
+    pub gains: GainsSpec,
+    #[serde(default = "default_h2")]
+    pub h2: f64,
+    #[serde(default)]
+    pub model: ModelSpec,
+}
+
+fn default_tau_max() -> f64 {
+    12.0
+}
+
+fn default_pole() -> f64 {
+    41.5
+}
+
+impl ControllerSettings for AraiPtpSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        finite("target.phi", self.target.phi.0)?;
+        finite("target.psi", self.target.psi.0)?;
+        positive("tau_max", self.tau_max)?;
+        check_pole(self.pole)?;
+        check_h2(self.h2)
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+        let brake = match scene.brake {
+            Some(b) if b.initially == BrakeInitially::Holding => b,
+            _ => {
+                return Err(
+                    "arai_ptp starts with joint 2 held: the scene needs a [brake] with \
+                            initially = \"holding\""
+                        .into(),
+                );
+            }
+        };
+        let s = scene.initial;
+        if s.phi_dot != 0.0 || s.psi_dot != 0.0 {
+            return Err(format!(
+                "arai_ptp starts from rest: [initial] has phi_dot = {}, psi_dot = {}",
+                s.phi_dot, s.psi_dot
+            ));
+        }
+        let model = self.model.model(scene);
+        let request = PtpRequest {
+            phi0: s.phi,
+            psi0: s.psi,
+            phi_end: self.target.phi.0,
+            psi_end: self.target.psi.0,
+            tau_max: self.tau_max,
+            dt: scene.control_period,
+            torque_limit: Some(scene.torque_limit),
+            holding_torque: Some(brake.params.holding_torque),
+        };
+        let plan = plan(&model, &request).map_err(|e| e.to_string())?;
+        if plan.positioning_time() > scene.duration {
+            return Err(format!(
+                "the move takes {:.3} s, longer than the run's duration of {} s",
+                plan.positioning_time(),
+                scene.duration
+            ));
+        }
+        Ok(Box::new(PtpController::new(
+            model,
+            plan,
+            law(self.law, self.h2),
+            schedule(self.gains, &model, s.psi, self.pole),
+            self.pole,
+        )))
+    }
+}

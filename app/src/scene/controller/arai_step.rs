@@ -1,0 +1,79 @@
+//! `kind = "arai_step"`: the step response of Fig. 6 (joint 2 by `psi_step` from rest, brake
+//! released) under law A(5), A(8) or the observer.
+
+use super::arai_common::{
+    GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
+};
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{FieldError, Scene, finite, non_negative, positive};
+use serde::Deserialize;
+use underarm_control::Controller;
+use underarm_control::arai::{StepConfig, StepController};
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct AraiStepSpec {
+    pub psi_step: Angle,
+    #[serde(default)]
+    pub law: LawSpec,
+    /// Closed-loop triple pole, rad/s (the paper: 34.2).
+    #[serde(default = "default_pole")]
+    pub pole: f64,
+    #[serde(default)]
+    pub gains: GainsSpec,
+    /// Multiplies the position gain `Kp` (the paper's "ten times").
+    #[serde(default = "one")]
+    pub kp_factor: f64,
+    /// The observer's pole (`law = "observer"`), rad/s.
+    #[serde(default = "default_h2")]
+    pub h2: f64,
+    /// When the step is applied, s.
+    #[serde(default)]
+    pub t_step: f64,
+    #[serde(default)]
+    pub model: ModelSpec,
+}
+
+fn default_pole() -> f64 {
+    34.2
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl ControllerSettings for AraiStepSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        finite("psi_step", self.psi_step.0)?;
+        check_pole(self.pole)?;
+        positive("kp_factor", self.kp_factor)?;
+        check_h2(self.h2)?;
+        non_negative("t_step", self.t_step)?;
+        Ok(())
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+        let model = self.model.model(scene);
+        let psi0 = scene.initial.psi;
+        underarm_control::arai::trajectory::check_controllable(
+            &model,
+            psi0,
+            psi0 + self.psi_step.0,
+        )
+        .map_err(|e| e.to_string())?;
+        let config = StepConfig {
+            law: law(self.law, self.h2),
+            schedule: schedule(self.gains, &model, psi0, self.pole),
+            kp_factor: self.kp_factor,
+            psi_step: self.psi_step.0,
+            t_step: self.t_step,
+        };
+        Ok(Box::new(StepController::new(
+            model,
+            config,
+            scene.control_period,
+            &scene.initial,
+        )))
+    }
+}

@@ -1,0 +1,87 @@
+//! `kind = "arai_track"`: joint 2 along Arai eq. 14 from rest to `psi_end` in `duration`
+//! (`T2 - T1`), brake released, feedforward from the tables of Sec. III-C (Fig. 7).
+
+use super::arai_common::{
+    GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
+};
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{FieldError, Scene, finite, positive};
+use serde::Deserialize;
+use underarm_control::Controller;
+use underarm_control::arai::trajectory::{ENGAGE_WINDOW, RELEASE_WINDOW, check_controllable};
+use underarm_control::arai::{PlanError, PsiTrajectory, TrackController};
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct AraiTrackSpec {
+    pub psi_end: Angle,
+    /// `T2 - T1`, s, brake windows included.
+    pub duration: f64,
+    #[serde(default)]
+    pub law: LawSpec,
+    /// Closed-loop triple pole, rad/s (the paper: 41.5).
+    #[serde(default = "default_pole")]
+    pub pole: f64,
+    #[serde(default)]
+    pub gains: GainsSpec,
+    #[serde(default = "default_h2")]
+    pub h2: f64,
+    #[serde(default)]
+    pub model: ModelSpec,
+}
+
+fn default_pole() -> f64 {
+    41.5
+}
+
+impl ControllerSettings for AraiTrackSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        finite("psi_end", self.psi_end.0)?;
+        positive("duration", self.duration)?;
+        check_pole(self.pole)?;
+        check_h2(self.h2)
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+        let model = self.model.model(scene);
+        let start = scene.initial;
+        let windows = RELEASE_WINDOW + ENGAGE_WINDOW;
+        let motion = self.duration - windows;
+        if motion <= 0.0 {
+            return Err(PlanError::TooShort {
+                psi0: start.psi,
+                psi_end: self.psi_end.0,
+                motion,
+                duration: self.duration,
+                windows,
+            }
+            .to_string());
+        }
+        check_controllable(&model, start.psi, self.psi_end.0).map_err(|e| e.to_string())?;
+        let trajectory = PsiTrajectory {
+            psi0: start.psi,
+            psi_end: self.psi_end.0,
+            motion,
+        };
+        let controller = TrackController::new(
+            model,
+            law(self.law, self.h2),
+            schedule(self.gains, &model, start.psi, self.pole),
+            scene.control_period,
+            &start,
+            trajectory,
+        );
+        let (row, needed) = controller.table().peak_torque();
+        if needed > scene.torque_limit {
+            return Err(PlanError::TorqueLimit {
+                needed,
+                limit: scene.torque_limit,
+                t: row as f64 * scene.control_period,
+                period: "the feedforward of eq. 4",
+            }
+            .to_string());
+        }
+        Ok(Box::new(controller))
+    }
+}
