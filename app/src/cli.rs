@@ -27,6 +27,17 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
+    /// summary.json.
+    Sweep {
+        scene: PathBuf,
+        /// Output folder (default: out/<scene name>-sweep).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores); the results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Check scenes without running them.
     Check {
         #[arg(required = true)]
@@ -50,6 +61,11 @@ pub fn main_with(cli: Cli) -> ExitCode {
     }) {
         Command::Run { scene, out } => run(scene.as_deref(), out),
         Command::Check { scenes } => check(&scenes),
+        Command::Sweep {
+            scene,
+            out,
+            threads,
+        } => sweep(&scene, out, threads),
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
@@ -123,6 +139,62 @@ fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
         }
         None => ExitCode::SUCCESS,
     }
+}
+
+fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start the worker threads: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let result = match pool.install(|| crate::sweep::run(path, true)) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
+    if let Err(e) = crate::sweep::write(&dir, &result) {
+        eprintln!("error: cannot write the results to {}: {e}", dir.display());
+        return ExitCode::FAILURE;
+    }
+    println!("{}: {} runs", result.scene, result.rows.len());
+    for key in [
+        "final_error.psi",
+        "final_error.phi",
+        "positioning_time",
+        "brake_slipped",
+    ] {
+        if let Some(a) = result.aggregate(key) {
+            println!(
+                "  {key}: max |x| {:.3e}, mean |x| {:.3e}, mean {:.3e}, std {:.3e}",
+                a.abs_max, a.abs_mean, a.mean, a.std
+            );
+        }
+    }
+    println!(
+        "results: {}/summary.csv, {}/summary.json",
+        dir.display(),
+        dir.display()
+    );
+    if result
+        .rows
+        .iter()
+        .any(|r| r.values.iter().any(|(k, v)| k == "diverged" && *v != 0.0))
+    {
+        eprintln!(
+            "error: {}: some runs diverged (see summary.csv)",
+            path.display()
+        );
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
 }
 
 fn check(paths: &[PathBuf]) -> ExitCode {

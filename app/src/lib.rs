@@ -15,3 +15,4 @@ pub mod plant;
 pub mod record;
 pub mod scene;
 pub mod sensors;
+pub mod sweep;

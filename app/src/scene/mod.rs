@@ -42,6 +42,8 @@ pub struct Scene {
     pub output_dir: Option<PathBuf>,
     pub plots: bool,
     pub controller: ControllerSpec,
+    /// The `[sweep]` table, read by `underarm sweep`.
+    pub sweep: Option<crate::sweep::SweepSpec>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,6 +93,7 @@ impl Scene {
         })?;
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
+        let sweep = root.get_mut().remove("sweep");
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
@@ -107,7 +110,10 @@ impl Scene {
         let (kind, table) = controller;
         let ctx = controller::Context { dir };
         let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
-        resolve(raw, controller, &src, dir).map_err(|e| src.error(e))
+        let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
+        let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
+        scene.sweep = sweep;
+        Ok(scene)
     }
 
     /// The arm the controller's model is built from (the plant's own, unless a scene says
@@ -126,6 +132,30 @@ impl Scene {
     pub fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
     }
+}
+
+/// Reads and checks `[sweep]`.
+fn sweep_table(
+    value: Spanned<DeValue<'_>>,
+    src: &Source,
+) -> Result<crate::sweep::SweepSpec, SceneError> {
+    let span = value.span();
+    let DeValue::Table(table) = value.into_inner() else {
+        return Err(src.error(FieldError::new(
+            "sweep",
+            "expected a table: [sweep] with `grid = {...}` or `seeds = N`",
+        )));
+    };
+    let spec: crate::sweep::SweepSpec =
+        serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
+            .map_err(|e| src.serde_error("sweep", e))?;
+    spec.check().map_err(|e| {
+        src.error(FieldError {
+            key: format!("sweep.{}", e.key),
+            message: e.message,
+        })
+    })?;
+    Ok(spec)
 }
 
 /// Splits `[controller]` into its `kind` and the rest.
@@ -310,6 +340,7 @@ fn resolve(
         output_dir: raw.output.dir.map(|d| dir.join(d)),
         plots: raw.output.plots.unwrap_or(true),
         controller,
+        sweep: None,
     })
 }
 

@@ -9,7 +9,7 @@
 //! shortest `Ti + Tiii` over whole control periods, then `v1` on a coarse and a fine grid.
 
 use super::error::PlanError;
-use super::profile::{Transfer, c2_bound};
+use super::profile::{Transfer, c2_bound_fast};
 use super::table::PassiveTable;
 use super::trajectory::{PsiTrajectory, check_controllable, motion_duration};
 use crate::model::ArmModel;
@@ -69,7 +69,7 @@ impl PtpPlan {
 const MAX_PERIOD: f64 = 5.0;
 /// The grids of `phi'_d(T1)` searched in turn, each centred on the best point of the one
 /// before: (half width, step), rad/s.
-const GRIDS: [(f64, f64); 3] = [(8.0, 0.2), (0.2, 0.01), (0.01, 0.0005)];
+const GRIDS: [(f64, f64); 3] = [(8.0, 0.25), (0.25, 0.01), (0.01, 0.001)];
 
 /// Builds the fastest plan, or says which constraint refuses it.
 pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
@@ -168,7 +168,7 @@ impl Search {
         // periods reaches the target.
         let interval = |n: usize, v_from: f64, v_to: f64, a_max: f64| {
             let t = n as f64 * dt;
-            let h = c2_bound(PI * (v_to - v_from) / (2.0 * t), a_max)?;
+            let h = c2_bound_fast(PI * (v_to - v_from) / (2.0 * t), a_max)?;
             Some(((v_from + v_to) * t / 2.0, h * t * t / (2.0 * PI)))
         };
         let mut reach_i = vec![None];

@@ -80,17 +80,36 @@ pub fn c2_bound(c1: f64, a_max: f64) -> Option<f64> {
     if c1.abs() > a_max {
         return None;
     }
-    // peak(c1, c2) grows with |c2| and exceeds a_max by |c2| = a_max + |c1|.
-    let (mut lo, mut hi) = (0.0, a_max + c1.abs());
-    for _ in 0..44 {
+    Some(a_max * bound_unit(c1.abs() / a_max))
+}
+
+/// [`c2_bound`] from a table of the unit case over `|c1| / a_max` in `[0, 1]`, taking the
+/// smaller neighbour, so that it never exceeds the exact bound: for the planner's search.
+pub fn c2_bound_fast(c1: f64, a_max: f64) -> Option<f64> {
+    const N: usize = 4096;
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    let u = c1.abs() / a_max;
+    if u > 1.0 {
+        return None;
+    }
+    let table = TABLE.get_or_init(|| (0..=N).map(|i| bound_unit(i as f64 / N as f64)).collect());
+    let i = ((u * N as f64).floor() as usize).min(N - 1);
+    Some(a_max * table[i].min(table[i + 1]))
+}
+
+/// `c2_bound(u, 1)` by bisection: `peak(u, c2)` grows with `|c2|` and exceeds 1 by
+/// `|c2| = 1 + u`.
+fn bound_unit(u: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, 1.0 + u);
+    for _ in 0..50 {
         let mid = 0.5 * (lo + hi);
-        if peak(c1, mid) <= a_max {
+        if peak(u, mid) <= 1.0 {
             lo = mid
         } else {
             hi = mid
         }
     }
-    Some(lo)
+    lo
 }
 
 #[cfg(test)]
@@ -128,5 +147,12 @@ mod tests {
         let h = c2_bound(0.4, 1.0).unwrap();
         assert!((peak(0.4, h) - 1.0).abs() < 1e-9 && (peak(0.4, -h) - 1.0).abs() < 1e-9);
         assert!(c2_bound(1.2, 1.0).is_none());
+        // The table never allows more than the exact bound, and little less.
+        for i in 0..=1000 {
+            let c1 = -2.0 + 4.0 * i as f64 / 1000.0;
+            let (fast, exact) = (c2_bound_fast(c1, 2.0).unwrap(), c2_bound(c1, 2.0).unwrap());
+            assert!(fast <= exact + 1e-12 && peak(c1, fast) <= 2.0 + 1e-12);
+            assert!(exact - fast < 0.02 * 2.0, "{c1}: {fast} {exact}");
+        }
     }
 }
