@@ -15,14 +15,24 @@ fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
         assert!(t3 <= 1.06, "{engine:?}: positioning time {t3} s");
         // The brake sets joint 2's error when it bites; the feedback before it sees psi only
         // through the 24 000 P/R encoder: two counts.
-        assert!(e_psi.abs() <= 2.0 * PSI_COUNT, "{engine:?}: psi error {e_psi}");
-        assert!(r.first_slip.is_none(), "{engine:?}: the brake slipped at {:?}", r.first_slip);
+        assert!(
+            e_psi.abs() <= 2.0 * PSI_COUNT,
+            "{engine:?}: psi error {e_psi}"
+        );
+        assert!(
+            r.first_slip.is_none(),
+            "{engine:?}: the brake slipped at {:?}",
+            r.first_slip
+        );
         // Joint 1 is at its target at T3 (within the stiction band of the 4.3 N m Coulomb
         // friction against the PID's proportional gain 3 p^2 M11, about 1.3e-3 rad), and
         // settles closer while the integral acts.
         let k3 = (t3 / r.scene.control_period).round() as usize;
         let at_t3 = r.trace.samples[k3].truth;
-        assert!((at_t3.phi - std::f64::consts::FRAC_PI_2).abs() < 2e-3, "{engine:?}: {at_t3:?}");
+        assert!(
+            (at_t3.phi - std::f64::consts::FRAC_PI_2).abs() < 2e-3,
+            "{engine:?}: {at_t3:?}"
+        );
         assert!(final_error(&r.report, "phi").abs() < 5e-4, "{engine:?}");
         assert!(r.peak_torque <= r.scene.torque_limit);
     }
@@ -35,10 +45,20 @@ fn plans_near_the_singular_configuration_are_refused() {
         panic!("ptp.toml is an arai_ptp scene");
     };
     spec.target.psi.0 = 2.25;
-    let why = underarm::experiment::Experiment::new(&s).err().expect("refused");
-    assert!(why.contains("M21") && why.contains("below the controllability margin"), "{why}");
+    let why = underarm::experiment::Experiment::new(&s)
+        .err()
+        .expect("refused");
+    assert!(
+        why.contains("M21") && why.contains("below the controllability margin"),
+        "{why}"
+    );
     let mut s = scene("ptp.toml");
     s.torque_limit = 15.0;
-    let why = underarm::experiment::Experiment::new(&s).err().expect("refused");
-    assert!(why.contains("over the actuator's limit of 15.000 N m by"), "{why}");
+    let why = underarm::experiment::Experiment::new(&s)
+        .err()
+        .expect("refused");
+    assert!(
+        why.contains("over the actuator's limit of 15.000 N m by"),
+        "{why}"
+    );
 }

@@ -11,12 +11,16 @@ use underarm_control::{Report, ReportValue};
 pub const PSI_COUNT: f64 = std::f64::consts::TAU / 24_000.0;
 
 pub fn scene(name: &str) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arai").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/arai")
+        .join(name);
     Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn run(scene: &Scene) -> RunResult {
-    let result = Experiment::new(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)).run();
+    let result = Experiment::new(scene)
+        .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
+        .run();
     assert!(result.divergence.is_none(), "{:?}", result.divergence);
     result
 }
@@ -38,4 +42,20 @@ pub fn final_error(r: &Report, joint: &str) -> f64 {
         Some(ReportValue::Map(m)) => number(m, joint),
         other => panic!("final_error: {other:?}"),
     }
+}
+
+pub fn scene_path(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/arai")
+        .join(name)
+}
+
+/// Runs a sweep scene on a pool of `threads` workers.
+pub fn sweep(name: &str, threads: usize) -> underarm::sweep::SweepResult {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a pool");
+    pool.install(|| underarm::sweep::run(&scene_path(name), false))
+        .unwrap_or_else(|e| panic!("{e}"))
 }

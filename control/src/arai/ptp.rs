@@ -144,8 +144,17 @@ impl Controller for PtpController {
     fn report(&self, truth: &[ArmState], _control_period: f64) -> Report {
         let p = &self.plan;
         let (phi_t1, phi_dot_t1) = p.phi_t1();
+        let [ni, nii, _] = p.steps;
+        let tracking = truth
+            .iter()
+            .enumerate()
+            .skip(ni)
+            .take(nii)
+            .map(|(k, s)| (s.psi - p.table.psi_d[k - ni]).abs())
+            .fold(0.0, f64::max);
         let mut r = Report::default();
         r.number("positioning_time", p.positioning_time());
+        r.number("max_tracking_error", tracking);
         r.push(
             "final_error",
             final_error(truth, Some(p.request.phi_end), p.request.psi_end),
