@@ -23,6 +23,7 @@ fn config(joint2: Friction, substeps: usize) -> PlantConfig {
         control_period: T,
         substeps,
         solver_iterations: 4,
+        gear: None,
     }
 }
 

@@ -15,6 +15,7 @@ fn frictionless(initial: ArmState, substeps: usize) -> PlantConfig {
         control_period: 1e-3,
         substeps,
         solver_iterations: 4,
+        gear: None,
     }
 }
 

@@ -1,9 +1,9 @@
 //! The reference plant: Arai eq. 1-2 integrated by RK4, with exact Coulomb stick/slip on both
 //! joints (stick and breakaway instants located by bisection, velocities zeroed exactly).
 
-use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
+use super::{Gear, Plant, PlantConfig, PlantInput, joint2_dry_friction};
 use nalgebra::{Matrix2, Vector2};
-use underarm_control::{ArmModel, ArmState};
+use underarm_control::{ArmModel, ArmState, Friction};
 
 /// How each joint moves during a stretch of integration.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,6 +28,66 @@ pub struct AnalyticPlant {
     cfg: PlantConfig,
     s: ArmState,
     modes: [JointMode; 2],
+    rotor: Option<Rotor>,
+}
+
+/// The motor's rotor behind a compliant gear (`PlantConfig::gear`): its own DoF, reflected to
+/// the output, carrying the motor torque and joint-1 friction; link 1 feels the gear's spring
+/// and damper. Stepped by symmetric splitting: the rotor steps half a physics step
+/// (semi-implicit Euler, Coulomb stick/slip) against the links, the links a whole step under the
+/// gear torque at the step's midpoint (link 1 extrapolated there), the rotor the other half
+/// (each half by RK4 with link 1 moving at its rate).
+/// The gear's mode is stiff: scenes with a gear want substeps.
+#[derive(Clone, Copy, Debug)]
+struct Rotor {
+    gear: Gear,
+    inertia: f64,
+    friction: Friction,
+    angle: f64,
+    rate: f64,
+}
+
+impl Rotor {
+    /// The torque the gear passes to link 1 at state `s`, with link 1 `ahead` seconds further
+    /// along its rate.
+    fn gear_torque(&self, s: &ArmState, ahead: f64) -> f64 {
+        self.gear.stiffness * (self.angle - s.phi - ahead * s.phi_dot)
+            + self.gear.damping * (self.rate - s.phi_dot)
+    }
+
+    /// Advances by `h` with link 1 at `phi + phi' (t + offset)` (`t` from the start of this
+    /// stretch): RK4 with the friction's direction held, the rate stopped where it reverses.
+    fn advance(&mut self, h: f64, motor: f64, s: &ArmState, offset: f64) {
+        let (c, v) = (self.friction.coulomb, self.rate);
+        let net0 = motor - self.gear_torque(s, offset);
+        if v == 0.0 && net0.abs() <= c {
+            return;
+        }
+        let direction = if v != 0.0 { v.signum() } else { net0.signum() };
+        let g = self.gear;
+        let acc = |t: f64, angle: f64, rate: f64| {
+            let phi = s.phi + s.phi_dot * (t + offset);
+            let spring = g.stiffness * (angle - phi) + g.damping * (rate - s.phi_dot);
+            (motor - spring - self.friction.viscous * rate - c * direction) / self.inertia
+        };
+        let (x, w) = (self.angle, v);
+        let k1 = (w, acc(0.0, x, w));
+        let k2 = (
+            w + h / 2.0 * k1.1,
+            acc(h / 2.0, x + h / 2.0 * k1.0, w + h / 2.0 * k1.1),
+        );
+        let k3 = (
+            w + h / 2.0 * k2.1,
+            acc(h / 2.0, x + h / 2.0 * k2.0, w + h / 2.0 * k2.1),
+        );
+        let k4 = (w + h * k3.1, acc(h, x + h * k3.0, w + h * k3.1));
+        let mut next = w + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        self.angle = x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        if next * direction < 0.0 {
+            next = 0.0;
+        }
+        self.rate = next;
+    }
 }
 
 /// Bisection stops when the event is bracketed to this fraction of a physics step.
@@ -37,18 +97,35 @@ const MAX_EVENTS_PER_STEP: usize = 16;
 
 impl AnalyticPlant {
     pub fn new(cfg: &PlantConfig) -> Self {
+        let mut arm = cfg.arm;
+        let rotor = cfg.gear.map(|gear| Rotor {
+            gear,
+            inertia: arm.rotor_inertia,
+            friction: arm.joint1,
+            angle: cfg.initial.phi,
+            rate: cfg.initial.phi_dot,
+        });
+        if rotor.is_some() {
+            // The rotor and joint-1 friction move to the rotor's DoF.
+            arm.rotor_inertia = 0.0;
+            arm.joint1 = Friction::default();
+        }
         AnalyticPlant {
-            model: cfg.arm.model(),
-            cfg: *cfg,
+            model: arm.model(),
+            cfg: PlantConfig { arm, ..*cfg },
             s: cfg.initial,
             modes: [JointMode::Sliding(0.0); 2],
+            rotor,
         }
     }
 
-    fn loads(&self, input: &PlantInput) -> Loads {
+    /// The loads for a physics step of length `h` (the gear's torque at its midpoint).
+    fn loads(&self, input: &PlantInput, h: f64) -> Loads {
         let arm = &self.cfg.arm;
         Loads {
-            motor: input.torque,
+            motor: self
+                .rotor
+                .map_or(input.torque, |r| r.gear_torque(&self.s, h / 2.0)),
             dry: [
                 arm.joint1.coulomb,
                 joint2_dry_friction(&self.cfg, input.brake_engaged),
@@ -100,10 +177,16 @@ impl Plant for AnalyticPlant {
     }
 
     fn step(&mut self, input: &PlantInput) {
-        let loads = self.loads(input);
         let h = self.cfg.control_period / self.cfg.substeps as f64;
         for _ in 0..self.cfg.substeps {
+            if let Some(r) = self.rotor.as_mut() {
+                r.advance(h / 2.0, input.torque, &self.s, 0.0);
+            }
+            let loads = self.loads(input, h);
             self.advance(h, &loads);
+            if let Some(r) = self.rotor.as_mut() {
+                r.advance(h / 2.0, input.torque, &self.s, -h / 2.0);
+            }
         }
     }
 

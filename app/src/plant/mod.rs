@@ -20,6 +20,19 @@ pub struct PlantConfig {
     pub substeps: usize,
     /// Rapier's solver iterations per physics step (the analytic plant ignores it).
     pub solver_iterations: usize,
+    /// A compliant gear between the motor and link 1, if modelled.
+    pub gear: Option<Gear>,
+}
+
+/// The harmonic drive as a torsional spring and damper between the motor's rotor (where the
+/// torque acts and joint-1 friction sits, reflected to the output) and link 1 (where the
+/// encoder sits). The rotor's inertia is `arm.rotor_inertia`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gear {
+    /// N m/rad.
+    pub stiffness: f64,
+    /// N m s/rad.
+    pub damping: f64,
 }
 
 /// What acts on the arm during one control period (held constant over it).

@@ -1,7 +1,9 @@
 //! The arm as a Rapier 2D multibody: fixed base, link 1 on joint 1, link 2 on joint 2, no
 //! colliders, no gravity in the plane. Friction is Rapier's per-DoF implicit damping (viscous)
 //! and dry friction (Coulomb, the brake's holding torque); reflected motor inertia is the DoF's
-//! armature.
+//! armature. With a compliant gear a rotor link sits between the base and link 1: the motor
+//! torque, joint-1 friction and the rotor inertia act on its DoF, and link 1 turns relative to
+//! it on a joint spring and damper.
 
 use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
 use rapier2d_f64::prelude::*;
@@ -10,7 +12,10 @@ use underarm_control::ArmState;
 pub struct RapierPlant {
     world: PhysicsWorld,
     joint: MultibodyJointHandle,
-    link1: RigidBodyHandle,
+    /// The body the motor torque acts on: link 1, or the rotor behind a compliant gear.
+    driven: RigidBodyHandle,
+    /// The rotor's multibody link id and DoF, with a compliant gear.
+    rotor: Option<(usize, usize)>,
     /// Generalized-coordinate indices of joints 1 and 2 in the multibody.
     dof: [usize; 2],
     /// Multibody link ids of links 1 and 2.
@@ -38,16 +43,35 @@ impl RapierPlant {
                 .build()
         };
         let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
+        // The rotor: its inertia is the DoF's armature; a token mass on the axis.
+        let rotor = cfg.gear.map(|_| {
+            world.bodies.insert(link_body(&underarm_control::Link {
+                length: 0.0,
+                mass: 1e-3,
+                com: 0.0,
+                inertia: 0.0,
+            }))
+        });
         let link1 = world.bodies.insert(link_body(&arm.link1));
         let link2 = world.bodies.insert(link_body(&arm.link2));
         let mbj = &mut world.multibody_joints;
-        let joint1 = RevoluteJointBuilder::new()
-            .local_anchor1(Vector::ZERO)
-            .local_anchor2(Vector::ZERO);
+        let at_axis = || {
+            RevoluteJointBuilder::new()
+                .local_anchor1(Vector::ZERO)
+                .local_anchor2(Vector::ZERO)
+        };
         let joint2 = RevoluteJointBuilder::new()
             .local_anchor1(Vector::new(arm.link1.length, 0.0))
             .local_anchor2(Vector::ZERO);
-        mbj.insert(base, link1, joint1, true)
+        let parent1 = match rotor {
+            Some(r) => {
+                mbj.insert(base, r, at_axis(), true)
+                    .expect("the rotor joint closes no loop");
+                r
+            }
+            None => base,
+        };
+        mbj.insert(parent1, link1, at_axis(), true)
             .expect("joint 1 closes no loop");
         let h2 = mbj
             .insert(link1, link2, joint2, true)
@@ -67,31 +91,44 @@ impl RapierPlant {
         };
         let links = [link_of(link1).link_id(), link_of(link2).link_id()];
         let dof = [link_of(link1).assembly_id(), link_of(link2).assembly_id()];
+        let rotor_dof = rotor.map(|r| (link_of(r).link_id(), link_of(r).assembly_id()));
+        // The DoF that turns with the motor: the rotor's (absolute), or joint 1's.
+        let motor_dof = rotor_dof.map_or(dof[0], |(_, d)| d);
         let n = mb.ndofs();
         let mut disp = vec![0.0; n];
-        disp[dof[0]] = cfg.initial.phi;
+        // With a gear, link 1 starts at rest relative to the rotor (spring relaxed).
+        disp[motor_dof] = cfg.initial.phi;
         disp[dof[1]] = cfg.initial.psi;
         mb.apply_displacements(&disp);
         {
             let mut v = mb.generalized_velocity_mut();
-            v[dof[0]] = cfg.initial.phi_dot;
+            v[motor_dof] = cfg.initial.phi_dot;
             v[dof[1]] = cfg.initial.psi_dot;
         }
         // Rapier gives every DoF a default damping of 0.1: replace it with the arm's own.
         mb.damping_mut().fill(0.0);
-        mb.damping_mut()[dof[0]] = arm.joint1.viscous;
+        mb.damping_mut()[motor_dof] = arm.joint1.viscous;
         mb.damping_mut()[dof[1]] = arm.joint2.viscous;
         mb.armature_mut().fill(0.0);
-        mb.armature_mut()[dof[0]] = arm.rotor_inertia;
+        mb.armature_mut()[motor_dof] = arm.rotor_inertia;
         mb.frictions_mut().fill(0.0);
-        mb.frictions_mut()[dof[0]] = arm.joint1.coulomb;
+        mb.frictions_mut()[motor_dof] = arm.joint1.coulomb;
+        if let Some(gear) = cfg.gear {
+            mb.damping_mut()[dof[0]] = gear.damping;
+            // Axis 2 of the 2D spatial layout is the rotation.
+            mb.link_mut(links[0])
+                .expect("link 1 is in the multibody")
+                .joint
+                .set_spring(2, gear.stiffness, 0.0);
+        }
         mb.forward_kinematics(bodies, false);
         mb.update_rigid_bodies(&mut world.bodies, false);
 
         let mut plant = RapierPlant {
             world,
             joint: h2,
-            link1,
+            driven: rotor.unwrap_or(link1),
+            rotor: rotor_dof,
             dof,
             links,
             cfg: *cfg,
@@ -129,10 +166,17 @@ impl Plant for RapierPlant {
                 .map_or(f64::NAN, |l| l.joint().coords()[2])
         };
         let v = mb.generalized_velocity();
+        // Behind a gear, link 1's angle is the rotor's plus the gear's twist.
+        let (rotor_angle, rotor_rate) = self.rotor.map_or((0.0, 0.0), |(link, dof)| {
+            (
+                mb.link(link).map_or(f64::NAN, |l| l.joint().coords()[2]),
+                v[dof],
+            )
+        });
         ArmState {
-            phi: angle(0),
+            phi: rotor_angle + angle(0),
             psi: angle(1),
-            phi_dot: v[self.dof[0]],
+            phi_dot: rotor_rate + v[self.dof[0]],
             psi_dot: v[self.dof[1]],
         }
     }
@@ -144,8 +188,8 @@ impl Plant for RapierPlant {
         let body = self
             .world
             .bodies
-            .get_mut(self.link1)
-            .expect("link 1 exists");
+            .get_mut(self.driven)
+            .expect("the driven body exists");
         body.reset_torques(true);
         body.add_torque(input.torque, true);
         for _ in 0..self.cfg.substeps {

@@ -37,6 +37,16 @@ pub struct ArmFile {
     pub joint1: Joint1File,
     #[serde(default)]
     pub joint2: Joint2File,
+    pub gear: Option<GearFile>,
+}
+
+/// `[arm.gear]`: a compliant gear between the motor and link 1.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct GearFile {
+    pub stiffness: f64,
+    pub damping: f64,
+    pub rotor_inertia: f64,
 }
 
 #[derive(Deserialize, Debug, Default)]

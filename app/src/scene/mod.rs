@@ -31,6 +31,8 @@ pub struct Scene {
     pub control_period: f64,
     pub seed: u64,
     pub arm: ArmParams,
+    /// `[arm.gear]`: the rotor (inertia `arm.rotor_inertia`) joined to link 1 by a spring.
+    pub gear: Option<crate::plant::Gear>,
     pub joint2_mode: Joint2Mode,
     pub brake: Option<BrakeSpec>,
     pub torque_limit: f64,
@@ -126,6 +128,7 @@ impl Scene {
             control_period: self.control_period,
             substeps: self.substeps,
             solver_iterations: self.solver_iterations,
+            gear: self.gear,
         }
     }
 
@@ -237,7 +240,16 @@ fn resolve(
     let arm = ArmParams {
         link1: link("link1", &raw.arm.link1, &defaults.link1)?,
         link2: link("link2", &raw.arm.link2, &defaults.link2)?,
-        rotor_inertia: non_negative("arm.joint1.rotor_inertia", j1.rotor_inertia.unwrap_or(0.0))?,
+        rotor_inertia: match (&raw.arm.gear, j1.rotor_inertia) {
+            (Some(_), Some(_)) => {
+                return Err(FieldError::new(
+                    "arm.joint1.rotor_inertia",
+                    "with [arm.gear] the rotor inertia is `arm.gear.rotor_inertia`: give it once",
+                ));
+            }
+            (Some(g), None) => positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
+            (None, r) => non_negative("arm.joint1.rotor_inertia", r.unwrap_or(0.0))?,
+        },
         joint1: Friction {
             viscous: non_negative(
                 "arm.joint1.viscous",
@@ -250,6 +262,17 @@ fn resolve(
         },
         joint2,
     };
+    let gear = raw
+        .arm
+        .gear
+        .as_ref()
+        .map(|g| -> Result<crate::plant::Gear, FieldError> {
+            Ok(crate::plant::Gear {
+                stiffness: positive("arm.gear.stiffness", g.stiffness)?,
+                damping: non_negative("arm.gear.damping", g.damping)?,
+            })
+        })
+        .transpose()?;
     let brake = raw
         .brake
         .map(|b| -> Result<BrakeSpec, FieldError> {
@@ -326,6 +349,7 @@ fn resolve(
         control_period,
         seed: raw.seed,
         arm,
+        gear,
         joint2_mode: j2.mode,
         brake,
         torque_limit: positive(

@@ -98,7 +98,7 @@ fn with_a_compliant_gear_a5_oscillates_and_a8_settles() {
             t_step: 0.0,
         };
         let mut c = StepController::new(m, cfg, sim.dt, &ArmState::default());
-        let run = sim.run(&mut c, ArmState::default(), false, 2000);
+        let run = sim.run(&mut c, ArmState::default(), false, 3000);
         number(&c.report(&run.truth, sim.dt), "psi_peak_to_peak_tail") / PSI_COUNT
     };
     let (a5, a8) = (tail(Law::A5), tail(Law::A8));
@@ -118,7 +118,7 @@ fn without_the_gear_a5_does_not_oscillate() {
         t_step: 0.0,
     };
     let mut c = StepController::new(m, cfg, sim.dt, &ArmState::default());
-    let run = sim.run(&mut c, ArmState::default(), false, 2000);
+    let run = sim.run(&mut c, ArmState::default(), false, 3000);
     let pp = number(&c.report(&run.truth, sim.dt), "psi_peak_to_peak_tail") / PSI_COUNT;
     assert!(pp <= 0.5, "{pp} counts");
 }

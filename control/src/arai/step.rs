@@ -76,7 +76,11 @@ impl Controller for StepController {
         );
         r.number(
             "psi_peak_to_peak_tail",
-            tail_peak_to_peak(truth, control_period),
+            tail_peak_to_peak(truth, control_period, 0),
+        );
+        r.number(
+            "psi_peak_to_peak_prior",
+            tail_peak_to_peak(truth, control_period, 1),
         );
         r.number("tail_window", TAIL);
         r
