@@ -65,3 +65,22 @@ fn law_8_stays_bounded_at_ten_times_the_position_gain() {
         "{prior} then {tail} counts"
     );
 }
+
+#[test]
+fn the_observer_settles_too() {
+    // Arai eq. 13: psi' from the coarse encoder through a low-pass at h2 = 100 rad/s, the rest
+    // from phi': the quantization that drives A(5)'s ringing is filtered out.
+    for engine in [Engine::Rapier, Engine::Analytic] {
+        let mut s = on(scene("step_law5.toml"), engine);
+        let ControllerSpec::AraiStep(spec) = &mut s.controller else {
+            panic!("step_law5.toml is an arai_step scene");
+        };
+        spec.law = underarm::scene::controller::LawSpec::Observer;
+        spec.h2 = 100.0;
+        let (prior, tail) = counts(&s);
+        assert!(
+            prior <= 1.0 && tail <= 1.0,
+            "{engine:?}: observer {prior} then {tail} counts"
+        );
+    }
+}

@@ -22,12 +22,10 @@ pub struct Sim {
     pub engage_lag: f64,
     pub holding: f64,
     pub gear: Option<Gear>,
-    pub torque_limit: f64,
 }
 
 pub struct Run {
     pub truth: Vec<ArmState>,
-    pub torque: Vec<f64>,
     pub slipped: bool,
 }
 
@@ -45,7 +43,6 @@ impl Sim {
             engage_lag: 0.035,
             holding: 12.0,
             gear: None,
-            torque_limit: f64::INFINITY,
         }
     }
 
@@ -70,7 +67,6 @@ impl Sim {
         let mut prev = (q(s.phi, self.counts.0), q(s.psi, self.counts.1));
         let mut run = Run {
             truth: Vec::new(),
-            torque: Vec::new(),
             slipped: false,
         };
         let h = self.dt / self.substeps as f64;
@@ -88,8 +84,7 @@ impl Sim {
             prev = (phi_m, psi_m);
             run.truth.push(s);
             let command = c.step(&meas);
-            let tau = command.torque.clamp(-self.torque_limit, self.torque_limit);
-            run.torque.push(tau);
+            let tau = command.torque;
             if command.brake != cmd {
                 cmd = command.brake;
                 since = 0.0;

@@ -16,6 +16,7 @@ use toml::Spanned;
 use toml::de::DeTable;
 use underarm_control::Controller;
 
+pub use arai_common::{GainsSpec, LawSpec, ModelSpec};
 pub use arai_ptp::AraiPtpSpec;
 pub use arai_step::AraiStepSpec;
 pub use arai_track::AraiTrackSpec;
