@@ -1,6 +1,7 @@
 //! underarm's control crate: the arm model and the controllers. It knows nothing of the physics
 //! engine, of files or of the time of day.
 
+pub mod hong;
 pub mod interface;
 pub mod model;
 pub mod open_loop;

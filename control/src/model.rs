@@ -57,10 +57,23 @@ impl ArmParams {
     /// `M22 = 0.030`, `c_phi = 2.2`, `C_phis = 4.3`, free joint 2.
     pub fn arai_table1() -> Self {
         ArmParams {
-            link1: Link { length: 0.3, mass: 1.0, com: 0.15, inertia: 0.4675 },
-            link2: Link { length: 0.3, mass: 1.0, com: 0.15, inertia: 0.0075 },
+            link1: Link {
+                length: 0.3,
+                mass: 1.0,
+                com: 0.15,
+                inertia: 0.4675,
+            },
+            link2: Link {
+                length: 0.3,
+                mass: 1.0,
+                com: 0.15,
+                inertia: 0.0075,
+            },
             rotor_inertia: 0.0,
-            joint1: Friction { viscous: 2.2, coulomb: 4.3 },
+            joint1: Friction {
+                viscous: 2.2,
+                coulomb: 4.3,
+            },
             joint2: Friction::default(),
         }
     }
@@ -209,7 +222,12 @@ mod tests {
     #[test]
     fn accelerations_invert_the_mass_matrix() {
         let m = ArmParams::arai_table1().model();
-        let s = ArmState { phi: 0.1, psi: 0.7, phi_dot: 1.3, psi_dot: -2.0 };
+        let s = ArmState {
+            phi: 0.1,
+            psi: 0.7,
+            phi_dot: 1.3,
+            psi_dot: -2.0,
+        };
         let tau = Vector2::new(0.8, -0.1);
         let acc = m.accelerations(&s, tau);
         let back = m.mass_matrix(s.psi) * acc + m.bias(&s);

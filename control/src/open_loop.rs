@@ -7,13 +7,26 @@ use std::f64::consts::TAU;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Signal {
     /// `amplitude sin(2 pi f t + phase)`.
-    Sine { amplitude: f64, frequency_hz: f64, phase: f64 },
+    Sine {
+        amplitude: f64,
+        frequency_hz: f64,
+        phase: f64,
+    },
     /// `amplitude` from `start` on (until `end`, if given), zero otherwise.
-    Step { amplitude: f64, start: f64, end: Option<f64> },
+    Step {
+        amplitude: f64,
+        start: f64,
+        end: Option<f64>,
+    },
     /// `amplitude sgn(sin(2 pi f t))`: a bang-bang drive.
     Square { amplitude: f64, frequency_hz: f64 },
     /// A linear chirp from `f0` to `f1` over `duration`: `amplitude sin(2 pi (f0 t + k t^2 / 2))`.
-    Chirp { amplitude: f64, f0: f64, f1: f64, duration: f64 },
+    Chirp {
+        amplitude: f64,
+        f0: f64,
+        f1: f64,
+        duration: f64,
+    },
     /// Piecewise linear through `(t, tau)` points (times increasing); held outside them.
     Table { t: Vec<f64>, tau: Vec<f64> },
 }
@@ -21,18 +34,32 @@ pub enum Signal {
 impl Signal {
     pub fn at(&self, t: f64) -> f64 {
         match self {
-            Signal::Sine { amplitude, frequency_hz, phase } => {
-                amplitude * (TAU * frequency_hz * t + phase).sin()
-            }
-            Signal::Step { amplitude, start, end } => {
+            Signal::Sine {
+                amplitude,
+                frequency_hz,
+                phase,
+            } => amplitude * (TAU * frequency_hz * t + phase).sin(),
+            Signal::Step {
+                amplitude,
+                start,
+                end,
+            } => {
                 let on = t >= *start && end.is_none_or(|e| t < e);
                 if on { *amplitude } else { 0.0 }
             }
-            Signal::Square { amplitude, frequency_hz } => {
+            Signal::Square {
+                amplitude,
+                frequency_hz,
+            } => {
                 let s = (TAU * frequency_hz * t).sin();
                 if s >= 0.0 { *amplitude } else { -amplitude }
             }
-            Signal::Chirp { amplitude, f0, f1, duration } => {
+            Signal::Chirp {
+                amplitude,
+                f0,
+                f1,
+                duration,
+            } => {
                 let k = (f1 - f0) / duration;
                 let tc = t.min(*duration);
                 let phase = TAU * (f0 * tc + 0.5 * k * tc * tc) + TAU * f1 * (t - tc);
@@ -73,7 +100,12 @@ pub struct OpenLoop {
 impl OpenLoop {
     pub fn new(signal: Signal, mut schedule: Vec<BrakeEvent>, initial: BrakeCommand) -> Self {
         schedule.sort_by(|a, b| a.t.total_cmp(&b.t));
-        OpenLoop { signal, schedule, brake: initial, next_event: 0 }
+        OpenLoop {
+            signal,
+            schedule,
+            brake: initial,
+            next_event: 0,
+        }
     }
 }
 
@@ -88,7 +120,10 @@ impl Controller for OpenLoop {
             self.brake = e.command;
             self.next_event += 1;
         }
-        Command { torque: self.signal.at(m.t), brake: self.brake }
+        Command {
+            torque: self.signal.at(m.t),
+            brake: self.brake,
+        }
     }
 }
 
@@ -98,7 +133,10 @@ mod tests {
 
     #[test]
     fn table_interpolates_and_holds() {
-        let s = Signal::Table { t: vec![0.0, 1.0, 2.0], tau: vec![0.0, 2.0, -2.0] };
+        let s = Signal::Table {
+            t: vec![0.0, 1.0, 2.0],
+            tau: vec![0.0, 2.0, -2.0],
+        };
         assert_eq!(s.at(-1.0), 0.0);
         assert_eq!(s.at(0.5), 1.0);
         assert_eq!(s.at(1.5), 0.0);
@@ -108,11 +146,31 @@ mod tests {
     #[test]
     fn schedule_switches_the_brake_at_its_times() {
         let events = vec![
-            BrakeEvent { t: 1.0, command: BrakeCommand::Engage },
-            BrakeEvent { t: 0.5, command: BrakeCommand::Release },
+            BrakeEvent {
+                t: 1.0,
+                command: BrakeCommand::Engage,
+            },
+            BrakeEvent {
+                t: 0.5,
+                command: BrakeCommand::Release,
+            },
         ];
-        let mut c = OpenLoop::new(Signal::Step { amplitude: 1.0, start: 0.0, end: None }, events, BrakeCommand::Engage);
-        let at = |c: &mut OpenLoop, t| c.step(&Measurement { t, ..Default::default() }).brake;
+        let mut c = OpenLoop::new(
+            Signal::Step {
+                amplitude: 1.0,
+                start: 0.0,
+                end: None,
+            },
+            events,
+            BrakeCommand::Engage,
+        );
+        let at = |c: &mut OpenLoop, t| {
+            c.step(&Measurement {
+                t,
+                ..Default::default()
+            })
+            .brake
+        };
         assert_eq!(at(&mut c, 0.0), BrakeCommand::Engage);
         assert_eq!(at(&mut c, 0.5), BrakeCommand::Release);
         assert_eq!(at(&mut c, 0.999), BrakeCommand::Release);

@@ -15,7 +15,10 @@ impl Controller for Pd {
     }
 
     fn step(&mut self, m: &Measurement) -> Command {
-        Command { torque: self.kp * (self.phi_d - m.phi) - self.kd * m.phi_dot, brake: self.brake }
+        Command {
+            torque: self.kp * (self.phi_d - m.phi) - self.kd * m.phi_dot,
+            brake: self.brake,
+        }
     }
 
     fn record(&self, values: &mut Vec<f64>) {

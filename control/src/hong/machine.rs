@@ -1,0 +1,356 @@
+//! The pattern state machine: what amplitude and frequency the next vibration period gets,
+//! decided once per period from the joint's state at the period boundary (Hong's conditions
+//! on `theta2` must be read there: within a period it carries a ripple at `omega`).
+
+use super::averaging::{Averaged, Phase, amplitude};
+use super::compensation::TargetOrbit;
+use super::patterns::{Base, Pattern, approach_direction};
+use super::vibration::whole_period;
+use crate::model::sign;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A step of a pattern; each sets the amplitude of the periods it lasts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Step {
+    /// `alpha1` at `omega1`, until the first centre crossing.
+    Alpha1,
+    /// `alpha2` under `alpha(pi, 0)`, to carry the joint over the saddle (#3, #4).
+    Escape,
+    /// `alpha_max` after a centre crossing, until the joint turns.
+    AlphaMax,
+    /// `alpha3` (#1) or `alpha4` (#3) after the turn, until the centre is crossed again.
+    TurnBack,
+    /// The cruising quarter: the amplitude law every period.
+    Cruise,
+    /// Within `delta` of the target: `omega2`, the amplitude law every period.
+    Fine,
+    Done,
+}
+
+impl Step {
+    pub fn name(self) -> &'static str {
+        match self {
+            Step::Alpha1 => "alpha1",
+            Step::Escape => "escape",
+            Step::AlphaMax => "alpha_max",
+            Step::TurnBack => "turn_back",
+            Step::Cruise => "cruise",
+            Step::Fine => "fine",
+            Step::Done => "done",
+        }
+    }
+}
+
+/// The amplitude law of the cruising quarter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compensation {
+    /// The amplitude of Hong eq. 34 at the start of the cruise, held.
+    None,
+    /// Hong eq. 34 every period.
+    Eq34,
+    /// Hong eq. 40 every period (aim above the target by the shortfall, eq. 39).
+    Eq40,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    pub alpha1: f64,
+    pub alpha_max: f64,
+    /// `alpha2 / alpha(pi, 0)` for the escape over a saddle (under 1).
+    pub alpha2_ratio: f64,
+    pub alpha3: f64,
+    pub alpha4: f64,
+    pub omega1: f64,
+    pub omega2: f64,
+    pub delta: f64,
+    /// The largest miss a landing accepts (measured, at the stopping boundary), rad.
+    pub tolerance: f64,
+    pub compensation: Compensation,
+    /// The controller's model: `d`, `f_v`, `f_c`.
+    pub d: f64,
+    pub f_v: f64,
+    pub f_c: f64,
+    pub control_period: f64,
+    /// Attempts after an overshoot or a short turn before giving up.
+    pub max_rounds: usize,
+}
+
+/// What the next period does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    Vibrate { alpha: f64, omega: f64 },
+    Stop,
+}
+
+/// Why the machine started over or gave up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    Overshoot,
+    ShortTurn,
+}
+
+pub struct Machine {
+    s: Settings,
+    /// The angle to land on (unwrapped) and the rate to arrive with (0: at rest).
+    target: [f64; 2],
+    pattern: Option<Pattern>,
+    sequence: &'static [Step],
+    index: usize,
+    /// Which way the target is approached.
+    approach: f64,
+    alpha: f64,
+    omega: f64,
+    last: f64,
+    crossing_direction: f64,
+    orbit: Option<TargetOrbit>,
+    /// The patterns followed, the Table I one first and one more for each start-over.
+    pub history: Vec<Pattern>,
+    pub rounds: usize,
+    pub events: Vec<(Event, f64)>,
+}
+
+impl Machine {
+    /// The plan from the state `x0 = (theta2, theta2')` where the vibration starts. A rest
+    /// target (`target_rate = 0`) follows Hong's Table I; a moving one (Hong Fig. 10) is cruised
+    /// to directly.
+    pub fn new(
+        s: Settings,
+        x0: [f64; 2],
+        target_psi: f64,
+        target_rate: f64,
+    ) -> Result<Self, String> {
+        let mut m = Machine {
+            s,
+            target: [target_psi, target_rate],
+            pattern: None,
+            sequence: &[Step::Cruise, Step::Fine, Step::Done],
+            index: 0,
+            approach: sign(target_rate),
+            alpha: s.alpha1,
+            omega: s.omega1,
+            last: x0[0],
+            crossing_direction: 0.0,
+            orbit: None,
+            history: Vec::new(),
+            rounds: 0,
+            events: Vec::new(),
+        };
+        if target_rate == 0.0 {
+            m.plan(x0[0]);
+        } else {
+            m.start_cruise(x0)?;
+        }
+        Ok(m)
+    }
+
+    fn plan(&mut self, psi: f64) {
+        let p = Pattern::table1(psi, self.target[0]);
+        self.target[0] = p.landing_angle(psi, self.target[0]);
+        self.approach = approach_direction(self.target[0]);
+        self.sequence = match p.base {
+            Base::One => &[
+                Step::Alpha1,
+                Step::AlphaMax,
+                Step::TurnBack,
+                Step::Cruise,
+                Step::Fine,
+                Step::Done,
+            ],
+            Base::Two => &[Step::Alpha1, Step::Cruise, Step::Fine, Step::Done],
+            Base::Three => &[
+                Step::Alpha1,
+                Step::Escape,
+                Step::AlphaMax,
+                Step::TurnBack,
+                Step::Cruise,
+                Step::Fine,
+                Step::Done,
+            ],
+            Base::Four => &[
+                Step::Alpha1,
+                Step::Escape,
+                Step::Cruise,
+                Step::Fine,
+                Step::Done,
+            ],
+        };
+        self.pattern = Some(p);
+        self.history.push(p);
+        self.index = 0;
+        self.alpha = self.s.alpha1;
+        self.omega = self.s.omega1;
+    }
+
+    pub fn step(&self) -> Step {
+        self.sequence[self.index]
+    }
+
+    /// The angle the plan lands on (the target, unwrapped into the well it is reached in).
+    pub fn landing_angle(&self) -> f64 {
+        self.target[0]
+    }
+
+    pub fn decision(&self) -> Decision {
+        match self.step() {
+            Step::Done => Decision::Stop,
+            _ => Decision::Vibrate {
+                alpha: self.alpha,
+                omega: self.omega,
+            },
+        }
+    }
+
+    fn phase(&self, alpha: f64, omega: f64) -> Phase {
+        Phase {
+            d: self.s.d,
+            alpha,
+            omega: whole_period(omega, self.s.control_period).1,
+            tau: 0.0,
+        }
+    }
+
+    /// The amplitude that puts the averaged orbit through the target, with the change of
+    /// variables at a period boundary taken for that amplitude (a few fixed-point passes).
+    /// The amplitude is limited to `alpha_max` (the orbit then runs past the target).
+    fn aim(&self, x: [f64; 2], omega: f64, compensation: Compensation) -> Option<f64> {
+        let mut alpha = self.alpha;
+        for _ in 0..4 {
+            let ph = self.phase(alpha, omega);
+            let (y, yd) = (ph.to_averaged(x), ph.to_averaged(self.target));
+            let next = match (compensation, self.orbit) {
+                (Compensation::Eq40, Some(orbit)) => orbit.amplitude(y, yd),
+                _ => amplitude(self.s.d, y, yd),
+            }?;
+            alpha = next.min(self.s.alpha_max);
+        }
+        Some(alpha)
+    }
+
+    fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), String> {
+        let alpha0 = self.aim(x, self.omega, Compensation::Eq34).ok_or_else(|| {
+            format!(
+                "no averaged orbit joins (theta2, theta2') = ({:.4}, {:.4}) to the target ({:.4}, {:.4})",
+                x[0], x[1], self.target[0], self.target[1]
+            )
+        })?;
+        self.alpha = alpha0;
+        let origin = self.phase(alpha0, self.omega).to_averaged(x);
+        self.orbit = Some(TargetOrbit {
+            d: self.s.d,
+            alpha0,
+            origin,
+        });
+        Ok(())
+    }
+
+    /// The sample one period ahead, by the averaged system (with the model's friction).
+    fn predict(&self, x: [f64; 2]) -> f64 {
+        let ph = self.phase(self.alpha, self.omega);
+        let sys = Averaged {
+            d: self.s.d,
+            alpha: self.alpha,
+            f_v: self.s.f_v,
+            f_c: self.s.f_c,
+        };
+        let period = 2.0 * PI / ph.omega;
+        let mut y = ph.to_averaged(x);
+        for _ in 0..20 {
+            y = sys.step(y, period / 20.0);
+        }
+        ph.to_full(y)[0]
+    }
+
+    fn next_step(&mut self, x: [f64; 2]) {
+        self.index += 1;
+        self.alpha = match self.step() {
+            Step::Escape => {
+                let saddle = if self.crossing_direction > 0.0 {
+                    (x[0] / PI).ceil()
+                } else {
+                    (x[0] / PI).floor()
+                } * PI;
+                let y = self.phase(self.alpha, self.omega).to_averaged(x);
+                amplitude(self.s.d, y, [saddle, 0.0])
+                    .map_or(self.s.alpha1, |a| self.s.alpha2_ratio * a)
+            }
+            Step::AlphaMax => self.s.alpha_max,
+            Step::TurnBack if self.pattern.is_some_and(|p| p.base == Base::Three) => self.s.alpha4,
+            Step::TurnBack => self.s.alpha3,
+            _ => self.alpha,
+        };
+        if self.step() == Step::Cruise && self.start_cruise(x).is_err() {
+            // no orbit from here: keep the amplitude; the cruise's checks will start over
+            self.orbit = None;
+        }
+    }
+
+    fn start_over(&mut self, x: [f64; 2], t: f64, why: Event) {
+        self.events.push((why, t));
+        self.rounds += 1;
+        if self.rounds > self.s.max_rounds {
+            self.index = self.sequence.len() - 1;
+        } else {
+            self.plan(x[0]);
+        }
+    }
+
+    /// The decision at a period boundary at time `t`, given the joint's state `x` there.
+    pub fn on_boundary(&mut self, t: f64, x: [f64; 2]) -> Decision {
+        let moved = x[0] - self.last;
+        let crossed = ((self.last - FRAC_PI_2) / PI).floor() != ((x[0] - FRAC_PI_2) / PI).floor();
+        self.last = x[0];
+        let rest_target = self.target[1] == 0.0;
+        match self.step() {
+            Step::Alpha1 | Step::Escape | Step::TurnBack if crossed => {
+                self.crossing_direction = sign(moved);
+                self.next_step(x);
+            }
+            Step::AlphaMax if moved * self.crossing_direction < 0.0 => self.next_step(x),
+            Step::Cruise => {
+                let remaining = self.approach * (self.target[0] - x[0]);
+                if rest_target && remaining < 0.0 {
+                    self.start_over(x, t, Event::Overshoot);
+                } else if rest_target && moved * self.approach < 0.0 && remaining > self.s.delta {
+                    self.start_over(x, t, Event::ShortTurn);
+                } else if remaining.abs() < self.s.delta {
+                    self.index += 1;
+                    self.omega = self.s.omega2;
+                    self.fine(t, x);
+                } else {
+                    self.reaim(x);
+                }
+            }
+            Step::Fine => self.fine(t, x),
+            _ => {}
+        }
+        self.decision()
+    }
+
+    /// Re-computes the amplitude, unless it is held.
+    fn reaim(&mut self, x: [f64; 2]) {
+        if self.s.compensation != Compensation::None
+            && let Some(alpha) = self.aim(x, self.omega, self.s.compensation)
+        {
+            self.alpha = alpha;
+        }
+    }
+
+    /// Within `delta`: re-aim every period, and at the boundary nearest the target (the next
+    /// one, predicted by the averaged system, would be no nearer) stop if it is within
+    /// `tolerance`; otherwise the joint runs past or turns short, and the pattern starts over.
+    fn fine(&mut self, t: f64, x: [f64; 2]) {
+        self.reaim(x);
+        let remaining = self.approach * (self.target[0] - x[0]);
+        let next = self.approach * (self.target[0] - self.predict(x));
+        if next.abs() < remaining.abs() {
+            return;
+        }
+        if remaining.abs() <= self.s.tolerance || self.target[1] != 0.0 {
+            self.index += 1;
+        } else if remaining < 0.0 {
+            self.start_over(x, t, Event::Overshoot);
+        } else if next > remaining {
+            self.start_over(x, t, Event::ShortTurn);
+        }
+    }
+}

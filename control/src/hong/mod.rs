@@ -1,0 +1,15 @@
+//! Hong 2002: open-loop vibrational control of a free or passive joint.
+
+pub mod averaging;
+pub mod compensation;
+pub mod controller;
+pub mod linearization;
+pub mod machine;
+pub mod patterns;
+pub mod vibration;
+
+pub use controller::{Gains, HongVibration, Plan};
+pub use machine::{Compensation, Settings};
+
+#[cfg(test)]
+mod sim;
