@@ -6,10 +6,12 @@ pub mod controller;
 pub mod linearization;
 pub mod machine;
 pub mod patterns;
+pub mod side_by_side;
 pub mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};
 pub use machine::{Compensation, Settings};
+pub use side_by_side::HongAveraging;
 
 #[cfg(test)]
 mod sim;

@@ -1,6 +1,9 @@
 //! The `[controller]` table: one variant per `kind`, each in its own file, each turning its
 //! settings into a [`Controller`] for a scene.
 
+mod hong_averaging;
+mod hong_model;
+mod hong_vibration;
 mod open_loop;
 mod pd;
 
@@ -12,6 +15,8 @@ use toml::Spanned;
 use toml::de::DeTable;
 use underarm_control::Controller;
 
+pub use hong_averaging::HongAveragingSpec;
+pub use hong_vibration::HongVibrationSpec;
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 
@@ -34,15 +39,19 @@ pub trait ControllerSettings: DeserializeOwned {
 pub enum ControllerSpec {
     OpenLoop(OpenLoopSpec),
     Pd(PdSpec),
+    HongVibration(HongVibrationSpec),
+    HongAveraging(HongAveragingSpec),
 }
 
 impl ControllerSpec {
-    pub const KINDS: &[&str] = &["open_loop", "pd"];
+    pub const KINDS: &[&str] = &["open_loop", "pd", "hong_vibration", "hong_averaging"];
 
     pub fn kind(&self) -> &'static str {
         match self {
             ControllerSpec::OpenLoop(_) => "open_loop",
             ControllerSpec::Pd(_) => "pd",
+            ControllerSpec::HongVibration(_) => "hong_vibration",
+            ControllerSpec::HongAveraging(_) => "hong_averaging",
         }
     }
 
@@ -55,6 +64,8 @@ impl ControllerSpec {
         match kind {
             "open_loop" => settings(table, ctx, src).map(ControllerSpec::OpenLoop),
             "pd" => settings(table, ctx, src).map(ControllerSpec::Pd),
+            "hong_vibration" => settings(table, ctx, src).map(ControllerSpec::HongVibration),
+            "hong_averaging" => settings(table, ctx, src).map(ControllerSpec::HongAveraging),
             other => Err(src.error(FieldError::new(
                 "controller.kind",
                 format!(
@@ -69,6 +80,8 @@ impl ControllerSpec {
         match self {
             ControllerSpec::OpenLoop(s) => s.build(scene),
             ControllerSpec::Pd(s) => s.build(scene),
+            ControllerSpec::HongVibration(s) => s.build(scene),
+            ControllerSpec::HongAveraging(s) => s.build(scene),
         }
     }
 }

@@ -1,0 +1,79 @@
+//! `[controller.model]`: the arm the Hong controllers' model is built from, where it differs
+//! from the plant's (an open-loop method meets model error).
+
+use crate::scene::{FieldError, Scene, non_negative, positive};
+use serde::Deserialize;
+use underarm_control::{ArmModel, Friction, Link};
+
+#[derive(Deserialize, Clone, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    #[serde(default)]
+    pub link1: LinkOverride,
+    #[serde(default)]
+    pub link2: LinkOverride,
+    #[serde(default)]
+    pub joint1: FrictionOverride,
+    #[serde(default)]
+    pub joint2: FrictionOverride,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct LinkOverride {
+    pub length: Option<f64>,
+    pub mass: Option<f64>,
+    pub com: Option<f64>,
+    pub inertia: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionOverride {
+    pub viscous: Option<f64>,
+    pub coulomb: Option<f64>,
+}
+
+impl ModelSpec {
+    pub fn check(&self) -> Result<(), FieldError> {
+        for (name, l) in [("link1", &self.link1), ("link2", &self.link2)] {
+            let key = |k: &str| format!("model.{name}.{k}");
+            for (k, v) in [("length", l.length), ("mass", l.mass)] {
+                v.map(|v| positive(&key(k), v)).transpose()?;
+            }
+            l.inertia
+                .map(|v| non_negative(&key("inertia"), v))
+                .transpose()?;
+            l.com
+                .map(|v| crate::scene::finite(&key("com"), v))
+                .transpose()?;
+        }
+        for (name, f) in [("joint1", &self.joint1), ("joint2", &self.joint2)] {
+            for (k, v) in [("viscous", f.viscous), ("coulomb", f.coulomb)] {
+                v.map(|v| non_negative(&format!("model.{name}.{k}"), v))
+                    .transpose()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The plant's arm with these overrides.
+    pub fn model(&self, scene: &Scene) -> ArmModel {
+        let mut arm = scene.arm;
+        let link = |l: &mut Link, o: &LinkOverride| {
+            l.length = o.length.unwrap_or(l.length);
+            l.mass = o.mass.unwrap_or(l.mass);
+            l.com = o.com.unwrap_or(l.com);
+            l.inertia = o.inertia.unwrap_or(l.inertia);
+        };
+        let friction = |f: &mut Friction, o: &FrictionOverride| {
+            f.viscous = o.viscous.unwrap_or(f.viscous);
+            f.coulomb = o.coulomb.unwrap_or(f.coulomb);
+        };
+        link(&mut arm.link1, &self.link1);
+        link(&mut arm.link2, &self.link2);
+        friction(&mut arm.joint1, &self.joint1);
+        friction(&mut arm.joint2, &self.joint2);
+        arm.model()
+    }
+}

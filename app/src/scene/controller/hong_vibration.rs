@@ -1,0 +1,191 @@
+//! `kind = "hong_vibration"`: Hong's vibrational steering of joint 2 (patterns of his Table I,
+//! or a phase-plane point as in his Fig. 10).
+
+use super::hong_model::ModelSpec;
+use super::{Context, ControllerSettings};
+use crate::scene::angle::Angle;
+use crate::scene::{FieldError, Joint2Mode, Scene, finite, non_negative, positive};
+use serde::Deserialize;
+use std::f64::consts::{FRAC_PI_2, PI};
+use underarm_control::Controller;
+use underarm_control::hong::{Compensation, Gains, HongVibration, Plan, Settings};
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct HongVibrationSpec {
+    pub target: TargetSpec,
+    pub alpha1: f64,
+    pub alpha_max: f64,
+    pub alpha3: f64,
+    /// Pattern #3's amplitude after the turn (default `alpha3`).
+    pub alpha4: Option<f64>,
+    /// `alpha2 / alpha(pi, 0)` for the escape over a saddle (#3, #4).
+    #[serde(default = "default_alpha2_ratio")]
+    pub alpha2_ratio: f64,
+    /// rad/s; a number or a multiple of pi (`"6pi"`).
+    pub omega1: Angle,
+    pub omega2: Angle,
+    /// The distance from the target where `omega2` takes over, rad.
+    #[serde(default = "default_delta")]
+    pub delta: f64,
+    /// The largest measured miss a landing accepts; a worse one goes round again, rad.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    #[serde(default)]
+    pub compensation: CompensationSpec,
+    /// When the vibration starts; joint 1 is held at its set point before, s.
+    #[serde(default)]
+    pub t_start: f64,
+    #[serde(default = "default_kp")]
+    pub kp: f64,
+    #[serde(default = "default_kv")]
+    pub kv: f64,
+    #[serde(default = "default_max_rounds")]
+    pub max_rounds: usize,
+    #[serde(default)]
+    pub model: ModelSpec,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSpec {
+    pub psi: Angle,
+    /// Joint 1's set point (default: where it starts).
+    pub phi: Option<Angle>,
+    /// Joint 2's rate at the target: 0 lands at rest; otherwise a point of the phase plane.
+    #[serde(default)]
+    pub psi_dot: f64,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CompensationSpec {
+    None,
+    #[default]
+    Eq34,
+    Eq40,
+}
+
+fn default_alpha2_ratio() -> f64 {
+    0.8
+}
+fn default_delta() -> f64 {
+    0.1
+}
+fn default_tolerance() -> f64 {
+    5e-4
+}
+pub(super) fn default_kp() -> f64 {
+    400.0
+}
+pub(super) fn default_kv() -> f64 {
+    40.0
+}
+fn default_max_rounds() -> usize {
+    3
+}
+
+/// Distance from the nearest multiple of `step` offset by `offset`.
+fn distance_to_grid(x: f64, offset: f64, step: f64) -> f64 {
+    let r = (x - offset).rem_euclid(step);
+    r.min(step - r)
+}
+
+impl ControllerSettings for HongVibrationSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        for (k, v) in [
+            ("alpha1", self.alpha1),
+            ("alpha_max", self.alpha_max),
+            ("alpha3", self.alpha3),
+        ] {
+            positive(k, v)?;
+        }
+        if let Some(a) = self.alpha4 {
+            positive("alpha4", a)?;
+        }
+        let r = positive("alpha2_ratio", self.alpha2_ratio)?;
+        if r >= 1.0 {
+            return Err(FieldError::new(
+                "alpha2_ratio",
+                format!(
+                    "expected under 1 (alpha2 < alpha(pi, 0) carries the joint over the saddle), got {r}"
+                ),
+            ));
+        }
+        positive("omega1", self.omega1.0)?;
+        positive("omega2", self.omega2.0)?;
+        positive("delta", self.delta)?;
+        positive("tolerance", self.tolerance)?;
+        non_negative("t_start", self.t_start)?;
+        positive("kp", self.kp)?;
+        positive("kv", self.kv)?;
+        finite("target.psi", self.target.psi.0)?;
+        finite("target.psi_dot", self.target.psi_dot)?;
+        if let Some(phi) = self.target.phi {
+            finite("target.phi", phi.0)?;
+        }
+        self.model.check()
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+        let model = self.model.model(scene);
+        let psi0 = scene.initial.psi;
+        let rest = self.target.psi_dot == 0.0;
+        // joint 2 at rest on a saddle of the averaged system stays there; no amplitude holds it
+        // at rest on a centre
+        if rest {
+            for (what, x) in [("initial.psi", psi0), ("target.psi", self.target.psi.0)] {
+                if distance_to_grid(x, 0.0, PI) < 0.05 {
+                    return Err(format!(
+                        "{}: {what} = {x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
+                         system, where joint 2 cannot be started or landed",
+                        scene.file
+                    ));
+                }
+            }
+            if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
+                return Err(format!(
+                    "{}: target.psi = {:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no \
+                     vibration amplitude brings joint 2 to rest there",
+                    scene.file, self.target.psi.0
+                ));
+            }
+        }
+        let dt = scene.control_period;
+        let settings = Settings {
+            alpha1: self.alpha1,
+            alpha_max: self.alpha_max,
+            alpha2_ratio: self.alpha2_ratio,
+            alpha3: self.alpha3,
+            alpha4: self.alpha4.unwrap_or(self.alpha3),
+            omega1: self.omega1.0,
+            omega2: self.omega2.0,
+            delta: self.delta,
+            tolerance: self.tolerance,
+            compensation: match self.compensation {
+                CompensationSpec::None => Compensation::None,
+                CompensationSpec::Eq34 => Compensation::Eq34,
+                CompensationSpec::Eq40 => Compensation::Eq40,
+            },
+            d: model.d(),
+            f_v: model.joint2.viscous / model.m22,
+            f_c: model.joint2.coulomb / model.m22,
+            control_period: dt,
+            max_rounds: self.max_rounds,
+        };
+        let plan = Plan {
+            model,
+            gains: Gains {
+                kp: self.kp,
+                kv: self.kv,
+            },
+            phi_d: self.target.phi.map_or(scene.initial.phi, |a| a.0),
+            target_psi: self.target.psi.0,
+            target_psi_dot: self.target.psi_dot,
+            t_start: self.t_start,
+            settings,
+            passive: scene.joint2_mode == Joint2Mode::Passive,
+        };
+        Ok(Box::new(HongVibration::new(plan, dt)))
+    }
+}
