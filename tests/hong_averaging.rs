@@ -1,0 +1,41 @@
+//! Hong Figs. 2-4: the averaged system beside the full one (analytic plant: this is about the
+//! model, not the engine).
+
+mod hong_support;
+use hong_support::*;
+
+#[test]
+fn averaging_holds_at_4pi_fig2() {
+    let r = run("scenes/hong/averaging_4pi.toml");
+    let dev = number(&r, &["averaging_deviation"]);
+    println!("alpha 0.5, omega 4 pi: once-per-period deviation {dev:.5} rad over 20 s");
+    // Averaging errors are O((alpha (1 + d) / omega)^2) = O(6e-3) rad per unit time scale.
+    assert!(dev < 0.05, "{dev}");
+    assert!(flag(&r, &["averaged_model_holds"]));
+    // the phase portraits' data is in the trace
+    for c in ["y1", "y2", "avg_psi", "boundary"] {
+        assert!(r.trace.channel(c).is_some(), "{c}");
+    }
+    let periods = number(&r, &["periods"]);
+    assert!(
+        (periods - 40.0).abs() <= 1.0,
+        "{periods} periods of 0.5 s in 20 s"
+    );
+}
+
+#[test]
+fn averaging_fails_at_2_rad_s_fig4() {
+    let r = run("scenes/hong/averaging_2rad.toml");
+    let dev = number(&r, &["averaging_deviation"]);
+    println!(
+        "alpha 1, omega 2 rad/s: deviation {dev:.3} rad; {}",
+        text(&r, &["verdict"])
+    );
+    assert!(dev > 0.3, "{dev}");
+    assert!(!flag(&r, &["averaged_model_holds"]));
+    let verdict = text(&r, &["verdict"]);
+    assert!(
+        verdict.contains("fails") && verdict.contains("K0 d alpha"),
+        "{verdict}"
+    );
+}

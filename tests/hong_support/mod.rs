@@ -1,0 +1,55 @@
+//! Shared by the Hong tests: run a scene, read the controller's report.
+// Each test file uses a subset of these helpers.
+#![allow(dead_code)]
+
+use underarm::experiment::{Experiment, RunResult};
+use underarm::scene::Scene;
+use underarm_control::ReportValue;
+
+pub fn run(path: &str) -> RunResult {
+    let scene = Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .expect("scene loads");
+    let result = Experiment::new(&scene).expect("plan accepted").run();
+    assert!(
+        result.divergence.is_none(),
+        "{path}: {:?}",
+        result.divergence
+    );
+    result
+}
+
+/// A report entry by path (`["final_error", "psi"]`).
+pub fn value<'a>(r: &'a RunResult, path: &[&str]) -> &'a ReportValue {
+    let mut v = r
+        .report
+        .get(path[0])
+        .unwrap_or_else(|| panic!("no `{}` in the report", path[0]));
+    for p in &path[1..] {
+        let ReportValue::Map(m) = v else {
+            panic!("`{p}`: not a map")
+        };
+        v = m.get(p).unwrap_or_else(|| panic!("no `{p}` in the report"));
+    }
+    v
+}
+
+pub fn number(r: &RunResult, path: &[&str]) -> f64 {
+    match value(r, path) {
+        ReportValue::Number(x) => *x,
+        other => panic!("{path:?}: {other:?}"),
+    }
+}
+
+pub fn text(r: &RunResult, path: &[&str]) -> String {
+    match value(r, path) {
+        ReportValue::Text(s) => s.clone(),
+        other => panic!("{path:?}: {other:?}"),
+    }
+}
+
+pub fn flag(r: &RunResult, path: &[&str]) -> bool {
+    match value(r, path) {
+        ReportValue::Bool(b) => *b,
+        other => panic!("{path:?}: {other:?}"),
+    }
+}

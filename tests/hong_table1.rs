@@ -1,0 +1,32 @@
+//! Hong Table I: one start/target pair in each of the 16 cells (analytic plant: this is about
+//! the pattern logic).
+
+mod hong_support;
+use hong_support::*;
+
+#[test]
+fn every_cell_lands_with_the_tables_pattern() {
+    let names = [
+        ["#1", "#2", "#3", "#4"],
+        ["#2'", "#1'", "#4'", "#3'"],
+        ["#3", "#4", "#1", "#2"],
+        ["#4'", "#3'", "#2'", "#1'"],
+    ];
+    let mut worst: f64 = 0.0;
+    for (row, names) in names.iter().enumerate() {
+        for (col, name) in names.iter().enumerate() {
+            let path = format!("scenes/hong/table1/q{}_from_q{}.toml", row + 1, col + 1);
+            let r = run(&path);
+            assert_eq!(&text(&r, &["pattern"]), name, "{path}");
+            assert!(flag(&r, &["landed"]), "{path} did not land");
+            let e = number(&r, &["final_error", "psi"]);
+            println!(
+                "{path} {name}: psi error {e:.2e} rad, rounds {}",
+                number(&r, &["rounds"])
+            );
+            assert!(e.abs() < 5e-3, "{path}: {e}");
+            worst = worst.max(e.abs());
+        }
+    }
+    println!("worst {worst:.2e} rad");
+}
