@@ -93,7 +93,10 @@ impl HongVibration {
 
     /// Joint 2's state at a boundary: the angle as measured, the rate from the angle's change
     /// over the period just ended (a backward difference over 1 ms is far too coarse for the
-    /// encoder), carried from the period's middle to its end by the averaged system.
+    /// encoder). Over a period the mean of `theta2'` is `y2 (1 - (alpha d / omega) sin y1)`: the
+    /// ripple `alpha (1 + d cos theta2) sin(omega t)` of Hong eq. 29 correlates with the drift
+    /// of `theta2` across the period. The mean stands for the period's middle; the averaged
+    /// system carries it to the end.
     fn boundary_state(&self, m: &Measurement) -> [f64; 2] {
         let v = &self.vibration;
         let period = v.period();
@@ -105,13 +108,14 @@ impl HongVibration {
         };
         let y1 = ph.to_averaged([m.psi, 0.0])[0];
         let mean = (m.psi - self.last_psi) / period;
+        let y2_mid = mean / (1.0 - v.alpha * self.d() / v.omega * y1.sin());
         let sys = Averaged {
             d: self.d(),
             alpha: v.alpha,
             f_v: self.plan.settings.f_v,
             f_c: self.plan.settings.f_c,
         };
-        let y2 = mean + 0.5 * period * sys.derivative([y1, mean])[1];
+        let y2 = y2_mid + 0.5 * period * sys.derivative([y1, y2_mid])[1];
         [m.psi, ph.to_full([y1, y2])[1]]
     }
 
