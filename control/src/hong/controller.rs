@@ -291,7 +291,9 @@ impl Controller for HongVibration {
         };
         if let Some(at_stop) = truth.get(k_stop) {
             // a passive joint coasts to rest on its friction; a free one keeps its rate
-            let k_rest = if self.plan.passive {
+            // a moving target (Hong Fig. 10) is scored where it is reached
+            let moving_target = self.plan.target_psi_dot != 0.0;
+            let k_rest = if self.plan.passive && !moving_target {
                 (k_stop..truth.len())
                     .find(|&k| truth[k].psi_dot.abs() < 1e-4)
                     .unwrap_or(truth.len() - 1)
@@ -303,10 +305,13 @@ impl Controller for HongVibration {
             let mut fe = Report::default();
             fe.number("phi", end.phi - self.plan.phi_d);
             fe.number("psi", wrap(end.psi - self.plan.target_psi));
+            if moving_target {
+                fe.number("psi_dot", end.psi_dot - self.plan.target_psi_dot);
+            }
             r.push("final_error", ReportValue::Map(fe));
             r.number("landing_velocity", at_stop.psi_dot);
             r.number("landing_psi", at_stop.psi);
-            if self.plan.passive {
+            if self.plan.passive && !moving_target {
                 r.push("at_rest", ReportValue::Bool(end.psi_dot.abs() < 1e-4));
             }
         }
