@@ -4,7 +4,7 @@
 mod hong_support;
 use hong_support::*;
 
-fn landed(path: &str) -> (f64, f64, f64, f64) {
+fn landed_run(path: &str) -> (f64, f64, f64, f64) {
     let r = run(path);
     assert!(flag(&r, &["landed"]), "{path} did not land");
     assert_eq!(text(&r, &["pattern"]), "#1");
@@ -24,28 +24,31 @@ fn landed(path: &str) -> (f64, f64, f64, f64) {
 
 #[test]
 fn pattern1_lands_at_pi_over_4_fig7() {
-    let (psi, phi, _, t) = landed("scenes/hong/pattern1.toml");
+    let (psi, phi, _, t) = landed_run("scenes/hong/pattern1.toml");
     assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
 }
 
 #[test]
 fn free_from_0p4_lands_fig8() {
-    let (psi, phi, _, t) = landed("scenes/hong/free_0p4.toml");
+    let (psi, phi, _, t) = landed_run("scenes/hong/free_0p4.toml");
     assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
 }
 
-/// Hong's 10 Hz filtered potentiometers: the filter delays the boundary samples the pattern
-/// reads and the joint-1 feedback, so the run pays in landings.
+/// Hong's 10 Hz filtered potentiometers: the filter delays and shrinks the ripple in the
+/// boundary samples the pattern reads and lags the joint-1 feedback. Read as they come, the run
+/// does not land; undone by a controller that knows the filter, it lands as with encoders.
 #[test]
-fn potentiometer_filter_costs_fig8_its_landing() {
+fn potentiometer_filter_costs_fig8_its_landing_unless_undone() {
     let r = run("scenes/hong/potentiometer.toml");
     let psi = number(&r, &["final_error", "psi"]);
     let rounds = number(&r, &["rounds"]);
+    let landed = flag(&r, &["landed"]);
     println!(
-        "10 Hz low-pass: landed {}, psi error {psi:.3e} rad, rounds {rounds}, landing rate {:.3} rad/s",
-        flag(&r, &["landed"]),
+        "10 Hz low-pass, read as is: landed {landed}, psi error {psi:.3e} rad, rounds {rounds}, \
+         rate {:.3} rad/s",
         number(&r, &["landing_velocity"])
     );
-    // the same run with encoders lands within 1e-3 in one pass
-    assert!(psi.abs() > 1e-3 || rounds > 0.0, "the filter cost nothing?");
+    assert!(!landed || psi.abs() > 1e-3, "the filter cost nothing?");
+    let (psi, phi, _, t) = landed_run("scenes/hong/potentiometer_unfiltered.toml");
+    assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
 }

@@ -4,6 +4,7 @@
 use super::averaging::{Averaged, Phase, frequency_warning};
 use super::linearization::torque;
 use super::machine::{Decision, Machine, Settings, Step};
+use super::unfilter::Unfilter;
 use super::vibration::Vibration;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
@@ -31,6 +32,9 @@ pub struct Plan {
     pub settings: Settings,
     /// Joint 2 has friction in the plant: final errors are read once it has come to rest.
     pub passive: bool,
+    /// The cut-off of a first-order low-pass on the angle sensors that the controller undoes
+    /// (`None`: readings are taken as they come).
+    pub unfilter_hz: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +47,7 @@ struct Switch {
 
 pub struct HongVibration {
     plan: Plan,
+    unfilter: Option<Unfilter>,
     vibration: Vibration,
     machine: Option<Machine>,
     /// Control periods so far.
@@ -68,6 +73,7 @@ impl HongVibration {
     pub fn new(plan: Plan, control_period: f64) -> Self {
         let k_start = (plan.t_start / control_period).round() as usize;
         HongVibration {
+            unfilter: plan.unfilter_hz.map(|fc| Unfilter::new(fc, control_period)),
             vibration: Vibration::new(control_period),
             machine: None,
             k: 0,
@@ -191,6 +197,10 @@ impl Controller for HongVibration {
     }
 
     fn step(&mut self, m: &Measurement) -> Command {
+        let m = &match &mut self.unfilter {
+            Some(u) => u.apply(m),
+            None => *m,
+        };
         self.at_boundary = false;
         if self.started.is_none() && self.k >= self.k_start {
             self.start(m);
@@ -387,8 +397,13 @@ pub(super) mod tests_support {
     }
 
     pub fn land(psi0: f64, target: f64, duration: f64) -> Report {
+        land_with(psi0, target, duration, settings(1.0))
+    }
+
+    pub fn land_with(psi0: f64, target: f64, duration: f64, settings: Settings) -> Report {
         let arm = sim::hong_arm();
         let model = arm.model();
+        assert_eq!(model.d(), settings.d);
         let plan = Plan {
             model,
             gains: Gains {
@@ -399,8 +414,9 @@ pub(super) mod tests_support {
             target_psi: target,
             target_psi_dot: 0.0,
             t_start: 0.0,
-            settings: settings(model.d()),
+            settings,
             passive: false,
+            unfilter_hz: None,
         };
         let mut c = HongVibration::new(plan, 1e-3);
         let truth = sim::run(
@@ -422,6 +438,23 @@ mod tests {
     use super::tests_support::*;
     use crate::interface::ReportValue;
     use std::f64::consts::FRAC_PI_4;
+
+    /// From 0.5 the centre is crossed too fast for `alpha_max = 1.3` to stop joint 2 at 2.2
+    /// (eq. 34 asks for about 1.9): it runs past, and goes round again by #1'.
+    #[test]
+    fn overshoot_goes_round_again() {
+        let mut s = settings(1.0);
+        s.alpha_max = 1.3;
+        let r = land_with(0.5, 2.2, 60.0, s);
+        let names = |k| match r.get(k) {
+            Some(ReportValue::List(l)) => l.clone(),
+            other => panic!("{other:?}"),
+        };
+        let patterns = names("patterns");
+        assert_eq!(patterns[0], ReportValue::Text("#2'".into()));
+        assert!(patterns[1..].iter().all(|p| *p == ReportValue::Text("#1'".into())), "{patterns:?}");
+        assert!(number(&r, &["rounds"]) >= 1.0);
+    }
 
     #[test]
     fn pattern1_lands_fig7() {

@@ -7,6 +7,7 @@ pub mod linearization;
 pub mod machine;
 pub mod patterns;
 pub mod side_by_side;
+pub mod unfilter;
 pub mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};

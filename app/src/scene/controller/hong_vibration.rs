@@ -44,6 +44,9 @@ pub struct HongVibrationSpec {
     pub max_rounds: usize,
     #[serde(default)]
     pub model: ModelSpec,
+    /// Undo the sensors' first-order low-pass (`[sensors] lowpass_hz`) before using readings.
+    #[serde(default)]
+    pub unfilter: bool,
 }
 
 #[derive(Deserialize, Clone, Copy, Debug)]
@@ -185,6 +188,17 @@ impl ControllerSettings for HongVibrationSpec {
             t_start: self.t_start,
             settings,
             passive: scene.joint2_mode == Joint2Mode::Passive,
+            unfilter_hz: match (self.unfilter, scene.sensors.lowpass_hz) {
+                (false, _) => None,
+                (true, fc) if fc > 0.0 => Some(fc),
+                (true, _) => {
+                    return Err(format!(
+                        "{}: controller.unfilter = true, but the sensors have no low-pass \
+                         (set [sensors] lowpass_hz)",
+                        scene.file
+                    ));
+                }
+            },
         };
         Ok(Box::new(HongVibration::new(plan, dt)))
     }

@@ -1,0 +1,67 @@
+//! Bad Hong scenes: located errors for bad keys and values, refused plans, exit status 2.
+
+use std::path::Path;
+use std::process::Command;
+use underarm::experiment::Experiment;
+use underarm::scene::Scene;
+
+const PATTERN1: &str = include_str!("../scenes/hong/pattern1.toml");
+
+fn parse(text: &str) -> Result<Scene, String> {
+    Scene::parse("bad.toml", text, Path::new(".")).map_err(|e| e.to_string())
+}
+
+#[test]
+fn a_bad_value_names_file_line_and_key() {
+    let text = PATTERN1.replace("delta = 0.2", "delta = 0.2\nalpha2_ratio = 1.2");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("alpha2_ratio"))
+        .unwrap()
+        + 1;
+    let e = parse(&text).unwrap_err();
+    assert!(
+        e.contains("controller.alpha2_ratio") && e.contains("under 1"),
+        "{e}"
+    );
+    assert!(e.starts_with("bad.toml:"), "{e}");
+    println!("{e} (key on line {line})");
+}
+
+#[test]
+fn an_unknown_key_is_refused() {
+    let e = parse(&PATTERN1.replace("delta = 0.2", "delta = 0.2\nalpha_min = 0.1")).unwrap_err();
+    assert!(e.contains("alpha_min"), "{e}");
+    let e = parse(
+        &PATTERN1
+            .replace("compensation", "x")
+            .replace("delta = 0.2", "delta = 0.2\ncompensation = \"eq41\""),
+    )
+    .unwrap_err();
+    assert!(e.contains("compensation") || e.contains("eq41"), "{e}");
+}
+
+#[test]
+fn a_target_on_a_centre_is_refused() {
+    let scene =
+        parse(&PATTERN1.replace("target = { psi = \"pi/4\" }", "target = { psi = \"pi/2\" }"))
+            .unwrap();
+    let e = Experiment::new(&scene).err().expect("refused");
+    assert!(e.contains("centre") && e.contains("target.psi"), "{e}");
+}
+
+#[test]
+fn the_cli_exits_2_on_a_refused_plan() {
+    let dir = std::env::temp_dir().join(format!("underarm-hong-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("saddle.toml");
+    std::fs::write(&path, PATTERN1.replace("psi = 0.5", "psi = 0.01")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_underarm"))
+        .args(["run", path.to_str().unwrap()])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("saddle"), "{err}");
+}
