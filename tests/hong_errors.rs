@@ -24,21 +24,16 @@ fn a_bad_value_names_file_line_and_key() {
         e.contains("controller.alpha2_ratio") && e.contains("under 1"),
         "{e}"
     );
-    assert!(e.starts_with("bad.toml:"), "{e}");
-    println!("{e} (key on line {line})");
+    assert!(e.starts_with(&format!("bad.toml:{line}:")), "{e}");
 }
 
 #[test]
 fn an_unknown_key_is_refused() {
     let e = parse(&PATTERN1.replace("delta = 0.2", "delta = 0.2\nalpha_min = 0.1")).unwrap_err();
     assert!(e.contains("alpha_min"), "{e}");
-    let e = parse(
-        &PATTERN1
-            .replace("compensation", "x")
-            .replace("delta = 0.2", "delta = 0.2\ncompensation = \"eq41\""),
-    )
-    .unwrap_err();
-    assert!(e.contains("compensation") || e.contains("eq41"), "{e}");
+    let e = parse(&PATTERN1.replace("delta = 0.2", "delta = 0.2\ncompensation = \"eq41\""))
+        .unwrap_err();
+    assert!(e.contains("eq41") && e.contains("controller"), "{e}");
 }
 
 #[test]

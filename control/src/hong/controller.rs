@@ -452,7 +452,12 @@ mod tests {
         };
         let patterns = names("patterns");
         assert_eq!(patterns[0], ReportValue::Text("#2'".into()));
-        assert!(patterns[1..].iter().all(|p| *p == ReportValue::Text("#1'".into())), "{patterns:?}");
+        assert!(
+            patterns[1..]
+                .iter()
+                .all(|p| *p == ReportValue::Text("#1'".into())),
+            "{patterns:?}"
+        );
         assert!(number(&r, &["rounds"]) >= 1.0);
     }
 
