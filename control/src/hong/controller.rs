@@ -328,6 +328,16 @@ impl Controller for HongVibration {
         r.number("time_to_target", t_stop - self.started.unwrap_or(f64::NAN));
         if let Some(m) = &self.machine {
             r.number("rounds", m.rounds as f64);
+            let start_overs = m
+                .events
+                .iter()
+                .map(|&(why, t)| {
+                    let mut e = Report::default();
+                    e.number("t", t).text("why", why.name());
+                    ReportValue::Map(e)
+                })
+                .collect();
+            r.push("start_overs", ReportValue::List(start_overs));
         }
         let schedule = self
             .schedule

@@ -89,6 +89,15 @@ pub enum Event {
     ShortTurn,
 }
 
+impl Event {
+    pub fn name(self) -> &'static str {
+        match self {
+            Event::Overshoot => "overshoot",
+            Event::ShortTurn => "short_turn",
+        }
+    }
+}
+
 pub struct Machine {
     s: Settings,
     /// The angle to land on (unwrapped) and the rate to arrive with (0: at rest).
