@@ -39,3 +39,25 @@ fn averaging_fails_at_2_rad_s_fig4() {
         "{verdict}"
     );
 }
+
+/// Fig. 9: with slip-ring friction the centre becomes a focus. Coulomb friction averaged over
+/// the ripple (not Hong's constant `f_c`) keeps the averaged motion on the arm's.
+#[test]
+fn passive_averaging_spirals_into_the_focus_fig9() {
+    let r = run("scenes/hong/averaging_passive.toml");
+    let dev = number(&r, &["averaging_deviation"]);
+    println!("passive, alpha 1, omega 10 pi: deviation {dev:.4} rad over 20 s");
+    assert!(dev < 0.05, "{dev}");
+    let (y1, y2) = (
+        r.trace.channel("y1").unwrap(),
+        r.trace.channel("y2").unwrap(),
+    );
+    let from_focus = |k: usize| (y1[k] - std::f64::consts::FRAC_PI_2).hypot(y2[k]);
+    let n = y1.len();
+    assert!(
+        from_focus(n - 1) < 0.6 * from_focus(0),
+        "{} -> {}",
+        from_focus(0),
+        from_focus(n - 1)
+    );
+}
