@@ -5,6 +5,9 @@ mod arai_common;
 mod arai_ptp;
 mod arai_step;
 mod arai_track;
+mod hong_averaging;
+mod hong_model;
+mod hong_vibration;
 mod open_loop;
 mod pd;
 
@@ -20,6 +23,8 @@ pub use arai_common::{GainsSpec, LawSpec, ModelSpec};
 pub use arai_ptp::AraiPtpSpec;
 pub use arai_step::AraiStepSpec;
 pub use arai_track::AraiTrackSpec;
+pub use hong_averaging::HongAveragingSpec;
+pub use hong_vibration::HongVibrationSpec;
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 
@@ -45,10 +50,20 @@ pub enum ControllerSpec {
     AraiPtp(AraiPtpSpec),
     AraiTrack(AraiTrackSpec),
     AraiStep(AraiStepSpec),
+    HongVibration(HongVibrationSpec),
+    HongAveraging(HongAveragingSpec),
 }
 
 impl ControllerSpec {
-    pub const KINDS: &[&str] = &["open_loop", "pd", "arai_ptp", "arai_track", "arai_step"];
+    pub const KINDS: &[&str] = &[
+        "open_loop",
+        "pd",
+        "arai_ptp",
+        "arai_track",
+        "arai_step",
+        "hong_vibration",
+        "hong_averaging",
+    ];
 
     pub fn kind(&self) -> &'static str {
         match self {
@@ -57,6 +72,8 @@ impl ControllerSpec {
             ControllerSpec::AraiPtp(_) => "arai_ptp",
             ControllerSpec::AraiTrack(_) => "arai_track",
             ControllerSpec::AraiStep(_) => "arai_step",
+            ControllerSpec::HongVibration(_) => "hong_vibration",
+            ControllerSpec::HongAveraging(_) => "hong_averaging",
         }
     }
 
@@ -72,6 +89,8 @@ impl ControllerSpec {
             "arai_ptp" => settings(table, ctx, src).map(ControllerSpec::AraiPtp),
             "arai_track" => settings(table, ctx, src).map(ControllerSpec::AraiTrack),
             "arai_step" => settings(table, ctx, src).map(ControllerSpec::AraiStep),
+            "hong_vibration" => settings(table, ctx, src).map(ControllerSpec::HongVibration),
+            "hong_averaging" => settings(table, ctx, src).map(ControllerSpec::HongAveraging),
             other => Err(src.error(FieldError::new(
                 "controller.kind",
                 format!(
@@ -89,6 +108,8 @@ impl ControllerSpec {
             ControllerSpec::AraiPtp(s) => s.build(scene),
             ControllerSpec::AraiTrack(s) => s.build(scene),
             ControllerSpec::AraiStep(s) => s.build(scene),
+            ControllerSpec::HongVibration(s) => s.build(scene),
+            ControllerSpec::HongAveraging(s) => s.build(scene),
         }
     }
 }
