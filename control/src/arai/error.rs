@@ -47,6 +47,11 @@ pub enum PlanError {
         duration: f64,
         windows: f64,
     },
+    #[error(
+        "no plan reaches phi = {phi_end:.4} rad with periods (i) and (iii) of at most \
+         {max_period} s each under tau_max"
+    )]
+    Unreachable { phi_end: f64, max_period: f64 },
     #[error("{what} must be {expected}, got {got}")]
     BadParameter {
         what: &'static str,

@@ -109,10 +109,9 @@ pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
         }
         centre = best.as_ref().map_or(centre, |b| b.v1);
     }
-    let c = best.ok_or(PlanError::BadParameter {
-        what: "the move",
-        expected: "reachable with periods (i) and (iii) under 5 s each",
-        got: r.phi_end,
+    let c = best.ok_or(PlanError::Unreachable {
+        phi_end: r.phi_end,
+        max_period: MAX_PERIOD,
     })?;
 
     let table = PassiveTable::build(model, trajectory, c.x1, c.v1, r.dt);
