@@ -20,3 +20,4 @@ pub mod render;
 pub mod scene;
 pub mod sensors;
 pub mod style;
+pub mod sweep;

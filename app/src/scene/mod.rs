@@ -31,6 +31,8 @@ pub struct Scene {
     pub control_period: f64,
     pub seed: u64,
     pub arm: ArmParams,
+    /// `[arm.gear]`: the rotor (inertia `arm.rotor_inertia`) joined to link 1 by a spring.
+    pub gear: Option<crate::plant::Gear>,
     pub joint2_mode: Joint2Mode,
     pub brake: Option<BrakeSpec>,
     pub torque_limit: f64,
@@ -42,6 +44,8 @@ pub struct Scene {
     pub output_dir: Option<PathBuf>,
     pub plots: bool,
     pub controller: ControllerSpec,
+    /// The `[sweep]` table, read by `underarm sweep`.
+    pub sweep: Option<crate::sweep::SweepSpec>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,6 +95,7 @@ impl Scene {
         })?;
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
+        let sweep = root.get_mut().remove("sweep");
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
@@ -107,7 +112,10 @@ impl Scene {
         let (kind, table) = controller;
         let ctx = controller::Context { dir };
         let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
-        resolve(raw, controller, &src, dir).map_err(|e| src.error(e))
+        let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
+        let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
+        scene.sweep = sweep;
+        Ok(scene)
     }
 
     /// The arm the controller's model is built from (the plant's own, unless a scene says
@@ -120,12 +128,37 @@ impl Scene {
             control_period: self.control_period,
             substeps: self.substeps,
             solver_iterations: self.solver_iterations,
+            gear: self.gear,
         }
     }
 
     pub fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
     }
+}
+
+/// Reads and checks `[sweep]`.
+fn sweep_table(
+    value: Spanned<DeValue<'_>>,
+    src: &Source,
+) -> Result<crate::sweep::SweepSpec, SceneError> {
+    let span = value.span();
+    let DeValue::Table(table) = value.into_inner() else {
+        return Err(src.error(FieldError::new(
+            "sweep",
+            "expected a table: [sweep] with `grid = {...}` or `seeds = N`",
+        )));
+    };
+    let spec: crate::sweep::SweepSpec =
+        serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
+            .map_err(|e| src.serde_error("sweep", e))?;
+    spec.check().map_err(|e| {
+        src.error(FieldError {
+            key: format!("sweep.{}", e.key),
+            message: e.message,
+        })
+    })?;
+    Ok(spec)
 }
 
 /// Splits `[controller]` into its `kind` and the rest.
@@ -207,7 +240,16 @@ fn resolve(
     let arm = ArmParams {
         link1: link("link1", &raw.arm.link1, &defaults.link1)?,
         link2: link("link2", &raw.arm.link2, &defaults.link2)?,
-        rotor_inertia: non_negative("arm.joint1.rotor_inertia", j1.rotor_inertia.unwrap_or(0.0))?,
+        rotor_inertia: match (&raw.arm.gear, j1.rotor_inertia) {
+            (Some(_), Some(_)) => {
+                return Err(FieldError::new(
+                    "arm.joint1.rotor_inertia",
+                    "with [arm.gear] the rotor inertia is `arm.gear.rotor_inertia`: give it once",
+                ));
+            }
+            (Some(g), None) => positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
+            (None, r) => non_negative("arm.joint1.rotor_inertia", r.unwrap_or(0.0))?,
+        },
         joint1: Friction {
             viscous: non_negative(
                 "arm.joint1.viscous",
@@ -220,6 +262,17 @@ fn resolve(
         },
         joint2,
     };
+    let gear = raw
+        .arm
+        .gear
+        .as_ref()
+        .map(|g| -> Result<crate::plant::Gear, FieldError> {
+            Ok(crate::plant::Gear {
+                stiffness: positive("arm.gear.stiffness", g.stiffness)?,
+                damping: non_negative("arm.gear.damping", g.damping)?,
+            })
+        })
+        .transpose()?;
     let brake = raw
         .brake
         .map(|b| -> Result<BrakeSpec, FieldError> {
@@ -296,6 +349,7 @@ fn resolve(
         control_period,
         seed: raw.seed,
         arm,
+        gear,
         joint2_mode: j2.mode,
         brake,
         torque_limit: positive(
@@ -310,6 +364,7 @@ fn resolve(
         output_dir: raw.output.dir.map(|d| dir.join(d)),
         plots: raw.output.plots.unwrap_or(true),
         controller,
+        sweep: None,
     })
 }
 
