@@ -230,6 +230,14 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         dir.display(),
         dir.display()
     );
+    match plot::write_sweep_plots(&dir, &result) {
+        Ok(files) if !files.is_empty() => println!("plots: {}", file_names(&files)),
+        Ok(_) => {}
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     if result
         .rows
         .iter()

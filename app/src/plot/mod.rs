@@ -12,6 +12,7 @@ mod schedule;
 pub(crate) mod series;
 mod stick;
 mod sweep_map;
+mod sweep_plots;
 
 pub use axis::{Range, decimate};
 pub use histogram::Histogram;
@@ -21,6 +22,7 @@ pub use schedule::AmplitudeSchedule;
 pub use series::TimeSeries;
 pub use stick::{StickDiagram, sample_every};
 pub use sweep_map::ErrorMap;
+pub use sweep_plots::write_sweep_plots;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -1,0 +1,138 @@
+//! The plots `underarm sweep` writes: for a two-key grid the error map of each final error, and
+//! for several runs the histogram of each (Arai's grid and 100 repetitions).
+
+use super::{ErrorMap, Histogram, PlotError, write};
+use crate::sweep::SweepResult;
+use std::path::{Path, PathBuf};
+
+/// The columns plotted, with the names their files take.
+const ERRORS: &[(&str, &str)] = &[("final_error.psi", "psi"), ("final_error.phi", "phi")];
+
+/// Writes `error_map_<joint>` (two-key grids) and `histogram_<joint>` (five runs or more), PNG
+/// and SVG, for each final error the runs report; returns the paths written.
+pub fn write_sweep_plots(dir: &Path, r: &SweepResult) -> Result<Vec<PathBuf>, PlotError> {
+    let mut out = Vec::new();
+    for (column, joint) in ERRORS {
+        if !r.columns.iter().any(|c| c == column) {
+            continue;
+        }
+        let errors: Vec<f64> = r
+            .rows
+            .iter()
+            .map(|row| {
+                row.values
+                    .iter()
+                    .find(|(k, _)| k == column)
+                    .map_or(f64::NAN, |(_, v)| v.abs())
+            })
+            .collect();
+        if let Some(map) = error_map(r, &errors, column) {
+            out.extend(write(&map, dir, &format!("error_map_{joint}"))?);
+        }
+        if errors.len() >= 5 {
+            let finite: Vec<f64> = errors.iter().copied().filter(|e| e.is_finite()).collect();
+            let mean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+            let hist = Histogram {
+                title: format!("{}: |{column}| over {} runs", r.scene, errors.len()),
+                x_label: format!("|{column}| [rad]"),
+                values: errors,
+                bins: 20,
+                marks: vec![(mean, format!("mean {mean:.2e}"))],
+            };
+            out.extend(write(&hist, dir, &format!("histogram_{joint}"))?);
+        }
+    }
+    Ok(out)
+}
+
+/// The grid as cells, when the sweep varies exactly two keys with one run per point.
+fn error_map(r: &SweepResult, errors: &[f64], column: &str) -> Option<ErrorMap> {
+    let first = r.rows.first()?;
+    if first.point.len() != 2 {
+        return None;
+    }
+    let axis = |i: usize| {
+        let mut v: Vec<f64> = r.rows.iter().map(|row| row.point[i].1).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let (x, y) = (axis(0), axis(1));
+    if x.len() * y.len() != r.rows.len() {
+        return None;
+    }
+    let mut error = vec![f64::NAN; r.rows.len()];
+    for (row, e) in r.rows.iter().zip(errors) {
+        let col = x.iter().position(|v| *v == row.point[0].1)?;
+        let line = y.iter().position(|v| *v == row.point[1].1)?;
+        error[line * x.len() + col] = *e;
+    }
+    let floor = errors
+        .iter()
+        .copied()
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    Some(ErrorMap {
+        title: format!("{}: |{column}|", r.scene),
+        x_label: first.point[0].0.clone(),
+        y_label: first.point[1].0.clone(),
+        x,
+        y,
+        error,
+        floor: if floor.is_finite() { floor } else { 1e-9 },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Row;
+
+    #[test]
+    fn a_two_key_grid_gives_a_map_and_a_histogram() {
+        let mut rows = Vec::new();
+        for i in 0..3 {
+            for j in 0..2 {
+                rows.push(Row {
+                    point: vec![
+                        ("controller.target.phi".into(), i as f64),
+                        ("controller.target.psi".into(), j as f64),
+                    ],
+                    seed: 0,
+                    values: vec![("final_error.psi".into(), -1e-4 * (1 + i + 3 * j) as f64)],
+                });
+            }
+        }
+        let r = SweepResult {
+            scene: "grid".into(),
+            rows,
+            columns: vec!["final_error.psi".into()],
+            aggregates: vec![],
+        };
+        let map = error_map(&r, &[1e-4, 4e-4, 2e-4, 5e-4, 3e-4, 6e-4], "final_error.psi").unwrap();
+        assert_eq!(
+            (map.x.clone(), map.y.clone()),
+            (vec![0.0, 1.0, 2.0], vec![0.0, 1.0])
+        );
+        // Row-major over psi: the cell (phi = 2, psi = 1) holds run 5's error.
+        assert_eq!(map.error, vec![1e-4, 2e-4, 3e-4, 4e-4, 5e-4, 6e-4]);
+        assert_eq!(map.floor, 1e-4);
+        let dir = std::env::temp_dir().join(format!("underarm-sweep-plots-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = write_sweep_plots(&dir, &r).unwrap();
+        let names: Vec<_> = files
+            .iter()
+            .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "error_map_psi.png",
+                "error_map_psi.svg",
+                "histogram_psi.png",
+                "histogram_psi.svg"
+            ]
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
