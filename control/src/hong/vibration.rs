@@ -55,6 +55,8 @@ impl Vibration {
     pub fn stop(&mut self) {
         debug_assert_eq!(self.j, 0, "the vibration stops only at whole periods");
         self.alpha = 0.0;
+        // at rest from here: no backward difference either
+        self.previous_offset = self.offset;
     }
 
     pub fn period(&self) -> f64 {
@@ -131,6 +133,16 @@ mod tests {
                 assert!(theta.abs() < 1e-12 && rate.abs() < 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn after_a_stop_the_reference_is_at_rest() {
+        let mut v = Vibration::new(1e-3);
+        v.set(0.8, 30.0 * PI);
+        while !v.advance() {}
+        v.stop();
+        let r = (v.offset(), v.rate(), v.acceleration(), v.rate_backward());
+        assert_eq!(r, (0.0, 0.0, 0.0, 0.0));
     }
 
     #[test]
