@@ -3,10 +3,24 @@
 
 mod hong_support;
 use hong_support::*;
+use underarm::scene::controller::CompensationSpec;
+use underarm::scene::{ControllerSpec, Scene};
 
-/// Fig. 10: to the phase-plane point (pi/2, 0.5) from rest at 0.3 rad (alpha0 = 0.7402).
+fn compensation(scene: &mut Scene) -> &mut CompensationSpec {
+    match &mut scene.controller {
+        ControllerSpec::HongVibration(s) => &mut s.compensation,
+        other => panic!("not a hong_vibration scene: {other:?}"),
+    }
+}
+
+/// Fig. 10: to the phase-plane point (pi/2, 0.5) from rest at 0.3 rad (alpha0 = 0.7402). The
+/// arrival is read at the period boundary nearest pi/2, up to half a period (0.1 s at
+/// `omega = 10 pi`) and 0.05 rad from it; there the drive `(d^2 alpha^2 / 4) sin 2 y1` (alpha
+/// under 1.2) and the friction `f_v |y2| + f_c` (0.05 1/s, 0.05 rad/s^2) change `y2` by at most
+/// 0.0036 + 0.0078 rad/s: that is how far from 0.5 a run that reaches the point can read.
 #[test]
 fn compensation_reaches_fig10s_point_and_its_absence_falls_short() {
+    const RATE_TOLERANCE: f64 = 0.012;
     let arrival = |path: &str| {
         let r = run(path);
         let (psi, rate) = (
@@ -22,19 +36,58 @@ fn compensation_reaches_fig10s_point_and_its_absence_falls_short() {
     };
     let with = arrival("scenes/hong/passive_compensated.toml");
     let without = arrival("scenes/hong/passive_uncompensated.toml");
-    assert!((0.5..0.6).contains(&with), "compensated: {with}");
-    assert!(without < 0.45, "uncompensated: {without}");
+    assert!((with - 0.5).abs() < RATE_TOLERANCE, "compensated: {with}");
+    assert!(
+        without < 0.5 - 5.0 * RATE_TOLERANCE,
+        "uncompensated: {without}"
+    );
 }
 
-/// Fig. 11: 20 deg to 30 deg, read once joint 2 has come to rest on its friction.
-#[test]
-fn passive_joint_lands_20_to_30_deg_fig11() {
-    let r = run("scenes/hong/passive_20_30.toml");
-    assert!(flag(&r, &["landed"]) && flag(&r, &["at_rest"]));
+/// Lands and comes to rest on its friction within Fig. 11's bound; the error is read at rest.
+fn lands_at_rest(path: &str, scene: &Scene) -> f64 {
+    let r = run_scene(scene, path);
+    assert!(flag(&r, &["landed"]) && flag(&r, &["at_rest"]), "{path}");
     let e = number(&r, &["final_error", "psi"]);
     println!(
-        "20 -> 30 deg: psi error {e:.2e} rad at rest, phi error {:.2e}",
-        number(&r, &["final_error", "phi"])
+        "{path}: psi error {e:.2e} rad at rest, phi error {:.2e}, {:.2} s",
+        number(&r, &["final_error", "phi"]),
+        number(&r, &["time_to_target"])
     );
+    e
+}
+
+/// Fig. 11: 20 deg to 30 deg with the cruise amplitudes modulated by eq. 40.
+#[test]
+fn passive_joint_lands_20_to_30_deg_by_eq40_fig11() {
+    let path = "scenes/hong/passive_20_30.toml";
+    let mut scene = load(path);
+    assert_eq!(*compensation(&mut scene), CompensationSpec::Eq40);
+    let e = lands_at_rest(path, &scene);
     assert!(e.abs() < 2e-3, "{e}");
+    // the comparison: eq. 34 re-aimed every period lands too at this friction
+    let path = "scenes/hong/passive_20_30_eq34.toml";
+    let e = lands_at_rest(path, &load(path));
+    assert!(e.abs() < 2e-3, "{e}");
+}
+
+/// With the slip ring at twice the friction, eq. 40 still lands; re-aiming by eq. 34 alone
+/// falls short every round.
+#[test]
+fn eq40_compensates_twice_the_friction_where_eq34_does_not() {
+    let path = "scenes/hong/passive_20_30_friction2x.toml";
+    let mut scene = load(path);
+    assert_eq!(*compensation(&mut scene), CompensationSpec::Eq40);
+    let e = lands_at_rest(path, &scene);
+    assert!(e.abs() < 2e-3, "{e}");
+    *compensation(&mut scene) = CompensationSpec::Eq34;
+    let r = run_scene(&scene, path);
+    let turns = match value(&r, &["start_overs"]) {
+        underarm_control::ReportValue::List(l) => l.len(),
+        other => panic!("{other:?}"),
+    };
+    println!(
+        "{path} by eq. 34: landed {}, {turns} start-overs",
+        flag(&r, &["landed"])
+    );
+    assert!(!flag(&r, &["landed"]) && turns > 0);
 }

@@ -6,10 +6,16 @@ use underarm::experiment::{Experiment, RunResult};
 use underarm::scene::Scene;
 use underarm_control::ReportValue;
 
+pub fn load(path: &str) -> Scene {
+    Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).expect("scene loads")
+}
+
 pub fn run(path: &str) -> RunResult {
-    let scene = Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .expect("scene loads");
-    let result = Experiment::new(&scene).expect("plan accepted").run();
+    run_scene(&load(path), path)
+}
+
+pub fn run_scene(scene: &Scene, path: &str) -> RunResult {
+    let result = Experiment::new(scene).expect("plan accepted").run();
     assert!(
         result.divergence.is_none(),
         "{path}: {:?}",

@@ -48,7 +48,7 @@ pub enum Compensation {
     None,
     /// Hong eq. 34 every period.
     Eq34,
-    /// Hong eq. 40 every period (aim above the target by the shortfall, eq. 39).
+    /// Hong eq. 40 every period (aim above the target by `e'`, eq. 39).
     Eq40,
 }
 
@@ -243,11 +243,9 @@ impl Machine {
             )
         })?;
         self.alpha = alpha0;
-        let origin = self.phase(alpha0, self.omega).to_averaged(x);
         self.orbit = Some(TargetOrbit {
             d: self.s.d,
             alpha0,
-            origin,
         });
         Ok(())
     }

@@ -16,7 +16,7 @@ use toml::de::DeTable;
 use underarm_control::Controller;
 
 pub use hong_averaging::HongAveragingSpec;
-pub use hong_vibration::HongVibrationSpec;
+pub use hong_vibration::{CompensationSpec, HongVibrationSpec};
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 
