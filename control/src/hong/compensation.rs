@@ -16,8 +16,8 @@ impl TargetOrbit {
     /// of Hong eq. 33 at `alpha0`: `I(B) - I(y)`. Hong eq. 39's radicand is this difference
     /// taken at `A` (`I(A) = I(B)`). It is taken at `target`, given in the coordinates of the
     /// current boundary: the averaged image of the target moves with `alpha` and `omega`, so an
-    /// orbit anchored where `A` was seen no longer ends at `B`. Negative above the orbit (once
-    /// the amplitude has been raised, or friction is over-estimated); that is no deficit: 0.
+    /// orbit anchored where `A` was seen no longer ends at `B`. Negative once a modulated
+    /// amplitude has put the joint above the orbit: no deficit then, 0 (SPEC §6's guard).
     pub fn deficit(&self, y: [f64; 2], target: [f64; 2]) -> f64 {
         (invariant(self.d, self.alpha0, target) - invariant(self.d, self.alpha0, y)).max(0.0)
     }
