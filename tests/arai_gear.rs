@@ -1,12 +1,13 @@
 //! The compliant gear (`[arm.gear]`) in both plants: the rotor DoF carries the motor torque and
-//! joint-1 friction, link 1 (with the encoder) follows through the spring and damper.
+//! joint-1 friction (and a motor-side encoder reads it), link 1 follows through the spring and
+//! damper.
 
 use underarm::plant::analytic::AnalyticPlant;
 use underarm::plant::rapier::RapierPlant;
 use underarm::plant::{Gear, Plant, PlantConfig, PlantInput};
 use underarm_control::{ArmParams, ArmState};
 
-/// The scenes' arm: Table I with 0.025 kg m^2 of the joint-1 inertia on the rotor.
+/// Table I with 0.025 kg m^2 of the joint-1 inertia on the rotor.
 fn geared(substeps: usize) -> PlantConfig {
     let mut arm = ArmParams::arai_table1();
     arm.link1.inertia -= 0.025;
@@ -25,7 +26,8 @@ fn geared(substeps: usize) -> PlantConfig {
     }
 }
 
-/// 2 s of a +-8 N m square torque at 2 Hz (it excites the gear's mode at each switch).
+/// 2 s of a +-8 N m square torque at 2 Hz (it excites the gear's mode at each switch): the
+/// arm's state, with the motor's angle in place of link 1's rate.
 fn drive(p: &mut dyn Plant) -> Vec<ArmState> {
     (0..2000)
         .map(|k| {
@@ -34,16 +36,21 @@ fn drive(p: &mut dyn Plant) -> Vec<ArmState> {
                 torque,
                 brake_engaged: false,
             });
-            p.state()
+            ArmState {
+                phi_dot: p.motor_angle(),
+                ..p.state()
+            }
         })
         .collect()
 }
 
-fn max_gap(a: &[ArmState], b: &[ArmState]) -> (f64, f64) {
-    a.iter().zip(b).fold((0.0, 0.0), |(p, q), (x, y)| {
+/// The largest gaps in phi, psi and the motor's angle.
+fn max_gap(a: &[ArmState], b: &[ArmState]) -> (f64, f64, f64) {
+    a.iter().zip(b).fold((0.0, 0.0, 0.0), |(p, q, m), (x, y)| {
         (
             f64::max(p, (x.phi - y.phi).abs()),
             f64::max(q, (x.psi - y.psi).abs()),
+            f64::max(m, (x.phi_dot - y.phi_dot).abs()),
         )
     })
 }
@@ -54,12 +61,15 @@ fn the_plants_agree_on_a_geared_arm() {
     // through the rotor's stick/slip: 30 substeps are within 1.5e-4 rad of it). Rapier at the
     // scenes' 10 substeps must be within the psi encoder's count, 2.6e-4 rad.
     let reference = drive(&mut AnalyticPlant::new(&geared(300)));
-    let (phi, psi) = max_gap(&drive(&mut RapierPlant::new(&geared(10))), &reference);
-    assert!(phi < 2.6e-4 && psi < 2.6e-4, "Rapier: phi {phi}, psi {psi}");
-    let (phi, psi) = max_gap(&drive(&mut AnalyticPlant::new(&geared(30))), &reference);
+    let (phi, psi, motor) = max_gap(&drive(&mut RapierPlant::new(&geared(10))), &reference);
     assert!(
-        phi < 1.5e-4 && psi < 1.5e-4,
-        "analytic at 30 substeps: phi {phi}, psi {psi}"
+        phi < 2.6e-4 && psi < 2.6e-4 && motor < 2.6e-4,
+        "Rapier: phi {phi}, psi {psi}, motor {motor}"
+    );
+    let (phi, psi, motor) = max_gap(&drive(&mut AnalyticPlant::new(&geared(30))), &reference);
+    assert!(
+        phi < 1.5e-4 && psi < 1.5e-4 && motor < 1.5e-4,
+        "analytic at 30 substeps: phi {phi}, psi {psi}, motor {motor}"
     );
 }
 
@@ -73,14 +83,23 @@ fn the_gear_twists_under_load_and_rings_at_its_mode() {
     let mut arm = cfg.arm;
     arm.joint1 = Default::default();
     let mut p = AnalyticPlant::new(&PlantConfig { arm, ..cfg });
-    let mut phi = Vec::new();
+    let (mut phi, mut twist) = (Vec::new(), Vec::new());
     for _ in 0..60 {
         p.step(&PlantInput {
             torque: 5.0,
             brake_engaged: false,
         });
         phi.push(p.state().phi_dot);
+        twist.push(p.motor_angle() - p.state().phi);
     }
+    // The twist (what a motor-side encoder adds to link 1's angle) rings about the torque that
+    // accelerates link 1, over the stiffness: 5 N m x 0.4875 / 0.5125 / 1e4 = 4.76e-4 rad.
+    let late = &twist[20..];
+    let mean_twist = late.iter().sum::<f64>() / late.len() as f64;
+    assert!(
+        (mean_twist - 4.76e-4).abs() < 0.5e-4,
+        "mean twist {mean_twist} rad"
+    );
     // Link 1's acceleration rings about its mean: two crossings of the mean per period.
     let acc: Vec<f64> = phi.windows(2).map(|w| w[1] - w[0]).collect();
     let mean = acc.iter().sum::<f64>() / acc.len() as f64;

@@ -7,7 +7,7 @@ use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
 use crate::record::{Sample, Trace};
-use crate::scene::{BrakeInitially, Engine, Scene};
+use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
 use crate::sensors::Sensors;
 use underarm_control::{ArmState, BrakeCommand, Controller, Report};
 
@@ -101,7 +101,11 @@ impl Experiment {
         let k = self.trace.samples.len();
         let t = k as f64 * self.scene.control_period;
         let truth = self.plant.state();
-        let measured = self.sensors.measure(t, &truth);
+        let mut read = truth;
+        if self.scene.sensors.phi_encoder == PhiEncoder::Motor {
+            read.phi = self.plant.motor_angle();
+        }
+        let measured = self.sensors.measure(t, &read);
         let cmd = self.controller.step(&measured);
         let tau = self.actuator.apply(cmd.torque);
         let dt = self.scene.control_period;

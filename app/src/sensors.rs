@@ -81,6 +81,7 @@ mod tests {
             count_phase: [0.5; 2],
             lowpass_hz: 0.0,
             noise: [0.0; 2],
+            phi_encoder: Default::default(),
         }
     }
 

@@ -172,6 +172,10 @@ impl AnalyticPlant {
 }
 
 impl Plant for AnalyticPlant {
+    fn motor_angle(&self) -> f64 {
+        self.rotor.map_or(self.s.phi, |r| r.angle)
+    }
+
     fn state(&self) -> ArmState {
         self.s
     }

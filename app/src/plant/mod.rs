@@ -47,6 +47,12 @@ pub struct PlantInput {
 pub trait Plant: Send {
     fn state(&self) -> ArmState;
 
+    /// Joint 1 as the motor's side of the gear sees it: the rotor's angle referred to the
+    /// output behind a compliant gear, link 1's without one (where a motor encoder reads).
+    fn motor_angle(&self) -> f64 {
+        self.state().phi
+    }
+
     /// Advances one control period.
     fn step(&mut self, input: &PlantInput);
 

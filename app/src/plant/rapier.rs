@@ -159,6 +159,16 @@ impl RapierPlant {
 }
 
 impl Plant for RapierPlant {
+    fn motor_angle(&self) -> f64 {
+        match self.rotor {
+            Some((link, _)) => self
+                .multibody()
+                .link(link)
+                .map_or(f64::NAN, |l| l.joint().coords()[2]),
+            None => self.state().phi,
+        }
+    }
+
     fn state(&self) -> ArmState {
         let mb = self.multibody();
         let angle = |i: usize| {

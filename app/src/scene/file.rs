@@ -117,6 +117,7 @@ pub struct SensorsFile {
     pub lowpass_hz: Option<f64>,
     pub phi_noise: Option<f64>,
     pub psi_noise: Option<f64>,
+    pub phi_encoder: Option<super::PhiEncoder>,
 }
 
 #[derive(Deserialize, Debug, Default)]

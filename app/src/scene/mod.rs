@@ -64,6 +64,18 @@ pub struct SensorSpec {
     pub lowpass_hz: f64,
     /// Gaussian noise standard deviation on each angle, rad.
     pub noise: [f64; 2],
+    /// Which side of the gear the joint-1 encoder reads.
+    pub phi_encoder: PhiEncoder,
+}
+
+/// Where the joint-1 encoder sits: on link 1 (the output, behind the gear) or on the motor
+/// (its counts referred to the output through the gear ratio).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhiEncoder {
+    #[default]
+    Link,
+    Motor,
 }
 
 impl Scene {
@@ -324,6 +336,7 @@ fn resolve(
             non_negative("sensors.phi_noise", s.phi_noise.unwrap_or(0.0))?,
             non_negative("sensors.psi_noise", s.psi_noise.unwrap_or(0.0))?,
         ],
+        phi_encoder: s.phi_encoder.unwrap_or_default(),
     };
     let i = &raw.initial;
     let initial = ArmState {
