@@ -3,7 +3,7 @@
 
 use super::feedback::{Desired, Law, PassiveFeedback};
 use super::gains::GainSchedule;
-use super::report::{TAIL, final_error, tail_peak_to_peak};
+use super::report::{TAIL, final_error, tail_peak_to_peak, tail_ringing};
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report};
 use crate::model::{ArmModel, ArmState};
 
@@ -82,6 +82,8 @@ impl Controller for StepController {
             "psi_peak_to_peak_prior",
             tail_peak_to_peak(truth, control_period, 1),
         );
+        r.number("psi_ringing_tail", tail_ringing(truth, control_period, 0));
+        r.number("psi_ringing_prior", tail_ringing(truth, control_period, 1));
         r.number("tail_window", TAIL);
         r
     }
