@@ -109,7 +109,9 @@ fn law_8_stays_stable_at_ten_times_the_position_gain_where_law_5_began_to_oscill
 #[test]
 fn the_observer_settles_too() {
     // Arai eq. 13: psi' from the coarse encoder through a low-pass at h2 = 100 rad/s, the rest
-    // from phi': the quantization that drives A(5)'s ringing is filtered out.
+    // from the motor's phi' through the complementary high-pass: at the gear's mode (350 rad/s)
+    // the observer feeds back the motor's rate, as A(8) does, and the encoder's steps are
+    // filtered.
     for engine in [Engine::Rapier, Engine::Analytic] {
         let mut s = on(scene("step_law5.toml"), engine);
         let ControllerSpec::AraiStep(spec) = &mut s.controller else {
