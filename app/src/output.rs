@@ -3,6 +3,7 @@
 
 use crate::experiment::RunResult;
 use crate::record::Trace;
+use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -52,40 +53,58 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
     let mut header: Vec<&str> = TRACE_COLUMNS.to_vec();
     header.extend(trace.channels.iter().map(String::as_str));
     writeln!(w, "{}", header.join(","))?;
-    let mut num = ryu::Buffer::new();
-    let mut line = String::with_capacity(256);
-    for (k, s) in trace.samples.iter().enumerate() {
-        line.clear();
-        let numbers = [
-            s.measured.t,
-            s.truth.phi,
-            s.truth.psi,
-            s.truth.phi_dot,
-            s.truth.psi_dot,
-            s.measured.phi,
-            s.measured.psi,
-            s.measured.phi_dot,
-            s.measured.psi_dot,
-            s.tau_cmd,
-            s.tau,
-        ];
-        for x in numbers {
-            line.push_str(num.format(x));
-            line.push(',');
-        }
-        line.push_str(s.brake_cmd.as_str());
-        line.push(',');
-        line.push_str(s.brake.as_str());
-        line.push(',');
-        line.push_str(s.phase);
-        for x in trace.values_at(k) {
-            line.push(',');
-            line.push_str(num.format(*x));
-        }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
+    // Rows are formatted in parallel, block by block, and written in order.
+    let blocks: Vec<String> = (0..trace.samples.len())
+        .step_by(ROWS_PER_BLOCK)
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|start| {
+            let end = (start + ROWS_PER_BLOCK).min(trace.samples.len());
+            let mut block = String::with_capacity((end - start) * 256);
+            for k in start..end {
+                push_row(&mut block, trace, k);
+            }
+            block
+        })
+        .collect();
+    for block in blocks {
+        w.write_all(block.as_bytes())?;
     }
     Ok(())
+}
+
+const ROWS_PER_BLOCK: usize = 8192;
+
+fn push_row(line: &mut String, trace: &Trace, k: usize) {
+    let s = &trace.samples[k];
+    let mut num = ryu::Buffer::new();
+    let numbers = [
+        s.measured.t,
+        s.truth.phi,
+        s.truth.psi,
+        s.truth.phi_dot,
+        s.truth.psi_dot,
+        s.measured.phi,
+        s.measured.psi,
+        s.measured.phi_dot,
+        s.measured.psi_dot,
+        s.tau_cmd,
+        s.tau,
+    ];
+    for x in numbers {
+        line.push_str(num.format(x));
+        line.push(',');
+    }
+    line.push_str(s.brake_cmd.as_str());
+    line.push(',');
+    line.push_str(s.brake.as_str());
+    line.push(',');
+    line.push_str(s.phase);
+    for x in trace.values_at(k) {
+        line.push(',');
+        line.push_str(num.format(*x));
+    }
+    line.push('\n');
 }
 
 pub fn state_json(s: &ArmState) -> Value {
