@@ -119,7 +119,9 @@ fn vibration_portrait(
         }
     }
     if let (Some(y1), Some(y2)) = (trace.channel("y1"), trace.channel("y2")) {
-        averaged.push(y1.into_iter().zip(y2).collect());
+        // Until the controller knows the averaged state its channels are NaN.
+        let known = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+        averaged.push(y1.into_iter().zip(y2).filter(known).collect());
     }
     PhasePortrait {
         title: format!("{}: phase portrait of joint 2", info.title),

@@ -80,7 +80,8 @@ impl HongVibration {
             k_start,
             boundary_due: false,
             last_psi: 0.0,
-            y: [0.0; 2],
+            // The averaged state is first known at the first boundary of the vibration.
+            y: [f64::NAN; 2],
             stopped: None,
             started: None,
             schedule: Vec::new(),
