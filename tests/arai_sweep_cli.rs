@@ -1,28 +1,13 @@
 //! `underarm sweep` as a user meets it: files, aggregates, and bad input (exit status 2).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn underarm(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_underarm"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("underarm-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod cli_support;
+use cli_support::{scratch, underarm};
 
 const GRID: &str = include_str!("../scenes/arai/grid.toml");
 
 #[test]
 fn sweep_writes_one_row_per_run_and_the_aggregates() {
-    let dir = scratch("grid");
+    let dir = scratch("sweep-grid");
     // A 2 x 2 corner of the grid keeps the test short.
     let scene = GRID.replace(
         r#"grid = { "controller.target.phi" = { from = 0, to = "pi/2", step = "pi/12" }, "controller.target.psi" = { from = "pi/12", to = "pi/2", step = "pi/12" } }"#,
@@ -69,7 +54,7 @@ fn sweep_writes_one_row_per_run_and_the_aggregates() {
 
 #[test]
 fn a_scene_without_sweep_or_with_a_bad_key_is_refused() {
-    let dir = scratch("bad");
+    let dir = scratch("sweep-bad");
     let plain = GRID.split("[sweep]").next().unwrap().to_string();
     std::fs::write(dir.join("plain.toml"), &plain).unwrap();
     let out = underarm(&["sweep", "plain.toml"], &dir);

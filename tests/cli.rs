@@ -1,28 +1,14 @@
 //! The command line as a user meets it: the default run, determinism, and bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn underarm(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_underarm"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("underarm-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
+mod cli_support;
+use cli_support::{scratch, underarm};
 
 const GOOD: &str = include_str!("../scenes/default.toml");
 
 #[test]
 fn default_run_writes_trace_and_summary_and_says_where() {
-    let dir = scratch("default");
+    let dir = scratch("cli-default");
     let out = underarm(&[], &dir);
     assert!(
         out.status.success(),
@@ -58,7 +44,7 @@ fn default_run_writes_trace_and_summary_and_says_where() {
 
 #[test]
 fn same_scene_same_binary_gives_identical_traces() {
-    let dir = scratch("determinism");
+    let dir = scratch("cli-determinism");
     let scene = dir.join("scene.toml");
     std::fs::write(
         &scene,
@@ -180,7 +166,7 @@ fn bad_input_is_named_by_file_line_and_key() {
             "unknown field `wobble`",
         ),
     ];
-    let dir = scratch("bad");
+    let dir = scratch("cli-bad");
     for (name, from, to, line, key, expected) in cases {
         assert!(GOOD.contains(from), "{name}: the good scene has `{from}`");
         let text = GOOD.replacen(from, to, 1);

@@ -3,24 +3,10 @@
 //! view` opens a window under Xvfb, draws and saves a screenshot.
 #![cfg(feature = "render")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn underarm(args: &[&str], cwd: &Path, env: &[(&str, &str)]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_underarm"));
-    cmd.args(args).current_dir(cwd);
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    cmd.output().expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("underarm-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
+mod cli_support;
+use cli_support::{scratch, underarm_with as underarm};
+use std::process::Command;
 
 fn gpu_required() -> bool {
     std::env::var("UNDERARM_REQUIRE_GPU").is_ok_and(|v| !v.is_empty() && v != "0")
@@ -54,7 +40,7 @@ fn assert_plots(dir: &Path) {
 
 #[test]
 fn run_writes_the_plots() {
-    let dir = scratch("run");
+    let dir = scratch("render-run");
     let out = underarm(&["run", "--out", "o"], &dir, &[]);
     assert!(
         out.status.success(),
@@ -67,7 +53,7 @@ fn run_writes_the_plots() {
 
 #[test]
 fn render_writes_frames_an_animation_and_the_stick_diagram() {
-    let dir = scratch("render");
+    let dir = scratch("render-render");
     let out = underarm(
         &["render", "--out", "o", "--fps", "10", "--format", "apng"],
         &dir,
@@ -95,7 +81,7 @@ fn render_writes_frames_an_animation_and_the_stick_diagram() {
 
 #[test]
 fn render_without_an_adapter_says_so_exits_2_and_still_plots() {
-    let dir = scratch("no-adapter");
+    let dir = scratch("render-no-adapter");
     // wgpu's Metal backend does not exist on this platform: no adapter is found.
     let out = underarm(
         &["render", "--out", "o"],
@@ -119,7 +105,7 @@ fn view_opens_a_window_draws_and_saves_a_screenshot() {
         eprintln!("skipped: xvfb-run is missing (Debian: xvfb xauth)");
         return;
     }
-    let dir = scratch("view");
+    let dir = scratch("render-view");
     let shot = dir.join("shot.png");
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x800x24"])
