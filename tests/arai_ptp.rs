@@ -34,7 +34,33 @@ fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
             "{engine:?}: {at_t3:?}"
         );
         assert!(final_error(&r.report, "phi").abs() < 5e-4, "{engine:?}");
-        assert!(r.peak_torque <= r.scene.torque_limit);
+        // Measured on the arm, not the plan: from some instant on, both joints stay within
+        // those bands with the brake holding joint 2; that instant is within the time too.
+        let settled = |s: &underarm::record::Sample| {
+            (s.truth.phi - std::f64::consts::FRAC_PI_2).abs() < 2e-3
+                && (s.truth.psi - std::f64::consts::FRAC_PI_3).abs() <= 2.0 * PSI_COUNT
+                && s.brake == underarm::brake::BrakeState::Holding
+        };
+        let arrived = r
+            .trace
+            .samples
+            .iter()
+            .rposition(|s| !settled(s))
+            .map_or(0, |k| k + 1);
+        let t_arrived = arrived as f64 * r.scene.control_period;
+        assert!(t_arrived <= 1.06, "{engine:?}: settled at {t_arrived} s");
+        // The plan never asks for more than the actuator gives (the applied torque is clipped,
+        // so the commanded one is what shows a saturating plan).
+        let peak_cmd = r
+            .trace
+            .samples
+            .iter()
+            .map(|s| s.tau_cmd.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            peak_cmd <= r.scene.torque_limit,
+            "{engine:?}: {peak_cmd} N m commanded"
+        );
     }
 }
 

@@ -72,6 +72,27 @@ fn a_scene_without_sweep_or_with_a_bad_key_is_refused() {
     );
     assert!(err.contains("0 <= lo <= hi"), "{err}");
 
+    let (before, after) = (
+        plain.find("[brake]").unwrap(),
+        plain.find("[actuator]").unwrap(),
+    );
+    let brakeless = format!("{}{}", &plain[..before], &plain[after..]);
+    let lags =
+        format!("{brakeless}[sweep]\nseeds = 3\n\n[sweep.draw]\nengage_lag = [0.02, 0.05]\n");
+    std::fs::write(dir.join("lags.toml"), &lags).unwrap();
+    let out = underarm(&["sweep", "lags.toml"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = lags
+        .lines()
+        .position(|l| l.starts_with("engage_lag"))
+        .unwrap()
+        + 1;
+    assert!(
+        err.contains(&format!("lags.toml:{line}")) && err.contains("the scene has no [brake]"),
+        "{err}"
+    );
+
     let typo = format!("{plain}[sweep]\nseed = 3\n");
     std::fs::write(dir.join("typo.toml"), &typo).unwrap();
     let out = underarm(&["sweep", "typo.toml"], &dir);

@@ -89,7 +89,7 @@ fn both_plants_have_the_spec_mass_matrix() {
                 for i in 0..2 {
                     let rel = (acc[i] - expect[i]).abs() / expect[i].abs();
                     assert!(
-                        rel < 1e-3,
+                        rel < 1e-5,
                         "{name}, psi {psi}, j_m {j_m}: acceleration {i} {} vs {}",
                         acc[i],
                         expect[i]

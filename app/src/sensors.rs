@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::f64::consts::TAU;
+use underarm_control::filter::lowpass_gain;
 use underarm_control::{ArmState, Measurement};
 
 pub struct Sensors {
@@ -21,8 +22,7 @@ pub struct Sensors {
 
 impl Sensors {
     pub fn new(spec: SensorSpec, period: f64, seed: u64) -> Self {
-        let lowpass =
-            (spec.lowpass_hz > 0.0).then(|| 1.0 - (-TAU * spec.lowpass_hz * period).exp());
+        let lowpass = (spec.lowpass_hz > 0.0).then(|| lowpass_gain(spec.lowpass_hz, period));
         Sensors {
             spec,
             period,

@@ -192,22 +192,32 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
         .sweep
         .clone()
         .ok_or_else(|| SweepError::NoSweep(base.file.clone()))?;
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let unreadable = |message: String| {
         SweepError::Scene(SceneError {
             file: base.file.clone(),
             line: None,
             key: None,
-            message: e.to_string(),
+            message,
         })
-    })?;
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| {
-        SweepError::Scene(SceneError {
-            file: base.file.clone(),
-            line: None,
-            key: None,
-            message: e.to_string(),
-        })
-    })?;
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(e.to_string()))?;
+    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
+    if base.brake.is_none() {
+        let lags = [
+            ("release_lag", spec.draw.release_lag),
+            ("engage_lag", spec.draw.engage_lag),
+        ];
+        if let Some((key, _)) = lags.iter().find(|(_, range)| range.is_some()) {
+            let src = crate::scene::Source {
+                file: &base.file,
+                text: &text,
+            };
+            return Err(SweepError::Scene(src.error(FieldError::new(
+                format!("sweep.draw.{key}"),
+                "draws a brake lag, but the scene has no [brake]",
+            ))));
+        }
+    }
     doc.remove("sweep");
     let mut points: Vec<Vec<(String, f64)>> = vec![Vec::new()];
     for (key, axis) in &spec.grid {

@@ -2,6 +2,7 @@
 //! engine, of files or of the time of day.
 
 pub mod arai;
+pub mod filter;
 pub mod hong;
 pub mod interface;
 pub mod model;

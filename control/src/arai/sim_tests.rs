@@ -80,8 +80,10 @@ fn tracking_of_fig_7_stays_within_1e_3() {
 
 #[test]
 fn with_a_compliant_gear_a5_oscillates_and_a8_settles() {
-    // The gear of the scenes' arm (stiffness 1e4 N m/rad, damping 3 N m s/rad, rotor 0.025
-    // kg m^2); torque limit lifted. The tail's peak-to-peak of psi, in encoder counts.
+    // A compliant gear (stiffness 1e4 N m/rad, damping 3 N m s/rad, rotor 0.025 kg m^2) with
+    // the joint-1 encoder on link 1, torque limit lifted: A(5)'s differentiated psi counts ring
+    // the gear, A(8) does not. The tail's ringing (peak-to-peak about its trend line) of psi,
+    // in encoder counts. (The Fig. 6 scenes read joint 1 on the motor instead: README.)
     let mut sim = Sim::table1();
     sim.gear = Some(Gear {
         stiffness: 1e4,
@@ -99,7 +101,7 @@ fn with_a_compliant_gear_a5_oscillates_and_a8_settles() {
         };
         let mut c = StepController::new(m, cfg, sim.dt, &ArmState::default());
         let run = sim.run(&mut c, ArmState::default(), false, 3000);
-        number(&c.report(&run.truth, sim.dt), "psi_peak_to_peak_tail") / PSI_COUNT
+        number(&c.report(&run.truth, sim.dt), "psi_ringing_tail") / PSI_COUNT
     };
     let (a5, a8) = (tail(Law::A5), tail(Law::A8));
     assert!(a5 >= 1.5 && a8 <= 0.5, "A(5) {a5} counts, A(8) {a8} counts");

@@ -2,8 +2,8 @@
 //! filter): `y_k = y_k-1 + a (x_k - y_k-1)` gives back `x_k = y_k-1 + (y_k - y_k-1) / a`.
 //! Exact for noise-free readings; noise is amplified by `1/a`.
 
+use crate::filter::lowpass_gain;
 use crate::interface::Measurement;
-use std::f64::consts::TAU;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Unfilter {
@@ -16,7 +16,7 @@ pub struct Unfilter {
 impl Unfilter {
     pub fn new(cutoff_hz: f64, dt: f64) -> Self {
         Unfilter {
-            a: 1.0 - (-TAU * cutoff_hz * dt).exp(),
+            a: lowpass_gain(cutoff_hz, dt),
             dt,
             last: None,
         }
@@ -48,7 +48,7 @@ mod tests {
     #[test]
     fn undoes_the_sensors_filter() {
         let (fc, dt) = (10.0, 1e-3);
-        let a = 1.0 - (-TAU * fc * dt).exp();
+        let a = lowpass_gain(fc, dt);
         let mut u = Unfilter::new(fc, dt);
         let truth = |k: usize| {
             [
