@@ -223,7 +223,10 @@ impl Offscreen {
             FORMAT,
             RendererOptions {
                 dithering: false,
-                predictable_texture_filtering: true,
+                // The sampler's own filtering: egui's "predictable" one, four loads and wrap
+                // arithmetic per pixel, made a lavapipe frame ~0.3 ms slower; the golden test
+                // already allows for drivers filtering differently.
+                predictable_texture_filtering: false,
                 ..Default::default()
             },
         );

@@ -109,7 +109,8 @@ pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]
     let view = View::fit(rect, pose.lengths);
     let w = view.link_width();
     let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
-    painter.circle_stroke(
+    ring(
+        painter,
         view.centre,
         reach,
         Stroke::new(1.0, faded(style::DESIRED, 0.35)),
@@ -161,13 +162,32 @@ pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]
     );
 }
 
+/// A circle outline as a closed polyline of as few sides as keep it within 0.25 px of the true
+/// circle (sagitta `r (1 - cos(pi / n))`); egui's own circles take 64 or 128 sides, and every
+/// side is triangles a CPU rasterizer sets up.
+fn ring(painter: &Painter, centre: Pos2, r: f32, stroke: Stroke) {
+    let n = ((std::f32::consts::PI * (r / 0.5).sqrt()).ceil() as usize).max(8);
+    let pts = (0..n)
+        .map(|i| {
+            let a = std::f32::consts::TAU * i as f32 / n as f32;
+            centre + r * egui::vec2(a.cos(), a.sin())
+        })
+        .collect();
+    painter.add(Shape::closed_line(pts, stroke));
+}
+
 /// An arc about joint 1 starting along link 1, of angle `pi * tau / tau_max` (a half turn at
 /// the limit), counter-clockwise for positive torque, with an arrowhead.
 fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
     let r = 1.9 * view.link_width() + 6.0;
     let limit = pose.torque_limit.abs().max(1e-9);
     let sweep = std::f64::consts::PI * (pose.torque / limit).clamp(-1.0, 1.0);
-    painter.circle_stroke(view.centre, r, Stroke::new(1.0, faded(style::TORQUE, 0.25)));
+    ring(
+        painter,
+        view.centre,
+        r,
+        Stroke::new(1.0, faded(style::TORQUE, 0.25)),
+    );
     if sweep.abs() < 1e-3 {
         return;
     }
