@@ -116,13 +116,19 @@ pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]
         Stroke::new(1.0, faded(style::DESIRED, 0.35)),
     );
 
+    // The trail as one path fading in with age: each vertex takes the alpha of the nearest trail
+    // point (one path has half the triangles of a segment each, and no darker joints).
     if trail.len() > 1 {
-        let n = trail.len() as f32;
-        for (i, seg) in trail.windows(2).enumerate() {
-            let a = 0.15 + 0.7 * (i as f32 + 1.0) / n;
-            let pts = [view.to_screen(seg[0]), view.to_screen(seg[1])];
-            painter.line_segment(pts, Stroke::new(2.0, faded(style::TRAIL, a)));
-        }
+        let pts: Vec<Pos2> = trail.iter().map(|&q| view.to_screen(q)).collect();
+        let near = pts.clone();
+        let n = pts.len() as f32;
+        let stroke = egui::epaint::PathStroke::new_uv(2.0, move |_, at| {
+            let i = (0..near.len())
+                .min_by(|&i, &j| near[i].distance_sq(at).total_cmp(&near[j].distance_sq(at)))
+                .unwrap_or(0);
+            faded(style::TRAIL, 0.15 + 0.7 * i as f32 / n)
+        });
+        painter.add(Shape::line(pts, stroke));
     }
 
     if let Some((phi_d, psi_d)) = pose.desired {
