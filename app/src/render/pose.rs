@@ -109,19 +109,26 @@ pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]
     let view = View::fit(rect, pose.lengths);
     let w = view.link_width();
     let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
-    painter.circle_stroke(
+    ring(
+        painter,
         view.centre,
         reach,
         Stroke::new(1.0, faded(style::DESIRED, 0.35)),
     );
 
+    // The trail as one path fading in with age: each vertex takes the alpha of the nearest trail
+    // point (one path has half the triangles of a segment each, and no darker joints).
     if trail.len() > 1 {
-        let n = trail.len() as f32;
-        for (i, seg) in trail.windows(2).enumerate() {
-            let a = 0.15 + 0.7 * (i as f32 + 1.0) / n;
-            let pts = [view.to_screen(seg[0]), view.to_screen(seg[1])];
-            painter.line_segment(pts, Stroke::new(2.0, faded(style::TRAIL, a)));
-        }
+        let pts: Vec<Pos2> = trail.iter().map(|&q| view.to_screen(q)).collect();
+        let near = pts.clone();
+        let n = pts.len() as f32;
+        let stroke = egui::epaint::PathStroke::new_uv(2.0, move |_, at| {
+            let i = (0..near.len())
+                .min_by(|&i, &j| near[i].distance_sq(at).total_cmp(&near[j].distance_sq(at)))
+                .unwrap_or(0);
+            faded(style::TRAIL, 0.15 + 0.7 * i as f32 / n)
+        });
+        painter.add(Shape::line(pts, stroke));
     }
 
     if let Some((phi_d, psi_d)) = pose.desired {
@@ -161,13 +168,32 @@ pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]
     );
 }
 
+/// A circle outline as a closed polyline of as few sides as keep it within 0.25 px of the true
+/// circle (sagitta `r (1 - cos(pi / n))`); egui's own circles take 64 or 128 sides, and every
+/// side is triangles a CPU rasterizer sets up.
+fn ring(painter: &Painter, centre: Pos2, r: f32, stroke: Stroke) {
+    let n = ((std::f32::consts::PI * (r / 0.5).sqrt()).ceil() as usize).max(8);
+    let pts = (0..n)
+        .map(|i| {
+            let a = std::f32::consts::TAU * i as f32 / n as f32;
+            centre + r * egui::vec2(a.cos(), a.sin())
+        })
+        .collect();
+    painter.add(Shape::closed_line(pts, stroke));
+}
+
 /// An arc about joint 1 starting along link 1, of angle `pi * tau / tau_max` (a half turn at
 /// the limit), counter-clockwise for positive torque, with an arrowhead.
 fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
     let r = 1.9 * view.link_width() + 6.0;
     let limit = pose.torque_limit.abs().max(1e-9);
     let sweep = std::f64::consts::PI * (pose.torque / limit).clamp(-1.0, 1.0);
-    painter.circle_stroke(view.centre, r, Stroke::new(1.0, faded(style::TORQUE, 0.25)));
+    ring(
+        painter,
+        view.centre,
+        r,
+        Stroke::new(1.0, faded(style::TORQUE, 0.25)),
+    );
     if sweep.abs() < 1e-3 {
         return;
     }
