@@ -2,7 +2,10 @@
 
 use super::gpu::{self, RenderError};
 use super::pose::{ArmPose, paint};
-use egui_wgpu::{Renderer, RendererOptions, ScreenDescriptor};
+use egui_wgpu::{Renderer, ScreenDescriptor};
+#[path = "flat.rs"]
+mod flat;
+use flat::FlatRenderer;
 
 /// Colour bytes as written: egui's colours are sRGB-encoded and a non-sRGB target keeps them.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -208,7 +211,7 @@ pub struct Offscreen {
     queue: wgpu::Queue,
     target: Target,
     ctx: egui::Context,
-    renderer: Renderer,
+    renderer: FlatRenderer,
 }
 
 impl Offscreen {
@@ -218,18 +221,7 @@ impl Offscreen {
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let (adapter, device, queue) = gpu::device(&instance, None)?;
         let target = Target::new(&device, FORMAT, [width, height]);
-        let renderer = Renderer::new(
-            &device,
-            FORMAT,
-            RendererOptions {
-                dithering: false,
-                // The sampler's own filtering: egui's "predictable" one, four loads and wrap
-                // arithmetic per pixel, made a lavapipe frame ~0.3 ms slower; the golden test
-                // already allows for drivers filtering differently.
-                predictable_texture_filtering: false,
-                ..Default::default()
-            },
-        );
+        let renderer = FlatRenderer::new(&device, FORMAT);
         let ctx = egui::Context::default();
         super::fonts::install(&ctx);
         Ok(Offscreen {
@@ -269,20 +261,43 @@ impl Offscreen {
         let jobs = self
             .ctx
             .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
-        let target = &self.target;
-        draw_egui(
-            &self.device,
-            &self.queue,
-            &mut self.renderer,
-            Dest {
-                view: &target.view,
-                size: target.size,
-                clear: crate::style::BACKGROUND,
-            },
-            &mut output,
-            &jobs,
-            |enc| target.copy(enc),
-        );
+        let set = std::mem::take(&mut output.textures_delta.set);
+        let set = set
+            .into_iter()
+            .flat_map(|(id, deltas)| deltas.into_iter().map(move |d| (id, d)));
+        self.renderer.set_textures(&self.device, &self.queue, set);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.target.view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(unorm(crate::style::BACKGROUND)),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            self.renderer.draw(
+                &self.device,
+                &self.queue,
+                &mut pass,
+                &jobs,
+                output.pixels_per_point,
+                self.target.size,
+            );
+        }
+        self.target.copy(&mut encoder);
+        self.queue.submit(std::iter::once(encoder.finish()));
+        self.renderer
+            .free_textures(output.textures_delta.free.iter().copied());
         self.target.read(&self.device)
     }
 }
