@@ -3,6 +3,7 @@
 
 mod animation;
 pub mod cli;
+mod flat;
 mod fonts;
 mod gpu;
 mod live;

@@ -1,11 +1,9 @@
 //! Off-screen frames: the scene painted by egui into a wgpu texture and read back as RGBA.
 
+use super::flat::FlatRenderer;
 use super::gpu::{self, RenderError};
 use super::pose::{ArmPose, paint};
 use egui_wgpu::{Renderer, ScreenDescriptor};
-#[path = "flat.rs"]
-mod flat;
-use flat::FlatRenderer;
 
 /// Colour bytes as written: egui's colours are sRGB-encoded and a non-sRGB target keeps them.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
