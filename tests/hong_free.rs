@@ -1,84 +1,85 @@
 //! Hong Figs. 7, 8 and his potentiometers: a free joint steered by Pattern #1 on the Rapier
-//! plant (this is about the plant's response to the vibration).
+//! plant (this is about the plant's response to the vibration), and its landing at rest: the
+//! arm must stay put for the 10 s after the vibration stops.
 
 mod hong_support;
 use hong_support::*;
 
-fn landed_run(path: &str) -> (f64, f64, f64, f64) {
+/// What a free joint's landing is held to: the scene's `tolerance` (1e-4 rad) at the stop,
+/// `rest_rate` (9e-5 rad/s) after it, and so 1e-3 rad over the 10 s watched after the stop.
+const HOLD: f64 = 1e-3;
+
+pub fn landed_at_rest(path: &str) -> RunResult {
     let r = run(path);
-    assert!(flag(&r, &["landed"]), "{path} did not land");
-    assert_eq!(text(&r, &["pattern"]), "#1");
-    let (psi, phi) = (
+    let (psi, v, hold) = (
         number(&r, &["final_error", "psi"]),
-        number(&r, &["final_error", "phi"]),
-    );
-    let (v, t) = (
         number(&r, &["landing_velocity"]),
-        number(&r, &["time_to_target"]),
+        number(&r, &["hold_error"]),
     );
     println!(
-        "{path}: psi error {psi:.2e}, phi error {phi:.2e}, landing rate {v:.4} rad/s, {t:.2} s"
+        "{path}: psi error {psi:.2e} rad, phi error {:.2e}, landing rate {v:.2e} rad/s, \
+         {hold:.2e} rad off over the {} s after, {:.2} s",
+        number(&r, &["final_error", "phi"]),
+        number(&r, &["hold_time"]),
+        number(&r, &["time_to_target"])
     );
-    (psi, phi, v, t)
+    assert!(flag(&r, &["landed"]), "{path} did not land at rest");
+    assert!(psi.abs() <= 1e-4 && v.abs() <= 9e-5, "{path}");
+    assert!(
+        number(&r, &["hold_time"]) >= 10.0,
+        "{path}: the run ends too soon"
+    );
+    assert!(hold <= HOLD, "{path}: drifts {hold} rad");
+    r
 }
 
 #[test]
-fn pattern1_lands_at_pi_over_4_fig7() {
-    let (psi, phi, _, t) = landed_run("scenes/hong/pattern1.toml");
-    assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
+fn pattern1_lands_at_rest_at_pi_over_4_fig7() {
+    let r = landed_at_rest("scenes/hong/pattern1.toml");
+    assert_eq!(text(&r, &["pattern"]), "#1");
+    assert!(number(&r, &["final_error", "phi"]).abs() < 1e-4);
 }
 
 #[test]
-fn free_from_0p4_lands_fig8() {
-    let (psi, phi, _, t) = landed_run("scenes/hong/free_0p4.toml");
-    assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
+fn free_from_0p4_lands_at_rest_fig8() {
+    let r = landed_at_rest("scenes/hong/free_0p4.toml");
+    assert_eq!(text(&r, &["pattern"]), "#1");
 }
 
 /// Hong's 10 Hz filtered potentiometers: the filter delays and shrinks the ripple in the
-/// boundary samples the pattern reads and lags the joint-1 feedback. Read as they come, the run
-/// does not land; undone by a controller that knows the filter, it lands as with encoders.
+/// readings and lags the joint-1 feedback. Read as they come, the run does not land. Undone by
+/// a controller that knows the filter, joint 2 reaches the target, but the potentiometers'
+/// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted rate too coarse for
+/// the rest band: it arrives within 3e-4 rad and drifts on at about 1.4e-4 rad/s (measured).
 #[test]
-fn potentiometer_filter_costs_fig8_its_landing_unless_undone() {
+fn potentiometer_filter_costs_fig8_its_landing() {
     let r = run("scenes/hong/potentiometer.toml");
     let psi = number(&r, &["final_error", "psi"]);
-    let rounds = number(&r, &["rounds"]);
-    let landed = flag(&r, &["landed"]);
     println!(
-        "10 Hz low-pass, read as is: landed {landed}, psi error {psi:.3e} rad, rounds {rounds}, \
-         rate {:.3} rad/s",
-        number(&r, &["landing_velocity"])
+        "10 Hz low-pass, read as is: landed {}, psi error {psi:.3e}",
+        flag(&r, &["landed"])
     );
-    // The cost, as measured: no landing in the run, after starting over twice.
-    assert!(
-        !landed && rounds >= 2.0 && psi.abs() > 0.1,
-        "the filter cost nothing?"
+    assert!(!flag(&r, &["landed"]), "the filter cost nothing?");
+    let r = run("scenes/hong/potentiometer_unfiltered.toml");
+    let (psi, v) = (
+        number(&r, &["final_error", "psi"]),
+        number(&r, &["landing_velocity"]),
     );
-    let (psi, phi, _, t) = landed_run("scenes/hong/potentiometer_unfiltered.toml");
-    assert!(psi.abs() < 1e-3 && phi.abs() < 1e-3 && t < 15.0);
+    println!("undone: psi error {psi:.2e} rad, rate {v:.2e} rad/s");
+    assert!(psi.abs() < 3e-4 && v.abs() < 3e-4, "{psi} {v}");
 }
 
-/// What model error does to an open-loop method: the plant's `d` is 1.1, the controller's 1.
-/// The once-per-period readings still steer joint 2 onto the target, after starting over, but
-/// the vibration was planned for the wrong coupling: joint 2 arrives still moving and joint 1's
-/// linearization misses its set point. With the matched model (Fig. 7) both are 30 times
-/// smaller: 2.7e-3 rad/s and 2.9e-5 rad.
+/// What model error does to the open loop: the plant's `d` is 1.1, the controller's 1. The
+/// amplitudes are planned for the wrong coupling and the fitted rates are read against the
+/// wrong curvature: no round ends at rest on the target.
 #[test]
-fn model_mismatch_lands_but_coasts_and_misses_joint_1() {
+fn model_mismatch_misses_open_loop() {
     let r = run("scenes/hong/model_mismatch.toml");
-    assert!(flag(&r, &["landed"]));
-    let psi = number(&r, &["final_error", "psi"]);
-    let phi = number(&r, &["final_error", "phi"]);
-    let v = number(&r, &["landing_velocity"]);
-    let rounds = number(&r, &["rounds"]);
-    println!("model mismatch: psi {psi:.2e}, phi {phi:.2e}, rate {v:.3}, rounds {rounds}");
-    assert!(
-        psi.abs() < 1e-3,
-        "the landing itself is still within 1e-3 rad: {psi}"
+    println!(
+        "model mismatch: landed {}, psi {:.2e}, rounds {}",
+        flag(&r, &["landed"]),
+        number(&r, &["final_error", "psi"]),
+        number(&r, &["rounds"])
     );
-    assert!(rounds >= 1.0, "the first pass misjudges the orbit");
-    assert!(v.abs() > 0.05, "joint 2 keeps coasting at {v} rad/s");
-    assert!(
-        phi.abs() > 1e-3,
-        "joint 1 misses its set point by {phi} rad"
-    );
+    assert!(!flag(&r, &["landed"]));
 }

@@ -43,7 +43,7 @@ fn compensation_reaches_fig10s_point_and_its_absence_falls_short() {
     );
 }
 
-/// Lands and comes to rest on its friction within Fig. 11's bound; the error is read at rest.
+/// Lands and comes to rest on its friction; the error is read at rest.
 fn lands_at_rest(path: &str, scene: &Scene) -> f64 {
     let r = run_scene(scene, path);
     assert!(flag(&r, &["landed"]) && flag(&r, &["at_rest"]), "{path}");
@@ -56,38 +56,45 @@ fn lands_at_rest(path: &str, scene: &Scene) -> f64 {
     e
 }
 
-/// Fig. 11: 20 deg to 30 deg with the cruise amplitudes modulated by eq. 40.
+/// Fig. 11: 20 deg to 30 deg with the cruise amplitudes modulated by eq. 40, within the scene's
+/// tolerance (1e-4 rad; the stop waits until the predicted slide on the friction ends within
+/// half of it); eq. 34 re-aimed every period lands too at this friction.
 #[test]
 fn passive_joint_lands_20_to_30_deg_by_eq40_fig11() {
     let path = "scenes/hong/passive_20_30.toml";
     let mut scene = load(path);
     assert_eq!(*compensation(&mut scene), CompensationSpec::Eq40);
     let e = lands_at_rest(path, &scene);
-    assert!(e.abs() < 2e-3, "{e}");
-    // the comparison: eq. 34 re-aimed every period lands too at this friction
+    assert!(e.abs() <= 1e-4, "{e}");
     let path = "scenes/hong/passive_20_30_eq34.toml";
     let e = lands_at_rest(path, &load(path));
-    assert!(e.abs() < 2e-3, "{e}");
+    assert!(e.abs() <= 1e-4, "{e}");
+}
+
+/// A held-out move near the centre, 0.6 rad to 1.2 rad (the orbit through the target is small,
+/// and the first pass turns short of it).
+#[test]
+fn passive_joint_lands_0p6_to_1p2() {
+    let path = "scenes/hong/passive_0p6_1p2.toml";
+    let e = lands_at_rest(path, &load(path));
+    assert!(e.abs() <= 1e-4, "{e}");
 }
 
 /// With the slip ring at twice the friction, eq. 40 still lands; re-aiming by eq. 34 alone
-/// falls short every round.
+/// falls short and never lands in the run.
 #[test]
 fn eq40_compensates_twice_the_friction_where_eq34_does_not() {
     let path = "scenes/hong/passive_20_30_friction2x.toml";
     let mut scene = load(path);
     assert_eq!(*compensation(&mut scene), CompensationSpec::Eq40);
     let e = lands_at_rest(path, &scene);
-    assert!(e.abs() < 2e-3, "{e}");
+    assert!(e.abs() <= 1e-4, "{e}");
     *compensation(&mut scene) = CompensationSpec::Eq34;
     let r = run_scene(&scene, path);
-    let turns = match value(&r, &["start_overs"]) {
-        underarm_control::ReportValue::List(l) => l.len(),
-        other => panic!("{other:?}"),
-    };
     println!(
-        "{path} by eq. 34: landed {}, {turns} start-overs",
-        flag(&r, &["landed"])
+        "{path} by eq. 34: landed {}, psi error {:.2e}",
+        flag(&r, &["landed"]),
+        number(&r, &["final_error", "psi"])
     );
-    assert!(!flag(&r, &["landed"]) && turns > 0);
+    assert!(!flag(&r, &["landed"]));
 }

@@ -1,5 +1,6 @@
 //! Hong Table I: one start/target pair in each of the 16 cells (analytic plant: this is about
-//! the pattern logic).
+//! the pattern logic), each landed at rest: the arm stays within 1e-3 rad of the target for the
+//! 10 s after the vibration stops.
 
 mod hong_support;
 use hong_support::*;
@@ -20,13 +21,17 @@ fn every_cell_lands_with_the_tables_pattern() {
             assert_eq!(&text(&r, &["pattern"]), name, "{path}");
             assert!(flag(&r, &["landed"]), "{path} did not land");
             let e = number(&r, &["final_error", "psi"]);
+            let hold = number(&r, &["hold_error"]);
             println!(
-                "{path} {name}: psi error {e:.2e} rad, rounds {}",
+                "{path} {name}: psi error {e:.2e} rad, rate {:.2e} rad/s, hold {hold:.2e} rad, rounds {}",
+                number(&r, &["landing_velocity"]),
                 number(&r, &["rounds"])
             );
-            assert!(e.abs() < 5e-3, "{path}: {e}");
-            worst = worst.max(e.abs());
+            assert!(e.abs() <= 1e-4, "{path}: {e}");
+            assert!(number(&r, &["hold_time"]) >= 10.0, "{path}");
+            assert!(hold <= 1e-3, "{path}: {hold}");
+            worst = worst.max(hold);
         }
     }
-    println!("worst {worst:.2e} rad");
+    println!("worst hold {worst:.2e} rad");
 }

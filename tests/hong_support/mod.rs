@@ -2,7 +2,7 @@
 // Each test file uses a subset of these helpers.
 #![allow(dead_code)]
 
-use underarm::experiment::{Experiment, RunResult};
+pub use underarm::experiment::{Experiment, RunResult};
 use underarm::scene::Scene;
 use underarm_control::ReportValue;
 

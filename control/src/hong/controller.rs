@@ -1,9 +1,11 @@
 //! `HongVibration`: joint 1 to its set point, then vibrated by the pattern machine until joint 2
 //! lands (Hong Sec. III), everything through the partial feedback linearization.
 
-use super::averaging::{Averaged, Phase, frequency_warning};
+use super::averaging::{Phase, frequency_warning};
+use super::estimate::{BoundaryFit, Sample};
+use super::landing::Joint2;
 use super::linearization::torque;
-use super::machine::{Decision, Machine, Settings, Step};
+use super::machine::{Decision, Feedback, Machine, Settings, Step};
 use super::unfilter::Unfilter;
 use super::vibration::Vibration;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
@@ -45,17 +47,27 @@ struct Switch {
     omega: f64,
 }
 
+/// How long after the vibration stops the summary watches joint 2 stay put, s.
+const HOLD: f64 = 10.0;
+
+/// The span after the stop over which the landing velocity is averaged, s.
+const SETTLE: f64 = 0.1;
+
+/// The longest span of readings a boundary's fit takes (see [`super::estimate`]).
+const FIT_SPAN: f64 = 3.0;
+
 pub struct HongVibration {
     plan: Plan,
     unfilter: Option<Unfilter>,
     vibration: Vibration,
+    fit: BoundaryFit,
+    /// The drive and friction scales last fitted (1 until then, and without feedback).
+    scales: [f64; 2],
     machine: Option<Machine>,
     /// Control periods so far.
     k: usize,
     k_start: usize,
     boundary_due: bool,
-    /// `theta2` at the last period boundary.
-    last_psi: f64,
     /// Joint 2's averaged state estimated at the last boundary (for the trace).
     y: [f64; 2],
     stopped: Option<(usize, f64)>,
@@ -75,11 +87,12 @@ impl HongVibration {
         HongVibration {
             unfilter: plan.unfilter_hz.map(|fc| Unfilter::new(fc, control_period)),
             vibration: Vibration::new(control_period),
+            fit: BoundaryFit::new(control_period, FIT_SPAN, plan.model.d()),
+            scales: [1.0, 1.0],
             machine: None,
             k: 0,
             k_start,
             boundary_due: false,
-            last_psi: 0.0,
             // The averaged state is first known at the first boundary of the vibration.
             y: [f64::NAN; 2],
             stopped: None,
@@ -98,32 +111,42 @@ impl HongVibration {
         self.plan.model.d()
     }
 
-    /// Joint 2's state at a boundary: the angle as measured, the rate from the angle's change
-    /// over the period just ended (a backward difference over 1 ms is far too coarse for the
-    /// encoder). Over a period the mean of `theta2'` is `y2 (1 - (alpha d / omega) sin y1)`: the
-    /// ripple `alpha (1 + d cos theta2) sin(omega t)` of Hong eq. 29 correlates with the drift
-    /// of `theta2` across the period. The mean stands for the period's middle; the averaged
-    /// system carries it to the end.
-    fn boundary_state(&self, m: &Measurement) -> [f64; 2] {
+    fn joint2(&self) -> Joint2 {
+        let s = &self.plan.settings;
+        Joint2 {
+            d: self.d(),
+            f_v: s.f_v,
+            f_c: s.f_c,
+        }
+    }
+
+    /// The reading the boundary fit takes at this instant (see [`super::estimate`]).
+    fn sample(&self, m: &Measurement, boundary: bool) -> Sample {
         let v = &self.vibration;
-        let period = v.period();
-        let ph = Phase {
-            d: self.d(),
-            alpha: v.alpha,
+        Sample {
+            psi: m.psi,
+            e1: m.phi - (self.plan.phi_d + v.offset()),
+            rate: v.rate(),
+            phase: v.phase(),
             omega: v.omega,
-            tau: 0.0,
-        };
-        let y1 = ph.to_averaged([m.psi, 0.0])[0];
-        let mean = (m.psi - self.last_psi) / period;
-        let y2_mid = mean / (1.0 - v.alpha * self.d() / v.omega * y1.sin());
-        let sys = Averaged {
-            d: self.d(),
-            alpha: v.alpha,
-            f_v: self.plan.settings.f_v,
-            f_c: self.plan.settings.f_c,
-        };
-        let y2 = y2_mid + 0.5 * period * sys.derivative([y1, y2_mid])[1];
-        [m.psi, ph.to_full([y1, y2])[1]]
+            boundary,
+        }
+    }
+
+    /// Joint 2's state `(theta2, theta2')` at a boundary, from the fit of the readings; with
+    /// feedback, the fitted coupling and friction scale go to the machine.
+    fn boundary_state(&mut self, m: &Measurement) -> [f64; 2] {
+        let per_period = self.plan.settings.feedback == Feedback::PerPeriod;
+        let j2 = self.joint2();
+        match self.fit.fit(&j2, per_period) {
+            Some(fit) => {
+                if per_period {
+                    self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
+                }
+                fit.x
+            }
+            None => [m.psi, m.psi_dot],
+        }
     }
 
     fn apply(&mut self, t: f64, decision: Decision) {
@@ -182,7 +205,6 @@ impl HongVibration {
                 self.stopped = Some((self.k, m.t));
             }
         }
-        self.last_psi = m.psi;
     }
 
     fn vibrating(&self) -> bool {
@@ -205,22 +227,27 @@ impl Controller for HongVibration {
         self.at_boundary = false;
         if self.started.is_none() && self.k >= self.k_start {
             self.start(m);
+            self.fit.push(self.sample(m, true));
+            self.fit.restart([m.psi, m.psi_dot]);
             self.at_boundary = true;
-        } else if self.boundary_due && self.vibrating() {
-            let x = self.boundary_state(m);
-            let machine = self.machine.as_mut().expect("vibrating");
-            let decision = machine.on_boundary(m.t, x);
-            let v = &self.vibration;
-            self.y = Phase {
-                d: self.plan.model.d(),
-                alpha: v.alpha,
-                omega: v.omega,
-                tau: 0.0,
+        } else if self.vibrating() {
+            self.fit.push(self.sample(m, self.boundary_due));
+            if self.boundary_due {
+                let x = self.boundary_state(m);
+                let machine = self.machine.as_mut().expect("vibrating");
+                machine.learn(self.scales[0], self.scales[1]);
+                let decision = machine.on_boundary(m.t, x);
+                let v = &self.vibration;
+                self.y = Phase {
+                    d: self.plan.model.d(),
+                    alpha: v.alpha,
+                    omega: v.omega,
+                    tau: 0.0,
+                }
+                .to_averaged(x);
+                self.apply(m.t, decision);
+                self.at_boundary = true;
             }
-            .to_averaged(x);
-            self.apply(m.t, decision);
-            self.last_psi = m.psi;
-            self.at_boundary = true;
         }
         let v = &self.vibration;
         let g = self.plan.gains;
@@ -264,7 +291,7 @@ impl Controller for HongVibration {
         }
     }
 
-    fn report(&self, truth: &[ArmState], _control_period: f64) -> Report {
+    fn report(&self, truth: &[ArmState], control_period: f64) -> Report {
         let mut r = Report::default();
         let landing = self
             .machine
@@ -286,20 +313,18 @@ impl Controller for HongVibration {
             ),
         );
         r.number("landing_angle", landing);
-        let landed = self.stopped.is_some()
+        let ended = self.stopped.is_some()
             && self.failure.is_none()
             && self
                 .machine
                 .as_ref()
                 .is_some_and(|m| m.rounds <= self.plan.settings.max_rounds);
-        r.push("landed", ReportValue::Bool(landed));
-        if let Some(f) = &self.failure {
-            r.text("failure", f.clone());
-        }
         let (k_stop, t_stop) = match self.stopped {
             Some(s) => s,
             None => (truth.len().saturating_sub(1), f64::NAN),
         };
+        let mut landed = ended;
+        let mut fields = Report::default();
         if let Some(at_stop) = truth.get(k_stop) {
             // a passive joint coasts to rest on its friction; a free one keeps its rate
             // a moving target (Hong Fig. 10) is scored where it is reached
@@ -313,19 +338,62 @@ impl Controller for HongVibration {
             };
             let end = truth[k_rest];
             let wrap = |e: f64| (e + PI).rem_euclid(TAU) - PI;
+            let psi_error = wrap(end.psi - landing);
             let mut fe = Report::default();
             fe.number("phi", end.phi - self.plan.phi_d);
-            fe.number("psi", wrap(end.psi - self.plan.target_psi));
+            fe.number("psi", psi_error);
             if moving_target {
                 fe.number("psi_dot", end.psi_dot - self.plan.target_psi_dot);
             }
-            r.push("final_error", ReportValue::Map(fe));
-            r.number("landing_velocity", at_stop.psi_dot);
-            r.number("landing_psi", at_stop.psi);
-            if self.plan.passive && !moving_target {
-                r.push("at_rest", ReportValue::Bool(end.psi_dot.abs() < 1e-4));
+            fields.push("final_error", ReportValue::Map(fe));
+            // a moving target's rate where it is reached; a rest target's, the mean over the
+            // SETTLE after the stop, once joint 1 is held: the rate a free joint keeps
+            let settle = (SETTLE / control_period).round() as usize;
+            let velocity = match truth.get(k_stop + settle) {
+                Some(s) if !moving_target => {
+                    (s.psi - at_stop.psi) / (settle as f64 * control_period)
+                }
+                _ => at_stop.psi_dot,
+            };
+            fields.number("landing_velocity", velocity);
+            fields.number("landing_psi", at_stop.psi);
+            if !moving_target {
+                let s = &self.plan.settings;
+                landed &= psi_error.abs() <= s.tolerance;
+                if self.plan.passive {
+                    landed &= end.psi_dot.abs() < 1e-4;
+                    fields.push("at_rest", ReportValue::Bool(end.psi_dot.abs() < 1e-4));
+                } else {
+                    landed &= velocity.abs() <= s.rest_rate;
+                }
+                // how well the arm stays put once the vibration has stopped
+                let hold = &truth[k_stop
+                    ..truth
+                        .len()
+                        .min(k_stop + (HOLD / control_period).round() as usize + 1)];
+                let worst = hold
+                    .iter()
+                    .map(|s| wrap(s.psi - landing).abs())
+                    .fold(0.0, f64::max);
+                fields.number(
+                    "hold_error",
+                    if self.stopped.is_some() {
+                        worst
+                    } else {
+                        f64::NAN
+                    },
+                );
+                fields.number(
+                    "hold_time",
+                    (hold.len().saturating_sub(1)) as f64 * control_period,
+                );
             }
         }
+        r.push("landed", ReportValue::Bool(landed));
+        if let Some(f) = &self.failure {
+            r.text("failure", f.clone());
+        }
+        r.0.extend(fields.0);
         r.number("time_to_target", t_stop - self.started.unwrap_or(f64::NAN));
         if let Some(m) = &self.machine {
             r.number("rounds", m.rounds as f64);
@@ -392,6 +460,8 @@ pub(super) mod tests_support {
             f_c: 0.0,
             control_period: 1e-3,
             max_rounds: 2,
+            rest_rate: 1e-4,
+            feedback: crate::hong::machine::Feedback::None,
         }
     }
 
@@ -479,33 +549,5 @@ mod tests {
         assert_eq!(r.get("pattern"), Some(&ReportValue::Text("#1".into())));
         assert!(number(&r, &["final_error", "psi"]).abs() < 1e-3);
         assert!(number(&r, &["final_error", "phi"]).abs() < 1e-3);
-    }
-}
-
-#[cfg(test)]
-mod table1_tests {
-    use super::tests_support::*;
-
-    #[test]
-    fn every_cell_of_table1_lands() {
-        let starts = [0.5, 2.5, 3.64, 5.68];
-        let targets = [0.9, 2.2, 4.0, 5.3];
-        let mut worst: f64 = 0.0;
-        for &t in &targets {
-            for &s in &starts {
-                let r = land(s, t, 60.0);
-                let e = number(&r, &["final_error", "psi"]);
-                println!(
-                    "{s} -> {t}: {:?} err {e:.2e} phi {:.1e} v {:.3} in {:.2} s rounds {}",
-                    r.get("pattern"),
-                    number(&r, &["final_error", "phi"]),
-                    number(&r, &["landing_velocity"]),
-                    number(&r, &["time_to_target"]),
-                    number(&r, &["rounds"])
-                );
-                worst = worst.max(e.abs());
-            }
-        }
-        assert!(worst < 5e-3, "{worst}");
     }
 }

@@ -4,6 +4,7 @@
 
 use super::averaging::{Averaged, Phase, amplitude};
 use super::compensation::TargetOrbit;
+use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
 use super::vibration::whole_period;
 use crate::model::sign;
@@ -73,7 +74,23 @@ pub struct Settings {
     pub control_period: f64,
     /// Attempts after an overshoot or a short turn before giving up.
     pub max_rounds: usize,
+    /// The largest averaged rate a landing at rest accepts, rad/s.
+    pub rest_rate: f64,
+    pub feedback: Feedback,
 }
+
+/// What the vibration learns from the arm while it runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Feedback {
+    /// Hong's open loop: the model as given.
+    None,
+    /// Once per period, the drive and friction scales fitted to the readings correct the
+    /// model the amplitudes are planned on.
+    PerPeriod,
+}
+
+/// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
+const LANDING_PERIODS: usize = 20;
 
 /// What the next period does.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,6 +129,10 @@ pub struct Machine {
     last: f64,
     crossing_direction: f64,
     orbit: Option<TargetOrbit>,
+    /// The drive and friction scales the model is corrected by (1 without feedback).
+    scales: [f64; 2],
+    /// The landing plan of the period under way.
+    pub landing: Option<landing::Landing>,
     /// The patterns followed, the Table I one first and one more for each start-over.
     pub history: Vec<Pattern>,
     pub rounds: usize,
@@ -140,6 +161,8 @@ impl Machine {
             last: x0[0],
             crossing_direction: 0.0,
             orbit: None,
+            scales: [1.0, 1.0],
+            landing: None,
             history: Vec::new(),
             rounds: 0,
             events: Vec::new(),
@@ -209,9 +232,30 @@ impl Machine {
         }
     }
 
+    /// The coupling the amplitudes are planned with: the model's, times the square root of the
+    /// fitted drive scale (the averaged drive goes with `d^2`).
+    fn d(&self) -> f64 {
+        self.s.d * self.scales[0].sqrt()
+    }
+
+    fn friction(&self) -> [f64; 2] {
+        [self.s.f_v * self.scales[1], self.s.f_c * self.scales[1]]
+    }
+
+    /// Corrects the model by the scales fitted at this boundary (feedback `per_period`).
+    pub fn learn(&mut self, drive: f64, friction: f64) {
+        if self.s.feedback == Feedback::PerPeriod && drive > 0.0 {
+            self.scales = [drive, friction.max(0.0)];
+        }
+    }
+
+    pub fn scales(&self) -> [f64; 2] {
+        self.scales
+    }
+
     fn phase(&self, alpha: f64, omega: f64) -> Phase {
         Phase {
-            d: self.s.d,
+            d: self.d(),
             alpha,
             omega: whole_period(omega, self.s.control_period).1,
             tau: 0.0,
@@ -228,7 +272,7 @@ impl Machine {
             let (y, yd) = (ph.to_averaged(x), ph.to_averaged(self.target));
             let next = match (compensation, self.orbit) {
                 (Compensation::Eq40, Some(orbit)) => orbit.amplitude(y, yd),
-                _ => amplitude(self.s.d, y, yd),
+                _ => amplitude(self.d(), y, yd),
             }?;
             alpha = next.min(self.s.alpha_max);
         }
@@ -244,7 +288,7 @@ impl Machine {
         })?;
         self.alpha = alpha0;
         self.orbit = Some(TargetOrbit {
-            d: self.s.d,
+            d: self.d(),
             alpha0,
         });
         Ok(())
@@ -253,11 +297,12 @@ impl Machine {
     /// The sample one period ahead, by the averaged system (with the model's friction).
     fn predict(&self, x: [f64; 2]) -> f64 {
         let ph = self.phase(self.alpha, self.omega);
+        let [f_v, f_c] = self.friction();
         let sys = Averaged {
-            d: self.s.d,
+            d: self.d(),
             alpha: self.alpha,
-            f_v: self.s.f_v,
-            f_c: self.s.f_c,
+            f_v,
+            f_c,
         };
         let period = 2.0 * PI / ph.omega;
         let mut y = ph.to_averaged(x);
@@ -277,7 +322,7 @@ impl Machine {
                     (x[0] / PI).floor()
                 } * PI;
                 let y = self.phase(self.alpha, self.omega).to_averaged(x);
-                amplitude(self.s.d, y, [saddle, 0.0])
+                amplitude(self.d(), y, [saddle, 0.0])
                     .map_or(self.s.alpha1, |a| self.s.alpha2_ratio * a)
             }
             Step::AlphaMax => self.s.alpha_max,
@@ -330,6 +375,9 @@ impl Machine {
             Step::Fine => self.fine(t, x),
             _ => {}
         }
+        if self.step() != Step::Fine {
+            self.landing = None;
+        }
         self.decision()
     }
 
@@ -342,22 +390,71 @@ impl Machine {
         }
     }
 
-    /// Within `delta`: re-aim every period, and at the boundary nearest the target (the next
-    /// one, predicted by the averaged system, would be no nearer) stop if it is within
-    /// `tolerance`; otherwise the joint runs past or turns short, and the pattern starts over.
+    /// Within `delta`, at `omega2`. A rest target is landed on: the periods are planned to end on
+    /// it at rest ([`landing::plan`]), re-planned every boundary, until a boundary finds joint 2
+    /// within `tolerance` and `rest_rate`; far out, eq. 34 re-aims. A joint that has run past
+    /// the target, or turned short of it, starts over.
     fn fine(&mut self, t: f64, x: [f64; 2]) {
+        if self.target[1] != 0.0 {
+            return self.fine_moving(x);
+        }
+        let remaining = self.approach * (self.target[0] - x[0]);
+        let toward = self.approach * x[1];
+        let tol = self.s.tolerance;
+        let [f_v, f_c] = self.friction();
+        let j2 = Joint2 {
+            d: self.d(),
+            f_v,
+            f_c,
+        };
+        // the fit's error on the rate (up to 5e-5 rad/s) takes half the rate band;
+        // a passive joint slides to rest on its friction, no farther than half the tolerance (the
+        // friction model's error on the slide stays small)
+        let at_rest = if j2.passive() {
+            let rest = x[0] + sign(x[1]) * j2.coast(x[1]);
+            toward >= 0.0
+                && j2.coast(x[1]) <= 0.5 * tol
+                && (self.target[0] - rest).abs() <= 0.5 * tol
+        } else {
+            remaining.abs() <= tol && x[1].abs() <= 0.5 * self.s.rest_rate
+        };
+        if at_rest {
+            self.index += 1;
+            return;
+        }
+        self.landing = landing::plan(
+            &j2,
+            x,
+            self.target[0],
+            self.omega,
+            self.s.control_period,
+            LANDING_PERIODS,
+            self.s.alpha_max,
+            tol,
+        );
+        if let Some(l) = self.landing {
+            self.alpha = l.alpha;
+        } else if remaining < -tol || (toward > 0.0 && remaining <= tol) {
+            // past the target, or on it too fast for `alpha_max` to stop it
+            self.start_over(x, t, Event::Overshoot);
+        } else if toward <= 0.0 && remaining > tol {
+            self.start_over(x, t, Event::ShortTurn);
+        } else if toward <= 0.0 {
+            // turned within the tolerance: as near rest as a one-way flow allows
+            self.index += 1;
+        } else {
+            self.reaim(x);
+        }
+    }
+
+    /// A moving target (Hong Fig. 10): re-aim every period and end at the boundary nearest it
+    /// (the next one, predicted by the averaged system, would be no nearer).
+    fn fine_moving(&mut self, x: [f64; 2]) {
         self.reaim(x);
         let remaining = self.approach * (self.target[0] - x[0]);
         let next = self.approach * (self.target[0] - self.predict(x));
-        if next.abs() < remaining.abs() {
-            return;
-        }
-        if remaining.abs() <= self.s.tolerance || self.target[1] != 0.0 {
+        if next.abs() >= remaining.abs() {
             self.index += 1;
-        } else if remaining < 0.0 {
-            self.start_over(x, t, Event::Overshoot);
-        } else if next > remaining {
-            self.start_over(x, t, Event::ShortTurn);
         }
     }
 }

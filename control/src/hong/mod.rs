@@ -3,6 +3,8 @@
 pub mod averaging;
 pub mod compensation;
 pub mod controller;
+pub mod estimate;
+pub mod landing;
 pub mod linearization;
 pub mod machine;
 pub mod patterns;
@@ -11,7 +13,7 @@ pub mod unfilter;
 pub mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};
-pub use machine::{Compensation, Settings};
+pub use machine::{Compensation, Feedback, Settings};
 pub use side_by_side::HongAveraging;
 
 #[cfg(test)]

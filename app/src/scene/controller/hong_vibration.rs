@@ -8,7 +8,7 @@ use crate::scene::{FieldError, Joint2Mode, Scene, finite, non_negative, positive
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
-use underarm_control::hong::{Compensation, Gains, HongVibration, Plan, Settings};
+use underarm_control::hong::{Compensation, Feedback, Gains, HongVibration, Plan, Settings};
 
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
@@ -31,8 +31,14 @@ pub struct HongVibrationSpec {
     /// The largest measured miss a landing accepts; a worse one goes round again, rad.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// The largest averaged rate of joint 2 a landing at rest accepts, rad/s.
+    #[serde(default = "default_rest_rate")]
+    pub rest_rate: f64,
     #[serde(default)]
     pub compensation: CompensationSpec,
+    /// `"none"` (Hong's open loop) or `"per_period"` (the model corrected once per period).
+    #[serde(default)]
+    pub feedback: FeedbackSpec,
     /// When the vibration starts; joint 1 is held at its set point before, s.
     #[serde(default)]
     pub t_start: f64,
@@ -69,14 +75,28 @@ pub enum CompensationSpec {
     Eq40,
 }
 
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FeedbackSpec {
+    #[default]
+    None,
+    PerPeriod,
+}
+
+/// With `tolerance`, what keeps a free joint within 1e-3 rad for 10 s after the stop:
+/// `1e-4 + 10 s * 9e-5 rad/s`.
+fn default_rest_rate() -> f64 {
+    9e-5
+}
 fn default_alpha2_ratio() -> f64 {
     0.8
 }
 fn default_delta() -> f64 {
     0.1
 }
+/// Four times the fit's error on the angle (2.5e-5 rad), a third of an encoder count.
 fn default_tolerance() -> f64 {
-    5e-4
+    1e-4
 }
 pub(super) fn default_kp() -> f64 {
     400.0
@@ -119,6 +139,7 @@ impl ControllerSettings for HongVibrationSpec {
         positive("omega2", self.omega2.0)?;
         positive("delta", self.delta)?;
         positive("tolerance", self.tolerance)?;
+        positive("rest_rate", self.rest_rate)?;
         non_negative("t_start", self.t_start)?;
         positive("kp", self.kp)?;
         positive("kv", self.kv)?;
@@ -175,6 +196,11 @@ impl ControllerSettings for HongVibrationSpec {
             f_c: model.joint2.coulomb / model.m22,
             control_period: dt,
             max_rounds: self.max_rounds,
+            rest_rate: self.rest_rate,
+            feedback: match self.feedback {
+                FeedbackSpec::None => Feedback::None,
+                FeedbackSpec::PerPeriod => Feedback::PerPeriod,
+            },
         };
         let plan = Plan {
             model,

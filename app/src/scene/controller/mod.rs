@@ -24,7 +24,7 @@ pub use arai_ptp::AraiPtpSpec;
 pub use arai_step::AraiStepSpec;
 pub use arai_track::AraiTrackSpec;
 pub use hong_averaging::HongAveragingSpec;
-pub use hong_vibration::{CompensationSpec, HongVibrationSpec};
+pub use hong_vibration::{CompensationSpec, FeedbackSpec, HongVibrationSpec};
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 

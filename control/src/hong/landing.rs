@@ -1,0 +1,266 @@
+//! The landing: the last vibration periods, their amplitudes chosen so that joint 2 ends the last
+//! one on the target at rest (Hong gives no stopping rule, SPEC §6). One amplitude over the
+//! approach (eq. 34) fixes the orbit but not when the turning point comes, which is then up to
+//! half a period from a boundary: 3e-3 rad/s of drift at `omega2` on Fig. 7. Two amplitudes, one
+//! for the next period and one for the rest, fix both; the plan is made again at every boundary.
+//! The periods are predicted by the full joint-2 dynamics of the model, not the averaged ones.
+
+use super::vibration::whole_period;
+use crate::model::sign;
+use std::f64::consts::TAU;
+
+/// Joint 2 under the partial feedback linearization (Hong eq. 35b; eq. 21b without friction):
+/// `theta2'' = -(1 + d cos theta2) theta1'' - d theta1'^2 sin theta2 - f_v theta2' - f_c sgn(theta2')`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint2 {
+    pub d: f64,
+    pub f_v: f64,
+    pub f_c: f64,
+}
+
+impl Joint2 {
+    fn acceleration(&self, x: [f64; 3], theta1_ddot: f64) -> f64 {
+        let (psi, psi_dot, phi_dot) = (x[0], x[1], x[2]);
+        -(1.0 + self.d * psi.cos()) * theta1_ddot
+            - self.d * phi_dot * phi_dot * psi.sin()
+            - self.f_v * psi_dot
+            - self.f_c * sign(psi_dot)
+    }
+
+    /// How far joint 2 slides from the rate `v` once joint 1 is held, on its friction alone
+    /// (`theta2'' = -f_v theta2' - f_c sgn(theta2')`); infinite for a free joint.
+    pub fn coast(&self, v: f64) -> f64 {
+        let v = v.abs();
+        match (self.f_v > 0.0, self.f_c > 0.0) {
+            (true, true) => {
+                v / self.f_v - self.f_c / self.f_v.powi(2) * (self.f_v * v / self.f_c).ln_1p()
+            }
+            (true, false) => v / self.f_v,
+            (false, true) => 0.5 * v * v / self.f_c,
+            (false, false) => f64::INFINITY,
+        }
+    }
+
+    /// Whether joint 2 has friction (a passive joint).
+    pub fn passive(&self) -> bool {
+        self.f_v > 0.0 || self.f_c > 0.0
+    }
+
+    /// `steps` RK4 steps of `h` of `(theta2, theta2', theta1')` under the joint-1 acceleration
+    /// `acc`.
+    pub fn rk4(&self, mut s: [f64; 3], acc: f64, h: f64, steps: usize) -> [f64; 3] {
+        let f = |s: [f64; 3]| [s[1], self.acceleration(s, acc), acc];
+        let at =
+            |s: [f64; 3], k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
+        for _ in 0..steps {
+            let k1 = f(s);
+            let k2 = f(at(s, k1, h / 2.0));
+            let k3 = f(at(s, k2, h / 2.0));
+            let k4 = f(at(s, k3, h));
+            s = std::array::from_fn(|i| {
+                s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+        }
+        s
+    }
+
+    /// `(theta2, theta2')` after one period of `n` control periods of `dt` at amplitude `alpha`,
+    /// from `x` at its start, joint 1 following the held accelerations of
+    /// [`super::vibration::Vibration`] (RK4, four steps per control period).
+    pub fn period(&self, x: [f64; 2], alpha: f64, n: usize, dt: f64) -> [f64; 2] {
+        let mut s = [x[0], x[1], 0.0];
+        for j in 0..n {
+            let (a0, a1) = (TAU * j as f64 / n as f64, TAU * (j + 1) as f64 / n as f64);
+            let acc = alpha * (a1.sin() - a0.sin()) / dt;
+            s = self.rk4(s, acc, dt / 4.0, 4);
+        }
+        [s[0], s[1]]
+    }
+
+    /// After `first` for one period and `rest` for `m` more (amplitudes squared).
+    fn periods(&self, x: [f64; 2], a2: [f64; 2], m: usize, n: usize, dt: f64) -> [f64; 2] {
+        let mut x = self.period(x, a2[0].max(0.0).sqrt(), n, dt);
+        for _ in 0..m {
+            x = self.period(x, a2[1].max(0.0).sqrt(), n, dt);
+        }
+        x
+    }
+}
+
+/// The amplitude of the next period, and how many periods the plan has left (this one included).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Landing {
+    pub alpha: f64,
+    pub periods: usize,
+}
+
+/// What of the rate a landing leaves, on purpose: the drive can only slow joint 2 on its way
+/// to a turning point, never push it back, so a landing aims to leave this fraction of the rate
+/// it removes (the model's drive is good to 1 % on the Rapier plant) and a last short period
+/// takes the rest.
+const MARGIN: f64 = 0.03;
+
+/// The landing from the boundary state `x` onto `target` at rest, in periods at `omega`, if one
+/// within `max_periods` and `alpha_max` exists. Within `tolerance` of the target, a joint still
+/// moving is stopped in one period wherever that takes it.
+#[allow(clippy::too_many_arguments)]
+pub fn plan(
+    j2: &Joint2,
+    x: [f64; 2],
+    target: f64,
+    omega: f64,
+    dt: f64,
+    max_periods: usize,
+    alpha_max: f64,
+    tolerance: f64,
+) -> Option<Landing> {
+    let (n, omega) = whole_period(omega, dt);
+    let period = TAU / omega;
+    let (s, v) = (target - x[0], x[1]);
+    let toward = v * sign(s) > 0.0 || (s.abs() <= tolerance && v != 0.0);
+    if !toward {
+        return None;
+    }
+    let s = if s * v > 0.0 { s } else { 0.0 };
+    // the drive near the target per unit amplitude squared, for the first guess
+    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
+    let periods = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
+    if periods > max_periods {
+        return None;
+    }
+    let (s, v) = (s.abs(), v.abs());
+    for periods in [periods, periods + 1] {
+        let m = periods - 1;
+        let guess = if m == 0 {
+            [v / period / c, 0.0]
+        } else {
+            let mf = m as f64;
+            let a_rest = ((2.0 * s - v * period) / (period * period * mf * (mf + 1.0))).max(0.0);
+            [(v / period - mf * a_rest).max(0.0) / c, a_rest / c]
+        };
+        if let Some(a2) = solve(j2, x, target, guess, m, n, dt) {
+            if m == 0 && periods == 1 && a2[0] < 0.0 {
+                return None;
+            }
+            let alpha = a2[0].sqrt();
+            if a2.iter().all(|&a| a >= 0.0 && a.sqrt() <= alpha_max) {
+                return Some(Landing { alpha, periods });
+            }
+        }
+    }
+    None
+}
+
+/// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, the rate only).
+fn solve(
+    j2: &Joint2,
+    x: [f64; 2],
+    target: f64,
+    mut a2: [f64; 2],
+    m: usize,
+    n: usize,
+    dt: f64,
+) -> Option<[f64; 2]> {
+    let end_rate = MARGIN * x[1];
+    // a passive joint slides on after the stop
+    let slide = |v: f64| {
+        if j2.passive() {
+            sign(v) * j2.coast(v)
+        } else {
+            0.0
+        }
+    };
+    let residual = |a2: [f64; 2]| {
+        let e = j2.periods(x, a2, m, n, dt);
+        [e[0] + slide(e[1]) - target, e[1] - end_rate]
+    };
+    let scale = a2[0].max(a2[1]).max(1e-4);
+    for _ in 0..8 {
+        let r = residual(a2);
+        let h = 1e-4 * scale;
+        if m == 0 {
+            let r1 = residual([a2[0] + h, 0.0]);
+            let slope = (r1[1] - r[1]) / h;
+            if slope == 0.0 {
+                return None;
+            }
+            let step = r[1] / slope;
+            a2[0] -= step;
+            if step.abs() < 1e-10 * scale {
+                break;
+            }
+            continue;
+        }
+        let ra = residual([a2[0] + h, a2[1]]);
+        let rb = residual([a2[0], a2[1] + h]);
+        let j = [
+            [(ra[0] - r[0]) / h, (rb[0] - r[0]) / h],
+            [(ra[1] - r[1]) / h, (rb[1] - r[1]) / h],
+        ];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let da = (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        let db = (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+        a2 = [a2[0] - da, a2[1] - db];
+        if da.abs().max(db.abs()) < 1e-10 * scale {
+            break;
+        }
+    }
+    a2.iter().all(|a| a.is_finite()).then_some(a2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_4, PI};
+
+    /// On the model itself, re-planned every period as the controller does, the landing ends on
+    /// the target with the rate the margin leaves, and a touch-up period takes most of that.
+    #[test]
+    fn the_plan_lands_the_model_at_rest() {
+        let j2 = Joint2 {
+            d: 1.0,
+            f_v: 0.0,
+            f_c: 0.0,
+        };
+        let (omega, dt, target) = (30.0 * PI, 1e-3, FRAC_PI_4);
+        let n = whole_period(omega, dt).0;
+        // approaching from the centre's side, moving left, 0.05 rad out
+        let mut x = [target + 0.05, -0.2];
+        let mut periods = 0;
+        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4) {
+            x = j2.period(x, l.alpha, n, dt);
+            periods += 1;
+            if (x[0] - target).abs() < 1e-4 && x[1].abs() < 1e-6 {
+                break;
+            }
+            assert!(periods < 30, "{x:?}");
+        }
+        assert!(
+            (x[0] - target).abs() < 1e-5 && x[1].abs() < 1e-6,
+            "{x:?} after {periods}"
+        );
+    }
+
+    #[test]
+    fn a_passive_joint_slides_as_its_friction_says() {
+        let j2 = Joint2 {
+            d: 1.0,
+            f_v: 0.05,
+            f_c: 0.05,
+        };
+        let mut s = [0.0, 0.01, 0.0];
+        // (RK4 stalls on the sign's jump at rest: stop just short of it)
+        while s[1] > 1e-6 {
+            s = j2.rk4(s, 0.0, 1e-4, 1);
+        }
+        assert!(
+            (s[0] - j2.coast(0.01)).abs() < 1e-6,
+            "{} {}",
+            s[0],
+            j2.coast(0.01)
+        );
+    }
+}
