@@ -7,6 +7,7 @@ use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
 use crate::scene::{Engine, Scene};
 use std::f64::consts::TAU;
+use std::path::Path;
 use std::time::Instant;
 
 /// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
@@ -69,7 +70,159 @@ pub fn run(quick: bool) {
         );
     }
     let _ = std::fs::remove_dir_all(&out);
+
+    sweep_against_mujoco(&scene, if quick { 20 } else { 200 });
 }
+
+/// The sweep work of issue 10 in one run: `runs` open-loop runs of the 3 s default scene (free
+/// elbow, 1 ms), in parallel, each keeping its summary only, on the Rapier plant at the scene's
+/// 4 solver iterations and at 1; then MuJoCo's C `rollout` on the same arm, torque and threads,
+/// with its Euler and RK4 integrators. Each line gives run 0's max |psi| error against the
+/// analytic plant, so speed is read beside accuracy.
+fn sweep_against_mujoco(scene: &Scene, runs: usize) {
+    let threads = rayon::current_num_threads();
+    println!(
+        "the sweep work: {runs} open-loop runs x {} s at 1 ms, free elbow, {threads} threads:",
+        scene.duration
+    );
+    let reference = trajectory(
+        &mut AnalyticPlant::new(&scene.plant_config()),
+        scene.steps(),
+    );
+    let error = |psi: &[f64]| {
+        psi.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let mut rapier = Vec::new();
+    for iterations in [scene.solver_iterations, 1] {
+        let mut s = scene.clone();
+        s.solver_iterations = iterations;
+        let secs = sweep_seconds(&s, runs);
+        let psi = trajectory(&mut RapierPlant::new(&s.plant_config()), s.steps());
+        rapier.push((iterations, secs, error(&psi)));
+    }
+    let mujoco = mujoco_rollout(runs, scene.steps(), threads);
+    for (iterations, secs, err) in &rapier {
+        let mut line = format!(
+            "  rapier, {iterations} solver iteration{}  {secs:>7.3} s   max |psi error| {err:.1e}",
+            if *iterations == 1 { " " } else { "s" }
+        );
+        if let Ok(m) = &mujoco {
+            line += &format!(
+                "   MuJoCo Euler / rapier = {:.2}  (aim: 2)   MuJoCo RK4 / rapier = {:.2}",
+                m.euler.0 / secs,
+                m.rk4.0 / secs
+            );
+        }
+        println!("{line}");
+    }
+    match mujoco {
+        Ok(m) => {
+            for (name, (secs, psi)) in [("Euler", &m.euler), ("RK4", &m.rk4)] {
+                println!(
+                    "  MuJoCo {} rollout, {name:<5}  {secs:>7.3} s   max |psi error| {:.1e}",
+                    m.version,
+                    error(psi)
+                );
+            }
+        }
+        Err(why) => println!("  MuJoCo: not measured: {why}"),
+    }
+}
+
+/// Seconds for `runs` seeded copies of `scene`, run as a sweep runs them.
+fn sweep_seconds(scene: &Scene, runs: usize) -> f64 {
+    use rayon::prelude::*;
+    let scenes: Vec<Scene> = (0..runs as u64)
+        .map(|seed| Scene {
+            seed,
+            ..scene.clone()
+        })
+        .collect();
+    let start = Instant::now();
+    let finals: Vec<f64> = scenes
+        .par_iter()
+        .map(|s| {
+            let r = Experiment::new(s)
+                .expect("the default scene's plan is accepted")
+                .run();
+            r.final_state.psi
+        })
+        .collect();
+    std::hint::black_box(finals);
+    start.elapsed().as_secs_f64()
+}
+
+/// psi after each of `steps` steps of the sine drive.
+fn trajectory(plant: &mut impl Plant, steps: usize) -> Vec<f64> {
+    (0..steps)
+        .map(|k| {
+            plant.step(&sine(k));
+            plant.state().psi
+        })
+        .collect()
+}
+
+/// MuJoCo's timings (best of three) and run 0's psi, for Euler and RK4.
+struct MuJoCo {
+    version: String,
+    euler: (f64, Vec<f64>),
+    rk4: (f64, Vec<f64>),
+}
+
+/// The Python with MuJoCo: `UNDERARM_MUJOCO_PYTHON`, else `target/mujoco-venv` (made by
+/// `scripts/mujoco-venv`), else `python3`.
+fn mujoco_python() -> String {
+    if let Ok(p) = std::env::var("UNDERARM_MUJOCO_PYTHON") {
+        return p;
+    }
+    let venv = Path::new("target/mujoco-venv/bin/python");
+    if venv.exists() {
+        return venv.display().to_string();
+    }
+    "python3".into()
+}
+
+fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, String> {
+    let python = mujoco_python();
+    let script = std::env::temp_dir().join(format!("underarm-mujoco-{}.py", std::process::id()));
+    std::fs::write(&script, MUJOCO_SCRIPT).map_err(|e| e.to_string())?;
+    let output = std::process::Command::new(&python)
+        .arg(&script)
+        .args([runs, steps, threads, 3].map(|n| n.to_string()))
+        .output();
+    let _ = std::fs::remove_file(&script);
+    let absent = format!(
+        "`{python}` has no `mujoco` (run scripts/mujoco-venv, or set UNDERARM_MUJOCO_PYTHON)"
+    );
+    let output = output.map_err(|e| format!("{absent}: {e}"))?;
+    if !output.status.success() {
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        return Err(if stderr.contains("No module named") {
+            absent
+        } else {
+            format!("{python} failed: {}", stderr.trim())
+        });
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&output.stdout).map_err(|e| format!("unreadable output: {e}"))?;
+    let run = |key: &str| -> Result<(f64, Vec<f64>), String> {
+        let secs = v[format!("{key}_s")].as_f64();
+        let psi: Option<Vec<f64>> = v[format!("{key}_psi")]
+            .as_array()
+            .and_then(|a| a.iter().map(|x| x.as_f64()).collect());
+        secs.zip(psi).ok_or_else(|| format!("no {key} result"))
+    };
+    Ok(MuJoCo {
+        version: v["version"].as_str().unwrap_or("?").to_string(),
+        euler: run("euler")?,
+        rk4: run("rk4")?,
+    })
+}
+
+const MUJOCO_SCRIPT: &str = include_str!("../../scripts/mujoco_rollout.py");
 
 fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
     let start = Instant::now();
