@@ -21,3 +21,4 @@ pub mod scene;
 pub mod sensors;
 pub mod style;
 pub mod sweep;
+pub mod trace_stream;

@@ -2,7 +2,7 @@
 //! renamed into place, so a reader never sees half a file.
 
 use crate::experiment::RunResult;
-use crate::record::Trace;
+use crate::record::{Sample, Trace};
 use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 use std::io::{self, BufWriter, Write};
@@ -62,7 +62,7 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
             let end = (start + ROWS_PER_BLOCK).min(trace.samples.len());
             let mut block = String::with_capacity((end - start) * 256);
             for k in start..end {
-                push_row(&mut block, trace, k);
+                push_row(&mut block, &trace.samples[k], trace.values_at(k));
             }
             block
         })
@@ -75,8 +75,8 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
 
 const ROWS_PER_BLOCK: usize = 8192;
 
-fn push_row(line: &mut String, trace: &Trace, k: usize) {
-    let s = &trace.samples[k];
+/// One trace row: the sample's fixed columns, then the controller's `values`.
+pub(crate) fn push_row(line: &mut String, s: &Sample, values: &[f64]) {
     let mut num = ryu::Buffer::new();
     let numbers = [
         s.measured.t,
@@ -100,7 +100,7 @@ fn push_row(line: &mut String, trace: &Trace, k: usize) {
     line.push_str(s.brake.as_str());
     line.push(',');
     line.push_str(s.phase);
-    for x in trace.values_at(k) {
+    for x in values {
         line.push(',');
         line.push_str(num.format(*x));
     }

@@ -2,7 +2,10 @@
 
 use super::gpu::RenderError;
 use super::offscreen::Frame;
-use std::path::Path;
+use image::codecs::gif::{GifEncoder, Repeat};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
 
 /// The animation's container.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,45 +28,80 @@ pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
     std::fs::write(path, bytes).map_err(|e| RenderError::write(path, e))
 }
 
-/// An endlessly repeating animation of `frames`, each shown for `1/fps` s.
-pub fn write_animation(
-    frames: &[Frame],
-    fps: u32,
-    format: AnimationFormat,
-    path: &Path,
-) -> Result<(), RenderError> {
-    let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
-    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
-    let out = std::io::BufWriter::new(file);
-    match format {
-        AnimationFormat::Gif => {
-            use image::codecs::gif::{GifEncoder, Repeat};
-            // Speed 30 of 1..30: the fastest palette search, plenty for flat-coloured frames.
-            let mut enc = GifEncoder::new_with_speed(out, 30);
-            enc.set_repeat(Repeat::Infinite).map_err(|e| err(&e))?;
-            let delay = image::Delay::from_numer_denom_ms(1000, fps.max(1));
-            let gif_frames = frames.iter().map(|f| {
+/// An endlessly repeating animation, written frame by frame as the frames are drawn (each shown
+/// for `1/fps` s): only the encoder's state is held, never the frames.
+pub struct AnimationWriter {
+    path: PathBuf,
+    encoder: Encoder,
+    /// The file again, to sync it once the encoder has written its end.
+    file: File,
+}
+
+enum Encoder {
+    Gif(GifEncoder<BufWriter<File>>, image::Delay),
+    Apng(png::Writer<BufWriter<File>>),
+}
+
+impl AnimationWriter {
+    /// Creates `path` for `frames` frames of `width` x `height` (APNG states the count first).
+    pub fn create(
+        path: &Path,
+        format: AnimationFormat,
+        fps: u32,
+        frames: u32,
+        (width, height): (u32, u32),
+    ) -> Result<AnimationWriter, RenderError> {
+        let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
+        let file = File::create(path).map_err(|e| err(&e))?;
+        let out = BufWriter::new(file.try_clone().map_err(|e| err(&e))?);
+        let encoder = match format {
+            AnimationFormat::Gif => {
+                // Speed 30 of 1..30: the fastest palette search, plenty for flat-coloured frames.
+                let mut enc = GifEncoder::new_with_speed(out, 30);
+                enc.set_repeat(Repeat::Infinite).map_err(|e| err(&e))?;
+                Encoder::Gif(enc, image::Delay::from_numer_denom_ms(1000, fps.max(1)))
+            }
+            AnimationFormat::Apng => {
+                let mut enc = png::Encoder::new(out, width, height);
+                enc.set_color(png::ColorType::Rgb);
+                enc.set_depth(png::BitDepth::Eight);
+                enc.set_animated(frames.max(1), 0).map_err(|e| err(&e))?;
+                enc.set_frame_delay(1, fps.clamp(1, u16::MAX as u32) as u16)
+                    .map_err(|e| err(&e))?;
+                Encoder::Apng(enc.write_header().map_err(|e| err(&e))?)
+            }
+        };
+        Ok(AnimationWriter {
+            path: path.to_path_buf(),
+            encoder,
+            file,
+        })
+    }
+
+    pub fn push(&mut self, f: &Frame) -> Result<(), RenderError> {
+        let path = &self.path;
+        let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
+        match &mut self.encoder {
+            Encoder::Gif(enc, delay) => {
                 // The buffer has exactly width x height x 4 bytes.
                 let img = image::RgbaImage::from_raw(f.width, f.height, f.rgba.clone())
                     .expect("frame size");
-                image::Frame::from_parts(img, 0, 0, delay)
-            });
-            enc.encode_frames(gif_frames).map_err(|e| err(&e))
-        }
-        AnimationFormat::Apng => {
-            let (w, h) = frames.first().map_or((1, 1), |f| (f.width, f.height));
-            let mut enc = png::Encoder::new(out, w, h);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            enc.set_animated(frames.len() as u32, 0)
-                .map_err(|e| err(&e))?;
-            enc.set_frame_delay(1, fps.clamp(1, u16::MAX as u32) as u16)
-                .map_err(|e| err(&e))?;
-            let mut writer = enc.write_header().map_err(|e| err(&e))?;
-            for f in frames {
-                writer.write_image_data(&f.rgb()).map_err(|e| err(&e))?;
+                enc.encode_frame(image::Frame::from_parts(img, 0, 0, *delay))
+                    .map_err(|e| err(&e))
             }
-            writer.finish().map_err(|e| err(&e))
+            Encoder::Apng(w) => w.write_image_data(&f.rgb()).map_err(|e| err(&e)),
         }
+    }
+
+    /// Ends the file (and syncs it to the disk).
+    pub fn finish(self) -> Result<(), RenderError> {
+        let path = &self.path;
+        let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
+        match self.encoder {
+            // The GIF encoder writes its trailer when dropped.
+            Encoder::Gif(enc, _) => drop(enc),
+            Encoder::Apng(w) => w.finish().map_err(|e| err(&e))?,
+        }
+        self.file.sync_all().map_err(|e| err(&e))
     }
 }

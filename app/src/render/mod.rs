@@ -12,7 +12,7 @@ mod pose;
 mod run;
 mod window;
 
-pub use animation::{AnimationFormat, write_animation, write_png};
+pub use animation::{AnimationFormat, AnimationWriter, write_png};
 pub use gpu::{REQUIRE_GPU_VAR, RenderError, gpu_required};
 pub use live::{BrakeMode, Live, Param};
 pub use offscreen::{Frame, Offscreen};

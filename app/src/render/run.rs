@@ -1,6 +1,6 @@
 //! `underarm render`: a recorded run as PNG frames, an animation and a stick diagram.
 
-use super::animation::{AnimationFormat, write_animation, write_png};
+use super::animation::{AnimationFormat, AnimationWriter, write_png};
 use super::gpu::RenderError;
 use super::offscreen::Offscreen;
 use super::pose::{ArmPose, paint_stick};
@@ -71,11 +71,17 @@ pub fn render_run(
     if opts.frames {
         std::fs::create_dir_all(&frames_dir).map_err(|e| RenderError::write(&frames_dir, e))?;
     }
-    let mut frames = Vec::new();
-    for (i, k) in sample_every(trace, 1.0 / opts.fps as f64)
-        .into_iter()
-        .enumerate()
-    {
+    let anim = dir.join(format!("animation.{}", opts.format.extension()));
+    let times = sample_every(trace, 1.0 / opts.fps as f64);
+    let mut animation = AnimationWriter::create(
+        &anim,
+        opts.format,
+        opts.fps,
+        times.len() as u32,
+        (opts.width, opts.height),
+    )?;
+    // Each frame goes to the encoder as it is drawn: memory does not grow with the run.
+    for (i, k) in times.into_iter().enumerate() {
         let pose = ArmPose::from_trace(trace, k, lengths, torque_limit);
         let frame = gpu.render(&pose, &trail(trace, k, lengths))?;
         if opts.frames {
@@ -83,10 +89,9 @@ pub fn render_run(
             write_png(&frame, &path)?;
             written.push(path);
         }
-        frames.push(frame);
+        animation.push(&frame)?;
     }
-    let anim = dir.join(format!("animation.{}", opts.format.extension()));
-    write_animation(&frames, opts.fps, opts.format, &anim)?;
+    animation.finish()?;
     written.push(anim);
 
     let poses: Vec<ArmPose> = sample_every(trace, opts.stick_interval)
