@@ -1,0 +1,52 @@
+//! Rust errors raised as the package's Python exceptions (defined in `underarm/errors.py`).
+
+use pyo3::BoundObject;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// `underarm.errors.<class>(message, **attributes)`.
+fn raise(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<PyAny>)]) -> PyErr {
+    let made = || -> PyResult<PyErr> {
+        let kwargs = PyDict::new(py);
+        for (k, v) in attrs {
+            kwargs.set_item(k, v)?;
+        }
+        let class = py.import("underarm.errors")?.getattr(class)?;
+        Ok(PyErr::from_value(class.call((message,), Some(&kwargs))?))
+    };
+    made().unwrap_or_else(|e| e)
+}
+
+fn object<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> Py<PyAny> {
+    v.into_pyobject(py)
+        .map(|o| o.into_any().unbind())
+        .unwrap_or_else(|_| py.None())
+}
+
+/// A scene that does not parse or check: `underarm.SceneError` with `file`, `line`, `key` and
+/// `reason` (what was expected).
+pub fn scene_error(py: Python<'_>, e: &underarm::scene::SceneError) -> PyErr {
+    let attrs = [
+        ("file", object(py, e.file.as_str())),
+        ("line", object(py, e.line)),
+        ("key", object(py, e.key.as_deref())),
+        ("reason", object(py, e.message.as_str())),
+    ];
+    raise(py, "SceneError", e.to_string(), &attrs)
+}
+
+/// A controller refused the plan the scene asks for.
+pub fn plan_refused(py: Python<'_>, file: &str, why: impl std::fmt::Display) -> PyErr {
+    raise(
+        py,
+        "PlanRefused",
+        format!("{file}: plan refused: {why}"),
+        &[],
+    )
+}
+
+/// A run's files could not be written.
+pub fn output_error(py: Python<'_>, dir: &std::path::Path, e: impl std::fmt::Display) -> PyErr {
+    let message = format!("cannot write the results to {}: {e}", dir.display());
+    raise(py, "OutputError", message, &[])
+}

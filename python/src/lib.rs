@@ -1,0 +1,17 @@
+//! `underarm._underarm`: the Rust side of the Python package. The Python package (`underarm/`)
+//! wraps it; everything here is a thin caller of the `underarm` library.
+
+mod errors;
+mod run;
+mod scene;
+mod trace;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _underarm(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<scene::Scene>()?;
+    m.add_class::<run::Run>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    Ok(())
+}
