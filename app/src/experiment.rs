@@ -9,7 +9,7 @@ use crate::plant::{Plant, PlantInput};
 use crate::record::{Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Controller, Report};
+use underarm_control::{Aim, ArmState, BrakeCommand, Controller, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
@@ -26,6 +26,9 @@ pub struct Experiment {
     truth: Vec<ArmState>,
     steps: usize,
     first_slip: Option<f64>,
+    aim: Option<Aim>,
+    /// Since when the arm has stayed at the aim (within its band, the brake holding, if any).
+    at_aim_since: Option<f64>,
     /// A brake command that replaces the controller's (the viewer's brake toggle).
     brake_override: Option<BrakeCommand>,
 }
@@ -53,6 +56,7 @@ impl Experiment {
     /// Builds the plant and the controller; a controller may refuse its plan.
     pub fn new(scene: &Scene) -> Result<Experiment, String> {
         let controller = scene.controller.build(scene)?;
+        let aim = controller.aim();
         let cfg = scene.plant_config();
         let plant: Box<dyn Plant> = match scene.engine {
             Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
@@ -83,6 +87,8 @@ impl Experiment {
             truth,
             steps,
             first_slip: None,
+            aim,
+            at_aim_since: None,
             brake_override: None,
         })
     }
@@ -132,6 +138,14 @@ impl Experiment {
         });
         if brake == BrakeState::Slipping && self.first_slip.is_none() {
             self.first_slip = Some(t);
+        }
+        if let Some(aim) = self.aim {
+            let there = aim.holds(&truth) && (self.brake.is_none() || brake == BrakeState::Holding);
+            self.at_aim_since = if there {
+                self.at_aim_since.or(Some(t))
+            } else {
+                None
+            };
         }
         self.controller.record(&mut self.trace.values);
         self.trace.samples.push(Sample {
@@ -192,6 +206,8 @@ impl Experiment {
             report,
             peak_torque,
             first_slip: self.first_slip,
+            aim: self.aim,
+            arrival: self.at_aim_since,
             wall_time,
             divergence,
         }
@@ -208,6 +224,11 @@ pub struct RunResult {
     pub peak_torque: f64,
     /// When the brake first slipped, if it did.
     pub first_slip: Option<f64>,
+    /// What the controller aimed at, if anything.
+    pub aim: Option<Aim>,
+    /// The first period's start from which, to the end of the run, the true state stayed within
+    /// the aim's band with the brake (if any) holding; `None` if it never did.
+    pub arrival: Option<f64>,
     /// Seconds of wall time the run took (the only wall-clock value in any output).
     pub wall_time: f64,
     pub divergence: Option<Divergence>,

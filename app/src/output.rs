@@ -149,6 +149,13 @@ pub fn summary(result: &RunResult) -> Value {
     m.insert("torque_limit".into(), json!(scene.torque_limit));
     m.insert("brake_slipped".into(), json!(result.first_slip.is_some()));
     m.insert("brake_first_slip".into(), json!(result.first_slip));
+    if let Some(aim) = &result.aim {
+        m.insert("arrival".into(), json!(result.arrival));
+        m.insert(
+            "arrival_band".into(),
+            json!({ "phi": aim.band[0], "psi": aim.band[1] }),
+        );
+    }
     m.insert(
         "diverged".into(),
         json!(result.divergence.as_ref().map(|d| d.to_string())),

@@ -413,6 +413,13 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
             if r.divergence.is_some() { 1.0 } else { 0.0 },
         ),
     ];
+    if r.aim.is_some() {
+        out.push((
+            "arrived".to_string(),
+            if r.arrival.is_some() { 1.0 } else { 0.0 },
+        ));
+        out.extend(r.arrival.map(|t| ("arrival".to_string(), t)));
+    }
     fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, f64)>) {
         match v {
             Value::Number(n) => out.push((prefix.to_string(), n.as_f64().unwrap_or(f64::NAN))),

@@ -72,6 +72,23 @@ impl Report {
     }
 }
 
+/// Where a controller means to bring the arm and hold it, and how close counts as there: the
+/// runner measures `arrival` on the true state against it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aim {
+    pub phi: f64,
+    pub psi: f64,
+    /// Half-widths of the arrival band, rad: `[phi, psi]`.
+    pub band: [f64; 2],
+}
+
+impl Aim {
+    /// Whether `s` is within the band on both joints.
+    pub fn holds(&self, s: &ArmState) -> bool {
+        (s.phi - self.phi).abs() <= self.band[0] && (s.psi - self.psi).abs() <= self.band[1]
+    }
+}
+
 /// A controller: a per-step system that sees measurements and returns a command.
 ///
 /// Its plan (tables, schedules) is built before the run. It never sees the true state while it
@@ -91,6 +108,11 @@ pub trait Controller: Send {
     /// The controller's phase for the step just taken (for example a PTP period).
     fn phase(&self) -> &'static str {
         "run"
+    }
+
+    /// The state it aims at, if it has one (fixed for the run).
+    fn aim(&self) -> Option<Aim> {
+        None
     }
 
     /// End-of-run results, given the true state at every control period (index = step).

@@ -9,5 +9,5 @@ pub mod model;
 pub mod open_loop;
 pub mod pd;
 
-pub use interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
+pub use interface::{Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 pub use model::{ArmModel, ArmParams, ArmState, Friction, Link};

@@ -52,6 +52,11 @@ pub enum PlanError {
          {max_period} s each under tau_max"
     )]
     Unreachable { phi_end: f64, max_period: f64 },
+    #[error(
+        "tau_max = {tau_max} N m would move joint 2 in {motion:.3e} s, longer than the {max} s \
+         the planner considers: raise tau_max"
+    )]
+    TooSlow { tau_max: f64, motion: f64, max: f64 },
     #[error("{what} must be {expected}, got {got}")]
     BadParameter {
         what: &'static str,

@@ -84,6 +84,13 @@ pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
     }
     check_controllable(model, r.psi0, r.psi_end)?;
     let motion = motion_duration(model, r.psi0, r.psi_end, r.tau_max);
+    if !(motion <= MAX_PERIOD) {
+        return Err(PlanError::TooSlow {
+            tau_max: r.tau_max,
+            motion,
+            max: MAX_PERIOD,
+        });
+    }
     let motion = ((motion / r.dt).ceil() * r.dt).max(r.dt);
     let trajectory = PsiTrajectory {
         psi0: r.psi0,
@@ -316,6 +323,24 @@ mod tests {
             if let Some(c) = search.fastest(v1, best) {
                 panic!("v1 = {v1}: {} < {best}", c.total);
             }
+        }
+    }
+
+    #[test]
+    fn a_tiny_tau_max_is_refused_before_any_table_is_built() {
+        // The reliability reproducer 05: tau_max = 1e-100 once indexed past a table's end.
+        let m = ArmParams::arai_table1().model();
+        for tau_max in [1e-100, 1e-30, 1e-6] {
+            let e = plan(
+                &m,
+                &PtpRequest {
+                    tau_max,
+                    ..request()
+                },
+            )
+            .unwrap_err();
+            assert!(matches!(e, PlanError::TooSlow { .. }), "{e}");
+            assert!(e.to_string().contains("raise tau_max"), "{e}");
         }
     }
 

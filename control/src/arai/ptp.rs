@@ -9,7 +9,7 @@ use super::joint1::Joint1Feedback;
 use super::plan::PtpPlan;
 use super::profile::{PhiPoint, Transfer};
 use super::report::final_error;
-use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
+use crate::interface::{Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
 
 pub struct PtpController {
@@ -21,6 +21,7 @@ pub struct PtpController {
     period_iii: Option<Transfer>,
     period: Period,
     record: [f64; 5],
+    band: [f64; 2],
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +40,7 @@ impl PtpController {
         law: Law,
         schedule: GainSchedule,
         pole: f64,
+        band: [f64; 2],
     ) -> Self {
         let dt = plan.request.dt;
         PtpController {
@@ -48,6 +50,7 @@ impl PtpController {
             period_iii: None,
             period: Period::I,
             record: [0.0; 5],
+            band,
         }
     }
 
@@ -114,7 +117,15 @@ impl Controller for PtpController {
                     brake,
                 }
             }
-            Period::Iii | Period::Hold => {
+            Period::Hold => Command {
+                torque: {
+                    let phi_end = self.plan.request.phi_end;
+                    self.record = [phi_end, self.plan.request.psi_end, 0.0, 0.0, 0.0];
+                    self.joint1.settle(phi_end, 0.5 * self.band[0], m)
+                },
+                brake: BrakeCommand::Engage,
+            },
+            Period::Iii => {
                 let p = &self.plan.period_iii;
                 let tr = *self.period_iii.get_or_insert_with(|| {
                     Transfer::between(m.phi, p.v0, self.plan.request.phi_end, 0.0, p.duration)
@@ -139,6 +150,15 @@ impl Controller for PtpController {
             Period::Iii => "iii",
             Period::Hold => "hold",
         }
+    }
+
+    fn aim(&self) -> Option<Aim> {
+        let r = &self.plan.request;
+        Some(Aim {
+            phi: r.phi_end,
+            psi: r.psi_end,
+            band: self.band,
+        })
     }
 
     fn report(&self, truth: &[ArmState], _control_period: f64) -> Report {

@@ -39,7 +39,14 @@ fn ptp_reaches_pi_3_within_two_counts() {
     };
     let p = plan(&m, &r).unwrap();
     let t3 = p.positioning_time();
-    let mut c = PtpController::new(m, p, Law::A8, GainSchedule::Scheduled { pole: 41.5 }, 41.5);
+    let mut c = PtpController::new(
+        m,
+        p,
+        Law::A8,
+        GainSchedule::Scheduled { pole: 41.5 },
+        41.5,
+        [1e-4; 2],
+    );
     let run = sim.run(&mut c, ArmState::default(), true, 1500);
     let rep = c.report(&run.truth, sim.dt);
     assert!(t3 <= 1.06 && number(&rep, "positioning_time") == t3);

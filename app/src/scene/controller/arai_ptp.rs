@@ -8,12 +8,21 @@ use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
 use crate::scene::{BrakeInitially, FieldError, Scene, finite, positive};
 use serde::Deserialize;
+use std::f64::consts::TAU;
 use underarm_control::Controller;
 use underarm_control::arai::{PtpController, PtpRequest, plan};
 
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
+    pub phi: Angle,
+    pub psi: Angle,
+}
+
+/// `arrival_band = { phi, psi }`: how close to the target counts as arrived.
+#[derive(Deserialize, Clone, Copy, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct Band {
     pub phi: Angle,
     pub psi: Angle,
 }
@@ -36,6 +45,8 @@ pub struct AraiPtpSpec {
     pub h2: f64,
     #[serde(default)]
     pub model: ModelSpec,
+    /// Default: one count of each joint's encoder.
+    pub arrival_band: Option<Band>,
 }
 
 fn default_tau_max() -> f64 {
@@ -46,12 +57,29 @@ fn default_pole() -> f64 {
     41.5
 }
 
+impl AraiPtpSpec {
+    /// The arrival band, `[phi, psi]`: as given, or one count of each encoder (of the paper's
+    /// encoders, 200 000 and 24 000 P/R, where the scene's are ideal).
+    fn band(&self, scene: &Scene) -> [f64; 2] {
+        if let Some(b) = self.arrival_band {
+            return [b.phi.0, b.psi.0];
+        }
+        let count = |counts: u64, paper: u64| TAU / if counts > 0 { counts } else { paper } as f64;
+        let c = scene.sensors.counts_per_rev;
+        [count(c[0], 200_000), count(c[1], 24_000)]
+    }
+}
+
 impl ControllerSettings for AraiPtpSpec {
     fn check(&mut self, _: &Context) -> Result<(), FieldError> {
         finite("target.phi", self.target.phi.0)?;
         finite("target.psi", self.target.psi.0)?;
         positive("tau_max", self.tau_max)?;
         check_pole(self.pole)?;
+        if let Some(b) = self.arrival_band {
+            positive("arrival_band.phi", b.phi.0)?;
+            positive("arrival_band.psi", b.psi.0)?;
+        }
         check_h2(self.h2)
     }
 
@@ -98,6 +126,7 @@ impl ControllerSettings for AraiPtpSpec {
             law(self.law, self.h2),
             schedule(self.gains, &model, s.psi, self.pole),
             self.pole,
+            self.band(scene),
         )))
     }
 }
