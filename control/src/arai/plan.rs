@@ -84,7 +84,7 @@ pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
     }
     check_controllable(model, r.psi0, r.psi_end)?;
     let motion = motion_duration(model, r.psi0, r.psi_end, r.tau_max);
-    if !(motion <= MAX_PERIOD) {
+    if motion.is_nan() || motion > MAX_PERIOD {
         return Err(PlanError::TooSlow {
             tau_max: r.tau_max,
             motion,
