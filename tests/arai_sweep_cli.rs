@@ -28,7 +28,7 @@ fn sweep_writes_one_row_per_run_and_the_aggregates() {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     assert!(
-        header.starts_with("run,seed,controller.target.phi,controller.target.psi,"),
+        header.starts_with("run,seed,status,reason,controller.target.phi,controller.target.psi,"),
         "{header}"
     );
     for col in [
@@ -106,11 +106,33 @@ fn a_scene_without_sweep_or_with_a_bad_key_is_refused() {
         r#"to = 2.25, step = 2.0 } }"#,
     );
     std::fs::write(dir.join("refused.toml"), &refused).unwrap();
-    let out = underarm(&["sweep", "refused.toml"], &dir);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    // A refused point is a row marked with its reason; the sweep completes without it.
+    let out = underarm(&["sweep", "refused.toml", "--out", "r"], &dir);
     assert!(
-        err.contains("plan refused at sweep point") && err.contains("M21"),
-        "{err}"
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("7 of 14 runs refused"), "{err}");
+    let csv = std::fs::read_to_string(dir.join("r/summary.csv")).unwrap();
+    let refused_rows: Vec<&str> = csv.lines().filter(|l| l.contains(",refused,")).collect();
+    assert_eq!(refused_rows.len(), 7, "{csv}");
+    assert!(
+        refused_rows
+            .iter()
+            .all(|l| l.contains("plan refused") && l.contains("M21")),
+        "{csv}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        (
+            json["runs"].as_u64(),
+            json["ok"].as_u64(),
+            json["refused"].as_u64()
+        ),
+        (Some(14), Some(7), Some(7))
     );
 }

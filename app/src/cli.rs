@@ -212,6 +212,18 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         return ExitCode::FAILURE;
     }
     println!("{}: {} runs", result.scene, result.rows.len());
+    let refused = result
+        .rows
+        .iter()
+        .filter(|r| matches!(r.status, crate::sweep::Status::Refused(_)))
+        .count();
+    if refused > 0 {
+        eprintln!(
+            "warning: {}: {refused} of {} runs refused their plan (marked in summary.csv, left out of the statistics)",
+            path.display(),
+            result.rows.len()
+        );
+    }
     for key in [
         "final_error.psi",
         "final_error.phi",
@@ -241,10 +253,10 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
     if result
         .rows
         .iter()
-        .any(|r| r.values.iter().any(|(k, v)| k == "diverged" && *v != 0.0))
+        .any(|r| matches!(r.status, crate::sweep::Status::Diverged(_)))
     {
         eprintln!(
-            "error: {}: some runs diverged (see summary.csv)",
+            "error: {}: some runs diverged (marked in summary.csv, left out of the statistics)",
             path.display()
         );
         return ExitCode::FAILURE;

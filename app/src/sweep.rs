@@ -122,12 +122,43 @@ impl SweepSpec {
     }
 }
 
-/// One run of a sweep: its grid values, its seed, and its numbers.
-#[derive(Clone, Debug, PartialEq)]
+/// One run of a sweep: its grid values, its seed, what it drew, how it ended and its numbers.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Row {
     pub point: Vec<(String, f64)>,
     pub seed: u64,
+    /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
+    pub drawn: Vec<(String, f64)>,
+    pub status: Status,
     pub values: Vec<(String, f64)>,
+}
+
+/// How a sweep's run ended. Only `Ok` runs enter the statistics; the others are counted.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Status {
+    #[default]
+    Ok,
+    /// The controller refused the point's plan (the run did not start).
+    Refused(String),
+    /// The plant diverged (the numbers are those up to the divergence).
+    Diverged(String),
+}
+
+impl Status {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Refused(_) => "refused",
+            Status::Diverged(_) => "diverged",
+        }
+    }
+
+    pub fn reason(&self) -> &str {
+        match self {
+            Status::Ok => "",
+            Status::Refused(r) | Status::Diverged(r) => r,
+        }
+    }
 }
 
 /// Statistics of one column over the runs.
@@ -164,8 +195,6 @@ impl SweepResult {
 pub enum SweepError {
     /// The scene or one of its grid points does not load.
     Scene(SceneError),
-    /// A point's plan was refused (before any run).
-    Refused(String),
     /// The scene has no `[sweep]` table.
     NoSweep(String),
 }
@@ -174,7 +203,6 @@ impl std::fmt::Display for SweepError {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         match self {
             SweepError::Scene(e) => write!(f, "{e}"),
-            SweepError::Refused(why) => write!(f, "{why}"),
             SweepError::NoSweep(file) => {
                 write!(
                     f,
@@ -255,15 +283,18 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
         for i in 0..seeds {
             let seed = base.seed.wrapping_add(i);
             let mut s = scene.clone();
-            if spec.seeds.is_some() {
-                draw(&mut s, &spec.draw, seed);
-            }
+            let drawn = if spec.seeds.is_some() {
+                draw(&mut s, &spec.draw, seed)
+            } else {
+                Vec::new()
+            };
             out.push((
                 s,
                 Row {
                     point: point.clone(),
                     seed,
-                    values: Vec::new(),
+                    drawn,
+                    ..Row::default()
                 },
             ));
         }
@@ -290,21 +321,28 @@ fn set(doc: &mut toml::Table, key: &str, v: f64) {
 
 /// Applies one seed's draws to a scene: the sensors' noise seed, brake lags, count phases and
 /// the plant's parameters (the controller keeps its own model where the scene says so).
-fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) {
+/// Returns what was drawn, as `draw.<name>` columns.
+fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
     s.seed = seed;
+    let mut drawn = Vec::new();
+    let mut note = |key: &str, v: f64| drawn.push((format!("draw.{key}"), v));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
     let uniform = |[lo, hi]: [f64; 2], rng: &mut ChaCha8Rng| lo + (hi - lo) * rng.random::<f64>();
     if let Some(b) = s.brake.as_mut() {
         if let Some(r) = d.release_lag {
             b.params.release_lag = uniform(r, &mut rng);
+            note("release_lag", b.params.release_lag);
         }
         if let Some(r) = d.engage_lag {
             b.params.engage_lag = uniform(r, &mut rng);
+            note("engage_lag", b.params.engage_lag);
         }
     }
     if d.count_phase {
         s.sensors.count_phase = [rng.random::<f64>(), rng.random::<f64>()];
+        note("phi_count_phase", s.sensors.count_phase[0]);
+        note("psi_count_phase", s.sensors.count_phase[1]);
     }
     let scale = |sigma: f64, rng: &mut ChaCha8Rng| {
         let z: f64 = StandardNormal.sample(rng);
@@ -318,6 +356,18 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) {
     a.rotor_inertia *= scale(d.inertia_sigma, &mut rng);
     a.joint1.viscous *= scale(d.friction_sigma, &mut rng);
     a.joint1.coulomb *= scale(d.friction_sigma, &mut rng);
+    if d.inertia_sigma > 0.0 {
+        note("link1.mass", a.link1.mass);
+        note("link1.inertia", a.link1.inertia);
+        note("link2.mass", a.link2.mass);
+        note("link2.inertia", a.link2.inertia);
+        note("rotor_inertia", a.rotor_inertia);
+    }
+    if d.friction_sigma > 0.0 {
+        note("joint1.viscous", a.joint1.viscous);
+        note("joint1.coulomb", a.joint1.coulomb);
+    }
+    drawn
 }
 
 /// Runs every scene of the sweep on the current rayon pool.
@@ -327,29 +377,8 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         .first()
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
-    let experiments: Vec<Result<Experiment, String>> =
-        scenes.par_iter().map(|(s, _)| Experiment::new(s)).collect();
-    let mut ready = Vec::with_capacity(experiments.len());
-    for (e, (_, row)) in experiments.into_iter().zip(&scenes) {
-        match e {
-            Ok(e) => ready.push(e),
-            Err(why) => {
-                let label = row
-                    .point
-                    .iter()
-                    .map(|(k, v)| format!("{k} = {v}"))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                return Err(SweepError::Refused(format!(
-                    "{}: plan refused at sweep point [{label}] seed {}: {why}",
-                    path.display(),
-                    row.seed
-                )));
-            }
-        }
-    }
     let bar = if progress {
-        ProgressBar::new(ready.len() as u64)
+        ProgressBar::new(scenes.len() as u64)
     } else {
         ProgressBar::hidden()
     };
@@ -357,30 +386,33 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
             .expect("the template is valid"),
     );
-    let results: Vec<RunResult> = ready
+    // Each run is built, run and reduced to its row on a worker: a sweep holds one trace per
+    // thread and a row per run, never all the runs.
+    let rows: Vec<Row> = scenes
         .into_par_iter()
-        .map(|e| {
-            let r = e.run();
+        .map(|(scene, row)| {
+            let row = run_point(&scene, row);
             bar.inc(1);
-            r
+            row
         })
         .collect();
     bar.finish_and_clear();
-    let mut rows = Vec::with_capacity(results.len());
     let mut columns: Vec<String> = Vec::new();
-    for (r, (_, row)) in results.iter().zip(scenes) {
-        let values = numbers(r);
-        for (k, _) in row.point.iter().chain(&values) {
+    for row in &rows {
+        for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
             if !columns.contains(k) {
                 columns.push(k.clone());
             }
         }
-        rows.push(Row { values, ..row });
     }
     let aggregates = columns
         .iter()
         .filter_map(|c| {
-            let xs: Vec<f64> = rows.iter().filter_map(|r| value(r, c)).collect();
+            let xs: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.status == Status::Ok)
+                .filter_map(|r| value(r, c))
+                .collect();
             aggregate(&xs).map(|a| (c.clone(), a))
         })
         .collect();
@@ -392,9 +424,31 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
     })
 }
 
+/// One point's run, as a row: refused and diverged runs are marked, not fatal.
+fn run_point(scene: &Scene, row: Row) -> Row {
+    match Experiment::new(scene) {
+        Err(why) => Row {
+            status: Status::Refused(format!("plan refused: {why}")),
+            ..row
+        },
+        Ok(e) => {
+            let r = e.run();
+            Row {
+                status: r
+                    .divergence
+                    .as_ref()
+                    .map_or(Status::Ok, |d| Status::Diverged(d.to_string())),
+                values: numbers(&r),
+                ..row
+            }
+        }
+    }
+}
+
 fn value(r: &Row, column: &str) -> Option<f64> {
     r.point
         .iter()
+        .chain(&r.drawn)
         .chain(&r.values)
         .find(|(k, _)| k == column)
         .map(|(_, v)| *v)
@@ -459,16 +513,32 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
+/// A CSV field: quoted when it holds a comma, a quote or a line break.
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
 /// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir`.
 pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
     std::fs::create_dir_all(dir)?;
     write_atomically(&dir.join("summary.csv"), |w| {
-        let mut header = vec!["run".to_string(), "seed".to_string()];
+        let mut header = ["run", "seed", "status", "reason"]
+            .map(String::from)
+            .to_vec();
         header.extend(r.columns.iter().cloned());
         writeln!(w, "{}", header.join(","))?;
         let mut num = ryu::Buffer::new();
         for (i, row) in r.rows.iter().enumerate() {
-            let mut line = format!("{i},{}", row.seed);
+            let mut line = format!(
+                "{i},{},{},{}",
+                row.seed,
+                row.status.as_str(),
+                csv_text(row.status.reason())
+            );
             for c in &r.columns {
                 line.push(',');
                 if let Some(v) = value(row, c) {
@@ -487,9 +557,74 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
                     "abs_max": a.abs_max, "abs_mean": a.abs_mean }),
         );
     }
-    let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "aggregates": aggregates });
+    let count = |status: &str| {
+        r.rows
+            .iter()
+            .filter(|x| x.status.as_str() == status)
+            .count()
+    };
+    // The aggregates are over the `ok` runs only.
+    let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "ok": count("ok"),
+                          "refused": count("refused"), "diverged": count("diverged"),
+                          "aggregates": aggregates });
     write_atomically(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(name: &str, sweep: &str) -> SweepResult {
+        let dir =
+            std::env::temp_dir().join(format!("underarm-sweep-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.toml");
+        let text = format!(
+            "name = \"s\"\nduration = 0.05\n[brake]\n[actuator]\ntorque_limit = 1e9\n\
+             [plant]\nengine = \"analytic\"\n[controller]\nkind = \"open_loop\"\n\
+             torque = {{ kind = \"step\", amplitude = 0.1 }}\n{sweep}"
+        );
+        std::fs::write(&path, text).unwrap();
+        let r = run(&path, false).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        r
+    }
+
+    #[test]
+    fn a_diverged_run_is_a_marked_row_kept_out_of_the_statistics() {
+        let r = sweep(
+            "diverged",
+            "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1, 1e9] }\n",
+        );
+        let status: Vec<&str> = r.rows.iter().map(|x| x.status.as_str()).collect();
+        assert_eq!(status, ["ok", "diverged"]);
+        assert!(r.rows[1].status.reason().contains("diverged"));
+        let peak = r.aggregate("peak_torque").unwrap();
+        assert_eq!((peak.min, peak.max), (0.1, 0.1));
+    }
+
+    #[test]
+    fn drawn_values_are_columns() {
+        let r = sweep(
+            "drawn",
+            "[sweep]\nseeds = 2\n[sweep.draw]\nrelease_lag = [0.01, 0.02]\ncount_phase = true\n",
+        );
+        for row in &r.rows {
+            let keys: Vec<&str> = row.drawn.iter().map(|(k, _)| k.as_str()).collect();
+            assert_eq!(
+                keys,
+                [
+                    "draw.release_lag",
+                    "draw.phi_count_phase",
+                    "draw.psi_count_phase"
+                ]
+            );
+            assert!((0.01..=0.02).contains(&row.drawn[0].1));
+        }
+        assert_ne!(r.rows[0].drawn, r.rows[1].drawn, "each seed draws its own");
+        assert!(r.columns.iter().any(|c| c == "draw.release_lag"));
+    }
 }

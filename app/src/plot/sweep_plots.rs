@@ -98,8 +98,8 @@ mod tests {
                         ("controller.target.phi".into(), i as f64),
                         ("controller.target.psi".into(), j as f64),
                     ],
-                    seed: 0,
                     values: vec![("final_error.psi".into(), -1e-4 * (1 + i + 3 * j) as f64)],
+                    ..Row::default()
                 });
             }
         }
