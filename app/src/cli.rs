@@ -37,6 +37,18 @@ pub enum Command {
         /// Worker threads (default: all cores); the results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
+        #[arg(long)]
+        shard: Option<crate::sweep::Shard>,
+    },
+    /// Join the output folders of a sweep's shards into the whole sweep's files.
+    Merge {
+        scene: PathBuf,
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder (default: out/<scene name>-sweep).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Check scenes without running them.
     Check {
@@ -72,7 +84,15 @@ pub fn main_with(cli: Cli) -> ExitCode {
             scene,
             out,
             threads,
-        } => sweep(&scene, out, threads),
+            shard,
+        } => sweep(&scene, out, threads, shard),
+        Command::Merge { scene, shards, out } => match crate::sweep::merge(&scene, &shards) {
+            Ok(result) => write_sweep(&scene, out, &result),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_BAD_INPUT)
+            }
+        },
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
@@ -188,7 +208,12 @@ pub fn divergence_status(result: &RunResult) -> ExitCode {
     }
 }
 
-fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode {
+fn sweep(
+    path: &Path,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    shard: Option<crate::sweep::Shard>,
+) -> ExitCode {
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -199,15 +224,20 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
             return ExitCode::FAILURE;
         }
     };
-    let result = match pool.install(|| crate::sweep::run(path, true)) {
+    let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
+    write_sweep(path, out, &result)
+}
+
+/// Writes a sweep's files and plots and says what they hold.
+fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepResult) -> ExitCode {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    if let Err(e) = crate::sweep::write(&dir, &result) {
+    if let Err(e) = crate::sweep::write(&dir, result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return ExitCode::FAILURE;
     }
@@ -242,7 +272,7 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         dir.display(),
         dir.display()
     );
-    match plot::write_sweep_plots(&dir, &result) {
+    match plot::write_sweep_plots(&dir, result) {
         Ok(files) if !files.is_empty() => println!("plots: {}", file_names(&files)),
         Ok(_) => {}
         Err(e) => {

@@ -125,6 +125,8 @@ impl SweepSpec {
 /// One run of a sweep: its grid values, its seed, what it drew, how it ended and its numbers.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Row {
+    /// The run's index in the whole sweep (a shard runs some of them).
+    pub run: usize,
     pub point: Vec<(String, f64)>,
     pub seed: u64,
     /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
@@ -291,6 +293,7 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
             out.push((
                 s,
                 Row {
+                    run: out.len(),
                     point: point.clone(),
                     seed,
                     drawn,
@@ -372,7 +375,43 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
 
 /// Runs every scene of the sweep on the current rayon pool.
 pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
-    let scenes = scenes(path)?;
+    run_shard(path, progress, None)
+}
+
+/// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("expected K/N with 1 <= K <= N, got `{s}`");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k < 1 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Runs the sweep's scenes (those of `shard`, if given) on the current rayon pool.
+pub fn run_shard(
+    path: &Path,
+    progress: bool,
+    shard: Option<Shard>,
+) -> Result<SweepResult, SweepError> {
+    let mut scenes = scenes(path)?;
+    if let Some(Shard { k, n }) = shard {
+        scenes.retain(|(_, row)| row.run % n == k - 1);
+    }
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -397,6 +436,11 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         })
         .collect();
     bar.finish_and_clear();
+    Ok(result_of(name, rows))
+}
+
+/// The sweep's columns (in order of first appearance) and the statistics of its `ok` rows.
+fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
         for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
@@ -416,12 +460,12 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
             aggregate(&xs).map(|a| (c.clone(), a))
         })
         .collect();
-    Ok(SweepResult {
+    SweepResult {
         scene: name,
         rows,
         columns,
         aggregates,
-    })
+    }
 }
 
 /// One point's run, as a row: refused and diverged runs are marked, not fatal.
@@ -513,12 +557,104 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
+/// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
+/// the scene gives every run's point, seed and draws, the shards its status and numbers.
+pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+    let scenes = scenes(path).map_err(|e| e.to_string())?;
+    let name = scenes
+        .first()
+        .map(|(s, _)| s.name.clone())
+        .unwrap_or_default();
+    let mut rows: Vec<Option<Row>> = vec![None; scenes.len()];
+    for dir in dirs {
+        let file = dir.join("summary.csv");
+        let text =
+            std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let at = |line: usize, what: String| format!("{}:{line}: {what}", file.display());
+        let mut lines = text.lines();
+        let header = csv_fields(lines.next().unwrap_or_default());
+        if header.get(..4) != Some(&["run", "seed", "status", "reason"].map(String::from)[..]) {
+            return Err(at(1, "expected the header of a sweep's summary.csv".into()));
+        }
+        for (i, line) in lines.enumerate() {
+            let f = csv_fields(line);
+            let run: usize = f[0]
+                .parse()
+                .map_err(|_| at(i + 2, format!("bad run `{}`", f[0])))?;
+            let Some((_, base)) = scenes.get(run) else {
+                return Err(at(i + 2, format!("run {run} is not in {}", path.display())));
+            };
+            if rows[run].is_some() {
+                return Err(at(i + 2, format!("run {run} is in two shards")));
+            }
+            let reason = f.get(3).cloned().unwrap_or_default();
+            let status = match f.get(2).map(String::as_str) {
+                Some("ok") => Status::Ok,
+                Some("refused") => Status::Refused(reason),
+                Some("diverged") => Status::Diverged(reason),
+                other => return Err(at(i + 2, format!("bad status {other:?}"))),
+            };
+            let known: Vec<&String> = base
+                .point
+                .iter()
+                .chain(&base.drawn)
+                .map(|(k, _)| k)
+                .collect();
+            let mut values = Vec::new();
+            for (key, cell) in header.iter().zip(&f).skip(4) {
+                if cell.is_empty() || known.contains(&key) {
+                    continue;
+                }
+                let v = cell
+                    .parse()
+                    .map_err(|_| at(i + 2, format!("bad number `{cell}`")))?;
+                values.push((key.clone(), v));
+            }
+            rows[run] = Some(Row {
+                status,
+                values,
+                ..base.clone()
+            });
+        }
+    }
+    let missing: Vec<String> = (0..rows.len())
+        .filter(|&i| rows[i].is_none())
+        .map(|i| i.to_string())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("the shards lack runs {}", missing.join(", ")));
+    }
+    Ok(result_of(name, rows.into_iter().flatten().collect()))
+}
+
+/// The fields of one `summary.csv` line (a quoted field may hold commas and doubled quotes).
+fn csv_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        let field = fields.last_mut().expect("one field at least");
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(String::new()),
+            _ => field.push(c),
+        }
+    }
+    fields
+}
+
+/// A CSV field on one line: quoted when it holds a comma or a quote.
 fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
+    // One row per line: a line break in a reason becomes a space.
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
-        s.to_string()
+        s
     }
 }
 
@@ -532,9 +668,10 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
         header.extend(r.columns.iter().cloned());
         writeln!(w, "{}", header.join(","))?;
         let mut num = ryu::Buffer::new();
-        for (i, row) in r.rows.iter().enumerate() {
+        for row in &r.rows {
             let mut line = format!(
-                "{i},{},{},{}",
+                "{},{},{},{}",
+                row.run,
                 row.seed,
                 row.status.as_str(),
                 csv_text(row.status.reason())
