@@ -1,12 +1,161 @@
-//! The joint-1 actuator: the controller's torque, clipped at the amplifier's limit.
+//! The joint-1 actuator: the controller's command, delayed by whole control periods, clipped at
+//! the amplifier's limit, lagged by the torque response, with torque noise on top. Delay, lag and
+//! noise are the `[actuator]` keys `delay`, `torque_lag` and `torque_noise`, all off by default
+//! (an ideal torque source behind the limit).
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use std::collections::VecDeque;
+use underarm_control::Command;
+
+/// How the actuator departs from an ideal torque source; every field 0 (off) by default.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Response {
+    /// `delay`: control periods from the controller's command (torque and brake) to its
+    /// application; until the first command arrives the initial one holds (no torque, the brake
+    /// as it starts).
+    pub delay: usize,
+    /// `torque_lag`: time constant of the first-order response of the applied torque to the
+    /// clipped command, s.
+    pub torque_lag: f64,
+    /// `torque_noise`: standard deviation of a Gaussian torque added each control period, N m
+    /// (seeded by the scene's `seed`).
+    pub torque_noise: f64,
+}
+
 pub struct Actuator {
-    pub torque_limit: f64,
+    torque_limit: f64,
+    response: Response,
+    period: f64,
+    /// The lagged torque at the start of the period, N m.
+    lagged: f64,
+    /// Commands on their way, oldest first (`delay` of them).
+    pending: VecDeque<Command>,
+    rng: ChaCha8Rng,
 }
 
 impl Actuator {
-    pub fn apply(&self, torque: f64) -> f64 {
-        torque.clamp(-self.torque_limit, self.torque_limit)
+    /// An actuator whose commands before the first one arrives are `initial`.
+    pub fn new(
+        torque_limit: f64,
+        response: Response,
+        period: f64,
+        seed: u64,
+        initial: Command,
+    ) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // stream 0 is the sensors', 1 a sweep's draws
+        rng.set_stream(2);
+        Actuator {
+            torque_limit,
+            response,
+            period,
+            lagged: 0.0,
+            pending: std::iter::repeat_n(initial, response.delay).collect(),
+            rng,
+        }
+    }
+
+    /// The command applied over this control period, given the controller's.
+    pub fn apply(&mut self, command: Command) -> Command {
+        let mut c = if self.response.delay > 0 {
+            self.pending.push_back(command);
+            self.pending.pop_front().unwrap_or(command)
+        } else {
+            command
+        };
+        let u = c.torque.clamp(-self.torque_limit, self.torque_limit);
+        c.torque = if self.response.torque_lag > 0.0 {
+            // The exact response of `tau' = (u - tau) / torque_lag` to `u` held over the
+            // period: the plant gets its mean, which carries the same impulse.
+            let r = self.period / self.response.torque_lag;
+            let decay = (-r).exp();
+            let mean = u + (self.lagged - u) * (1.0 - decay) / r;
+            self.lagged = u + (self.lagged - u) * decay;
+            mean
+        } else {
+            u
+        };
+        if self.response.torque_noise > 0.0 {
+            let noise = Normal::new(0.0, self.response.torque_noise)
+                .expect("the noise's std is checked finite");
+            c.torque += noise.sample(&mut self.rng);
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use underarm_control::BrakeCommand;
+
+    fn torque(t: f64) -> Command {
+        Command {
+            torque: t,
+            brake: BrakeCommand::Release,
+        }
+    }
+
+    #[test]
+    fn an_ideal_actuator_only_clips() {
+        let mut a = Actuator::new(2.0, Response::default(), 1e-3, 0, Command::default());
+        assert_eq!(a.apply(torque(3.0)).torque, 2.0);
+        assert_eq!(a.apply(torque(-1.5)).torque, -1.5);
+    }
+
+    #[test]
+    fn a_delay_holds_the_initial_command_then_replays_in_order() {
+        let initial = Command {
+            torque: 0.0,
+            brake: BrakeCommand::Engage,
+        };
+        let response = Response {
+            delay: 2,
+            ..Default::default()
+        };
+        let mut a = Actuator::new(10.0, response, 1e-3, 0, initial);
+        let applied: Vec<Command> = [1.0, 2.0, 3.0, 4.0].map(|t| a.apply(torque(t))).to_vec();
+        assert_eq!(applied[..2], [initial, initial]);
+        assert_eq!(applied[2..], [torque(1.0), torque(2.0)]);
+    }
+
+    #[test]
+    fn a_lagged_step_carries_the_continuous_lags_impulse() {
+        // After a unit step the first-order response's integral over [0, t] is
+        // t - tau (1 - exp(-t / tau)).
+        let (tau, dt) = (5e-3, 1e-3);
+        let response = Response {
+            torque_lag: tau,
+            ..Default::default()
+        };
+        let mut a = Actuator::new(10.0, response, dt, 0, Command::default());
+        let impulse: f64 = (0..20).map(|_| a.apply(torque(1.0)).torque * dt).sum();
+        let t = 20.0 * dt;
+        let exact = t - tau * (1.0 - (-t / tau).exp());
+        assert!((impulse - exact).abs() < 1e-15, "{impulse} vs {exact}");
+    }
+
+    #[test]
+    fn torque_noise_has_the_stated_spread_and_is_seeded() {
+        let response = Response {
+            torque_noise: 0.5,
+            ..Default::default()
+        };
+        let draw = |seed| {
+            let mut a = Actuator::new(10.0, response, 1e-3, seed, Command::default());
+            (0..20_000)
+                .map(|_| a.apply(torque(1.0)).torque)
+                .collect::<Vec<_>>()
+        };
+        let x = draw(7);
+        assert_eq!(x, draw(7));
+        let n = x.len() as f64;
+        let mean = x.iter().sum::<f64>() / n;
+        let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        // 20 000 draws: the mean within 4 standard errors (0.014), the std within 2 %.
+        assert!((mean - 1.0).abs() < 0.014, "{mean}");
+        assert!((std - 0.5).abs() < 0.01, "{std}");
     }
 }

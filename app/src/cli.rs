@@ -38,6 +38,20 @@ pub enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Benchmark a scene's controller under perturbations of the plant (its `[robustness]`
+    /// table) and write robustness.csv, robustness.json, robustness.md and robustness.png.
+    Robustness {
+        scene: PathBuf,
+        /// Output folder (default: out/<scene name>-robustness).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs per level (default: the table's `runs`, else 20).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: Option<u64>,
+        /// Worker threads (default: all cores); the results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Check scenes without running them.
     Check {
         #[arg(required = true)]
@@ -73,6 +87,12 @@ pub fn main_with(cli: Cli) -> ExitCode {
             out,
             threads,
         } => sweep(&scene, out, threads),
+        Command::Robustness {
+            scene,
+            out,
+            runs,
+            threads,
+        } => robustness(&scene, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
@@ -249,6 +269,52 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         );
         return ExitCode::FAILURE;
     }
+    ExitCode::SUCCESS
+}
+
+fn robustness(
+    path: &Path,
+    out: Option<PathBuf>,
+    runs: Option<usize>,
+    threads: Option<usize>,
+) -> ExitCode {
+    let scene = match load(Some(path)) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start the worker threads: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let dir =
+        out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
+    let start = std::time::Instant::now();
+    let files = pool.install(|| crate::robustness::write(&scene, runs, &dir, true));
+    let (bench, files) = match files {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot write the results to {}: {e}", dir.display());
+            return ExitCode::FAILURE;
+        }
+    };
+    println!(
+        "{}: {} families, {} runs per level, score {:.1} % ({:.1} s wall)",
+        bench.scene,
+        bench.plan.families.len(),
+        bench.plan.runs,
+        100.0 * bench.score(),
+        start.elapsed().as_secs_f64()
+    );
+    for (family, why) in &bench.plan.skipped {
+        println!("  skipped {}: {why}", family.name());
+    }
+    println!("results: {}: {}", dir.display(), file_names(&files));
     ExitCode::SUCCESS
 }
 

@@ -9,7 +9,7 @@ use crate::plant::{Plant, PlantInput};
 use crate::record::{Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Controller, Report};
+use underarm_control::{ArmState, BrakeCommand, Command, Controller, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
@@ -52,15 +52,24 @@ impl std::fmt::Display for Divergence {
 impl Experiment {
     /// Builds the plant and the controller; a controller may refuse its plan.
     pub fn new(scene: &Scene) -> Result<Experiment, String> {
-        let controller = scene.controller.build(scene)?;
+        Ok(Experiment::with_controller(
+            scene,
+            scene.controller.build(scene)?,
+        ))
+    }
+
+    /// The scene's plant, sensors, actuator and brake driven by `controller`, which may have
+    /// been built for another scene (a controller whose model is not the plant).
+    pub fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
         let cfg = scene.plant_config();
         let plant: Box<dyn Plant> = match scene.engine {
             Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
             Engine::Analytic => Box::new(AnalyticPlant::new(&cfg)),
         };
-        let brake = scene
+        let holding = scene
             .brake
-            .map(|b| Brake::new(b.params, b.initially == BrakeInitially::Holding));
+            .is_some_and(|b| b.initially == BrakeInitially::Holding);
+        let brake = scene.brake.map(|b| Brake::new(b.params, holding));
         let steps = scene.steps();
         let trace = Trace {
             control_period: scene.control_period,
@@ -70,11 +79,23 @@ impl Experiment {
         };
         let mut truth = Vec::with_capacity(steps + 1);
         truth.push(plant.state());
-        Ok(Experiment {
-            sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
-            actuator: Actuator {
-                torque_limit: scene.torque_limit,
+        let before = Command {
+            torque: 0.0,
+            brake: if holding {
+                BrakeCommand::Engage
+            } else {
+                BrakeCommand::Release
             },
+        };
+        Experiment {
+            sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
+            actuator: Actuator::new(
+                scene.torque_limit,
+                scene.actuator,
+                scene.control_period,
+                scene.seed,
+                before,
+            ),
             scene: scene.clone(),
             plant,
             brake,
@@ -84,7 +105,7 @@ impl Experiment {
             steps,
             first_slip: None,
             brake_override: None,
-        })
+        }
     }
 
     pub fn is_done(&self) -> bool {
@@ -119,9 +140,13 @@ impl Experiment {
         if let Some(brake) = self.brake_override {
             cmd.brake = brake;
         }
-        let tau = self.actuator.apply(cmd.torque);
+        let applied = self.actuator.apply(cmd);
+        let tau = applied.torque;
         let dt = self.scene.control_period;
-        let brake_engaged = self.brake.as_mut().is_some_and(|b| b.update(cmd.brake, dt));
+        let brake_engaged = self
+            .brake
+            .as_mut()
+            .is_some_and(|b| b.update(applied.brake, dt));
         self.plant.step(&PlantInput {
             torque: tau,
             brake_engaged,

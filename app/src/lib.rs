@@ -17,6 +17,7 @@ pub mod plot;
 pub mod record;
 #[cfg(feature = "render")]
 pub mod render;
+pub mod robustness;
 pub mod scene;
 pub mod sensors;
 pub mod style;

@@ -105,6 +105,9 @@ pub struct BrakeFile {
 #[serde(deny_unknown_fields)]
 pub struct ActuatorFile {
     pub torque_limit: Option<f64>,
+    pub delay: Option<u64>,
+    pub torque_lag: Option<f64>,
+    pub torque_noise: Option<f64>,
 }
 
 #[derive(Deserialize, Debug, Default)]

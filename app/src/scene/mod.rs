@@ -36,6 +36,8 @@ pub struct Scene {
     pub joint2_mode: Joint2Mode,
     pub brake: Option<BrakeSpec>,
     pub torque_limit: f64,
+    /// `[actuator]` delay, torque lag and torque noise (all off by default).
+    pub actuator: crate::actuator::Response,
     pub sensors: SensorSpec,
     pub initial: ArmState,
     pub engine: Engine,
@@ -46,6 +48,8 @@ pub struct Scene {
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
+    /// The `[robustness]` table, read by `underarm robustness`.
+    pub robustness: Option<crate::robustness::RobustnessSpec>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +112,7 @@ impl Scene {
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
         let sweep = root.get_mut().remove("sweep");
+        let robustness = root.get_mut().remove("robustness");
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
@@ -125,8 +130,13 @@ impl Scene {
         let ctx = controller::Context { dir };
         let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
+        let robustness = robustness.map(|t| robustness_table(t, &src)).transpose()?;
         let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
         scene.sweep = sweep;
+        if let Some(r) = &robustness {
+            r.applies_to(&scene).map_err(|e| src.error(e))?;
+        }
+        scene.robustness = robustness;
         Ok(scene)
     }
 
@@ -167,6 +177,30 @@ fn sweep_table(
     spec.check().map_err(|e| {
         src.error(FieldError {
             key: format!("sweep.{}", e.key),
+            message: e.message,
+        })
+    })?;
+    Ok(spec)
+}
+
+/// Reads and checks `[robustness]`.
+fn robustness_table(
+    value: Spanned<DeValue<'_>>,
+    src: &Source,
+) -> Result<crate::robustness::RobustnessSpec, SceneError> {
+    let span = value.span();
+    let DeValue::Table(table) = value.into_inner() else {
+        return Err(src.error(FieldError::new(
+            "robustness",
+            "expected a table: [robustness] with `runs`, `families` or `levels`",
+        )));
+    };
+    let spec: crate::robustness::RobustnessSpec =
+        serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
+            .map_err(|e| src.serde_error("robustness", e))?;
+    spec.check().map_err(|e| {
+        src.error(FieldError {
+            key: format!("robustness.{}", e.key),
             message: e.message,
         })
     })?;
@@ -369,6 +403,7 @@ fn resolve(
             "actuator.torque_limit",
             raw.actuator.torque_limit.unwrap_or(12.0),
         )?,
+        actuator: actuator_response(&raw.actuator, duration / control_period)?,
         sensors,
         initial,
         engine: raw.plant.engine,
@@ -378,6 +413,26 @@ fn resolve(
         plots: raw.output.plots.unwrap_or(true),
         controller,
         sweep: None,
+        robustness: None,
+    })
+}
+
+/// `[actuator]`'s delay, torque lag and torque noise; `steps` is the run's length in periods.
+fn actuator_response(
+    a: &file::ActuatorFile,
+    steps: f64,
+) -> Result<crate::actuator::Response, FieldError> {
+    let delay = a.delay.unwrap_or(0);
+    if delay as f64 >= steps {
+        return Err(FieldError::new(
+            "actuator.delay",
+            format!("expected fewer control periods than the run has ({steps}), got {delay}"),
+        ));
+    }
+    Ok(crate::actuator::Response {
+        delay: delay as usize,
+        torque_lag: non_negative("actuator.torque_lag", a.torque_lag.unwrap_or(0.0))?,
+        torque_noise: non_negative("actuator.torque_noise", a.torque_noise.unwrap_or(0.0))?,
     })
 }
 

@@ -1,0 +1,303 @@
+//! `underarm robustness SCENE`: success rates of a scene's controller while one thing at a time
+//! departs from its model, at several levels (the dfki `double_pendulum` benchmark's scheme).
+//!
+//! Each [`Family`] perturbs the plant only: the controller is built from the scene as written,
+//! so it keeps its model and plan. Every run is scored by its kind's [`Criterion`]; refused
+//! plans, divergences and panics are failures with their reason, never an abort. Runs go to the
+//! rayon pool in chunks and their rows are written in order as each chunk finishes: memory
+//! stays flat in the number of runs, and `robustness.csv` does not depend on the thread count.
+
+mod family;
+mod plot;
+mod spec;
+mod success;
+mod tables;
+
+pub use family::Family;
+pub use plot::SuccessCurves;
+pub use spec::{Band, DEFAULT_RUNS, Plan, RobustnessSpec};
+pub use success::{Criterion, Verdict};
+pub use tables::{PLANT_COLUMNS, write_json, write_markdown};
+
+use crate::experiment::Experiment;
+use crate::output::write_atomically;
+use crate::plot::PlotError;
+use crate::scene::Scene;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use underarm_control::ArmState;
+
+/// The success of one family at one level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub family: Family,
+    /// In the family's SI unit (fraction, s, counts, N m, periods, rad).
+    pub level: f64,
+    pub runs: usize,
+    pub successes: usize,
+    /// Failures by kind.
+    pub failures: BTreeMap<&'static str, usize>,
+}
+
+impl Cell {
+    pub fn rate(&self) -> f64 {
+        self.successes as f64 / self.runs.max(1) as f64
+    }
+}
+
+/// A finished benchmark.
+#[derive(Clone, Debug)]
+pub struct Benchmark {
+    pub scene: String,
+    pub file: String,
+    pub controller: &'static str,
+    pub criterion: Criterion,
+    pub plan: Plan,
+    /// Family by family, level by level, in the plan's order.
+    pub cells: Vec<Cell>,
+}
+
+impl Benchmark {
+    /// The composite score: the mean success rate over every family and level.
+    pub fn score(&self) -> f64 {
+        self.cells.iter().map(Cell::rate).sum::<f64>() / self.cells.len().max(1) as f64
+    }
+
+    /// The cells of one family, in level order.
+    pub fn family(&self, family: Family) -> impl Iterator<Item = &Cell> {
+        self.cells.iter().filter(move |c| c.family == family)
+    }
+}
+
+/// Why the benchmark's files could not be written (a run's failure is never an error).
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    #[error("{0}")]
+    Io(#[from] io::Error),
+    #[error("{0}")]
+    Plot(#[from] PlotError),
+}
+
+/// Runs the benchmark of `scene` and writes `robustness.csv` (streamed), `robustness.json`,
+/// `robustness.md` and the plot `robustness.png` (and `.svg`) into `dir`; returns the benchmark
+/// and the files written.
+pub fn write(
+    scene: &Scene,
+    runs: Option<usize>,
+    dir: &Path,
+    progress: bool,
+) -> Result<(Benchmark, Vec<PathBuf>), WriteError> {
+    std::fs::create_dir_all(dir)?;
+    let start = std::time::Instant::now();
+    let csv = dir.join("robustness.csv");
+    let mut bench = None;
+    write_atomically(&csv, |w| {
+        bench = Some(run(scene, runs, w, progress)?);
+        Ok(())
+    })?;
+    let bench = bench.expect("the benchmark ran when its file was written");
+    let wall_time = start.elapsed().as_secs_f64();
+    let json = dir.join("robustness.json");
+    write_atomically(&json, |w| write_json(w, &bench, wall_time))?;
+    let md = dir.join("robustness.md");
+    write_atomically(&md, |w| write_markdown(w, &bench))?;
+    let mut files = vec![csv, json, md];
+    files.extend(crate::plot::write(
+        &SuccessCurves::of(&bench),
+        dir,
+        "robustness",
+    )?);
+    Ok((bench, files))
+}
+
+/// One run: its seed, score, final state and the plant it ran on.
+#[derive(Clone, Debug)]
+struct Run {
+    seed: u64,
+    verdict: Verdict,
+    end: Option<ArmState>,
+    plant: [Option<f64>; PLANT_COLUMNS.len()],
+}
+
+/// Runs the benchmark of `scene` (its `[robustness]` table, `runs` overriding its run count) on
+/// the current rayon pool, writing `robustness.csv`'s rows to `csv` as they are decided.
+pub fn run(
+    scene: &Scene,
+    runs: Option<usize>,
+    csv: &mut dyn Write,
+    progress: bool,
+) -> io::Result<Benchmark> {
+    let mut nominal = scene.clone();
+    let spec = nominal.robustness.take().unwrap_or_default();
+    let plan = spec.plan(&nominal, runs);
+    let criterion = Criterion::of(&nominal, plan.band);
+    let runs = plan.runs;
+    let cells: Vec<(Family, f64)> = plan
+        .families
+        .iter()
+        .flat_map(|(f, levels)| levels.iter().map(move |&l| (*f, l)))
+        .collect();
+    // A run's seed reaches only the sensors' and the actuator's noise, and the families'
+    // signs: where none of them is drawn, every run of a cell is its first one.
+    let noisy =
+        |s: &Scene| s.sensors.noise.iter().any(|&n| n > 0.0) || s.actuator.torque_noise > 0.0;
+    let base_runs = if noisy(&nominal) { runs } else { 1 };
+    let varies: Vec<bool> = cells
+        .iter()
+        .map(|&(family, level)| {
+            let mut s = nominal.clone();
+            family.apply(&mut s, level, 0);
+            level != 0.0 && (family.draws_signs() || noisy(&s))
+        })
+        .collect();
+    let to_run = base_runs
+        + cells
+            .iter()
+            .zip(&varies)
+            .filter(|((_, l), _)| *l != 0.0)
+            .map(|(_, &v)| if v { runs } else { 1 })
+            .sum::<usize>();
+    let bar = if progress {
+        ProgressBar::new(to_run as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
+            .expect("the template is valid"),
+    );
+    let seed = |i: usize| nominal.seed.wrapping_add(i as u64);
+    let with_seed = |r: &Run, i: usize| Run {
+        seed: seed(i),
+        ..r.clone()
+    };
+    // The unperturbed runs: every family's level 0, and the reference criterion's reference.
+    let base: Vec<Run> = (0..base_runs)
+        .into_par_iter()
+        .map(|i| {
+            let r = one_run(&nominal, None, seed(i), criterion, None);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    let base_run = |i: usize| with_seed(&base[i.min(base_runs - 1)], i);
+    tables::write_header(csv)?;
+    let mut out: Vec<Cell> = cells
+        .iter()
+        .map(|&(family, level)| Cell {
+            family,
+            level,
+            runs,
+            successes: 0,
+            failures: BTreeMap::new(),
+        })
+        .collect();
+    let total = cells.len() * runs;
+    let chunk = 64 * rayon::current_num_threads();
+    // the first run of the cell being written, for the cells whose runs are all alike
+    let mut first: Option<Run> = None;
+    for start in (0..total).step_by(chunk) {
+        let end = (start + chunk).min(total);
+        let done: Vec<Option<Run>> = (start..end)
+            .into_par_iter()
+            .map(|j| {
+                let (c, i) = (j / runs, j % runs);
+                let (family, level) = cells[c];
+                if level == 0.0 {
+                    return Some(base_run(i));
+                }
+                if i > 0 && !varies[c] {
+                    return None;
+                }
+                let reference = base_run(i).end;
+                let r = one_run(
+                    &nominal,
+                    Some((family, level)),
+                    seed(i),
+                    criterion,
+                    reference.as_ref(),
+                );
+                bar.inc(1);
+                Some(r)
+            })
+            .collect();
+        for (j, r) in (start..end).zip(done) {
+            let i = j % runs;
+            let r = match r {
+                Some(r) => r,
+                None => with_seed(first.as_ref().expect("a cell's first run comes first"), i),
+            };
+            if i == 0 {
+                first = Some(r.clone());
+            }
+            let cell = &mut out[j / runs];
+            tables::write_row(csv, cell.family, cell.level, i, &r)?;
+            match &r.verdict.failure {
+                None => cell.successes += 1,
+                Some((kind, _)) => *cell.failures.entry(kind).or_default() += 1,
+            }
+        }
+    }
+    bar.finish_and_clear();
+    Ok(Benchmark {
+        scene: nominal.name.clone(),
+        file: nominal.file.clone(),
+        controller: nominal.controller.kind(),
+        criterion,
+        plan,
+        cells: out,
+    })
+}
+
+/// One run of `nominal` with the plant perturbed, the controller built from `nominal` itself.
+fn one_run(
+    nominal: &Scene,
+    perturbation: Option<(Family, f64)>,
+    seed: u64,
+    criterion: Criterion,
+    reference: Option<&ArmState>,
+) -> Run {
+    let mut model = nominal.clone();
+    model.seed = seed;
+    let mut plant = model.clone();
+    if let Some((family, level)) = perturbation {
+        family.apply(&mut plant, level, seed);
+    }
+    let values = tables::plant_values(&plant);
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let controller = model.controller.build(&model)?;
+        Ok::<_, String>(Experiment::with_controller(&plant, controller).run())
+    }));
+    let (verdict, end) = match outcome {
+        Ok(Ok(result)) => {
+            // the run's own final state is its reference when it is the unperturbed run
+            let reference = reference.or(perturbation.is_none().then_some(&result.final_state));
+            (
+                criterion.judge(&result, reference),
+                Some(result.final_state),
+            )
+        }
+        Ok(Err(why)) => (
+            Verdict::failed("refused", format!("plan refused: {why}")),
+            None,
+        ),
+        Err(panic) => {
+            let why = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".into());
+            (Verdict::failed("panicked", why), None)
+        }
+    };
+    Run {
+        seed,
+        verdict,
+        end,
+        plant: values,
+    }
+}

@@ -1,0 +1,99 @@
+//! The benchmark's plot: success rate against level, one panel per family.
+
+use super::{Benchmark, tables::shown};
+use crate::plot::{DrawError, FONT, Figure, Range, chart, rgb};
+use crate::style;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Panels side by side in rows of [`COLUMNS`].
+const COLUMNS: usize = 3;
+
+/// One panel's data: its title, the x label and the points (level shown in its unit, success %).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The success curves of a benchmark.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SuccessCurves {
+    pub title: String,
+    pub panels: Vec<Panel>,
+}
+
+impl SuccessCurves {
+    pub fn of(b: &Benchmark) -> SuccessCurves {
+        let panels = b
+            .plan
+            .families
+            .iter()
+            .map(|(family, _)| Panel {
+                title: family.description().to_string(),
+                x_label: format!("{} [{}]", family.name(), family.unit().0),
+                points: b
+                    .family(*family)
+                    .map(|c| {
+                        let x = shown(*family, c.level).parse().unwrap_or(f64::NAN);
+                        (x, 100.0 * c.rate())
+                    })
+                    .collect(),
+            })
+            .collect();
+        SuccessCurves {
+            title: format!(
+                "{} ({}): success rate, {} runs per level; score {:.1} %",
+                b.scene,
+                b.controller,
+                b.plan.runs,
+                100.0 * b.score()
+            ),
+            panels,
+        }
+    }
+
+    fn rows(&self) -> usize {
+        self.panels.len().div_ceil(COLUMNS).max(1)
+    }
+}
+
+impl Figure for SuccessCurves {
+    fn size(&self) -> (u32, u32) {
+        (1200, 40 + 300 * self.rows() as u32)
+    }
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        self.panels
+            .iter()
+            .map(|p| {
+                (
+                    Range::of(p.points.iter().map(|q| q.0)),
+                    Range::exact(0.0, 105.0),
+                )
+            })
+            .collect()
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        root.fill(&rgb(style::BACKGROUND))?;
+        let body = root.titled(&self.title, (FONT, 20))?;
+        let areas = body.split_evenly((self.rows(), COLUMNS));
+        for ((p, (x, y)), area) in self.panels.iter().zip(self.panels()).zip(&areas) {
+            let mut c = chart(area, &p.title, &x, &y)?;
+            c.configure_mesh()
+                .x_desc(p.x_label.as_str())
+                .y_desc("success [%]")
+                .light_line_style(WHITE)
+                .draw()?;
+            let color = rgb(style::PSI);
+            c.draw_series(LineSeries::new(
+                p.points.iter().copied(),
+                color.stroke_width(2),
+            ))?;
+            c.draw_series(p.points.iter().map(|&q| Circle::new(q, 4, color.filled())))?;
+        }
+        Ok(())
+    }
+}

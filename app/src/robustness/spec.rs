@@ -1,0 +1,125 @@
+//! The scene's `[robustness]` table: which families, at which levels, how many runs.
+
+use super::family::Family;
+use crate::scene::{FieldError, Scene};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Runs per level unless `[robustness] runs` or `--runs` says otherwise: the Hong scenes'
+/// 15-20 s runs then finish within a minute on two cores (README, Robustness).
+pub const DEFAULT_RUNS: usize = 20;
+
+/// `[robustness]`, every key optional.
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessSpec {
+    /// Runs per level, each with its own seed (`seed`, `seed + 1`, ...).
+    pub runs: Option<usize>,
+    /// The families run, in this order (default: every family that applies to the scene).
+    pub families: Option<Vec<Family>>,
+    /// Levels per family, replacing its defaults.
+    #[serde(default)]
+    pub levels: BTreeMap<Family, Vec<f64>>,
+    /// The band of the reference criterion (kinds without a target of their own), rad.
+    pub band: Option<Band>,
+}
+
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Band {
+    pub phi: f64,
+    pub psi: f64,
+}
+
+/// The benchmark a scene asks for, resolved: families and their levels, in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub runs: usize,
+    pub families: Vec<(Family, Vec<f64>)>,
+    /// Families left out because they do not apply to the scene, with why.
+    pub skipped: Vec<(Family, &'static str)>,
+    pub band: Option<Band>,
+}
+
+impl RobustnessSpec {
+    /// Checks values; keys are relative to `[robustness]`.
+    pub fn check(&self) -> Result<(), FieldError> {
+        if self.runs == Some(0) {
+            return Err(FieldError::new("runs", "expected at least 1, got 0"));
+        }
+        for (family, levels) in &self.levels {
+            let key = format!("levels.{}", family.name());
+            if levels.is_empty() {
+                return Err(FieldError::new(key, "expected at least one level"));
+            }
+            for &level in levels {
+                family
+                    .check_level(level)
+                    .map_err(|m| FieldError::new(key.clone(), m))?;
+            }
+        }
+        if let Some(families) = &self.families {
+            if families.is_empty() {
+                return Err(FieldError::new("families", "expected at least one family"));
+            }
+            for (i, f) in families.iter().enumerate() {
+                if families[..i].contains(f) {
+                    return Err(FieldError::new(
+                        "families",
+                        format!("`{}` is listed twice", f.name()),
+                    ));
+                }
+            }
+        }
+        if let Some(b) = self.band
+            && !(b.phi > 0.0 && b.psi > 0.0 && b.phi.is_finite() && b.psi.is_finite())
+        {
+            return Err(FieldError::new(
+                "band",
+                format!(
+                    "expected positive angles, got phi = {}, psi = {}",
+                    b.phi, b.psi
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A family named in `families` that does not apply to `scene` is an error.
+    pub fn applies_to(&self, scene: &Scene) -> Result<(), FieldError> {
+        for family in self.families.iter().flatten() {
+            if let Some(why) = family.inapplicable(scene) {
+                return Err(FieldError::new(
+                    "robustness.families",
+                    format!("`{}` does not apply: {why}", family.name()),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The families and levels to run on `scene` (those that apply), `runs` overriding the
+    /// table's run count.
+    pub fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
+        let mut families = Vec::new();
+        let mut skipped = Vec::new();
+        for &family in self.families.as_deref().unwrap_or(&Family::ALL) {
+            if let Some(why) = family.inapplicable(scene) {
+                skipped.push((family, why));
+                continue;
+            }
+            let levels = self
+                .levels
+                .get(&family)
+                .cloned()
+                .unwrap_or_else(|| family.default_levels());
+            families.push((family, levels));
+        }
+        Plan {
+            runs: runs.or(self.runs).unwrap_or(DEFAULT_RUNS),
+            families,
+            skipped,
+            band: self.band,
+        }
+    }
+}

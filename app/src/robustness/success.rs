@@ -1,0 +1,210 @@
+//! Success, as each controller kind reports it, read off the run (the plant's trace and the
+//! controller's report of it), never off the plan.
+
+use super::spec::Band;
+use crate::experiment::RunResult;
+use crate::scene::{ControllerSpec, Scene};
+use std::f64::consts::TAU;
+use underarm_control::{ArmState, ReportValue};
+
+/// How a kind's runs are scored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Criterion {
+    /// `arai_ptp`, `arai_step`, `arai_track`: the final errors within `band` (joint 1 only where
+    /// the controller has a joint-1 target) and no brake slip.
+    Arai { band: Band },
+    /// `hong_vibration`: the controller's `landed`, and the true final joint-2 error within
+    /// `psi` rad.
+    Hong { psi: f64 },
+    /// `hong_averaging`: the controller's `averaged_model_holds`.
+    Averaging,
+    /// Any other kind (`open_loop`, `pd`): the final angles within `band` of the unperturbed
+    /// run with the same seed.
+    Reference { band: Band },
+}
+
+/// One run's score.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// `None` for a success, else its kind (`refused`, `diverged`, `panicked`, `slipped`,
+    /// `missed`, `not_landed`, `model_fails`, `no_reference`) and a sentence.
+    pub failure: Option<(&'static str, String)>,
+    /// The final errors the criterion reads, rad (`None` where it reads none).
+    pub error: [Option<f64>; 2],
+}
+
+impl Verdict {
+    pub fn failed(kind: &'static str, detail: impl Into<String>) -> Verdict {
+        Verdict {
+            failure: Some((kind, detail.into())),
+            error: [None, None],
+        }
+    }
+
+    pub fn success(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+/// The joint-2 band of the Hong tests: the landing Hong reports, 1e-3 rad.
+const HONG_PSI_BAND: f64 = 1e-3;
+
+/// An encoder's count, rad (the default encoder's where the scene's is ideal).
+fn count(scene: &Scene, joint: usize) -> f64 {
+    let cpr = match scene.sensors.counts_per_rev[joint] {
+        0 => [200_000, 24_000][joint],
+        n => n,
+    };
+    TAU / cpr as f64
+}
+
+impl Criterion {
+    /// The criterion for `scene`'s controller; `band` replaces the reference band's default of
+    /// one count of each encoder.
+    pub fn of(scene: &Scene, band: Option<Band>) -> Criterion {
+        match &scene.controller {
+            ControllerSpec::AraiPtp(_)
+            | ControllerSpec::AraiStep(_)
+            | ControllerSpec::AraiTrack(_) => {
+                // The Fig. 8 test's bands: joint 2 set by the brake within two psi counts,
+                // joint 1 settled by its integral within 5e-4 rad.
+                Criterion::Arai {
+                    band: Band {
+                        phi: 5e-4,
+                        psi: 2.0 * count(scene, 1),
+                    },
+                }
+            }
+            ControllerSpec::HongVibration(_) => Criterion::Hong { psi: HONG_PSI_BAND },
+            ControllerSpec::HongAveraging(_) => Criterion::Averaging,
+            ControllerSpec::OpenLoop(_) | ControllerSpec::Pd(_) => Criterion::Reference {
+                band: band.unwrap_or(Band {
+                    phi: count(scene, 0),
+                    psi: count(scene, 1),
+                }),
+            },
+        }
+    }
+
+    /// A sentence for the outputs.
+    pub fn description(&self) -> String {
+        match self {
+            Criterion::Arai { band } => format!(
+                "final errors |phi| <= {:.3e} rad and |psi| <= {:.3e} rad, no brake slip",
+                band.phi, band.psi
+            ),
+            Criterion::Hong { psi } => {
+                format!(
+                    "the controller's `landed`, and the true final |psi| error <= {psi:.0e} rad"
+                )
+            }
+            Criterion::Averaging => "the controller's `averaged_model_holds`".into(),
+            Criterion::Reference { band } => format!(
+                "final angles within |phi| <= {:.3e} rad, |psi| <= {:.3e} rad of the unperturbed run",
+                band.phi, band.psi
+            ),
+        }
+    }
+
+    /// Scores a finished run; `reference` is the unperturbed run's final state with the same
+    /// seed (read by [`Criterion::Reference`] only).
+    pub fn judge(&self, r: &RunResult, reference: Option<&ArmState>) -> Verdict {
+        if let Some(d) = &r.divergence {
+            return Verdict::failed("diverged", d.to_string());
+        }
+        match *self {
+            Criterion::Arai { band } => arai(r, band),
+            Criterion::Hong { psi } => hong(r, psi),
+            Criterion::Averaging => averaging(r),
+            Criterion::Reference { band } => match reference {
+                Some(end) => near_reference(r, end, band),
+                None => Verdict::failed("no_reference", "the unperturbed run did not finish"),
+            },
+        }
+    }
+}
+
+fn final_error(r: &RunResult, joint: &str) -> Option<f64> {
+    match r.report.get("final_error")? {
+        ReportValue::Map(m) => match m.get(joint)? {
+            ReportValue::Number(x) => Some(*x),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn flag(r: &RunResult, key: &str) -> Option<bool> {
+    match r.report.get(key)? {
+        ReportValue::Bool(b) => Some(*b),
+        _ => None,
+    }
+}
+
+/// Errors against a band: the first joint outside it, if any.
+fn outside(error: [Option<f64>; 2], band: Band) -> Option<String> {
+    let names = ["phi", "psi"];
+    (0..2).find_map(|i| {
+        let limit = [band.phi, band.psi][i];
+        error[i]
+            .filter(|e| e.is_nan() || e.abs() > limit)
+            .map(|e| format!("|{} error| {:.3e} rad > {limit:.3e}", names[i], e.abs()))
+    })
+}
+
+fn arai(r: &RunResult, band: Band) -> Verdict {
+    let error = [final_error(r, "phi"), final_error(r, "psi")];
+    let failure = if let Some(t) = r.first_slip {
+        Some(("slipped", format!("the brake slipped at t = {t:.3} s")))
+    } else {
+        outside(error, band).map(|why| ("missed", why))
+    };
+    Verdict { failure, error }
+}
+
+fn hong(r: &RunResult, band: f64) -> Verdict {
+    let error = [final_error(r, "phi"), final_error(r, "psi")];
+    let failure = if flag(r, "landed") != Some(true) {
+        let why = match r.report.get("failure") {
+            Some(ReportValue::Text(t)) => t.clone(),
+            _ => "the controller did not land joint 2".into(),
+        };
+        Some(("not_landed", why))
+    } else {
+        outside(
+            [None, error[1]],
+            Band {
+                phi: f64::INFINITY,
+                psi: band,
+            },
+        )
+        .map(|why| ("missed", why))
+    };
+    Verdict { failure, error }
+}
+
+fn averaging(r: &RunResult) -> Verdict {
+    let failure = match flag(r, "averaged_model_holds") {
+        Some(true) => None,
+        _ => {
+            let why = match r.report.get("verdict") {
+                Some(ReportValue::Text(t)) => t.clone(),
+                _ => "the averaged model fails".into(),
+            };
+            Some(("model_fails", why))
+        }
+    };
+    Verdict {
+        failure,
+        error: [None, None],
+    }
+}
+
+fn near_reference(r: &RunResult, end: &ArmState, band: Band) -> Verdict {
+    let s = r.final_state;
+    let error = [Some(s.phi - end.phi), Some(s.psi - end.psi)];
+    Verdict {
+        failure: outside(error, band).map(|why| ("missed", why)),
+        error,
+    }
+}

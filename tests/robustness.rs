@@ -1,0 +1,230 @@
+//! `underarm robustness`: zero perturbation succeeds, success falls the way the physics says as
+//! a perturbation grows, the CSV does not depend on the thread count, and failures are rows.
+//! The benchmark's logic is what is tested: Arai's Fig. 8 and Hong's Fig. 7 on the analytic
+//! plant, a few runs.
+
+mod cli_support;
+
+use cli_support::{scratch, underarm};
+use std::collections::BTreeMap;
+use std::path::Path;
+use underarm::robustness::{Benchmark, Family, RobustnessSpec};
+use underarm::scene::{Engine, Scene};
+
+fn scene(path: &str) -> Scene {
+    let mut s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap_or_else(|e| panic!("{e}"));
+    s.engine = Engine::Analytic;
+    s
+}
+
+/// `scene` benchmarked over `families` at their levels, `runs` per level, on `threads`
+/// workers: the benchmark and its CSV.
+fn bench(
+    mut s: Scene,
+    families: &[(Family, &[f64])],
+    runs: usize,
+    threads: usize,
+) -> (Benchmark, String) {
+    s.robustness = Some(RobustnessSpec {
+        runs: Some(runs),
+        families: Some(families.iter().map(|(f, _)| *f).collect()),
+        levels: families
+            .iter()
+            .map(|(f, l)| (*f, l.to_vec()))
+            .collect::<BTreeMap<_, _>>(),
+        band: None,
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut csv = Vec::new();
+    let b = pool
+        .install(|| underarm::robustness::run(&s, None, &mut csv, false))
+        .unwrap();
+    (b, String::from_utf8(csv).unwrap())
+}
+
+fn rates(b: &Benchmark, family: Family) -> Vec<f64> {
+    b.family(family).map(|c| c.rate()).collect()
+}
+
+#[test]
+fn zero_perturbation_succeeds_every_run_for_both_papers() {
+    let zero: Vec<(Family, &[f64])> = Family::ALL.iter().map(|&f| (f, &[0.0][..])).collect();
+    let (b, _) = bench(scene("scenes/arai/ptp.toml"), &zero, 3, 2);
+    assert_eq!(b.cells.len(), 9);
+    assert!(
+        b.cells.iter().all(|c| c.runs == 3 && c.successes == 3),
+        "{:?}",
+        b.cells
+    );
+    assert_eq!(b.score(), 1.0);
+    // Fig. 7 has no brake: its families are the other seven.
+    let no_brake: Vec<(Family, &[f64])> = zero
+        .into_iter()
+        .filter(|(f, _)| !matches!(f, Family::BrakeLag | Family::HoldingTorque))
+        .collect();
+    let (b, _) = bench(scene("scenes/hong/pattern1.toml"), &no_brake, 2, 2);
+    assert_eq!(b.score(), 1.0, "{:?}", b.cells);
+}
+
+/// A delay or a lag of the torque takes phase from the feedback loops (`omega tau` at their
+/// 41.5 rad/s poles): small ones (1-2 ms, 0.04-0.08 rad) leave the move as it was, 10 ms
+/// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) its grip.
+#[test]
+fn success_falls_as_the_control_delay_and_the_torque_lag_grow() {
+    let delays = [0.0, 1.0, 2.0, 10.0];
+    let lags = [0.0, 0.001, 0.002, 0.01, 0.03];
+    let (b, csv) = bench(
+        scene("scenes/arai/ptp.toml"),
+        &[(Family::ControlDelay, &delays), (Family::TorqueLag, &lags)],
+        2,
+        2,
+    );
+    assert_eq!(rates(&b, Family::ControlDelay), [1.0, 1.0, 1.0, 0.0]);
+    assert_eq!(rates(&b, Family::TorqueLag), [1.0, 1.0, 1.0, 0.0, 0.0]);
+    let slipped = csv
+        .lines()
+        .filter(|l| l.starts_with("torque_lag,0.03,") && l.contains(",slipped,"))
+        .count();
+    assert_eq!(slipped, 2, "{csv}");
+}
+
+/// The brake bites where the measured psi says the target is: with encoder noise of a count or
+/// less the true psi stays within the two-count band, with 5 or 10 counts it does not.
+#[test]
+fn success_falls_as_the_encoder_noise_grows() {
+    let (b, _) = bench(
+        scene("scenes/arai/ptp.toml"),
+        &[(Family::EncoderNoise, &[0.0, 0.5, 1.0, 5.0, 10.0])],
+        4,
+        2,
+    );
+    let r = rates(&b, Family::EncoderNoise);
+    assert_eq!(r[..3], [1.0, 1.0, 1.0], "{r:?}");
+    assert!(r[3] <= 0.5 && r[4] == 0.0, "{r:?}");
+}
+
+#[test]
+fn the_csv_is_the_same_for_any_thread_count() {
+    let families: &[(Family, &[f64])] = &[
+        (Family::Masses, &[0.0, 0.05]),
+        (Family::EncoderNoise, &[2.0]),
+        (Family::TorqueNoise, &[0.3]),
+    ];
+    let (_, one) = bench(scene("scenes/arai/ptp.toml"), families, 3, 1);
+    let (_, two) = bench(scene("scenes/arai/ptp.toml"), families, 3, 2);
+    assert_eq!(one.lines().count(), 1 + 4 * 3);
+    assert_eq!(one, two);
+}
+
+#[test]
+fn refused_plans_and_divergences_are_failures_with_their_reason() {
+    let mut s = scene("scenes/arai/ptp.toml");
+    s.duration = 0.5;
+    let (b, csv) = bench(s, &[(Family::ControlDelay, &[0.0, 1.0])], 2, 2);
+    assert_eq!(b.score(), 0.0);
+    assert!(
+        b.cells
+            .iter()
+            .all(|c| c.failures.get("refused") == Some(&2))
+    );
+    assert!(csv.contains("longer than the run's duration"), "{csv}");
+
+    // 1e6 N m on the free arm: joint rates pass 1e4 rad/s within milliseconds
+    let text = "name = \"runaway\"\nduration = 0.1\n[actuator]\ntorque_limit = 1e7\n\
+                [controller]\nkind = \"open_loop\"\ntorque = { kind = \"step\", amplitude = 1e6 }\n";
+    let s = Scene::parse("runaway.toml", text, Path::new(".")).unwrap();
+    let (b, csv) = bench(s, &[(Family::TorqueLag, &[0.0, 0.001])], 1, 2);
+    assert_eq!(b.score(), 0.0);
+    assert_eq!(csv.matches(",diverged,").count(), 2, "{csv}");
+}
+
+#[test]
+fn bad_robustness_and_actuator_values_are_named_by_line_and_key() {
+    let base = "name = \"x\"\nduration = 1.0\n[controller]\nkind = \"pd\"\nsetpoint = 0.1\n\
+                kp = 1.0\nkd = 0.1\n";
+    for (extra, key, says) in [
+        (
+            "[robustness]\nlevels = { masses = [0.1, 1.5] }\n",
+            "robustness.levels.masses",
+            "below 1",
+        ),
+        (
+            "[robustness]\nlevels = { control_delay = [0.5] }\n",
+            "robustness.levels.control_delay",
+            "whole numbers",
+        ),
+        (
+            "[robustness]\nfamilies = [\"brake_lag\"]\n",
+            "robustness.families",
+            "no [brake]",
+        ),
+        (
+            "[robustness]\nfamilies = [\"mass\"]\n",
+            "robustness.families[0]",
+            "unknown variant",
+        ),
+        ("[robustness]\nruns = 0\n", "robustness.runs", "at least 1"),
+        (
+            "[actuator]\ntorque_lag = -0.01\n",
+            "actuator.torque_lag",
+            "zero or a positive",
+        ),
+        (
+            "[actuator]\ndelay = 1000\n",
+            "actuator.delay",
+            "fewer control periods",
+        ),
+    ] {
+        let text = format!("{base}{extra}");
+        let e = Scene::parse("bad.toml", &text, Path::new(".")).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some(key), "{e}");
+        assert!(e.message.contains(says), "{e}");
+        assert!(e.line.is_some(), "{e}");
+    }
+}
+
+#[test]
+fn the_command_writes_the_table_the_plot_and_the_rows() {
+    let dir = scratch("robustness");
+    let scene = dir.join("pd.toml");
+    std::fs::write(
+        &scene,
+        "name = \"pd\"\nduration = 0.5\n[controller]\nkind = \"pd\"\nsetpoint = 0.2\nkp = 40.0\n\
+         kd = 4.0\n[robustness]\nfamilies = [\"masses\", \"control_delay\"]\n\
+         levels = { masses = [0, 0.3], control_delay = [0, 2] }\n",
+    )
+    .unwrap();
+    let out = underarm(
+        &["robustness", "pd.toml", "--out", "bench", "--runs", "2"],
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "robustness.csv",
+        "robustness.json",
+        "robustness.md",
+        "robustness.png",
+    ] {
+        assert!(dir.join("bench").join(f).is_file(), "{f}");
+    }
+    let csv = std::fs::read_to_string(dir.join("bench/robustness.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4 * 2);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("bench/robustness.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["families"][0]["levels"][0]["success_rate"], 1.0);
+    let md = std::fs::read_to_string(dir.join("bench/robustness.md")).unwrap();
+    assert!(
+        md.contains("| masses (link masses, COMs, inertias) | ± % | 0: 100 %"),
+        "{md}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
