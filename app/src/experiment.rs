@@ -9,7 +9,7 @@ use crate::plant::{Plant, PlantInput};
 use crate::record::{Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Command, Controller, Report};
+use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
@@ -26,6 +26,9 @@ pub struct Experiment {
     truth: Vec<ArmState>,
     steps: usize,
     first_slip: Option<f64>,
+    aim: Option<Aim>,
+    /// Since when the arm has stayed at the aim (within its band, the brake holding, if any).
+    at_aim_since: Option<f64>,
     /// A brake command that replaces the controller's (the viewer's brake toggle).
     brake_override: Option<BrakeCommand>,
 }
@@ -61,6 +64,7 @@ impl Experiment {
     /// The scene's plant, sensors, actuator and brake driven by `controller`, which may have
     /// been built for another scene (a controller whose model is not the plant).
     pub fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
+        let aim = controller.aim();
         let cfg = scene.plant_config();
         let plant: Box<dyn Plant> = match scene.engine {
             Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
@@ -104,6 +108,8 @@ impl Experiment {
             truth,
             steps,
             first_slip: None,
+            aim,
+            at_aim_since: None,
             brake_override: None,
         }
     }
@@ -157,6 +163,14 @@ impl Experiment {
         });
         if brake == BrakeState::Slipping && self.first_slip.is_none() {
             self.first_slip = Some(t);
+        }
+        if let Some(aim) = self.aim {
+            let there = aim.holds(&truth) && (self.brake.is_none() || brake == BrakeState::Holding);
+            self.at_aim_since = if there {
+                self.at_aim_since.or(Some(t))
+            } else {
+                None
+            };
         }
         self.controller.record(&mut self.trace.values);
         self.trace.samples.push(Sample {
@@ -217,6 +231,8 @@ impl Experiment {
             report,
             peak_torque,
             first_slip: self.first_slip,
+            aim: self.aim,
+            arrival: self.at_aim_since,
             wall_time,
             divergence,
         }
@@ -233,6 +249,11 @@ pub struct RunResult {
     pub peak_torque: f64,
     /// When the brake first slipped, if it did.
     pub first_slip: Option<f64>,
+    /// What the controller aimed at, if anything.
+    pub aim: Option<Aim>,
+    /// The first period's start from which, to the end of the run, the true state stayed within
+    /// the aim's band with the brake (if any) holding; `None` if it never did.
+    pub arrival: Option<f64>,
     /// Seconds of wall time the run took (the only wall-clock value in any output).
     pub wall_time: f64,
     pub divergence: Option<Divergence>,

@@ -10,8 +10,11 @@ use underarm_control::{ArmState, ReportValue};
 /// How a kind's runs are scored.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Criterion {
-    /// `arai_ptp`, `arai_step`, `arai_track`: the final errors within `band` (joint 1 only where
-    /// the controller has a joint-1 target) and no brake slip.
+    /// `arai_ptp`: the run's `arrival` (both joints within the controller's arrival band, the
+    /// brake holding, from some instant to the end of the run) and no brake slip.
+    Arrival,
+    /// `arai_step`, `arai_track` (no arrival of their own): the final errors within `band`
+    /// (joint 1 only where the controller has a joint-1 target) and no brake slip.
     Arai { band: Band },
     /// `hong_vibration`: the controller's `landed`, and the true final joint-2 error within
     /// `psi` rad.
@@ -27,7 +30,7 @@ pub enum Criterion {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
     /// `None` for a success, else its kind (`refused`, `diverged`, `panicked`, `slipped`,
-    /// `missed`, `not_landed`, `model_fails`, `no_reference`) and a sentence.
+    /// `missed`, `not_arrived`, `not_landed`, `model_fails`, `no_reference`) and a sentence.
     pub failure: Option<(&'static str, String)>,
     /// The final errors the criterion reads, rad (`None` where it reads none).
     pub error: [Option<f64>; 2],
@@ -63,9 +66,8 @@ impl Criterion {
     /// one count of each encoder.
     pub fn of(scene: &Scene, band: Option<Band>) -> Criterion {
         match &scene.controller {
-            ControllerSpec::AraiPtp(_)
-            | ControllerSpec::AraiStep(_)
-            | ControllerSpec::AraiTrack(_) => {
+            ControllerSpec::AraiPtp(_) => Criterion::Arrival,
+            ControllerSpec::AraiStep(_) | ControllerSpec::AraiTrack(_) => {
                 // The Fig. 8 test's bands: joint 2 set by the brake within two psi counts,
                 // joint 1 settled by its integral within 5e-4 rad.
                 Criterion::Arai {
@@ -89,6 +91,11 @@ impl Criterion {
     /// A sentence for the outputs.
     pub fn description(&self) -> String {
         match self {
+            Criterion::Arrival => {
+                "`arrival` (both joints within the controller's arrival band, brake holding, to \
+                 the end of the run) and no brake slip"
+                    .into()
+            }
             Criterion::Arai { band } => format!(
                 "final errors |phi| <= {:.3e} rad and |psi| <= {:.3e} rad, no brake slip",
                 band.phi, band.psi
@@ -113,6 +120,7 @@ impl Criterion {
             return Verdict::failed("diverged", d.to_string());
         }
         match *self {
+            Criterion::Arrival => arrival(r),
             Criterion::Arai { band } => arai(r, band),
             Criterion::Hong { psi } => hong(r, psi),
             Criterion::Averaging => averaging(r),
@@ -150,6 +158,27 @@ fn outside(error: [Option<f64>; 2], band: Band) -> Option<String> {
             .filter(|e| e.is_nan() || e.abs() > limit)
             .map(|e| format!("|{} error| {:.3e} rad > {limit:.3e}", names[i], e.abs()))
     })
+}
+
+fn arrival(r: &RunResult) -> Verdict {
+    let error = [final_error(r, "phi"), final_error(r, "psi")];
+    let failure = if let Some(t) = r.first_slip {
+        Some(("slipped", format!("the brake slipped at t = {t:.3} s")))
+    } else if r.arrival.is_none() {
+        let band = r.aim.map_or(String::new(), |a| {
+            format!(
+                " (|phi| <= {:.3e}, |psi| <= {:.3e} rad)",
+                a.band[0], a.band[1]
+            )
+        });
+        Some((
+            "not_arrived",
+            format!("the arm did not stay within the arrival band{band} to the end"),
+        ))
+    } else {
+        None
+    };
+    Verdict { failure, error }
 }
 
 fn arai(r: &RunResult, band: Band) -> Verdict {
