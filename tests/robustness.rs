@@ -18,6 +18,17 @@ fn scene(path: &str) -> Scene {
     s
 }
 
+/// Fig. 8 with a two-count joint-2 arrival band: its brake bites with psi 1.38 counts off
+/// (issue 11), so the one-count default never arrives, perturbed or not.
+fn ptp() -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arai/ptp.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = format!("{text}arrival_band = {{ phi = 3.1416e-5, psi = 5.236e-4 }}\n");
+    let mut s = Scene::parse("ptp.toml", &text, Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    s.engine = Engine::Analytic;
+    s
+}
+
 /// `scene` benchmarked over `families` at their levels, `runs` per level, on `threads`
 /// workers: the benchmark and its CSV.
 fn bench(
@@ -53,7 +64,7 @@ fn rates(b: &Benchmark, family: Family) -> Vec<f64> {
 #[test]
 fn zero_perturbation_succeeds_every_run_for_both_papers() {
     let zero: Vec<(Family, &[f64])> = Family::ALL.iter().map(|&f| (f, &[0.0][..])).collect();
-    let (b, _) = bench(scene("scenes/arai/ptp.toml"), &zero, 3, 2);
+    let (b, _) = bench(ptp(), &zero, 3, 2);
     assert_eq!(b.cells.len(), 9);
     assert!(
         b.cells.iter().all(|c| c.runs == 3 && c.successes == 3),
@@ -78,7 +89,7 @@ fn success_falls_as_the_control_delay_and_the_torque_lag_grow() {
     let delays = [0.0, 1.0, 2.0, 10.0];
     let lags = [0.0, 0.001, 0.002, 0.01, 0.03];
     let (b, csv) = bench(
-        scene("scenes/arai/ptp.toml"),
+        ptp(),
         &[(Family::ControlDelay, &delays), (Family::TorqueLag, &lags)],
         2,
         2,
@@ -97,7 +108,7 @@ fn success_falls_as_the_control_delay_and_the_torque_lag_grow() {
 #[test]
 fn success_falls_as_the_encoder_noise_grows() {
     let (b, _) = bench(
-        scene("scenes/arai/ptp.toml"),
+        ptp(),
         &[(Family::EncoderNoise, &[0.0, 0.5, 1.0, 5.0, 10.0])],
         4,
         2,
@@ -114,15 +125,15 @@ fn the_csv_is_the_same_for_any_thread_count() {
         (Family::EncoderNoise, &[2.0]),
         (Family::TorqueNoise, &[0.3]),
     ];
-    let (_, one) = bench(scene("scenes/arai/ptp.toml"), families, 3, 1);
-    let (_, two) = bench(scene("scenes/arai/ptp.toml"), families, 3, 2);
+    let (_, one) = bench(ptp(), families, 3, 1);
+    let (_, two) = bench(ptp(), families, 3, 2);
     assert_eq!(one.lines().count(), 1 + 4 * 3);
     assert_eq!(one, two);
 }
 
 #[test]
 fn refused_plans_and_divergences_are_failures_with_their_reason() {
-    let mut s = scene("scenes/arai/ptp.toml");
+    let mut s = ptp();
     s.duration = 0.5;
     let (b, csv) = bench(s, &[(Family::ControlDelay, &[0.0, 1.0])], 2, 2);
     assert_eq!(b.score(), 0.0);
