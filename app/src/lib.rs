@@ -22,3 +22,4 @@ pub mod scene;
 pub mod sensors;
 pub mod style;
 pub mod sweep;
+pub mod trace_stream;
