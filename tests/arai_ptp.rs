@@ -73,7 +73,8 @@ fn plans_near_the_singular_configuration_are_refused() {
     spec.target.psi.0 = 2.25;
     let why = underarm::experiment::Experiment::new(&s)
         .err()
-        .expect("refused");
+        .expect("refused")
+        .to_string();
     assert!(
         why.contains("M21") && why.contains("below the controllability margin"),
         "{why}"
@@ -82,7 +83,8 @@ fn plans_near_the_singular_configuration_are_refused() {
     s.torque_limit = 15.0;
     let why = underarm::experiment::Experiment::new(&s)
         .err()
-        .expect("refused");
+        .expect("refused")
+        .to_string();
     assert!(
         why.contains("over the actuator's limit of 15.000 N m by"),
         "{why}"

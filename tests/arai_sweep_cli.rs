@@ -110,7 +110,7 @@ fn a_scene_without_sweep_or_with_a_bad_key_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("plan refused at sweep point") && err.contains("M21"),
+        err.contains("plan refused") && err.contains("at sweep point") && err.contains("M21"),
         "{err}"
     );
 }

@@ -41,7 +41,7 @@ fn a_target_on_a_centre_is_refused() {
     let scene =
         parse(&PATTERN1.replace("target = { psi = \"pi/4\" }", "target = { psi = \"pi/2\" }"))
             .unwrap();
-    let e = Experiment::new(&scene).err().expect("refused");
+    let e = Experiment::new(&scene).err().expect("refused").to_string();
     assert!(e.contains("centre") && e.contains("target.psi"), "{e}");
 }
 

@@ -96,7 +96,7 @@ fn a_runaway_plant_stops_the_run_and_keeps_the_trace() {
         };
     }
     let result = Experiment::new(&s).unwrap().run();
-    let d = result.divergence.as_ref().expect("the plant runs away");
+    let d = result.divergence().expect("the plant runs away");
     assert!(d.t < 0.01, "{d}");
     assert!(!result.trace.samples.is_empty() && result.trace.samples.len() < s.steps());
 }

@@ -124,7 +124,7 @@ pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
-            eprintln!("error: {}: plan refused: {why}", scene.file);
+            eprintln!("error: {why}");
             return Err(ExitCode::from(EXIT_BAD_INPUT));
         }
     };
@@ -176,7 +176,7 @@ pub fn file_names(files: &[PathBuf]) -> String {
 
 /// Success, or the divergence reported and a failure status.
 pub fn divergence_status(result: &RunResult) -> ExitCode {
-    match &result.divergence {
+    match &result.stopped {
         Some(d) => {
             eprintln!(
                 "error: {}: {d}; the trace up to that point is kept",
@@ -260,7 +260,7 @@ fn check(paths: &[PathBuf]) -> ExitCode {
             .and_then(|scene| {
                 Experiment::new(&scene)
                     .map(|_| ())
-                    .map_err(|why| format!("{}: plan refused: {why}", path.display()))
+                    .map_err(|why| why.to_string())
             });
         match outcome {
             Ok(()) => println!("ok: {}", path.display()),

@@ -1,102 +1,256 @@
 //! One experiment, step by step: sensors -> controller -> actuator -> brake -> plant, every
 //! control period, with everything recorded.
+//!
+//! A step splits as MuJoCo's `mj_step1`/`mj_step2` do: [`Experiment::sense`] reads the sensors,
+//! [`Experiment::apply`] applies a command for one control period. [`Experiment::step`] does
+//! both with the scene's controller in between; a caller may sit there instead.
 
 use crate::actuator::Actuator;
 use crate::brake::{Brake, BrakeState};
 use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
-use crate::record::{Sample, Trace};
-use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
+use crate::record::{Recorder, Sample, Trace};
+use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene, SceneError};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Controller, Report};
+use underarm_control::{ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
 
-pub struct Experiment {
-    pub scene: Scene,
-    plant: Box<dyn Plant>,
-    sensors: Sensors,
-    actuator: Actuator,
-    brake: Option<Brake>,
-    controller: Box<dyn Controller>,
-    trace: Trace,
-    /// True state at every control-period boundary (one more than the samples).
-    truth: Vec<ArmState>,
-    steps: usize,
-    first_slip: Option<f64>,
-    /// A brake command that replaces the controller's (the viewer's brake toggle).
-    brake_override: Option<BrakeCommand>,
+/// Why an experiment could not be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ExperimentError {
+    /// The scene's controller refused its plan (file, line and key where the plan is wrong).
+    #[error("{0}")]
+    Refused(SceneError),
 }
 
-/// Why a run stopped early.
-#[derive(Clone, Debug, PartialEq)]
+/// The plant ran away: a NaN or a joint rate over [`RUNAWAY_SPEED`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the plant diverged at t = {t:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): a NaN or a \
+     joint rate over {RUNAWAY_SPEED} rad/s",
+    state.phi, state.psi, state.phi_dot, state.psi_dot
+)]
 pub struct Divergence {
     pub t: f64,
     pub state: ArmState,
 }
 
-impl std::fmt::Display for Divergence {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        let s = &self.state;
-        write!(
-            f,
-            "the plant diverged at t = {:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): \
-             a NaN or a joint rate over {RUNAWAY_SPEED} rad/s",
-            self.t, s.phi, s.psi, s.phi_dot, s.psi_dot
-        )
-    }
+/// Why a step failed; the record keeps every step before it.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StepError {
+    #[error(transparent)]
+    Diverged(#[from] Divergence),
+    /// The controller's `record` wrote another number of values than it has `channels`.
+    #[error(
+        "at step {step} the controller recorded {got} values for its {} channels ({})",
+        channels.len(), channels.join(", ")
+    )]
+    Record {
+        step: usize,
+        got: usize,
+        channels: Vec<String>,
+    },
 }
 
-impl Experiment {
-    /// Builds the plant and the controller; a controller may refuse its plan.
-    pub fn new(scene: &Scene) -> Result<Experiment, String> {
-        let controller = scene.controller.build(scene)?;
-        let cfg = scene.plant_config();
-        let plant: Box<dyn Plant> = match scene.engine {
-            Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
-            Engine::Analytic => Box::new(AnalyticPlant::new(&cfg)),
+/// Where the controller comes from.
+enum ControllerSource {
+    /// Built from the scene's `[controller]` (rebuilt on reset).
+    Scene,
+    /// The caller's (kept as it is on reset).
+    Given,
+}
+
+/// A sensed, not yet applied, control period.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    truth: ArmState,
+    measured: Measurement,
+    /// Whether the controller has answered this measurement (and its values are recorded).
+    controller: bool,
+}
+
+/// A scene running one control period at a time.
+pub struct Experiment {
+    scene: Scene,
+    plant: Box<dyn Plant>,
+    /// Whether the plant is the scene's (rebuilt on reset) or the caller's (set to the state).
+    scene_plant: bool,
+    sensors: Sensors,
+    actuator: Actuator,
+    brake: Option<Brake>,
+    controller: Box<dyn Controller>,
+    source: ControllerSource,
+    recorder: Recorder,
+    /// The controller's values for the step being taken (checked against its channels).
+    values: Vec<f64>,
+    steps: usize,
+    first_slip: Option<f64>,
+    pending: Option<Pending>,
+    /// A brake command that replaces the controller's (the viewer's brake toggle).
+    brake_override: Option<BrakeCommand>,
+}
+
+/// Builds an [`Experiment`]: the scene's controller and plant unless others are given.
+pub struct ExperimentBuilder {
+    scene: Scene,
+    controller: Option<Box<dyn Controller>>,
+    plant: Option<Box<dyn Plant>>,
+}
+
+impl ExperimentBuilder {
+    /// Runs this controller instead of the scene's `[controller]`.
+    pub fn controller(mut self, controller: Box<dyn Controller>) -> Self {
+        self.controller = Some(controller);
+        self
+    }
+
+    /// Moves this plant instead of the scene's `[plant]` engine. It should start in the scene's
+    /// `[initial]` state.
+    pub fn plant(mut self, plant: Box<dyn Plant>) -> Self {
+        self.plant = Some(plant);
+        self
+    }
+
+    pub fn build(self) -> Result<Experiment, ExperimentError> {
+        let scene = self.scene;
+        let (controller, source) = match self.controller {
+            Some(c) => (c, ControllerSource::Given),
+            None => (scene_controller(&scene)?, ControllerSource::Scene),
         };
-        let brake = scene
-            .brake
-            .map(|b| Brake::new(b.params, b.initially == BrakeInitially::Holding));
+        let scene_plant = self.plant.is_none();
+        let plant = self.plant.unwrap_or_else(|| scene_plant_of(&scene));
         let steps = scene.steps();
-        let trace = Trace {
-            control_period: scene.control_period,
-            channels: controller.channels(),
-            samples: Vec::with_capacity(steps),
-            values: Vec::new(),
-        };
-        let mut truth = Vec::with_capacity(steps + 1);
-        truth.push(plant.state());
+        let recorder = Recorder::new(
+            scene.control_period,
+            controller.channels(),
+            plant.state(),
+            steps,
+        );
         Ok(Experiment {
             sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
             actuator: Actuator {
                 torque_limit: scene.torque_limit,
             },
-            scene: scene.clone(),
+            brake: scene_brake(&scene),
+            scene,
             plant,
-            brake,
+            scene_plant,
             controller,
-            trace,
-            truth,
+            source,
+            recorder,
+            values: Vec::new(),
             steps,
             first_slip: None,
+            pending: None,
             brake_override: None,
         })
     }
+}
 
+fn scene_controller(scene: &Scene) -> Result<Box<dyn Controller>, ExperimentError> {
+    scene
+        .controller
+        .build(scene)
+        .map_err(|r| ExperimentError::Refused(scene.refusal(r)))
+}
+
+fn scene_plant_of(scene: &Scene) -> Box<dyn Plant> {
+    let cfg = scene.plant_config();
+    match scene.engine {
+        Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
+        Engine::Analytic => Box::new(AnalyticPlant::new(&cfg)),
+    }
+}
+
+fn scene_brake(scene: &Scene) -> Option<Brake> {
+    scene
+        .brake
+        .map(|b| Brake::new(b.params, b.initially == BrakeInitially::Holding))
+}
+
+impl Experiment {
+    /// The scene's controller on the scene's plant; the controller may refuse its plan.
+    pub fn new(scene: &Scene) -> Result<Experiment, ExperimentError> {
+        Experiment::builder(scene).build()
+    }
+
+    /// An experiment on `scene` whose controller or plant may be the caller's.
+    pub fn builder(scene: &Scene) -> ExperimentBuilder {
+        ExperimentBuilder {
+            scene: scene.clone(),
+            controller: None,
+            plant: None,
+        }
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Control periods taken so far.
+    pub fn steps_taken(&self) -> usize {
+        self.recorder.len()
+    }
+
+    /// Simulated time, s: the start of the next control period.
+    pub fn t(&self) -> f64 {
+        self.recorder.len() as f64 * self.scene.control_period
+    }
+
+    /// Whether the scene's duration has been run (stepping on is allowed).
     pub fn is_done(&self) -> bool {
-        self.trace.samples.len() >= self.steps
+        self.recorder.len() >= self.steps
     }
 
     pub fn trace(&self) -> &Trace {
-        &self.trace
+        self.recorder.trace()
     }
 
+    /// The plant's true state now.
     pub fn state(&self) -> ArmState {
         self.plant.state()
+    }
+
+    /// Puts the plant in `state` (the spring of a compliant gear relaxed); the run goes on from
+    /// there. A measurement already sensed for this period keeps what it read.
+    pub fn set_state(&mut self, state: ArmState) {
+        self.plant.set_state(state);
+        self.recorder.set_current(state);
+        if let Some(p) = self.pending.as_mut() {
+            p.truth = state;
+        }
+    }
+
+    /// Starts again at time 0 from `initial` (default: the scene's `[initial]`), with an empty
+    /// record and fresh sensors and brake. The scene's controller is rebuilt for the new start
+    /// (and may refuse it); a caller's controller is kept as it is.
+    pub fn reset(&mut self, initial: Option<ArmState>) -> Result<(), ExperimentError> {
+        if let Some(s) = initial {
+            self.scene.initial = s;
+        }
+        if let ControllerSource::Scene = self.source {
+            self.controller = scene_controller(&self.scene)?;
+        }
+        if self.scene_plant {
+            self.plant = scene_plant_of(&self.scene);
+        } else {
+            self.plant.set_state(self.scene.initial);
+        }
+        let s = &self.scene;
+        self.sensors = Sensors::new(s.sensors, s.control_period, s.seed);
+        self.brake = scene_brake(s);
+        self.recorder = Recorder::new(
+            s.control_period,
+            self.controller.channels(),
+            self.plant.state(),
+            self.steps,
+        );
+        self.first_slip = None;
+        self.pending = None;
+        Ok(())
     }
 
     /// From the next step on, `Some` command replaces the controller's brake command; `None`
@@ -105,20 +259,69 @@ impl Experiment {
         self.brake_override = command;
     }
 
-    /// One control period.
-    pub fn step(&mut self) -> Result<(), Divergence> {
-        let k = self.trace.samples.len();
-        let t = k as f64 * self.scene.control_period;
+    /// The first half of a step: what the sensors read at the start of this control period
+    /// (the same measurement until it is applied).
+    pub fn sense(&mut self) -> Measurement {
+        if let Some(p) = self.pending {
+            return p.measured;
+        }
+        let k = self.recorder.len();
         let truth = self.plant.state();
         let mut read = truth;
         if self.scene.sensors.phi_encoder == PhiEncoder::Motor {
             read.phi = self.plant.motor_angle();
         }
-        let measured = self.sensors.measure(t, &read);
-        let mut cmd = self.controller.step(&measured);
+        let measured = self.sensors.measure(k, &read);
+        self.pending = Some(Pending {
+            truth,
+            measured,
+            controller: false,
+        });
+        measured
+    }
+
+    /// The experiment's controller's command for the sensed measurement (sensing first if
+    /// needed); its recorded values go with this step.
+    pub fn command(&mut self) -> Command {
+        let m = self.sense();
+        let cmd = self.controller.step(&m);
+        if let Some(p) = self.pending.as_mut() {
+            p.controller = true;
+        }
+        cmd
+    }
+
+    /// The second half of a step: `cmd` (torque and brake) held for one control period, and
+    /// the period recorded. Senses first if [`Experiment::sense`] was not called. A step whose
+    /// command did not come from [`Experiment::command`] records NaN for the controller's
+    /// channels and the phase `external`.
+    pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {
+        self.sense();
+        let Some(pending) = self.pending.take() else {
+            unreachable!("sense() leaves a pending measurement");
+        };
+        let k = self.recorder.len();
+        let channels = self.recorder.trace().channels.len();
+        self.values.clear();
+        let phase = if pending.controller {
+            self.controller.record(&mut self.values);
+            if self.values.len() != channels {
+                return Err(StepError::Record {
+                    step: k,
+                    got: self.values.len(),
+                    channels: self.recorder.trace().channels.clone(),
+                });
+            }
+            self.controller.phase()
+        } else {
+            self.values.resize(channels, f64::NAN);
+            "external"
+        };
+        let mut cmd = cmd;
         if let Some(brake) = self.brake_override {
             cmd.brake = brake;
         }
+        let t = pending.measured.t;
         let tau = self.actuator.apply(cmd.torque);
         let dt = self.scene.control_period;
         let brake_engaged = self.brake.as_mut().is_some_and(|b| b.update(cmd.brake, dt));
@@ -133,10 +336,9 @@ impl Experiment {
         if brake == BrakeState::Slipping && self.first_slip.is_none() {
             self.first_slip = Some(t);
         }
-        self.controller.record(&mut self.trace.values);
-        self.trace.samples.push(Sample {
-            truth,
-            measured,
+        let sample = Sample {
+            truth: pending.truth,
+            measured: pending.measured,
             tau_cmd: cmd.torque,
             tau,
             brake_cmd: if self.brake.is_some() {
@@ -145,9 +347,9 @@ impl Experiment {
                 BrakeCommand::Release
             },
             brake,
-            phase: self.controller.phase(),
-        });
-        self.truth.push(next);
+            phase,
+        };
+        self.recorder.push(sample, &self.values, next);
         let finite = [next.phi, next.psi, next.phi_dot, next.psi_dot]
             .iter()
             .all(|x| x.is_finite());
@@ -155,45 +357,49 @@ impl Experiment {
             return Err(Divergence {
                 t: t + dt,
                 state: next,
-            });
+            }
+            .into());
         }
         Ok(())
     }
 
-    /// Runs to the end (or to a divergence, keeping what was recorded).
+    /// One control period with the experiment's controller: sense, command, apply.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let cmd = self.command();
+        self.apply(cmd)
+    }
+
+    /// Runs to the end (or to a failed step, keeping what was recorded).
     pub fn run(mut self) -> RunResult {
         let start = std::time::Instant::now();
-        let mut divergence = None;
+        let mut stopped = None;
         while !self.is_done() {
-            if let Err(d) = self.step() {
-                divergence = Some(d);
+            if let Err(e) = self.step() {
+                stopped = Some(e);
                 break;
             }
         }
         let wall_time = start.elapsed().as_secs_f64();
-        self.finish(wall_time, divergence)
+        self.finish(wall_time, stopped)
     }
 
-    /// The run's results so far.
-    pub fn finish(self, wall_time: f64, divergence: Option<Divergence>) -> RunResult {
+    /// The run's results so far; `stopped` says why it ended early, if it did.
+    pub fn finish(self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
         let report = self
             .controller
-            .report(&self.truth, self.scene.control_period);
-        let peak_torque = self
-            .trace
-            .samples
-            .iter()
-            .map(|s| s.tau.abs())
-            .fold(0.0, f64::max);
+            .report(self.recorder.truth(), self.scene.control_period);
+        let final_state = self.recorder.current();
+        let trace = self.recorder.into_trace();
+        let peak_torque = trace.samples.iter().map(|s| s.tau.abs()).fold(0.0, f64::max);
         RunResult {
-            final_state: *self.truth.last().expect("truth holds the initial state"),
+            final_state,
             scene: self.scene,
-            trace: self.trace,
+            trace,
             report,
             peak_torque,
             first_slip: self.first_slip,
             wall_time,
-            divergence,
+            stopped,
         }
     }
 }
@@ -210,5 +416,16 @@ pub struct RunResult {
     pub first_slip: Option<f64>,
     /// Seconds of wall time the run took (the only wall-clock value in any output).
     pub wall_time: f64,
-    pub divergence: Option<Divergence>,
+    /// Why the run ended before its duration, if it did.
+    pub stopped: Option<StepError>,
+}
+
+impl RunResult {
+    /// The divergence that ended the run, if one did.
+    pub fn divergence(&self) -> Option<&Divergence> {
+        match &self.stopped {
+            Some(StepError::Diverged(d)) => Some(d),
+            _ => None,
+        }
+    }
 }

@@ -151,7 +151,7 @@ pub fn summary(result: &RunResult) -> Value {
     m.insert("brake_first_slip".into(), json!(result.first_slip));
     m.insert(
         "diverged".into(),
-        json!(result.divergence.as_ref().map(|d| d.to_string())),
+        json!(result.divergence().map(|d| d.to_string())),
     );
     m.insert("wall_time_s".into(), json!(result.wall_time));
     for (k, v) in report_json(&result.report) {

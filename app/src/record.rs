@@ -1,5 +1,5 @@
 //! The run's record: one sample per control period, kept in memory and written as
-//! `trace.csv`.
+//! `trace.csv`. The experiment writes through one [`Recorder`].
 
 use crate::brake::BrakeState;
 use underarm_control::{ArmState, BrakeCommand, Measurement};
@@ -43,5 +43,72 @@ impl Trace {
 
     pub fn time(&self, k: usize) -> f64 {
         self.samples[k].measured.t
+    }
+}
+
+/// What an experiment records as it runs: the trace, and the true state at every control-period
+/// boundary (one more than the samples, for the controller's report).
+#[derive(Clone, Debug)]
+pub(crate) struct Recorder {
+    trace: Trace,
+    truth: Vec<ArmState>,
+}
+
+impl Recorder {
+    /// An empty record of a run starting at `initial`, sized for `steps` samples.
+    pub(crate) fn new(
+        control_period: f64,
+        channels: Vec<String>,
+        initial: ArmState,
+        steps: usize,
+    ) -> Self {
+        let mut truth = Vec::with_capacity(steps + 1);
+        truth.push(initial);
+        Recorder {
+            trace: Trace {
+                control_period,
+                channels,
+                samples: Vec::with_capacity(steps),
+                values: Vec::new(),
+            },
+            truth,
+        }
+    }
+
+    /// One control period: its sample, the controller's values (one per channel) and the true
+    /// state it ended in.
+    pub(crate) fn push(&mut self, sample: Sample, values: &[f64], next: ArmState) {
+        debug_assert_eq!(values.len(), self.trace.channels.len());
+        self.trace.samples.push(sample);
+        self.trace.values.extend_from_slice(values);
+        self.truth.push(next);
+    }
+
+    /// Samples recorded.
+    pub(crate) fn len(&self) -> usize {
+        self.trace.samples.len()
+    }
+
+    pub(crate) fn trace(&self) -> &Trace {
+        &self.trace
+    }
+
+    /// The true state now (at the end of the last sample).
+    pub(crate) fn current(&self) -> ArmState {
+        *self.truth.last().expect("the record holds the initial state")
+    }
+
+    /// Replaces the true state now (the plant was set to another state).
+    pub(crate) fn set_current(&mut self, state: ArmState) {
+        *self.truth.last_mut().expect("the record holds the initial state") = state;
+    }
+
+    /// The true state at every boundary so far.
+    pub(crate) fn truth(&self) -> &[ArmState] {
+        &self.truth
+    }
+
+    pub(crate) fn into_trace(self) -> Trace {
+        self.trace
     }
 }

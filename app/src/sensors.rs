@@ -38,7 +38,8 @@ impl Sensors {
         (self.spec.counts_per_rev[i] > 0).then(|| TAU / self.spec.counts_per_rev[i] as f64)
     }
 
-    pub fn measure(&mut self, t: f64, s: &ArmState) -> Measurement {
+    /// The readings at the start of control period `step` (time `step` periods).
+    pub fn measure(&mut self, step: usize, s: &ArmState) -> Measurement {
         let mut angles = [s.phi, s.psi];
         for (i, a) in angles.iter_mut().enumerate() {
             let std = self.spec.noise[i];
@@ -62,7 +63,8 @@ impl Sensors {
         }
         let prev = self.previous.replace(angles).unwrap_or(angles);
         Measurement {
-            t,
+            step,
+            t: step as f64 * self.period,
             phi: angles[0],
             psi: angles[1],
             phi_dot: (angles[0] - prev[0]) / self.period,
@@ -92,7 +94,7 @@ mod tests {
         for k in 0..1000 {
             let psi = 0.3 + 1e-5 * k as f64;
             let m = s.measure(
-                0.0,
+                0,
                 &ArmState {
                     psi,
                     ..Default::default()
@@ -107,14 +109,14 @@ mod tests {
     fn backward_difference_velocity() {
         let mut s = Sensors::new(spec(0), 1e-3, 0);
         s.measure(
-            0.0,
+            0,
             &ArmState {
                 phi: 1.0,
                 ..Default::default()
             },
         );
         let m = s.measure(
-            1e-3,
+            1,
             &ArmState {
                 phi: 1.002,
                 ..Default::default()
@@ -128,12 +130,12 @@ mod tests {
         let mut spec = spec(0);
         spec.lowpass_hz = 10.0;
         let mut s = Sensors::new(spec, 1e-3, 0);
-        s.measure(0.0, &ArmState::default());
+        s.measure(0, &ArmState::default());
         let tau_ms = (1000.0 / (TAU * 10.0)).round() as usize;
         let mut m = Measurement::default();
         for k in 1..=tau_ms {
             m = s.measure(
-                k as f64 * 1e-3,
+                k,
                 &ArmState {
                     phi: 1.0,
                     ..Default::default()

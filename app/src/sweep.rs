@@ -2,10 +2,10 @@
 //! (`[sweep] seeds = N`, with `[sweep.draw]` saying what each seed draws), run in parallel. The
 //! runs are independent and collected in order, so results do not depend on the thread count.
 
-use crate::experiment::{Experiment, RunResult};
+use crate::experiment::{Experiment, ExperimentError, RunResult};
 use crate::output::{report_json, write_atomically};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, SceneError};
+use crate::scene::{FieldError, Override, Scene, SceneError};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -160,65 +160,60 @@ impl SweepResult {
 }
 
 /// Why a sweep could not run.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    /// The scene or one of its grid points does not load.
-    Scene(SceneError),
+    /// The scene does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A grid point's scene does not load.
+    #[error("{error} (at sweep point [{point}])")]
+    Point { point: String, error: SceneError },
     /// A point's plan was refused (before any run).
-    Refused(String),
+    #[error("{error} (at sweep point [{point}], seed {seed})")]
+    Refused {
+        point: String,
+        seed: u64,
+        error: ExperimentError,
+    },
     /// The scene has no `[sweep]` table.
+    #[error("{0}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)")]
     NoSweep(String),
 }
 
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match self {
-            SweepError::Scene(e) => write!(f, "{e}"),
-            SweepError::Refused(why) => write!(f, "{why}"),
-            SweepError::NoSweep(file) => {
-                write!(
-                    f,
-                    "{file}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)"
-                )
-            }
-        }
-    }
+/// `key = value, ...` of a grid point.
+fn label(point: &[(String, f64)]) -> String {
+    point
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The scenes of a sweep, in order, each with its grid values and seed.
 pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
-    let base = Scene::load(path).map_err(SweepError::Scene)?;
+    scenes_of(&Scene::load(path)?)
+}
+
+/// The scenes of `base`'s sweep, in order, each with its grid values and seed.
+pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
     let spec = base
         .sweep
         .clone()
         .ok_or_else(|| SweepError::NoSweep(base.file.clone()))?;
-    let unreadable = |message: String| {
-        SweepError::Scene(SceneError {
-            file: base.file.clone(),
-            line: None,
-            key: None,
-            message,
-        })
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| unreadable(e.to_string()))?;
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
     if base.brake.is_none() {
         let lags = [
             ("release_lag", spec.draw.release_lag),
             ("engage_lag", spec.draw.engage_lag),
         ];
         if let Some((key, _)) = lags.iter().find(|(_, range)| range.is_some()) {
-            let src = crate::scene::Source {
-                file: &base.file,
-                text: &text,
-            };
-            return Err(SweepError::Scene(src.error(FieldError::new(
-                format!("sweep.draw.{key}"),
-                "draws a brake lag, but the scene has no [brake]",
-            ))));
+            return Err(base
+                .error_at(FieldError::new(
+                    format!("sweep.draw.{key}"),
+                    "draws a brake lag, but the scene has no [brake]",
+                ))
+                .into());
         }
     }
-    doc.remove("sweep");
     let mut points: Vec<Vec<(String, f64)>> = vec![Vec::new()];
     for (key, axis) in &spec.grid {
         points = points
@@ -235,22 +230,17 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
     let seeds = spec.seeds.unwrap_or(1);
     let mut out = Vec::with_capacity(points.len() * seeds as usize);
     for point in points {
-        let mut scene = if point.is_empty() {
-            base.clone()
-        } else {
-            let mut d = doc.clone();
-            for (key, v) in &point {
-                set(&mut d, key, *v);
-            }
-            let label = point
-                .iter()
-                .map(|(k, v)| format!("{k} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            let text = toml::to_string(&d).expect("a TOML table serializes");
-            let file = format!("{} [sweep point {label}]", base.file);
-            Scene::parse(&file, &text, &base.dir).map_err(SweepError::Scene)?
-        };
+        let mut scene = base.clone();
+        if !point.is_empty() {
+            let overrides: Vec<Override> =
+                point.iter().map(|(k, v)| Override::new(k, *v)).collect();
+            scene
+                .apply(&overrides)
+                .map_err(|error| SweepError::Point {
+                    point: label(&point),
+                    error,
+                })?;
+        }
         scene.sweep = None;
         for i in 0..seeds {
             let seed = base.seed.wrapping_add(i);
@@ -269,23 +259,6 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
         }
     }
     Ok(out)
-}
-
-/// Sets a dotted key in a TOML table, creating tables on the way.
-fn set(doc: &mut toml::Table, key: &str, v: f64) {
-    let mut parts: Vec<&str> = key.split('.').collect();
-    let last = parts.pop().unwrap_or(key);
-    let mut t = doc;
-    for p in parts {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        t = entry.as_table_mut().expect("made a table above");
-    }
-    t.insert(last.to_string(), toml::Value::Float(v));
 }
 
 /// Applies one seed's draws to a scene: the sensors' noise seed, brake lags, count phases and
@@ -327,24 +300,18 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         .first()
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
-    let experiments: Vec<Result<Experiment, String>> =
+    let experiments: Vec<Result<Experiment, ExperimentError>> =
         scenes.par_iter().map(|(s, _)| Experiment::new(s)).collect();
     let mut ready = Vec::with_capacity(experiments.len());
     for (e, (_, row)) in experiments.into_iter().zip(&scenes) {
         match e {
             Ok(e) => ready.push(e),
-            Err(why) => {
-                let label = row
-                    .point
-                    .iter()
-                    .map(|(k, v)| format!("{k} = {v}"))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                return Err(SweepError::Refused(format!(
-                    "{}: plan refused at sweep point [{label}] seed {}: {why}",
-                    path.display(),
-                    row.seed
-                )));
+            Err(error) => {
+                return Err(SweepError::Refused {
+                    point: label(&row.point),
+                    seed: row.seed,
+                    error,
+                });
             }
         }
     }
@@ -410,7 +377,7 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
         ),
         (
             "diverged".to_string(),
-            if r.divergence.is_some() { 1.0 } else { 0.0 },
+            if r.divergence().is_some() { 1.0 } else { 0.0 },
         ),
     ];
     fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, f64)>) {

@@ -3,9 +3,12 @@
 
 use crate::model::ArmState;
 
-/// What the controller sees each control period: time and the sensors' readings.
+/// What the controller sees each control period: the step index, time and the sensors'
+/// readings.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurement {
+    /// The control period's index (0 for the first); `t` is `step` control periods.
+    pub step: usize,
     pub t: f64,
     pub phi: f64,
     pub psi: f64,

@@ -21,7 +21,7 @@ pub fn run(scene: &Scene) -> RunResult {
     let result = Experiment::new(scene)
         .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
         .run();
-    assert!(result.divergence.is_none(), "{:?}", result.divergence);
+    assert!(result.stopped.is_none(), "{:?}", result.stopped);
     result
 }
 

@@ -17,9 +17,9 @@ pub fn run(path: &str) -> RunResult {
 pub fn run_scene(scene: &Scene, path: &str) -> RunResult {
     let result = Experiment::new(scene).expect("plan accepted").run();
     assert!(
-        result.divergence.is_none(),
+        result.stopped.is_none(),
         "{path}: {:?}",
-        result.divergence
+        result.stopped
     );
     result
 }

@@ -194,6 +194,14 @@ impl Plant for AnalyticPlant {
         }
     }
 
+    fn set_state(&mut self, state: ArmState) {
+        self.s = state;
+        self.modes = [JointMode::Sliding(0.0); 2];
+        if let Some(r) = self.rotor.as_mut() {
+            (r.angle, r.rate) = (state.phi, state.phi_dot);
+        }
+    }
+
     fn joint2_sliding(&self) -> bool {
         self.modes[1] != JointMode::Stuck && self.s.psi_dot != 0.0
     }

@@ -56,6 +56,10 @@ pub trait Plant: Send {
     /// Advances one control period.
     fn step(&mut self, input: &PlantInput);
 
+    /// Puts the arm in `state`, at rest relative to a compliant gear's rotor (the spring
+    /// relaxed, as at the start of a run).
+    fn set_state(&mut self, state: ArmState);
+
     /// Whether joint 2 slides relative to link 1 (for telling a holding brake from a slipping one).
     fn joint2_sliding(&self) -> bool {
         self.state().psi_dot.abs() > SLIDING_SPEED

@@ -191,6 +191,15 @@ impl Plant for RapierPlant {
         }
     }
 
+    fn set_state(&mut self, state: ArmState) {
+        let brake_engaged = self.brake_engaged;
+        *self = RapierPlant::new(&PlantConfig {
+            initial: state,
+            ..self.cfg
+        });
+        self.set_joint2_friction(brake_engaged);
+    }
+
     fn step(&mut self, input: &PlantInput) {
         if input.brake_engaged != self.brake_engaged {
             self.set_joint2_friction(input.brake_engaged);

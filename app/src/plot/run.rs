@@ -180,6 +180,7 @@ mod tests {
             trace.samples.push(Sample {
                 truth,
                 measured: Measurement {
+                    step: k,
                     t,
                     phi,
                     psi: x[0],

@@ -6,7 +6,7 @@ use super::live::Live;
 use super::run::{RenderOptions, render_run};
 use super::window::{ViewOptions, run_window};
 use crate::cli::{EXIT_BAD_INPUT, divergence_status, file_names, load, output_dir, run_and_write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
@@ -126,14 +126,7 @@ pub fn view(args: ViewArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let text = match scene_text(args.scene.as_deref()) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
-    let live = match Live::new(scene, &text) {
+    let live = match Live::new(scene) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -154,15 +147,6 @@ pub fn view(args: ViewArgs) -> ExitCode {
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
-        }
-    }
-}
-
-fn scene_text(path: Option<&Path>) -> Result<String, String> {
-    match path {
-        None => Ok(crate::scene::DEFAULT_SCENE.to_string()),
-        Some(p) => {
-            std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
         }
     }
 }

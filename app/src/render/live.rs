@@ -5,8 +5,7 @@ use super::pose::ArmPose;
 use crate::experiment::Experiment;
 use crate::kinematics;
 use crate::record::Trace;
-use crate::scene::{Joint2Mode, Scene, angle};
-use std::path::PathBuf;
+use crate::scene::{Joint2Mode, Override, Scene, angle};
 use toml::{Table, Value};
 use underarm_control::BrakeCommand;
 
@@ -62,9 +61,6 @@ const TARGET_PHI: &[&str] = &["controller.target.phi", "controller.setpoint"];
 const TARGET_PSI: &[&str] = &["controller.target.psi"];
 
 pub struct Live {
-    table: Table,
-    file: String,
-    dir: PathBuf,
     pub scene: Scene,
     experiment: Experiment,
     pub params: Vec<Param>,
@@ -74,16 +70,10 @@ pub struct Live {
 }
 
 impl Live {
-    /// `text` is the scene's TOML source (re-parsed after each edit).
-    pub fn new(scene: Scene, text: &str) -> Result<Live, String> {
-        let table: Table = text.parse().map_err(|e| format!("{}: {e}", scene.file))?;
-        let experiment =
-            Experiment::new(&scene).map_err(|e| format!("{}: plan refused: {e}", scene.file))?;
+    pub fn new(scene: Scene) -> Result<Live, String> {
+        let experiment = Experiment::new(&scene).map_err(|e| e.to_string())?;
         let mut live = Live {
-            file: scene.file.clone(),
-            dir: scene.dir.clone(),
             params: Vec::new(),
-            table,
             scene,
             experiment,
             brake: BrakeMode::Controller,
@@ -96,8 +86,8 @@ impl Live {
     fn collect_params(&self) -> Vec<Param> {
         let mut out = Vec::new();
         for root in EDITABLE {
-            if let Some(Value::Table(t)) = lookup(&self.table, root) {
-                collect(t, root, &mut out);
+            if let Some(Value::Table(t)) = self.scene.get(root) {
+                collect(&t, root, &mut out);
             }
         }
         // Friction the file leaves at its default is offered too (joint 2's only when passive).
@@ -156,7 +146,7 @@ impl Live {
                 self.experiment = e;
                 self.message = None;
             }
-            Err(why) => self.message = Some(format!("plan refused: {why}")),
+            Err(why) => self.message = Some(why.to_string()),
         }
     }
 
@@ -201,20 +191,16 @@ impl Live {
     }
 
     fn apply(&mut self, edits: &[(&str, f64)]) {
-        let mut table = self.table.clone();
-        for (key, value) in edits {
-            set(&mut table, key, *value);
-        }
-        let text = toml::to_string(&table).unwrap_or_default();
-        let scene = Scene::parse(&self.file, &text, &self.dir).map_err(|e| e.to_string());
+        let overrides: Vec<Override> = edits.iter().map(|(k, v)| Override::new(*k, *v)).collect();
+        let mut scene = self.scene.clone();
+        let scene = scene.apply(&overrides).map(|()| scene).map_err(|e| e.to_string());
         match scene.and_then(|s| {
             Experiment::new(&s)
                 .map(|e| (s, e))
-                .map_err(|e| format!("plan refused: {e}"))
+                .map_err(|e| e.to_string())
         }) {
             Ok((scene, mut experiment)) => {
                 experiment.override_brake(self.brake.command());
-                self.table = table;
                 self.scene = scene;
                 self.experiment = experiment;
                 self.params = self.collect_params();
@@ -246,29 +232,6 @@ impl Live {
             n => ArmPose::from_trace(trace, n - 1, lengths, self.scene.torque_limit),
         }
     }
-}
-
-fn lookup<'a>(table: &'a Table, dotted: &str) -> Option<&'a Value> {
-    let mut parts = dotted.split('.');
-    let mut v = table.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
-}
-
-fn set(table: &mut Table, dotted: &str, value: f64) {
-    let mut parts: Vec<&str> = dotted.split('.').collect();
-    let Some(last) = parts.pop() else { return };
-    let mut t = table;
-    for p in parts {
-        let entry = t.entry(p).or_insert_with(|| Value::Table(Table::new()));
-        match entry.as_table_mut() {
-            Some(next) => t = next,
-            None => return,
-        }
-    }
-    t.insert(last.to_string(), Value::Float(value));
 }
 
 /// Every number (or angle written as text) under `t`, with a slider range: angles over a full
@@ -314,8 +277,7 @@ mod tests {
 
     #[test]
     fn edits_go_through_the_scene_loader() {
-        let text = crate::scene::DEFAULT_SCENE;
-        let mut live = Live::new(Scene::default_scene(), text).unwrap();
+        let mut live = Live::new(Scene::default_scene()).unwrap();
         let i = live
             .params
             .iter()
@@ -358,7 +320,7 @@ mod tests {
         // table.
         let text = "name = \"x\"\nduration = 0.1\n[controller]\nkind = \"pd\"\nsetpoint = \"pi/4\"\nkp = 5.0\nkd = 1.0\n";
         let scene = Scene::parse("x.toml", text, std::path::Path::new(".")).unwrap();
-        let mut pd = Live::new(scene, text).unwrap();
+        let mut pd = Live::new(scene).unwrap();
         let c = pd
             .params
             .iter()

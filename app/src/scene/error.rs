@@ -45,6 +45,36 @@ impl FieldError {
     }
 }
 
+/// Why a controller refuses its plan for a scene: the scene key the plan founders on (dotted
+/// from the scene's root, for example `controller.target.psi` or `initial.psi`) and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    pub key: Option<String>,
+    pub message: String,
+}
+
+impl Refusal {
+    /// A refusal about one key of the scene.
+    pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Refusal {
+            key: Some(key.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl From<String> for Refusal {
+    fn from(message: String) -> Self {
+        Refusal { key: None, message }
+    }
+}
+
+impl From<&str> for Refusal {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
 /// The scene's text, for turning byte offsets and key paths into line numbers.
 pub struct Source<'a> {
     pub file: &'a str,

@@ -5,14 +5,17 @@ pub mod angle;
 pub mod controller;
 pub mod error;
 pub mod file;
+pub mod overrides;
 
 pub use controller::ControllerSpec;
-pub use error::{FieldError, SceneError, Source};
+pub use error::{FieldError, Refusal, SceneError, Source};
+pub use overrides::Override;
 pub use file::{BrakeInitially, Engine, Joint2Mode};
 
 use crate::brake::BrakeParams;
 use file::SceneFile;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 use underarm_control::{ArmParams, ArmState, Friction, Link};
@@ -46,6 +49,8 @@ pub struct Scene {
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
+    /// The TOML text the scene was read from (overrides edit it and read it again).
+    source: Arc<str>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,6 +151,75 @@ impl Scene {
 
     pub fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
+    }
+
+    /// The scene's TOML text, with the overrides set so far.
+    pub fn to_toml(&self) -> String {
+        self.source.to_string()
+    }
+
+    /// The value the scene's text gives a dotted key (`None` where it leaves the key to its
+    /// default).
+    pub fn get(&self, key: &str) -> Option<toml::Value> {
+        overrides::get(&self.document(), key)
+    }
+
+    /// Sets one dotted key (see [`Override::new`]) and reads the scene again, through every
+    /// check of the loader; on an error the scene is left as it was.
+    pub fn set(&mut self, key: &str, value: impl Into<toml::Value>) -> Result<(), SceneError> {
+        self.apply(&[Override::new(key, value)])
+    }
+
+    /// Sets the keys together and reads the scene again, through every check of the loader;
+    /// on an error the scene is left as it was. Values this scene was given in code since it
+    /// was read (fields set directly) are read again from its text.
+    pub fn apply(&mut self, overrides: &[Override]) -> Result<(), SceneError> {
+        let mut doc = self.document();
+        for o in overrides {
+            overrides::set(&mut doc, o).map_err(|e| self.error_at(e))?;
+        }
+        let text = doc.to_string();
+        let scene = Scene::parse(&self.file, &text, &self.dir).map_err(|mut e| {
+            // A key the file does not have has no line of its own.
+            if let Some(k) = &e.key
+                && overrides.iter().any(|o| &o.key == k)
+                && self.get(k).is_none()
+            {
+                e.line = None;
+            }
+            e
+        })?;
+        *self = scene;
+        Ok(())
+    }
+
+    fn document(&self) -> toml_edit::DocumentMut {
+        self.source
+            .parse()
+            .expect("a scene's text was read as TOML before")
+    }
+
+    /// A problem with one key of this scene, placed at its line.
+    pub(crate) fn error_at(&self, e: FieldError) -> SceneError {
+        Source {
+            file: &self.file,
+            text: &self.source,
+        }
+        .error(e)
+    }
+
+    /// A controller's refusal of its plan, placed at the key it names.
+    pub(crate) fn refusal(&self, r: Refusal) -> SceneError {
+        let message = format!("plan refused: {}", r.message);
+        match r.key {
+            Some(key) => self.error_at(FieldError { key, message }),
+            None => SceneError {
+                file: self.file.clone(),
+                line: None,
+                key: None,
+                message,
+            },
+        }
     }
 }
 
@@ -378,6 +452,7 @@ fn resolve(
         plots: raw.output.plots.unwrap_or(true),
         controller,
         sweep: None,
+        source: src.text.into(),
     })
 }
 

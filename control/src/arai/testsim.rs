@@ -75,6 +75,7 @@ impl Sim {
             let t = k as f64 * self.dt;
             let (phi_m, psi_m) = (q(s.phi, self.counts.0), q(s.psi, self.counts.1));
             let meas = Measurement {
+                step: k,
                 t,
                 phi: phi_m,
                 psi: psi_m,

@@ -64,6 +64,7 @@ pub fn run(
     for k in 0..(duration / dt).round() as usize {
         truth.push(s);
         let meas = Measurement {
+            step: k,
             t: k as f64 * dt,
             phi: s.phi,
             psi: s.psi,

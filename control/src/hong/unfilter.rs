@@ -32,6 +32,7 @@ impl Unfilter {
         };
         self.last = Some((y, x));
         Measurement {
+            step: m.step,
             t: m.t,
             phi: x[0],
             psi: x[1],

@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{BrakeInitially, FieldError, Scene, finite, positive};
+use crate::scene::{Refusal, BrakeInitially, FieldError, Scene, finite, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::{PtpController, PtpRequest, plan};
@@ -55,22 +55,25 @@ impl ControllerSettings for AraiPtpSpec {
         check_h2(self.h2)
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let brake = match scene.brake {
             Some(b) if b.initially == BrakeInitially::Holding => b,
             _ => {
-                return Err(
+                return Err(Refusal::at(
+                    "brake",
                     "arai_ptp starts with joint 2 held: the scene needs a [brake] with \
-                            initially = \"holding\""
-                        .into(),
-                );
+                     initially = \"holding\"",
+                ));
             }
         };
         let s = scene.initial;
         if s.phi_dot != 0.0 || s.psi_dot != 0.0 {
-            return Err(format!(
-                "arai_ptp starts from rest: [initial] has phi_dot = {}, psi_dot = {}",
-                s.phi_dot, s.psi_dot
+            return Err(Refusal::at(
+                "initial",
+                format!(
+                    "arai_ptp starts from rest: [initial] has phi_dot = {}, psi_dot = {}",
+                    s.phi_dot, s.psi_dot
+                ),
             ));
         }
         let model = self.model.model(scene);
@@ -86,10 +89,13 @@ impl ControllerSettings for AraiPtpSpec {
         };
         let plan = plan(&model, &request).map_err(|e| e.to_string())?;
         if plan.positioning_time() > scene.duration {
-            return Err(format!(
-                "the move takes {:.3} s, longer than the run's duration of {} s",
-                plan.positioning_time(),
-                scene.duration
+            return Err(Refusal::at(
+                "duration",
+                format!(
+                    "the move takes {:.3} s, longer than the run's duration of {} s",
+                    plan.positioning_time(),
+                    scene.duration
+                ),
             ));
         }
         Ok(Box::new(PtpController::new(

@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, finite, non_negative, positive};
+use crate::scene::{Refusal, FieldError, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::{StepConfig, StepController};
@@ -53,7 +53,7 @@ impl ControllerSettings for AraiStepSpec {
         Ok(())
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
         let psi0 = scene.initial.psi;
         underarm_control::arai::trajectory::check_controllable(

@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, finite, positive};
+use crate::scene::{Refusal, FieldError, Scene, finite, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::trajectory::{ENGAGE_WINDOW, RELEASE_WINDOW, check_controllable};
@@ -43,7 +43,7 @@ impl ControllerSettings for AraiTrackSpec {
         check_h2(self.h2)
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
         let start = scene.initial;
         let windows = RELEASE_WINDOW + ENGAGE_WINDOW;
@@ -56,7 +56,8 @@ impl ControllerSettings for AraiTrackSpec {
                 duration: self.duration,
                 windows,
             }
-            .to_string());
+            .to_string()
+            .into());
         }
         check_controllable(&model, start.psi, self.psi_end.0).map_err(|e| e.to_string())?;
         let trajectory = PsiTrajectory {
@@ -80,7 +81,8 @@ impl ControllerSettings for AraiTrackSpec {
                 t: row as f64 * scene.control_period,
                 period: "the feedforward of eq. 4",
             }
-            .to_string());
+            .to_string()
+            .into());
         }
         Ok(Box::new(controller))
     }

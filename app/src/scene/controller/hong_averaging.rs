@@ -5,7 +5,7 @@ use super::hong_model::ModelSpec;
 use super::hong_vibration::{default_kp, default_kv};
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, positive};
+use crate::scene::{Refusal, FieldError, Scene, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::hong::{Gains, HongAveraging};
@@ -42,7 +42,7 @@ impl ControllerSettings for HongAveragingSpec {
         self.model.check()
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
         let gains = Gains {
             kp: self.kp,

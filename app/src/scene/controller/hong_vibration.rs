@@ -4,7 +4,7 @@
 use super::hong_model::ModelSpec;
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Joint2Mode, Scene, finite, non_negative, positive};
+use crate::scene::{Refusal, FieldError, Joint2Mode, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
@@ -130,27 +130,35 @@ impl ControllerSettings for HongVibrationSpec {
         self.model.check()
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
         let psi0 = scene.initial.psi;
         let rest = self.target.psi_dot == 0.0;
         // joint 2 at rest on a saddle of the averaged system stays there; no amplitude holds it
         // at rest on a centre
         if rest {
-            for (what, x) in [("initial.psi", psi0), ("target.psi", self.target.psi.0)] {
+            for (what, x) in [
+                ("initial.psi", psi0),
+                ("controller.target.psi", self.target.psi.0),
+            ] {
                 if distance_to_grid(x, 0.0, PI) < 0.05 {
-                    return Err(format!(
-                        "{}: {what} = {x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
-                         system, where joint 2 cannot be started or landed",
-                        scene.file
+                    return Err(Refusal::at(
+                        what,
+                        format!(
+                            "{x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
+                             system, where joint 2 cannot be started or landed"
+                        ),
                     ));
                 }
             }
             if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
-                return Err(format!(
-                    "{}: target.psi = {:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no \
-                     vibration amplitude brings joint 2 to rest there",
-                    scene.file, self.target.psi.0
+                return Err(Refusal::at(
+                    "controller.target.psi",
+                    format!(
+                        "{:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no vibration \
+                         amplitude brings joint 2 to rest there",
+                        self.target.psi.0
+                    ),
                 ));
             }
         }
@@ -192,10 +200,9 @@ impl ControllerSettings for HongVibrationSpec {
                 (false, _) => None,
                 (true, fc) if fc > 0.0 => Some(fc),
                 (true, _) => {
-                    return Err(format!(
-                        "{}: controller.unfilter = true, but the sensors have no low-pass \
-                         (set [sensors] lowpass_hz)",
-                        scene.file
+                    return Err(Refusal::at(
+                        "controller.unfilter",
+                        "true, but the sensors have no low-pass (set [sensors] lowpass_hz)",
                     ));
                 }
             },

@@ -12,7 +12,7 @@ mod open_loop;
 mod pd;
 
 use super::Scene;
-use super::error::{FieldError, SceneError, Source};
+use super::error::{FieldError, Refusal, SceneError, Source};
 use serde::de::DeserializeOwned;
 use std::path::Path;
 use toml::Spanned;
@@ -40,7 +40,7 @@ pub trait ControllerSettings: DeserializeOwned {
     fn check(&mut self, ctx: &Context) -> Result<(), FieldError>;
 
     /// The controller for a run of `scene`, or why the plan is refused.
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String>;
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal>;
 }
 
 #[derive(Clone, Debug)]
@@ -101,7 +101,7 @@ impl ControllerSpec {
         }
     }
 
-    pub fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    pub fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         match self {
             ControllerSpec::OpenLoop(s) => s.build(scene),
             ControllerSpec::Pd(s) => s.build(scene),

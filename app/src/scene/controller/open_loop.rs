@@ -2,7 +2,7 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{BrakeInitially, FieldError, Scene, finite, non_negative, positive};
+use crate::scene::{Refusal, BrakeInitially, FieldError, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::path::PathBuf;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
@@ -126,7 +126,7 @@ impl ControllerSettings for OpenLoopSpec {
         Ok(())
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let signal = match &self.torque {
             SignalSpec::Sine {
                 amplitude,

@@ -2,7 +2,7 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, finite, non_negative};
+use crate::scene::{Refusal, FieldError, Scene, finite, non_negative};
 use serde::Deserialize;
 use underarm_control::pd::Pd;
 use underarm_control::{BrakeCommand, Controller};
@@ -26,7 +26,7 @@ impl ControllerSettings for PdSpec {
         Ok(())
     }
 
-    fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let brake = if self.hold {
             BrakeCommand::Engage
         } else {
