@@ -115,7 +115,10 @@ fn overrides_keep_types_lines_and_checks() {
         Some(toml::Value::String("pi/4".into()))
     );
     assert_eq!(s.seed, 7);
-    assert!(s.to_toml().contains("# Joint 1 to 1 rad by PD"), "comments kept");
+    assert!(
+        s.to_toml().contains("# Joint 1 to 1 rad by PD"),
+        "comments kept"
+    );
     // A bad value is refused by the loader at the key's line, and the scene is unchanged.
     let line = s
         .to_toml()
@@ -145,7 +148,10 @@ fn a_refused_plan_names_its_line_once() {
     .unwrap();
     let mut s = Scene::parse("pattern1.toml", &text, Path::new(".")).unwrap();
     s.set("controller.target.psi", "pi/2").unwrap();
-    let e = Experiment::new(&s).err().expect("a centre is refused").to_string();
+    let e = Experiment::new(&s)
+        .err()
+        .expect("a centre is refused")
+        .to_string();
     let line = text.lines().position(|l| l.starts_with("target")).unwrap() + 1;
     assert!(
         e.starts_with(&format!(
@@ -186,7 +192,10 @@ fn recorded_values_are_checked_against_the_channels() {
             channels: vec!["a".into(), "b".into()]
         }
     );
-    assert!(err.to_string().contains("recorded 1 values for its 2 channels (a, b)"));
+    assert!(
+        err.to_string()
+            .contains("recorded 1 values for its 2 channels (a, b)")
+    );
     assert_eq!(e.trace().samples.len(), 0, "the bad step is not recorded");
     let r = e.run();
     assert!(matches!(r.stopped, Some(StepError::Record { .. })));

@@ -390,7 +390,11 @@ impl Experiment {
             .report(self.recorder.truth(), self.scene.control_period);
         let final_state = self.recorder.current();
         let trace = self.recorder.into_trace();
-        let peak_torque = trace.samples.iter().map(|s| s.tau.abs()).fold(0.0, f64::max);
+        let peak_torque = trace
+            .samples
+            .iter()
+            .map(|s| s.tau.abs())
+            .fold(0.0, f64::max);
         RunResult {
             final_state,
             scene: self.scene,

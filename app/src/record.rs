@@ -95,12 +95,18 @@ impl Recorder {
 
     /// The true state now (at the end of the last sample).
     pub(crate) fn current(&self) -> ArmState {
-        *self.truth.last().expect("the record holds the initial state")
+        *self
+            .truth
+            .last()
+            .expect("the record holds the initial state")
     }
 
     /// Replaces the true state now (the plant was set to another state).
     pub(crate) fn set_current(&mut self, state: ArmState) {
-        *self.truth.last_mut().expect("the record holds the initial state") = state;
+        *self
+            .truth
+            .last_mut()
+            .expect("the record holds the initial state") = state;
     }
 
     /// The true state at every boundary so far.

@@ -234,12 +234,10 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
         if !point.is_empty() {
             let overrides: Vec<Override> =
                 point.iter().map(|(k, v)| Override::new(k, *v)).collect();
-            scene
-                .apply(&overrides)
-                .map_err(|error| SweepError::Point {
-                    point: label(&point),
-                    error,
-                })?;
+            scene.apply(&overrides).map_err(|error| SweepError::Point {
+                point: label(&point),
+                error,
+            })?;
         }
         scene.sweep = None;
         for i in 0..seeds {

@@ -16,11 +16,7 @@ pub fn run(path: &str) -> RunResult {
 
 pub fn run_scene(scene: &Scene, path: &str) -> RunResult {
     let result = Experiment::new(scene).expect("plan accepted").run();
-    assert!(
-        result.stopped.is_none(),
-        "{path}: {:?}",
-        result.stopped
-    );
+    assert!(result.stopped.is_none(), "{path}: {:?}", result.stopped);
     result
 }
 

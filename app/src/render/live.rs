@@ -193,7 +193,10 @@ impl Live {
     fn apply(&mut self, edits: &[(&str, f64)]) {
         let overrides: Vec<Override> = edits.iter().map(|(k, v)| Override::new(*k, *v)).collect();
         let mut scene = self.scene.clone();
-        let scene = scene.apply(&overrides).map(|()| scene).map_err(|e| e.to_string());
+        let scene = scene
+            .apply(&overrides)
+            .map(|()| scene)
+            .map_err(|e| e.to_string());
         match scene.and_then(|s| {
             Experiment::new(&s)
                 .map(|e| (s, e))

@@ -9,8 +9,8 @@ pub mod overrides;
 
 pub use controller::ControllerSpec;
 pub use error::{FieldError, Refusal, SceneError, Source};
-pub use overrides::Override;
 pub use file::{BrakeInitially, Engine, Joint2Mode};
+pub use overrides::Override;
 
 use crate::brake::BrakeParams;
 use file::SceneFile;

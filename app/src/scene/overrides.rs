@@ -83,7 +83,10 @@ pub(crate) fn set(doc: &mut DocumentMut, o: &Override) -> Result<(), FieldError>
     let mut parts: Vec<&str> = o.key.split('.').collect();
     let last = parts.pop().unwrap_or_default();
     if last.is_empty() || parts.iter().any(|p| p.is_empty()) {
-        return Err(FieldError::new(&o.key, "expected a dotted key like `arm.link1.mass`"));
+        return Err(FieldError::new(
+            &o.key,
+            "expected a dotted key like `arm.link1.mass`",
+        ));
     }
     let not_table = |n: usize| {
         FieldError::new(

@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, BrakeInitially, FieldError, Scene, finite, positive};
+use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::{PtpController, PtpRequest, plan};

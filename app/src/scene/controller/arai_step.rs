@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, FieldError, Scene, finite, non_negative, positive};
+use crate::scene::{FieldError, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::{StepConfig, StepController};

@@ -5,7 +5,7 @@ use super::hong_model::ModelSpec;
 use super::hong_vibration::{default_kp, default_kv};
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, FieldError, Scene, positive};
+use crate::scene::{FieldError, Refusal, Scene, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::hong::{Gains, HongAveraging};

@@ -4,7 +4,7 @@
 use super::hong_model::ModelSpec;
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, FieldError, Joint2Mode, Scene, finite, non_negative, positive};
+use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;

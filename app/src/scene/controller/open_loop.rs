@@ -2,7 +2,7 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, BrakeInitially, FieldError, Scene, finite, non_negative, positive};
+use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::path::PathBuf;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};

@@ -2,7 +2,7 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{Refusal, FieldError, Scene, finite, non_negative};
+use crate::scene::{FieldError, Refusal, Scene, finite, non_negative};
 use serde::Deserialize;
 use underarm_control::pd::Pd;
 use underarm_control::{BrakeCommand, Controller};
