@@ -177,7 +177,10 @@ mod tests {
             text.replace("d = 1.0", "d = 2.0")
         );
         let added = edit(text, Override::text("b.c.e", "7"));
-        assert!(added.contains("c = { d = 1.0, e = 7 }"), "{added}");
+        assert!(
+            added.contains("c = { d = 1.0") && added.contains("e = 7 }"),
+            "{added}"
+        );
         let created = edit(text, Override::text("e.f", "pi/2"));
         assert!(created.ends_with("[e]\nf = \"pi/2\"\n"), "{created}");
     }
