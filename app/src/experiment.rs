@@ -13,7 +13,7 @@ use crate::plant::{Plant, PlantInput};
 use crate::record::{Recorder, Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene, SceneError};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Command, Controller, Measurement, Report};
+use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
@@ -88,6 +88,9 @@ pub struct Experiment {
     values: Vec<f64>,
     steps: usize,
     first_slip: Option<f64>,
+    aim: Option<Aim>,
+    /// Since when the arm has stayed at the aim (within its band, the brake holding, if any).
+    at_aim_since: Option<f64>,
     pending: Option<Pending>,
     /// A brake command that replaces the controller's (the viewer's brake toggle).
     brake_override: Option<BrakeCommand>,
@@ -120,6 +123,7 @@ impl ExperimentBuilder {
             Some(c) => (c, ControllerSource::Given),
             None => (scene_controller(&scene)?, ControllerSource::Scene),
         };
+        let controller_aim = controller.aim();
         let scene_plant = self.plant.is_none();
         let plant = self.plant.unwrap_or_else(|| scene_plant_of(&scene));
         let steps = scene.steps();
@@ -144,6 +148,8 @@ impl ExperimentBuilder {
             values: Vec::new(),
             steps,
             first_slip: None,
+            aim: controller_aim,
+            at_aim_since: None,
             pending: None,
             brake_override: None,
         })
@@ -233,6 +239,7 @@ impl Experiment {
         }
         if let ControllerSource::Scene = self.source {
             self.controller = scene_controller(&self.scene)?;
+            self.aim = self.controller.aim();
         }
         if self.scene_plant {
             self.plant = scene_plant_of(&self.scene);
@@ -249,6 +256,7 @@ impl Experiment {
             self.steps,
         );
         self.first_slip = None;
+        self.at_aim_since = None;
         self.pending = None;
         Ok(())
     }
@@ -336,6 +344,15 @@ impl Experiment {
         if brake == BrakeState::Slipping && self.first_slip.is_none() {
             self.first_slip = Some(t);
         }
+        if let Some(aim) = self.aim {
+            let there = aim.holds(&pending.truth)
+                && (self.brake.is_none() || brake == BrakeState::Holding);
+            self.at_aim_since = if there {
+                self.at_aim_since.or(Some(t))
+            } else {
+                None
+            };
+        }
         let sample = Sample {
             truth: pending.truth,
             measured: pending.measured,
@@ -402,6 +419,8 @@ impl Experiment {
             report,
             peak_torque,
             first_slip: self.first_slip,
+            aim: self.aim,
+            arrival: self.at_aim_since,
             wall_time,
             stopped,
         }
@@ -418,6 +437,11 @@ pub struct RunResult {
     pub peak_torque: f64,
     /// When the brake first slipped, if it did.
     pub first_slip: Option<f64>,
+    /// What the controller aimed at, if anything.
+    pub aim: Option<Aim>,
+    /// The first period's start from which, to the end of the run, the true state stayed within
+    /// the aim's band with the brake (if any) holding; `None` if it never did.
+    pub arrival: Option<f64>,
     /// Seconds of wall time the run took (the only wall-clock value in any output).
     pub wall_time: f64,
     /// Why the run ended before its duration, if it did.
