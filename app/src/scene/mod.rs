@@ -50,7 +50,7 @@ pub struct Scene {
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
     /// The TOML text the scene was read from (overrides edit it and read it again).
-    source: Arc<str>,
+    pub(crate) source: Arc<str>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
