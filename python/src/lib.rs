@@ -1,6 +1,7 @@
 //! `underarm._underarm`: the Rust side of the Python package. The Python package (`underarm/`)
 //! wraps it; everything here is a thin caller of the `underarm` library.
 
+mod controller;
 mod errors;
 mod run;
 mod scene;
@@ -12,6 +13,7 @@ use pyo3::prelude::*;
 fn _underarm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<run::Run>()?;
+    m.add_class::<controller::PyMeasurement>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     Ok(())
 }
