@@ -269,7 +269,7 @@ fn one_run(
     }
     let values = tables::plant_values(&plant);
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let controller = model.controller.build(&model)?;
+        let controller = model.controller.build(&model).map_err(|r| r.message)?;
         Ok::<_, String>(Experiment::with_controller(&plant, controller).run())
     }));
     let (verdict, end) = match outcome {

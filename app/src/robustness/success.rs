@@ -116,7 +116,7 @@ impl Criterion {
     /// Scores a finished run; `reference` is the unperturbed run's final state with the same
     /// seed (read by [`Criterion::Reference`] only).
     pub fn judge(&self, r: &RunResult, reference: Option<&ArmState>) -> Verdict {
-        if let Some(d) = &r.divergence {
+        if let Some(d) = r.divergence() {
             return Verdict::failed("diverged", d.to_string());
         }
         match *self {
