@@ -85,6 +85,7 @@ impl Figure for SuccessCurves {
             c.configure_mesh()
                 .x_desc(p.x_label.as_str())
                 .y_desc("success [%]")
+                .y_label_formatter(&|v| format!("{v:.0}"))
                 .light_line_style(WHITE)
                 .draw()?;
             let color = rgb(style::PSI);
