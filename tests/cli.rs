@@ -4,7 +4,7 @@ use std::path::Path;
 mod cli_support;
 use cli_support::{scratch, underarm};
 
-const GOOD: &str = include_str!("../scenes/default.toml");
+const GOOD: &str = include_str!("../scenes/open_loop_sine.toml");
 
 #[test]
 fn default_run_writes_trace_and_summary_and_says_where() {
@@ -16,16 +16,16 @@ fn default_run_writes_trace_and_summary_and_says_where() {
         String::from_utf8_lossy(&out.stderr)
     );
     let said = String::from_utf8_lossy(&out.stdout);
-    assert!(said.contains("out/open-loop-sine/trace.csv"), "{said}");
-    let trace = std::fs::read_to_string(dir.join("out/open-loop-sine/trace.csv")).unwrap();
+    assert!(said.contains("out/fig8-ptp/trace.csv"), "{said}");
+    let trace = std::fs::read_to_string(dir.join("out/fig8-ptp/trace.csv")).unwrap();
     assert!(trace.starts_with("t,phi,psi,phi_dot,psi_dot,"));
     assert_eq!(
         trace.lines().count(),
-        3001,
+        1501,
         "header + one row per control period"
     );
     let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("out/open-loop-sine/summary.json")).unwrap(),
+        &std::fs::read_to_string(dir.join("out/fig8-ptp/summary.json")).unwrap(),
     )
     .unwrap();
     for key in [
@@ -39,7 +39,15 @@ fn default_run_writes_trace_and_summary_and_says_where() {
     ] {
         assert!(summary.get(key).is_some(), "summary lacks {key}");
     }
-    assert_eq!(summary["steps"], 3000);
+    assert_eq!(summary["steps"], 1500);
+    // Its plots include the paper's figure; the animation is drawn or a note says why not.
+    for plot in ["timeseries.png", "arai_fig8.png", "arai_fig8.svg"] {
+        assert!(dir.join("out/fig8-ptp").join(plot).exists(), "{plot}");
+    }
+    assert!(
+        dir.join("out/fig8-ptp/animation.gif").exists() || said.contains("note: no animation"),
+        "{said}"
+    );
 }
 
 #[test]

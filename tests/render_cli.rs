@@ -1,6 +1,7 @@
 //! `underarm run` writes its plots, `underarm render` its frames, animation and stick diagram
 //! (or, with no adapter, a clear message, exit status 2 and still the plots), and `underarm
-//! view` opens a window under Xvfb, draws and saves a screenshot.
+//! view` opens a window under Xvfb, draws and saves a screenshot (and without a display says
+//! how to get one).
 #![cfg(feature = "render")]
 
 use std::path::Path;
@@ -67,9 +68,9 @@ fn render_writes_frames_an_animation_and_the_stick_diagram() {
     }
     assert!(out.status.success(), "{err}");
     let o = dir.join("o");
-    // The default scene runs 3 s: frames at 0, 0.1, ..., 2.9 s and the last sample (2.999 s).
+    // The default scene runs 1.5 s: frames at 0, 0.1, ..., 1.4 s and the last sample (1.499 s).
     let frames = std::fs::read_dir(o.join("frames")).unwrap().count();
-    assert_eq!(frames, 31);
+    assert_eq!(frames, 16);
     assert_eq!(
         png_info(&o.join("frames/frame_00000.png")),
         (640, 480, false)
@@ -77,6 +78,42 @@ fn render_writes_frames_an_animation_and_the_stick_diagram() {
     assert_eq!(png_info(&o.join("animation.png")), (640, 480, true));
     assert_eq!(png_info(&o.join("stick.png")), (640, 480, false));
     assert_plots(&o);
+    // Only underarm's own errors read as errors (no driver's complaints on a good run).
+    assert!(!err.contains("error"), "{err}");
+    // Without frames it says what it wrote, and writes no frames folder.
+    let out = underarm(&["render", "--out", "n", "--no-frames"], &dir, &[]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        said.contains("rendered: animation.gif, stick.png"),
+        "{said}"
+    );
+    assert!(
+        !said.contains("frames") && !dir.join("n/frames").exists(),
+        "{said}"
+    );
+}
+
+#[test]
+fn view_without_a_display_says_how_to_get_one() {
+    let dir = scratch("render-no-display");
+    let none = [
+        ("DISPLAY", ""),
+        ("WAYLAND_DISPLAY", ""),
+        ("WAYLAND_SOCKET", ""),
+    ];
+    let out = underarm(&["view"], &dir, &none);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: no display") && err.contains("xvfb-run -a underarm view"),
+        "{err}"
+    );
+    assert!(!err.contains(".cargo"), "{err}");
 }
 
 #[test]

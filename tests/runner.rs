@@ -87,7 +87,7 @@ fn a_runaway_plant_stops_the_run_and_keeps_the_trace() {
     let mut s = scene("scenes/brake_bang_bang.toml");
     s.torque_limit = 1e9;
     s.brake = None;
-    s.controller = scene("scenes/default.toml").controller;
+    s.controller = scene("scenes/open_loop_sine.toml").controller;
     if let underarm::scene::ControllerSpec::OpenLoop(o) = &mut s.controller {
         o.torque = underarm::scene::controller::SignalSpec::Step {
             amplitude: 1e9,

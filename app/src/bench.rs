@@ -13,7 +13,13 @@ use std::time::Instant;
 const MUJOCO_300S_RUN: f64 = 2.75;
 
 pub fn run(quick: bool) {
-    let scene = Scene::default_scene();
+    // The free elbow under a sine: the former default scene.
+    let scene = Scene::parse(
+        "scenes/open_loop_sine.toml",
+        include_str!("../../scenes/open_loop_sine.toml"),
+        std::path::Path::new("."),
+    )
+    .expect("the shipped sine scene parses");
     let cfg = scene.plant_config();
     let scale = if quick { 10 } else { 1 };
     let rapier = steps_per_second(RapierPlant::new(&cfg), 300_000 / scale);
@@ -45,7 +51,7 @@ pub fn run(quick: bool) {
     let out = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
     let three = end_to_end(&scene, &out);
     println!(
-        "end to end, the 3 s default scene with its files written: {:.4} s",
+        "end to end, the 3 s sine scene with its files written: {:.4} s",
         three
     );
     let mut long = scene.clone();
@@ -108,7 +114,7 @@ fn sine(k: usize) -> PlantInput {
 fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
     let start = Instant::now();
     let result = Experiment::new(scene)
-        .expect("the default scene's plan is accepted")
+        .expect("the sine scene's plan is accepted")
         .run();
     output::write_run(out, &result).expect("the temporary folder is writable");
     start.elapsed().as_secs_f64()

@@ -26,6 +26,8 @@ pub enum Command {
         /// Output folder (default: the scene's `[output] dir`, else out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        window: PlotWindow,
     },
     /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
     /// summary.json.
@@ -58,6 +60,26 @@ pub enum Command {
     View(crate::render::cli::ViewArgs),
 }
 
+/// The time window the plots cover (the whole run by default).
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct PlotWindow {
+    /// Plot from this time on, s.
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Plot up to this time, s.
+    #[arg(long)]
+    pub to: Option<f64>,
+}
+
+impl PlotWindow {
+    pub fn window(self) -> plot::Window {
+        plot::Window {
+            from: self.from,
+            to: self.to,
+        }
+    }
+}
+
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
 pub const EXIT_BAD_INPUT: u8 = 2;
 
@@ -65,8 +87,9 @@ pub fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
+        window: PlotWindow::default(),
     }) {
-        Command::Run { scene, out } => run(scene.as_deref(), out),
+        Command::Run { scene, out, window } => run(scene.as_deref(), out, window),
         Command::Check { scenes } => check(&scenes),
         Command::Sweep {
             scene,
@@ -94,7 +117,7 @@ pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
     }
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
+fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow) -> ExitCode {
     let scene = match load(path) {
         Ok(s) => s,
         Err(code) => return code,
@@ -106,9 +129,33 @@ fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
         );
     }
     let dir = output_dir(&scene, out);
-    match run_and_write(&scene, &dir) {
-        Ok(result) => divergence_status(&result),
+    match run_and_write(&scene, &dir, window.window()) {
+        Ok(result) => {
+            if scene.animation {
+                animate(&scene, &dir, &result);
+            }
+            divergence_status(&result)
+        }
         Err(code) => code,
+    }
+}
+
+/// `[output] animation`: a short `animation.gif` of the run, or a note saying why not (a
+/// missing graphics adapter is no error of the run's).
+fn animate(scene: &Scene, dir: &Path, result: &RunResult) {
+    #[cfg(feature = "render")]
+    match crate::render::render_animation(dir, scene, &result.trace) {
+        Ok(path) => println!("animation: {}", path.display()),
+        Err(crate::render::RenderError::NoAdapter(why)) => println!(
+            "note: no animation: no graphics adapter ({why}); on Debian or Ubuntu \
+             `apt-get install mesa-vulkan-drivers` gives a CPU one"
+        ),
+        Err(e) => eprintln!("error: {e}"),
+    }
+    #[cfg(not(feature = "render"))]
+    {
+        let _ = (scene, dir, result);
+        println!("note: no animation: this build has no `render` feature");
     }
 }
 
@@ -120,7 +167,11 @@ pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
 
 /// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
 /// the plots into `dir`, saying where.
-pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
+pub fn run_and_write(
+    scene: &Scene,
+    dir: &Path,
+    window: plot::Window,
+) -> Result<RunResult, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
@@ -154,7 +205,7 @@ pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
         dir.display()
     );
     if scene.plots {
-        match plot::write_run_plots(dir, scene, &result.trace) {
+        match plot::write_run_plots(dir, &result, window) {
             Ok(files) => println!("plots: {}", file_names(&files)),
             Err(e) => {
                 eprintln!("error: {e}");

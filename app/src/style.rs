@@ -1,4 +1,6 @@
-//! Colours shared by the plots and the renderer, so a brake state looks the same everywhere.
+//! Colours shared by the plots, the renderer and the window: one colour per quantity, so joint 1
+//! (`phi`, link 1), joint 2 (`psi`, link 2), the torque and each brake state look the same
+//! everywhere.
 
 use crate::brake::BrakeState;
 
@@ -6,15 +8,24 @@ use crate::brake::BrakeState;
 pub type Rgb = [u8; 3];
 
 pub const BACKGROUND: Rgb = [250, 250, 247];
+/// Link 1 and everything of joint 1 (`phi`, its rate, its error).
 pub const LINK1: Rgb = [31, 90, 180];
+/// Link 2 and everything of joint 2 (`psi`, its rate, its error).
 pub const LINK2: Rgb = [220, 110, 20];
 pub const JOINT: Rgb = [30, 30, 30];
+/// The controller's desired arm (the ghost) and desired curves.
 pub const DESIRED: Rgb = [150, 150, 150];
 pub const TRAIL: Rgb = [120, 60, 160];
+/// The joint-1 torque.
 pub const TORQUE: Rgb = [200, 30, 60];
-pub const PSI: Rgb = [31, 90, 180];
-pub const PSI_D: Rgb = [20, 20, 20];
-pub const PHI: Rgb = [220, 110, 20];
+pub const PHI: Rgb = LINK1;
+pub const PSI: Rgb = LINK2;
+/// Desired curves in plots (dashed), darker than the ghost arm to read on white.
+pub const REFERENCE: Rgb = [90, 90, 90];
+/// Targets and limits (dotted lines), and the arrival mark.
+pub const MARK: Rgb = [20, 20, 20];
+/// The mouse perturbation in the window.
+pub const PERTURB: Rgb = [0, 150, 150];
 
 /// The brake disk's colour for each state: green released, amber while a command's lag runs,
 /// red holding, magenta slipping.

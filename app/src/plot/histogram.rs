@@ -1,7 +1,8 @@
 //! A histogram of repeated results (Arai's 100 repetitions of one PTP move), with reference
 //! lines (for example the encoder resolution).
 
-use super::{DrawError, FONT, Figure, Range, chart, rgb};
+use super::legend::{self, Entry, Swatch};
+use super::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -52,25 +53,48 @@ impl Histogram {
     }
 }
 
+/// The marks' colours, in order.
+const MARKS: [style::Rgb; 3] = [style::MARK, style::TORQUE, style::PHI];
+
+impl Histogram {
+    fn entries(&self) -> Vec<Entry> {
+        let mut e = vec![Entry::new("runs", Swatch::Band(style::PSI, 0.7))];
+        for (i, (_, label)) in self.marks.iter().enumerate() {
+            e.push(Entry::new(
+                label.as_str(),
+                Swatch::Dashed(MARKS[i % MARKS.len()]),
+            ));
+        }
+        e
+    }
+}
+
 impl Figure for Histogram {
     fn size(&self) -> (u32, u32) {
-        (800, 500)
+        (1000, 560)
     }
 
     fn panels(&self) -> Vec<(Range, Range)> {
         vec![self.ranges()]
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let entries = self.entries();
+        let (w, _) = root.dim_in_pixel();
+        let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));
         let (x, y) = self.ranges();
         let (edges, counts) = self.counts();
-        let mut c = chart(root, &self.title, &x, &y)?;
-        c.configure_mesh()
-            .x_desc(self.x_label.as_str())
-            .y_desc("count")
-            .light_line_style(WHITE)
-            .draw()?;
+        let mut c = chart(&plot, "", (&x, &self.x_label), (&y, "count"), &layers.text)?;
+        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        if !layers.data {
+            return Ok(());
+        }
         let w = (edges.hi - edges.lo) / counts.len() as f64;
         c.draw_series(counts.iter().enumerate().map(|(i, &n)| {
             let x0 = edges.lo + i as f64 * w;
@@ -79,23 +103,13 @@ impl Figure for Histogram {
                 rgb(style::PSI).mix(0.7).filled(),
             )
         }))?;
-        for (i, (m, label)) in self.marks.iter().enumerate() {
-            let color = Palette99::pick(i + 1).to_rgba();
-            c.draw_series(std::iter::once(PathElement::new(
-                vec![(*m, 0.0), (*m, y.hi)],
-                color.stroke_width(2),
-            )))?
-            .label(label.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        }
-        if !self.marks.is_empty() {
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
+        for (i, (m, _)) in self.marks.iter().enumerate() {
+            c.draw_series(DashedLineSeries::new(
+                [(*m, 0.0), (*m, y.hi)],
+                7,
+                5,
+                rgb(MARKS[i % MARKS.len()]).stroke_width(2),
+            ))?;
         }
         Ok(())
     }

@@ -2,25 +2,33 @@
 //!
 //! Each figure is a value holding plain data (so the sweep and Hong code can build one from
 //! whatever they computed) that draws itself on any plotters backend; [`write`] renders it to
-//! `STEM.png` and `STEM.svg`. [`write_run_plots`] picks the figures a run's trace supports.
+//! `STEM.png` and `STEM.svg`. [`run_figures`] picks the figures a run's trace supports, and
+//! [`lint`] checks that a figure is fit for print (text size, legends off the data).
 
 pub(crate) mod axis;
 mod histogram;
+mod legend;
+mod lint;
+mod paper;
 pub(crate) mod phase;
 mod run;
 mod schedule;
 pub(crate) mod series;
-mod stick;
+pub(crate) mod stick;
 mod sweep_map;
 mod sweep_plots;
 
 pub use axis::{Range, decimate};
 pub use histogram::Histogram;
+pub use legend::{Entry, Swatch};
+pub use lint::lint;
+pub use paper::{PAPER_FIGURES, PaperFigure};
 pub use phase::{PhasePortrait, once_per_period};
-pub use run::{RunInfo, write_plots, write_run_plots};
+pub use run::{AnyFigure, Marks, RunInfo, Window, run_figures, write_plots, write_run_plots};
 pub use schedule::AmplitudeSchedule;
 pub use series::TimeSeries;
-pub use stick::{StickDiagram, sample_every};
+pub use series::envelope;
+pub use stick::{StickDiagram, adaptive_poses, sample_every};
 pub use sweep_map::ErrorMap;
 pub use sweep_plots::write_sweep_plots;
 
@@ -51,12 +59,64 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawE
     }
 }
 
+/// Text sizes, in plotters' units (the SVG font size is a size / 1.24).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Text {
+    /// Tick labels, legends and notes: the smallest text.
+    pub small: f64,
+    /// Axis descriptions and panel titles.
+    pub label: f64,
+    pub title: f64,
+}
+
+impl Text {
+    /// For a figure `height` pixels tall: the smallest text's em is 1/47 of it (at least 13 px),
+    /// readable when the figure is printed a column wide.
+    pub fn for_height(height: u32) -> Text {
+        let small = 1.24 * (f64::from(height) / 47.0).max(13.0);
+        Text {
+            small,
+            label: 1.1 * small,
+            title: 1.25 * small,
+        }
+    }
+
+    /// The em size in pixels of text drawn at plotters size `size`.
+    pub fn em(size: f64) -> f64 {
+        size / 1.24
+    }
+}
+
+/// What one drawing of a figure includes: the data (everything inside the plotting areas:
+/// curves, shading, marks), the legends (outside them), and the text sizes for its height.
+/// [`lint`] draws a figure without one or the other to find where each lands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layers {
+    pub data: bool,
+    pub legend: bool,
+    pub text: Text,
+}
+
+impl Layers {
+    pub fn all(height: u32) -> Layers {
+        Layers {
+            data: true,
+            legend: true,
+            text: Text::for_height(height),
+        }
+    }
+}
+
 /// A figure: its size in pixels, the axes it chose (one per panel, for checking) and how to
 /// draw it.
 pub trait Figure {
     fn size(&self) -> (u32, u32);
     fn panels(&self) -> Vec<(Range, Range)>;
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError>;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError>;
 }
 
 /// The family name under which the bundled font is registered.
@@ -72,36 +132,48 @@ fn register_font() {
     });
 }
 
+/// The figure drawn into an RGB buffer with the given layers.
+pub fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, DrawError> {
+    register_font();
+    let (w, h) = figure.size();
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        figure.draw(&root, layers)?;
+        root.present()?;
+    }
+    Ok(rgb)
+}
+
+/// The figure as SVG text.
+pub fn svg(figure: &impl Figure) -> Result<String, DrawError> {
+    register_font();
+    let (w, h) = figure.size();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        figure.draw(&root, &Layers::all(h))?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
 /// Renders `figure` to `DIR/STEM.png` and `DIR/STEM.svg`; returns both paths.
 pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
-    register_font();
     let (w, h) = figure.size();
     let draw_err = |e: DrawError| PlotError::Draw {
         stem: stem.to_string(),
         message: e.0,
     };
-
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        figure.draw(&root).map_err(draw_err)?;
-        root.present().map_err(|e| draw_err(e.into()))?;
-    }
-    let png_path = dir.join(format!("{stem}.png"));
+    let rgb = raster(figure, &Layers::all(h)).map_err(draw_err)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }
     };
+    let png_path = dir.join(format!("{stem}.png"));
     std::fs::write(&png_path, encode_png(&rgb, w, h)).map_err(io(&png_path))?;
-
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        figure.draw(&root).map_err(draw_err)?;
-        root.present().map_err(|e| draw_err(e.into()))?;
-    }
     let svg_path = dir.join(format!("{stem}.svg"));
-    std::fs::write(&svg_path, svg).map_err(io(&svg_path))?;
+    std::fs::write(&svg_path, svg(figure).map_err(draw_err)?).map_err(io(&svg_path))?;
     Ok(vec![png_path, svg_path])
 }
 
@@ -122,26 +194,57 @@ pub(crate) fn rgb(c: crate::style::Rgb) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 
-/// The common chart frame: caption, label areas and a light mesh.
+pub(crate) type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    text: &Text,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(area);
+    b.margin(0.6 * text.small)
+        .x_label_area_size(2.6 * text.small)
+        .y_label_area_size(4.2 * text.small);
+    b
+}
+
+/// The plotting area's size in pixels that [`chart`] leaves inside `area`.
+pub(crate) fn plot_dims<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &Text,
+) -> Result<(u32, u32), DrawError> {
+    let c = builder(area, text).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    Ok(c.plotting_area().dim_in_pixel())
+}
+
+/// The common chart frame: optional caption, label areas sized for the text, and the axes
+/// (tick labels, descriptions, a light mesh) drawn.
 pub(crate) fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
-    x: &Range,
-    y: &Range,
-) -> Result<
-    ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    DrawError,
-> {
-    Ok(ChartBuilder::on(area)
-        .caption(caption, (FONT, 18))
-        .margin(8)
-        .x_label_area_size(34)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)?)
+    (x, x_desc): (&Range, &str),
+    (y, y_desc): (&Range, &str),
+    text: &Text,
+) -> Result<Chart<'a, DB>, DrawError> {
+    let mut b = builder(area, text);
+    if !caption.is_empty() {
+        b.caption(caption, (FONT, text.label));
+    }
+    let mut c = b.build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)?;
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(6)
+        .y_labels(5)
+        .label_style((FONT, text.small))
+        .axis_desc_style((FONT, text.label))
+        .light_line_style(WHITE)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    Ok(c)
 }
 
 #[cfg(test)]
@@ -202,6 +305,8 @@ mod tests {
         assert_eq!(hist.counts().1.iter().sum::<usize>(), 100);
         assert!(hy.lo == 0.0 && hy.hi >= *hist.counts().1.iter().max().unwrap() as f64);
 
+        assert_eq!(lint(&map), Vec::<String>::new());
+        assert_eq!(lint(&hist), Vec::<String>::new());
         for (stem, paths) in [
             ("map", write(&map, &dir, "map").unwrap()),
             ("hist", write(&hist, &dir, "hist").unwrap()),

@@ -1,7 +1,9 @@
 //! Phase portraits in the style of Hong's Figs. 2-4, 9 and 10: the full motion of joint 2 (thin),
-//! its once-per-period samples (dots), and averaged orbits (curves) on the `(y1, y2)` plane.
+//! its once-per-period samples (dots), and averaged orbits (curves) on the `(y1, y2)` plane,
+//! the legend beside the plot.
 
-use super::{DrawError, FONT, Figure, Range, chart, decimate, rgb};
+use super::legend::{self, Entry, Swatch};
+use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -20,6 +22,8 @@ pub struct PhasePortrait {
     /// Averaged trajectories or orbits, each a polyline.
     pub averaged: Vec<Vec<(f64, f64)>>,
     pub target: Option<(f64, f64)>,
+    /// Axes to use instead of the data's (to compare two portraits on the same axes).
+    pub axes: Option<(Range, Range)>,
 }
 
 /// Indices of the samples nearest each whole vibration period: the phase `int omega dt` is
@@ -77,6 +81,19 @@ pub fn averaged_orbit(d: f64, alpha: f64, through: (f64, f64), x: Range) -> Vec<
 
 impl PhasePortrait {
     fn ranges(&self) -> (Range, Range) {
+        self.axes.unwrap_or_else(|| self.data_ranges())
+    }
+
+    /// The axes holding the full motion, the samples, the target and (when there is nothing
+    /// else) the averaged curves.
+    pub fn data_ranges(&self) -> (Range, Range) {
+        if self.full.is_empty() && self.samples.is_empty() {
+            let pts: Vec<(f64, f64)> = self.averaged.iter().flatten().copied().collect();
+            return (
+                Range::of(pts.iter().map(|p| p.0)),
+                Range::of(pts.iter().map(|p| p.1)),
+            );
+        }
         let pts = self
             .full
             .iter()
@@ -90,9 +107,82 @@ impl PhasePortrait {
     }
 }
 
+impl PhasePortrait {
+    fn entries(&self) -> Vec<Entry> {
+        let mut e = Vec::new();
+        if !self.full.is_empty() {
+            e.push(Entry::new("full system", Swatch::Line(FULL)));
+        }
+        if !self.averaged.is_empty() {
+            e.push(Entry::new("averaged", Swatch::Line(style::REFERENCE)));
+        }
+        if !self.samples.is_empty() {
+            e.push(Entry::new("once per period", Swatch::Dot(style::PSI)));
+        }
+        if self.target.is_some() {
+            e.push(Entry::new("target", Swatch::Dot(style::MARK)));
+        }
+        e
+    }
+
+    /// Draws the portrait into `area` (no title, no background), its legend beside it.
+    pub fn draw_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        let entries = self.entries();
+        let (w, _) = area.dim_in_pixel();
+        let lw = legend::width(&entries, layers).min(w / 2);
+        let (plot, side) = area.split_horizontally(w - lw);
+        let (x, y) = self.ranges();
+        let mut c = chart(
+            &plot,
+            "",
+            (&x, &self.x_label),
+            (&y, &self.y_label),
+            &layers.text,
+        )?;
+        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        if !layers.data {
+            return Ok(());
+        }
+        if !self.full.is_empty() {
+            c.draw_series(LineSeries::new(
+                decimate(&self.full, MAX_POINTS),
+                rgb(FULL).stroke_width(1),
+            ))?;
+        }
+        let inside = |p: &&(f64, f64)| p.0 >= x.lo && p.0 <= x.hi && p.1 >= y.lo && p.1 <= y.hi;
+        for orbit in &self.averaged {
+            let pts: Vec<(f64, f64)> = orbit.iter().filter(inside).copied().collect();
+            c.draw_series(LineSeries::new(
+                decimate(&pts, MAX_POINTS),
+                rgb(style::REFERENCE).stroke_width(2),
+            ))?;
+        }
+        c.draw_series(
+            self.samples
+                .iter()
+                .map(|p| Circle::new(*p, 4, rgb(style::PSI).filled())),
+        )?;
+        if let Some(t) = self.target {
+            c.draw_series(std::iter::once(Circle::new(
+                t,
+                7,
+                rgb(style::MARK).filled(),
+            )))?;
+        }
+        Ok(())
+    }
+}
+
+/// The full motion's colour: joint 2's, light, under the samples and orbits.
+const FULL: style::Rgb = [240, 190, 150];
+
 impl Figure for PhasePortrait {
     fn size(&self) -> (u32, u32) {
-        (800, 640)
+        (1000, 700)
     }
 
     /// The axes hold the full motion, the samples and the target; averaged orbits are clipped.
@@ -100,60 +190,14 @@ impl Figure for PhasePortrait {
         vec![self.ranges()]
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
-        let (x, y) = self.ranges();
-        let mut c = chart(root, &self.title, &x, &y)?;
-        c.configure_mesh()
-            .x_desc(self.x_label.as_str())
-            .y_desc(self.y_label.as_str())
-            .light_line_style(WHITE)
-            .draw()?;
-        let grey = RGBColor(170, 170, 170);
-        if !self.full.is_empty() {
-            c.draw_series(LineSeries::new(
-                decimate(&self.full, MAX_POINTS),
-                grey.stroke_width(1),
-            ))?
-            .label("full system")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
-        }
-        let avg = rgb(style::PSI);
-        let inside = |p: &&(f64, f64)| p.0 >= x.lo && p.0 <= x.hi && p.1 >= y.lo && p.1 <= y.hi;
-        for (i, orbit) in self.averaged.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = orbit.iter().filter(inside).copied().collect();
-            let s = c.draw_series(LineSeries::new(
-                decimate(&pts, MAX_POINTS),
-                avg.stroke_width(2),
-            ))?;
-            if i == 0 {
-                s.label("averaged").legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], avg.stroke_width(2))
-                });
-            }
-        }
-        let dot = rgb(style::TORQUE);
-        if !self.samples.is_empty() {
-            c.draw_series(
-                self.samples
-                    .iter()
-                    .map(|p| Circle::new(*p, 3, dot.filled())),
-            )?
-            .label("once per period")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 3, dot.filled()));
-        }
-        if let Some(t) = self.target {
-            c.draw_series(std::iter::once(Cross::new(t, 7, BLACK.stroke_width(2))))?
-                .label("target")
-                .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 14))
-            .draw()?;
-        Ok(())
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        self.draw_panel(&root, layers)
     }
 }
 

@@ -1,14 +1,26 @@
-//! The plots every `underarm run` writes, chosen from what the trace holds.
+//! The plots every `underarm run` writes, chosen from what the trace holds, and the paper
+//! figure the scene names.
 
+use super::ErrorMap;
+use super::paper::{PaperFigure, PaperPlot};
+use super::series::Window as SeriesWindow;
 use super::{
-    AmplitudeSchedule, PhasePortrait, PlotError, Range, StickDiagram, TimeSeries, once_per_period,
-    phase::averaged_orbit, write,
+    AmplitudeSchedule, DrawError, Figure, Histogram, Layers, PhasePortrait, PlotError, Range,
+    StickDiagram, TimeSeries, once_per_period, phase::averaged_orbit, write,
 };
+use crate::experiment::RunResult;
 use crate::record::Trace;
-use crate::scene::Scene;
+use crate::scene::{ControllerSpec, Scene};
+use plotters::coord::Shift;
+use plotters::prelude::*;
 use std::path::{Path, PathBuf};
+use underarm_control::ReportValue;
 
-/// What the plots need to know of the scene.
+pub use super::series::Marks;
+/// The time window the plots cover.
+pub type Window = SeriesWindow;
+
+/// What the plots need to know of the scene and the run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunInfo {
     /// Shown in every title (the scene's name).
@@ -17,92 +29,215 @@ pub struct RunInfo {
     pub lengths: [f64; 2],
     /// Hong's `d = m2 l1 l2c / (m2 l2c^2 + I2)`, for the averaged orbits.
     pub d: f64,
+    pub marks: Marks,
+    /// A phase-plane target `(psi, psi')` (Hong's Fig. 10).
+    pub phase_target: Option<(f64, f64)>,
+    pub window: Window,
+    /// The paper figure the scene reproduces.
+    pub figure: Option<PaperFigure>,
 }
 
-/// Time between the stick diagram's poses, s (Arai's Fig. 8 spacing is of this order).
-const STICK_INTERVAL: f64 = 0.05;
-
 impl RunInfo {
-    pub fn of_scene(scene: &Scene) -> RunInfo {
+    /// The scene's description, the arrival from the controller's report (its `arrival`, when
+    /// it has one) and the plots' time window.
+    pub fn of_run(result: &RunResult, window: Window) -> RunInfo {
+        let mut info = RunInfo::of_scene(&result.scene, window);
+        info.marks.arrival = match result.report.get("arrival") {
+            Some(ReportValue::Number(t)) if t.is_finite() => Some(*t),
+            _ => None,
+        };
+        info
+    }
+
+    pub fn of_scene(scene: &Scene, window: Window) -> RunInfo {
+        let (target, phase_target) = targets(&scene.controller);
         RunInfo {
             title: scene.name.clone(),
             lengths: [scene.arm.link1.length, scene.arm.link2.length],
             d: scene.arm.model().d(),
+            marks: Marks {
+                target,
+                torque_limit: Some(scene.torque_limit),
+                arrival: None,
+            },
+            phase_target,
+            window,
+            figure: scene.figure,
         }
     }
 }
 
-/// Writes into `dir`: `timeseries` (always), `stick_diagram` (always), for a vibrating
-/// controller (a `boundary` channel flagging whole periods, or `alpha` and `omega`) `phase`
-/// (once-per-period samples over the averaged orbits H(33) at each amplitude, and the `y1`,
-/// `y2` channels when recorded), and with `alpha` and `omega` `amplitude`. Each as PNG and SVG;
-/// returns the paths written.
-pub fn write_run_plots(
-    dir: &Path,
-    scene: &Scene,
-    trace: &Trace,
-) -> Result<Vec<PathBuf>, PlotError> {
-    write_plots(dir, &RunInfo::of_scene(scene), trace)
+/// The joint targets `[phi, psi]` a controller aims at, and a phase-plane target `(psi, psi')`
+/// where it has a non-zero rate there.
+fn targets(spec: &ControllerSpec) -> ([Option<f64>; 2], Option<(f64, f64)>) {
+    match spec {
+        ControllerSpec::AraiPtp(s) => ([Some(s.target.phi.0), Some(s.target.psi.0)], None),
+        ControllerSpec::AraiTrack(s) => ([None, Some(s.psi_end.0)], None),
+        ControllerSpec::AraiStep(s) => ([None, Some(s.psi_step.0)], None),
+        ControllerSpec::HongVibration(s) => {
+            let t = &s.target;
+            let phase = (t.psi_dot != 0.0).then_some((t.psi.0, t.psi_dot));
+            ([t.phi.map(|a| a.0), Some(t.psi.0)], phase)
+        }
+        ControllerSpec::Pd(s) => ([Some(s.setpoint.0), None], None),
+        _ => ([None, None], None),
+    }
 }
 
-/// [`write_run_plots`] from the plots' own description of the scene.
-pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<PathBuf>, PlotError> {
-    let mut out = write(
-        &TimeSeries::from_trace(&info.title, trace),
-        dir,
-        "timeseries",
-    )?;
-    let stick = StickDiagram::from_trace(
-        &format!("{}: stick diagram", info.title),
-        info.lengths,
-        trace,
-        STICK_INTERVAL,
-    );
-    out.extend(write(&stick, dir, "stick_diagram")?);
-    let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
-    let (alpha, omega) = (trace.channel("alpha"), trace.channel("omega"));
-    // Whole vibration periods: the controller's `boundary` flags, else counted from `omega`.
-    let periods = match (trace.channel("boundary"), &alpha, &omega) {
-        (Some(b), _, _) => Some(
-            b.iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(k, _)| k)
-                .collect(),
-        ),
-        (None, Some(a), Some(w)) => Some(once_per_period(&t, w, a)),
-        _ => None,
-    };
-    if let Some(periods) = periods {
-        let portrait = vibration_portrait(info, trace, &periods, alpha.as_deref());
-        out.extend(write(&portrait, dir, "phase")?);
+/// Any figure a run or a sweep writes.
+#[derive(Clone, Debug)]
+pub enum AnyFigure {
+    Series(TimeSeries),
+    Stick(StickDiagram),
+    Phase(PhasePortrait),
+    Schedule(AmplitudeSchedule),
+    Paper(Box<PaperPlot>),
+    Histogram(Histogram),
+    Map(ErrorMap),
+}
+
+impl Figure for AnyFigure {
+    fn size(&self) -> (u32, u32) {
+        match self {
+            AnyFigure::Series(f) => f.size(),
+            AnyFigure::Stick(f) => f.size(),
+            AnyFigure::Phase(f) => f.size(),
+            AnyFigure::Schedule(f) => f.size(),
+            AnyFigure::Paper(f) => f.size(),
+            AnyFigure::Histogram(f) => f.size(),
+            AnyFigure::Map(f) => f.size(),
+        }
     }
-    if let (Some(alpha), Some(omega)) = (alpha, omega) {
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        match self {
+            AnyFigure::Series(f) => f.panels(),
+            AnyFigure::Stick(f) => f.panels(),
+            AnyFigure::Phase(f) => f.panels(),
+            AnyFigure::Schedule(f) => f.panels(),
+            AnyFigure::Paper(f) => f.panels(),
+            AnyFigure::Histogram(f) => f.panels(),
+            AnyFigure::Map(f) => f.panels(),
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        match self {
+            AnyFigure::Series(f) => f.draw(root, layers),
+            AnyFigure::Stick(f) => f.draw(root, layers),
+            AnyFigure::Phase(f) => f.draw(root, layers),
+            AnyFigure::Schedule(f) => f.draw(root, layers),
+            AnyFigure::Paper(f) => f.draw(root, layers),
+            AnyFigure::Histogram(f) => f.draw(root, layers),
+            AnyFigure::Map(f) => f.draw(root, layers),
+        }
+    }
+}
+
+/// The figures of a run with their file stems: `timeseries` and `stick_diagram` (always), for
+/// a vibrating controller (a `boundary` channel flagging whole periods, or `alpha` and `omega`)
+/// `phase` (once-per-period samples over the averaged orbits H(33) at each amplitude, and the
+/// `y1`, `y2` channels when recorded), with `alpha` and `omega` `amplitude`, and the paper
+/// figure the scene names.
+pub fn run_figures(info: &RunInfo, trace: &Trace) -> Vec<(String, AnyFigure)> {
+    let mut out = vec![
+        (
+            "timeseries".to_string(),
+            AnyFigure::Series(TimeSeries::from_trace(
+                &info.title,
+                trace,
+                &info.marks,
+                info.window,
+            )),
+        ),
+        (
+            "stick_diagram".to_string(),
+            AnyFigure::Stick(StickDiagram::from_trace(
+                &format!("{}: stick diagram", info.title),
+                info.lengths,
+                trace,
+                info.window,
+                match info.marks.target {
+                    [Some(phi), Some(psi)] => Some((phi, psi)),
+                    _ => None,
+                },
+            )),
+        ),
+    ];
+    let portrait = vibration_portrait(info, trace);
+    if !portrait.samples.is_empty() {
+        out.push(("phase".to_string(), AnyFigure::Phase(portrait)));
+    }
+    if let (Some(alpha), Some(omega)) = (trace.channel("alpha"), trace.channel("omega")) {
+        let ks = info.window.samples(trace);
+        let at = |v: &[f64]| ks.clone().map(|k| (trace.time(k), v[k])).collect();
         let schedule = AmplitudeSchedule {
             title: format!("{}: amplitude schedule", info.title),
-            alpha: t.iter().copied().zip(alpha).collect(),
-            omega: t.into_iter().zip(omega).collect(),
+            alpha: at(&alpha),
+            omega: at(&omega),
         };
-        out.extend(write(&schedule, dir, "amplitude")?);
+        out.push(("amplitude".to_string(), AnyFigure::Schedule(schedule)));
+    }
+    if let Some(f) = info.figure {
+        out.push((
+            f.name().to_string(),
+            AnyFigure::Paper(Box::new(PaperPlot::new(f, info, trace))),
+        ));
+    }
+    out
+}
+
+/// Writes a run's figures ([`run_figures`]) into `dir`, each as PNG and SVG; returns the paths.
+pub fn write_run_plots(
+    dir: &Path,
+    result: &RunResult,
+    window: Window,
+) -> Result<Vec<PathBuf>, PlotError> {
+    write_plots(dir, &RunInfo::of_run(result, window), &result.trace)
+}
+
+/// [`write_run_plots`] from the plots' own description of the run.
+pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<PathBuf>, PlotError> {
+    let mut out = Vec::new();
+    for (stem, figure) in run_figures(info, trace) {
+        out.extend(write(&figure, dir, &stem)?);
     }
     Ok(out)
 }
 
+/// The sample indices of whole vibration periods in the window: the controller's `boundary`
+/// flags, else counted from `omega` while `alpha` runs; none for other controllers.
+fn periods(trace: &Trace, window: Window) -> Vec<usize> {
+    let ks = window.samples(trace);
+    let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
+    let all = match (
+        trace.channel("boundary"),
+        trace.channel("alpha"),
+        trace.channel("omega"),
+    ) {
+        (Some(b), _, _) => (0..b.len()).filter(|&k| b[k] != 0.0).collect(),
+        (None, Some(a), Some(w)) => once_per_period(&t, &w, &a),
+        _ => Vec::new(),
+    };
+    all.into_iter().filter(|k| ks.contains(k)).collect()
+}
+
 /// Joint 2's `(psi, psi')`; at whole periods `psi' = y2` (H(29) with `sin(omega t) = 0`), so the
 /// once-per-period samples lie on the averaged orbits.
-fn vibration_portrait(
-    info: &RunInfo,
-    trace: &Trace,
-    periods: &[usize],
-    alpha: Option<&[f64]>,
-) -> PhasePortrait {
+pub(super) fn vibration_portrait(info: &RunInfo, trace: &Trace) -> PhasePortrait {
+    let periods = periods(trace, info.window);
+    let alpha = trace.channel("alpha");
     let state = |k: usize| (trace.samples[k].truth.psi, trace.samples[k].truth.psi_dot);
-    let full: Vec<(f64, f64)> = (0..trace.samples.len()).map(state).collect();
+    let full: Vec<(f64, f64)> = info.window.samples(trace).map(state).collect();
     let samples: Vec<(f64, f64)> = periods.iter().map(|&k| state(k)).collect();
     // For each stretch of periods at one amplitude (two or more), the orbit through its first
     // sample, over the angles and on the side(s) of psi' = 0 those samples visit.
     let mut averaged = Vec::new();
-    if let Some(alpha) = alpha {
+    if let Some(alpha) = &alpha {
         for run in periods.chunk_by(|a, b| alpha[*a] == alpha[*b]) {
             let a = alpha[run[0]];
             if a == 0.0 || run.len() < 2 {
@@ -121,7 +256,8 @@ fn vibration_portrait(
     if let (Some(y1), Some(y2)) = (trace.channel("y1"), trace.channel("y2")) {
         // Until the controller knows the averaged state its channels are NaN.
         let known = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
-        averaged.push(y1.into_iter().zip(y2).filter(known).collect());
+        let ks = info.window.samples(trace);
+        averaged.push(ks.map(|k| (y1[k], y2[k])).filter(known).collect());
     }
     PhasePortrait {
         title: format!("{}: phase portrait of joint 2", info.title),
@@ -130,7 +266,8 @@ fn vibration_portrait(
         full,
         samples,
         averaged,
-        target: None,
+        target: info.phase_target,
+        axes: None,
     }
 }
 
@@ -138,7 +275,7 @@ fn vibration_portrait(
 mod tests {
     use super::*;
     use crate::brake::BrakeState;
-    use crate::plot::{Figure, axis::PAD};
+    use crate::plot::{Figure, axis::PAD, lint, paper::PaperFigure};
     use crate::record::Sample;
     use underarm_control::{ArmState, BrakeCommand, Measurement};
 
@@ -188,7 +325,11 @@ mod tests {
                 },
                 tau_cmd: 2.0 * (omega * t).cos(),
                 tau: (2.0 * (omega * t).cos()).clamp(-1.5, 1.5),
-                brake_cmd: BrakeCommand::Release,
+                brake_cmd: if t < 0.08 {
+                    BrakeCommand::Engage
+                } else {
+                    BrakeCommand::Release
+                },
                 brake,
                 phase: "vibrate",
             });
@@ -207,6 +348,22 @@ mod tests {
             }
         }
         trace
+    }
+
+    fn info(title: &str) -> RunInfo {
+        RunInfo {
+            title: title.into(),
+            lengths: [0.2, 0.3],
+            d: 1.0,
+            marks: Marks {
+                target: [None, Some(0.6)],
+                torque_limit: Some(1.5),
+                arrival: Some(2.5),
+            },
+            phase_target: None,
+            window: Window::default(),
+            figure: Some(PaperFigure::HongFig2),
+        }
     }
 
     fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -233,17 +390,22 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("underarm-plot-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let trace = vibrating_trace(1.0, 0.5, 4.0 * std::f64::consts::PI, 3.0);
-        let info = RunInfo {
-            title: "test".into(),
-            lengths: [0.2, 0.3],
-            d: 1.0,
-        };
+        let info = info("test");
         let files = write_plots(&dir, &info, &trace).unwrap();
         let names: Vec<String> = files
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into())
             .collect();
-        for stem in ["timeseries", "stick_diagram", "phase", "amplitude"] {
+        for (stem, figure) in run_figures(&info, &trace) {
+            assert_eq!(lint(&figure), Vec::<String>::new(), "{stem}");
+        }
+        for stem in [
+            "timeseries",
+            "stick_diagram",
+            "phase",
+            "amplitude",
+            "hong_fig2",
+        ] {
             for ext in ["png", "svg"] {
                 let name = format!("{stem}.{ext}");
                 assert!(names.contains(&name), "{name} missing from {names:?}");
@@ -262,35 +424,63 @@ mod tests {
             }
         }
 
-        let series = TimeSeries::from_trace("test", &trace);
+        let series = TimeSeries::from_trace("test", &trace, &info.marks, info.window);
         let panels = series.panels();
         let s = &trace.samples;
         let t_last = trace.time(s.len() - 1);
         for (x, _) in &panels {
             assert_eq!((x.lo, x.hi), (0.0, t_last));
         }
-        assert_axis_fits(panels[0].1, min_max(s.iter().map(|s| s.truth.psi)), "psi");
+        // The psi axis holds the target too.
+        let psi = min_max(s.iter().map(|s| s.truth.psi));
+        assert_axis_fits(panels[0].1, (psi.0.min(0.6), psi.1.max(0.6)), "psi");
         assert_axis_fits(panels[1].1, min_max(s.iter().map(|s| s.truth.phi)), "phi");
-        // Torque panel: tau and, since the limit cut it, tau_cmd.
+        // Torque panel: tau and, since the limit cut it, tau_cmd, and the limit's lines.
         assert_axis_fits(
             panels[2].1,
             min_max(s.iter().flat_map(|s| [s.tau, s.tau_cmd])),
             "torque",
         );
         assert_eq!(series.panels[2].curves.len(), 2);
-        // No psi_d channel: no psi_d curve.
+        assert_eq!(series.panels[2].levels[0].values, vec![-1.5, 1.5]);
+        // No psi_d channel: no psi_d curve and no error panel.
         assert_eq!(series.panels[0].curves.len(), 1);
+        assert_eq!(series.panels.len(), 3);
         let brake = &series.brake;
         assert_eq!(brake.len(), 1, "{brake:?}");
         assert!(brake[0].t0 == 0.0 && (brake[0].t1 - 0.1).abs() < 1.5e-3 && !brake[0].slipping);
+        assert_eq!(series.switches, vec![(0.08, BrakeCommand::Release)]);
+        assert_eq!(series.arrival, Some(2.5));
 
-        let stick = StickDiagram::from_trace("s", info.lengths, &trace, STICK_INTERVAL);
-        assert_eq!(stick.poses.len(), 61);
-        let (sx, sy) = stick.panels()[0];
-        assert!(sx.lo <= 0.0 && sx.hi >= 0.2 && sy.lo < sy.hi);
+        // A window keeps its samples, its switches and its marks only.
+        let window = Window {
+            from: Some(1.0),
+            to: Some(2.0),
+        };
+        let part = TimeSeries::from_trace("w", &trace, &info.marks, window);
+        assert_eq!((part.t.lo, part.t.hi), (1.0, 2.0));
+        assert_eq!(part.panels[0].curves[0].points.len(), 1001);
+        assert!(part.switches.is_empty() && part.brake.is_empty() && part.arrival.is_none());
+
+        // The stick diagram: the first and last poses, the brake's switch, at most MAX_POSES.
+        let stick = StickDiagram::from_trace("s", info.lengths, &trace, Window::default(), None);
+        let times: Vec<f64> = stick.poses.iter().map(|p| p.t).collect();
+        assert!(times.len() <= crate::plot::stick::MAX_POSES, "{times:?}");
+        assert_eq!((times[0], *times.last().unwrap()), (0.0, t_last));
+        assert!(times.contains(&0.08), "{times:?}");
+        // A quarter turn of the stretched arm (end point on a 0.5 m circle) at uniform speed:
+        // a pose per chord of a twelfth of the reach, 2 asin(1/24) = 0.0834 rad, so 18 of them
+        // after the first, plus the switch and the last.
+        let mut turn = trace.clone();
+        for (k, s) in turn.samples.iter_mut().enumerate() {
+            s.truth.phi = std::f64::consts::FRAC_PI_2 * k as f64 / 2999.0;
+            s.truth.psi = 0.0;
+        }
+        let stick = StickDiagram::from_trace("q", info.lengths, &turn, Window::default(), None);
         assert!(
-            ((sx.hi - sx.lo) - (sy.hi - sy.lo)).abs() < 1e-12,
-            "equal aspect"
+            (20..=21).contains(&stick.poses.len()),
+            "{}",
+            stick.poses.len()
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -301,15 +491,7 @@ mod tests {
         // periods are (y1, y2) to O(1/omega); over 3 s they stay on the orbit H(33) through
         // the first sample (its value C within a few percent of its size).
         let trace = vibrating_trace(1.0, 0.5, 4.0 * std::f64::consts::PI, 3.0);
-        let info = RunInfo {
-            title: "t".into(),
-            lengths: [0.2, 0.3],
-            d: 1.0,
-        };
-        let t: Vec<f64> = (0..trace.samples.len()).map(|k| trace.time(k)).collect();
-        let alpha = trace.channel("alpha").unwrap();
-        let periods = once_per_period(&t, &trace.channel("omega").unwrap(), &alpha);
-        let p = vibration_portrait(&info, &trace, &periods, Some(&alpha));
+        let p = vibration_portrait(&info("t"), &trace);
         assert_eq!(p.samples.len(), 6); // 2 periods per second, from t = 0 to 3 s (t = 3 excluded)
         let h = |(y1, y2): (f64, f64)| 0.125 * y1.cos().powi(2) + y2 * y2;
         let c = h(p.samples[0]);
@@ -345,12 +527,7 @@ mod tests {
         let dir =
             std::env::temp_dir().join(format!("underarm-plot-boundary-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let info = RunInfo {
-            title: "avg".into(),
-            lengths: [0.2, 0.3],
-            d: 1.0,
-        };
-        let files = write_plots(&dir, &info, &trace).unwrap();
+        let files = write_plots(&dir, &info("avg"), &trace).unwrap();
         let names: Vec<_> = files
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())

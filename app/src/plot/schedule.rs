@@ -1,7 +1,7 @@
 //! The amplitude schedule of Hong's Fig. 10(c): `alpha(t)` as the controller switched it, with
 //! the frequency `omega(t)` below when given.
 
-use super::{DrawError, FONT, Figure, Range, chart, decimate, rgb};
+use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -32,9 +32,9 @@ type Series<'a> = (&'static str, &'a [(f64, f64)], style::Rgb);
 
 impl AmplitudeSchedule {
     fn series(&self) -> Vec<Series<'_>> {
-        let mut v = vec![("alpha [rad/s]", self.alpha.as_slice(), style::PSI)];
+        let mut v = vec![("alpha [rad/s]", self.alpha.as_slice(), style::PHI)];
         if !self.omega.is_empty() {
-            v.push(("omega [rad/s]", self.omega.as_slice(), style::PHI));
+            v.push(("omega [rad/s]", self.omega.as_slice(), style::REFERENCE));
         }
         v
     }
@@ -52,9 +52,32 @@ impl AmplitudeSchedule {
     }
 }
 
+impl AmplitudeSchedule {
+    /// Draws the panels into `area` (no title, no background).
+    pub fn draw_panels<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        let series = self.series();
+        let areas = area.split_evenly((series.len(), 1));
+        for (((label, points, color), area), (t, y)) in series.iter().zip(&areas).zip(self.panels())
+        {
+            let mut c = chart(area, "", (&t, "t [s]"), (&y, label), &layers.text)?;
+            if layers.data {
+                c.draw_series(LineSeries::new(
+                    decimate(&steps(points), 4000),
+                    rgb(*color).stroke_width(2),
+                ))?;
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Figure for AmplitudeSchedule {
     fn size(&self) -> (u32, u32) {
-        (900, 240 * self.series().len() as u32 + 40)
+        (1000, 260 * self.series().len() as u32 + 60)
     }
 
     fn panels(&self) -> Vec<(Range, Range)> {
@@ -65,25 +88,14 @@ impl Figure for AmplitudeSchedule {
             .collect()
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, 22))?;
-        let series = self.series();
-        let areas = root.split_evenly((series.len(), 1));
-        for (((label, points, color), area), (t, y)) in series.iter().zip(&areas).zip(self.panels())
-        {
-            let mut c = chart(area, "", &t, &y)?;
-            c.configure_mesh()
-                .x_desc("t [s]")
-                .y_desc(*label)
-                .light_line_style(WHITE)
-                .draw()?;
-            c.draw_series(LineSeries::new(
-                decimate(&steps(points), 4000),
-                rgb(*color).stroke_width(2),
-            ))?;
-        }
-        Ok(())
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        self.draw_panels(&root, layers)
     }
 }
 

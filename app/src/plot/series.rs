@@ -1,15 +1,35 @@
-//! Time series of a run in the style of Arai's Figs. 6-8: `psi` and `psi_d`, `phi`, and the
-//! joint-1 torque, one panel each over a shared time axis, with the brake's engaged periods
-//! shaded (grey holding, magenta slipping).
+//! Time series of a run in the style of Arai's Figs. 6-8: `psi` and `psi_d`, `phi` and `phi_d`,
+//! the joint-1 torque and, when the controller has desired angles, the tracking error; one panel
+//! each over a shared time axis, the legends beside them. Marked: the target, the torque limit,
+//! the brake's commands and engaged periods, and the arrival.
 
-use super::{DrawError, FONT, Figure, Range, chart, decimate, rgb};
+use super::legend::{self, Entry, Swatch};
+use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
+use crate::brake::BrakeState;
 use crate::record::Trace;
 use crate::style::{self, Rgb};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use underarm_control::BrakeCommand;
 
 /// Points per curve kept for drawing (extremes preserved).
 const MAX_POINTS: usize = 2000;
+/// A curve reversing direction more often than once per this many pixels of the axis is drawn
+/// as its envelope (a band from each pixel's lowest to highest value) instead of a solid smear.
+const PX_PER_REVERSAL: f64 = 3.0;
+/// The opacity of a dense curve's envelope.
+const BAND: f64 = 0.8;
+/// The opacity of the brake's shading.
+const SHADE: f64 = 0.12;
+/// A limit further than this multiple of the data's reach from zero is noted, not drawn.
+const LIMIT_SCALE: f64 = 2.5;
+
+/// How a curve is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Line {
+    Solid,
+    Dashed,
+}
 
 /// One curve of a panel.
 #[derive(Clone, Debug)]
@@ -17,14 +37,38 @@ pub struct Curve {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub color: Rgb,
-    pub dashed: bool,
+    pub line: Line,
 }
 
-/// One panel: its y-axis label and curves.
+/// The plotting width, px, a curve's density is judged against.
+const PLOT_PX: f64 = 900.0;
+
+impl Curve {
+    /// Whether the curve reverses too often to be read as a line (drawn as its envelope).
+    pub fn dense(&self) -> bool {
+        let reversals = self
+            .points
+            .windows(3)
+            .filter(|w| (w[1].1 - w[0].1) * (w[2].1 - w[1].1) < 0.0)
+            .count();
+        self.line == Line::Solid && reversals as f64 * PX_PER_REVERSAL > PLOT_PX
+    }
+}
+
+/// A horizontal reference line (a target, a limit), dotted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    pub label: String,
+    pub values: Vec<f64>,
+}
+
+/// One panel: its y-axis label, curves and reference lines, and notes for its legend.
 #[derive(Clone, Debug)]
 pub struct Panel {
     pub y_label: String,
     pub curves: Vec<Curve>,
+    pub levels: Vec<Level>,
+    pub notes: Vec<String>,
 }
 
 /// An interval during which the brake was engaged.
@@ -35,99 +79,398 @@ pub struct Span {
     pub slipping: bool,
 }
 
+/// What the time series marks besides the curves.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marks {
+    /// The target `[phi, psi]`, rad.
+    pub target: [Option<f64>; 2],
+    /// The actuator's limit, N m.
+    pub torque_limit: Option<f64>,
+    /// When the arm arrived (settled at the target for good), s.
+    pub arrival: Option<f64>,
+}
+
+/// A time window `[from, to]`, s (either end open).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Window {
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+}
+
+impl Window {
+    pub fn contains(&self, t: f64) -> bool {
+        self.from.is_none_or(|a| t >= a - 1e-12) && self.to.is_none_or(|b| t <= b + 1e-12)
+    }
+
+    /// The indices of the trace's samples inside the window.
+    pub fn samples(&self, trace: &Trace) -> std::ops::Range<usize> {
+        let n = trace.samples.len();
+        let start = (0..n).find(|&k| self.contains(trace.time(k))).unwrap_or(n);
+        let end = (start..n)
+            .find(|&k| !self.contains(trace.time(k)))
+            .unwrap_or(n);
+        start..end
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct TimeSeries {
     pub title: String,
     pub t: Range,
     pub panels: Vec<Panel>,
     pub brake: Vec<Span>,
+    /// Brake command changes: time and the new command.
+    pub switches: Vec<(f64, BrakeCommand)>,
+    pub arrival: Option<f64>,
 }
 
 impl TimeSeries {
     /// The run's `psi` (with the `psi_d` channel when the controller records one), `phi` (with
-    /// `phi_d`) and applied torque (with the commanded one when the limit cut it).
-    pub fn from_trace(title: &str, trace: &Trace) -> TimeSeries {
-        let n = trace.samples.len();
-        let t: Vec<f64> = (0..n).map(|k| trace.time(k)).collect();
+    /// `phi_d`), applied torque (with the commanded one when the limit cut it) and, with desired
+    /// angles, the error; over the samples in `window`.
+    pub fn from_trace(title: &str, trace: &Trace, marks: &Marks, window: Window) -> TimeSeries {
+        let ks = window.samples(trace);
+        let t: Vec<f64> = ks.clone().map(|k| trace.time(k)).collect();
         let column = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
-            (0..n).map(|k| (t[k], f(k))).collect()
+            ks.clone().map(|k| (trace.time(k), f(k))).collect()
         };
         let channel = |name: &str| {
-            trace
-                .channel(name)
-                .map(|v| t.iter().copied().zip(v).collect::<Vec<_>>())
+            trace.channel(name).map(|v| {
+                ks.clone()
+                    .map(|k| (trace.time(k), v[k]))
+                    .collect::<Vec<_>>()
+            })
         };
-        let curve = |label: &str, points, color, dashed| Curve {
+        let curve = |label: &str, points, color, line| Curve {
             label: label.into(),
             points,
             color,
-            dashed,
+            line,
         };
+        let target = |label: &str, v: Option<f64>| {
+            v.map(|v| Level {
+                label: label.into(),
+                values: vec![v],
+            })
+        };
+        let s = &trace.samples;
 
+        let (psi_d, phi_d) = (channel("psi_d"), channel("phi_d"));
         let mut psi = vec![curve(
             "psi",
-            column(&|k| trace.samples[k].truth.psi),
+            column(&|k| s[k].truth.psi),
             style::PSI,
-            false,
+            Line::Solid,
         )];
-        if let Some(p) = channel("psi_d") {
-            psi.push(curve("psi_d", p, style::PSI_D, true));
+        if let Some(p) = &psi_d {
+            psi.push(curve("psi_d", p.clone(), style::REFERENCE, Line::Dashed));
         }
         let mut phi = vec![curve(
             "phi",
-            column(&|k| trace.samples[k].truth.phi),
+            column(&|k| s[k].truth.phi),
             style::PHI,
-            false,
+            Line::Solid,
         )];
-        if let Some(p) = channel("phi_d") {
-            phi.push(curve("phi_d", p, style::PSI_D, true));
+        if let Some(p) = &phi_d {
+            phi.push(curve("phi_d", p.clone(), style::REFERENCE, Line::Dashed));
         }
         let mut torque = vec![curve(
             "tau",
-            column(&|k| trace.samples[k].tau),
+            column(&|k| s[k].tau),
             style::TORQUE,
-            false,
+            Line::Solid,
         )];
-        if trace.samples.iter().any(|s| s.tau_cmd != s.tau) {
+        if ks.clone().any(|k| s[k].tau_cmd != s[k].tau) {
             torque.push(curve(
                 "tau_cmd",
-                column(&|k| trace.samples[k].tau_cmd),
-                style::PSI_D,
-                true,
+                column(&|k| s[k].tau_cmd),
+                style::REFERENCE,
+                Line::Dashed,
             ));
         }
+        let mut torque_panel = Panel {
+            y_label: "torque [N m]".into(),
+            curves: torque,
+            levels: Vec::new(),
+            notes: Vec::new(),
+        };
+        if let Some(limit) = marks.torque_limit {
+            let reach = ks
+                .clone()
+                .map(|k| s[k].tau_cmd.abs().max(s[k].tau.abs()))
+                .fold(0.0, f64::max);
+            if limit <= LIMIT_SCALE * reach {
+                torque_panel.levels.push(Level {
+                    label: "limit".into(),
+                    values: vec![-limit, limit],
+                });
+            } else {
+                torque_panel
+                    .notes
+                    .push(format!("limit ±{limit} N m off the scale"));
+            }
+        }
+        let mut panels = vec![
+            Panel {
+                y_label: "psi [rad]".into(),
+                curves: psi,
+                levels: target("target", marks.target[1]).into_iter().collect(),
+                notes: Vec::new(),
+            },
+            Panel {
+                y_label: "phi [rad]".into(),
+                curves: phi,
+                levels: target("target", marks.target[0]).into_iter().collect(),
+                notes: Vec::new(),
+            },
+            torque_panel,
+        ];
+        // The tracking error, in mrad: the true angle minus the desired one.
+        let error = |d: &[(f64, f64)], truth: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+            ks.clone()
+                .zip(d)
+                .map(|(k, p)| (p.0, 1e3 * (truth(k) - p.1)))
+                .collect()
+        };
+        let mut errors = Vec::new();
+        if let Some(d) = &psi_d {
+            let e = error(d, &|k| s[k].truth.psi);
+            errors.push(curve("psi - psi_d", e, style::PSI, Line::Solid));
+        }
+        if let Some(d) = &phi_d {
+            let e = error(d, &|k| s[k].truth.phi);
+            errors.push(curve("phi - phi_d", e, style::PHI, Line::Solid));
+        }
+        if !errors.is_empty() {
+            panels.push(Panel {
+                y_label: "error [mrad]".into(),
+                curves: errors,
+                levels: Vec::new(),
+                notes: Vec::new(),
+            });
+        }
+
+        let in_window = |time: f64| window.contains(time);
+        let mut switches = Vec::new();
+        for k in ks.clone().skip(1) {
+            if s[k].brake_cmd != s[k - 1].brake_cmd {
+                switches.push((trace.time(k), s[k].brake_cmd));
+            }
+        }
         TimeSeries {
-            title: format!("{title} (shaded: brake engaged, magenta while slipping)"),
+            title: title.to_string(),
             t: Range::exact(
                 t.first().copied().unwrap_or(0.0),
                 t.last().copied().unwrap_or(1.0),
             ),
-            panels: vec![
-                Panel {
-                    y_label: "psi [rad]".into(),
-                    curves: psi,
-                },
-                Panel {
-                    y_label: "phi [rad]".into(),
-                    curves: phi,
-                },
-                Panel {
-                    y_label: "torque [N m]".into(),
-                    curves: torque,
-                },
-            ],
-            brake: brake_spans(trace),
+            panels,
+            brake: brake_spans(trace)
+                .into_iter()
+                .filter(|sp| in_window(sp.t0) || in_window(sp.t1))
+                .collect(),
+            switches,
+            arrival: marks.arrival.filter(|a| in_window(*a)),
         }
     }
 
-    fn y_range(panel: &Panel) -> Range {
-        Range::of(
-            panel
-                .curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.1)),
-        )
+    /// Only the named panels (by y label), in that order.
+    pub fn keep(mut self, labels: &[&str]) -> TimeSeries {
+        let mut kept = Vec::new();
+        for l in labels {
+            if let Some(i) = self.panels.iter().position(|p| p.y_label == *l) {
+                kept.push(self.panels.remove(i));
+            }
+        }
+        self.panels = kept;
+        self
     }
+
+    fn y_range(panel: &Panel) -> Range {
+        let curves = panel
+            .curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.1));
+        Range::of(curves.chain(panel.levels.iter().flat_map(|l| l.values.iter().copied())))
+    }
+
+    /// The entries shared by every panel (brake, switches, arrival), shown beside the first.
+    fn shared_entries(&self) -> Vec<Entry> {
+        let mut e = Vec::new();
+        if self.brake.iter().any(|s| !s.slipping) {
+            e.push(Entry::new(
+                "brake held",
+                Swatch::Band(style::brake(BrakeState::Holding), SHADE),
+            ));
+        }
+        if self.brake.iter().any(|s| s.slipping) {
+            e.push(Entry::new(
+                "brake slipping",
+                Swatch::Band(style::brake(BrakeState::Slipping), SHADE),
+            ));
+        }
+        if self.switches.iter().any(|s| s.1 == BrakeCommand::Release) {
+            e.push(Entry::new(
+                "release cmd",
+                Swatch::Line(style::brake(BrakeState::Released)),
+            ));
+        }
+        if self.switches.iter().any(|s| s.1 == BrakeCommand::Engage) {
+            e.push(Entry::new(
+                "engage cmd",
+                Swatch::Line(style::brake(BrakeState::Holding)),
+            ));
+        }
+        if self.arrival.is_some() {
+            e.push(Entry::new("arrival", Swatch::Line(style::MARK)));
+        }
+        e
+    }
+
+    fn entries(&self, i: usize) -> Vec<Entry> {
+        let p = &self.panels[i];
+        let mut e: Vec<Entry> = p
+            .curves
+            .iter()
+            .map(|c| match c.line {
+                _ if c.dense() => {
+                    Entry::new(format!("{} (range)", c.label), Swatch::Band(c.color, BAND))
+                }
+                Line::Solid => Entry::new(c.label.as_str(), Swatch::Line(c.color)),
+                Line::Dashed => Entry::new(c.label.as_str(), Swatch::Dashed(c.color)),
+            })
+            .collect();
+        e.extend(
+            p.levels
+                .iter()
+                .map(|l| Entry::new(l.label.as_str(), Swatch::Dotted(style::MARK))),
+        );
+        e.extend(p.notes.iter().map(|n| Entry::new(n.as_str(), Swatch::None)));
+        if i == 0 {
+            e.extend(self.shared_entries());
+        }
+        e
+    }
+
+    fn legend_width(&self, layers: &Layers) -> u32 {
+        let all: Vec<Entry> = (0..self.panels.len())
+            .flat_map(|i| self.entries(i))
+            .collect();
+        legend::width(&all, layers)
+    }
+
+    /// Draws the panels into `area` (no title, no background).
+    pub fn draw_panels<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        let (w, _) = area.dim_in_pixel();
+        let legend_w = self.legend_width(layers).min(w / 2);
+        let (plots, legends) = area.split_horizontally(w - legend_w);
+        let n = self.panels.len();
+        let plot_areas = plots.split_evenly((n, 1));
+        let legend_areas = legends.split_evenly((n, 1));
+        for (i, panel) in self.panels.iter().enumerate() {
+            let y = Self::y_range(panel);
+            let mut c = chart(
+                &plot_areas[i],
+                "",
+                (&self.t, "t [s]"),
+                (&y, &panel.y_label),
+                &layers.text,
+            )?;
+            legend::draw(
+                &legend_areas[i],
+                &self.entries(i),
+                (0.6 * layers.text.small) as i32,
+                layers,
+            )?;
+            if !layers.data {
+                continue;
+            }
+            c.draw_series(self.brake.iter().map(|s| {
+                let state = if s.slipping {
+                    BrakeState::Slipping
+                } else {
+                    BrakeState::Holding
+                };
+                Rectangle::new(
+                    [(s.t0.max(self.t.lo), y.lo), (s.t1.min(self.t.hi), y.hi)],
+                    rgb(style::brake(state)).mix(SHADE).filled(),
+                )
+            }))?;
+            for &(t, cmd) in &self.switches {
+                let state = match cmd {
+                    BrakeCommand::Release => BrakeState::Released,
+                    BrakeCommand::Engage => BrakeState::Holding,
+                };
+                c.draw_series(std::iter::once(PathElement::new(
+                    vec![(t, y.lo), (t, y.hi)],
+                    rgb(style::brake(state)).stroke_width(2),
+                )))?;
+            }
+            if let Some(t) = self.arrival {
+                c.draw_series(std::iter::once(PathElement::new(
+                    vec![(t, y.lo), (t, y.hi)],
+                    rgb(style::MARK).stroke_width(2),
+                )))?;
+            }
+            for level in &panel.levels {
+                for &v in &level.values {
+                    c.draw_series(DashedLineSeries::new(
+                        [(self.t.lo, v), (self.t.hi, v)],
+                        3,
+                        4,
+                        rgb(style::MARK).stroke_width(2),
+                    ))?;
+                }
+            }
+            let px = c.plotting_area().dim_in_pixel().0 as usize;
+            for curve in &panel.curves {
+                draw_curve(&mut c, curve, px)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A curve as a line, or as its envelope over `px` columns when it is [`Curve::dense`].
+fn draw_curve<DB: DrawingBackend>(
+    c: &mut super::Chart<'_, DB>,
+    curve: &Curve,
+    px: usize,
+) -> Result<(), DrawError> {
+    let color = rgb(curve.color);
+    if curve.dense() {
+        let band = envelope(&curve.points, px);
+        let mut outline: Vec<(f64, f64)> = band.iter().map(|b| (b.0, b.2)).collect();
+        outline.extend(band.iter().rev().map(|b| (b.0, b.1)));
+        c.draw_series(std::iter::once(Polygon::new(outline, color.mix(BAND))))?;
+        return Ok(());
+    }
+    let pts = decimate(&curve.points, MAX_POINTS);
+    let style = color.stroke_width(2);
+    match curve.line {
+        Line::Dashed => c.draw_series(DashedLineSeries::new(pts, 7, 5, style))?,
+        Line::Solid => c.draw_series(LineSeries::new(pts, style))?,
+    };
+    Ok(())
+}
+
+/// Per bucket of consecutive points (`buckets` of them): its mid time, lowest and highest value.
+pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64, f64)> {
+    let size = points.len().div_ceil(buckets.max(1)).max(1);
+    points
+        .chunks(size)
+        .map(|chunk| {
+            let (lo, hi) = chunk
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                    (a.min(p.1), b.max(p.1))
+                });
+            (0.5 * (chunk[0].0 + chunk[chunk.len() - 1].0), lo, hi)
+        })
+        .collect()
 }
 
 /// The engaged intervals, each sample covering one control period from its time.
@@ -138,7 +481,7 @@ pub fn brake_spans(trace: &Trace) -> Vec<Span> {
             continue;
         }
         let (t0, t1) = (trace.time(k), trace.time(k) + trace.control_period);
-        let slipping = s.brake == crate::brake::BrakeState::Slipping;
+        let slipping = s.brake == BrakeState::Slipping;
         match spans.last_mut() {
             Some(last) if last.slipping == slipping && (last.t1 - t0).abs() < 1e-9 => last.t1 = t1,
             _ => spans.push(Span { t0, t1, slipping }),
@@ -149,7 +492,7 @@ pub fn brake_spans(trace: &Trace) -> Vec<Span> {
 
 impl Figure for TimeSeries {
     fn size(&self) -> (u32, u32) {
-        (900, 260 * self.panels.len() as u32 + 40)
+        (1200, 230 * self.panels.len() as u32 + 60)
     }
 
     fn panels(&self) -> Vec<(Range, Range)> {
@@ -159,46 +502,13 @@ impl Figure for TimeSeries {
             .collect()
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, 22))?;
-        let areas = root.split_evenly((self.panels.len(), 1));
-        for (panel, area) in self.panels.iter().zip(&areas) {
-            let y = Self::y_range(panel);
-            let mut c = chart(area, "", &self.t, &y)?;
-            c.configure_mesh()
-                .x_desc("t [s]")
-                .y_desc(panel.y_label.as_str())
-                .light_line_style(WHITE)
-                .draw()?;
-            c.draw_series(self.brake.iter().map(|s| {
-                let color = if s.slipping {
-                    rgb(style::brake(crate::brake::BrakeState::Slipping))
-                } else {
-                    BLACK
-                };
-                Rectangle::new([(s.t0, y.lo), (s.t1, y.hi)], color.mix(0.12).filled())
-            }))?;
-            for curve in &panel.curves {
-                let color = rgb(curve.color);
-                let pts = decimate(&curve.points, MAX_POINTS);
-                let style = color.stroke_width(2);
-                let series = if curve.dashed {
-                    c.draw_series(DashedLineSeries::new(pts, 6, 4, style))?
-                } else {
-                    c.draw_series(LineSeries::new(pts, style))?
-                };
-                series.label(curve.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-            }
-            c.configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
-        }
-        Ok(())
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        self.draw_panels(&root, layers)
     }
 }

@@ -1,12 +1,18 @@
-//! The stick diagram of Arai's Fig. 8: the arm superimposed at fixed intervals, the passive link
-//! drawn in the brake's colour (green while free, red while held).
+//! The stick diagram of Arai's Fig. 8: the arm superimposed over a move, at adaptive spacing
+//! (a new pose once the arm has moved visibly, and at every brake command), links in their
+//! colours and the elbow in the brake's state, the target arm dashed.
 
-use super::{DrawError, FONT, Figure, Range, chart, rgb};
+use super::legend::{self, Entry, Swatch};
+use super::{DrawError, FONT, Figure, Layers, Range, Window, chart, plot_dims, rgb};
+use crate::brake::BrakeState;
 use crate::kinematics::joints;
 use crate::record::Trace;
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+/// The most poses a diagram shows (Arai's Fig. 8 has about twenty).
+pub const MAX_POSES: usize = 30;
 
 /// One drawn pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,7 +20,7 @@ pub struct StickPose {
     pub t: f64,
     pub phi: f64,
     pub psi: f64,
-    pub brake: crate::brake::BrakeState,
+    pub brake: BrakeState,
 }
 
 #[derive(Clone, Debug)]
@@ -23,6 +29,8 @@ pub struct StickDiagram {
     /// Link lengths `[L, l2_total]`, m.
     pub lengths: [f64; 2],
     pub poses: Vec<StickPose>,
+    /// The target `(phi, psi)`, drawn dashed.
+    pub target: Option<(f64, f64)>,
 }
 
 /// Indices of the samples every `interval` seconds from the first, and the last one.
@@ -39,15 +47,65 @@ pub fn sample_every(trace: &Trace, interval: f64) -> Vec<usize> {
     idx
 }
 
+/// The samples of `ks` a readable diagram draws: the first, the last, each brake command
+/// change, and a pose whenever the elbow or the end point has moved `spacing` from the last
+/// drawn pose. `spacing` starts at a twelfth of the reach and doubles until at most
+/// [`MAX_POSES`] remain, so a long run in place gives few poses and a fast move many.
+pub fn adaptive_poses(trace: &Trace, lengths: [f64; 2], ks: std::ops::Range<usize>) -> Vec<usize> {
+    if ks.is_empty() {
+        return Vec::new();
+    }
+    let s = &trace.samples;
+    let at = |k: usize| joints(lengths, s[k].truth.phi, s[k].truth.psi);
+    let moved = |a: [(f64, f64); 3], b: [(f64, f64); 3]| {
+        (1..3)
+            .map(|i| (a[i].0 - b[i].0).hypot(a[i].1 - b[i].1))
+            .fold(0.0, f64::max)
+    };
+    let mut spacing = (lengths[0] + lengths[1]) / 12.0;
+    loop {
+        let mut out = vec![ks.start];
+        let mut last = at(ks.start);
+        for k in ks.start + 1..ks.end {
+            let switch = s[k].brake_cmd != s[k - 1].brake_cmd;
+            let here = at(k);
+            if switch || moved(here, last) >= spacing || k + 1 == ks.end {
+                out.push(k);
+                last = here;
+            }
+        }
+        if out.len() <= MAX_POSES || spacing > 4.0 * (lengths[0] + lengths[1]) {
+            return out;
+        }
+        spacing *= 2.0;
+    }
+}
+
+/// `x` and `y` widened (one of them, about its centre) so that their spans have the ratio of a
+/// plotting area `w` x `h` pixels: equal scales on both axes.
+fn fit_aspect(x: Range, y: Range, w: f64, h: f64) -> (Range, Range) {
+    let grow = |r: Range, span: f64| {
+        let c = 0.5 * (r.lo + r.hi);
+        Range::exact(c - 0.5 * span, c + 0.5 * span)
+    };
+    let (sx, sy) = (x.hi - x.lo, y.hi - y.lo);
+    if sx * h >= sy * w {
+        (x, grow(y, sx * h / w))
+    } else {
+        (grow(x, sy * w / h), y)
+    }
+}
+
 impl StickDiagram {
-    /// The true pose every `interval` seconds, plus the last one.
+    /// The true poses [`adaptive_poses`] picks in `window`.
     pub fn from_trace(
         title: &str,
         lengths: [f64; 2],
         trace: &Trace,
-        interval: f64,
+        window: Window,
+        target: Option<(f64, f64)>,
     ) -> StickDiagram {
-        let poses = sample_every(trace, interval)
+        let poses = adaptive_poses(trace, lengths, window.samples(trace))
             .into_iter()
             .map(|k| {
                 let s = &trace.samples[k];
@@ -63,71 +121,130 @@ impl StickDiagram {
             title: title.to_string(),
             lengths,
             poses,
+            target,
         }
     }
 
-    fn ranges(&self) -> (Range, Range) {
+    fn data_ranges(&self) -> (Range, Range) {
+        let target = self.target.map(|(phi, psi)| joints(self.lengths, phi, psi));
         let pts: Vec<(f64, f64)> = self
             .poses
             .iter()
             .flat_map(|p| joints(self.lengths, p.phi, p.psi))
+            .chain(target.into_iter().flatten())
             .collect();
-        Range::of(pts.iter().map(|p| p.0)).equalize(Range::of(pts.iter().map(|p| p.1)))
-    }
-}
-
-impl Figure for StickDiagram {
-    fn size(&self) -> (u32, u32) {
-        // Equal pixel scales: the y label area is 26 px wider than the x one, the caption ~30 px.
-        (726, 730)
+        (
+            Range::of(pts.iter().map(|p| p.0)),
+            Range::of(pts.iter().map(|p| p.1)),
+        )
     }
 
-    fn panels(&self) -> Vec<(Range, Range)> {
-        vec![self.ranges()]
+    fn entries(&self) -> Vec<Entry> {
+        let mut e = vec![
+            Entry::new("link 1", Swatch::Line(style::LINK1)),
+            Entry::new("link 2", Swatch::Line(style::LINK2)),
+        ];
+        for (states, label) in [
+            (&[BrakeState::Released][..], "elbow: released"),
+            (
+                &[BrakeState::Engaging, BrakeState::Releasing][..],
+                "elbow: lag running",
+            ),
+            (&[BrakeState::Holding][..], "elbow: held"),
+            (&[BrakeState::Slipping][..], "elbow: slipping"),
+        ] {
+            if self.poses.iter().any(|p| states.contains(&p.brake)) {
+                e.push(Entry::new(label, Swatch::Dot(style::brake(states[0]))));
+            }
+        }
+        if self.target.is_some() {
+            e.push(Entry::new("target", Swatch::Dashed(style::MARK)));
+        }
+        if let (Some(a), Some(b)) = (self.poses.first(), self.poses.last()) {
+            e.push(Entry::new(
+                format!("{} poses", self.poses.len()),
+                Swatch::None,
+            ));
+            e.push(Entry::new(
+                format!("t = {:.2}..{:.2} s", a.t, b.t),
+                Swatch::None,
+            ));
+        }
+        e
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let (x, y) = self.ranges();
-        let mut c = chart(root, &self.title, &x, &y)?;
-        c.configure_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
-            .light_line_style(WHITE)
-            .draw()?;
+    /// Draws the diagram into `area` (no title, no background).
+    pub fn draw_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        let entries = self.entries();
+        let (w, _) = area.dim_in_pixel();
+        let lw = legend::width(&entries, layers).min(w / 2);
+        let (plot, side) = area.split_horizontally(w - lw);
+        // Equal scales: the ranges are widened to the plotting area's aspect.
+        let (px, py) = plot_dims(&plot, &layers.text)?;
+        let (x, y) = self.data_ranges();
+        let (x, y) = fit_aspect(x, y, f64::from(px), f64::from(py));
+        let mut c = chart(&plot, "", (&x, "x [m]"), (&y, "y [m]"), &layers.text)?;
+        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        if !layers.data {
+            return Ok(());
+        }
+        if let Some((phi, psi)) = self.target {
+            let [b, e, p] = joints(self.lengths, phi, psi);
+            c.draw_series(DashedLineSeries::new(
+                [b, e, p],
+                8,
+                5,
+                rgb(style::MARK).stroke_width(2),
+            ))?;
+        }
         let last = self.poses.len().saturating_sub(1);
         for (i, p) in self.poses.iter().enumerate() {
             let [base, elbow, end] = joints(self.lengths, p.phi, p.psi);
             let emphasis = i == 0 || i == last;
-            let (w, alpha) = if emphasis { (3, 1.0) } else { (1, 0.55) };
+            let (w, alpha) = if emphasis { (4, 1.0) } else { (2, 0.6) };
             c.draw_series(std::iter::once(PathElement::new(
                 vec![base, elbow],
                 rgb(style::LINK1).mix(alpha).stroke_width(w),
             )))?;
             c.draw_series(std::iter::once(PathElement::new(
                 vec![elbow, end],
-                rgb(style::brake(p.brake)).mix(alpha).stroke_width(w),
+                rgb(style::LINK2).mix(alpha).stroke_width(w),
             )))?;
             c.draw_series(std::iter::once(Circle::new(
-                end,
-                2,
-                rgb(style::JOINT).filled(),
+                elbow,
+                if emphasis { 6 } else { 4 },
+                rgb(style::brake(p.brake)).filled(),
             )))?;
         }
         c.draw_series(std::iter::once(Circle::new(
             (0.0, 0.0),
-            5,
+            7,
             rgb(style::JOINT).filled(),
         )))?;
-        if let (Some(first), Some(last)) = (self.poses.first(), self.poses.last()) {
-            let note = format!(
-                "{} poses, t = {:.2}..{:.2} s; link 2 green: brake released, red: held",
-                self.poses.len(),
-                first.t,
-                last.t
-            );
-            root.draw_text(&note, &(FONT, 13).into_text_style(root), (70, 36))?;
-        }
         Ok(())
+    }
+}
+
+impl Figure for StickDiagram {
+    fn size(&self) -> (u32, u32) {
+        (1060, 800)
+    }
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        vec![self.data_ranges()]
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        root.fill(&rgb(style::BACKGROUND))?;
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        self.draw_panel(&root, layers)
     }
 }

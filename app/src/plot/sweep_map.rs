@@ -1,7 +1,7 @@
 //! A sweep's error map: one cell per target of the grid (Arai's `phi_end` x `psi_end` grid),
 //! coloured by the error on a log scale.
 
-use super::{DrawError, FONT, Figure, Range, chart, rgb};
+use super::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -54,23 +54,30 @@ impl ErrorMap {
 
 impl Figure for ErrorMap {
     fn size(&self) -> (u32, u32) {
-        (820, 640)
+        (1000, 720)
     }
 
     fn panels(&self) -> Vec<(Range, Range)> {
         vec![(cells(&self.x), cells(&self.y))]
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
-        let (map, bar) = root.split_horizontally(700);
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let (w, _) = root.dim_in_pixel();
+        let (map, bar) = root.split_horizontally(w - (8.0 * layers.text.small) as u32);
         let (xr, yr) = (cells(&self.x), cells(&self.y));
-        let mut c = chart(&map, &self.title, &xr, &yr)?;
-        c.configure_mesh()
-            .x_desc(self.x_label.as_str())
-            .y_desc(self.y_label.as_str())
-            .disable_mesh()
-            .draw()?;
+        let mut c = chart(
+            &map,
+            "",
+            (&xr, &self.x_label),
+            (&yr, &self.y_label),
+            &layers.text,
+        )?;
         let (lo, hi) = self.scale();
         let colour = |e: f64| -> RGBColor {
             if !e.is_finite() {
@@ -81,7 +88,8 @@ impl Figure for ErrorMap {
             RGBColor(c.0, c.1, c.2)
         };
         let (hx, hy) = (half_step(&self.x), half_step(&self.y));
-        for (row, yc) in self.y.iter().enumerate() {
+        let rows: &[f64] = if layers.data { &self.y } else { &[] };
+        for (row, yc) in rows.iter().enumerate() {
             for (col, xc) in self.x.iter().enumerate() {
                 let e = self
                     .error
@@ -100,22 +108,26 @@ impl Figure for ErrorMap {
                 c.draw_series(std::iter::once(Text::new(
                     label,
                     (xc - 0.8 * hx, *yc),
-                    (FONT, 12).into_font().color(&WHITE),
+                    (FONT, layers.text.small).into_font().color(&WHITE),
                 )))?;
             }
         }
-        // The colour bar: log10 of the error.
+        if !layers.legend {
+            return Ok(());
+        }
+        // The colour bar (the map's legend): log10 of the error.
         let mut b = ChartBuilder::on(&bar)
-            .margin_top(40)
-            .margin_bottom(40)
-            .y_label_area_size(50)
+            .margin_top(0.6 * layers.text.small)
+            .margin_bottom(3.2 * layers.text.small)
+            .margin_left(0.6 * layers.text.small)
+            .y_label_area_size(5.0 * layers.text.small)
             .build_cartesian_2d(0.0..1.0, lo..hi)?;
         b.configure_mesh()
             .disable_x_axis()
             .disable_mesh()
             .y_desc("log10 |error|")
-            .y_label_style((FONT, 13))
-            .axis_desc_style((FONT, 14))
+            .y_label_style((FONT, layers.text.small))
+            .axis_desc_style((FONT, layers.text.label))
             .draw()?;
         let n = 64;
         b.draw_series((0..n).map(|i| {

@@ -74,7 +74,7 @@ pub fn render(args: RenderArgs) -> ExitCode {
         return ExitCode::from(EXIT_BAD_INPUT);
     }
     let dir = output_dir(&scene, args.out);
-    let result = match run_and_write(&scene, &dir) {
+    let result = match run_and_write(&scene, &dir, crate::plot::Window::default()) {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -100,11 +100,15 @@ pub fn render(args: RenderArgs) -> ExitCode {
                 .into_iter()
                 .filter(|f| !f.parent().is_some_and(|p| p.ends_with("frames")))
                 .collect();
-            println!(
-                "rendered: {frames} frames in {}, {}",
-                dir.join("frames").display(),
-                file_names(&others)
-            );
+            if frames > 0 {
+                println!(
+                    "rendered: {frames} frames in {}, {}",
+                    dir.join("frames").display(),
+                    file_names(&others)
+                );
+            } else {
+                println!("rendered: {}", file_names(&others));
+            }
             divergence_status(&result)
         }
         Err(e @ RenderError::NoAdapter(_)) => {
@@ -121,11 +125,32 @@ pub fn render(args: RenderArgs) -> ExitCode {
     }
 }
 
+/// Why no window can open here, when no display is set (Linux and the BSDs need one).
+fn no_display() -> Option<String> {
+    if !cfg!(all(unix, not(target_os = "macos"))) {
+        return None;
+    }
+    let set = |v: &str| std::env::var_os(v).is_some_and(|x| !x.is_empty());
+    if set("DISPLAY") || set("WAYLAND_DISPLAY") || set("WAYLAND_SOCKET") {
+        return None;
+    }
+    Some(
+        "no display to open a window on (neither DISPLAY nor WAYLAND_DISPLAY is set). Run it \
+         in a desktop session, or on a headless machine under a virtual X server: \
+         `xvfb-run -a underarm view SCENE` (Debian: apt-get install xvfb xauth)"
+            .into(),
+    )
+}
+
 pub fn view(args: ViewArgs) -> ExitCode {
     let scene = match load(args.scene.as_deref()) {
         Ok(s) => s,
         Err(code) => return code,
     };
+    if let Some(why) = no_display() {
+        eprintln!("error: {why}");
+        return ExitCode::from(EXIT_NO_ADAPTER);
+    }
     let text = match scene_text(args.scene.as_deref()) {
         Ok(t) => t,
         Err(e) => {

@@ -37,6 +37,18 @@ pub fn gpu_required() -> bool {
     std::env::var(REQUIRE_GPU_VAR).is_ok_and(|v| !v.is_empty() && v != "0")
 }
 
+/// The backends to try, in turn: `WGPU_BACKEND`'s choice when it is set, else the primary ones
+/// (Vulkan, Metal, DX12) and only then GL. Mesa's EGL prints an `error:` line about
+/// `XDG_RUNTIME_DIR` whenever GL is initialised without a desktop session, so it is not
+/// touched where a Vulkan driver (lavapipe included) is found.
+pub fn backend_tries() -> Vec<wgpu::Backends> {
+    if std::env::var_os("WGPU_BACKEND").is_some() {
+        vec![wgpu::Backends::all().with_env()]
+    } else {
+        vec![wgpu::Backends::PRIMARY, wgpu::Backends::GL]
+    }
+}
+
 /// An adapter for off-screen work (or one compatible with `surface`), and its device.
 pub fn device(
     instance: &wgpu::Instance,

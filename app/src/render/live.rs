@@ -314,8 +314,10 @@ mod tests {
 
     #[test]
     fn edits_go_through_the_scene_loader() {
-        let text = crate::scene::DEFAULT_SCENE;
-        let mut live = Live::new(Scene::default_scene(), text).unwrap();
+        let text = "name = \"sine\"\nduration = 1.0\n[controller]\nkind = \"open_loop\"\n\
+                    torque = { kind = \"sine\", amplitude = 0.5, frequency_hz = 1.5 }\n";
+        let scene = Scene::parse("sine.toml", text, std::path::Path::new(".")).unwrap();
+        let mut live = Live::new(scene, text).unwrap();
         let i = live
             .params
             .iter()
@@ -364,7 +366,7 @@ mod tests {
             .iter()
             .position(|p| p.key == "arm.joint1.coulomb")
             .unwrap();
-        assert_eq!(pd.params[c].value, 4.3);
+        assert_eq!(pd.params[c].value, 0.0);
         pd.set_param(c, 2.0);
         assert!(pd.message.is_none(), "{:?}", pd.message);
         assert_eq!(pd.scene.arm.joint1.coulomb, 2.0);

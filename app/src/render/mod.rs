@@ -17,5 +17,5 @@ pub use gpu::{REQUIRE_GPU_VAR, RenderError, gpu_required};
 pub use live::{BrakeMode, Live, Param};
 pub use offscreen::{Frame, Offscreen};
 pub use pose::{ArmPose, View, paint, paint_stick};
-pub use run::{RenderOptions, render_run, trail};
+pub use run::{RenderOptions, render_animation, render_run, trail};
 pub use window::{HELP, ViewOptions, run_window};

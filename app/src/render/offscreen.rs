@@ -215,9 +215,18 @@ pub struct Offscreen {
 impl Offscreen {
     /// A `width` x `height` target on the first adapter found (no display needed).
     pub fn new(width: u32, height: u32) -> Result<Offscreen, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let (adapter, device, queue) = gpu::device(&instance, None)?;
+        let mut found = Err(RenderError::NoAdapter("no backend tried".into()));
+        for backends in gpu::backend_tries() {
+            let desc = wgpu::InstanceDescriptor {
+                backends,
+                ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+            };
+            found = gpu::device(&wgpu::Instance::new(desc), None);
+            if !matches!(found, Err(RenderError::NoAdapter(_))) {
+                break;
+            }
+        }
+        let (adapter, device, queue) = found?;
         let target = Target::new(&device, FORMAT, [width, height]);
         let renderer = FlatRenderer::new(&device, FORMAT);
         let ctx = egui::Context::default();

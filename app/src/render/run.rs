@@ -56,6 +56,34 @@ pub fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// A short animation of a run for `underarm run` (`[output] animation`): `dir/animation.gif`,
+/// 480x360 at 20 frames per second of simulated time.
+pub fn render_animation(
+    dir: &Path,
+    scene: &crate::scene::Scene,
+    trace: &Trace,
+) -> Result<PathBuf, RenderError> {
+    let opts = RenderOptions {
+        width: 480,
+        height: 360,
+        fps: 20,
+        frames: false,
+        ..RenderOptions::default()
+    };
+    let mut gpu = Offscreen::new(opts.width, opts.height)?;
+    let lengths = [scene.arm.link1.length, scene.arm.link2.length];
+    let frames = sample_every(trace, 1.0 / f64::from(opts.fps))
+        .into_iter()
+        .map(|k| {
+            let pose = ArmPose::from_trace(trace, k, lengths, scene.torque_limit);
+            gpu.render(&pose, &trail(trace, k, lengths))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let path = dir.join("animation.gif");
+    write_animation(&frames, opts.fps, opts.format, &path)?;
+    Ok(path)
+}
+
 /// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
 /// (APNG) and `stick.png`. Returns the files written.
 pub fn render_run(

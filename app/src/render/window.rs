@@ -91,14 +91,23 @@ impl Gfx {
                 .create_window(attrs)
                 .map_err(|e| RenderError::Window(e.to_string()))?,
         );
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
-                Box::new(event_loop.owned_display_handle()),
-            ));
-        let surface = instance
-            .create_surface(window.clone())
-            .map_err(|e| RenderError::Window(e.to_string()))?;
-        let (adapter, device, queue) = gpu::device(&instance, Some(&surface))?;
+        let mut found = Err(RenderError::NoAdapter("no backend tried".into()));
+        for backends in gpu::backend_tries() {
+            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+                backends,
+                ..wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+                    event_loop.owned_display_handle(),
+                ))
+            });
+            let surface = instance
+                .create_surface(window.clone())
+                .map_err(|e| RenderError::Window(e.to_string()))?;
+            found = gpu::device(&instance, Some(&surface)).map(|d| (surface, d));
+            if !matches!(found, Err(RenderError::NoAdapter(_))) {
+                break;
+            }
+        }
+        let (surface, (adapter, device, queue)) = found?;
         let caps = surface.get_capabilities(&adapter);
         // egui writes sRGB-encoded bytes: a non-sRGB surface shows them as they are.
         let format = caps
@@ -446,7 +455,7 @@ fn live_plots(ui: &mut Ui, live: &Live) {
     let tau = col(&|k| trace.samples[k].tau);
     let mut angles = vec![("psi", psi, color(style::PSI))];
     if let Some(d) = psi_d {
-        angles.push(("psi_d", d, color(style::PSI_D)));
+        angles.push(("psi_d", d, color(style::REFERENCE)));
     }
     mini_plot(ui, "rad", &angles);
     mini_plot(ui, "N m", &[("tau", tau, color(style::TORQUE))]);

@@ -151,4 +151,8 @@ pub struct PlantFile {
 pub struct OutputFile {
     pub dir: Option<String>,
     pub plots: Option<bool>,
+    /// The paper figure the scene reproduces (`arai_fig8`, ...), drawn as the paper lays it out.
+    pub figure: Option<String>,
+    /// Also draw `animation.gif` (needs the `render` feature and a graphics adapter).
+    pub animation: Option<bool>,
 }

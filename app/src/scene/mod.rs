@@ -20,6 +20,10 @@ use underarm_control::{ArmParams, ArmState, Friction, Link};
 /// The embedded default experiment (`underarm run` with no scene).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.toml");
 
+/// The actuator's default limit, N m: a 35 W motor's short-time peak (about 0.5 N m) through
+/// Arai's 1/50 gear, enough for the planned torque of Fig. 8 and the friction on top of it.
+pub const DEFAULT_TORQUE_LIMIT: f64 = 25.0;
+
 /// A checked experiment, every default resolved.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -43,6 +47,10 @@ pub struct Scene {
     pub solver_iterations: usize,
     pub output_dir: Option<PathBuf>,
     pub plots: bool,
+    /// `[output] figure`: the paper figure the run is drawn as, besides the usual plots.
+    pub figure: Option<crate::plot::PaperFigure>,
+    /// `[output] animation`: `underarm run` also draws `animation.gif`.
+    pub animation: bool,
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
@@ -262,15 +270,11 @@ fn resolve(
             (Some(g), None) => positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
             (None, r) => non_negative("arm.joint1.rotor_inertia", r.unwrap_or(0.0))?,
         },
+        // An ideal drive unless the scene gives friction: Table I's 4.3 N m of Coulomb friction
+        // would freeze any drive under it (the Arai scenes write Table I's values).
         joint1: Friction {
-            viscous: non_negative(
-                "arm.joint1.viscous",
-                j1.viscous.unwrap_or(defaults.joint1.viscous),
-            )?,
-            coulomb: non_negative(
-                "arm.joint1.coulomb",
-                j1.coulomb.unwrap_or(defaults.joint1.coulomb),
-            )?,
+            viscous: non_negative("arm.joint1.viscous", j1.viscous.unwrap_or(0.0))?,
+            coulomb: non_negative("arm.joint1.coulomb", j1.coulomb.unwrap_or(0.0))?,
         },
         joint2,
     };
@@ -367,7 +371,7 @@ fn resolve(
         brake,
         torque_limit: positive(
             "actuator.torque_limit",
-            raw.actuator.torque_limit.unwrap_or(12.0),
+            raw.actuator.torque_limit.unwrap_or(DEFAULT_TORQUE_LIMIT),
         )?,
         sensors,
         initial,
@@ -376,6 +380,20 @@ fn resolve(
         solver_iterations: count("solver_iterations", raw.plant.solver_iterations, 4)?,
         output_dir: raw.output.dir.map(|d| dir.join(d)),
         plots: raw.output.plots.unwrap_or(true),
+        figure: match raw.output.figure.as_deref() {
+            None => None,
+            Some(name) => Some(crate::plot::PaperFigure::parse(name).ok_or_else(|| {
+                let names: Vec<&str> = crate::plot::PAPER_FIGURES.iter().map(|f| f.0).collect();
+                FieldError::new(
+                    "output.figure",
+                    format!(
+                        "unknown figure `{name}`: expected one of {}",
+                        names.join(", ")
+                    ),
+                )
+            })?),
+        },
+        animation: raw.output.animation.unwrap_or(false),
         controller,
         sweep: None,
     })

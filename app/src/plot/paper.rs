@@ -1,0 +1,277 @@
+//! The papers' figures laid out as published (the same panels and axes), each from the run of
+//! the scene that reproduces it (`[output] figure`), and named after it (`arai_fig8.png`).
+
+use super::run::{RunInfo, vibration_portrait};
+use super::series::Line;
+use super::{
+    AmplitudeSchedule, DrawError, FONT, Figure, Layers, PhasePortrait, Range, StickDiagram,
+    TimeSeries, rgb,
+};
+use crate::record::Trace;
+use crate::style;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// A figure of one of the two papers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PaperFigure {
+    /// Arai Fig. 6(a): the step response of the passive joint under feedback (5).
+    AraiFig6a,
+    /// Arai Fig. 6(b): the same under feedback (8).
+    AraiFig6b,
+    /// Arai Fig. 7: (a) the tracked trajectory, (b) the desired one.
+    AraiFig7,
+    /// Arai Fig. 8: the stick diagram of a PTP move.
+    AraiFig8,
+    /// Hong Figs. 2, 4 and 9: (a) the full system's motion, (b) the averaged system's.
+    HongFig2,
+    HongFig4,
+    HongFig9,
+    /// Hong Figs. 7, 8 and 11: (a) joint 2's position, (b) joint 1's motion (the input).
+    HongFig7,
+    HongFig8,
+    HongFig11,
+    /// Hong Fig. 10: (b) the trajectory to a phase-plane target, (c) the amplitudes.
+    HongFig10,
+}
+
+/// Every paper figure by its name (the scene key's value and the file's stem).
+pub const PAPER_FIGURES: &[(&str, PaperFigure)] = &[
+    ("arai_fig6a", PaperFigure::AraiFig6a),
+    ("arai_fig6b", PaperFigure::AraiFig6b),
+    ("arai_fig7", PaperFigure::AraiFig7),
+    ("arai_fig8", PaperFigure::AraiFig8),
+    ("hong_fig2", PaperFigure::HongFig2),
+    ("hong_fig4", PaperFigure::HongFig4),
+    ("hong_fig7", PaperFigure::HongFig7),
+    ("hong_fig8", PaperFigure::HongFig8),
+    ("hong_fig9", PaperFigure::HongFig9),
+    ("hong_fig10", PaperFigure::HongFig10),
+    ("hong_fig11", PaperFigure::HongFig11),
+];
+
+impl PaperFigure {
+    pub fn parse(name: &str) -> Option<PaperFigure> {
+        PAPER_FIGURES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, f)| *f)
+    }
+
+    pub fn name(self) -> &'static str {
+        PAPER_FIGURES
+            .iter()
+            .find(|(_, f)| *f == self)
+            .map_or("figure", |(n, _)| n)
+    }
+
+    /// The paper's caption.
+    fn caption(self) -> &'static str {
+        use PaperFigure::*;
+        match self {
+            AraiFig6a => "Arai & Tachi Fig. 6(a): step response of the passive joint, feedback (5)",
+            AraiFig6b => "Arai & Tachi Fig. 6(b): step response of the passive joint, feedback (8)",
+            AraiFig7 => "Arai & Tachi Fig. 7: trajectory tracking of the passive joint",
+            AraiFig8 => "Arai & Tachi Fig. 8: PTP control of the manipulator",
+            HongFig2 => "Hong Fig. 2: full (30) and averaged (32) trajectories",
+            HongFig4 => "Hong Fig. 4: the input frequency is not fast enough",
+            HongFig9 => "Hong Fig. 9: full (37) and averaged (38) trajectories, passive joint",
+            HongFig7 => "Hong Fig. 7: steering a free joint by Pattern #1 (simulation)",
+            HongFig8 => "Hong Fig. 8: vibrational control of a free joint",
+            HongFig10 => "Hong Fig. 10: trajectory compensation for a passive joint",
+            HongFig11 => "Hong Fig. 11: vibrational control of a passive joint",
+        }
+    }
+}
+
+/// One panel of a paper figure, with its sub-caption.
+#[derive(Clone, Debug)]
+pub enum Cell {
+    Series(String, TimeSeries),
+    Stick(StickDiagram),
+    Phase(String, PhasePortrait),
+    Schedule(String, AmplitudeSchedule),
+}
+
+/// A paper figure drawn from a run: its panels on a grid of `columns`.
+#[derive(Clone, Debug)]
+pub struct PaperPlot {
+    pub figure: PaperFigure,
+    pub title: String,
+    pub cells: Vec<Cell>,
+    pub columns: usize,
+    pub size: (u32, u32),
+}
+
+/// Joint 2 and joint 1 in Hong's symbols.
+const THETA2: &str = "theta2 = psi [rad]";
+const THETA1: &str = "theta1 = phi [rad]";
+
+impl PaperPlot {
+    /// `figure` from the run `trace` of the scene `info` describes.
+    pub fn new(figure: PaperFigure, info: &RunInfo, trace: &Trace) -> PaperPlot {
+        use PaperFigure::*;
+        let title = format!("{} ({})", figure.caption(), info.title);
+        let series = || TimeSeries::from_trace("", trace, &info.marks, info.window);
+        let only = |mut s: TimeSeries, panel: &str, curves: &[&str], y_label: &str| {
+            s = s.keep(&[panel]);
+            for p in &mut s.panels {
+                p.curves.retain(|c| curves.contains(&c.label.as_str()));
+                if !y_label.is_empty() {
+                    p.y_label = y_label.to_string();
+                }
+            }
+            s
+        };
+        let (cells, columns, size) = match figure {
+            AraiFig6a | AraiFig6b => {
+                let s = only(series(), "psi [rad]", &["psi", "psi_d"], "");
+                (vec![Cell::Series(String::new(), s)], 1, (1200, 560))
+            }
+            AraiFig7 => {
+                let mut b = only(series(), "psi [rad]", &["psi_d"], "psi_d [rad]");
+                for c in b.panels.iter_mut().flat_map(|p| &mut p.curves) {
+                    c.line = Line::Solid;
+                }
+                (
+                    vec![
+                        Cell::Series(
+                            "(a) result".into(),
+                            only(series(), "psi [rad]", &["psi"], ""),
+                        ),
+                        Cell::Series("(b) desired trajectory".into(), b),
+                    ],
+                    1,
+                    (1200, 900),
+                )
+            }
+            AraiFig8 => {
+                let target = match info.marks.target {
+                    [Some(phi), Some(psi)] => Some((phi, psi)),
+                    _ => None,
+                };
+                let stick = StickDiagram::from_trace("", info.lengths, trace, info.window, target);
+                (vec![Cell::Stick(stick)], 1, (1060, 800))
+            }
+            HongFig2 | HongFig4 | HongFig9 => {
+                let (full, averaged) = phase_pair(info, trace);
+                (
+                    vec![
+                        Cell::Phase("(a) full system".into(), full),
+                        Cell::Phase("(b) averaged system".into(), averaged),
+                    ],
+                    2,
+                    (1800, 760),
+                )
+            }
+            HongFig7 | HongFig8 | HongFig11 => {
+                let a = only(series(), "psi [rad]", &["psi"], THETA2);
+                let b = only(series(), "phi [rad]", &["phi"], THETA1);
+                (
+                    vec![
+                        Cell::Series("(a) position of joint 2".into(), a),
+                        Cell::Series("(b) motion of joint 1: the control input".into(), b),
+                    ],
+                    1,
+                    (1200, 900),
+                )
+            }
+            HongFig10 => {
+                let mut cells = Vec::new();
+                let (mut portrait, _) = phase_pair(info, trace);
+                portrait.averaged.clear();
+                portrait.target = info.phase_target;
+                cells.push(Cell::Phase("(b) trajectory to the target".into(), portrait));
+                if let (Some(alpha), ks) = (trace.channel("alpha"), info.window.samples(trace)) {
+                    cells.push(Cell::Schedule(
+                        "(c) input amplitudes".into(),
+                        AmplitudeSchedule {
+                            title: String::new(),
+                            alpha: ks.map(|k| (trace.time(k), alpha[k])).collect(),
+                            omega: Vec::new(),
+                        },
+                    ));
+                }
+                (cells, 2, (1800, 760))
+            }
+        };
+        PaperPlot {
+            figure,
+            title,
+            cells,
+            columns,
+            size,
+        }
+    }
+}
+
+/// Joint 2's motion (with its once-per-period samples) and the averaged system's `(y1, y2)`,
+/// on the same axes.
+fn phase_pair(info: &RunInfo, trace: &Trace) -> (PhasePortrait, PhasePortrait) {
+    let mut full = vibration_portrait(info, trace);
+    let mut averaged = PhasePortrait {
+        title: String::new(),
+        x_label: "y1 [rad]".into(),
+        y_label: "y2 [rad/s]".into(),
+        ..Default::default()
+    };
+    // The averaged system's state, when the controller integrates it; else the orbits H(33).
+    let known = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    if let (Some(y1), Some(y2)) = (trace.channel("y1"), trace.channel("y2")) {
+        let ks = info.window.samples(trace);
+        averaged.averaged = vec![ks.map(|k| (y1[k], y2[k])).filter(known).collect::<Vec<_>>()];
+    } else {
+        averaged.averaged = std::mem::take(&mut full.averaged);
+    }
+    full.averaged.clear();
+    full.x_label = THETA2.into();
+    full.y_label = "theta2' [rad/s]".into();
+    // Both panels on the full motion's axes, as the paper compares them.
+    averaged.axes = Some(full.axes.unwrap_or_else(|| full.data_ranges()));
+    (full, averaged)
+}
+
+impl Figure for PaperPlot {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        self.cells
+            .iter()
+            .flat_map(|c| match c {
+                Cell::Series(_, s) => s.panels(),
+                Cell::Stick(s) => s.panels(),
+                Cell::Phase(_, p) => p.panels(),
+                Cell::Schedule(_, s) => s.panels(),
+            })
+            .collect()
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        root.fill(&rgb(style::BACKGROUND))?;
+        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let rows = self.cells.len().div_ceil(self.columns.max(1));
+        let areas = root.split_evenly((rows, self.columns.max(1)));
+        for (cell, area) in self.cells.iter().zip(&areas) {
+            let sub = |caption: &str| -> Result<DrawingArea<DB, Shift>, DrawError> {
+                if caption.is_empty() {
+                    Ok(area.clone())
+                } else {
+                    Ok(area.titled(caption, (FONT, layers.text.label))?)
+                }
+            };
+            match cell {
+                Cell::Series(c, s) => s.draw_panels(&sub(c)?, layers)?,
+                Cell::Stick(s) => s.draw_panel(area, layers)?,
+                Cell::Phase(c, p) => p.draw_panel(&sub(c)?, layers)?,
+                Cell::Schedule(c, s) => s.draw_panels(&sub(c)?, layers)?,
+            }
+        }
+        Ok(())
+    }
+}
