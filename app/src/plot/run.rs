@@ -14,7 +14,6 @@ use crate::scene::{ControllerSpec, Scene};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use underarm_control::ReportValue;
 
 pub use super::series::Marks;
 /// The time window the plots cover.
@@ -38,14 +37,14 @@ pub struct RunInfo {
 }
 
 impl RunInfo {
-    /// The scene's description, the arrival from the controller's report (its `arrival`, when
+    /// The scene's description, the run's arrival and the controller's aim (its target, when
     /// it has one) and the plots' time window.
     pub fn of_run(result: &RunResult, window: Window) -> RunInfo {
         let mut info = RunInfo::of_scene(&result.scene, window);
-        info.marks.arrival = match result.report.get("arrival") {
-            Some(ReportValue::Number(t)) if t.is_finite() => Some(*t),
-            _ => None,
-        };
+        info.marks.arrival = result.arrival;
+        if let Some(aim) = result.aim {
+            info.marks.target = [Some(aim.phi), Some(aim.psi)];
+        }
         info
     }
 
