@@ -29,7 +29,7 @@ pub fn write(py: Python<'_>, dir: &Path, result: &RunResult) -> PyResult<()> {
     py.detach(|| -> Result<(), String> {
         underarm::output::write_run(dir, result).map_err(|e| e.to_string())?;
         if result.scene.plots {
-            underarm::plot::write_run_plots(dir, &result.scene, &result.trace)
+            underarm::plot::write_run_plots(dir, result, underarm::plot::Window::default())
                 .map_err(|e| e.to_string())?;
         }
         Ok(())

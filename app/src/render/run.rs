@@ -72,15 +72,20 @@ pub fn render_animation(
     };
     let mut gpu = Offscreen::new(opts.width, opts.height)?;
     let lengths = [scene.arm.link1.length, scene.arm.link2.length];
-    let frames = sample_every(trace, 1.0 / f64::from(opts.fps))
-        .into_iter()
-        .map(|k| {
-            let pose = ArmPose::from_trace(trace, k, lengths, scene.torque_limit);
-            gpu.render(&pose, &trail(trace, k, lengths))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let times = sample_every(trace, 1.0 / f64::from(opts.fps));
     let path = dir.join("animation.gif");
-    write_animation(&frames, opts.fps, opts.format, &path)?;
+    let mut animation = AnimationWriter::create(
+        &path,
+        opts.format,
+        opts.fps,
+        times.len() as u32,
+        (opts.width, opts.height),
+    )?;
+    for k in times {
+        let pose = ArmPose::from_trace(trace, k, lengths, scene.torque_limit);
+        animation.push(&gpu.render(&pose, &trail(trace, k, lengths))?)?;
+    }
+    animation.finish()?;
     Ok(path)
 }
 
