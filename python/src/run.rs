@@ -66,7 +66,7 @@ impl Run {
             "Run({:?}, steps={}, diverged={})",
             self.result.scene.name,
             self.result.trace.samples.len(),
-            self.result.divergence.is_some()
+            self.result.divergence().is_some()
         )
     }
 }

@@ -316,6 +316,7 @@ mod tests {
             trace.samples.push(Sample {
                 truth,
                 measured: Measurement {
+                    step: k,
                     t,
                     phi,
                     psi: x[0],
