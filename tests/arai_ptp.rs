@@ -2,8 +2,9 @@
 
 mod arai_support;
 
-use arai_support::{PSI_COUNT, final_error, number, on, run, scene};
+use arai_support::{PHI_COUNT, PSI_COUNT, final_error, number, on, run, scene};
 use underarm::scene::Engine;
+use underarm::scene::Scene;
 
 #[test]
 fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
@@ -24,31 +25,11 @@ fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
             "{engine:?}: the brake slipped at {:?}",
             r.first_slip
         );
-        // Joint 1 is at its target at T3 (within the stiction band of the 4.3 N m Coulomb
-        // friction against the PID's proportional gain 3 p^2 M11, about 1.3e-3 rad), and
-        // settles closer while the integral acts.
-        let k3 = (t3 / r.scene.control_period).round() as usize;
-        let at_t3 = r.trace.samples[k3].truth;
-        assert!(
-            (at_t3.phi - std::f64::consts::FRAC_PI_2).abs() < 2e-3,
-            "{engine:?}: {at_t3:?}"
-        );
-        assert!(final_error(&r.report, "phi").abs() < 5e-4, "{engine:?}");
-        // Measured on the arm, not the plan: from some instant on, both joints stay within
-        // those bands with the brake holding joint 2; that instant is within the time too.
-        let settled = |s: &underarm::record::Sample| {
-            (s.truth.phi - std::f64::consts::FRAC_PI_2).abs() < 2e-3
-                && (s.truth.psi - std::f64::consts::FRAC_PI_3).abs() <= 2.0 * PSI_COUNT
-                && s.brake == underarm::brake::BrakeState::Holding
-        };
-        let arrived = r
-            .trace
-            .samples
-            .iter()
-            .rposition(|s| !settled(s))
-            .map_or(0, |k| k + 1);
-        let t_arrived = arrived as f64 * r.scene.control_period;
-        assert!(t_arrived <= 1.06, "{engine:?}: settled at {t_arrived} s");
+        // Measured on the arm: from some instant on both joints stay within one count of
+        // their encoders (the default band) with the brake holding, by the plan's T3.
+        let arrival = r.arrival.expect("arrives within one count");
+        assert!(arrival <= t3 + 0.02, "{engine:?}: arrival {arrival} s");
+        assert_eq!(r.aim.map(|a| a.band), Some([PHI_COUNT, PSI_COUNT]));
         // The plan never asks for more than the actuator gives (the applied torque is clipped,
         // so the commanded one is what shows a saturating plan).
         let peak_cmd = r
@@ -87,4 +68,72 @@ fn plans_near_the_singular_configuration_are_refused() {
         why.contains("over the actuator's limit of 15.000 N m by"),
         "{why}"
     );
+}
+
+#[test]
+fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
+    // Issue 11's limits (direct multiple shooting; control/src/arai/min_time.rs checks that the
+    // planner's own limit matches them): 0.675 s at 19.3 N m, 0.971 s at 12 N m.
+    for (bound, limit) in [(19.3, 0.675), (12.0, 0.971)] {
+        for release_lag in [0.010, 0.020] {
+            for engage_lag in [0.020, 0.050] {
+                let mut s = scene("ptp_min_time.toml");
+                s.duration = 1.3;
+                let b = s.brake.as_mut().expect("a brake");
+                b.params.release_lag = release_lag;
+                b.params.engage_lag = engage_lag;
+                let underarm::scene::ControllerSpec::AraiPtp(spec) = &mut s.controller else {
+                    panic!("an arai_ptp scene");
+                };
+                spec.torque_bound = Some(bound);
+                let r = run(&s);
+                let at = format!("{bound} N m, lags {release_lag} / {engage_lag} s");
+                let arrival = r.arrival.unwrap_or_else(|| panic!("{at}: never arrives"));
+                // The plan: within the feedback's 3 % headroom and the rounding to periods.
+                let plan = number(&r.report, "positioning_time");
+                assert!(plan <= 1.05 * limit, "{at}: plan {plan} s");
+                // On the arm, joint 1's last counts against Coulomb friction take 5-60 ms
+                // more (the README's table).
+                assert!(arrival <= 1.12 * limit, "{at}: arrival {arrival} s");
+                println!(
+                    "{at}: plan {plan} s, arrival {arrival} s ({:.3} x)",
+                    arrival / limit
+                );
+                assert!(r.first_slip.is_none(), "{at}: the brake slipped");
+                assert!(r.peak_torque <= bound + 1e-9, "{at}: {} N m", r.peak_torque);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_minimal_scene_plans_under_the_default_limits() {
+    // Issue 14: the default 12 N m actuator once made the paper's plan refuse itself.
+    let text = "name = \"minimal\"\nduration = 2.0\n[brake]\ninitially = \"holding\"\n[controller]\n\
+                kind = \"arai_ptp\"\ntarget = { phi = \"pi/2\", psi = \"pi/3\" }\n";
+    for plan in ["", "plan = \"min_time\"\n"] {
+        let s = Scene::parse(
+            "minimal.toml",
+            &format!("{text}{plan}"),
+            std::path::Path::new("."),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.torque_limit, 12.0);
+        let r = run(&s);
+        assert!(r.arrival.is_some(), "{plan}: never arrives");
+        assert!(r.peak_torque <= 12.0 + 1e-9);
+    }
+}
+
+#[test]
+fn a_tiny_tau_max_is_refused_cleanly() {
+    // Issue 10's reproducer 05_ptp_tau_max_tiny.toml once panicked in the table.
+    let text = "name = \"tiny\"\nduration = 3.0\n[brake]\ninitially = \"holding\"\n[actuator]\n\
+                torque_limit = 25.0\n[controller]\nkind = \"arai_ptp\"\n\
+                target = { phi = \"pi/2\", psi = \"pi/3\" }\ntau_max = 1e-100\n";
+    let s = Scene::parse("tiny.toml", text, std::path::Path::new(".")).expect("parses");
+    let why = underarm::experiment::Experiment::new(&s)
+        .err()
+        .expect("refused");
+    assert!(why.contains("raise tau_max"), "{why}");
 }

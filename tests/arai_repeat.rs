@@ -23,6 +23,18 @@ fn hundred_runs_repeat_within_the_encoder_resolution() {
     assert!(psi.std <= PSI_COUNT, "{psi:?}");
     assert!(psi.abs_max < 1.3e-3, "{psi:?}");
     assert_eq!(r.aggregate("brake_slipped").map(|a| a.max), Some(0.0));
+    // Every run arrives: both joints within one count with the brake holding.
+    let missed: Vec<u64> = r
+        .rows
+        .iter()
+        .filter(|row| row.values.iter().any(|(k, v)| k == "arrived" && *v < 1.0))
+        .map(|row| row.seed)
+        .collect();
+    // With the count phase drawn, the controller cannot know where in joint 2's target count
+    // the target lies: settled in the count that reads the target, joint 2 is within one
+    // count of it only up to its drift before the brake bites (one seed of the 100 misses
+    // by 1e-3 of a count).
+    assert!(missed.len() <= 1, "seeds that never arrive: {missed:?}");
 }
 
 #[test]

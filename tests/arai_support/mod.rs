@@ -7,6 +7,9 @@ use underarm::experiment::{Experiment, RunResult};
 use underarm::scene::{Engine, Scene};
 use underarm_control::{Report, ReportValue};
 
+/// The 200 000 P/R joint-1 encoder's count, rad.
+pub const PHI_COUNT: f64 = std::f64::consts::TAU / 200_000.0;
+
 /// The 24 000 P/R encoder's count, rad.
 pub const PSI_COUNT: f64 = std::f64::consts::TAU / 24_000.0;
 

@@ -57,6 +57,12 @@ pub enum PlanError {
          the planner considers: raise tau_max"
     )]
     TooSlow { tau_max: f64, motion: f64, max: f64 },
+    #[error(
+        "no minimum-time plan under torque_bound = {bound} N m: at no joint-1 rate at T1 up to \
+         8 rad/s can joint 2 be brought from rest to rest at its target within 5 s with the \
+         brake windows' torque under the bound"
+    )]
+    NoMinTimePlan { bound: f64 },
     #[error("{what} must be {expected}, got {got}")]
     BadParameter {
         what: &'static str,

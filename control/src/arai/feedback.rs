@@ -38,6 +38,8 @@ pub struct PassiveFeedback {
     dt: f64,
     integral: f64,
     velocity: Velocity,
+    /// Errors within it count as none (see [`PassiveFeedback::hold_within`]).
+    deadband: f64,
 }
 
 /// The law's velocity source, with the observer's state where it has one.
@@ -62,13 +64,21 @@ impl PassiveFeedback {
             dt,
             integral: 0.0,
             velocity,
+            deadband: 0.0,
         }
+    }
+
+    /// From now on, treat a `psi` error within `deadband` as none: once joint 2 reads its
+    /// target count the position and integral terms stop pushing it out of it.
+    pub fn hold_within(&mut self, deadband: f64) {
+        self.deadband = deadband;
     }
 
     /// The torque for this period: feedforward plus feedback.
     pub fn torque(&mut self, d: &Desired, m: &Measurement) -> f64 {
         let g = self.schedule.at(&self.model, m.psi);
         let e = d.psi - m.psi;
+        let e = if e.abs() <= self.deadband { 0.0 } else { e };
         self.integral += e * self.dt;
         let velocity_term = match &mut self.velocity {
             Velocity::Psi => g.kv * (d.psi_dot - m.psi_dot),

@@ -4,18 +4,22 @@
 //! the dynamic coupling by joint 1 (computed torque, Arai eq. 3-4, with PID feedback, eq. 5 or
 //! 8, or an observer, eq. 10-13) along a trajectory (eq. 14-16) whose joint-1 tables are
 //! precomputed (Sec. III-C); with the brake engaged joint 1 moves alone. A PTP move chains the
-//! two (Sec. III-D).
+//! two (Sec. III-D); [`min_time`] plans the same move for the shortest time under a bound on
+//! the whole joint-1 torque.
 
+pub mod braked;
 pub mod computed_torque;
 pub mod error;
 pub mod feedback;
 pub mod gains;
 pub mod joint1;
+pub mod min_time;
 pub mod observer;
 pub mod plan;
 pub mod profile;
 pub mod ptp;
 pub mod report;
+pub mod search;
 pub mod step;
 pub mod table;
 pub mod track;
@@ -24,7 +28,7 @@ pub mod trajectory;
 pub use error::PlanError;
 pub use feedback::{Desired, Law, PassiveFeedback};
 pub use gains::{GainSchedule, Gains};
-pub use plan::{PtpPlan, PtpRequest, plan};
+pub use plan::{Joint1Path, PtpPlan, PtpRequest, plan};
 pub use ptp::PtpController;
 pub use step::{StepConfig, StepController};
 pub use track::TrackController;

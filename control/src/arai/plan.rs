@@ -8,8 +8,9 @@
 //! `phi_d(T1)` each; the plan is feasible when the intervals meet. The search takes the
 //! shortest `Ti + Tiii` over whole control periods, then `v1` on a coarse and a fine grid.
 
+use super::braked::BangBang;
 use super::error::PlanError;
-use super::profile::{Transfer, c2_bound_fast};
+use super::profile::{PhiPoint, Transfer, c2_bound_fast};
 use super::table::PassiveTable;
 use super::trajectory::{PsiTrajectory, check_controllable, motion_duration};
 use crate::model::ArmModel;
@@ -36,13 +37,40 @@ pub struct PtpRequest {
 pub struct PtpPlan {
     pub request: PtpRequest,
     /// Period (i), from `T0 = 0` to `T1`.
-    pub period_i: Transfer,
+    pub period_i: Joint1Path,
     /// Period (ii), from `T1` to `T2`.
     pub table: PassiveTable,
     /// Period (iii), from `T2` to `T3`.
-    pub period_iii: Transfer,
+    pub period_iii: Joint1Path,
     /// Control periods in (i), (ii), (iii).
     pub steps: [usize; 3],
+    /// The bound on the whole joint-1 torque the plan keeps (the minimum-time plan's), which
+    /// the controller's command keeps too.
+    pub torque_bound: Option<f64>,
+}
+
+/// Joint 1's path with the brake holding: the paper's sinusoidal pattern, or the
+/// minimum-time plan's bang-bang arcs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Joint1Path {
+    Sinusoid(Transfer),
+    BangBang(BangBang),
+}
+
+impl Joint1Path {
+    pub fn at(&self, t: f64) -> PhiPoint {
+        match self {
+            Joint1Path::Sinusoid(p) => p.at(t),
+            Joint1Path::BangBang(p) => p.at(t),
+        }
+    }
+
+    pub fn duration(&self) -> f64 {
+        match self {
+            Joint1Path::Sinusoid(p) => p.duration,
+            Joint1Path::BangBang(p) => p.duration(),
+        }
+    }
 }
 
 impl PtpPlan {
@@ -126,10 +154,11 @@ pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
     let (ti, tiii) = (c.ni as f64 * r.dt, c.niii as f64 * r.dt);
     let plan = PtpPlan {
         request: *r,
-        period_i: Transfer::between(r.phi0, 0.0, c.x1, c.v1, ti),
+        period_i: Joint1Path::Sinusoid(Transfer::between(r.phi0, 0.0, c.x1, c.v1, ti)),
         steps: [c.ni, table.len() - 1, c.niii],
         table,
-        period_iii: Transfer::between(x2, v2, r.phi_end, 0.0, tiii),
+        period_iii: Joint1Path::Sinusoid(Transfer::between(x2, v2, r.phi_end, 0.0, tiii)),
+        torque_bound: None,
     };
     check_limits(model, &plan)?;
     Ok(plan)
@@ -212,12 +241,12 @@ impl Search {
 
 /// Refuses a plan that needs more torque than the actuator gives or loads the brake past its
 /// holding torque.
-fn check_limits(model: &ArmModel, p: &PtpPlan) -> Result<(), PlanError> {
+pub(super) fn check_limits(model: &ArmModel, p: &PtpPlan) -> Result<(), PlanError> {
     let r = &p.request;
     let dt = r.dt;
     let mut worst_torque = (0.0, 0.0, "");
     let mut worst_brake = (0.0, 0.0, "");
-    let mut braked = |tr: &Transfer, psi: f64, t0: f64, n: usize, period: &'static str| {
+    let mut braked = |tr: &Joint1Path, psi: f64, t0: f64, n: usize, period: &'static str| {
         for k in 0..=n {
             let d = tr.at(k as f64 * dt);
             let tau = model.m11(psi) * d.phi_dd + model.joint1.torque(d.phi_dot);
@@ -295,6 +324,9 @@ mod tests {
         let e3 = p.period_iii.at(p.steps[2] as f64 * dt);
         assert!((e3.phi - r.phi_end).abs() < 1e-9 && e3.phi_dot.abs() < 1e-9);
         for (tr, psi) in [(&p.period_i, r.psi0), (&p.period_iii, r.psi_end)] {
+            let Joint1Path::Sinusoid(tr) = tr else {
+                panic!("the paper's plan is sinusoidal")
+            };
             assert!(m.m11(psi) * tr.peak_acceleration() <= r.tau_max * (1.0 + 1e-9));
         }
         // The paper's move took 1.05 s on the hardware.

@@ -9,6 +9,8 @@ use crate::model::{ArmModel, ArmState};
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassiveTable {
     pub dt: f64,
+    /// The trajectory of eq. 14 the rows follow; for the minimum-time plan, whose rows follow
+    /// its own bang-bang motion, only its brake windows and motion time hold.
     pub trajectory: PsiTrajectory,
     pub psi_d: Vec<f64>,
     pub psi_dot_d: Vec<f64>,

@@ -10,7 +10,8 @@ use crate::scene::{BrakeInitially, FieldError, Scene, finite, positive};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 use underarm_control::Controller;
-use underarm_control::arai::{PtpController, PtpRequest, plan};
+use underarm_control::arai::{PlanError, PtpController, PtpPlan, PtpRequest, min_time, plan};
+use underarm_control::model::ArmModel;
 
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
@@ -27,13 +28,29 @@ pub struct Band {
     pub psi: Angle,
 }
 
+/// `plan = "paper" | "min_time"`.
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanSpec {
+    /// Sec. III-D: sinusoidal patterns and eq. 14, under `tau_max`.
+    #[default]
+    Paper,
+    /// The fastest move under `torque_bound` on the whole joint-1 torque.
+    MinTime,
+}
+
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct AraiPtpSpec {
     pub target: Target,
-    /// Bound on the inertial part of the joint-1 torque (Arai eq. 15), N m.
-    #[serde(default = "default_tau_max")]
-    pub tau_max: f64,
+    #[serde(default)]
+    pub plan: PlanSpec,
+    /// `plan = "min_time"`: the bound on the whole joint-1 torque, friction included, N m
+    /// (default: the actuator's limit).
+    pub torque_bound: Option<f64>,
+    /// Bound on the inertial part of the joint-1 torque (Arai eq. 15), N m. Default: the
+    /// paper's 12 N m, or the largest below it whose plan fits the actuator and the brake.
+    pub tau_max: Option<f64>,
     /// Triple pole of the passive-joint law and of joint-1 feedback, rad/s.
     #[serde(default = "default_pole")]
     pub pole: f64,
@@ -49,8 +66,48 @@ pub struct AraiPtpSpec {
     pub arrival_band: Option<Band>,
 }
 
-fn default_tau_max() -> f64 {
-    12.0
+/// The paper's `tau_max`, N m.
+const PAPER_TAU_MAX: f64 = 12.0;
+
+/// The paper's plan at `tau_max`, or, with none given, at the largest `tau_max` up to the
+/// paper's whose plan the actuator and the brake allow (bisection to 1/256 of it).
+fn paper_plan(
+    model: &ArmModel,
+    request: &PtpRequest,
+    tau_max: Option<f64>,
+) -> Result<PtpPlan, PlanError> {
+    let at = |tau_max: f64| {
+        plan(
+            model,
+            &PtpRequest {
+                tau_max,
+                ..*request
+            },
+        )
+    };
+    if let Some(t) = tau_max {
+        return at(t);
+    }
+    let first = at(PAPER_TAU_MAX);
+    if !matches!(
+        first,
+        Err(PlanError::TorqueLimit { .. } | PlanError::BrakeSlip { .. })
+    ) {
+        return first;
+    }
+    let (mut lo, mut hi) = (0.0, PAPER_TAU_MAX);
+    let mut best = None;
+    for _ in 0..8 {
+        let mid = 0.5 * (lo + hi);
+        match at(mid) {
+            Ok(p) => {
+                best = Some(p);
+                lo = mid
+            }
+            Err(_) => hi = mid,
+        }
+    }
+    best.map_or(first, Ok)
 }
 
 fn default_pole() -> f64 {
@@ -74,8 +131,26 @@ impl ControllerSettings for AraiPtpSpec {
     fn check(&mut self, _: &Context) -> Result<(), FieldError> {
         finite("target.phi", self.target.phi.0)?;
         finite("target.psi", self.target.psi.0)?;
-        positive("tau_max", self.tau_max)?;
+        if let Some(t) = self.tau_max {
+            if self.plan != PlanSpec::Paper {
+                return Err(FieldError::new(
+                    "tau_max",
+                    "expected only with plan = \"paper\" (the minimum-time plan bounds \
+                     torque_bound)",
+                ));
+            }
+            positive("tau_max", t)?;
+        }
         check_pole(self.pole)?;
+        if let Some(b) = self.torque_bound {
+            if self.plan != PlanSpec::MinTime {
+                return Err(FieldError::new(
+                    "torque_bound",
+                    "expected only with plan = \"min_time\" (the paper's plan bounds tau_max)",
+                ));
+            }
+            positive("torque_bound", b)?;
+        }
         if let Some(b) = self.arrival_band {
             positive("arrival_band.phi", b.phi.0)?;
             positive("arrival_band.psi", b.psi.0)?;
@@ -107,12 +182,20 @@ impl ControllerSettings for AraiPtpSpec {
             psi0: s.psi,
             phi_end: self.target.phi.0,
             psi_end: self.target.psi.0,
-            tau_max: self.tau_max,
+            tau_max: self.tau_max.unwrap_or(PAPER_TAU_MAX),
             dt: scene.control_period,
             torque_limit: Some(scene.torque_limit),
             holding_torque: Some(brake.params.holding_torque),
         };
-        let plan = plan(&model, &request).map_err(|e| e.to_string())?;
+        let plan = match self.plan {
+            PlanSpec::Paper => paper_plan(&model, &request, self.tau_max),
+            PlanSpec::MinTime => min_time::plan(
+                &model,
+                &request,
+                self.torque_bound.unwrap_or(scene.torque_limit),
+            ),
+        }
+        .map_err(|e| e.to_string())?;
         if plan.positioning_time() > scene.duration {
             return Err(format!(
                 "the move takes {:.3} s, longer than the run's duration of {} s",
