@@ -340,6 +340,10 @@ impl Controller for PtpController {
             .fold(0.0, f64::max);
         let mut r = Report::default();
         r.number("positioning_time", p.positioning_time());
+        match p.torque_bound {
+            Some(b) => r.number("torque_bound", b),
+            None => r.number("tau_max", p.request.tau_max),
+        };
         r.number("max_tracking_error", tracking);
         r.push(
             "final_error",

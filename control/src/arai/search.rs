@@ -66,7 +66,7 @@ mod tests {
         let x = root(|x| Some(x * x * x - 2.0), 0.0, 3.0, 1e-12);
         assert!((x - 2f64.cbrt()).abs() < 1e-11, "{x}");
         // A function undefined past its root.
-        let x = root(|x| (x < 1.5).then(|| x - 1.0), 0.0, 2.0, 1e-12);
+        let x = root(|x| (x < 1.5).then_some(x - 1.0), 0.0, 2.0, 1e-12);
         assert!((x - 1.0).abs() < 1e-11, "{x}");
         let m = golden(-1.0, 4.0, 1e-9, |x| (x - 0.7) * (x - 0.7));
         assert!((m - 0.7).abs() < 1e-8);
