@@ -137,5 +137,5 @@ fn a_tiny_tau_max_is_refused_cleanly() {
     let why = underarm::experiment::Experiment::new(&s)
         .err()
         .expect("refused");
-    assert!(why.contains("raise tau_max"), "{why}");
+    assert!(why.to_string().contains("raise tau_max"), "{why}");
 }
