@@ -83,7 +83,9 @@ fn zero_perturbation_succeeds_every_run_for_both_papers() {
 
 /// A delay or a lag of the torque takes phase from the feedback loops (`omega tau` at their
 /// 41.5 rad/s poles): small ones (1-2 ms, 0.04-0.08 rad) leave the move as it was, 10 ms
-/// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) its grip.
+/// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) the move itself:
+/// the engage waits for joint 2 to read its target count, which it never does, so the brake
+/// never bites (and never slips).
 #[test]
 fn success_falls_as_the_control_delay_and_the_torque_lag_grow() {
     let delays = [0.0, 1.0, 2.0, 10.0];
@@ -96,11 +98,11 @@ fn success_falls_as_the_control_delay_and_the_torque_lag_grow() {
     );
     assert_eq!(rates(&b, Family::ControlDelay), [1.0, 1.0, 1.0, 0.0]);
     assert_eq!(rates(&b, Family::TorqueLag), [1.0, 1.0, 1.0, 0.0, 0.0]);
-    let slipped = csv
+    let lost = csv
         .lines()
-        .filter(|l| l.starts_with("torque_lag,0.03,") && l.contains(",slipped,"))
+        .filter(|l| l.starts_with("torque_lag,0.03,") && l.contains(",not_arrived,"))
         .count();
-    assert_eq!(slipped, 2, "{csv}");
+    assert_eq!(lost, 2, "{csv}");
 }
 
 /// The brake bites where the measured psi says the target is: with encoder noise of a count or
