@@ -234,15 +234,9 @@ fn sweep(
     threads: Option<usize>,
     shard: Option<crate::sweep::Shard>,
 ) -> ExitCode {
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-    {
+    let pool = match worker_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(code) => return code,
     };
     let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
         Ok(r) => r,
@@ -324,15 +318,9 @@ fn robustness(
         Ok(s) => s,
         Err(code) => return code,
     };
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-    {
+    let pool = match worker_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(code) => return code,
     };
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
@@ -383,4 +371,15 @@ fn check(paths: &[PathBuf]) -> ExitCode {
     } else {
         ExitCode::from(EXIT_BAD_INPUT)
     }
+}
+
+/// The rayon pool for `--threads` (0 or none: one worker per core).
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            eprintln!("error: cannot start the worker threads: {e}");
+            ExitCode::FAILURE
+        })
 }

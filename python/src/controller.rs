@@ -22,9 +22,9 @@ pub struct PyMeasurement {
 }
 
 impl PyMeasurement {
-    fn new(step: usize, m: &Measurement) -> Self {
+    fn new(m: &Measurement) -> Self {
         PyMeasurement {
-            step,
+            step: m.step,
             t: m.t,
             phi: m.phi,
             psi: m.psi,
@@ -97,8 +97,6 @@ pub type Failure = Arc<Mutex<Option<(PyErr, usize)>>>;
 /// answers nothing but zero torque; the loop that runs it stops at the step the failure names.
 pub struct PyController {
     step: Py<PyAny>,
-    /// Control periods answered so far (the controller is called once per period).
-    calls: usize,
     failure: Failure,
 }
 
@@ -108,7 +106,6 @@ impl PyController {
         (
             PyController {
                 step,
-                calls: 0,
                 failure: failure.clone(),
             },
             failure,
@@ -118,8 +115,7 @@ impl PyController {
 
 impl Controller for PyController {
     fn step(&mut self, m: &Measurement) -> Command {
-        let k = self.calls;
-        self.calls += 1;
+        let k = m.step;
         let mut failure = self
             .failure
             .lock()
@@ -128,7 +124,7 @@ impl Controller for PyController {
             return Command::default();
         }
         Python::attach(|py| {
-            let called = Bound::new(py, PyMeasurement::new(k, m))
+            let called = Bound::new(py, PyMeasurement::new(m))
                 .and_then(|m| self.step.bind(py).call1((m,)))
                 .and_then(|out| command(&out));
             called.unwrap_or_else(|e| {
