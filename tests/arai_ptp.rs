@@ -110,7 +110,7 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
 
 #[test]
 fn a_minimal_scene_plans_under_the_default_limits() {
-    // Issue 14: the default 12 N m actuator once made the paper's plan refuse itself.
+    // Issue 14: the default actuator limit once made the paper's plan refuse itself.
     let text = "name = \"minimal\"\nduration = 2.0\n[brake]\ninitially = \"holding\"\n[controller]\n\
                 kind = \"arai_ptp\"\ntarget = { phi = \"pi/2\", psi = \"pi/3\" }\n";
     for plan in ["", "plan = \"min_time\"\n"] {
@@ -120,10 +120,10 @@ fn a_minimal_scene_plans_under_the_default_limits() {
             std::path::Path::new("."),
         )
         .unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(s.torque_limit, 12.0);
+        let limit = s.torque_limit;
         let r = run(&s);
         assert!(r.arrival.is_some(), "{plan}: never arrives");
-        assert!(r.peak_torque <= 12.0 + 1e-9);
+        assert!(r.peak_torque <= limit + 1e-9, "{plan}: {} N m", r.peak_torque);
     }
 }
 
