@@ -123,7 +123,11 @@ fn a_minimal_scene_plans_under_the_default_limits() {
         let limit = s.torque_limit;
         let r = run(&s);
         assert!(r.arrival.is_some(), "{plan}: never arrives");
-        assert!(r.peak_torque <= limit + 1e-9, "{plan}: {} N m", r.peak_torque);
+        assert!(
+            r.peak_torque <= limit + 1e-9,
+            "{plan}: {} N m",
+            r.peak_torque
+        );
     }
 }
 
