@@ -35,6 +35,7 @@ fn drive(p: &mut dyn Plant) -> Vec<ArmState> {
             p.step(&PlantInput {
                 torque,
                 brake_engaged: false,
+                ..Default::default()
             });
             ArmState {
                 phi_dot: p.motor_angle(),
@@ -88,6 +89,7 @@ fn the_gear_twists_under_load_and_rings_at_its_mode() {
         p.step(&PlantInput {
             torque: 5.0,
             brake_engaged: false,
+            ..Default::default()
         });
         phi.push(p.state().phi_dot);
         twist.push(p.motor_angle() - p.state().phi);

@@ -50,6 +50,7 @@ fn sine(t: f64) -> PlantInput {
     PlantInput {
         torque: 0.5 * (TAU * 1.5 * t).sin(),
         brake_engaged: false,
+        ..Default::default()
     }
 }
 
@@ -164,6 +165,7 @@ fn brake_holds_slips_and_releases() {
                 -40.0
             },
             brake_engaged: t < engaged_until,
+            ..Default::default()
         }
     };
     // Holding: the brake must transmit |M21 phi'' + D211 phi'^2|, at most about 5 N m here.
@@ -211,4 +213,26 @@ fn brake_holds_slips_and_releases() {
         (3.0..5.0).contains(&(e1 / e4)),
         "error ratio for h/4: {e1:.3e} / {e4:.3e}"
     );
+}
+
+#[test]
+fn a_disturbance_on_both_joints_moves_both_plants_alike() {
+    // The viewer's mouse pull enters as joint torques: couples on the links in Rapier, the
+    // generalized forces in the equations. Both joints driven from outside, no motor torque.
+    let pull = |t: f64| PlantInput {
+        disturbance: [0.3 * (TAU * t).sin(), -0.2 * (TAU * 1.5 * t).cos()],
+        ..Default::default()
+    };
+    let (a, r) = run_both(&config(Friction::default(), 1), 2000, pull);
+    let moved = a.last().unwrap().psi - a[0].psi;
+    assert!(moved.abs() > 0.05, "joint 2 moved {moved} rad");
+    // The same first-order bound as for the motor's sine.
+    let e = max_psi_error(&a, &r);
+    assert!(e <= 3e-4, "max |psi error| {e:.3e} rad");
+    let e_phi = a
+        .iter()
+        .zip(&r)
+        .map(|(a, r)| (a.phi - r.phi).abs())
+        .fold(0.0, f64::max);
+    assert!(e_phi <= 3e-4, "max |phi error| {e_phi:.3e} rad");
 }

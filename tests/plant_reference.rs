@@ -83,6 +83,7 @@ fn both_plants_have_the_spec_mass_matrix() {
                 p.step(&PlantInput {
                     torque: tau,
                     brake_engaged: false,
+                    ..Default::default()
                 });
                 let s = p.state();
                 let acc = [s.phi_dot / h, s.psi_dot / h];
@@ -113,6 +114,7 @@ fn analytic_coulomb_joint_sticks_below_its_level_and_slides_above() {
         below.step(&PlantInput {
             torque: 4.2,
             brake_engaged: true,
+            ..Default::default()
         });
     }
     assert_eq!(
@@ -125,6 +127,7 @@ fn analytic_coulomb_joint_sticks_below_its_level_and_slides_above() {
         above.step(&PlantInput {
             torque: 5.3,
             brake_engaged: true,
+            ..Default::default()
         });
     }
     // Locked by the brake, the arm is one body of inertia M11(0) = 0.70 driven by 1 N m net.

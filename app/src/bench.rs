@@ -237,6 +237,7 @@ fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
         plant.step(&PlantInput {
             torque: 0.5 * (TAU * 1.5 * t).sin(),
             brake_engaged: false,
+            ..Default::default()
         });
     }
     std::hint::black_box(plant.state());
@@ -261,6 +262,7 @@ fn sine(k: usize) -> PlantInput {
     PlantInput {
         torque: 0.5 * (TAU * 1.5 * k as f64 * 1e-3).sin(),
         brake_engaged: false,
+        ..Default::default()
     }
 }
 

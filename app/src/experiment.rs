@@ -94,6 +94,8 @@ pub struct Experiment {
     pending: Option<Pending>,
     /// A brake command that replaces the controller's (the viewer's brake toggle).
     brake_override: Option<BrakeCommand>,
+    /// Joint torques from outside the arm, N m (the viewer's mouse pull), held until changed.
+    disturbance: [f64; 2],
 }
 
 /// Builds an [`Experiment`]: the scene's controller and plant unless others are given.
@@ -160,6 +162,7 @@ fn assemble(
             at_aim_since: None,
             pending: None,
             brake_override: None,
+            disturbance: [0.0; 2],
         }
     }
 }
@@ -298,6 +301,7 @@ impl Experiment {
         self.first_slip = None;
         self.at_aim_since = None;
         self.pending = None;
+        self.disturbance = [0.0; 2];
         Ok(())
     }
 
@@ -305,6 +309,14 @@ impl Experiment {
     /// gives it back.
     pub fn override_brake(&mut self, command: Option<BrakeCommand>) {
         self.brake_override = command;
+    }
+
+    /// From the next step on, torques from outside the arm on joints 1 and 2 (N m, generalized
+    /// forces: a pull on a link through the link's Jacobian), held until changed; `[0.0; 2]`
+    /// ends the pull. They act on the plant beside the motor's torque, past the actuator's
+    /// limit, and the trace records them (`trace.csv`'s `disturbance1`, `disturbance2`).
+    pub fn perturb(&mut self, disturbance: [f64; 2]) {
+        self.disturbance = disturbance;
     }
 
     /// The first half of a step: what the sensors read at the start of this control period
@@ -380,6 +392,7 @@ impl Experiment {
         self.plant.step(&PlantInput {
             torque: tau,
             brake_engaged,
+            disturbance: self.disturbance,
         });
         let next = self.plant.state();
         let brake = self.brake.as_ref().map_or(BrakeState::Released, |b| {
@@ -411,6 +424,7 @@ impl Experiment {
             phase,
         };
         self.recorder.push(sample, &self.values, next);
+        self.recorder.push_disturbance(self.disturbance);
         let finite = [next.phi, next.psi, next.phi_dot, next.psi_dot]
             .iter()
             .all(|x| x.is_finite());

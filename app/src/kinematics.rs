@@ -21,9 +21,97 @@ pub fn inverse(lengths: [f64; 2], end: (f64, f64), psi_sign: f64) -> (f64, f64) 
     (phi, psi)
 }
 
+/// A point of the arm: on link `link` (0 or 1), `s` metres out from the joint it turns about.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkPoint {
+    pub link: usize,
+    pub s: f64,
+}
+
+impl LinkPoint {
+    /// The point of either link nearest to `p` (metres).
+    pub fn nearest(lengths: [f64; 2], phi: f64, psi: f64, p: (f64, f64)) -> LinkPoint {
+        let j = joints(lengths, phi, psi);
+        let on = |link: usize| {
+            let (a, b) = (j[link], j[link + 1]);
+            let d = (b.0 - a.0, b.1 - a.1);
+            let s = ((p.0 - a.0) * d.0 + (p.1 - a.1) * d.1) / lengths[link].powi(2);
+            let s = s.clamp(0.0, 1.0) * lengths[link];
+            let at = LinkPoint { link, s }.position(lengths, phi, psi);
+            (LinkPoint { link, s }, (at.0 - p.0).hypot(at.1 - p.1))
+        };
+        let (a, b) = (on(0), on(1));
+        if b.1 <= a.1 { b.0 } else { a.0 }
+    }
+
+    /// Where the point is at `(phi, psi)`, metres.
+    pub fn position(self, lengths: [f64; 2], phi: f64, psi: f64) -> (f64, f64) {
+        let [base, elbow, _] = joints(lengths, phi, psi);
+        let (from, angle) = if self.link == 0 {
+            (base, phi)
+        } else {
+            (elbow, phi + psi)
+        };
+        (from.0 + self.s * angle.cos(), from.1 + self.s * angle.sin())
+    }
+
+    /// The joint torques `J^T f` (N m) of a force `f` (N) applied at the point.
+    pub fn torques(self, lengths: [f64; 2], phi: f64, psi: f64, f: (f64, f64)) -> [f64; 2] {
+        let p = self.position(lengths, phi, psi);
+        // Joint 1 turns the whole point about the base, joint 2 only a point of link 2 about
+        // the elbow: tau_i = (r_i x f), r_i from the joint to the point.
+        let elbow = joints(lengths, phi, psi)[1];
+        let moment = |about: (f64, f64)| (p.0 - about.0) * f.1 - (p.1 - about.1) * f.0;
+        let tau2 = if self.link == 1 { moment(elbow) } else { 0.0 };
+        [moment((0.0, 0.0)), tau2]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_point_force_does_the_work_of_its_joint_torques() {
+        // Virtual work: f . dp = tau . dq for a small joint motion dq.
+        let l = [0.3, 0.25];
+        let (phi, psi, f) = (0.4, -0.9, (1.3, -0.7));
+        for point in [LinkPoint { link: 0, s: 0.2 }, LinkPoint { link: 1, s: 0.1 }] {
+            let tau = point.torques(l, phi, psi, f);
+            let h = 1e-7;
+            for (i, dq) in [(h, 0.0), (0.0, h)].into_iter().enumerate() {
+                let a = point.position(l, phi + dq.0, psi + dq.1);
+                let b = point.position(l, phi - dq.0, psi - dq.1);
+                let work = (f.0 * (a.0 - b.0) + f.1 * (a.1 - b.1)) / (2.0 * h);
+                assert!(
+                    (work - tau[i]).abs() < 1e-7,
+                    "{point:?} joint {i}: {work} {tau:?}"
+                );
+            }
+        }
+        assert_eq!(
+            LinkPoint { link: 0, s: 0.2 }.torques(l, phi, psi, f)[1],
+            0.0
+        );
+    }
+
+    #[test]
+    fn the_nearest_point_is_on_the_link_under_the_pointer() {
+        let l = [0.3, 0.3];
+        // Arm along x: link 1 from 0 to 0.3, link 2 from 0.3 to 0.6.
+        let near = |p| LinkPoint::nearest(l, 0.0, 0.0, p);
+        for (p, link, s) in [
+            ((0.1, 0.02), 0, 0.1),
+            ((0.5, -0.01), 1, 0.2),
+            ((0.9, 0.0), 1, 0.3),
+        ] {
+            let got = near(p);
+            assert!(
+                got.link == link && (got.s - s).abs() < 1e-12,
+                "{p:?}: {got:?}"
+            );
+        }
+    }
 
     #[test]
     fn inverse_undoes_joints() {

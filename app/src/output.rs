@@ -27,6 +27,10 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "phase",
 ];
 
+/// Last columns of a trace whose arm was pulled from outside (`Experiment::perturb`): the
+/// joint torques, N m.
+pub const DISTURBANCE_COLUMNS: [&str; 2] = ["disturbance1", "disturbance2"];
+
 /// Writes `path` through `path.tmp`, renamed when complete.
 pub fn write_atomically(
     path: &Path,
@@ -52,6 +56,10 @@ pub fn write_atomically(
 pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
     let mut header: Vec<&str> = TRACE_COLUMNS.to_vec();
     header.extend(trace.channels.iter().map(String::as_str));
+    let perturbed = !trace.disturbance.is_empty();
+    if perturbed {
+        header.extend(DISTURBANCE_COLUMNS);
+    }
     writeln!(w, "{}", header.join(","))?;
     // Rows are formatted in parallel, block by block, and written in order.
     let blocks: Vec<String> = (0..trace.samples.len())
@@ -62,7 +70,13 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
             let end = (start + ROWS_PER_BLOCK).min(trace.samples.len());
             let mut block = String::with_capacity((end - start) * 256);
             for k in start..end {
-                push_row(&mut block, &trace.samples[k], trace.values_at(k));
+                if perturbed {
+                    let mut values = trace.values_at(k).to_vec();
+                    values.extend(trace.disturbance[k]);
+                    push_row(&mut block, &trace.samples[k], &values);
+                } else {
+                    push_row(&mut block, &trace.samples[k], trace.values_at(k));
+                }
             }
             block
         })

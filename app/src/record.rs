@@ -25,6 +25,9 @@ pub struct Trace {
     pub channels: Vec<String>,
     pub samples: Vec<Sample>,
     pub values: Vec<f64>,
+    /// Joint torques from outside the arm for each sample (`Experiment::perturb`): empty while
+    /// nothing has pulled on the arm, one pair per sample from the first pull on.
+    pub disturbance: Vec<[f64; 2]>,
 }
 
 impl Trace {
@@ -70,6 +73,7 @@ impl Recorder {
                 channels,
                 samples: Vec::with_capacity(steps),
                 values: Vec::new(),
+                disturbance: Vec::new(),
             },
             truth,
         }
@@ -82,6 +86,17 @@ impl Recorder {
         self.trace.samples.push(sample);
         self.trace.values.extend_from_slice(values);
         self.truth.push(next);
+    }
+
+    /// The disturbance of the sample just pushed: kept from the first nonzero one on (with
+    /// zeros for the samples before it).
+    pub(crate) fn push_disturbance(&mut self, d: [f64; 2]) {
+        let t = &mut self.trace;
+        if t.disturbance.is_empty() && d == [0.0; 2] {
+            return;
+        }
+        t.disturbance.resize(t.samples.len() - 1, [0.0; 2]);
+        t.disturbance.push(d);
     }
 
     /// Samples recorded.

@@ -167,6 +167,7 @@ mod tests {
             channels: vec!["a".into(), "b".into()],
             values: (0..2 * n).map(|i| i as f64 / 7.0).collect(),
             samples,
+            disturbance: Vec::new(),
         }
     }
 

@@ -18,6 +18,8 @@ enum JointMode {
 #[derive(Clone, Copy, Debug)]
 struct Loads {
     motor: f64,
+    /// `PlantInput::disturbance`.
+    disturbance: [f64; 2],
     /// Dry friction level at each joint (static = sliding).
     dry: [f64; 2],
     viscous: [f64; 2],
@@ -126,6 +128,7 @@ impl AnalyticPlant {
             motor: self
                 .rotor
                 .map_or(input.torque, |r| r.gear_torque(&self.s, h / 2.0)),
+            disturbance: input.disturbance,
             dry: [
                 arm.joint1.coulomb,
                 joint2_dry_friction(&self.cfg, input.brake_engaged),
@@ -228,7 +231,8 @@ fn solve(
 ) -> (Vector2<f64>, Vector2<f64>) {
     let m = model.mass_matrix(s.psi);
     let v = [s.phi_dot, s.psi_dot];
-    let mut r = Vector2::new(loads.motor, 0.0) - model.bias(s);
+    let [d1, d2] = loads.disturbance;
+    let mut r = Vector2::new(loads.motor + d1, d2) - model.bias(s);
     for i in 0..2 {
         r[i] -= loads.viscous[i] * v[i];
         if let JointMode::Sliding(d) = modes[i] {

@@ -42,6 +42,9 @@ pub struct PlantInput {
     pub torque: f64,
     /// Whether the brake disk is pressed.
     pub brake_engaged: bool,
+    /// Torques from outside the arm on joints 1 and 2, N m (generalized forces, for example the
+    /// viewer's mouse pull): zero unless a caller perturbs the arm.
+    pub disturbance: [f64; 2],
 }
 
 pub trait Plant: Send {

@@ -14,6 +14,8 @@ pub struct RapierPlant {
     joint: MultibodyJointHandle,
     /// The body the motor torque acts on: link 1, or the rotor behind a compliant gear.
     driven: RigidBodyHandle,
+    /// Links 1 and 2, where a disturbance's couples act.
+    bodies: [RigidBodyHandle; 2],
     /// The rotor's multibody link id and DoF, with a compliant gear.
     rotor: Option<(usize, usize)>,
     /// Generalized-coordinate indices of joints 1 and 2 in the multibody.
@@ -128,6 +130,7 @@ impl RapierPlant {
             world,
             joint: h2,
             driven: rotor.unwrap_or(link1),
+            bodies: [link1, link2],
             rotor: rotor_dof,
             dof,
             links,
@@ -204,13 +207,30 @@ impl Plant for RapierPlant {
         if input.brake_engaged != self.brake_engaged {
             self.set_joint2_friction(input.brake_engaged);
         }
-        let body = self
-            .world
-            .bodies
-            .get_mut(self.driven)
-            .expect("the driven body exists");
-        body.reset_torques(true);
-        body.add_torque(input.torque, true);
+        // Joint torques (d1, d2) on the relative angles are the couples d1 - d2 on link 1 and
+        // d2 on link 2 (link 2 turns by phi + psi).
+        let [d1, d2] = input.disturbance;
+        let couples = [
+            (self.driven, input.torque),
+            (self.bodies[0], d1 - d2),
+            (self.bodies[1], d2),
+        ];
+        for &(h, _) in &couples {
+            let body = self
+                .world
+                .bodies
+                .get_mut(h)
+                .expect("the arm's bodies exist");
+            body.reset_torques(true);
+        }
+        for (h, couple) in couples.into_iter().filter(|c| c.1 != 0.0) {
+            let body = self
+                .world
+                .bodies
+                .get_mut(h)
+                .expect("the arm's bodies exist");
+            body.add_torque(couple, true);
+        }
         for _ in 0..self.cfg.substeps {
             self.world.step();
         }

@@ -54,6 +54,14 @@ pub struct ViewArgs {
     pub width: u32,
     #[arg(long, default_value_t = 700)]
     pub height: u32,
+    /// Folder for screenshots, recordings and the saved run (default: the scene's output
+    /// folder, as for `run`, with `-view` added).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Where Ctrl+S writes the edited scene (default: beside the scene file,
+    /// `<name>.edited.toml`; for the embedded default scene, in the output folder).
+    #[arg(long)]
+    pub save: Option<PathBuf>,
 }
 
 /// Exit status when there is no graphics adapter (the run's files and plots are written).
@@ -151,7 +159,19 @@ pub fn view(args: ViewArgs) -> ExitCode {
         eprintln!("error: {why}");
         return ExitCode::from(EXIT_NO_ADAPTER);
     }
-    let live = match Live::new(scene) {
+    let out = args.out.unwrap_or_else(|| {
+        let mut dir = output_dir(&scene, None).into_os_string();
+        dir.push("-view");
+        PathBuf::from(dir)
+    });
+    let save_scene = args.save.unwrap_or_else(|| match &args.scene {
+        Some(path) => {
+            let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+            path.with_file_name(format!("{stem}.edited.toml"))
+        }
+        None => out.join(format!("{}.toml", scene.name)),
+    });
+    let live = match Live::new(scene, args.scene.as_deref()) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -162,6 +182,8 @@ pub fn view(args: ViewArgs) -> ExitCode {
         frames: args.frames,
         screenshot: args.screenshot,
         size: [args.width, args.height],
+        out,
+        save_scene,
     };
     match run_window(live, opts) {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,23 +1,17 @@
-//! A scene running live for the viewer: stepping, restarting, and edits of its main parameters
-//! made on the scene's own TOML table and re-checked by the scene loader.
+//! A scene running live for the viewer: stepping, restarting, edits of its settings made on
+//! the scene's own TOML and re-checked by the scene loader, a pull on the arm, saving, reloading
+//! the file when it changes, and replaying what was run.
 
+use super::params::{self, Choice, Param};
 use super::pose::ArmPose;
 use crate::experiment::Experiment;
-use crate::kinematics;
+use crate::kinematics::{self, LinkPoint};
 use crate::record::Trace;
-use crate::scene::{Joint2Mode, Override, Scene, angle};
-use toml::{Table, Value};
+use crate::scene::{Joint2Mode, Override, Scene};
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+use toml::Value;
 use underarm_control::BrakeCommand;
-
-/// A number of the scene the viewer offers as a slider.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Param {
-    /// Dotted key, for example `controller.target.psi` or `arm.joint1.viscous`.
-    pub key: String,
-    pub value: f64,
-    pub min: f64,
-    pub max: f64,
-}
 
 /// Who commands the brake.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,41 +47,102 @@ impl BrakeMode {
     }
 }
 
-/// Keys of the tables whose numbers are offered: the controller's (targets, gains, `alpha`,
-/// `omega`, ...) and the joints' friction.
-const EDITABLE: &[&str] = &["controller", "arm.joint1", "arm.joint2"];
+/// Keys of the tables whose settings are offered: the controller's (targets, gains, `alpha`,
+/// `omega`, ...), the links', the joints' friction, the brake's and the plant's.
+const EDITABLE: &[&str] = &[
+    "controller",
+    "arm.link1",
+    "arm.link2",
+    "arm.joint1",
+    "arm.joint2",
+    "brake",
+    "plant",
+];
+/// Word settings offered even where the file leaves them to their default.
+const ALWAYS_CHOSEN: &[(&str, &str)] = &[("arm.joint2.mode", "free"), ("plant.engine", "rapier")];
+/// The spring of the mouse pull, N/m: 0.1 m of drag pulls with 10 N.
+const PULL_STIFFNESS: f64 = 100.0;
 /// Keys the drag sets: joint targets of either paper's controllers, or a set point for joint 1.
 const TARGET_PHI: &[&str] = &["controller.target.phi", "controller.setpoint"];
 const TARGET_PSI: &[&str] = &["controller.target.psi"];
+
+/// The scene file the window watches, and when it last changed.
+struct Watched {
+    path: PathBuf,
+    modified: Option<SystemTime>,
+}
+
+/// A pull on a link: the point grabbed and where the mouse holds it (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pull {
+    pub point: LinkPoint,
+    pub to: (f64, f64),
+}
 
 pub struct Live {
     pub scene: Scene,
     experiment: Experiment,
     pub params: Vec<Param>,
+    pub choices: Vec<Choice>,
     pub brake: BrakeMode,
-    /// Why the run stopped or an edit was refused.
+    /// Why the run stopped or an edit was refused, or what was saved.
     pub message: Option<String>,
+    watched: Option<Watched>,
+    pull: Option<Pull>,
+    /// The sample shown instead of the latest (scrubbing or replaying a run).
+    pub replay: Option<usize>,
 }
 
 impl Live {
-    pub fn new(scene: Scene) -> Result<Live, String> {
+    /// The scene live; `path` is its file, watched for changes (none for the embedded default).
+    pub fn new(scene: Scene, path: Option<&Path>) -> Result<Live, String> {
         let experiment = Experiment::new(&scene).map_err(|e| e.to_string())?;
         let mut live = Live {
             params: Vec::new(),
+            choices: Vec::new(),
             scene,
             experiment,
             brake: BrakeMode::Controller,
             message: None,
+            watched: path.map(|p| Watched {
+                path: p.to_path_buf(),
+                modified: modified(p),
+            }),
+            pull: None,
+            replay: None,
         };
-        live.params = live.collect_params();
+        live.collect_settings();
         Ok(live)
     }
 
-    fn collect_params(&self) -> Vec<Param> {
-        let mut out = Vec::new();
+    /// Reads the settings from the scene; a slider keeps the range it had (so that a drag
+    /// does not chase a range re-centred on each value), widened to the value if needed.
+    fn collect_settings(&mut self) {
+        let (mut params, choices) = self.settings();
+        for p in &mut params {
+            if let Some(old) = self.params.iter().find(|o| o.key == p.key) {
+                p.min = old.min.min(p.value);
+                p.max = old.max.max(p.value);
+            }
+        }
+        self.params = params;
+        self.choices = choices;
+    }
+
+    fn settings(&self) -> (Vec<Param>, Vec<Choice>) {
+        let (mut out, mut choices) = (Vec::new(), Vec::new());
         for root in EDITABLE {
             if let Some(Value::Table(t)) = self.scene.get(root) {
-                collect(&t, root, &mut out);
+                params::collect(&t, root, &mut out, &mut choices);
+            }
+        }
+        for (key, default) in ALWAYS_CHOSEN {
+            if !choices.iter().any(|c| c.key == *key) {
+                choices.push(Choice {
+                    key: (*key).into(),
+                    value: (*default).into(),
+                    options: params::choices_of(key).expect("a listed choice"),
+                });
             }
         }
         // Friction the file leaves at its default is offered too (joint 2's only when passive).
@@ -104,20 +159,18 @@ impl Live {
         }
         for (key, value) in friction {
             if !out.iter().any(|p| p.key == key) {
-                let max = if value > 0.0 { 2.0 * value } else { 1.0 };
-                out.push(Param {
-                    key: key.into(),
-                    value,
-                    min: 0.0,
-                    max,
-                });
+                out.push(Param::new(key, value));
             }
         }
-        out
+        (out, choices)
     }
 
     pub fn trace(&self) -> &Trace {
         self.experiment.trace()
+    }
+
+    pub fn experiment(&self) -> &Experiment {
+        &self.experiment
     }
 
     pub fn is_done(&self) -> bool {
@@ -128,6 +181,18 @@ impl Live {
     pub fn step(&mut self) -> bool {
         if self.experiment.is_done() {
             return false;
+        }
+        self.replay = None;
+        if let Some(p) = self.pull {
+            let s = self.experiment.state();
+            let lengths = self.lengths();
+            let at = p.point.position(lengths, s.phi, s.psi);
+            let f = (
+                PULL_STIFFNESS * (p.to.0 - at.0),
+                PULL_STIFFNESS * (p.to.1 - at.1),
+            );
+            self.experiment
+                .perturb(p.point.torques(lengths, s.phi, s.psi, f));
         }
         match self.experiment.step() {
             Ok(()) => true,
@@ -145,6 +210,7 @@ impl Live {
                 e.override_brake(self.brake.command());
                 self.experiment = e;
                 self.message = None;
+                self.replay = None;
             }
             Err(why) => self.message = Some(why.to_string()),
         }
@@ -159,7 +225,91 @@ impl Live {
     /// undone, with the reason in `message`.
     pub fn set_param(&mut self, i: usize, value: f64) {
         let key = self.params[i].key.clone();
-        self.apply(&[(key.as_str(), value)]);
+        self.apply(&[Override::new(key, value)]);
+    }
+
+    /// Sets `choices[i]` to one of its words and restarts (undone if refused, as for a slider).
+    pub fn set_choice(&mut self, i: usize, word: &str) {
+        let key = self.choices[i].key.clone();
+        self.apply(&[Override::new(key, word)]);
+    }
+
+    /// Starts (`Some`) or ends a pull on the arm: the link point nearest to `from` (metres)
+    /// is pulled towards `to` by a spring from the next step on.
+    pub fn pull(&mut self, from_to: Option<((f64, f64), (f64, f64))>) {
+        self.pull = from_to.map(|(from, to)| {
+            let s = self.experiment.state();
+            Pull {
+                point: self.pull.map_or_else(
+                    || LinkPoint::nearest(self.lengths(), s.phi, s.psi, from),
+                    |p| p.point,
+                ),
+                to,
+            }
+        });
+        if self.pull.is_none() {
+            self.experiment.perturb([0.0; 2]);
+        }
+    }
+
+    /// The pull now: the grabbed point (where it is) and the mouse (metres).
+    pub fn pulling(&self) -> Option<((f64, f64), (f64, f64))> {
+        let s = self.experiment.state();
+        self.pull
+            .map(|p| (p.point.position(self.lengths(), s.phi, s.psi), p.to))
+    }
+
+    fn lengths(&self) -> [f64; 2] {
+        [self.scene.arm.link1.length, self.scene.arm.link2.length]
+    }
+
+    /// Writes the edited scene (`scene`) and the run so far (`trace`): a scene that runs the
+    /// same as what the window ran, edits and all (a pull is not part of the scene, only of the
+    /// trace).
+    pub fn save(&mut self, scene: &Path, trace: &Path) -> Result<(), String> {
+        let write = |path: &Path, f: &dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()>| {
+            crate::output::write_atomically(path, f)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        };
+        let text = self.scene.to_toml();
+        write(scene, &|w| w.write_all(text.as_bytes()))?;
+        write(trace, &|w| crate::output::write_trace(w, self.trace()))?;
+        self.message = Some(format!("saved {} and {}", scene.display(), trace.display()));
+        Ok(())
+    }
+
+    /// Loads the scene file again if it changed since it was read (or if `force`); the edits
+    /// made in the window give way to the file. True when the scene was reloaded.
+    pub fn reload_if_changed(&mut self, force: bool) -> bool {
+        let Some(w) = self.watched.as_mut() else {
+            return false;
+        };
+        let now = modified(&w.path);
+        if !force && now == w.modified {
+            return false;
+        }
+        w.modified = now;
+        let path = w.path.clone();
+        match Scene::load(&path).map_err(|e| e.to_string()).and_then(|s| {
+            Experiment::new(&s)
+                .map(|e| (s, e))
+                .map_err(|e| e.to_string())
+        }) {
+            Ok((scene, mut experiment)) => {
+                experiment.override_brake(self.brake.command());
+                self.scene = scene;
+                self.experiment = experiment;
+                self.params.clear();
+                self.collect_settings();
+                self.replay = None;
+                self.message = Some(format!("reloaded {}", path.display()));
+                true
+            }
+            Err(why) => {
+                self.message = Some(why);
+                false
+            }
+        }
     }
 
     /// Drags the target: the joint angles putting the end point at `end` (metres), on the
@@ -174,9 +324,9 @@ impl Live {
         let mut edits = Vec::new();
         for p in &self.params {
             if TARGET_PHI.contains(&p.key.as_str()) {
-                edits.push((p.key.clone(), phi));
+                edits.push(Override::new(p.key.clone(), phi));
             } else if TARGET_PSI.contains(&p.key.as_str()) {
-                edits.push((p.key.clone(), psi));
+                edits.push(Override::new(p.key.clone(), psi));
             }
         }
         if edits.is_empty() {
@@ -186,15 +336,13 @@ impl Live {
             ));
             return;
         }
-        let edits: Vec<(&str, f64)> = edits.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         self.apply(&edits);
     }
 
-    fn apply(&mut self, edits: &[(&str, f64)]) {
-        let overrides: Vec<Override> = edits.iter().map(|(k, v)| Override::new(*k, *v)).collect();
+    fn apply(&mut self, overrides: &[Override]) {
         let mut scene = self.scene.clone();
         let scene = scene
-            .apply(&overrides)
+            .apply(overrides)
             .map(|()| scene)
             .map_err(|e| e.to_string());
         match scene.and_then(|s| {
@@ -206,17 +354,22 @@ impl Live {
                 experiment.override_brake(self.brake.command());
                 self.scene = scene;
                 self.experiment = experiment;
-                self.params = self.collect_params();
+                self.collect_settings();
                 self.message = None;
+                self.replay = None;
             }
             Err(why) => self.message = Some(why),
         }
     }
 
-    /// The latest sample as a pose (the scene's initial state before the first step).
+    /// The latest sample as a pose, or the replayed one (the scene's initial state before the
+    /// first step).
     pub fn pose(&self) -> ArmPose {
-        let lengths = [self.scene.arm.link1.length, self.scene.arm.link2.length];
+        let lengths = self.lengths();
         let trace = self.experiment.trace();
+        if let Some(k) = self.replay.filter(|&k| k < trace.samples.len()) {
+            return ArmPose::from_trace(trace, k, lengths, self.scene.torque_limit);
+        }
         match trace.samples.len() {
             0 => {
                 let s = self.experiment.state();
@@ -237,41 +390,8 @@ impl Live {
     }
 }
 
-/// Every number (or angle written as text) under `t`, with a slider range: angles over a full
-/// turn around zero, other numbers from zero to twice their value.
-fn collect(t: &Table, prefix: &str, out: &mut Vec<Param>) {
-    for (k, v) in t {
-        let key = format!("{prefix}.{k}");
-        let (value, is_angle) = match v {
-            Value::Table(inner) => {
-                collect(inner, &key, out);
-                continue;
-            }
-            Value::Float(x) => (*x, false),
-            Value::Integer(i) => (*i as f64, false),
-            Value::String(s) => match angle::parse(s) {
-                Some(x) => (x, true),
-                None => continue,
-            },
-            _ => continue,
-        };
-        let angle_key = is_angle || ["phi", "psi", "setpoint"].iter().any(|a| k.contains(a));
-        let (min, max) = if angle_key {
-            (-std::f64::consts::PI, std::f64::consts::PI)
-        } else if value > 0.0 {
-            (0.0, 2.0 * value)
-        } else if value < 0.0 {
-            (2.0 * value, 0.0)
-        } else {
-            (0.0, 1.0)
-        };
-        out.push(Param {
-            key,
-            value,
-            min,
-            max,
-        });
-    }
+fn modified(path: &Path) -> Option<SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
 }
 
 #[cfg(test)]
@@ -283,7 +403,7 @@ mod tests {
         let text = "name = \"sine\"\nduration = 1.0\n[controller]\nkind = \"open_loop\"\n\
                     torque = { kind = \"sine\", amplitude = 0.5, frequency_hz = 1.5 }\n";
         let scene = Scene::parse("sine.toml", text, std::path::Path::new(".")).unwrap();
-        let mut live = Live::new(scene).unwrap();
+        let mut live = Live::new(scene, None).unwrap();
         let i = live
             .params
             .iter()
@@ -326,7 +446,7 @@ mod tests {
         // table.
         let text = "name = \"x\"\nduration = 0.1\n[controller]\nkind = \"pd\"\nsetpoint = \"pi/4\"\nkp = 5.0\nkd = 1.0\n";
         let scene = Scene::parse("x.toml", text, std::path::Path::new(".")).unwrap();
-        let mut pd = Live::new(scene).unwrap();
+        let mut pd = Live::new(scene, None).unwrap();
         let c = pd
             .params
             .iter()
@@ -351,6 +471,126 @@ mod tests {
             live.message
                 .as_deref()
                 .is_some_and(|m| m.contains("no target"))
+        );
+    }
+
+    fn free_pd(dir: &Path) -> PathBuf {
+        let path = dir.join("free_pd.toml");
+        std::fs::write(
+            &path,
+            "name = \"free-pd\"\nduration = 0.3\n[initial]\npsi = 0.5\n[controller]\n\
+             kind = \"pd\"\nsetpoint = 0.4\nkp = 20.0\nkd = 2.0\n",
+        )
+        .unwrap();
+        path
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("underarm-live-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn a_saved_edit_runs_the_same_as_the_window_did() {
+        let dir = scratch("save");
+        let path = free_pd(&dir);
+        let mut live = Live::new(Scene::load(&path).unwrap(), Some(&path)).unwrap();
+        let kp = live
+            .params
+            .iter()
+            .position(|p| p.key == "controller.kp")
+            .unwrap();
+        let range = (live.params[kp].min, live.params[kp].max);
+        live.set_param(kp, 35.0);
+        assert_eq!(
+            (live.params[kp].min, live.params[kp].max),
+            range,
+            "the range stays"
+        );
+        while live.step() {}
+        let (scene, trace) = (dir.join("edited.toml"), dir.join("window.csv"));
+        live.save(&scene, &trace).unwrap();
+        let again = Experiment::new(&Scene::load(&scene).unwrap())
+            .unwrap()
+            .run();
+        let mut csv = Vec::new();
+        crate::output::write_trace(&mut csv, &again.trace).unwrap();
+        assert_eq!(std::fs::read(&trace).unwrap(), csv);
+        assert!(
+            std::fs::read_to_string(&scene)
+                .unwrap()
+                .contains("kp = 35.0")
+        );
+    }
+
+    #[test]
+    fn a_pull_moves_the_arm_and_is_recorded() {
+        let dir = scratch("pull");
+        let path = free_pd(&dir);
+        let scene = Scene::load(&path).unwrap();
+        let mut quiet = Live::new(scene.clone(), None).unwrap();
+        let mut pulled = Live::new(scene, None).unwrap();
+        // Grab link 2's end and pull it sideways for 0.1 s.
+        let s = pulled.experiment.state();
+        let end = kinematics::joints(pulled.lengths(), s.phi, s.psi)[2];
+        for k in 0..300 {
+            if k == 50 {
+                pulled.pull(Some((end, (end.0 - 0.05, end.1 + 0.1))));
+            }
+            if k == 150 {
+                pulled.pull(None);
+            }
+            quiet.step();
+            pulled.step();
+        }
+        let d = &pulled.trace().disturbance;
+        assert_eq!(d.len(), 300);
+        assert_eq!(d[49], [0.0, 0.0]);
+        assert!(d[50][1] > 0.0 && d[149][1] != 0.0, "{:?}", d[50]);
+        assert_eq!(d[150], [0.0, 0.0]);
+        assert!(quiet.trace().disturbance.is_empty());
+        let psi = |l: &Live| l.experiment.state().psi;
+        assert!((psi(&pulled) - psi(&quiet)).abs() > 0.01);
+        let mut csv = Vec::new();
+        crate::output::write_trace(&mut csv, pulled.trace()).unwrap();
+        let header = String::from_utf8(csv).unwrap();
+        assert!(
+            header
+                .lines()
+                .next()
+                .unwrap()
+                .ends_with(",disturbance1,disturbance2")
+        );
+    }
+
+    #[test]
+    fn a_changed_file_is_reloaded_and_a_run_replayed() {
+        let dir = scratch("reload");
+        let path = free_pd(&dir);
+        let mut live = Live::new(Scene::load(&path).unwrap(), Some(&path)).unwrap();
+        while live.step() {}
+        live.replay = Some(10);
+        assert_eq!(live.pose().t, live.trace().time(10));
+        assert!(!live.reload_if_changed(false));
+        let text = std::fs::read_to_string(&path)
+            .unwrap()
+            .replace("kp = 20.0", "kp = 7.0");
+        std::fs::write(&path, text).unwrap();
+        assert!(live.reload_if_changed(true));
+        assert_eq!(
+            live.scene.get("controller.kp"),
+            Some(toml::Value::Float(7.0))
+        );
+        assert!(live.trace().samples.is_empty() && live.replay.is_none());
+        // A broken file is reported and the scene kept.
+        std::fs::write(&path, "name = ").unwrap();
+        assert!(!live.reload_if_changed(true));
+        assert!(live.message.is_some());
+        assert_eq!(
+            live.scene.get("controller.kp"),
+            Some(toml::Value::Float(7.0))
         );
     }
 }

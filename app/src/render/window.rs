@@ -1,11 +1,14 @@
 //! `underarm view`: a winit window with the arm running live and an egui control panel.
 
+use super::animation::{AnimationFormat, AnimationWriter};
 use super::gpu::{self, RenderError};
 use super::live::Live;
 use super::offscreen::{Dest, Target, draw_egui};
 use super::pose::{View, color, paint};
+use crate::brake::BrakeState;
 use crate::style;
-use egui::{Color32, Key, Sense, Stroke, Ui};
+use egui::{Color32, Key, Modifiers, Sense, Stroke, Ui};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 use winit::application::ApplicationHandler;
@@ -13,13 +16,26 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
-pub const HELP: &str = "Space play/pause · S step · + / - speed · R restart · B brake (controller / on / off) · \
-                        drag in the view: new target · Esc quit";
+pub const HELP: &str = "Space play/pause · S step · +/- speed · R restart · B brake · ←/→ scrub · \
+                        drag: target · Ctrl+drag: pull · Ctrl+S save · F12 screenshot · \
+                        V record · F5 reload · Esc quit";
 
 /// Simulated time per drawn frame at speed 1, s (real time at 60 frames/s).
 const FRAME_TIME: f64 = 1.0 / 60.0;
 /// How much of the past the live plots show, s.
 const PLOT_SECONDS: f64 = 5.0;
+/// A recording keeps every second drawn frame: 30 frames/s of the window's 60.
+const RECORD_EVERY: u64 = 2;
+/// The side panel's width and margin, points.
+const PANEL_WIDTH: f32 = 390.0;
+const PANEL_MARGIN: f32 = 8.0;
+/// The sliders' rails, points.
+const SLIDER_WIDTH: f32 = 140.0;
+/// How often the scene file is checked for changes, in frames (twice a second).
+const WATCH_EVERY: u64 = 30;
+/// Set to a path, the window writes there (as JSON, every few frames) where its sliders and
+/// the arm's joints are on the screen: for tests that drive it with synthetic input.
+pub const LAYOUT_VAR: &str = "UNDERARM_VIEW_LAYOUT";
 
 #[derive(Clone, Debug, Default)]
 pub struct ViewOptions {
@@ -28,6 +44,11 @@ pub struct ViewOptions {
     /// Save the last frame here (PNG) before exiting.
     pub screenshot: Option<PathBuf>,
     pub size: [u32; 2],
+    /// Where screenshots (`screenshot-N.png`), recordings (`recording-N.gif`) and the run
+    /// saved with the scene (`trace.csv`) go.
+    pub out: PathBuf,
+    /// Where Ctrl+S writes the edited scene.
+    pub save_scene: PathBuf,
 }
 
 struct Gfx {
@@ -46,6 +67,22 @@ struct Controls {
     speed: f64,
     /// The target being dragged (metres), drawn until released.
     drag: Option<(f64, f64)>,
+    /// Asked for by a key this frame.
+    screenshot: bool,
+    save: bool,
+    record: bool,
+    reload: bool,
+    /// Where the side panel's content begins, points.
+    panel_left: f32,
+    /// Where the widgets a test may drive were drawn (points), by name.
+    layout: BTreeMap<String, [f32; 4]>,
+}
+
+/// A recording in progress.
+struct Recording {
+    writer: AnimationWriter,
+    path: PathBuf,
+    frames: u64,
 }
 
 struct App {
@@ -55,6 +92,10 @@ struct App {
     gfx: Option<Gfx>,
     error: Option<RenderError>,
     frames: u64,
+    screenshots: u32,
+    recordings: u32,
+    recording: Option<Recording>,
+    layout_file: Option<PathBuf>,
 }
 
 /// Opens the window and runs until it is closed (or `opts.frames` have been drawn).
@@ -66,15 +107,28 @@ pub fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
             playing: true,
             speed: 1.0,
             drag: None,
+            screenshot: false,
+            save: false,
+            record: false,
+            reload: false,
+            panel_left: f32::MAX,
+            layout: BTreeMap::new(),
         },
         opts,
         gfx: None,
         error: None,
         frames: 0,
+        screenshots: 0,
+        recordings: 0,
+        recording: None,
+        layout_file: std::env::var_os(LAYOUT_VAR).map(PathBuf::from),
     };
     event_loop
         .run_app(&mut app)
         .map_err(|e| RenderError::Window(e.to_string()))?;
+    if let Some(r) = app.recording.take() {
+        r.writer.finish()?;
+    }
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -205,17 +259,12 @@ impl App {
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };
+        if self.controls.reload || self.frames.is_multiple_of(WATCH_EVERY) {
+            self.live.reload_if_changed(self.controls.reload);
+            self.controls.reload = false;
+        }
         if self.controls.playing {
-            let steps =
-                ((self.controls.speed * FRAME_TIME / self.live.scene.control_period).round()
-                    as usize)
-                    .max(1);
-            for _ in 0..steps {
-                if !self.live.step() {
-                    self.controls.playing = false;
-                    break;
-                }
-            }
+            advance(&mut self.live, &mut self.controls);
         }
         let raw = gfx.egui.take_egui_input(&gfx.window);
         let (live, controls) = (&mut self.live, &mut self.controls);
@@ -250,14 +299,69 @@ impl App {
         let size = [gfx.config.width, gfx.config.height];
         self.frames += 1;
         let last = self.opts.frames.is_some_and(|n| self.frames >= n);
-        // The screenshot draws the same meshes once more into a texture that can be read back.
-        let shot = match (&self.opts.screenshot, last) {
-            (Some(path), true) => Some((
-                path.clone(),
-                Target::new(&gfx.device, gfx.config.format, size),
-            )),
-            _ => None,
+        if std::mem::take(&mut self.controls.save) {
+            let saved = std::fs::create_dir_all(&self.opts.out)
+                .map_err(|e| e.to_string())
+                .and_then(|()| {
+                    self.live
+                        .save(&self.opts.save_scene, &self.opts.out.join("trace.csv"))
+                });
+            if let Err(why) = saved {
+                self.live.message = Some(why);
+            }
+        }
+        if std::mem::take(&mut self.controls.record) {
+            match self.recording.take() {
+                Some(r) => {
+                    r.writer.finish()?;
+                    self.live.message = Some(format!(
+                        "recorded {} ({} frames)",
+                        r.path.display(),
+                        r.frames
+                    ));
+                }
+                None => {
+                    self.recordings += 1;
+                    let path = self
+                        .opts
+                        .out
+                        .join(format!("recording-{:03}.gif", self.recordings));
+                    std::fs::create_dir_all(&self.opts.out)
+                        .map_err(|e| RenderError::write(&self.opts.out, e))?;
+                    let fps = (60 / RECORD_EVERY) as u32;
+                    let writer = AnimationWriter::create(
+                        &path,
+                        AnimationFormat::Gif,
+                        fps,
+                        0,
+                        (size[0], size[1]),
+                    )?;
+                    self.live.message = Some(format!("recording {}: V stops", path.display()));
+                    self.recording = Some(Recording {
+                        writer,
+                        path,
+                        frames: 0,
+                    });
+                }
+            }
+        }
+        // A screenshot or a recorded frame draws the same meshes once more into a texture
+        // that can be read back.
+        let shot_path = if std::mem::take(&mut self.controls.screenshot) {
+            self.screenshots += 1;
+            Some(
+                self.opts
+                    .out
+                    .join(format!("screenshot-{:03}.png", self.screenshots)),
+            )
+        } else if last {
+            self.opts.screenshot.clone()
+        } else {
+            None
         };
+        let record_frame = self.recording.is_some() && self.frames.is_multiple_of(RECORD_EVERY);
+        let target = (shot_path.is_some() || record_frame)
+            .then(|| Target::new(&gfx.device, gfx.config.format, size));
         let mut shot_output = egui::FullOutput {
             pixels_per_point: output.pixels_per_point,
             ..Default::default()
@@ -275,7 +379,7 @@ impl App {
             &jobs,
             |_| {},
         );
-        if let Some((path, target)) = &shot {
+        if let Some(target) = &target {
             draw_egui(
                 &gfx.device,
                 &gfx.queue,
@@ -289,10 +393,25 @@ impl App {
                 &jobs,
                 |enc| target.copy(enc),
             );
-            super::write_png(&target.read(&gfx.device)?, path)?;
-            println!("screenshot: {} ({} frames)", path.display(), self.frames);
+            let frame = target.read(&gfx.device)?;
+            if let Some(path) = &shot_path {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(|e| RenderError::write(dir, e))?;
+                }
+                super::write_png(&frame, path)?;
+                println!("screenshot: {} ({} frames)", path.display(), self.frames);
+            }
+            if let Some(r) = self.recording.as_mut().filter(|_| record_frame) {
+                r.writer.push(&frame)?;
+                r.frames += 1;
+            }
         }
         gfx.queue.present(surface_texture);
+        if let Some(path) = &self.layout_file
+            && self.frames.is_multiple_of(10)
+        {
+            write_layout(path, &self.controls.layout);
+        }
         if last || quit {
             event_loop.exit();
         }
@@ -300,12 +419,48 @@ impl App {
     }
 }
 
+/// One frame's worth of the run at the chosen speed, or of its replay once it has ended.
+fn advance(live: &mut Live, controls: &mut Controls) {
+    let steps = ((controls.speed * FRAME_TIME / live.scene.control_period).round() as usize).max(1);
+    if let Some(k) = live.replay {
+        let n = live.trace().samples.len();
+        let next = k + steps;
+        live.replay = (next < n).then_some(next);
+        if live.replay.is_none() {
+            controls.playing = false;
+        }
+        return;
+    }
+    for _ in 0..steps {
+        if !live.step() {
+            controls.playing = false;
+            break;
+        }
+    }
+}
+
+/// The widgets' rectangles as JSON, written whole under a temporary name then renamed.
+fn write_layout(path: &std::path::Path, layout: &BTreeMap<String, [f32; 4]>) {
+    let json = serde_json::to_string(layout).expect("rectangles serialize");
+    let _ = crate::output::write_atomically(path, |w| w.write_all(json.as_bytes()));
+}
+
 /// The whole window's interface; returns whether the user asked to quit.
 fn panel_ui(ui: &mut Ui, live: &mut Live, controls: &mut Controls) -> bool {
     let typing = ui.ctx().egui_wants_keyboard_input();
     let pressed = |k: Key| !typing && ui.input(|i| i.key_pressed(k));
+    let ctrl = |k: Key| ui.input_mut(|i| i.consume_key(Modifiers::COMMAND, k));
+    if ctrl(Key::S) {
+        controls.save = true;
+    }
+    if ctrl(Key::P) || pressed(Key::F12) {
+        controls.screenshot = true;
+    }
     if pressed(Key::Space) {
         controls.playing = !controls.playing;
+        if controls.playing && live.is_done() && live.replay.is_none() {
+            live.replay = Some(0);
+        }
     }
     if pressed(Key::S) {
         controls.playing = false;
@@ -324,58 +479,129 @@ fn panel_ui(ui: &mut Ui, live: &mut Live, controls: &mut Controls) -> bool {
     if pressed(Key::B) {
         live.cycle_brake();
     }
+    if pressed(Key::V) {
+        controls.record = true;
+    }
+    if pressed(Key::F5) {
+        controls.reload = true;
+    }
+    let n = live.trace().samples.len();
+    for (key, by) in [(Key::ArrowLeft, -1i64), (Key::ArrowRight, 1)] {
+        if pressed(key) && n > 0 {
+            controls.playing = false;
+            let at = live.replay.unwrap_or(n - 1) as i64;
+            let step = (0.05 / live.scene.control_period).round().max(1.0) as i64;
+            live.replay = Some((at + by * step).clamp(0, n as i64 - 1) as usize);
+        }
+    }
     let quit = pressed(Key::Escape);
 
     // Light theme, panels unfilled: the whole window is the pass's clear colour.
-    let panel = egui::Frame::NONE.inner_margin(8.0);
+    let panel = egui::Frame::NONE.inner_margin(PANEL_MARGIN);
     egui::Panel::bottom("help").frame(panel).show(ui, |ui| {
         ui.label(HELP);
     });
-    egui::Panel::right("controls")
+    // The panel's rectangle (and its separator line) comes out narrower than the space its
+    // content takes (egui 0.38): the arm view ends, and the line is drawn, where the content
+    // begins.
+    let side = egui::Panel::right("controls")
         .frame(panel)
-        .exact_size(330.0)
+        .exact_size(PANEL_WIDTH)
+        .resizable(false)
+        .show_separator_line(false)
         .show(ui, |ui| side_panel(ui, live, controls));
+    ui.painter().vline(
+        controls.panel_left,
+        side.response.rect.y_range(),
+        Stroke::new(1.0, Color32::from_gray(200)),
+    );
     // (A CPU renderer pays dearly for window-sized fills.)
     egui::CentralPanel::default()
         .frame(egui::Frame::NONE)
-        .show(ui, |ui| {
-            let (response, painter) =
-                ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
-            let pose = live.pose();
-            let lengths = pose.lengths;
-            let n = live.trace().samples.len();
-            let trail = if n > 0 {
-                super::trail(live.trace(), n - 1, lengths)
-            } else {
-                Vec::new()
-            };
-            paint(&painter, response.rect, &pose, &trail);
-            let view = View::fit(response.rect, lengths);
-            if let Some(p) = response.interact_pointer_pos() {
-                controls.drag = Some(view.to_world(p));
-            }
-            if let Some(target) = controls.drag {
-                let at = view.to_screen(target);
-                let stroke = Stroke::new(2.0, color(style::TORQUE));
-                painter.line_segment(
-                    [at - egui::vec2(8.0, 8.0), at + egui::vec2(8.0, 8.0)],
-                    stroke,
-                );
-                painter.line_segment(
-                    [at - egui::vec2(8.0, -8.0), at + egui::vec2(8.0, -8.0)],
-                    stroke,
-                );
-                if response.drag_stopped() || response.clicked() {
-                    live.set_target(target);
-                    controls.drag = None;
-                    controls.playing = true;
-                }
-            }
-        });
+        .show(ui, |ui| arm_view(ui, live, controls));
     quit
 }
 
+/// The arm: drag (or click) sets a new target, Ctrl+drag pulls on the link under the pointer.
+fn arm_view(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
+    let size = egui::vec2(
+        (controls.panel_left - ui.max_rect().left()).max(1.0),
+        ui.available_height(),
+    );
+    let (response, painter) = ui.allocate_painter(size, Sense::click_and_drag());
+    let pose = live.pose();
+    let lengths = pose.lengths;
+    let n = live.trace().samples.len();
+    let trail = match live.replay.unwrap_or(n.max(1) - 1) {
+        k if n > 0 => super::trail(live.trace(), k, lengths),
+        _ => Vec::new(),
+    };
+    paint(&painter, response.rect, &pose, &trail);
+    let view = View::fit(response.rect, lengths);
+    for (name, p) in ["base", "elbow", "end"].iter().zip(pose.joints()) {
+        let at = view.to_screen(p);
+        controls
+            .layout
+            .insert(format!("arm.{name}"), [at.x, at.y, at.x, at.y]);
+    }
+    let ctrl = ui.input(|i| i.modifiers.command);
+    let pointer = response.interact_pointer_pos().map(|p| view.to_world(p));
+    match pointer {
+        Some(at) if ctrl || live.pulling().is_some() => {
+            if response.drag_stopped() {
+                live.pull(None);
+            } else {
+                live.pull(Some((at, at)));
+                controls.playing = true;
+            }
+        }
+        Some(at) => controls.drag = Some(at),
+        None if live.pulling().is_some() => live.pull(None),
+        None => {}
+    }
+    if let Some((grab, to)) = live.pulling() {
+        let stroke = Stroke::new(2.0, color(style::PERTURB));
+        let (a, b) = (view.to_screen(grab), view.to_screen(to));
+        painter.line_segment([a, b], stroke);
+        painter.circle_filled(a, 4.0, color(style::PERTURB));
+    }
+    if let Some(target) = controls.drag {
+        let at = view.to_screen(target);
+        let stroke = Stroke::new(2.0, color(style::TORQUE));
+        painter.line_segment(
+            [at - egui::vec2(8.0, 8.0), at + egui::vec2(8.0, 8.0)],
+            stroke,
+        );
+        painter.line_segment(
+            [at - egui::vec2(8.0, -8.0), at + egui::vec2(8.0, -8.0)],
+            stroke,
+        );
+        if response.drag_stopped() || response.clicked() {
+            live.set_target(target);
+            controls.drag = None;
+            controls.playing = true;
+        }
+    }
+}
+
+/// What the run is doing, in one line that is always there (so the panel never moves).
+fn status(live: &Live, controls: &Controls) -> String {
+    let t = live.experiment().t();
+    match live.replay {
+        Some(k) => format!(
+            "replay t = {:.3} s: ←/→ scrub, Play resumes",
+            live.trace().time(k)
+        ),
+        None if live.is_done() => {
+            format!("run finished at t = {t:.3} s: R restarts, Space replays")
+        }
+        None if controls.playing => format!("running, t = {t:.3} s"),
+        None => format!("paused, t = {t:.3} s"),
+    }
+}
+
 fn side_panel(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
+    controls.panel_left = ui.max_rect().left() - PANEL_MARGIN;
     ui.heading(&live.scene.name);
     ui.label(format!("controller: {}", live.scene.controller.kind()));
     ui.horizontal(|ui| {
@@ -393,6 +619,9 @@ fn side_panel(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
             live.restart();
             controls.playing = true;
         }
+        if ui.button("Save").clicked() {
+            controls.save = true;
+        }
     });
     ui.horizontal(|ui| {
         if ui.button("−").clicked() {
@@ -409,63 +638,154 @@ fn side_panel(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
             live.cycle_brake();
         }
     });
-    if live.is_done() {
-        ui.label("run finished: R restarts");
-    }
-    if let Some(m) = &live.message {
-        ui.colored_label(Color32::from_rgb(180, 30, 30), m);
+    // Two lines that are always drawn, each cut to one line: the layout below never moves.
+    ui.add(egui::Label::new(status(live, controls)).truncate());
+    let message = live.message.clone().unwrap_or_default();
+    ui.add(
+        egui::Label::new(egui::RichText::new(message).color(Color32::from_rgb(180, 30, 30)))
+            .truncate(),
+    );
+    let n = live.trace().samples.len();
+    if n > 1 {
+        let mut k = live.replay.unwrap_or(n - 1);
+        let slider = egui::Slider::new(&mut k, 0..=n - 1)
+            .show_value(false)
+            .text("replay");
+        if ui.add(slider).changed() {
+            controls.playing = false;
+            live.replay = Some(k);
+        }
+    } else {
+        ui.label("replay: nothing run yet");
     }
     ui.separator();
     live_plots(ui, live);
     ui.separator();
-    egui::ScrollArea::vertical().show(ui, |ui| {
-        let mut edit = None;
-        for (i, p) in live.params.iter().enumerate() {
-            let mut v = p.value;
-            let label = p.key.strip_prefix("controller.").unwrap_or(&p.key);
-            if ui
-                .add(egui::Slider::new(&mut v, p.min..=p.max).text(label))
-                .changed()
-            {
-                edit = Some((i, v));
-            }
-        }
-        if let Some((i, v)) = edit {
-            live.set_param(i, v);
-            controls.playing = true;
-        }
-    });
+    egui::ScrollArea::vertical().show(ui, |ui| settings(ui, live, controls));
 }
 
-/// `psi` and `psi_d` over the last seconds, and the torque.
+/// A setting's key as labelled: without `controller.` or `arm.`.
+fn short(key: &str) -> &str {
+    ["controller.", "arm."]
+        .iter()
+        .find_map(|p| key.strip_prefix(p))
+        .unwrap_or(key)
+}
+
+/// A combo box for each word setting and a slider, typed by its key, for each number.
+fn settings(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
+    let mut chosen = None;
+    for (i, c) in live.choices.iter().enumerate() {
+        let label = short(&c.key);
+        egui::ComboBox::from_label(label)
+            .selected_text(&c.value)
+            .show_ui(ui, |ui| {
+                for o in c.options {
+                    if ui.selectable_label(c.value == *o, *o).clicked() && c.value != *o {
+                        chosen = Some((i, *o));
+                    }
+                }
+            });
+    }
+    if let Some((i, word)) = chosen {
+        live.set_choice(i, word);
+        controls.playing = true;
+    }
+    let mut edit = None;
+    ui.spacing_mut().slider_width = SLIDER_WIDTH;
+    for (i, p) in live.params.iter().enumerate() {
+        let mut v = p.value;
+        let name = short(&p.key);
+        let unit = p.quantity.unit();
+        let label = if unit.is_empty() {
+            name.to_string()
+        } else {
+            format!("{name} [{unit}]")
+        };
+        let slider = egui::Slider::new(&mut v, p.min..=p.max)
+            .logarithmic(p.quantity.logarithmic())
+            .text(label);
+        let r = ui.add(slider);
+        // The rail: the slider's first SLIDER_WIDTH points.
+        let rect = r.rect;
+        controls.layout.insert(
+            format!("slider.{}", p.key),
+            [
+                rect.min.x,
+                rect.min.y,
+                rect.min.x + SLIDER_WIDTH,
+                rect.max.y,
+            ],
+        );
+        if r.changed() {
+            edit = Some((i, v));
+        }
+    }
+    if let Some((i, v)) = edit {
+        live.set_param(i, v);
+        controls.playing = true;
+    }
+}
+
+/// `phi`, `psi` (with their desired curves when the controller records them) and the torque
+/// over the last seconds, shaded where the brake holds.
 fn live_plots(ui: &mut Ui, live: &Live) {
     let trace = live.trace();
-    let n = trace.samples.len();
+    let n = live.replay.map_or(trace.samples.len(), |k| k + 1);
     let span = (PLOT_SECONDS / trace.control_period.max(1e-9)) as usize;
     let start = n.saturating_sub(span);
     let col = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
         (start..n).map(|k| (trace.time(k), f(k))).collect()
     };
-    let psi = col(&|k| trace.samples[k].truth.psi);
-    let psi_d = trace
-        .channels
-        .iter()
-        .position(|c| c == "psi_d")
-        .map(|i| col(&|k| trace.values_at(k)[i]));
-    let tau = col(&|k| trace.samples[k].tau);
-    let mut angles = vec![("psi", psi, color(style::PSI))];
-    if let Some(d) = psi_d {
-        angles.push(("psi_d", d, color(style::REFERENCE)));
+    let channel = |name: &str| {
+        trace
+            .channels
+            .iter()
+            .position(|c| c == name)
+            .map(|i| col(&|k| trace.values_at(k)[i]))
+    };
+    let held: Vec<(f64, bool)> = (start..n)
+        .map(|k| {
+            let b = trace.samples[k].brake;
+            (
+                trace.time(k),
+                matches!(b, BrakeState::Holding | BrakeState::Slipping),
+            )
+        })
+        .collect();
+    let mut angles = vec![
+        (
+            "phi",
+            col(&|k| trace.samples[k].truth.phi),
+            color(style::PHI),
+        ),
+        (
+            "psi",
+            col(&|k| trace.samples[k].truth.psi),
+            color(style::PSI),
+        ),
+    ];
+    for name in ["phi_d", "psi_d"] {
+        if let Some(d) = channel(name) {
+            angles.push((name, d, color(style::REFERENCE)));
+        }
     }
-    mini_plot(ui, "rad", &angles);
-    mini_plot(ui, "N m", &[("tau", tau, color(style::TORQUE))]);
+    mini_plot(ui, "angle [rad]", &angles, &held);
+    mini_plot(
+        ui,
+        "torque [N m]",
+        &[("tau", col(&|k| trace.samples[k].tau), color(style::TORQUE))],
+        &held,
+    );
+    ui.label(egui::RichText::new("t [s]; shaded: brake holding").size(11.0));
 }
 
-/// A small line chart: auto-scaled, labelled with its range and curve names.
 /// A named curve and its colour.
 type Curve = (&'static str, Vec<(f64, f64)>, Color32);
 
-fn mini_plot(ui: &mut Ui, unit: &str, curves: &[Curve]) {
+/// A small line chart: auto-scaled, its axis named with the unit, labelled with its value and
+/// time ranges and its curves' names, and shaded over the times `held` marks.
+fn mini_plot(ui: &mut Ui, axis: &str, curves: &[Curve], held: &[(f64, bool)]) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), 110.0), Sense::hover());
     let painter = ui.painter_at(rect);
     painter.rect_stroke(
@@ -474,23 +794,46 @@ fn mini_plot(ui: &mut Ui, unit: &str, curves: &[Curve]) {
         Stroke::new(1.0, Color32::from_gray(200)),
         egui::StrokeKind::Inside,
     );
+    let font = egui::FontId::proportional(11.0);
+    let ink = Color32::from_gray(60);
     let pts = curves.iter().flat_map(|c| c.1.iter());
     let (mut t0, mut t1, mut lo, mut hi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(t, v) in pts {
         (t0, t1, lo, hi) = (t0.min(t), t1.max(t), lo.min(v), hi.max(v));
     }
     if t0 >= t1 {
+        painter.text(rect.center(), egui::Align2::CENTER_CENTER, axis, font, ink);
         return;
     }
     if hi - lo < 1e-9 {
         (lo, hi) = (lo - 0.5, hi + 0.5);
     }
+    let x = |t: f64| rect.left() + rect.width() * ((t - t0) / (t1 - t0)) as f32;
     let at = |(t, v): (f64, f64)| {
         egui::pos2(
-            rect.left() + rect.width() * ((t - t0) / (t1 - t0)) as f32,
-            rect.bottom() - 4.0 - (rect.height() - 8.0) * ((v - lo) / (hi - lo)) as f32,
+            x(t),
+            rect.bottom() - 14.0 - (rect.height() - 30.0) * ((v - lo) / (hi - lo)) as f32,
         )
     };
+    let [r, g, b] = style::brake(BrakeState::Holding);
+    let shade = Color32::from_rgba_unmultiplied(r, g, b, 28);
+    let mut from = None;
+    for (i, &(t, on)) in held.iter().enumerate() {
+        let end = i + 1 == held.len();
+        match (on, from) {
+            (true, None) => from = Some(t),
+            (false, Some(f)) => {
+                let band = egui::Rect::from_x_y_ranges(x(f)..=x(t), rect.y_range());
+                painter.rect_filled(band, 0.0, shade);
+                from = None;
+            }
+            _ => {}
+        }
+        if end && let Some(f) = from {
+            let band = egui::Rect::from_x_y_ranges(x(f)..=x(t), rect.y_range());
+            painter.rect_filled(band, 0.0, shade);
+        }
+    }
     let mut legend = String::new();
     for (name, points, c) in curves {
         let step = (points.len() / 400).max(1);
@@ -499,27 +842,27 @@ fn mini_plot(ui: &mut Ui, unit: &str, curves: &[Curve]) {
         legend.push_str(name);
         legend.push(' ');
     }
-    let font = egui::FontId::proportional(11.0);
-    let ink = Color32::from_gray(60);
-    painter.text(
+    let corner = |pos: egui::Pos2, align: egui::Align2, text: String| {
+        painter.text(pos, align, text, font.clone(), ink);
+    };
+    corner(
         rect.left_top() + egui::vec2(4.0, 2.0),
         egui::Align2::LEFT_TOP,
-        format!("{hi:.3} {unit}"),
-        font.clone(),
-        ink,
+        format!("{axis}: {lo:.3} .. {hi:.3}"),
     );
-    painter.text(
-        rect.left_bottom() + egui::vec2(4.0, -2.0),
-        egui::Align2::LEFT_BOTTOM,
-        format!("{lo:.3}"),
-        font.clone(),
-        ink,
-    );
-    painter.text(
+    corner(
         rect.right_top() + egui::vec2(-4.0, 2.0),
         egui::Align2::RIGHT_TOP,
         legend,
-        font,
-        ink,
+    );
+    corner(
+        rect.left_bottom() + egui::vec2(4.0, -2.0),
+        egui::Align2::LEFT_BOTTOM,
+        format!("{t0:.2} s"),
+    );
+    corner(
+        rect.right_bottom() + egui::vec2(-4.0, -2.0),
+        egui::Align2::RIGHT_BOTTOM,
+        format!("{t1:.2} s"),
     );
 }
