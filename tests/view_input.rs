@@ -217,9 +217,11 @@ fn the_window_takes_a_slider_edit_a_pull_a_save_and_a_reload() {
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
     let header: Vec<&str> = trace.lines().next().unwrap().split(',').collect();
     assert_eq!(header[header.len() - 2..], ["disturbance1", "disturbance2"]);
+    // (The arm moves while the mouse goes down: the grab may land on either link.)
     let pulled = trace.lines().skip(1).any(|l| {
-        let d: f64 = l.rsplit(',').next().unwrap().parse().unwrap();
-        d.abs() > 1e-3
+        l.rsplit(',')
+            .take(2)
+            .any(|d| d.parse::<f64>().unwrap().abs() > 1e-3)
     });
     assert!(pulled, "no pull recorded in the trace");
 
