@@ -48,7 +48,10 @@ fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
 #[test]
 fn plans_near_the_singular_configuration_are_refused() {
     let mut s = scene("ptp.toml");
-    let underarm::scene::ControllerSpec::AraiPtp(spec) = &mut s.controller else {
+    let Some(spec) = s
+        .controller
+        .settings_mut::<underarm::scene::controller::AraiPtpSpec>()
+    else {
         panic!("ptp.toml is an arai_ptp scene");
     };
     spec.target.psi.0 = 2.25;
@@ -84,7 +87,10 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
                 let b = s.brake.as_mut().expect("a brake");
                 b.params.release_lag = release_lag;
                 b.params.engage_lag = engage_lag;
-                let underarm::scene::ControllerSpec::AraiPtp(spec) = &mut s.controller else {
+                let Some(spec) = s
+                    .controller
+                    .settings_mut::<underarm::scene::controller::AraiPtpSpec>()
+                else {
                     panic!("an arai_ptp scene");
                 };
                 spec.torque_bound = Some(bound);

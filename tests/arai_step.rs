@@ -11,7 +11,8 @@
 mod arai_support;
 
 use arai_support::{PSI_COUNT, number, on, run, scene};
-use underarm::scene::{ControllerSpec, Engine, Scene};
+use underarm::scene::controller::AraiStepSpec;
+use underarm::scene::{Engine, Scene};
 
 /// Ringing in the window before the last and in the last, in counts.
 fn ringing(scene: &Scene) -> (f64, f64) {
@@ -23,7 +24,7 @@ fn ringing(scene: &Scene) -> (f64, f64) {
 }
 
 fn with(mut s: Scene, pole: f64, kp_factor: f64) -> Scene {
-    let ControllerSpec::AraiStep(spec) = &mut s.controller else {
+    let Some(spec) = s.controller.settings_mut::<AraiStepSpec>() else {
         panic!("{} is an arai_step scene", s.name);
     };
     spec.pole = pole;
@@ -114,7 +115,7 @@ fn the_observer_settles_too() {
     // filtered.
     for engine in [Engine::Rapier, Engine::Analytic] {
         let mut s = on(scene("step_law5.toml"), engine);
-        let ControllerSpec::AraiStep(spec) = &mut s.controller else {
+        let Some(spec) = s.controller.settings_mut::<AraiStepSpec>() else {
             panic!("step_law5.toml is an arai_step scene");
         };
         spec.law = underarm::scene::controller::LawSpec::Observer;

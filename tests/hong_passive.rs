@@ -3,13 +3,14 @@
 
 mod hong_support;
 use hong_support::*;
-use underarm::scene::controller::CompensationSpec;
-use underarm::scene::{ControllerSpec, Scene};
+use underarm::scene::Scene;
+use underarm::scene::controller::{CompensationSpec, HongVibrationSpec};
 
 fn compensation(scene: &mut Scene) -> &mut CompensationSpec {
-    match &mut scene.controller {
-        ControllerSpec::HongVibration(s) => &mut s.compensation,
-        other => panic!("not a hong_vibration scene: {other:?}"),
+    let kind = scene.controller.kind();
+    match scene.controller.settings_mut::<HongVibrationSpec>() {
+        Some(s) => &mut s.compensation,
+        None => panic!("not a hong_vibration scene: {kind}"),
     }
 }
 

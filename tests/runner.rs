@@ -88,7 +88,10 @@ fn a_runaway_plant_stops_the_run_and_keeps_the_trace() {
     s.torque_limit = 1e9;
     s.brake = None;
     s.controller = scene("scenes/default.toml").controller;
-    if let underarm::scene::ControllerSpec::OpenLoop(o) = &mut s.controller {
+    if let Some(o) = s
+        .controller
+        .settings_mut::<underarm::scene::controller::OpenLoopSpec>()
+    {
         o.torque = underarm::scene::controller::SignalSpec::Step {
             amplitude: 1e9,
             start: 0.0,

@@ -1,7 +1,7 @@
 //! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
 use crate::experiment::{Experiment, RunResult};
-use crate::scene::Scene;
+use crate::scene::{Registry, Scene};
 use crate::{output, plot};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -87,6 +87,38 @@ pub enum Command {
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
 pub const EXIT_BAD_INPUT: u8 = 2;
 
+/// The whole command line with `registry`'s controller kinds: what a `main` of a few lines
+/// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
+///
+/// ```no_run
+/// # #[derive(serde::Deserialize, Clone, Debug)]
+/// # struct MySettings;
+/// # impl underarm::scene::ControllerSettings for MySettings {
+/// #     fn build(&self, _: &underarm::scene::Scene)
+/// #         -> Result<Box<dyn underarm_control::Controller>, underarm::scene::Refusal> {
+/// #         unimplemented!()
+/// #     }
+/// # }
+/// fn main() -> std::process::ExitCode {
+///     let mut kinds = underarm::scene::Registry::builtin();
+///     kinds.register::<MySettings>("my_kind");
+///     underarm::cli::start(kinds)
+/// }
+/// ```
+pub fn start(registry: Registry) -> ExitCode {
+    // Die quietly on a closed pipe (`underarm run ... | head`), as command-line tools do,
+    // instead of panicking in `println!`.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE, before this process's code starts
+    // any thread.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+    registry.install();
+    main_with(Cli::parse())
+}
+
+/// Runs one parsed command line, with the process-wide [`Registry::global`]'s kinds.
 pub fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,

@@ -56,9 +56,6 @@ impl BrakeMode {
 /// Keys of the tables whose numbers are offered: the controller's (targets, gains, `alpha`,
 /// `omega`, ...) and the joints' friction.
 const EDITABLE: &[&str] = &["controller", "arm.joint1", "arm.joint2"];
-/// Keys the drag sets: joint targets of either paper's controllers, or a set point for joint 1.
-const TARGET_PHI: &[&str] = &["controller.target.phi", "controller.setpoint"];
-const TARGET_PSI: &[&str] = &["controller.target.psi"];
 
 pub struct Live {
     pub scene: Scene,
@@ -165,17 +162,21 @@ impl Live {
     /// Drags the target: the joint angles putting the end point at `end` (metres), on the
     /// elbow side the target already has, written to whichever target keys the controller has.
     pub fn set_target(&mut self, end: (f64, f64)) {
-        let psi_now = TARGET_PSI
+        let targets = self.scene.controller.targets();
+        let key = |k: Option<&str>| k.map(|k| format!("controller.{k}"));
+        let (phi_key, psi_key) = (key(targets.phi), key(targets.psi));
+        let psi_now = self
+            .params
             .iter()
-            .find_map(|k| self.params.iter().find(|p| p.key == *k))
+            .find(|p| psi_key.as_ref() == Some(&p.key))
             .map_or(1.0, |p| p.value);
         let lengths = [self.scene.arm.link1.length, self.scene.arm.link2.length];
         let (phi, psi) = kinematics::inverse(lengths, end, psi_now);
         let mut edits = Vec::new();
         for p in &self.params {
-            if TARGET_PHI.contains(&p.key.as_str()) {
+            if phi_key.as_ref() == Some(&p.key) {
                 edits.push((p.key.clone(), phi));
-            } else if TARGET_PSI.contains(&p.key.as_str()) {
+            } else if psi_key.as_ref() == Some(&p.key) {
                 edits.push((p.key.clone(), psi));
             }
         }

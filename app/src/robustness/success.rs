@@ -3,7 +3,8 @@
 
 use super::spec::Band;
 use crate::experiment::RunResult;
-use crate::scene::{ControllerSpec, Scene};
+use crate::scene::Scene;
+use crate::scene::controller::Scoring;
 use std::f64::consts::TAU;
 use underarm_control::{ArmState, ReportValue};
 
@@ -65,9 +66,9 @@ impl Criterion {
     /// The criterion for `scene`'s controller; `band` replaces the reference band's default of
     /// one count of each encoder.
     pub fn of(scene: &Scene, band: Option<Band>) -> Criterion {
-        match &scene.controller {
-            ControllerSpec::AraiPtp(_) => Criterion::Arrival,
-            ControllerSpec::AraiStep(_) | ControllerSpec::AraiTrack(_) => {
+        match scene.controller.scoring() {
+            Scoring::Arrival => Criterion::Arrival,
+            Scoring::AraiFinal => {
                 // The Fig. 8 test's bands: joint 2 set by the brake within two psi counts,
                 // joint 1 settled by its integral within 5e-4 rad.
                 Criterion::Arai {
@@ -77,9 +78,9 @@ impl Criterion {
                     },
                 }
             }
-            ControllerSpec::HongVibration(_) => Criterion::Hong { psi: HONG_PSI_BAND },
-            ControllerSpec::HongAveraging(_) => Criterion::Averaging,
-            ControllerSpec::OpenLoop(_) | ControllerSpec::Pd(_) => Criterion::Reference {
+            Scoring::HongLanded => Criterion::Hong { psi: HONG_PSI_BAND },
+            Scoring::AveragedModel => Criterion::Averaging,
+            Scoring::Reference => Criterion::Reference {
                 band: band.unwrap_or(Band {
                     phi: count(scene, 0),
                     psi: count(scene, 1),

@@ -7,7 +7,7 @@ pub mod error;
 pub mod file;
 pub mod overrides;
 
-pub use controller::ControllerSpec;
+pub use controller::{ControllerSettings, ControllerSpec, Registry};
 pub use error::{FieldError, Refusal, SceneError, Source};
 pub use file::{BrakeInitially, Engine, Joint2Mode};
 pub use overrides::Override;
@@ -55,6 +55,8 @@ pub struct Scene {
     pub robustness: Option<crate::robustness::RobustnessSpec>,
     /// The TOML text the scene was read from (overrides edit it and read it again).
     pub(crate) source: Arc<str>,
+    /// The controller kinds it was read with (and is read again with after an override).
+    pub(crate) registry: Registry,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,7 +90,13 @@ pub enum PhiEncoder {
 }
 
 impl Scene {
+    /// Loads a scene file, its controller one of the process-wide [`Registry::global`]'s kinds.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Scene::load_with(path, &Registry::global())
+    }
+
+    /// Loads a scene file, its controller one of `registry`'s kinds.
+    pub fn load_with(path: &Path, registry: &Registry) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| SceneError {
             file: file.clone(),
@@ -97,7 +105,7 @@ impl Scene {
             message: format!("cannot read the scene: {e}"),
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Scene::parse(&file, &text, &dir)
+        Scene::parse_with(&file, &text, &dir, registry)
     }
 
     pub fn default_scene() -> Scene {
@@ -105,8 +113,19 @@ impl Scene {
             .expect("the embedded default scene is valid")
     }
 
-    /// Parses and checks a scene's text; `dir` resolves relative paths inside it.
+    /// Parses and checks a scene's text (`file` names it in messages, `dir` resolves relative
+    /// paths inside it), its controller one of the process-wide [`Registry::global`]'s kinds.
     pub fn parse(file: &str, text: &str, dir: &Path) -> Result<Scene, SceneError> {
+        Scene::parse_with(file, text, dir, &Registry::global())
+    }
+
+    /// As [`Scene::parse`], the controller one of `registry`'s kinds.
+    pub fn parse_with(
+        file: &str,
+        text: &str,
+        dir: &Path,
+        registry: &Registry,
+    ) -> Result<Scene, SceneError> {
         let src = Source { file, text };
         let mut root = DeTable::parse(text).map_err(|e| SceneError {
             file: file.to_string(),
@@ -121,7 +140,7 @@ impl Scene {
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
-            Some(c) => controller_table(c, &src)?,
+            Some(c) => controller_table(c, &src, registry)?,
             None => {
                 return Err(SceneError {
                     file: file.to_string(),
@@ -133,10 +152,10 @@ impl Scene {
         };
         let (kind, table) = controller;
         let ctx = controller::Context { dir };
-        let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
+        let controller = registry.parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
         let robustness = robustness.map(|t| robustness_table(t, &src)).transpose()?;
-        let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
+        let mut scene = resolve(raw, controller, registry, &src, dir).map_err(|e| src.error(e))?;
         scene.sweep = sweep;
         if let Some(r) = &robustness {
             r.applies_to(&scene).map_err(|e| src.error(e))?;
@@ -161,6 +180,11 @@ impl Scene {
 
     pub fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
+    }
+
+    /// The controller kinds the scene was read with (and is read again with after an override).
+    pub fn registry(&self) -> &Registry {
+        &self.registry
     }
 
     /// The scene's TOML text, with the overrides set so far.
@@ -189,16 +213,17 @@ impl Scene {
             overrides::set(&mut doc, o).map_err(|e| self.error_at(e))?;
         }
         let text = doc.to_string();
-        let scene = Scene::parse(&self.file, &text, &self.dir).map_err(|mut e| {
-            // A key the file does not have has no line of its own.
-            if let Some(k) = &e.key
-                && overrides.iter().any(|o| &o.key == k)
-                && self.get(k).is_none()
-            {
-                e.line = None;
-            }
-            e
-        })?;
+        let scene =
+            Scene::parse_with(&self.file, &text, &self.dir, &self.registry).map_err(|mut e| {
+                // A key the file does not have has no line of its own.
+                if let Some(k) = &e.key
+                    && overrides.iter().any(|o| &o.key == k)
+                    && self.get(k).is_none()
+                {
+                    e.line = None;
+                }
+                e
+            })?;
         *self = scene;
         Ok(())
     }
@@ -285,6 +310,7 @@ fn robustness_table(
 fn controller_table<'a>(
     value: Spanned<DeValue<'a>>,
     src: &Source,
+    registry: &Registry,
 ) -> Result<(String, Spanned<DeTable<'a>>), SceneError> {
     let span = value.span();
     let not_table = || {
@@ -304,10 +330,7 @@ fn controller_table<'a>(
         None => {
             return Err(src.error(FieldError::new(
                 "controller",
-                format!(
-                    "missing `kind`: one of {}",
-                    ControllerSpec::KINDS.join(", ")
-                ),
+                format!("missing `kind`: one of {}", registry.one_of()),
             )));
         }
     };
@@ -317,6 +340,7 @@ fn controller_table<'a>(
 fn resolve(
     raw: SceneFile,
     controller: ControllerSpec,
+    registry: &Registry,
     src: &Source,
     dir: &Path,
 ) -> Result<Scene, FieldError> {
@@ -489,6 +513,7 @@ fn resolve(
         sweep: None,
         robustness: None,
         source: src.text.into(),
+        registry: registry.clone(),
     })
 }
 

@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings};
+use super::{Context, ControllerSettings, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
@@ -217,5 +217,16 @@ impl ControllerSettings for AraiPtpSpec {
             self.pole,
             self.band(scene),
         )))
+    }
+
+    fn scoring(&self) -> Scoring {
+        Scoring::Arrival
+    }
+
+    fn targets(&self) -> Targets {
+        Targets {
+            phi: Some("target.phi"),
+            psi: Some("target.psi"),
+        }
     }
 }

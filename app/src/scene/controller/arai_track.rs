@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings};
+use super::{Context, ControllerSettings, Scoring};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
@@ -85,5 +85,9 @@ impl ControllerSettings for AraiTrackSpec {
             .into());
         }
         Ok(Box::new(controller))
+    }
+
+    fn scoring(&self) -> Scoring {
+        Scoring::AraiFinal
     }
 }

@@ -3,7 +3,7 @@
 
 use super::hong_model::ModelSpec;
 use super::hong_vibration::{default_kp, default_kv};
-use super::{Context, ControllerSettings};
+use super::{Context, ControllerSettings, Scoring};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, positive};
 use serde::Deserialize;
@@ -58,5 +58,9 @@ impl ControllerSettings for HongAveragingSpec {
             dt,
             self.bound,
         )))
+    }
+
+    fn scoring(&self) -> Scoring {
+        Scoring::AveragedModel
     }
 }

@@ -2,7 +2,7 @@
 //! or a phase-plane point as in his Fig. 10).
 
 use super::hong_model::ModelSpec;
-use super::{Context, ControllerSettings};
+use super::{Context, ControllerSettings, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
@@ -234,5 +234,16 @@ impl ControllerSettings for HongVibrationSpec {
             },
         };
         Ok(Box::new(HongVibration::new(plan, dt)))
+    }
+
+    fn scoring(&self) -> Scoring {
+        Scoring::HongLanded
+    }
+
+    fn targets(&self) -> Targets {
+        Targets {
+            phi: Some("target.phi"),
+            psi: Some("target.psi"),
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! `kind = "pd"`: joint-1 PD to a set point.
 
-use super::{Context, ControllerSettings};
+use super::{Context, ControllerSettings, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, finite, non_negative};
 use serde::Deserialize;
@@ -38,5 +38,12 @@ impl ControllerSettings for PdSpec {
             kd: self.kd,
             brake,
         }))
+    }
+
+    fn targets(&self) -> Targets {
+        Targets {
+            phi: Some("setpoint"),
+            psi: None,
+        }
     }
 }
