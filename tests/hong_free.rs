@@ -30,6 +30,10 @@ pub fn landed_at_rest(path: &str) -> RunResult {
         "{path}: the run ends too soon"
     );
     assert!(hold <= HOLD, "{path}: drifts {hold} rad");
+    // the same read off the trace: the true angle over the 10 s after the phase turns to `hold`
+    let (worst, after) = held_on_trace(&r, number(&r, &["landing_angle"]), 10.0);
+    assert!(after >= 10.0, "{path}: {after} s after the stop");
+    assert!(worst <= HOLD, "{path}: {worst} rad off on the trace");
     r
 }
 
@@ -38,6 +42,18 @@ fn pattern1_lands_at_rest_at_pi_over_4_fig7() {
     let r = landed_at_rest("scenes/hong/pattern1.toml");
     assert_eq!(text(&r, &["pattern"]), "#1");
     assert!(number(&r, &["final_error", "phi"]).abs() < 1e-4);
+}
+
+/// Moves of our own over a well (#1) and into the neighbouring quarter (#2').
+#[test]
+fn free_joint_moves_stay_put_for_10_s() {
+    for (path, pattern) in [
+        ("scenes/hong/free_0p2_1p0.toml", "#1"),
+        ("scenes/hong/free_0p3_2p6.toml", "#2'"),
+    ] {
+        let r = landed_at_rest(path);
+        assert_eq!(text(&r, &["pattern"]), pattern, "{path}");
+    }
 }
 
 #[test]

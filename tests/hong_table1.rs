@@ -30,6 +30,11 @@ fn every_cell_lands_with_the_tables_pattern() {
             assert!(e.abs() <= 1e-4, "{path}: {e}");
             assert!(number(&r, &["hold_time"]) >= 10.0, "{path}");
             assert!(hold <= 1e-3, "{path}: {hold}");
+            let (on_trace, after) = held_on_trace(&r, number(&r, &["landing_angle"]), 10.0);
+            assert!(
+                after >= 10.0 && on_trace <= 1e-3,
+                "{path}: {on_trace} on the trace"
+            );
             worst = worst.max(hold);
         }
     }

@@ -55,3 +55,22 @@ pub fn flag(r: &RunResult, path: &[&str]) -> bool {
         other => panic!("{path:?}: {other:?}"),
     }
 }
+
+/// Read off the trace, not the report: the largest `|psi - target|` of the true state over the
+/// `span` seconds after the vibration stops (the controller's phase turns to `hold`), and how
+/// many seconds of the run there are after the stop.
+pub fn held_on_trace(r: &RunResult, target: f64, span: f64) -> (f64, f64) {
+    let samples = &r.trace.samples;
+    let stop = samples
+        .iter()
+        .position(|s| s.phase == "hold")
+        .expect("the vibration stops");
+    let t_stop = r.trace.time(stop);
+    let worst = samples[stop..]
+        .iter()
+        .take_while(|s| s.measured.t <= t_stop + span + 1e-9)
+        .map(|s| (s.truth.psi - target).abs())
+        .fold(0.0, f64::max);
+    let after = r.trace.time(samples.len() - 1) - t_stop;
+    (worst, after)
+}

@@ -1,0 +1,45 @@
+//! Hong's open loop against a wrong model, and `feedback = "per_period"` (Rapier plant, passive
+//! joint: Fig. 11's move). The controller keeps Hong's arm in `[controller.model]`; only the
+//! plant is wrong.
+
+mod hong_support;
+use hong_support::*;
+use underarm::scene::Override;
+
+/// What a landing on a passive joint is held to here: the arm at rest within 1e-3 rad of the
+/// target (the issue's band for a wrong model).
+const BAND: f64 = 1e-3;
+
+fn with_feedback(path: &str, feedback: &str) -> RunResult {
+    let mut scene = load(path);
+    scene
+        .apply(&[Override::text("controller.feedback", feedback)])
+        .expect("feedback is a key");
+    run_scene(&scene, path)
+}
+
+/// At rest within the band of the target at the end of the run, read off the trace (the
+/// controller's `landed` asks for its own `tolerance`, 1e-4 rad).
+fn lands_within_band(r: &RunResult) -> (bool, f64) {
+    let end = r.trace.samples.last().expect("a trace").truth;
+    let e = (end.psi - number(r, &["landing_angle"])).abs();
+    (end.psi_dot.abs() < 1e-4 && e <= BAND, e)
+}
+
+/// Link-2 inertia 20 % over and the slip ring at half its friction, in the plant only: the open
+/// loop misses, the closed loop lands.
+#[test]
+fn per_period_feedback_lands_where_the_open_loop_misses() {
+    let path = "scenes/hong/inertia_friction_error.toml";
+    let open = with_feedback(path, "none");
+    let closed = with_feedback(path, "per_period");
+    let (open_ok, open_e) = lands_within_band(&open);
+    let (closed_ok, closed_e) = lands_within_band(&closed);
+    println!(
+        "{path}: open loop landed {open_ok}, {open_e:.2e} rad; per_period landed {closed_ok}, \
+         {closed_e:.2e} rad, {:.2} s",
+        number(&closed, &["time_to_target"])
+    );
+    assert!(!open_ok, "the open loop landed");
+    assert!(closed_ok, "per_period missed by {closed_e}");
+}
