@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings, Scoring, Targets};
+use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
@@ -227,6 +227,13 @@ impl ControllerSettings for AraiPtpSpec {
         Targets {
             phi: Some("target.phi"),
             psi: Some("target.psi"),
+        }
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [Some(self.target.phi.0), Some(self.target.psi.0)],
+            phase: None,
         }
     }
 }

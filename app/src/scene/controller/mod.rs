@@ -65,6 +65,14 @@ pub struct Targets {
     pub psi: Option<&'static str>,
 }
 
+/// What the plots mark for a kind: the joint targets `[phi, psi]` it aims at, and a phase-plane
+/// target `(psi, psi')` where it has a non-zero rate there.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Goal {
+    pub joints: [Option<f64>; 2],
+    pub phase: Option<(f64, f64)>,
+}
+
 /// One kind of controller's settings: the `[controller]` table less its `kind`, read by serde
 /// (with `#[serde(deny_unknown_fields)]`, an unknown key is a located error too).
 pub trait ControllerSettings:
@@ -88,6 +96,11 @@ pub trait ControllerSettings:
     fn targets(&self) -> Targets {
         Targets::default()
     }
+
+    /// What the plots mark. Default: nothing.
+    fn goal(&self) -> Goal {
+        Goal::default()
+    }
 }
 
 /// The settings of any registered kind.
@@ -95,6 +108,7 @@ trait Settings: fmt::Debug + Send + Sync {
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal>;
     fn scoring(&self) -> Scoring;
     fn targets(&self) -> Targets;
+    fn goal(&self) -> Goal;
     fn clone_box(&self) -> Box<dyn Settings>;
     fn as_any(&self) -> &dyn Any;
     fn as_any_mut(&mut self) -> &mut dyn Any;
@@ -109,6 +123,9 @@ impl<T: ControllerSettings> Settings for T {
     }
     fn targets(&self) -> Targets {
         ControllerSettings::targets(self)
+    }
+    fn goal(&self) -> Goal {
+        ControllerSettings::goal(self)
     }
     fn clone_box(&self) -> Box<dyn Settings> {
         Box::new(self.clone())
@@ -282,6 +299,11 @@ impl ControllerSpec {
     /// See [`ControllerSettings::targets`].
     pub fn targets(&self) -> Targets {
         self.settings.targets()
+    }
+
+    /// See [`ControllerSettings::goal`].
+    pub fn goal(&self) -> Goal {
+        self.settings.goal()
     }
 }
 
