@@ -131,8 +131,7 @@ pub fn start(registry: Registry) -> ExitCode {
     // Die quietly on a closed pipe (`underarm run ... | head`), as command-line tools do,
     // instead of panicking in `println!`.
     #[cfg(unix)]
-    // SAFETY: restoring the default disposition of SIGPIPE, before this process's code starts
-    // any thread.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }

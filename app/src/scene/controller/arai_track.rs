@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings, Scoring};
+use super::{Context, ControllerSettings, Goal, Scoring};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
@@ -89,5 +89,12 @@ impl ControllerSettings for AraiTrackSpec {
 
     fn scoring(&self) -> Scoring {
         Scoring::AraiFinal
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [None, Some(self.psi_end.0)],
+            phase: None,
+        }
     }
 }
