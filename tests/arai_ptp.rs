@@ -94,9 +94,9 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
                 // The plan: within the feedback's 3 % headroom and the rounding to periods.
                 let plan = number(&r.report, "positioning_time");
                 assert!(plan <= 1.05 * limit, "{at}: plan {plan} s");
-                // On the arm, joint 1's last counts against Coulomb friction take 5-60 ms
-                // more (the README's table).
-                assert!(arrival <= 1.12 * limit, "{at}: arrival {arrival} s");
+                // Issue 11: arrival measured on the arm within 1.10 x the limit (0.743 s and
+                // 1.068 s). Measured: 1.03-1.06 x at 19.3 N m, 1.05-1.06 x at 12 N m.
+                assert!(arrival <= 1.10 * limit, "{at}: arrival {arrival} s");
                 println!(
                     "{at}: plan {plan} s, arrival {arrival} s ({:.3} x)",
                     arrival / limit

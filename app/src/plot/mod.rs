@@ -6,6 +6,7 @@
 //! [`lint`] checks that a figure is fit for print (text size, legends off the data).
 
 pub(crate) mod axis;
+mod comparison;
 mod histogram;
 mod legend;
 mod lint;
@@ -19,6 +20,7 @@ mod sweep_map;
 mod sweep_plots;
 
 pub use axis::{Range, decimate};
+pub use comparison::Comparison;
 pub use histogram::Histogram;
 pub use legend::{Entry, Swatch};
 pub use lint::lint;

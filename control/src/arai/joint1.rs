@@ -12,7 +12,6 @@ pub struct Joint1Feedback {
     pole: f64,
     dt: f64,
     integral: f64,
-    settling: bool,
 }
 
 impl Joint1Feedback {
@@ -22,7 +21,6 @@ impl Joint1Feedback {
             pole,
             dt,
             integral: 0.0,
-            settling: false,
         }
     }
 
@@ -34,27 +32,6 @@ impl Joint1Feedback {
         self.model.m11(m.psi) * d.phi_dd
             + self.model.joint1.torque(d.phi_dot)
             + self.pid(d.phi - m.phi, rate_seen - m.phi_dot, m.psi)
-    }
-
-    /// Holds joint 1 at `target`, at rest, against its Coulomb friction: nothing while the
-    /// reading is within `deadband` of it (friction holds the joint there), else the PID with
-    /// the Coulomb level added toward the target, so that the joint creeps in instead of
-    /// sticking short of it. The integral starts from zero, and again where the joint passes the
-    /// target.
-    pub fn settle(&mut self, target: f64, deadband: f64, m: &Measurement) -> f64 {
-        if !self.settling {
-            self.settling = true;
-            self.integral = 0.0;
-        }
-        let e = target - m.phi;
-        if e.abs() <= deadband {
-            return 0.0;
-        }
-        // Past the target the integral of the approach would hold the joint there.
-        if e * self.integral < 0.0 {
-            self.integral = 0.0;
-        }
-        self.model.joint1.coulomb * e.signum() + self.pid(e, -m.phi_dot, m.psi)
     }
 
     fn pid(&mut self, e: f64, e_dot: f64, psi: f64) -> f64 {

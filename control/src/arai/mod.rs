@@ -20,6 +20,7 @@ pub mod profile;
 pub mod ptp;
 pub mod report;
 pub mod search;
+pub mod settle;
 pub mod step;
 pub mod table;
 pub mod track;

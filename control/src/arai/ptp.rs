@@ -3,14 +3,16 @@
 //! with the tables of Sec. III-C, engage commanded at `T2'`; (iii) brake on, joint 1 to
 //! `phi_end`; then hold.
 
-use super::braked::BangBang;
+use super::braked::{BangBang, Braked};
 use super::computed_torque;
 use super::feedback::{Desired, Law, PassiveFeedback};
 use super::gains::GainSchedule;
 use super::joint1::Joint1Feedback;
 use super::plan::{Joint1Path, PtpPlan};
-use super::profile::Transfer;
+use super::profile::{PhiPoint, Transfer};
 use super::report::final_error;
+use super::search::root;
+use super::settle::Settle;
 use crate::interface::{Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
 
@@ -19,6 +21,9 @@ pub struct PtpController {
     model: ArmModel,
     passive: PassiveFeedback,
     joint1: Joint1Feedback,
+    /// Joint 1's last counts against its Coulomb friction, once period (iii) is over (`None`
+    /// for an ideal drive: the joint-1 PID holds it).
+    settle: Option<Settle>,
     /// Period (iii) from the measured `phi(T2)`, with the step it starts at: joint 1 drifts
     /// from `phi_d` while only joint 2 is under feedback, and a step in `phi_d` would kick
     /// the arm.
@@ -62,8 +67,20 @@ impl PtpController {
         pole: f64,
         band: [f64; 2],
     ) -> Self {
-        let dt = plan.request.dt;
+        let r = plan.request;
+        let dt = r.dt;
+        let joint = Braked {
+            m11: model.m11(r.psi_end),
+            viscous: model.joint1.viscous,
+            coulomb: model.joint1.coulomb,
+        };
+        // The pulses keep the plan's bound on the whole torque, or the actuator's limit.
+        let level = plan
+            .torque_bound
+            .or(r.torque_limit)
+            .unwrap_or(r.tau_max + joint.coulomb);
         PtpController {
+            settle: Settle::new(joint, level, dt, 0.5 * band[0]),
             passive: PassiveFeedback::new(model, law, schedule, 1.0, dt),
             joint1: Joint1Feedback::new(model, pole, dt),
             model,
@@ -172,8 +189,18 @@ impl PtpController {
                 Joint1Path::Sinusoid(tr)
             }
             Joint1Path::BangBang(p) => {
+                // The planned level, unless that ends later than planned (joint 1 ahead of the
+                // plan must turn back): then the lowest level up to the bound that ends in time.
                 let level = p.arcs[0].torque.abs();
-                match p.joint.fastest((phi, v0), (phi_end, 0.0), level) {
+                let bound = self.plan.torque_bound.unwrap_or(level).max(level);
+                let arcs = |l: f64| p.joint.fastest((phi, v0), (phi_end, 0.0), l);
+                let late = |l: f64| arcs(l).map(|a| a[0].duration + a[1].duration - p.duration());
+                let level = match (late(level), late(bound)) {
+                    (Some(d), _) if d <= 0.5 * r.dt => level,
+                    (_, Some(d)) if d < 0.0 => -root(|x| late(-x), -bound, -level, 1e-9),
+                    _ => bound,
+                };
+                match arcs(level) {
                     Some(arcs) => Joint1Path::BangBang(BangBang {
                         start: (phi, v0),
                         arcs,
@@ -277,7 +304,17 @@ impl PtpController {
                 let r = self.plan.request;
                 self.record = [r.phi_end, r.psi_end, 0.0, 0.0, 0.0];
                 Command {
-                    torque: self.joint1.settle(r.phi_end, 0.5 * self.band[0], m),
+                    torque: match &mut self.settle {
+                        Some(s) => s.torque(r.phi_end, m),
+                        None => {
+                            let hold = PhiPoint {
+                                phi: r.phi_end,
+                                phi_dot: 0.0,
+                                phi_dd: 0.0,
+                            };
+                            self.joint1.torque(&hold, 0.0, m)
+                        }
+                    },
                     brake: BrakeCommand::Engage,
                 }
             }
