@@ -110,6 +110,8 @@ fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
     let result = Experiment::new(scene)
         .expect("the default scene's plan is accepted")
         .run();
-    output::write_run(out, &result).expect("the temporary folder is writable");
+    let staging = crate::staging::Staging::new(out).expect("the temporary folder is writable");
+    output::write_run(staging.path(), &result).expect("the temporary folder is writable");
+    staging.commit().expect("the temporary folder is writable");
     start.elapsed().as_secs_f64()
 }

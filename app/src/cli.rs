@@ -2,6 +2,7 @@
 
 use crate::experiment::{Experiment, RunResult};
 use crate::scene::Scene;
+use crate::staging::{OutputError, Staging};
 use crate::{output, plot};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -118,9 +119,16 @@ pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
+/// A run whose files are written into its staging folder but not yet in place.
+pub struct Staged {
+    pub result: RunResult,
+    pub staging: Staging,
+    plots: Vec<PathBuf>,
+}
+
 /// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
-/// the plots into `dir`, saying where.
-pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
+/// the plots into a staging folder for `dir`; nothing is created before the plan is accepted.
+pub fn run_staged(scene: &Scene, dir: &Path) -> Result<Staged, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
@@ -128,8 +136,9 @@ pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
             return Err(ExitCode::from(EXIT_BAD_INPUT));
         }
     };
+    let staging = Staging::new(dir).map_err(output_failure)?;
     let result = experiment.run();
-    if let Err(e) = output::write_run(dir, &result) {
+    if let Err(e) = output::write_run(staging.path(), &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return Err(ExitCode::FAILURE);
     }
@@ -148,21 +157,48 @@ pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
             ""
         }
     );
+    let plots = if scene.plots {
+        plot::write_run_plots(staging.path(), scene, &result.trace).map_err(|e| {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        })?
+    } else {
+        Vec::new()
+    };
+    Ok(Staged {
+        result,
+        staging,
+        plots,
+    })
+}
+
+/// Puts a staged run's files in place, saying where.
+pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
+    let dir = staged.staging.target().to_path_buf();
+    staged.staging.commit().map_err(output_failure)?;
     println!(
-        "results: {}/trace.csv, {}/summary.json",
-        dir.display(),
-        dir.display()
+        "results: {}, {}",
+        dir.join("trace.csv").display(),
+        dir.join("summary.json").display()
     );
-    if scene.plots {
-        match plot::write_run_plots(dir, scene, &result.trace) {
-            Ok(files) => println!("plots: {}", file_names(&files)),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return Err(ExitCode::FAILURE);
-            }
-        }
+    if !staged.plots.is_empty() {
+        println!("plots: {}", file_names(&staged.plots));
     }
-    Ok(result)
+    Ok(staged.result)
+}
+
+/// Runs `scene` and puts `trace.csv`, `summary.json` and the plots into `dir` as one set.
+pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
+    commit(run_staged(scene, dir)?)
+}
+
+/// An output folder that cannot be written: refused (bad input) or failed.
+pub fn output_failure(e: OutputError) -> ExitCode {
+    eprintln!("error: {e}");
+    match e {
+        OutputError::Refused { .. } => ExitCode::from(EXIT_BAD_INPUT),
+        OutputError::Busy { .. } | OutputError::Io { .. } => ExitCode::FAILURE,
+    }
 }
 
 /// The files' names, comma-separated.
@@ -207,7 +243,11 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         }
     };
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    if let Err(e) = crate::sweep::write(&dir, &result) {
+    let staging = match Staging::new(&dir) {
+        Ok(s) => s,
+        Err(e) => return output_failure(e),
+    };
+    if let Err(e) = crate::sweep::write(staging.path(), &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return ExitCode::FAILURE;
     }
@@ -225,18 +265,23 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
             );
         }
     }
-    println!(
-        "results: {}/summary.csv, {}/summary.json",
-        dir.display(),
-        dir.display()
-    );
-    match plot::write_sweep_plots(&dir, &result) {
-        Ok(files) if !files.is_empty() => println!("plots: {}", file_names(&files)),
-        Ok(_) => {}
+    let plots = match plot::write_sweep_plots(staging.path(), &result) {
+        Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::FAILURE;
         }
+    };
+    if let Err(e) = staging.commit() {
+        return output_failure(e);
+    }
+    println!(
+        "results: {}, {}",
+        dir.join("summary.csv").display(),
+        dir.join("summary.json").display()
+    );
+    if !plots.is_empty() {
+        println!("plots: {}", file_names(&plots));
     }
     if result
         .rows

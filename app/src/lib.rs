@@ -19,5 +19,6 @@ pub mod record;
 pub mod render;
 pub mod scene;
 pub mod sensors;
+pub mod staging;
 pub mod style;
 pub mod sweep;

@@ -1,12 +1,12 @@
-//! A run's files: `trace.csv` and `summary.json`, each written under a temporary name and
-//! renamed into place, so a reader never sees half a file.
+//! A run's files: `trace.csv` and `summary.json`, written as new files into the run's staging
+//! folder ([`crate::staging`]).
 
 use crate::experiment::RunResult;
 use crate::record::Trace;
 use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use underarm_control::{ArmState, Report, ReportValue};
 
 /// The fixed trace columns; the controller's channels follow.
@@ -27,26 +27,20 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "phase",
 ];
 
-/// Writes `path` through `path.tmp`, renamed when complete.
-pub fn write_atomically(
+/// Writes a new file at `path` (failing if anything, a link included, is already there), to the
+/// disk before it returns. Runs write into a [`crate::staging::Staging`] folder, which makes the
+/// whole set appear at once.
+pub fn write_new(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    let result = (|| {
-        let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
-        write(&mut w)?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)?;
+    let mut w = BufWriter::new(file);
+    write(&mut w)?;
+    w.into_inner().map_err(|e| e.into_error())?.sync_all()
 }
 
 pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
@@ -108,7 +102,18 @@ fn push_row(line: &mut String, trace: &Trace, k: usize) {
 }
 
 pub fn state_json(s: &ArmState) -> Value {
-    json!({ "phi": s.phi, "psi": s.psi, "phi_dot": s.phi_dot, "psi_dot": s.psi_dot })
+    json!({ "phi": number(s.phi), "psi": number(s.psi), "phi_dot": number(s.phi_dot),
+            "psi_dot": number(s.psi_dot) })
+}
+
+/// A number as JSON; JSON has no NaN or infinity, so those are written as the strings `"NaN"`,
+/// `"inf"` and `"-inf"` rather than silently as `null`.
+pub fn number(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        json!(x.to_string())
+    }
 }
 
 pub fn report_json(r: &Report) -> Map<String, Value> {
@@ -119,7 +124,7 @@ pub fn report_json(r: &Report) -> Map<String, Value> {
 
 fn value_json(v: &ReportValue) -> Value {
     match v {
-        ReportValue::Number(x) => json!(x),
+        ReportValue::Number(x) => number(*x),
         ReportValue::Text(s) => json!(s),
         ReportValue::Bool(b) => json!(b),
         ReportValue::List(l) => Value::Array(l.iter().map(value_json).collect()),
@@ -145,7 +150,7 @@ pub fn summary(result: &RunResult) -> Value {
         json!(result.trace.samples.len() as f64 * scene.control_period),
     );
     m.insert("final_state".into(), state_json(&result.final_state));
-    m.insert("peak_torque".into(), json!(result.peak_torque));
+    m.insert("peak_torque".into(), number(result.peak_torque));
     m.insert("torque_limit".into(), json!(scene.torque_limit));
     m.insert("brake_slipped".into(), json!(result.first_slip.is_some()));
     m.insert("brake_first_slip".into(), json!(result.first_slip));
@@ -160,12 +165,11 @@ pub fn summary(result: &RunResult) -> Value {
     Value::Object(m)
 }
 
-/// Writes `trace.csv` and `summary.json` into `dir` (created if needed).
+/// Writes `trace.csv` and `summary.json` into `dir` (a staging folder: neither may exist).
 pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    write_atomically(&dir.join("trace.csv"), |w| write_trace(w, &result.trace))?;
+    write_new(&dir.join("trace.csv"), |w| write_trace(w, &result.trace))?;
     let summary = summary(result);
-    write_atomically(&dir.join("summary.json"), |w| {
+    write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })

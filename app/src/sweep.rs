@@ -3,7 +3,7 @@
 //! runs are independent and collected in order, so results do not depend on the thread count.
 
 use crate::experiment::{Experiment, RunResult};
-use crate::output::{report_json, write_atomically};
+use crate::output::{report_json, write_new};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Scene, SceneError};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -452,10 +452,10 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
-/// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir`.
+/// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir` (a
+/// staging folder).
 pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    write_atomically(&dir.join("summary.csv"), |w| {
+    write_new(&dir.join("summary.csv"), |w| {
         let mut header = vec!["run".to_string(), "seed".to_string()];
         header.extend(r.columns.iter().cloned());
         writeln!(w, "{}", header.join(","))?;
@@ -481,7 +481,7 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
         );
     }
     let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "aggregates": aggregates });
-    write_atomically(&dir.join("summary.json"), |w| {
+    write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })

@@ -92,7 +92,8 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }
     };
-    std::fs::write(&png_path, encode_png(&rgb, w, h)).map_err(io(&png_path))?;
+    let png = encode_png(&rgb, w, h);
+    crate::output::write_new(&png_path, |f| f.write_all(&png)).map_err(io(&png_path))?;
 
     let mut svg = String::new();
     {
@@ -101,7 +102,7 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
         root.present().map_err(|e| draw_err(e.into()))?;
     }
     let svg_path = dir.join(format!("{stem}.svg"));
-    std::fs::write(&svg_path, svg).map_err(io(&svg_path))?;
+    crate::output::write_new(&svg_path, |f| f.write_all(svg.as_bytes())).map_err(io(&svg_path))?;
     Ok(vec![png_path, svg_path])
 }
 

@@ -22,7 +22,7 @@ impl AnimationFormat {
 
 pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
     let bytes = crate::plot::encode_png(&frame.rgb(), frame.width, frame.height);
-    std::fs::write(path, bytes).map_err(|e| RenderError::write(path, e))
+    crate::output::write_new(path, |w| w.write_all(&bytes)).map_err(|e| RenderError::write(path, e))
 }
 
 /// An endlessly repeating animation of `frames`, each shown for `1/fps` s.
@@ -33,7 +33,7 @@ pub fn write_animation(
     path: &Path,
 ) -> Result<(), RenderError> {
     let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
-    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
+    let file = std::fs::File::create_new(path).map_err(|e| err(&e))?;
     let out = std::io::BufWriter::new(file);
     match format {
         AnimationFormat::Gif => {

@@ -5,7 +5,9 @@ use super::gpu::RenderError;
 use super::live::Live;
 use super::run::{RenderOptions, render_run};
 use super::window::{ViewOptions, run_window};
-use crate::cli::{EXIT_BAD_INPUT, divergence_status, file_names, load, output_dir, run_and_write};
+use crate::cli::{
+    EXIT_BAD_INPUT, commit, divergence_status, file_names, load, output_dir, run_staged,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -74,8 +76,8 @@ pub fn render(args: RenderArgs) -> ExitCode {
         return ExitCode::from(EXIT_BAD_INPUT);
     }
     let dir = output_dir(&scene, args.out);
-    let result = match run_and_write(&scene, &dir) {
-        Ok(r) => r,
+    let staged = match run_staged(&scene, &dir) {
+        Ok(s) => s,
         Err(code) => return code,
     };
     let opts = RenderOptions {
@@ -90,8 +92,20 @@ pub fn render(args: RenderArgs) -> ExitCode {
         stick_interval: args.stick_interval,
     };
     let lengths = [scene.arm.link1.length, scene.arm.link2.length];
-    match render_run(&dir, lengths, scene.torque_limit, &result.trace, &opts) {
+    let trace = &staged.result.trace;
+    let rendered = render_run(
+        staged.staging.path(),
+        lengths,
+        scene.torque_limit,
+        trace,
+        &opts,
+    );
+    match rendered {
         Ok(files) => {
+            let result = match commit(staged) {
+                Ok(r) => r,
+                Err(code) => return code,
+            };
             let frames = files
                 .iter()
                 .filter(|f| f.parent().is_some_and(|p| p.ends_with("frames")))
@@ -108,6 +122,9 @@ pub fn render(args: RenderArgs) -> ExitCode {
             divergence_status(&result)
         }
         Err(e @ RenderError::NoAdapter(_)) => {
+            if let Err(code) = commit(staged) {
+                return code;
+            }
             eprintln!(
                 "error: {e}; the run's files and plots are in {}",
                 dir.display()

@@ -1,0 +1,90 @@
+//! Output folders: a run's files appear as one set, two runs into one folder never splice, and
+//! nothing is written through a planted link.
+
+use std::process::{Command, Stdio};
+mod cli_support;
+use cli_support::{scratch, underarm};
+
+fn scene(name: &str, amplitude: f64) -> String {
+    format!(
+        "name = \"{name}\"\nduration = 20.0\n[initial]\npsi = 0.3\n[plant]\nengine = \"analytic\"\n\
+         [output]\nplots = false\n[controller]\nkind = \"open_loop\"\n\
+         torque = {{ kind = \"sine\", amplitude = {amplitude}, frequency_hz = 1.5 }}\n"
+    )
+}
+
+#[test]
+fn two_concurrent_runs_into_one_folder_never_splice() {
+    let dir = scratch("concurrent");
+    std::fs::write(dir.join("a.toml"), scene("a", 0.5)).unwrap();
+    std::fs::write(dir.join("b.toml"), scene("b", 0.7)).unwrap();
+    // Each scene's trace on its own (runs are deterministic).
+    let mut reference = Vec::new();
+    for s in ["a", "b"] {
+        let o = underarm(
+            &["run", &format!("{s}.toml"), "--out", &format!("ref-{s}")],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        reference.push(std::fs::read(dir.join(format!("ref-{s}/trace.csv"))).unwrap());
+    }
+    for trial in 0..6 {
+        let spawn = |s: &str| {
+            Command::new(env!("CARGO_BIN_EXE_underarm"))
+                .args(["run", &format!("{s}.toml"), "--out", "same"])
+                .current_dir(&dir)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        };
+        let (a, b) = (spawn("a"), spawn("b"));
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        let ok: Vec<bool> = [&a, &b].iter().map(|o| o.status.success()).collect();
+        assert!(ok.contains(&true), "trial {trial}: one run wins");
+        for o in [&a, &b].iter().filter(|o| !o.status.success()) {
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "trial {trial}: {err}");
+            assert!(err.contains("another underarm run is writing"), "{err}");
+        }
+        let trace = std::fs::read(dir.join("same/trace.csv")).unwrap();
+        let summary = std::fs::read_to_string(dir.join("same/summary.json")).unwrap();
+        let which = reference.iter().position(|r| *r == trace);
+        let which = which.unwrap_or_else(|| panic!("trial {trial}: a spliced trace"));
+        let name = ["\"a\"", "\"b\""][which];
+        assert!(
+            summary.contains(&format!("\"scene\": {name}")),
+            "trial {trial}: the pair matches"
+        );
+    }
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.contains("staging"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn a_planted_link_is_never_written_through() {
+    let dir = scratch("links");
+    std::fs::write(dir.join("s.toml"), scene("s", 0.5).replace("20.0", "0.1")).unwrap();
+    std::fs::write(dir.join("victim.txt"), "precious").unwrap();
+    // A link as the output folder, and a folder of someone else's files.
+    std::os::unix::fs::symlink(dir.join("victim.txt"), dir.join("link")).unwrap();
+    std::fs::create_dir(dir.join("theirs")).unwrap();
+    std::os::unix::fs::symlink(dir.join("victim.txt"), dir.join("theirs/trace.csv")).unwrap();
+    for (out, says) in [
+        ("link", "symbolic link"),
+        ("theirs", "no underarm run wrote"),
+    ] {
+        let o = underarm(&["run", "s.toml", "--out", out], &dir);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{out}: {err}");
+        assert!(err.contains(says), "{out}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.join("victim.txt")).unwrap(),
+        "precious"
+    );
+}
