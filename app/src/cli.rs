@@ -3,8 +3,9 @@
 use crate::experiment::{Experiment, RunResult};
 use crate::scene::Scene;
 use crate::staging::{OutputError, Staging};
-use crate::{output, plot};
+use crate::{headline, output, plot};
 use clap::{Parser, Subcommand};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -27,6 +28,9 @@ pub enum Command {
         /// Output folder (default: the scene's `[output] dir`, else out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Exit 3 when the controller's goal failed or it warned (after writing the results).
+        #[arg(long)]
+        strict: bool,
     },
     /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
     /// summary.json.
@@ -61,13 +65,16 @@ pub enum Command {
 
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status under `--strict` for a run whose controller failed its goal or warned.
+pub const EXIT_STRICT: u8 = 3;
 
 pub fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
+        strict: false,
     }) {
-        Command::Run { scene, out } => run(scene.as_deref(), out),
+        Command::Run { scene, out, strict } => run(scene.as_deref(), out, strict),
         Command::Check { scenes } => check(&scenes),
         Command::Sweep {
             scene,
@@ -95,7 +102,7 @@ pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
     }
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
+fn run(path: Option<&Path>, out: Option<PathBuf>, strict: bool) -> ExitCode {
     let scene = match load(path) {
         Ok(s) => s,
         Err(code) => return code,
@@ -108,7 +115,7 @@ fn run(path: Option<&Path>, out: Option<PathBuf>) -> ExitCode {
     }
     let dir = output_dir(&scene, out);
     match run_and_write(&scene, &dir) {
-        Ok(result) => divergence_status(&result),
+        Ok(result) => run_status(&result, strict),
         Err(code) => code,
     }
 }
@@ -157,6 +164,13 @@ pub fn run_staged(scene: &Scene, dir: &Path) -> Result<Staged, ExitCode> {
             ""
         }
     );
+    let verdict = headline::verdict(&result.report);
+    if let Some(h) = &verdict.headline {
+        println!("{}: {h}", scene.controller.kind());
+    }
+    for w in &verdict.warnings {
+        eprintln!("warning: {}: {w}", scene.file);
+    }
     let plots = if scene.plots {
         plot::write_run_plots(staging.path(), scene, &result.trace).map_err(|e| {
             eprintln!("error: {e}");
@@ -210,8 +224,32 @@ pub fn file_names(files: &[PathBuf]) -> String {
     names.join(", ")
 }
 
+/// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
+pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
+    if result.divergence.is_some() || !strict {
+        return divergence_status(result);
+    }
+    let verdict = headline::verdict(&result.report);
+    if let Some(why) = &verdict.failed {
+        eprintln!(
+            "error: {}: the goal failed ({why}) under --strict",
+            result.scene.file
+        );
+        return ExitCode::from(EXIT_STRICT);
+    }
+    if !verdict.warnings.is_empty() {
+        eprintln!(
+            "error: {}: {} warning(s) under --strict",
+            result.scene.file,
+            verdict.warnings.len()
+        );
+        return ExitCode::from(EXIT_STRICT);
+    }
+    ExitCode::SUCCESS
+}
+
 /// Success, or the divergence reported and a failure status.
-pub fn divergence_status(result: &RunResult) -> ExitCode {
+fn divergence_status(result: &RunResult) -> ExitCode {
     match &result.divergence {
         Some(d) => {
             eprintln!(
@@ -300,17 +338,15 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
 fn check(paths: &[PathBuf]) -> ExitCode {
     let mut bad = 0;
     for path in paths {
-        let outcome = Scene::load(path)
-            .map_err(|e| e.to_string())
-            .and_then(|scene| {
-                Experiment::new(&scene)
-                    .map(|_| ())
-                    .map_err(|why| format!("{}: plan refused: {why}", path.display()))
-            });
-        match outcome {
+        match check_scene(path) {
             Ok(()) => println!("ok: {}", path.display()),
-            Err(e) => {
-                eprintln!("error: {e}");
+            Err(errors) => {
+                for e in errors.iter().take(SHOWN_ERRORS) {
+                    eprintln!("error: {e}");
+                }
+                if errors.len() > SHOWN_ERRORS {
+                    eprintln!("error: ... and {} more", errors.len() - SHOWN_ERRORS);
+                }
                 bad += 1;
             }
         }
@@ -319,5 +355,41 @@ fn check(paths: &[PathBuf]) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(EXIT_BAD_INPUT)
+    }
+}
+
+/// Errors `check` prints for one scene before it counts the rest.
+const SHOWN_ERRORS: usize = 10;
+
+/// Loads a scene and builds its controller, and for a sweep every point's.
+fn check_scene(path: &Path) -> Result<(), Vec<String>> {
+    let scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+    Experiment::new(&scene)
+        .map_err(|why| vec![format!("{}: plan refused: {why}", path.display())])?;
+    if scene.sweep.is_none() {
+        return Ok(());
+    }
+    let points = crate::sweep::scenes(path).map_err(|e| vec![e.to_string()])?;
+    let refused: Vec<String> = points
+        .par_iter()
+        .filter_map(|(s, row)| {
+            let why = Experiment::new(s).err()?;
+            let label: Vec<String> = row
+                .point
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect();
+            Some(format!(
+                "{}: plan refused at sweep point [{}] seed {}: {why}",
+                path.display(),
+                label.join(", "),
+                row.seed
+            ))
+        })
+        .collect();
+    if refused.is_empty() {
+        Ok(())
+    } else {
+        Err(refused)
     }
 }

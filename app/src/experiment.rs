@@ -9,10 +9,14 @@ use crate::plant::{Plant, PlantInput};
 use crate::record::{Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene};
 use crate::sensors::Sensors;
-use underarm_control::{ArmState, BrakeCommand, Controller, Report};
+use underarm_control::{ArmState, BrakeCommand, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
+
+/// Samples reserved up front (a longer run grows its trace as it goes, so that building an
+/// experiment, as `check` does, never claims a long run's memory).
+const PREALLOCATED: usize = 1 << 16;
 
 pub struct Experiment {
     pub scene: Scene,
@@ -35,17 +39,42 @@ pub struct Experiment {
 pub struct Divergence {
     pub t: f64,
     pub state: ArmState,
+    pub cause: Cause,
+}
+
+/// What went non-finite or ran away first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cause {
+    /// The plant's state: a NaN, an infinity, or a joint rate over [`RUNAWAY_SPEED`].
+    State,
+    /// A sensor reading (angles and rates as measured).
+    Reading(Measurement),
+    /// The controller's torque command.
+    Torque(f64),
 }
 
 impl std::fmt::Display for Divergence {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         let s = &self.state;
-        write!(
-            f,
-            "the plant diverged at t = {:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): \
-             a NaN or a joint rate over {RUNAWAY_SPEED} rad/s",
-            self.t, s.phi, s.psi, s.phi_dot, s.psi_dot
-        )
+        match self.cause {
+            Cause::State => write!(
+                f,
+                "the plant diverged at t = {:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): \
+                 a NaN or a joint rate over {RUNAWAY_SPEED} rad/s",
+                self.t, s.phi, s.psi, s.phi_dot, s.psi_dot
+            ),
+            Cause::Reading(m) => write!(
+                f,
+                "the run diverged at t = {:.4} s: a sensor read a non-finite value \
+                 (phi = {}, psi = {}, phi' = {}, psi' = {})",
+                self.t, m.phi, m.psi, m.phi_dot, m.psi_dot
+            ),
+            Cause::Torque(tau) => write!(
+                f,
+                "the run diverged at t = {:.4} s: the controller commanded a torque of {tau}",
+                self.t
+            ),
+        }
     }
 }
 
@@ -65,10 +94,10 @@ impl Experiment {
         let trace = Trace {
             control_period: scene.control_period,
             channels: controller.channels(),
-            samples: Vec::with_capacity(steps),
+            samples: Vec::with_capacity(steps.min(PREALLOCATED)),
             values: Vec::new(),
         };
-        let mut truth = Vec::with_capacity(steps + 1);
+        let mut truth = Vec::with_capacity(steps.min(PREALLOCATED) + 1);
         truth.push(plant.state());
         Ok(Experiment {
             sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
@@ -115,7 +144,24 @@ impl Experiment {
             read.phi = self.plant.motor_angle();
         }
         let measured = self.sensors.measure(t, &read);
+        let stop = |cause| Divergence {
+            t,
+            state: truth,
+            cause,
+        };
+        let readings = [
+            measured.phi,
+            measured.psi,
+            measured.phi_dot,
+            measured.psi_dot,
+        ];
+        if !readings.iter().all(|x| x.is_finite()) {
+            return Err(stop(Cause::Reading(measured)));
+        }
         let mut cmd = self.controller.step(&measured);
+        if !cmd.torque.is_finite() {
+            return Err(stop(Cause::Torque(cmd.torque)));
+        }
         if let Some(brake) = self.brake_override {
             cmd.brake = brake;
         }
@@ -155,6 +201,7 @@ impl Experiment {
             return Err(Divergence {
                 t: t + dt,
                 state: next,
+                cause: Cause::State,
             });
         }
         Ok(())

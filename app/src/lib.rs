@@ -10,6 +10,7 @@ pub mod bench;
 pub mod brake;
 pub mod cli;
 pub mod experiment;
+pub mod headline;
 pub mod kinematics;
 pub mod output;
 pub mod plant;

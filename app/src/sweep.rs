@@ -59,6 +59,14 @@ pub struct DrawSpec {
 }
 
 impl Axis {
+    /// How many values the axis takes (checked by [`SweepSpec::check`] first for a range).
+    pub fn count(&self) -> usize {
+        match self {
+            Axis::Values(v) => v.len(),
+            Axis::Range { from, to, step } => ((to.0 - from.0) / step.0).round() as usize + 1,
+        }
+    }
+
     pub fn values(&self) -> Vec<f64> {
         match self {
             Axis::Values(v) => v.iter().map(|a| a.0).collect(),
@@ -95,6 +103,22 @@ impl SweepSpec {
         }
         if self.seeds == Some(0) {
             return Err(FieldError::new("seeds", "expected at least 1, got 0"));
+        }
+        let points: f64 = self.grid.values().map(|a| a.count() as f64).product();
+        let runs = points * self.seeds.unwrap_or(1) as f64;
+        if runs > crate::scene::limits::MAX_SWEEP_RUNS {
+            let key = if self.seeds.is_some() {
+                "seeds"
+            } else {
+                "grid"
+            };
+            return Err(FieldError::new(
+                key,
+                format!(
+                    "expected at most {:e} runs in the sweep, got {runs:e}",
+                    crate::scene::limits::MAX_SWEEP_RUNS
+                ),
+            ));
         }
         let d = &self.draw;
         for (k, range) in [("release_lag", d.release_lag), ("engage_lag", d.engage_lag)] {

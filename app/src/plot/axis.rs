@@ -10,13 +10,19 @@ pub struct Range {
 /// Fraction of the data's span added on each side of an axis.
 pub const PAD: f64 = 0.05;
 
+/// The largest magnitude an axis shows (an eighth of `f64::MAX`: the span and padding of
+/// `±LARGEST` are finite; plotters never returns from an infinite span).
+pub const LARGEST: f64 = f64::MAX / 8.0;
+
 impl Range {
     /// The smallest interval holding every finite value, padded by [`PAD`]; a flat or empty set
-    /// gets a unit-wide interval around its value (or zero).
+    /// gets a unit-wide interval around its value (or zero). Values are clamped to
+    /// `±`[`LARGEST`] so that the span and its padding stay finite.
     pub fn of(values: impl IntoIterator<Item = f64>) -> Range {
         let (lo, hi) = values
             .into_iter()
             .filter(|v| v.is_finite())
+            .map(|v| v.clamp(-LARGEST, LARGEST))
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
                 (lo.min(v), hi.max(v))
             });

@@ -3,11 +3,10 @@
 use super::animation::AnimationFormat;
 use super::gpu::RenderError;
 use super::live::Live;
+use super::offscreen::Offscreen;
 use super::run::{RenderOptions, render_run};
 use super::window::{ViewOptions, run_window};
-use crate::cli::{
-    EXIT_BAD_INPUT, commit, divergence_status, file_names, load, output_dir, run_staged,
-};
+use crate::cli::{EXIT_BAD_INPUT, commit, file_names, load, output_dir, run_staged, run_status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -34,6 +33,9 @@ pub struct RenderArgs {
     /// Seconds between the stick diagram's poses.
     #[arg(long, default_value_t = 0.05)]
     pub stick_interval: f64,
+    /// Exit 3 when the controller's goal failed or it warned (after writing the results).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -74,6 +76,18 @@ pub fn render(args: RenderArgs) -> ExitCode {
     {
         eprintln!("error: --fps, --width, --height and --stick-interval must be positive");
         return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    match Offscreen::check_size(args.width, args.height) {
+        // Without an adapter the run goes on; its files are written and the lack reported.
+        Ok(()) | Err(RenderError::NoAdapter(_)) => {}
+        Err(e @ RenderError::Size(_)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
     }
     let dir = output_dir(&scene, args.out);
     let staged = match run_staged(&scene, &dir) {
@@ -119,7 +133,7 @@ pub fn render(args: RenderArgs) -> ExitCode {
                 dir.join("frames").display(),
                 file_names(&others)
             );
-            divergence_status(&result)
+            run_status(&result, args.strict)
         }
         Err(e @ RenderError::NoAdapter(_)) => {
             if let Err(code) = commit(staged) {

@@ -12,6 +12,9 @@ pub enum RenderError {
          libgl1-mesa-dri); WGPU_BACKEND=vulkan|gl picks the backend"
     )]
     NoAdapter(String),
+    /// A frame size beyond the adapter's limits (bad input).
+    #[error("{0}")]
+    Size(String),
     #[error("the graphics device failed: {0}")]
     Device(String),
     #[error("cannot open a window: {0}")]

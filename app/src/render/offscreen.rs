@@ -218,6 +218,7 @@ impl Offscreen {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let (adapter, device, queue) = gpu::device(&instance, None)?;
+        fits(&device, width, height)?;
         let target = Target::new(&device, FORMAT, [width, height]);
         let renderer = FlatRenderer::new(&device, FORMAT);
         let ctx = egui::Context::default();
@@ -230,6 +231,15 @@ impl Offscreen {
             ctx,
             renderer,
         })
+    }
+
+    /// Whether frames of `width` x `height` fit the adapter's limits, without building the
+    /// renderer (a check before a run).
+    pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let (_, device, _) = gpu::device(&instance, None)?;
+        fits(&device, width, height)
     }
 
     /// The adapter's name (for example "llvmpipe (LLVM 15.0.6, 256 bits)" for lavapipe).
@@ -298,4 +308,20 @@ impl Offscreen {
             .free_textures(output.textures_delta.free.iter().copied());
         self.target.read(&self.device)
     }
+}
+
+/// A frame's texture and its read-back buffer within the device's limits.
+fn fits(device: &wgpu::Device, width: u32, height: u32) -> Result<(), RenderError> {
+    let limits = device.limits();
+    let max = limits.max_texture_dimension_2d;
+    let align = u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let bytes = (4 * u64::from(width)).div_ceil(align) * align * u64::from(height);
+    if width > max || height > max || bytes > limits.max_buffer_size {
+        return Err(RenderError::Size(format!(
+            "--width {width} --height {height}: expected at most {max} x {max} pixels and \
+             {} bytes a frame (the adapter's limits), got {bytes} bytes",
+            limits.max_buffer_size
+        )));
+    }
+    Ok(())
 }

@@ -5,13 +5,16 @@ pub mod angle;
 pub mod controller;
 pub mod error;
 pub mod file;
+pub mod limits;
 
 pub use controller::ControllerSpec;
 pub use error::{FieldError, SceneError, Source};
 pub use file::{BrakeInitially, Engine, Joint2Mode};
 
 use crate::brake::BrakeParams;
+use crate::experiment::RUNAWAY_SPEED;
 use file::SceneFile;
+use limits::within;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
@@ -41,6 +44,7 @@ pub struct Scene {
     pub engine: Engine,
     pub substeps: usize,
     pub solver_iterations: usize,
+    /// `[output] dir`, as `out/<dir>`.
     pub output_dir: Option<PathBuf>,
     pub plots: bool,
     pub controller: ControllerSpec,
@@ -81,7 +85,7 @@ pub enum PhiEncoder {
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let text = limits::read_text(path, limits::MAX_SCENE_BYTES).map_err(|e| SceneError {
             file: file.clone(),
             line: None,
             key: None,
@@ -122,7 +126,11 @@ impl Scene {
             }
         };
         let (kind, table) = controller;
-        let ctx = controller::Context { dir };
+        let (_, control_period) = timing(&raw).map_err(|e| src.error(e))?;
+        let ctx = controller::Context {
+            dir,
+            control_period,
+        };
         let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
         let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
@@ -212,22 +220,31 @@ fn resolve(
     src: &Source,
     dir: &Path,
 ) -> Result<Scene, FieldError> {
-    let duration = positive("duration", raw.duration)?;
-    let control_period = positive("control_period", raw.control_period.unwrap_or(1e-3))?;
-    if control_period > duration {
-        return Err(FieldError::new(
-            "control_period",
-            format!("expected at most the duration ({duration} s), got {control_period} s"),
-        ));
-    }
+    let (duration, control_period) = timing(&raw)?;
     let defaults = ArmParams::arai_table1();
     let link = |name: &str, f: &file::LinkFile, d: &Link| -> Result<Link, FieldError> {
         let key = |k: &str| format!("arm.{name}.{k}");
+        let length = positive(&key("length"), f.length.unwrap_or(d.length))?;
+        let length = within(&key("length"), length, limits::LENGTH, " m")?;
         Ok(Link {
-            length: positive(&key("length"), f.length.unwrap_or(d.length))?,
-            mass: positive(&key("mass"), f.mass.unwrap_or(d.mass))?,
-            com: finite(&key("com"), f.com.unwrap_or(d.com))?,
-            inertia: non_negative(&key("inertia"), f.inertia.unwrap_or(d.inertia))?,
+            length,
+            mass: within(
+                &key("mass"),
+                positive(&key("mass"), f.mass.unwrap_or(d.mass))?,
+                limits::MASS,
+                " kg",
+            )?,
+            com: within(
+                &key("com"),
+                f.com.unwrap_or(d.com),
+                [0.0, length],
+                " m from the joint (on the link)",
+            )?,
+            inertia: at_most(
+                &key("inertia"),
+                f.inertia.unwrap_or(d.inertia),
+                limits::MAX_INERTIA,
+            )?,
         })
     };
     let j1 = &raw.arm.joint1;
@@ -245,8 +262,16 @@ fn resolve(
             Friction::default()
         }
         Joint2Mode::Passive => Friction {
-            viscous: non_negative("arm.joint2.viscous", j2.viscous.unwrap_or(0.0))?,
-            coulomb: non_negative("arm.joint2.coulomb", j2.coulomb.unwrap_or(0.0))?,
+            viscous: at_most(
+                "arm.joint2.viscous",
+                j2.viscous.unwrap_or(0.0),
+                limits::MAX_FRICTION,
+            )?,
+            coulomb: at_most(
+                "arm.joint2.coulomb",
+                j2.coulomb.unwrap_or(0.0),
+                limits::MAX_FRICTION,
+            )?,
         },
     };
     let arm = ArmParams {
@@ -259,17 +284,27 @@ fn resolve(
                     "with [arm.gear] the rotor inertia is `arm.gear.rotor_inertia`: give it once",
                 ));
             }
-            (Some(g), None) => positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
-            (None, r) => non_negative("arm.joint1.rotor_inertia", r.unwrap_or(0.0))?,
+            (Some(g), None) => at_most(
+                "arm.gear.rotor_inertia",
+                positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
+                limits::MAX_INERTIA,
+            )?,
+            (None, r) => at_most(
+                "arm.joint1.rotor_inertia",
+                r.unwrap_or(0.0),
+                limits::MAX_INERTIA,
+            )?,
         },
         joint1: Friction {
-            viscous: non_negative(
+            viscous: at_most(
                 "arm.joint1.viscous",
                 j1.viscous.unwrap_or(defaults.joint1.viscous),
+                limits::MAX_FRICTION,
             )?,
-            coulomb: non_negative(
+            coulomb: at_most(
                 "arm.joint1.coulomb",
                 j1.coulomb.unwrap_or(defaults.joint1.coulomb),
+                limits::MAX_FRICTION,
             )?,
         },
         joint2,
@@ -280,8 +315,12 @@ fn resolve(
         .as_ref()
         .map(|g| -> Result<crate::plant::Gear, FieldError> {
             Ok(crate::plant::Gear {
-                stiffness: positive("arm.gear.stiffness", g.stiffness)?,
-                damping: non_negative("arm.gear.damping", g.damping)?,
+                stiffness: at_most(
+                    "arm.gear.stiffness",
+                    positive("arm.gear.stiffness", g.stiffness)?,
+                    limits::MAX_STIFFNESS,
+                )?,
+                damping: at_most("arm.gear.damping", g.damping, limits::MAX_FRICTION)?,
             })
         })
         .transpose()?;
@@ -300,9 +339,10 @@ fn resolve(
             };
             Ok(BrakeSpec {
                 params: BrakeParams {
-                    holding_torque: positive(
+                    holding_torque: at_most(
                         "brake.holding_torque",
-                        b.holding_torque.unwrap_or(12.0),
+                        positive("brake.holding_torque", b.holding_torque.unwrap_or(12.0))?,
+                        limits::MAX_TORQUE,
                     )?,
                     release_lag: lag("release_lag", b.release_lag.unwrap_or(0.015))?,
                     engage_lag: lag("engage_lag", b.engage_lag.unwrap_or(0.035))?,
@@ -322,40 +362,81 @@ fn resolve(
         }
         Ok(v)
     };
+    let counts = |k: &str, v: Option<u64>, default: u64| -> Result<u64, FieldError> {
+        match v.unwrap_or(default) {
+            n if n <= limits::MAX_COUNTS => Ok(n),
+            n => Err(FieldError::new(
+                format!("sensors.{k}"),
+                format!(
+                    "expected at most {} counts per revolution, got {n}",
+                    limits::MAX_COUNTS
+                ),
+            )),
+        }
+    };
+    let nyquist = 0.5 / control_period;
     let sensors = SensorSpec {
         counts_per_rev: [
-            s.phi_counts_per_rev.unwrap_or(200_000),
-            s.psi_counts_per_rev.unwrap_or(24_000),
+            counts("phi_counts_per_rev", s.phi_counts_per_rev, 200_000)?,
+            counts("psi_counts_per_rev", s.psi_counts_per_rev, 24_000)?,
         ],
         count_phase: [
             phase("phi_count_phase", s.phi_count_phase)?,
             phase("psi_count_phase", s.psi_count_phase)?,
         ],
-        lowpass_hz: non_negative("sensors.lowpass_hz", s.lowpass_hz.unwrap_or(0.0))?,
+        lowpass_hz: within(
+            "sensors.lowpass_hz",
+            s.lowpass_hz.unwrap_or(0.0),
+            [0.0, nyquist],
+            " Hz (at most the Nyquist frequency 1 / (2 control_period))",
+        )?,
         noise: [
-            non_negative("sensors.phi_noise", s.phi_noise.unwrap_or(0.0))?,
-            non_negative("sensors.psi_noise", s.psi_noise.unwrap_or(0.0))?,
+            at_most(
+                "sensors.phi_noise",
+                s.phi_noise.unwrap_or(0.0),
+                limits::MAX_NOISE,
+            )?,
+            at_most(
+                "sensors.psi_noise",
+                s.psi_noise.unwrap_or(0.0),
+                limits::MAX_NOISE,
+            )?,
         ],
         phi_encoder: s.phi_encoder.unwrap_or_default(),
     };
     let i = &raw.initial;
+    let angle = [-limits::MAX_ANGLE, limits::MAX_ANGLE];
+    let rate = [-RUNAWAY_SPEED, RUNAWAY_SPEED];
     let initial = ArmState {
-        phi: finite("initial.phi", i.phi.unwrap_or_default().0)?,
-        psi: finite("initial.psi", i.psi.unwrap_or_default().0)?,
-        phi_dot: finite("initial.phi_dot", i.phi_dot.unwrap_or(0.0))?,
-        psi_dot: finite("initial.psi_dot", i.psi_dot.unwrap_or(0.0))?,
+        phi: within("initial.phi", i.phi.unwrap_or_default().0, angle, " rad")?,
+        psi: within("initial.psi", i.psi.unwrap_or_default().0, angle, " rad")?,
+        phi_dot: within("initial.phi_dot", i.phi_dot.unwrap_or(0.0), rate, " rad/s")?,
+        psi_dot: within("initial.psi_dot", i.psi_dot.unwrap_or(0.0), rate, " rad/s")?,
     };
-    let count = |k: &str, v: Option<u64>, default: u64| -> Result<usize, FieldError> {
+    let count = |k: &str, v: Option<u64>, default: u64, max: u64| -> Result<usize, FieldError> {
         match v.unwrap_or(default) {
-            0 => Err(FieldError::new(
+            n if (1..=max).contains(&n) => Ok(n as usize),
+            n => Err(FieldError::new(
                 format!("plant.{k}"),
-                "expected at least 1, got 0",
+                format!("expected 1 to {max}, got {n}"),
             )),
-            n => Ok(n as usize),
         }
     };
+    let substeps = count("substeps", raw.plant.substeps, 1, limits::MAX_SUBSTEPS)?;
+    let steps = duration / control_period;
+    if steps * substeps as f64 > limits::MAX_PHYSICS_STEPS {
+        return Err(FieldError::new(
+            "plant.substeps",
+            format!(
+                "expected at most {:e} physics steps in the run ({steps} control periods times \
+                 substeps), got {:e}",
+                limits::MAX_PHYSICS_STEPS,
+                steps * substeps as f64
+            ),
+        ));
+    }
     Ok(Scene {
-        name: raw.name,
+        name: folder_name(raw.name)?,
         file: src.file.to_string(),
         dir: dir.to_path_buf(),
         duration,
@@ -365,20 +446,104 @@ fn resolve(
         gear,
         joint2_mode: j2.mode,
         brake,
-        torque_limit: positive(
+        torque_limit: at_most(
             "actuator.torque_limit",
-            raw.actuator.torque_limit.unwrap_or(12.0),
+            positive(
+                "actuator.torque_limit",
+                raw.actuator.torque_limit.unwrap_or(12.0),
+            )?,
+            limits::MAX_TORQUE,
         )?,
         sensors,
         initial,
         engine: raw.plant.engine,
-        substeps: count("substeps", raw.plant.substeps, 1)?,
-        solver_iterations: count("solver_iterations", raw.plant.solver_iterations, 4)?,
-        output_dir: raw.output.dir.map(|d| dir.join(d)),
+        substeps,
+        solver_iterations: count(
+            "solver_iterations",
+            raw.plant.solver_iterations,
+            4,
+            limits::MAX_SOLVER_ITERATIONS,
+        )?,
+        output_dir: raw.output.dir.map(|d| inside_out(&d)).transpose()?,
         plots: raw.output.plots.unwrap_or(true),
         controller,
         sweep: None,
     })
+}
+
+/// `duration` and `control_period`: positive, a whole number of periods in the run (to
+/// [`limits::PERIOD_TOLERANCE`]), and at most [`limits::MAX_STEPS`] of them.
+fn timing(raw: &SceneFile) -> Result<(f64, f64), FieldError> {
+    let duration = positive("duration", raw.duration)?;
+    let control_period = positive("control_period", raw.control_period.unwrap_or(1e-3))?;
+    if control_period > duration {
+        return Err(FieldError::new(
+            "control_period",
+            format!("expected at most the duration ({duration} s), got {control_period} s"),
+        ));
+    }
+    let steps = duration / control_period;
+    if steps > limits::MAX_STEPS {
+        return Err(FieldError::new(
+            "duration",
+            format!(
+                "expected at most {:e} control periods in the run, got {steps:e} \
+                 ({duration} s / {control_period} s)",
+                limits::MAX_STEPS
+            ),
+        ));
+    }
+    if (steps - steps.round()).abs() > limits::PERIOD_TOLERANCE * steps {
+        return Err(FieldError::new(
+            "control_period",
+            format!(
+                "expected a period that divides the duration ({duration} s) a whole number of \
+                 times, got {control_period} s ({steps} periods)"
+            ),
+        ));
+    }
+    Ok((duration, control_period))
+}
+
+/// A scene's `name`, which names its output folder `out/<name>`: one plain folder name.
+fn folder_name(name: String) -> Result<String, FieldError> {
+    let plain =
+        !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0']);
+    if plain {
+        Ok(name)
+    } else {
+        Err(FieldError::new(
+            "name",
+            format!(
+                "expected a plain name (it names the output folder out/<name>): not empty, \
+                 `.` or `..`, no `/` or `\\`; got {name:?}"
+            ),
+        ))
+    }
+}
+
+/// `[output] dir`: a relative path inside `out/` (a scene names no folder elsewhere; `--out`
+/// does).
+fn inside_out(dir: &str) -> Result<PathBuf, FieldError> {
+    let path = Path::new(dir);
+    let normal = path
+        .components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)));
+    if dir.is_empty() || !normal || dir.contains('\0') {
+        return Err(FieldError::new(
+            "output.dir",
+            format!(
+                "expected a folder inside out/ (relative, without `..`; give --out to write \
+                 elsewhere), got {dir:?}"
+            ),
+        ));
+    }
+    Ok(Path::new("out").join(path))
+}
+
+/// Zero to `max`.
+pub fn at_most(key: &str, v: f64, max: f64) -> Result<f64, FieldError> {
+    within(key, non_negative(key, v)?, [0.0, max], "")
 }
 
 pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {

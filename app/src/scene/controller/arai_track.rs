@@ -6,7 +6,7 @@ use super::arai_common::{
 };
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, finite, positive};
+use crate::scene::{FieldError, Scene, finite, limits, positive};
 use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::trajectory::{ENGAGE_WINDOW, RELEASE_WINDOW, check_controllable};
@@ -36,9 +36,19 @@ fn default_pole() -> f64 {
 }
 
 impl ControllerSettings for AraiTrackSpec {
-    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+    fn check(&mut self, ctx: &Context) -> Result<(), FieldError> {
         finite("psi_end", self.psi_end.0)?;
-        positive("duration", self.duration)?;
+        let rows = positive("duration", self.duration)? / ctx.control_period;
+        if rows > limits::MAX_PLAN_ROWS {
+            return Err(FieldError::new(
+                "duration",
+                format!(
+                    "expected a plan of at most {:e} control periods (its precomputed table), \
+                     got {rows:e}",
+                    limits::MAX_PLAN_ROWS
+                ),
+            ));
+        }
         check_pole(self.pole)?;
         check_h2(self.h2)
     }

@@ -32,6 +32,8 @@ pub use pd::PdSpec;
 pub struct Context<'a> {
     /// The scene file's folder (for tables a setting names).
     pub dir: &'a Path,
+    /// The scene's control period, s (checked), for the size of precomputed plans.
+    pub control_period: f64,
 }
 
 /// One kind of controller's settings.

@@ -2,9 +2,9 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{BrakeInitially, FieldError, Scene, finite, non_negative, positive};
+use crate::scene::{BrakeInitially, FieldError, Scene, finite, limits, non_negative, positive};
 use serde::Deserialize;
-use std::path::PathBuf;
+use std::path::Path;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
 use underarm_control::{BrakeCommand, Controller};
 
@@ -219,9 +219,8 @@ fn check_table(t: &[f64], tau: &[f64]) -> Result<(), FieldError> {
 }
 
 /// Reads a `t,tau` CSV (header row first); errors name the file and line.
-fn read_table(path: &PathBuf) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+fn read_table(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let text = limits::read_text(path, limits::MAX_TABLE_BYTES)?;
     let mut lines = text
         .lines()
         .enumerate()

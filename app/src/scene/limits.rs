@@ -1,0 +1,93 @@
+//! The bounds a scene's values must keep. Beyond them a value is a typo or a unit slip, and a run
+//! would never end, exhaust memory, or overflow the arithmetic; `check` refuses it. The README
+//! lists them.
+
+use super::FieldError;
+
+/// Control periods in one run: 1e8 is 27.8 h at 1 ms, far past any experiment in the papers
+/// (seconds) and about an hour of wall time on the analytic plant.
+pub const MAX_STEPS: f64 = 1e8;
+/// Physics steps in one run (control periods times `substeps`): 1e9 is hours on either plant.
+pub const MAX_PHYSICS_STEPS: f64 = 1e9;
+/// `plant.substeps` and `plant.solver_iterations`: 1000 gives a 1 us physics step at 1 ms.
+pub const MAX_SUBSTEPS: u64 = 1000;
+pub const MAX_SOLVER_ITERATIONS: u64 = 1000;
+/// `duration / control_period` must be a whole number to this relative tolerance: decimal
+/// inputs carry about 1e-16 of rounding, a real mismatch (a period that does not divide the
+/// run) at least 1 / steps.
+pub const PERIOD_TOLERANCE: f64 = 1e-9;
+/// Link lengths, m: a millimetre to a hundred metres.
+pub const LENGTH: [f64; 2] = [1e-3, 1e2];
+/// Link masses, kg.
+pub const MASS: [f64; 2] = [1e-6, 1e6];
+/// Inertias (links, rotor), kg m^2; friction coefficients (N m s/rad, N m); torques and the
+/// gear's damping: 1e6 is a thousand times a tonne-scale arm's.
+pub const MAX_INERTIA: f64 = 1e6;
+pub const MAX_FRICTION: f64 = 1e6;
+pub const MAX_TORQUE: f64 = 1e6;
+/// Gear stiffness, N m/rad (a harmonic drive: about 1e4).
+pub const MAX_STIFFNESS: f64 = 1e9;
+/// Initial angles, rad: at 1e6 rad a double still resolves 1e-10 rad, five orders below the
+/// finest encoder count (2 pi / 200 000).
+pub const MAX_ANGLE: f64 = 1e6;
+/// Encoder counts per revolution (a 32-bit encoder).
+pub const MAX_COUNTS: u64 = 1 << 32;
+/// Sensor noise standard deviation, rad.
+pub const MAX_NOISE: f64 = 1.0;
+/// A scene file, bytes.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+/// A table file a scene names (`torque = { kind = "table", file = ... }`), bytes.
+pub const MAX_TABLE_BYTES: u64 = 64 << 20;
+/// Rows of a plan's precomputed table (Arai's tracking tables: five numbers a row, 400 MB).
+pub const MAX_PLAN_ROWS: f64 = 1e7;
+/// Runs in one sweep (grid points times seeds): ten times the largest sweep in the papers'
+/// reproductions (a 10 000-point grid).
+pub const MAX_SWEEP_RUNS: f64 = 1e5;
+
+/// `v` within `[lo, hi]` (and finite), or an error saying so in `unit`.
+pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, FieldError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected {lo} to {hi}{unit}, got {v}"),
+        ))
+    }
+}
+
+/// A file's size, refused when it is not a regular file (a device, a FIFO, a folder) or larger
+/// than `max` bytes.
+pub fn regular_file(path: &std::path::Path, max: u64) -> Result<u64, String> {
+    let meta =
+        std::fs::metadata(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "{} is not a regular file (a device, a FIFO or a folder)",
+            path.display()
+        ));
+    }
+    if meta.len() > max {
+        return Err(format!(
+            "{} is {} bytes, over the {max}-byte limit",
+            path.display(),
+            meta.len()
+        ));
+    }
+    Ok(meta.len())
+}
+
+/// Reads a text file of at most `max` bytes that [`regular_file`] accepts (reading no more than
+/// `max + 1` bytes, whatever the file became since).
+pub fn read_text(path: &std::path::Path, max: u64) -> Result<String, String> {
+    use std::io::Read;
+    regular_file(path, max)?;
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(max + 1).read_to_string(&mut text))
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    if text.len() as u64 > max {
+        return Err(format!("{} grew over the {max}-byte limit", path.display()));
+    }
+    Ok(text)
+}
