@@ -69,7 +69,20 @@ const INSERTS: &[&str] = &[
     "[arm.gear]\nstiffness = {}\ndamping = 3.0\nrotor_inertia = 0.1",
 ];
 
-const FACTORS: &[f64] = &[1e3, 1e-3, -1.0, 0.0, 1e100, 1e-100, 0.999_999_9];
+const FACTORS: &[f64] = &[
+    2.0,
+    0.5,
+    1.5,
+    10.0,
+    0.1,
+    1e3,
+    1e-3,
+    -1.0,
+    0.0,
+    1e100,
+    1e-100,
+    0.999_999_9,
+];
 
 #[derive(Clone, Debug)]
 enum Mutation {
@@ -105,8 +118,8 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
-        6 => (any::<usize>(), 0..NASTY.len()).prop_map(|(at, value)| Mutation::Value { at, value }),
-        3 => (any::<usize>(), 0..FACTORS.len()).prop_map(|(at, factor)| Mutation::Scale { at, factor }),
+        4 => (any::<usize>(), 0..NASTY.len()).prop_map(|(at, value)| Mutation::Value { at, value }),
+        6 => (any::<usize>(), 0..FACTORS.len()).prop_map(|(at, factor)| Mutation::Scale { at, factor }),
         2 => (any::<usize>(), 0..INSERTS.len(), 0..NASTY.len())
             .prop_map(|(line, insert, value)| Mutation::Insert { line, insert, value }),
         1 => any::<usize>().prop_map(|line| Mutation::Delete { line }),
@@ -188,13 +201,25 @@ fn apply(text: &str, m: &Mutation) -> String {
 /// Control periods each loaded case runs (the runner's loop, not the whole duration).
 const STEPS: usize = 200;
 
+/// How far a case got: refused at load, refused its plan, or ran.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Reached {
+    Refused,
+    PlanRefused,
+    Ran,
+}
+
 /// Loads, checks, builds and runs one mutated scene; any panic fails the case.
-fn exercise(file: &str, text: &str, dir: &Path) {
-    let Ok(scene) = Scene::parse(file, text, dir) else {
-        return;
+fn exercise(file: &str, text: &str, dir: &Path) -> Reached {
+    let scene = match Scene::parse(file, text, dir) {
+        Ok(s) => s,
+        Err(e) => {
+            assert!(e.to_string().starts_with(file), "{e}");
+            return Reached::Refused;
+        }
     };
     let Ok(mut experiment) = Experiment::new(&scene) else {
-        return;
+        return Reached::PlanRefused;
     };
     let mut divergence = None;
     for _ in 0..STEPS {
@@ -210,6 +235,7 @@ fn exercise(file: &str, text: &str, dir: &Path) {
     let summary = underarm::output::summary(&result);
     serde_json::to_string(&summary).expect("the summary serializes");
     underarm::output::write_trace(&mut std::io::sink(), &result.trace).expect("a sink takes all");
+    Reached::Ran
 }
 
 fn corpus() -> Vec<(PathBuf, String)> {
@@ -257,14 +283,16 @@ fn mutated_scenes_never_panic_or_hang() {
     };
     let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]);
     let mut runner = TestRunner::new_with_rng(config, rng);
-    let strategy = (0..corpus.len(), prop::collection::vec(mutation(), 1..4));
+    let strategy = (0..corpus.len(), prop::collection::vec(mutation(), 1..3));
     let slowest = std::sync::Mutex::new((Duration::ZERO, String::new()));
+    let reached = std::sync::Mutex::new(Vec::new());
     let outcome = runner.run(&strategy, |(i, mutations)| {
         let (path, text) = &corpus[i];
         let mutated = mutations.iter().fold(text.clone(), |t, m| apply(&t, m));
         let start = Instant::now();
-        exercise("fuzzed.toml", &mutated, path.parent().unwrap());
+        let got = exercise("fuzzed.toml", &mutated, path.parent().unwrap());
         let took = start.elapsed();
+        reached.lock().unwrap().push(got);
         let mut s = slowest.lock().unwrap();
         if took > s.0 {
             *s = (took, format!("{} with {mutations:?}", path.display()));
@@ -275,8 +303,21 @@ fn mutated_scenes_never_panic_or_hang() {
         Ok(())
     });
     let (took, case) = slowest.into_inner().unwrap();
-    println!("{cases} cases; slowest {took:?}: {case}");
+    let reached = reached.into_inner().unwrap();
+    let count = |r| reached.iter().filter(|x| **x == r).count();
+    let ran = count(Reached::Ran);
+    println!(
+        "{cases} cases: {} refused at load, {} plans refused, {ran} ran; slowest {took:?}: {case}",
+        count(Reached::Refused),
+        count(Reached::PlanRefused),
+    );
     if let Err(e) = outcome {
         panic!("{e}");
     }
+    // The mutations must leave enough scenes loadable for the runner to be fuzzed too.
+    assert!(
+        ran * 10 >= reached.len(),
+        "only {ran} of {} cases ran",
+        reached.len()
+    );
 }
