@@ -23,3 +23,4 @@ pub mod sensors;
 pub mod staging;
 pub mod style;
 pub mod sweep;
+pub mod trace_stream;
