@@ -28,6 +28,8 @@ pub enum Command {
         /// Output folder (default: the scene's `[output] dir`, else out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        window: PlotWindow,
         /// Exit 3 when the controller's goal failed or it warned (after writing the results).
         #[arg(long)]
         strict: bool,
@@ -39,6 +41,32 @@ pub enum Command {
         /// Output folder (default: out/<scene name>-sweep).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Worker threads (default: all cores); the results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
+        #[arg(long)]
+        shard: Option<crate::sweep::Shard>,
+    },
+    /// Join the output folders of a sweep's shards into the whole sweep's files.
+    Merge {
+        scene: PathBuf,
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder (default: out/<scene name>-sweep).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Benchmark a scene's controller under perturbations of the plant (its `[robustness]`
+    /// table) and write robustness.csv, robustness.json, robustness.md and robustness.png.
+    Robustness {
+        scene: PathBuf,
+        /// Output folder (default: out/<scene name>-robustness).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs per level (default: the table's `runs`, else 20).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: Option<u64>,
         /// Worker threads (default: all cores); the results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
@@ -63,6 +91,26 @@ pub enum Command {
     View(crate::render::cli::ViewArgs),
 }
 
+/// The time window the plots cover (the whole run by default).
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct PlotWindow {
+    /// Plot from this time on, s.
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Plot up to this time, s.
+    #[arg(long)]
+    pub to: Option<f64>,
+}
+
+impl PlotWindow {
+    pub fn window(self) -> plot::Window {
+        plot::Window {
+            from: self.from,
+            to: self.to,
+        }
+    }
+}
+
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status under `--strict` for a run whose controller failed its goal or warned.
@@ -72,15 +120,35 @@ pub fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
+        window: PlotWindow::default(),
         strict: false,
     }) {
-        Command::Run { scene, out, strict } => run(scene.as_deref(), out, strict),
+        Command::Run {
+            scene,
+            out,
+            window,
+            strict,
+        } => run(scene.as_deref(), out, window, strict),
         Command::Check { scenes } => check(&scenes),
         Command::Sweep {
             scene,
             out,
             threads,
-        } => sweep(&scene, out, threads),
+            shard,
+        } => sweep(&scene, out, threads, shard),
+        Command::Merge { scene, shards, out } => match crate::sweep::merge(&scene, &shards) {
+            Ok(result) => write_sweep(&scene, out, &result),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_BAD_INPUT)
+            }
+        },
+        Command::Robustness {
+            scene,
+            out,
+            runs,
+            threads,
+        } => robustness(&scene, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
@@ -102,7 +170,7 @@ pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
     }
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>, strict: bool) -> ExitCode {
+fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bool) -> ExitCode {
     let scene = match load(path) {
         Ok(s) => s,
         Err(code) => return code,
@@ -114,10 +182,45 @@ fn run(path: Option<&Path>, out: Option<PathBuf>, strict: bool) -> ExitCode {
         );
     }
     let dir = output_dir(&scene, out);
-    match run_and_write(&scene, &dir) {
-        Ok(result) => run_status(&result, strict),
+    let staged = match run_staged(&scene, &dir, window.window()) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let animation = if scene.animation {
+        animate(&scene, staged.staging.path(), &staged.result)
+    } else {
+        None
+    };
+    match commit(staged) {
+        Ok(result) => {
+            if let Some(name) = animation {
+                println!("animation: {}", dir.join(name).display());
+            }
+            run_status(&result, strict)
+        }
         Err(code) => code,
     }
+}
+
+/// `[output] animation`: a short `animation.gif` of the run drawn into `dir` (the run's staging
+/// folder), its name returned; or a note saying why not (a missing graphics adapter is no error
+/// of the run's).
+fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
+    #[cfg(feature = "render")]
+    match crate::render::render_animation(dir, scene, &result.trace) {
+        Ok(path) => return path.file_name().map(PathBuf::from),
+        Err(crate::render::RenderError::NoAdapter(why)) => println!(
+            "note: no animation: no graphics adapter ({why}); on Debian or Ubuntu \
+             `apt-get install mesa-vulkan-drivers` gives a CPU one"
+        ),
+        Err(e) => eprintln!("error: {e}"),
+    }
+    #[cfg(not(feature = "render"))]
+    {
+        let _ = (scene, dir, result);
+        println!("note: no animation: this build has no `render` feature");
+    }
+    None
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
@@ -135,16 +238,16 @@ pub struct Staged {
 
 /// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
 /// the plots into a staging folder for `dir`; nothing is created before the plan is accepted.
-pub fn run_staged(scene: &Scene, dir: &Path) -> Result<Staged, ExitCode> {
+pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Staged, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
-            eprintln!("error: {}: plan refused: {why}", scene.file);
+            eprintln!("error: {why}");
             return Err(ExitCode::from(EXIT_BAD_INPUT));
         }
     };
-    let staging = Staging::new(dir).map_err(output_failure)?;
     let result = experiment.run();
+    let staging = Staging::new(dir).map_err(output_failure)?;
     if let Err(e) = output::write_run(staging.path(), &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return Err(ExitCode::FAILURE);
@@ -172,7 +275,7 @@ pub fn run_staged(scene: &Scene, dir: &Path) -> Result<Staged, ExitCode> {
         eprintln!("warning: {}: {w}", scene.file);
     }
     let plots = if scene.plots {
-        plot::write_run_plots(staging.path(), scene, &result.trace).map_err(|e| {
+        plot::write_run_plots(staging.path(), &result, window).map_err(|e| {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         })?
@@ -202,8 +305,12 @@ pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
 }
 
 /// Runs `scene` and puts `trace.csv`, `summary.json` and the plots into `dir` as one set.
-pub fn run_and_write(scene: &Scene, dir: &Path) -> Result<RunResult, ExitCode> {
-    commit(run_staged(scene, dir)?)
+pub fn run_and_write(
+    scene: &Scene,
+    dir: &Path,
+    window: plot::Window,
+) -> Result<RunResult, ExitCode> {
+    commit(run_staged(scene, dir, window)?)
 }
 
 /// An output folder that cannot be written: refused (bad input) or failed.
@@ -226,7 +333,7 @@ pub fn file_names(files: &[PathBuf]) -> String {
 
 /// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
 pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
-    if result.divergence.is_some() || !strict {
+    if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
     let verdict = headline::verdict(&result.report);
@@ -249,8 +356,8 @@ pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
 }
 
 /// Success, or the divergence reported and a failure status.
-fn divergence_status(result: &RunResult) -> ExitCode {
-    match &result.divergence {
+pub fn divergence_status(result: &RunResult) -> ExitCode {
+    match &result.stopped {
         Some(d) => {
             eprintln!(
                 "error: {}: {d}; the trace up to that point is kept",
@@ -262,30 +369,34 @@ fn divergence_status(result: &RunResult) -> ExitCode {
     }
 }
 
-fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode {
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-    {
+fn sweep(
+    path: &Path,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    shard: Option<crate::sweep::Shard>,
+) -> ExitCode {
+    let pool = match worker_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(code) => return code,
     };
-    let result = match pool.install(|| crate::sweep::run(path, true)) {
+    let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
+    write_sweep(path, out, &result)
+}
+
+/// Writes a sweep's files and plots and says what they hold.
+fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepResult) -> ExitCode {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
     let staging = match Staging::new(&dir) {
         Ok(s) => s,
         Err(e) => return output_failure(e),
     };
-    if let Err(e) = crate::sweep::write(staging.path(), &result) {
+    if let Err(e) = crate::sweep::write(staging.path(), result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return ExitCode::FAILURE;
     }
@@ -315,7 +426,7 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
             );
         }
     }
-    let plots = match plot::write_sweep_plots(staging.path(), &result) {
+    let plots = match plot::write_sweep_plots(staging.path(), result) {
         Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");
@@ -344,6 +455,53 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         );
         return ExitCode::FAILURE;
     }
+    ExitCode::SUCCESS
+}
+
+fn robustness(
+    path: &Path,
+    out: Option<PathBuf>,
+    runs: Option<usize>,
+    threads: Option<usize>,
+) -> ExitCode {
+    let scene = match load(Some(path)) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let pool = match worker_pool(threads) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let dir =
+        out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
+    let start = std::time::Instant::now();
+    let staging = match Staging::new(&dir) {
+        Ok(s) => s,
+        Err(e) => return output_failure(e),
+    };
+    let files = pool.install(|| crate::robustness::write(&scene, runs, staging.path(), true));
+    let (bench, files) = match files {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot write the results to {}: {e}", dir.display());
+            return ExitCode::FAILURE;
+        }
+    };
+    if let Err(e) = staging.commit() {
+        return output_failure(e);
+    }
+    println!(
+        "{}: {} families, {} runs per level, score {:.1} % ({:.1} s wall)",
+        bench.scene,
+        bench.plan.families.len(),
+        bench.plan.runs,
+        100.0 * bench.score(),
+        start.elapsed().as_secs_f64()
+    );
+    for (family, why) in &bench.plan.skipped {
+        println!("  skipped {}: {why}", family.name());
+    }
+    println!("results: {}: {}", dir.display(), file_names(&files));
     ExitCode::SUCCESS
 }
 
@@ -376,8 +534,7 @@ const SHOWN_ERRORS: usize = 10;
 /// Loads a scene and builds its controller, and for a sweep every point's.
 fn check_scene(path: &Path) -> Result<(), Vec<String>> {
     let scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
-    Experiment::new(&scene)
-        .map_err(|why| vec![format!("{}: plan refused: {why}", path.display())])?;
+    Experiment::new(&scene).map_err(|why| vec![why.to_string()])?;
     if scene.sweep.is_none() {
         return Ok(());
     }
@@ -392,8 +549,7 @@ fn check_scene(path: &Path) -> Result<(), Vec<String>> {
                 .map(|(k, v)| format!("{k} = {v}"))
                 .collect();
             Some(format!(
-                "{}: plan refused at sweep point [{}] seed {}: {why}",
-                path.display(),
+                "at sweep point [{}] seed {}: {why}",
                 label.join(", "),
                 row.seed
             ))
@@ -404,4 +560,15 @@ fn check_scene(path: &Path) -> Result<(), Vec<String>> {
     } else {
         Err(refused)
     }
+}
+
+/// The rayon pool for `--threads` (0 or none: one worker per core).
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            eprintln!("error: cannot start the worker threads: {e}");
+            ExitCode::FAILURE
+        })
 }

@@ -5,7 +5,7 @@
 use crate::experiment::{Experiment, RunResult};
 use crate::output::{report_json, write_new};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Scene, SceneError};
+use crate::scene::{FieldError, Override, Scene, SceneError};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -149,6 +149,8 @@ impl SweepSpec {
 /// One run of a sweep: its grid values, its seed, what it drew, how it ended and its numbers.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Row {
+    /// The run's index in the whole sweep (a shard runs some of them).
+    pub run: usize,
     pub point: Vec<(String, f64)>,
     pub seed: u64,
     /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
@@ -215,62 +217,53 @@ impl SweepResult {
 }
 
 /// Why a sweep could not run.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    /// The scene or one of its grid points does not load.
-    Scene(SceneError),
+    /// The scene does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A grid point's scene does not load.
+    #[error("{error} (at sweep point [{point}])")]
+    Point { point: String, error: SceneError },
     /// The scene has no `[sweep]` table.
+    #[error("{0}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)")]
     NoSweep(String),
 }
 
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match self {
-            SweepError::Scene(e) => write!(f, "{e}"),
-            SweepError::NoSweep(file) => {
-                write!(
-                    f,
-                    "{file}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)"
-                )
-            }
-        }
-    }
+/// `key = value, ...` of a grid point.
+fn label(point: &[(String, f64)]) -> String {
+    point
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The scenes of a sweep, in order, each with its grid values and seed.
 pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
-    let base = Scene::load(path).map_err(SweepError::Scene)?;
+    scenes_of(&Scene::load(path)?)
+}
+
+/// The scenes of `base`'s sweep, in order, each with its grid values and seed.
+pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
     let spec = base
         .sweep
         .clone()
         .ok_or_else(|| SweepError::NoSweep(base.file.clone()))?;
-    let unreadable = |message: String| {
-        SweepError::Scene(SceneError {
-            file: base.file.clone(),
-            line: None,
-            key: None,
-            message,
-        })
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| unreadable(e.to_string()))?;
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
     if base.brake.is_none() {
         let lags = [
             ("release_lag", spec.draw.release_lag),
             ("engage_lag", spec.draw.engage_lag),
         ];
         if let Some((key, _)) = lags.iter().find(|(_, range)| range.is_some()) {
-            let src = crate::scene::Source {
-                file: &base.file,
-                text: &text,
-            };
-            return Err(SweepError::Scene(src.error(FieldError::new(
-                format!("sweep.draw.{key}"),
-                "draws a brake lag, but the scene has no [brake]",
-            ))));
+            return Err(base
+                .error_at(FieldError::new(
+                    format!("sweep.draw.{key}"),
+                    "draws a brake lag, but the scene has no [brake]",
+                ))
+                .into());
         }
     }
-    doc.remove("sweep");
     let mut points: Vec<Vec<(String, f64)>> = vec![Vec::new()];
     for (key, axis) in &spec.grid {
         points = points
@@ -287,22 +280,15 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
     let seeds = spec.seeds.unwrap_or(1);
     let mut out = Vec::with_capacity(points.len() * seeds as usize);
     for point in points {
-        let mut scene = if point.is_empty() {
-            base.clone()
-        } else {
-            let mut d = doc.clone();
-            for (key, v) in &point {
-                set(&mut d, key, *v);
-            }
-            let label = point
-                .iter()
-                .map(|(k, v)| format!("{k} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            let text = toml::to_string(&d).expect("a TOML table serializes");
-            let file = format!("{} [sweep point {label}]", base.file);
-            Scene::parse(&file, &text, &base.dir).map_err(SweepError::Scene)?
-        };
+        let mut scene = base.clone();
+        if !point.is_empty() {
+            let overrides: Vec<Override> =
+                point.iter().map(|(k, v)| Override::new(k, *v)).collect();
+            scene.apply(&overrides).map_err(|error| SweepError::Point {
+                point: label(&point),
+                error,
+            })?;
+        }
         scene.sweep = None;
         for i in 0..seeds {
             let seed = base.seed.wrapping_add(i);
@@ -315,6 +301,7 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
             out.push((
                 s,
                 Row {
+                    run: out.len(),
                     point: point.clone(),
                     seed,
                     drawn,
@@ -324,23 +311,6 @@ pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
         }
     }
     Ok(out)
-}
-
-/// Sets a dotted key in a TOML table, creating tables on the way.
-fn set(doc: &mut toml::Table, key: &str, v: f64) {
-    let mut parts: Vec<&str> = key.split('.').collect();
-    let last = parts.pop().unwrap_or(key);
-    let mut t = doc;
-    for p in parts {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        t = entry.as_table_mut().expect("made a table above");
-    }
-    t.insert(last.to_string(), toml::Value::Float(v));
 }
 
 /// Applies one seed's draws to a scene: the sensors' noise seed, brake lags, count phases and
@@ -396,7 +366,43 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
 
 /// Runs every scene of the sweep on the current rayon pool.
 pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
-    let scenes = scenes(path)?;
+    run_shard(path, progress, None)
+}
+
+/// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("expected K/N with 1 <= K <= N, got `{s}`");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k < 1 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Runs the sweep's scenes (those of `shard`, if given) on the current rayon pool.
+pub fn run_shard(
+    path: &Path,
+    progress: bool,
+    shard: Option<Shard>,
+) -> Result<SweepResult, SweepError> {
+    let mut scenes = scenes(path)?;
+    if let Some(Shard { k, n }) = shard {
+        scenes.retain(|(_, row)| row.run % n == k - 1);
+    }
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -421,6 +427,11 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         })
         .collect();
     bar.finish_and_clear();
+    Ok(result_of(name, rows))
+}
+
+/// The sweep's columns (in order of first appearance) and the statistics of its `ok` rows.
+fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
         for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
@@ -440,28 +451,28 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
             aggregate(&xs).map(|a| (c.clone(), a))
         })
         .collect();
-    Ok(SweepResult {
+    SweepResult {
         scene: name,
         rows,
         columns,
         aggregates,
-    })
+    }
 }
 
 /// One point's run, as a row: refused and diverged runs are marked, not fatal.
 fn run_point(scene: &Scene, row: Row) -> Row {
     match Experiment::new(scene) {
         Err(why) => Row {
-            status: Status::Refused(format!("plan refused: {why}")),
+            status: Status::Refused(why.to_string()),
             ..row
         },
         Ok(e) => {
             let r = e.run();
             Row {
                 status: r
-                    .divergence
+                    .stopped
                     .as_ref()
-                    .map_or(Status::Ok, |d| Status::Diverged(d.to_string())),
+                    .map_or(Status::Ok, |e| Status::Diverged(e.to_string())),
                 values: numbers(&r),
                 ..row
             }
@@ -488,7 +499,7 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
         ),
         (
             "diverged".to_string(),
-            if r.divergence.is_some() { 1.0 } else { 0.0 },
+            if r.divergence().is_some() { 1.0 } else { 0.0 },
         ),
     ];
     if r.aim.is_some() {
@@ -537,12 +548,104 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
+/// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
+/// the scene gives every run's point, seed and draws, the shards its status and numbers.
+pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+    let scenes = scenes(path).map_err(|e| e.to_string())?;
+    let name = scenes
+        .first()
+        .map(|(s, _)| s.name.clone())
+        .unwrap_or_default();
+    let mut rows: Vec<Option<Row>> = vec![None; scenes.len()];
+    for dir in dirs {
+        let file = dir.join("summary.csv");
+        let text =
+            std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let at = |line: usize, what: String| format!("{}:{line}: {what}", file.display());
+        let mut lines = text.lines();
+        let header = csv_fields(lines.next().unwrap_or_default());
+        if header.get(..4) != Some(&["run", "seed", "status", "reason"].map(String::from)[..]) {
+            return Err(at(1, "expected the header of a sweep's summary.csv".into()));
+        }
+        for (i, line) in lines.enumerate() {
+            let f = csv_fields(line);
+            let run: usize = f[0]
+                .parse()
+                .map_err(|_| at(i + 2, format!("bad run `{}`", f[0])))?;
+            let Some((_, base)) = scenes.get(run) else {
+                return Err(at(i + 2, format!("run {run} is not in {}", path.display())));
+            };
+            if rows[run].is_some() {
+                return Err(at(i + 2, format!("run {run} is in two shards")));
+            }
+            let reason = f.get(3).cloned().unwrap_or_default();
+            let status = match f.get(2).map(String::as_str) {
+                Some("ok") => Status::Ok,
+                Some("refused") => Status::Refused(reason),
+                Some("diverged") => Status::Diverged(reason),
+                other => return Err(at(i + 2, format!("bad status {other:?}"))),
+            };
+            let known: Vec<&String> = base
+                .point
+                .iter()
+                .chain(&base.drawn)
+                .map(|(k, _)| k)
+                .collect();
+            let mut values = Vec::new();
+            for (key, cell) in header.iter().zip(&f).skip(4) {
+                if cell.is_empty() || known.contains(&key) {
+                    continue;
+                }
+                let v = cell
+                    .parse()
+                    .map_err(|_| at(i + 2, format!("bad number `{cell}`")))?;
+                values.push((key.clone(), v));
+            }
+            rows[run] = Some(Row {
+                status,
+                values,
+                ..base.clone()
+            });
+        }
+    }
+    let missing: Vec<String> = (0..rows.len())
+        .filter(|&i| rows[i].is_none())
+        .map(|i| i.to_string())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("the shards lack runs {}", missing.join(", ")));
+    }
+    Ok(result_of(name, rows.into_iter().flatten().collect()))
+}
+
+/// The fields of one `summary.csv` line (a quoted field may hold commas and doubled quotes).
+fn csv_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        let field = fields.last_mut().expect("one field at least");
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(String::new()),
+            _ => field.push(c),
+        }
+    }
+    fields
+}
+
+/// A CSV field on one line: quoted when it holds a comma or a quote.
 fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
+    // One row per line: a line break in a reason becomes a space.
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
-        s.to_string()
+        s
     }
 }
 
@@ -556,9 +659,10 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
         header.extend(r.columns.iter().cloned());
         writeln!(w, "{}", header.join(","))?;
         let mut num = ryu::Buffer::new();
-        for (i, row) in r.rows.iter().enumerate() {
+        for row in &r.rows {
             let mut line = format!(
-                "{i},{},{},{}",
+                "{},{},{},{}",
+                row.run,
                 row.seed,
                 row.status.as_str(),
                 csv_text(row.status.reason())

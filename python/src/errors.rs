@@ -35,14 +35,9 @@ pub fn scene_error(py: Python<'_>, e: &underarm::scene::SceneError) -> PyErr {
     raise(py, "SceneError", e.to_string(), &attrs)
 }
 
-/// A controller refused the plan the scene asks for.
-pub fn plan_refused(py: Python<'_>, file: &str, why: impl std::fmt::Display) -> PyErr {
-    raise(
-        py,
-        "PlanRefused",
-        format!("{file}: plan refused: {why}"),
-        &[],
-    )
+/// A controller refused the plan the scene asks for (`why` names the file, line and key).
+pub fn plan_refused(py: Python<'_>, _file: &str, why: impl std::fmt::Display) -> PyErr {
+    raise(py, "PlanRefused", why.to_string(), &[])
 }
 
 /// A run's files could not be written.

@@ -2,7 +2,7 @@
 // Each test file uses a subset of these helpers.
 #![allow(dead_code)]
 
-use underarm::experiment::{Experiment, RunResult};
+pub use underarm::experiment::{Experiment, RunResult};
 use underarm::scene::Scene;
 use underarm_control::ReportValue;
 
@@ -16,11 +16,7 @@ pub fn run(path: &str) -> RunResult {
 
 pub fn run_scene(scene: &Scene, path: &str) -> RunResult {
     let result = Experiment::new(scene).expect("plan accepted").run();
-    assert!(
-        result.divergence.is_none(),
-        "{path}: {:?}",
-        result.divergence
-    );
+    assert!(result.stopped.is_none(), "{path}: {:?}", result.stopped);
     result
 }
 

@@ -7,7 +7,7 @@ use super::offscreen::Offscreen;
 use super::run::{RenderOptions, render_run};
 use super::window::{ViewOptions, run_window};
 use crate::cli::{EXIT_BAD_INPUT, commit, file_names, load, output_dir, run_staged, run_status};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
@@ -90,7 +90,7 @@ pub fn render(args: RenderArgs) -> ExitCode {
         }
     }
     let dir = output_dir(&scene, args.out);
-    let staged = match run_staged(&scene, &dir) {
+    let staged = match run_staged(&scene, &dir, crate::plot::Window::default()) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -128,11 +128,15 @@ pub fn render(args: RenderArgs) -> ExitCode {
                 .into_iter()
                 .filter(|f| !f.parent().is_some_and(|p| p.ends_with("frames")))
                 .collect();
-            println!(
-                "rendered: {frames} frames in {}, {}",
-                dir.join("frames").display(),
-                file_names(&others)
-            );
+            if frames > 0 {
+                println!(
+                    "rendered: {frames} frames in {}, {}",
+                    dir.join("frames").display(),
+                    file_names(&others)
+                );
+            } else {
+                println!("rendered: {}", file_names(&others));
+            }
             run_status(&result, args.strict)
         }
         Err(e @ RenderError::NoAdapter(_)) => {
@@ -152,19 +156,33 @@ pub fn render(args: RenderArgs) -> ExitCode {
     }
 }
 
+/// Why no window can open here, when no display is set (Linux and the BSDs need one).
+fn no_display() -> Option<String> {
+    if !cfg!(all(unix, not(target_os = "macos"))) {
+        return None;
+    }
+    let set = |v: &str| std::env::var_os(v).is_some_and(|x| !x.is_empty());
+    if set("DISPLAY") || set("WAYLAND_DISPLAY") || set("WAYLAND_SOCKET") {
+        return None;
+    }
+    Some(
+        "no display to open a window on (neither DISPLAY nor WAYLAND_DISPLAY is set). Run it \
+         in a desktop session, or on a headless machine under a virtual X server: \
+         `xvfb-run -a underarm view SCENE` (Debian: apt-get install xvfb xauth)"
+            .into(),
+    )
+}
+
 pub fn view(args: ViewArgs) -> ExitCode {
     let scene = match load(args.scene.as_deref()) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let text = match scene_text(args.scene.as_deref()) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
-    let live = match Live::new(scene, &text) {
+    if let Some(why) = no_display() {
+        eprintln!("error: {why}");
+        return ExitCode::from(EXIT_NO_ADAPTER);
+    }
+    let live = match Live::new(scene) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -185,15 +203,6 @@ pub fn view(args: ViewArgs) -> ExitCode {
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
-        }
-    }
-}
-
-fn scene_text(path: Option<&Path>) -> Result<String, String> {
-    match path {
-        None => Ok(crate::scene::DEFAULT_SCENE.to_string()),
-        Some(p) => {
-            std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
         }
     }
 }

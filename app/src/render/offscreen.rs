@@ -215,9 +215,7 @@ pub struct Offscreen {
 impl Offscreen {
     /// A `width` x `height` target on the first adapter found (no display needed).
     pub fn new(width: u32, height: u32) -> Result<Offscreen, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let (adapter, device, queue) = gpu::device(&instance, None)?;
+        let (adapter, device, queue) = headless_device()?;
         fits(&device, width, height)?;
         let target = Target::new(&device, FORMAT, [width, height]);
         let renderer = FlatRenderer::new(&device, FORMAT);
@@ -236,9 +234,7 @@ impl Offscreen {
     /// Whether frames of `width` x `height` fit the adapter's limits, without building the
     /// renderer (a check before a run).
     pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let (_, device, _) = gpu::device(&instance, None)?;
+        let (_, device, _) = headless_device()?;
         fits(&device, width, height)
     }
 
@@ -311,6 +307,22 @@ impl Offscreen {
 }
 
 /// A frame's texture and its read-back buffer within the device's limits.
+/// The first adapter found without a display, trying the backends in turn.
+fn headless_device() -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {
+    let mut found = Err(RenderError::NoAdapter("no backend tried".into()));
+    for backends in gpu::backend_tries() {
+        let desc = wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+        };
+        found = gpu::device(&wgpu::Instance::new(desc), None);
+        if !matches!(found, Err(RenderError::NoAdapter(_))) {
+            break;
+        }
+    }
+    found
+}
+
 fn fits(device: &wgpu::Device, width: u32, height: u32) -> Result<(), RenderError> {
     let limits = device.limits();
     let max = limits.max_texture_dimension_2d;

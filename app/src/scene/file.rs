@@ -105,6 +105,9 @@ pub struct BrakeFile {
 #[serde(deny_unknown_fields)]
 pub struct ActuatorFile {
     pub torque_limit: Option<f64>,
+    pub delay: Option<u64>,
+    pub torque_lag: Option<f64>,
+    pub torque_noise: Option<f64>,
 }
 
 #[derive(Deserialize, Debug, Default)]
@@ -151,4 +154,8 @@ pub struct PlantFile {
 pub struct OutputFile {
     pub dir: Option<String>,
     pub plots: Option<bool>,
+    /// The paper figure the scene reproduces (`arai_fig8`, ...), drawn as the paper lays it out.
+    pub figure: Option<String>,
+    /// Also draw `animation.gif` (needs the `render` feature and a graphics adapter).
+    pub animation: Option<bool>,
 }

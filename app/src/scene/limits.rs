@@ -20,11 +20,14 @@ pub const PERIOD_TOLERANCE: f64 = 1e-9;
 pub const LENGTH: [f64; 2] = [1e-3, 1e2];
 /// Link masses, kg.
 pub const MASS: [f64; 2] = [1e-6, 1e6];
-/// Inertias (links, rotor), kg m^2; friction coefficients (N m s/rad, N m); torques and the
-/// gear's damping: 1e6 is a thousand times a tonne-scale arm's.
+/// Inertias (links, rotor), kg m^2; friction coefficients (N m s/rad, N m) and the gear's
+/// damping: 1e6 is a thousand times a tonne-scale arm's.
 pub const MAX_INERTIA: f64 = 1e6;
 pub const MAX_FRICTION: f64 = 1e6;
-pub const MAX_TORQUE: f64 = 1e6;
+/// Torque bounds (`actuator.torque_limit`, `brake.holding_torque`), N m: a limit far over any
+/// drive is how a scene asks for an unlimited one (a runaway then diverges at 1e4 rad/s, as the
+/// tests drive it with 1e9); 1e12 keeps the torque's square and its sums finite.
+pub const MAX_TORQUE: f64 = 1e12;
 /// Gear stiffness, N m/rad (a harmonic drive: about 1e4).
 pub const MAX_STIFFNESS: f64 = 1e9;
 /// Initial angles, rad: at 1e6 rad a double still resolves 1e-10 rad, five orders below the

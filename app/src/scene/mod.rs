@@ -6,22 +6,29 @@ pub mod controller;
 pub mod error;
 pub mod file;
 pub mod limits;
+pub mod overrides;
 
 pub use controller::ControllerSpec;
-pub use error::{FieldError, SceneError, Source};
+pub use error::{FieldError, Refusal, SceneError, Source};
 pub use file::{BrakeInitially, Engine, Joint2Mode};
+pub use overrides::Override;
 
 use crate::brake::BrakeParams;
 use crate::experiment::RUNAWAY_SPEED;
 use file::SceneFile;
 use limits::within;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 use underarm_control::{ArmParams, ArmState, Friction, Link};
 
 /// The embedded default experiment (`underarm run` with no scene).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.toml");
+
+/// The actuator's default limit, N m: a 35 W motor's short-time peak (about 0.5 N m) through
+/// Arai's 1/50 gear, enough for the planned torque of Fig. 8 and the friction on top of it.
+pub const DEFAULT_TORQUE_LIMIT: f64 = 25.0;
 
 /// A checked experiment, every default resolved.
 #[derive(Clone, Debug)]
@@ -39,6 +46,8 @@ pub struct Scene {
     pub joint2_mode: Joint2Mode,
     pub brake: Option<BrakeSpec>,
     pub torque_limit: f64,
+    /// `[actuator]` delay, torque lag and torque noise (all off by default).
+    pub actuator: crate::actuator::Response,
     pub sensors: SensorSpec,
     pub initial: ArmState,
     pub engine: Engine,
@@ -47,9 +56,17 @@ pub struct Scene {
     /// `[output] dir`, as `out/<dir>`.
     pub output_dir: Option<PathBuf>,
     pub plots: bool,
+    /// `[output] figure`: the paper figure the run is drawn as, besides the usual plots.
+    pub figure: Option<crate::plot::PaperFigure>,
+    /// `[output] animation`: `underarm run` also draws `animation.gif`.
+    pub animation: bool,
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
+    /// The `[robustness]` table, read by `underarm robustness`.
+    pub robustness: Option<crate::robustness::RobustnessSpec>,
+    /// The TOML text the scene was read from (overrides edit it and read it again).
+    pub(crate) source: Arc<str>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,6 +129,7 @@ impl Scene {
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
         let sweep = root.get_mut().remove("sweep");
+        let robustness = root.get_mut().remove("robustness");
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
@@ -133,8 +151,13 @@ impl Scene {
         };
         let controller = ControllerSpec::parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
+        let robustness = robustness.map(|t| robustness_table(t, &src)).transpose()?;
         let mut scene = resolve(raw, controller, &src, dir).map_err(|e| src.error(e))?;
         scene.sweep = sweep;
+        if let Some(r) = &robustness {
+            r.applies_to(&scene).map_err(|e| src.error(e))?;
+        }
+        scene.robustness = robustness;
         Ok(scene)
     }
 
@@ -154,6 +177,75 @@ impl Scene {
 
     pub fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
+    }
+
+    /// The scene's TOML text, with the overrides set so far.
+    pub fn to_toml(&self) -> String {
+        self.source.to_string()
+    }
+
+    /// The value the scene's text gives a dotted key (`None` where it leaves the key to its
+    /// default).
+    pub fn get(&self, key: &str) -> Option<toml::Value> {
+        overrides::get(&self.document(), key)
+    }
+
+    /// Sets one dotted key (see [`Override::new`]) and reads the scene again, through every
+    /// check of the loader; on an error the scene is left as it was.
+    pub fn set(&mut self, key: &str, value: impl Into<toml::Value>) -> Result<(), SceneError> {
+        self.apply(&[Override::new(key, value)])
+    }
+
+    /// Sets the keys together and reads the scene again, through every check of the loader;
+    /// on an error the scene is left as it was. Values this scene was given in code since it
+    /// was read (fields set directly) are read again from its text.
+    pub fn apply(&mut self, overrides: &[Override]) -> Result<(), SceneError> {
+        let mut doc = self.document();
+        for o in overrides {
+            overrides::set(&mut doc, o).map_err(|e| self.error_at(e))?;
+        }
+        let text = doc.to_string();
+        let scene = Scene::parse(&self.file, &text, &self.dir).map_err(|mut e| {
+            // A key the file does not have has no line of its own.
+            if let Some(k) = &e.key
+                && overrides.iter().any(|o| &o.key == k)
+                && self.get(k).is_none()
+            {
+                e.line = None;
+            }
+            e
+        })?;
+        *self = scene;
+        Ok(())
+    }
+
+    fn document(&self) -> toml_edit::DocumentMut {
+        self.source
+            .parse()
+            .expect("a scene's text was read as TOML before")
+    }
+
+    /// A problem with one key of this scene, placed at its line.
+    pub(crate) fn error_at(&self, e: FieldError) -> SceneError {
+        Source {
+            file: &self.file,
+            text: &self.source,
+        }
+        .error(e)
+    }
+
+    /// A controller's refusal of its plan, placed at the key it names.
+    pub(crate) fn refusal(&self, r: Refusal) -> SceneError {
+        let message = format!("plan refused: {}", r.message);
+        match r.key {
+            Some(key) => self.error_at(FieldError { key, message }),
+            None => SceneError {
+                file: self.file.clone(),
+                line: None,
+                key: None,
+                message,
+            },
+        }
     }
 }
 
@@ -175,6 +267,30 @@ fn sweep_table(
     spec.check().map_err(|e| {
         src.error(FieldError {
             key: format!("sweep.{}", e.key),
+            message: e.message,
+        })
+    })?;
+    Ok(spec)
+}
+
+/// Reads and checks `[robustness]`.
+fn robustness_table(
+    value: Spanned<DeValue<'_>>,
+    src: &Source,
+) -> Result<crate::robustness::RobustnessSpec, SceneError> {
+    let span = value.span();
+    let DeValue::Table(table) = value.into_inner() else {
+        return Err(src.error(FieldError::new(
+            "robustness",
+            "expected a table: [robustness] with `runs`, `families` or `levels`",
+        )));
+    };
+    let spec: crate::robustness::RobustnessSpec =
+        serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
+            .map_err(|e| src.serde_error("robustness", e))?;
+    spec.check().map_err(|e| {
+        src.error(FieldError {
+            key: format!("robustness.{}", e.key),
             message: e.message,
         })
     })?;
@@ -295,15 +411,17 @@ fn resolve(
                 limits::MAX_INERTIA,
             )?,
         },
+        // An ideal drive unless the scene gives friction: Table I's 4.3 N m of Coulomb friction
+        // would freeze any drive under it (the Arai scenes write Table I's values).
         joint1: Friction {
             viscous: at_most(
                 "arm.joint1.viscous",
-                j1.viscous.unwrap_or(defaults.joint1.viscous),
+                j1.viscous.unwrap_or(0.0),
                 limits::MAX_FRICTION,
             )?,
             coulomb: at_most(
                 "arm.joint1.coulomb",
-                j1.coulomb.unwrap_or(defaults.joint1.coulomb),
+                j1.coulomb.unwrap_or(0.0),
                 limits::MAX_FRICTION,
             )?,
         },
@@ -450,10 +568,11 @@ fn resolve(
             "actuator.torque_limit",
             positive(
                 "actuator.torque_limit",
-                raw.actuator.torque_limit.unwrap_or(12.0),
+                raw.actuator.torque_limit.unwrap_or(DEFAULT_TORQUE_LIMIT),
             )?,
             limits::MAX_TORQUE,
         )?,
+        actuator: actuator_response(&raw.actuator, duration / control_period)?,
         sensors,
         initial,
         engine: raw.plant.engine,
@@ -466,8 +585,43 @@ fn resolve(
         )?,
         output_dir: raw.output.dir.map(|d| inside_out(&d)).transpose()?,
         plots: raw.output.plots.unwrap_or(true),
+        figure: match raw.output.figure.as_deref() {
+            None => None,
+            Some(name) => Some(crate::plot::PaperFigure::parse(name).ok_or_else(|| {
+                let names: Vec<&str> = crate::plot::PAPER_FIGURES.iter().map(|f| f.0).collect();
+                FieldError::new(
+                    "output.figure",
+                    format!(
+                        "unknown figure `{name}`: expected one of {}",
+                        names.join(", ")
+                    ),
+                )
+            })?),
+        },
+        animation: raw.output.animation.unwrap_or(false),
         controller,
         sweep: None,
+        robustness: None,
+        source: src.text.into(),
+    })
+}
+
+/// `[actuator]`'s delay, torque lag and torque noise; `steps` is the run's length in periods.
+fn actuator_response(
+    a: &file::ActuatorFile,
+    steps: f64,
+) -> Result<crate::actuator::Response, FieldError> {
+    let delay = a.delay.unwrap_or(0);
+    if delay as f64 >= steps {
+        return Err(FieldError::new(
+            "actuator.delay",
+            format!("expected fewer control periods than the run has ({steps}), got {delay}"),
+        ));
+    }
+    Ok(crate::actuator::Response {
+        delay: delay as usize,
+        torque_lag: non_negative("actuator.torque_lag", a.torque_lag.unwrap_or(0.0))?,
+        torque_noise: non_negative("actuator.torque_noise", a.torque_noise.unwrap_or(0.0))?,
     })
 }
 

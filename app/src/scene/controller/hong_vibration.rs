@@ -4,11 +4,11 @@
 use super::hong_model::ModelSpec;
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Joint2Mode, Scene, finite, non_negative, positive};
+use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
-use underarm_control::hong::{Compensation, Gains, HongVibration, Plan, Settings};
+use underarm_control::hong::{Compensation, Feedback, Gains, HongVibration, Plan, Settings};
 
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
@@ -31,8 +31,14 @@ pub struct HongVibrationSpec {
     /// The largest measured miss a landing accepts; a worse one goes round again, rad.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// The largest averaged rate of joint 2 a landing at rest accepts, rad/s.
+    #[serde(default = "default_rest_rate")]
+    pub rest_rate: f64,
     #[serde(default)]
     pub compensation: CompensationSpec,
+    /// `"none"` (Hong's open loop) or `"per_period"` (the model corrected once per period).
+    #[serde(default)]
+    pub feedback: FeedbackSpec,
     /// When the vibration starts; joint 1 is held at its set point before, s.
     #[serde(default)]
     pub t_start: f64,
@@ -69,14 +75,28 @@ pub enum CompensationSpec {
     Eq40,
 }
 
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FeedbackSpec {
+    #[default]
+    None,
+    PerPeriod,
+}
+
+/// With `tolerance`, what keeps a free joint within 1e-3 rad for 10 s after the stop:
+/// `1e-4 + 10 s * 9e-5 rad/s`.
+fn default_rest_rate() -> f64 {
+    9e-5
+}
 fn default_alpha2_ratio() -> f64 {
     0.8
 }
 fn default_delta() -> f64 {
     0.1
 }
+/// Four times the fit's error on the angle (2.5e-5 rad), a third of an encoder count.
 fn default_tolerance() -> f64 {
-    5e-4
+    1e-4
 }
 pub(super) fn default_kp() -> f64 {
     400.0
@@ -119,6 +139,7 @@ impl ControllerSettings for HongVibrationSpec {
         positive("omega2", self.omega2.0)?;
         positive("delta", self.delta)?;
         positive("tolerance", self.tolerance)?;
+        positive("rest_rate", self.rest_rate)?;
         non_negative("t_start", self.t_start)?;
         positive("kp", self.kp)?;
         positive("kv", self.kv)?;
@@ -130,27 +151,35 @@ impl ControllerSettings for HongVibrationSpec {
         self.model.check()
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
         let psi0 = scene.initial.psi;
         let rest = self.target.psi_dot == 0.0;
         // joint 2 at rest on a saddle of the averaged system stays there; no amplitude holds it
         // at rest on a centre
         if rest {
-            for (what, x) in [("initial.psi", psi0), ("target.psi", self.target.psi.0)] {
+            for (what, x) in [
+                ("initial.psi", psi0),
+                ("controller.target.psi", self.target.psi.0),
+            ] {
                 if distance_to_grid(x, 0.0, PI) < 0.05 {
-                    return Err(format!(
-                        "{}: {what} = {x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
-                         system, where joint 2 cannot be started or landed",
-                        scene.file
+                    return Err(Refusal::at(
+                        what,
+                        format!(
+                            "{x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
+                             system, where joint 2 cannot be started or landed"
+                        ),
                     ));
                 }
             }
             if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
-                return Err(format!(
-                    "{}: target.psi = {:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no \
-                     vibration amplitude brings joint 2 to rest there",
-                    scene.file, self.target.psi.0
+                return Err(Refusal::at(
+                    "controller.target.psi",
+                    format!(
+                        "{:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no vibration \
+                         amplitude brings joint 2 to rest there",
+                        self.target.psi.0
+                    ),
                 ));
             }
         }
@@ -175,6 +204,11 @@ impl ControllerSettings for HongVibrationSpec {
             f_c: model.joint2.coulomb / model.m22,
             control_period: dt,
             max_rounds: self.max_rounds,
+            rest_rate: self.rest_rate,
+            feedback: match self.feedback {
+                FeedbackSpec::None => Feedback::None,
+                FeedbackSpec::PerPeriod => Feedback::PerPeriod,
+            },
         };
         let plan = Plan {
             model,
@@ -192,10 +226,9 @@ impl ControllerSettings for HongVibrationSpec {
                 (false, _) => None,
                 (true, fc) if fc > 0.0 => Some(fc),
                 (true, _) => {
-                    return Err(format!(
-                        "{}: controller.unfilter = true, but the sensors have no low-pass \
-                         (set [sensors] lowpass_hz)",
-                        scene.file
+                    return Err(Refusal::at(
+                        "controller.unfilter",
+                        "true, but the sensors have no low-pass (set [sensors] lowpass_hz)",
                     ));
                 }
             },

@@ -2,7 +2,9 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{BrakeInitially, FieldError, Scene, finite, limits, non_negative, positive};
+use crate::scene::{
+    BrakeInitially, FieldError, Refusal, Scene, finite, limits, non_negative, positive,
+};
 use serde::Deserialize;
 use std::path::Path;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
@@ -126,7 +128,7 @@ impl ControllerSettings for OpenLoopSpec {
         Ok(())
     }
 
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, String> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let signal = match &self.torque {
             SignalSpec::Sine {
                 amplitude,
