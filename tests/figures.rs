@@ -44,7 +44,9 @@ fn every_run_figure_is_print_ready() {
                 problems.push(format!("{file}: {stem}: {p}"));
             }
         }
+        // Plots are written as new files, and two scenes share a name.
         let dir = out.join(&scene.name);
+        let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let written = plot::write_plots(&dir, &info, &result.trace).unwrap();
         for ext in ["png", "svg"] {

@@ -265,6 +265,25 @@ fn corpus() -> Vec<(PathBuf, String)> {
 /// The slowest a single case may be: far over the slowest seen (a plan build), far under a hang.
 const CASE_LIMIT: Duration = Duration::from_secs(20);
 
+/// The case running and since when; a thread ends the test with the case's text when one runs
+/// past [`CASE_LIMIT`] (a hang never returns to the runner).
+fn watchdog() -> std::sync::Arc<std::sync::Mutex<Option<(Instant, String)>>> {
+    let current = std::sync::Arc::new(std::sync::Mutex::new(None::<(Instant, String)>));
+    let seen = current.clone();
+    std::thread::spawn(move || {
+        loop {
+            std::thread::sleep(Duration::from_secs(1));
+            if let Some((start, case)) = &*seen.lock().unwrap()
+                && start.elapsed() > CASE_LIMIT
+            {
+                eprintln!("a case ran past {CASE_LIMIT:?}, a hang: {case}");
+                std::process::exit(1);
+            }
+        }
+    });
+    current
+}
+
 #[test]
 fn mutated_scenes_never_panic_or_hang() {
     let cases: u32 = std::env::var("UNDERARM_FUZZ_CASES")
@@ -286,11 +305,14 @@ fn mutated_scenes_never_panic_or_hang() {
     let strategy = (0..corpus.len(), prop::collection::vec(mutation(), 1..3));
     let slowest = std::sync::Mutex::new((Duration::ZERO, String::new()));
     let reached = std::sync::Mutex::new(Vec::new());
+    let current = watchdog();
     let outcome = runner.run(&strategy, |(i, mutations)| {
         let (path, text) = &corpus[i];
         let mutated = mutations.iter().fold(text.clone(), |t, m| apply(&t, m));
         let start = Instant::now();
+        *current.lock().unwrap() = Some((start, format!("{}\n{mutated}", path.display())));
         let got = exercise("fuzzed.toml", &mutated, path.parent().unwrap());
+        *current.lock().unwrap() = None;
         let took = start.elapsed();
         reached.lock().unwrap().push(got);
         let mut s = slowest.lock().unwrap();

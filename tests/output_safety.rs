@@ -88,3 +88,69 @@ fn a_planted_link_is_never_written_through() {
         "precious"
     );
 }
+
+#[test]
+fn a_write_that_fails_leaves_the_old_set_whole() {
+    // 18: a full disk used to leave a truncated PNG in place. Here a file-size limit (as
+    // `ulimit -f`) lets the trace and the summary through and stops a larger plot.
+    let dir = scratch("full");
+    let text = scene("s", 0.5)
+        .replace("20.0", "0.05")
+        .replace("plots = false", "plots = true");
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let o = underarm(&["run", "s.toml", "--out", "d"], &dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let files = [
+        "trace.csv",
+        "summary.json",
+        "timeseries.png",
+        "timeseries.svg",
+    ];
+    let old: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(dir.join("d").join(f)).unwrap())
+        .collect();
+    // Another set: room for its trace and summary (a few bytes longer or shorter), not its plot.
+    let limit = old[0].len().max(old[1].len()) as u64 * 2;
+    assert!(
+        old[2].len() as u64 > limit,
+        "the plot is the file that fails"
+    );
+    let text = std::fs::read_to_string(dir.join("s.toml")).unwrap();
+    std::fs::write(dir.join("s.toml"), text.replace("0.5", "0.6")).unwrap();
+    let mut run = Command::new(env!("CARGO_BIN_EXE_underarm"));
+    run.args(["run", "s.toml", "--out", "d"])
+        .current_dir(&dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        use std::os::unix::process::CommandExt;
+        run.pre_exec(move || {
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            let l = libc::rlimit {
+                rlim_cur: limit,
+                rlim_max: limit,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &l) == 0 {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        });
+    }
+    let o = run.output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(".png"), "{err}");
+    for (f, before) in files.iter().zip(&old) {
+        let now = std::fs::read(dir.join("d").join(f)).unwrap();
+        assert!(now == *before, "{f} changed");
+    }
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.contains("staging"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

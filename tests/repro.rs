@@ -15,6 +15,7 @@ fn repro(name: &str) -> PathBuf {
 const REFUSED: &[(&str, &str)] = &[
     ("04a_duration_capacity_overflow.toml", "duration"),
     ("04b_duration_alloc_abort.toml", "duration"),
+    ("05_ptp_tau_max_tiny.toml", "controller.tau_max"),
     ("07a_sweep_seeds_huge.toml", "sweep.seeds"),
     ("07b_sweep_grid_duration.toml", "duration"),
     ("10_name_path_traversal.toml", "name"),
@@ -42,6 +43,7 @@ const REFUSED: &[(&str, &str)] = &[
     ("fuzz/7-03786_signal6.toml", "duration"),
     ("fuzz/7-03930_panic.toml", "duration"),
     ("fuzz/7-03979_timeout.toml", "arm.joint1.coulomb"),
+    ("fuzz/10k-00001_timeout.toml", "control_period"),
 ];
 
 /// A clean refusal: exit 2, `FILE:LINE: `key``, no panic.

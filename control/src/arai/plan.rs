@@ -95,6 +95,8 @@ impl PtpPlan {
 
 /// The longest period (i) or (iii) the search considers, s.
 const MAX_PERIOD: f64 = 5.0;
+/// The finest control period the search takes, s (50 000 periods in [`MAX_PERIOD`]).
+const MIN_DT: f64 = 1e-4;
 /// The grids of `phi'_d(T1)` searched in turn, each centred on the best point of the one
 /// before: (half width, step), rad/s.
 const GRIDS: [(f64, f64); 3] = [(8.0, 0.25), (0.25, 0.01), (0.01, 0.001)];
@@ -109,6 +111,14 @@ pub fn plan(model: &ArmModel, r: &PtpRequest) -> Result<PtpPlan, PlanError> {
                 got: v,
             });
         }
+    }
+    if r.dt < MIN_DT {
+        return Err(PlanError::BadParameter {
+            what: "the control period",
+            expected: "at least 1e-4 s (the plan is searched over whole periods, in a time \
+                       quadratic in their number: 3.5 s at 1e-4 s, 0.1 s at 1e-3 s)",
+            got: r.dt,
+        });
     }
     check_controllable(model, r.psi0, r.psi_end)?;
     let motion = motion_duration(model, r.psi0, r.psi_end, r.tau_max);
@@ -206,17 +216,36 @@ impl Search {
             let h = c2_bound_fast(PI * (v_to - v_from) / (2.0 * t), a_max)?;
             Some(((v_from + v_to) * t / 2.0, h * t * t / (2.0 * PI)))
         };
-        let mut reach_i = vec![None];
-        let mut reach_iii = vec![None];
         let last = bound.min(2 * self.max_steps);
+        let periods = last.min(self.max_steps + 1);
+        let reach_i: Vec<Option<(f64, f64)>> = (0..periods)
+            .map(|n| {
+                let i = (n > 0).then(|| interval(n, 0.0, v1, self.a_i))??;
+                Some((self.r.phi0 + i.0, i.1))
+            })
+            .collect();
+        let reach_iii: Vec<Option<(f64, f64)>> = (0..periods)
+            .map(|n| {
+                let i = (n > 0).then(|| interval(n, v2, 0.0, self.a_iii))??;
+                Some((self.r.phi_end - i.0 - shift, i.1))
+            })
+            .collect();
+        // The search below is quadratic in the periods: when the span of every phi_d(T1) that
+        // (i) reaches misses the span of those (iii) leaves from, no split meets, and it is
+        // skipped (a far target used to keep `check` busy for minutes).
+        let hull = |r: &[Option<(f64, f64)>]| {
+            r.iter()
+                .flatten()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (c, h)| {
+                    (lo.min(c - h), hi.max(c + h))
+                })
+        };
+        let (hull_i, hull_iii) = (hull(&reach_i), hull(&reach_iii));
+        let meets = hull_i.0.max(hull_iii.0) <= hull_i.1.min(hull_iii.1);
+        if !meets {
+            return None;
+        }
         for total in 2..last {
-            let n = reach_i.len();
-            if n < total.min(self.max_steps + 1) {
-                reach_i.push(interval(n, 0.0, v1, self.a_i).map(|(c, h)| (self.r.phi0 + c, h)));
-                reach_iii.push(
-                    interval(n, v2, 0.0, self.a_iii).map(|(c, h)| (self.r.phi_end - c - shift, h)),
-                );
-            }
             let lo = total.saturating_sub(self.max_steps).max(1);
             for ni in lo..total.min(self.max_steps + 1) {
                 let (Some((ci, hi)), Some((ciii, hiii))) = (reach_i[ni], reach_iii[total - ni])

@@ -198,7 +198,7 @@ impl ControllerSettings for AraiPtpSpec {
                 self.torque_bound.unwrap_or(scene.torque_limit),
             ),
         }
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Refusal::at(plan_error_key(&e), e.to_string()))?;
         if plan.positioning_time() > scene.duration {
             return Err(Refusal::at(
                 "duration",
@@ -217,5 +217,23 @@ impl ControllerSettings for AraiPtpSpec {
             self.pole,
             self.band(scene),
         )))
+    }
+}
+
+/// The scene key a refused plan founders on.
+fn plan_error_key(e: &PlanError) -> &'static str {
+    match e {
+        PlanError::NearUncontrollable { .. } => "controller.target.psi",
+        PlanError::TorqueLimit { .. } => "actuator.torque_limit",
+        PlanError::BrakeSlip { .. } => "brake.holding_torque",
+        PlanError::TooShort { .. } => "duration",
+        PlanError::Unreachable { .. } => "controller.target.phi",
+        PlanError::TooSlow { .. } => "controller.tau_max",
+        PlanError::BadParameter { what, .. } => match *what {
+            "torque_bound" => "controller.torque_bound",
+            "tau_max" => "controller.tau_max",
+            _ => "control_period",
+        },
+        PlanError::NoMinTimePlan { .. } => "controller.torque_bound",
     }
 }
