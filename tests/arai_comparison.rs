@@ -8,7 +8,7 @@ mod arai_support;
 use arai_support::{number, run, scene};
 use std::path::Path;
 use underarm::plot::{self, Comparison};
-use underarm::scene::ControllerSpec;
+use underarm::scene::controller::AraiPtpSpec;
 
 #[test]
 fn the_published_scheme_and_the_minimum_time_run_in_one_figure() {
@@ -31,9 +31,10 @@ fn the_published_scheme_and_the_minimum_time_run_in_one_figure() {
     let b = minimum.arrival.unwrap();
     assert!(b <= 1.10 * 0.675, "min_time: {b} s");
     let mut at_peak = fast.clone();
-    let ControllerSpec::AraiPtp(spec) = &mut at_peak.controller else {
-        panic!("an arai_ptp scene");
-    };
+    let spec = at_peak
+        .controller
+        .settings_mut::<AraiPtpSpec>()
+        .expect("an arai_ptp scene");
     spec.torque_bound = Some(21.8);
     let c = run(&at_peak).arrival.expect("arrives at 21.8 N m");
     println!("min_time at 21.8 N m: arrival {c:.3} s");

@@ -2,8 +2,10 @@
 
 use crate::experiment::{Experiment, RunResult};
 use crate::scene::{Registry, Scene};
-use crate::{output, plot};
+use crate::staging::{OutputError, Staging};
+use crate::{headline, output, plot};
 use clap::{Parser, Subcommand};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -28,6 +30,9 @@ pub enum Command {
         out: Option<PathBuf>,
         #[command(flatten)]
         window: PlotWindow,
+        /// Exit 3 when the controller's goal failed or it warned (after writing the results).
+        #[arg(long)]
+        strict: bool,
     },
     /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
     /// summary.json.
@@ -108,6 +113,8 @@ impl PlotWindow {
 
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status under `--strict` for a run whose controller failed its goal or warned.
+pub const EXIT_STRICT: u8 = 3;
 
 /// The whole command line with `registry`'s controller kinds: what a `main` of a few lines
 /// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
@@ -153,8 +160,14 @@ pub fn main_with(cli: Cli) -> ExitCode {
         scene: None,
         out: None,
         window: PlotWindow::default(),
+        strict: false,
     }) {
-        Command::Run { scene, out, window } => run(scene.as_deref(), out, window),
+        Command::Run {
+            scene,
+            out,
+            window,
+            strict,
+        } => run(scene.as_deref(), out, window, strict),
         Command::Check { scenes } => check(&scenes),
         Command::Sweep {
             scene,
@@ -196,7 +209,7 @@ pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
     }
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow) -> ExitCode {
+fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bool) -> ExitCode {
     let scene = match load(path) {
         Ok(s) => s,
         Err(code) => return code,
@@ -208,23 +221,33 @@ fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow) -> ExitCod
         );
     }
     let dir = output_dir(&scene, out);
-    match run_and_write(&scene, &dir, window.window()) {
+    let staged = match run_staged(&scene, &dir, window.window()) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let animation = if scene.animation {
+        animate(&scene, staged.staging.path(), &staged.result)
+    } else {
+        None
+    };
+    match commit(staged) {
         Ok(result) => {
-            if scene.animation {
-                animate(&scene, &dir, &result);
+            if let Some(name) = animation {
+                println!("animation: {}", dir.join(name).display());
             }
-            divergence_status(&result)
+            run_status(&result, strict)
         }
         Err(code) => code,
     }
 }
 
-/// `[output] animation`: a short `animation.gif` of the run, or a note saying why not (a
-/// missing graphics adapter is no error of the run's).
-fn animate(scene: &Scene, dir: &Path, result: &RunResult) {
+/// `[output] animation`: a short `animation.gif` of the run drawn into `dir` (the run's staging
+/// folder), its name returned; or a note saying why not (a missing graphics adapter is no error
+/// of the run's).
+fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
     #[cfg(feature = "render")]
     match crate::render::render_animation(dir, scene, &result.trace) {
-        Ok(path) => println!("animation: {}", path.display()),
+        Ok(path) => return path.file_name().map(PathBuf::from),
         Err(crate::render::RenderError::NoAdapter(why)) => println!(
             "note: no animation: no graphics adapter ({why}); on Debian or Ubuntu \
              `apt-get install mesa-vulkan-drivers` gives a CPU one"
@@ -236,6 +259,7 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) {
         let _ = (scene, dir, result);
         println!("note: no animation: this build has no `render` feature");
     }
+    None
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
@@ -244,13 +268,16 @@ pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
+/// A run whose files are written into its staging folder but not yet in place.
+pub struct Staged {
+    pub result: RunResult,
+    pub staging: Staging,
+    plots: Vec<PathBuf>,
+}
+
 /// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
-/// the plots into `dir`, saying where.
-pub fn run_and_write(
-    scene: &Scene,
-    dir: &Path,
-    window: plot::Window,
-) -> Result<RunResult, ExitCode> {
+/// the plots into a staging folder for `dir`; nothing is created before the plan is accepted.
+pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Staged, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
@@ -259,7 +286,8 @@ pub fn run_and_write(
         }
     };
     let result = experiment.run();
-    if let Err(e) = output::write_run(dir, &result) {
+    let staging = Staging::new(dir).map_err(output_failure)?;
+    if let Err(e) = output::write_run(staging.path(), &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return Err(ExitCode::FAILURE);
     }
@@ -278,21 +306,59 @@ pub fn run_and_write(
             ""
         }
     );
-    println!(
-        "results: {}/trace.csv, {}/summary.json",
-        dir.display(),
-        dir.display()
-    );
-    if scene.plots {
-        match plot::write_run_plots(dir, &result, window) {
-            Ok(files) => println!("plots: {}", file_names(&files)),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return Err(ExitCode::FAILURE);
-            }
-        }
+    let verdict = headline::verdict(&result.report);
+    if let Some(h) = &verdict.headline {
+        println!("{}: {h}", scene.controller.kind());
     }
-    Ok(result)
+    for w in &verdict.warnings {
+        eprintln!("warning: {}: {w}", scene.file);
+    }
+    let plots = if scene.plots {
+        plot::write_run_plots(staging.path(), &result, window).map_err(|e| {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        })?
+    } else {
+        Vec::new()
+    };
+    Ok(Staged {
+        result,
+        staging,
+        plots,
+    })
+}
+
+/// Puts a staged run's files in place, saying where.
+pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
+    let dir = staged.staging.target().to_path_buf();
+    staged.staging.commit().map_err(output_failure)?;
+    println!(
+        "results: {}, {}",
+        dir.join("trace.csv").display(),
+        dir.join("summary.json").display()
+    );
+    if !staged.plots.is_empty() {
+        println!("plots: {}", file_names(&staged.plots));
+    }
+    Ok(staged.result)
+}
+
+/// Runs `scene` and puts `trace.csv`, `summary.json` and the plots into `dir` as one set.
+pub fn run_and_write(
+    scene: &Scene,
+    dir: &Path,
+    window: plot::Window,
+) -> Result<RunResult, ExitCode> {
+    commit(run_staged(scene, dir, window)?)
+}
+
+/// An output folder that cannot be written: refused (bad input) or failed.
+pub fn output_failure(e: OutputError) -> ExitCode {
+    eprintln!("error: {e}");
+    match e {
+        OutputError::Refused { .. } => ExitCode::from(EXIT_BAD_INPUT),
+        OutputError::Busy { .. } | OutputError::Io { .. } => ExitCode::FAILURE,
+    }
 }
 
 /// The files' names, comma-separated.
@@ -302,6 +368,30 @@ pub fn file_names(files: &[PathBuf]) -> String {
         .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
         .collect();
     names.join(", ")
+}
+
+/// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
+pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
+    if result.stopped.is_some() || !strict {
+        return divergence_status(result);
+    }
+    let verdict = headline::verdict(&result.report);
+    if let Some(why) = &verdict.failed {
+        eprintln!(
+            "error: {}: the goal failed ({why}) under --strict",
+            result.scene.file
+        );
+        return ExitCode::from(EXIT_STRICT);
+    }
+    if !verdict.warnings.is_empty() {
+        eprintln!(
+            "error: {}: {} warning(s) under --strict",
+            result.scene.file,
+            verdict.warnings.len()
+        );
+        return ExitCode::from(EXIT_STRICT);
+    }
+    ExitCode::SUCCESS
 }
 
 /// Success, or the divergence reported and a failure status.
@@ -341,7 +431,11 @@ fn sweep(
 /// Writes a sweep's files and plots and says what they hold.
 fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepResult) -> ExitCode {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    if let Err(e) = crate::sweep::write(&dir, result) {
+    let staging = match Staging::new(&dir) {
+        Ok(s) => s,
+        Err(e) => return output_failure(e),
+    };
+    if let Err(e) = crate::sweep::write(staging.path(), result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return ExitCode::FAILURE;
     }
@@ -371,18 +465,23 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepRe
             );
         }
     }
-    println!(
-        "results: {}/summary.csv, {}/summary.json",
-        dir.display(),
-        dir.display()
-    );
-    match plot::write_sweep_plots(&dir, result) {
-        Ok(files) if !files.is_empty() => println!("plots: {}", file_names(&files)),
-        Ok(_) => {}
+    let plots = match plot::write_sweep_plots(staging.path(), result) {
+        Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::FAILURE;
         }
+    };
+    if let Err(e) = staging.commit() {
+        return output_failure(e);
+    }
+    println!(
+        "results: {}, {}",
+        dir.join("summary.csv").display(),
+        dir.join("summary.json").display()
+    );
+    if !plots.is_empty() {
+        println!("plots: {}", file_names(&plots));
     }
     if result
         .rows
@@ -415,7 +514,11 @@ fn robustness(
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
     let start = std::time::Instant::now();
-    let files = pool.install(|| crate::robustness::write(&scene, runs, &dir, true));
+    let staging = match Staging::new(&dir) {
+        Ok(s) => s,
+        Err(e) => return output_failure(e),
+    };
+    let files = pool.install(|| crate::robustness::write(&scene, runs, staging.path(), true));
     let (bench, files) = match files {
         Ok(r) => r,
         Err(e) => {
@@ -423,6 +526,9 @@ fn robustness(
             return ExitCode::FAILURE;
         }
     };
+    if let Err(e) = staging.commit() {
+        return output_failure(e);
+    }
     println!(
         "{}: {} families, {} runs per level, score {:.1} % ({:.1} s wall)",
         bench.scene,
@@ -441,17 +547,15 @@ fn robustness(
 fn check(paths: &[PathBuf]) -> ExitCode {
     let mut bad = 0;
     for path in paths {
-        let outcome = Scene::load(path)
-            .map_err(|e| e.to_string())
-            .and_then(|scene| {
-                Experiment::new(&scene)
-                    .map(|_| ())
-                    .map_err(|why| why.to_string())
-            });
-        match outcome {
+        match check_scene(path) {
             Ok(()) => println!("ok: {}", path.display()),
-            Err(e) => {
-                eprintln!("error: {e}");
+            Err(errors) => {
+                for e in errors.iter().take(SHOWN_ERRORS) {
+                    eprintln!("error: {e}");
+                }
+                if errors.len() > SHOWN_ERRORS {
+                    eprintln!("error: ... and {} more", errors.len() - SHOWN_ERRORS);
+                }
                 bad += 1;
             }
         }
@@ -460,6 +564,40 @@ fn check(paths: &[PathBuf]) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(EXIT_BAD_INPUT)
+    }
+}
+
+/// Errors `check` prints for one scene before it counts the rest.
+const SHOWN_ERRORS: usize = 10;
+
+/// Loads a scene and builds its controller, and for a sweep every point's.
+fn check_scene(path: &Path) -> Result<(), Vec<String>> {
+    let scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+    Experiment::new(&scene).map_err(|why| vec![why.to_string()])?;
+    if scene.sweep.is_none() {
+        return Ok(());
+    }
+    let points = crate::sweep::scenes(path).map_err(|e| vec![e.to_string()])?;
+    let refused: Vec<String> = points
+        .par_iter()
+        .filter_map(|(s, row)| {
+            let why = Experiment::new(s).err()?;
+            let label: Vec<String> = row
+                .point
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect();
+            Some(format!(
+                "at sweep point [{}] seed {}: {why}",
+                label.join(", "),
+                row.seed
+            ))
+        })
+        .collect();
+    if refused.is_empty() {
+        Ok(())
+    } else {
+        Err(refused)
     }
 }
 

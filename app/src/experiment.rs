@@ -26,16 +26,59 @@ pub enum ExperimentError {
     Refused(SceneError),
 }
 
-/// The plant ran away: a NaN or a joint rate over [`RUNAWAY_SPEED`].
+/// Samples reserved up front (a longer run grows its record as it goes, so that building an
+/// experiment, as `check` does, never claims a long run's memory).
+pub(crate) const PREALLOCATED: usize = 1 << 16;
+
+/// The run went non-finite or ran away: a NaN or an infinity in the state, a reading or the
+/// torque, or a joint rate over [`RUNAWAY_SPEED`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error(
-    "the plant diverged at t = {t:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): a NaN or a \
-     joint rate over {RUNAWAY_SPEED} rad/s",
-    state.phi, state.psi, state.phi_dot, state.psi_dot
-)]
 pub struct Divergence {
     pub t: f64,
     pub state: ArmState,
+    pub cause: Cause,
+}
+
+/// What went non-finite or ran away first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cause {
+    /// The plant's state: a NaN, an infinity, or a joint rate over [`RUNAWAY_SPEED`].
+    State,
+    /// A sensor reading (angles and rates as measured).
+    Reading(Measurement),
+    /// The torque commanded.
+    Torque(f64),
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let s = &self.state;
+        match self.cause {
+            Cause::State => write!(
+                f,
+                "the plant diverged at t = {:.4} s (phi = {}, psi = {}, phi' = {}, psi' = {}): \
+                 a NaN or a joint rate over {RUNAWAY_SPEED} rad/s",
+                self.t, s.phi, s.psi, s.phi_dot, s.psi_dot
+            ),
+            Cause::Reading(m) => write!(
+                f,
+                "the run diverged at t = {:.4} s: a sensor read a non-finite value \
+                 (phi = {}, psi = {}, phi' = {}, psi' = {})",
+                self.t, m.phi, m.psi, m.phi_dot, m.psi_dot
+            ),
+            Cause::Torque(tau) => write!(
+                f,
+                "the run diverged at t = {:.4} s: the controller commanded a torque of {tau}",
+                self.t
+            ),
+        }
+    }
+}
+
+fn finite(m: &Measurement) -> bool {
+    [m.phi, m.psi, m.phi_dot, m.psi_dot]
+        .iter()
+        .all(|x| x.is_finite())
 }
 
 /// Why a step failed; the record keeps every step before it.
@@ -341,9 +384,16 @@ impl Experiment {
     }
 
     /// The experiment's controller's command for the sensed measurement (sensing first if
-    /// needed); its recorded values go with this step.
+    /// needed); its recorded values go with this step. A non-finite reading never reaches the
+    /// controller: the command is then a NaN torque, and [`Experiment::apply`] stops the run.
     pub fn command(&mut self) -> Command {
         let m = self.sense();
+        if !finite(&m) {
+            return Command {
+                torque: f64::NAN,
+                brake: BrakeCommand::Release,
+            };
+        }
         let cmd = self.controller.step(&m);
         if let Some(p) = self.pending.as_mut() {
             p.controller = true;
@@ -354,12 +404,24 @@ impl Experiment {
     /// The second half of a step: `cmd` (torque and brake) held for one control period, and
     /// the period recorded. Senses first if [`Experiment::sense`] was not called. A step whose
     /// command did not come from [`Experiment::command`] records NaN for the controller's
-    /// channels and the phase `external`.
+    /// channels and the phase `external`. A non-finite reading or torque is a divergence, and
+    /// the plant is not stepped.
     pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {
         self.sense();
         let Some(pending) = self.pending.take() else {
             unreachable!("sense() leaves a pending measurement");
         };
+        let stop = |cause| Divergence {
+            t: pending.measured.t,
+            state: pending.truth,
+            cause,
+        };
+        if !finite(&pending.measured) {
+            return Err(stop(Cause::Reading(pending.measured)).into());
+        }
+        if !cmd.torque.is_finite() {
+            return Err(stop(Cause::Torque(cmd.torque)).into());
+        }
         let k = self.recorder.len();
         let channels = self.recorder.trace().channels.len();
         self.values.clear();
@@ -432,6 +494,7 @@ impl Experiment {
             return Err(Divergence {
                 t: t + dt,
                 state: next,
+                cause: Cause::State,
             }
             .into());
         }

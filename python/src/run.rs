@@ -28,12 +28,18 @@ impl Run {
 /// them off) the plots.
 pub fn write(py: Python<'_>, dir: &Path, result: &RunResult) -> PyResult<()> {
     py.detach(|| -> Result<(), String> {
-        underarm::output::write_run(dir, result).map_err(|e| e.to_string())?;
+        // As the command line does: into a staging folder, put in place as one set.
+        let staging = underarm::staging::Staging::new(dir).map_err(|e| e.to_string())?;
+        underarm::output::write_run(staging.path(), result).map_err(|e| e.to_string())?;
         if result.scene.plots {
-            underarm::plot::write_run_plots(dir, result, underarm::plot::Window::default())
-                .map_err(|e| e.to_string())?;
+            underarm::plot::write_run_plots(
+                staging.path(),
+                result,
+                underarm::plot::Window::default(),
+            )
+            .map_err(|e| e.to_string())?;
         }
-        Ok(())
+        staging.commit().map_err(|e| e.to_string())
     })
     .map_err(|e| errors::output_error(py, dir, e))
 }

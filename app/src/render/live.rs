@@ -265,7 +265,7 @@ impl Live {
     /// trace).
     pub fn save(&mut self, scene: &Path, trace: &Path) -> Result<(), String> {
         let write = |path: &Path, f: &dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()>| {
-            crate::output::write_atomically(path, f)
+            crate::output::replace_file(path, f)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))
         };
         let text = self.scene.to_toml();

@@ -20,7 +20,7 @@ pub use success::{Criterion, Verdict};
 pub use tables::{PLANT_COLUMNS, write_json, write_markdown};
 
 use crate::experiment::Experiment;
-use crate::output::write_atomically;
+use crate::output::write_new;
 use crate::plot::PlotError;
 use crate::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -95,16 +95,16 @@ pub fn write(
     let start = std::time::Instant::now();
     let csv = dir.join("robustness.csv");
     let mut bench = None;
-    write_atomically(&csv, |w| {
+    write_new(&csv, |w| {
         bench = Some(run(scene, runs, w, progress)?);
         Ok(())
     })?;
     let bench = bench.expect("the benchmark ran when its file was written");
     let wall_time = start.elapsed().as_secs_f64();
     let json = dir.join("robustness.json");
-    write_atomically(&json, |w| write_json(w, &bench, wall_time))?;
+    write_new(&json, |w| write_json(w, &bench, wall_time))?;
     let md = dir.join("robustness.md");
-    write_atomically(&md, |w| write_markdown(w, &bench))?;
+    write_new(&md, |w| write_markdown(w, &bench))?;
     let mut files = vec![csv, json, md];
     files.extend(crate::plot::write(
         &SuccessCurves::of(&bench),

@@ -38,6 +38,8 @@ pub use pd::PdSpec;
 pub struct Context<'a> {
     /// The scene file's folder (for tables a setting names).
     pub dir: &'a Path,
+    /// The scene's control period, s (checked), for the size of precomputed plans.
+    pub control_period: f64,
 }
 
 /// How `underarm robustness` scores a kind's runs.
