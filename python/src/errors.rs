@@ -23,26 +23,32 @@ fn object<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> Py<PyAny> {
         .unwrap_or_else(|_| py.None())
 }
 
-/// A scene that does not parse or check: `underarm.SceneError` with `file`, `line`, `key` and
-/// `reason` (what was expected).
-pub fn scene_error(py: Python<'_>, e: &underarm::scene::SceneError) -> PyErr {
-    let attrs = [
+/// The attributes of a located scene error.
+fn located(py: Python<'_>, e: &underarm::scene::SceneError) -> [(&'static str, Py<PyAny>); 4] {
+    [
         ("file", object(py, e.file.as_str())),
         ("line", object(py, e.line)),
         ("key", object(py, e.key.as_deref())),
         ("reason", object(py, e.message.as_str())),
-    ];
-    raise(py, "SceneError", e.to_string(), &attrs)
+    ]
 }
 
-/// A controller refused the plan the scene asks for.
-pub fn plan_refused(py: Python<'_>, file: &str, why: impl std::fmt::Display) -> PyErr {
-    raise(
-        py,
-        "PlanRefused",
-        format!("{file}: plan refused: {why}"),
-        &[],
-    )
+/// A scene that does not parse or check: `underarm.SceneError` with `file`, `line`, `key` and
+/// `reason` (what was expected).
+pub fn scene_error(py: Python<'_>, e: &underarm::scene::SceneError) -> PyErr {
+    raise(py, "SceneError", e.to_string(), &located(py, e))
+}
+
+/// A controller refused the plan its scene asks for: `underarm.PlanRefused`, located as a
+/// `SceneError` is.
+pub fn plan_refused(py: Python<'_>, e: &underarm::experiment::ExperimentError) -> PyErr {
+    let underarm::experiment::ExperimentError::Refused(e) = e;
+    raise(py, "PlanRefused", e.to_string(), &located(py, e))
+}
+
+/// The plant ran away (`underarm.Diverged`).
+pub fn diverged(py: Python<'_>, why: String) -> PyErr {
+    raise(py, "Diverged", why, &[])
 }
 
 /// A run's files could not be written.

@@ -1,5 +1,6 @@
 //! `underarm.run`: one scene run to its end, and the `Run` it gives back.
 
+use crate::controller::PyController;
 use crate::errors;
 use crate::scene::Scene;
 use crate::trace;
@@ -62,23 +63,70 @@ impl Run {
 
     fn __repr__(&self) -> String {
         format!(
-            "Run({:?}, steps={}, diverged={})",
+            "Run({:?}, steps={}, stopped={})",
             self.result.scene.name,
             self.result.trace.samples.len(),
-            self.result.divergence.is_some()
+            self.result.stopped.is_some()
         )
     }
 }
 
-/// Runs `scene` with its own controller; writes into `out` when given.
+/// Runs `scene` with `controller` (a Python callable `step(m) -> (torque, brake)`) or, without
+/// one, the scene's own; writes into `out` when given. An exception the controller raises stops
+/// the run and is raised again, with the step it was raised at; nothing is written then.
 #[pyfunction]
-#[pyo3(signature = (scene, out = None))]
-pub fn run(py: Python<'_>, scene: &Scene, out: Option<PathBuf>) -> PyResult<Run> {
-    let experiment = Experiment::new(&scene.scene)
-        .map_err(|why| errors::plan_refused(py, &scene.scene.file, why))?;
-    let result = py.detach(|| experiment.run());
+#[pyo3(signature = (scene, controller = None, out = None))]
+pub fn run(
+    py: Python<'_>,
+    scene: &Scene,
+    controller: Option<Py<PyAny>>,
+    out: Option<PathBuf>,
+) -> PyResult<Run> {
+    let result = match controller {
+        None => {
+            let e = Experiment::new(&scene.scene).map_err(|e| errors::plan_refused(py, &e))?;
+            py.detach(|| e.run())
+        }
+        Some(step) => run_python(py, &scene.scene, step)?,
+    };
     if let Some(dir) = out {
         write(py, &dir, &result)?;
     }
     Ok(Run::new(result))
+}
+
+/// The control loop with a Python controller in it, the GIL held throughout.
+fn run_python(
+    py: Python<'_>,
+    scene: &underarm::scene::Scene,
+    step: Py<PyAny>,
+) -> PyResult<RunResult> {
+    let (controller, failure) = PyController::new(step);
+    let mut e = Experiment::builder(scene)
+        .controller(Box::new(controller))
+        .build()
+        .map_err(|e| errors::plan_refused(py, &e))?;
+    let start = std::time::Instant::now();
+    let mut stopped = None;
+    while !e.is_done() {
+        let stepped = e.step();
+        if let Some((err, k)) = failure.lock().expect("never poisoned").take() {
+            let value = err.value(py);
+            value.setattr("step", k)?;
+            let t = k as f64 * scene.control_period;
+            value.call_method1(
+                "add_note",
+                (format!(
+                    "raised by the controller at step {k} (t = {t} s) of {}",
+                    scene.file
+                ),),
+            )?;
+            return Err(err);
+        }
+        if let Err(s) = stepped {
+            stopped = Some(s);
+            break;
+        }
+    }
+    Ok(e.finish(start.elapsed().as_secs_f64(), stopped))
 }

@@ -7,17 +7,22 @@ The simulation runs in Rust (the `underarm` crate); this package is a thin layer
 import os
 
 from . import _underarm
-from ._underarm import Run, Scene
-from .errors import OutputError, PlanRefused, SceneError, UnderarmError
+from ._underarm import Measurement, Run, Scene, Sim, VecSim
+from .errors import Diverged, OutputError, PlanRefused, SceneError, UnderarmError
 
 __all__ = [
+    "Diverged",
+    "Measurement",
     "OutputError",
     "PlanRefused",
     "Run",
     "Scene",
     "SceneError",
+    "Sim",
     "UnderarmError",
+    "VecSim",
     "run",
+    "sweep",
 ]
 
 
@@ -33,7 +38,27 @@ def _scene(scene):
 def run(scene, controller=None, out=None):
     """Runs `scene` to its end and returns a `Run` (`.trace`, `.summary`, `.write(dir)`).
 
-    `scene` is a `Scene` or a scene file's path. Without `controller`, the scene's own
-    `[controller]` runs. `out`, when given, is a folder that gets what `underarm run` writes.
+    `scene` is a `Scene` or a scene file's path. `controller` is a callable
+    `controller(m) -> (torque, brake)` or an object with `step(m)` (and, optionally, `reset()`,
+    called once before the run); without one the scene's own `[controller]` runs. `m` is a
+    `Measurement` (`t`, `step`, `phi`, `psi`, `phi_dot`, `psi_dot`: the sensors' readings),
+    `torque` is in N m (the actuator clips it) and `brake` is `"engage"` or `"release"`.
+    An exception the controller raises stops the run and comes back as itself, with a `step`
+    attribute. `out`, when given, is a folder that gets what `underarm run` writes (nothing is
+    written when the controller raised).
     """
-    return _underarm.run(_scene(scene), out=None if out is None else os.fspath(out))
+    step = None
+    if controller is not None:
+        step = getattr(controller, "step", None)
+        if callable(step):
+            reset = getattr(controller, "reset", None)
+            if callable(reset):
+                reset()
+        elif callable(controller):
+            step = controller
+        else:
+            raise TypeError("expected a controller(m) callable or an object with step(m)")
+    return _underarm.run(_scene(scene), step, None if out is None else os.fspath(out))
+
+
+from .sweep import Sweep, sweep  # noqa: E402 (needs `_scene`)

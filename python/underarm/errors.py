@@ -18,8 +18,13 @@ class SceneError(UnderarmError, ValueError):
         self.reason = reason
 
 
-class PlanRefused(UnderarmError):
-    """A controller refused the plan its scene asks for (before any step)."""
+class PlanRefused(SceneError):
+    """A controller refused the plan its scene asks for (before any step), located at the key
+    the plan is wrong in."""
+
+
+class Diverged(UnderarmError):
+    """The plant ran away (a NaN, or a joint rate over 1e4 rad/s) while a `Sim` was stepped."""
 
 
 class OutputError(UnderarmError):

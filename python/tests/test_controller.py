@@ -1,0 +1,77 @@
+"""A controller written in Python, called inside the Rust control loop."""
+
+import numpy as np
+import pytest
+
+import underarm
+
+# trace.csv's fixed columns, `t` through `brake_state`.
+FIXED = [
+    "t", "phi", "psi", "phi_dot", "psi_dot", "phi_meas", "psi_meas", "phi_dot_meas",
+    "psi_dot_meas", "tau_cmd", "tau", "brake_cmd", "brake_state",
+]
+
+
+def test_a_python_pd_gives_the_builtin_pd_trace_to_the_last_bit(scenes):
+    scene = underarm.Scene.load(scenes / "pd_setpoint.toml")
+    assert scene.get("controller.setpoint") == "1 rad"
+    kp, kd, setpoint = scene.get("controller.kp"), scene.get("controller.kd"), 1.0
+
+    def pd(m):
+        # control/src/pd.rs: kp * (phi_d - phi) - kd * phi_dot, in that order.
+        return kp * (setpoint - m.phi) - kd * m.phi_dot, "engage"
+
+    builtin = underarm.run(scene).trace
+    python = underarm.run(scene, controller=pd).trace
+    for c in FIXED:
+        assert builtin[c].dtype == python[c].dtype, c
+        assert builtin[c].tobytes() == python[c].tobytes(), c
+    assert np.ptp(python["phi"]) > 0.5, "the arm moved"
+
+
+def test_an_object_controller_is_reset_then_stepped_with_the_measurements(scenes):
+    class Recorder:
+        def __init__(self):
+            self.resets, self.seen = 0, []
+
+        def reset(self):
+            self.resets += 1
+
+        def step(self, m):
+            self.seen.append((m.step, m.t, m.phi, m.psi, m.phi_dot, m.psi_dot))
+            return 0.0, "release"
+
+    c = Recorder()
+    run = underarm.run(scenes / "pd_setpoint.toml", controller=c)
+    assert c.resets == 1
+    assert len(c.seen) == run.summary["steps"] == 2000
+    seen = np.array(c.seen)
+    assert np.array_equal(seen[:, 0], np.arange(2000))
+    for i, col in enumerate(["t", "phi_meas", "psi_meas", "phi_dot_meas", "psi_dot_meas"], 1):
+        assert np.array_equal(seen[:, i], run.trace[col]), col
+
+
+class Boom(Exception):
+    pass
+
+
+def test_a_controller_that_raises_stops_the_run_and_writes_nothing(scenes, tmp_path):
+    def controller(m):
+        if m.step == 700:
+            raise Boom("no more")
+        return 1.0, "release"
+
+    out = tmp_path / "out"
+    with pytest.raises(Boom, match="no more") as e:
+        underarm.run(scenes / "pd_setpoint.toml", controller=controller, out=out)
+    assert e.value.step == 700
+    assert any("step 700" in n for n in e.value.__notes__)
+    assert not out.exists()
+
+
+def test_a_controller_answering_nonsense_is_a_type_error_at_its_step(scenes):
+    with pytest.raises(TypeError, match="torque") as e:
+        underarm.run(scenes / "pd_setpoint.toml", controller=lambda m: "fast")
+    assert e.value.step == 0
+    with pytest.raises(ValueError, match="engage"):
+        underarm.run(scenes / "pd_setpoint.toml", controller=lambda m: (0.0, "hold"))
