@@ -136,9 +136,10 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
 fn sweep_seconds(scene: &Scene, runs: usize) -> f64 {
     use rayon::prelude::*;
     let scenes: Vec<Scene> = (0..runs as u64)
-        .map(|seed| Scene {
-            seed,
-            ..scene.clone()
+        .map(|seed| {
+            let mut s = scene.clone();
+            s.seed = seed;
+            s
         })
         .collect();
     let start = Instant::now();

@@ -345,8 +345,8 @@ impl Experiment {
             self.first_slip = Some(t);
         }
         if let Some(aim) = self.aim {
-            let there = aim.holds(&pending.truth)
-                && (self.brake.is_none() || brake == BrakeState::Holding);
+            let there =
+                aim.holds(&pending.truth) && (self.brake.is_none() || brake == BrakeState::Holding);
             self.at_aim_since = if there {
                 self.at_aim_since.or(Some(t))
             } else {

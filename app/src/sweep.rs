@@ -293,7 +293,11 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) {
 
 /// Runs every scene of the sweep on the current rayon pool.
 pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
-    let scenes = scenes(path)?;
+    run_scenes(scenes(path)?, progress)
+}
+
+/// Runs the scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
+pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> Result<SweepResult, SweepError> {
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -331,16 +335,32 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
         })
         .collect();
     bar.finish_and_clear();
-    let mut rows = Vec::with_capacity(results.len());
+    let rows = results
+        .iter()
+        .zip(scenes)
+        .map(|(r, (_, row))| measured(row, r))
+        .collect();
+    Ok(collect(name, rows))
+}
+
+/// A run's row: its grid values and seed, with the run's numbers.
+pub fn measured(row: Row, r: &RunResult) -> Row {
+    Row {
+        values: numbers(r),
+        ..row
+    }
+}
+
+/// The sweep's table from its rows, in order: the columns in the order they first appear,
+/// and each column's aggregate.
+pub fn collect(scene: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
-    for (r, (_, row)) in results.iter().zip(scenes) {
-        let values = numbers(r);
-        for (k, _) in row.point.iter().chain(&values) {
+    for row in &rows {
+        for (k, _) in row.point.iter().chain(&row.values) {
             if !columns.contains(k) {
                 columns.push(k.clone());
             }
         }
-        rows.push(Row { values, ..row });
     }
     let aggregates = columns
         .iter()
@@ -349,12 +369,12 @@ pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
             aggregate(&xs).map(|a| (c.clone(), a))
         })
         .collect();
-    Ok(SweepResult {
-        scene: name,
+    SweepResult {
+        scene,
         rows,
         columns,
         aggregates,
-    })
+    }
 }
 
 fn value(r: &Row, column: &str) -> Option<f64> {
@@ -424,26 +444,29 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
+/// `summary.csv`: a header, then one row per run (an empty field where a run lacks a column).
+pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
+    let mut header = vec!["run".to_string(), "seed".to_string()];
+    header.extend(r.columns.iter().cloned());
+    writeln!(w, "{}", header.join(","))?;
+    let mut num = ryu::Buffer::new();
+    for (i, row) in r.rows.iter().enumerate() {
+        let mut line = format!("{i},{}", row.seed);
+        for c in &r.columns {
+            line.push(',');
+            if let Some(v) = value(row, c) {
+                line.push_str(num.format(v));
+            }
+        }
+        writeln!(w, "{line}")?;
+    }
+    Ok(())
+}
+
 /// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir`.
 pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    write_atomically(&dir.join("summary.csv"), |w| {
-        let mut header = vec!["run".to_string(), "seed".to_string()];
-        header.extend(r.columns.iter().cloned());
-        writeln!(w, "{}", header.join(","))?;
-        let mut num = ryu::Buffer::new();
-        for (i, row) in r.rows.iter().enumerate() {
-            let mut line = format!("{i},{}", row.seed);
-            for c in &r.columns {
-                line.push(',');
-                if let Some(v) = value(row, c) {
-                    line.push_str(num.format(v));
-                }
-            }
-            writeln!(w, "{line}")?;
-        }
-        Ok(())
-    })?;
+    write_atomically(&dir.join("summary.csv"), |w| write_csv(w, r))?;
     let mut aggregates = Map::new();
     for (c, a) in &r.aggregates {
         aggregates.insert(

@@ -184,6 +184,8 @@ impl Sim {
             trace,
             wall_time: self.wall_time,
             stopped: self.diverged.clone(),
+            aim: None,
+            arrival: None,
         };
         trace::json(py, &underarm::output::summary(&result))
     }
