@@ -37,6 +37,32 @@ pub enum Command {
         /// Worker threads (default: all cores); the results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
+        #[arg(long)]
+        shard: Option<crate::sweep::Shard>,
+    },
+    /// Join the output folders of a sweep's shards into the whole sweep's files.
+    Merge {
+        scene: PathBuf,
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder (default: out/<scene name>-sweep).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Benchmark a scene's controller under perturbations of the plant (its `[robustness]`
+    /// table) and write robustness.csv, robustness.json, robustness.md and robustness.png.
+    Robustness {
+        scene: PathBuf,
+        /// Output folder (default: out/<scene name>-robustness).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs per level (default: the table's `runs`, else 20).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: Option<u64>,
+        /// Worker threads (default: all cores); the results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Check scenes without running them.
     Check {
@@ -72,7 +98,21 @@ pub fn main_with(cli: Cli) -> ExitCode {
             scene,
             out,
             threads,
-        } => sweep(&scene, out, threads),
+            shard,
+        } => sweep(&scene, out, threads, shard),
+        Command::Merge { scene, shards, out } => match crate::sweep::merge(&scene, &shards) {
+            Ok(result) => write_sweep(&scene, out, &result),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_BAD_INPUT)
+            }
+        },
+        Command::Robustness {
+            scene,
+            out,
+            runs,
+            threads,
+        } => robustness(&scene, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
@@ -188,30 +228,46 @@ pub fn divergence_status(result: &RunResult) -> ExitCode {
     }
 }
 
-fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode {
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-    {
+fn sweep(
+    path: &Path,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    shard: Option<crate::sweep::Shard>,
+) -> ExitCode {
+    let pool = match worker_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(code) => return code,
     };
-    let result = match pool.install(|| crate::sweep::run(path, true)) {
+    let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
+    write_sweep(path, out, &result)
+}
+
+/// Writes a sweep's files and plots and says what they hold.
+fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepResult) -> ExitCode {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    if let Err(e) = crate::sweep::write(&dir, &result) {
+    if let Err(e) = crate::sweep::write(&dir, result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
         return ExitCode::FAILURE;
     }
     println!("{}: {} runs", result.scene, result.rows.len());
+    let refused = result
+        .rows
+        .iter()
+        .filter(|r| matches!(r.status, crate::sweep::Status::Refused(_)))
+        .count();
+    if refused > 0 {
+        eprintln!(
+            "warning: {}: {refused} of {} runs refused their plan (marked in summary.csv, left out of the statistics)",
+            path.display(),
+            result.rows.len()
+        );
+    }
     for key in [
         "final_error.psi",
         "final_error.phi",
@@ -230,7 +286,7 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
         dir.display(),
         dir.display()
     );
-    match plot::write_sweep_plots(&dir, &result) {
+    match plot::write_sweep_plots(&dir, result) {
         Ok(files) if !files.is_empty() => println!("plots: {}", file_names(&files)),
         Ok(_) => {}
         Err(e) => {
@@ -241,14 +297,54 @@ fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitCode 
     if result
         .rows
         .iter()
-        .any(|r| r.values.iter().any(|(k, v)| k == "diverged" && *v != 0.0))
+        .any(|r| matches!(r.status, crate::sweep::Status::Diverged(_)))
     {
         eprintln!(
-            "error: {}: some runs diverged (see summary.csv)",
+            "error: {}: some runs diverged (marked in summary.csv, left out of the statistics)",
             path.display()
         );
         return ExitCode::FAILURE;
     }
+    ExitCode::SUCCESS
+}
+
+fn robustness(
+    path: &Path,
+    out: Option<PathBuf>,
+    runs: Option<usize>,
+    threads: Option<usize>,
+) -> ExitCode {
+    let scene = match load(Some(path)) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let pool = match worker_pool(threads) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let dir =
+        out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
+    let start = std::time::Instant::now();
+    let files = pool.install(|| crate::robustness::write(&scene, runs, &dir, true));
+    let (bench, files) = match files {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot write the results to {}: {e}", dir.display());
+            return ExitCode::FAILURE;
+        }
+    };
+    println!(
+        "{}: {} families, {} runs per level, score {:.1} % ({:.1} s wall)",
+        bench.scene,
+        bench.plan.families.len(),
+        bench.plan.runs,
+        100.0 * bench.score(),
+        start.elapsed().as_secs_f64()
+    );
+    for (family, why) in &bench.plan.skipped {
+        println!("  skipped {}: {why}", family.name());
+    }
+    println!("results: {}: {}", dir.display(), file_names(&files));
     ExitCode::SUCCESS
 }
 
@@ -275,4 +371,15 @@ fn check(paths: &[PathBuf]) -> ExitCode {
     } else {
         ExitCode::from(EXIT_BAD_INPUT)
     }
+}
+
+/// The rayon pool for `--threads` (0 or none: one worker per core).
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            eprintln!("error: cannot start the worker threads: {e}");
+            ExitCode::FAILURE
+        })
 }

@@ -118,14 +118,24 @@ impl ExperimentBuilder {
     }
 
     pub fn build(self) -> Result<Experiment, ExperimentError> {
-        let scene = self.scene;
         let (controller, source) = match self.controller {
             Some(c) => (c, ControllerSource::Given),
-            None => (scene_controller(&scene)?, ControllerSource::Scene),
+            None => (scene_controller(&self.scene)?, ControllerSource::Scene),
         };
+        Ok(assemble(self.scene, controller, source, self.plant))
+    }
+}
+
+fn assemble(
+    scene: Scene,
+    controller: Box<dyn Controller>,
+    source: ControllerSource,
+    plant: Option<Box<dyn Plant>>,
+) -> Experiment {
+    {
         let controller_aim = controller.aim();
-        let scene_plant = self.plant.is_none();
-        let plant = self.plant.unwrap_or_else(|| scene_plant_of(&scene));
+        let scene_plant = plant.is_none();
+        let plant = plant.unwrap_or_else(|| scene_plant_of(&scene));
         let steps = scene.steps();
         let recorder = Recorder::new(
             scene.control_period,
@@ -133,11 +143,9 @@ impl ExperimentBuilder {
             plant.state(),
             steps,
         );
-        Ok(Experiment {
+        Experiment {
             sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
-            actuator: Actuator {
-                torque_limit: scene.torque_limit,
-            },
+            actuator: scene_actuator(&scene),
             brake: scene_brake(&scene),
             scene,
             plant,
@@ -152,8 +160,34 @@ impl ExperimentBuilder {
             at_aim_since: None,
             pending: None,
             brake_override: None,
-        })
+        }
     }
+}
+
+fn holding_at_start(scene: &Scene) -> bool {
+    scene
+        .brake
+        .is_some_and(|b| b.initially == BrakeInitially::Holding)
+}
+
+/// The actuator, its commands before the first arrives none (no torque, the brake as it
+/// starts).
+fn scene_actuator(scene: &Scene) -> Actuator {
+    let before = Command {
+        torque: 0.0,
+        brake: if holding_at_start(scene) {
+            BrakeCommand::Engage
+        } else {
+            BrakeCommand::Release
+        },
+    };
+    Actuator::new(
+        scene.torque_limit,
+        scene.actuator,
+        scene.control_period,
+        scene.seed,
+        before,
+    )
 }
 
 fn scene_controller(scene: &Scene) -> Result<Box<dyn Controller>, ExperimentError> {
@@ -172,15 +206,20 @@ fn scene_plant_of(scene: &Scene) -> Box<dyn Plant> {
 }
 
 fn scene_brake(scene: &Scene) -> Option<Brake> {
-    scene
-        .brake
-        .map(|b| Brake::new(b.params, b.initially == BrakeInitially::Holding))
+    let holding = holding_at_start(scene);
+    scene.brake.map(|b| Brake::new(b.params, holding))
 }
 
 impl Experiment {
     /// The scene's controller on the scene's plant; the controller may refuse its plan.
     pub fn new(scene: &Scene) -> Result<Experiment, ExperimentError> {
         Experiment::builder(scene).build()
+    }
+
+    /// The scene's plant, sensors, actuator and brake driven by `controller`, which may have
+    /// been built for another scene (a controller whose model is not the plant).
+    pub fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
+        assemble(scene.clone(), controller, ControllerSource::Given, None)
     }
 
     /// An experiment on `scene` whose controller or plant may be the caller's.
@@ -248,6 +287,7 @@ impl Experiment {
         }
         let s = &self.scene;
         self.sensors = Sensors::new(s.sensors, s.control_period, s.seed);
+        self.actuator = scene_actuator(s);
         self.brake = scene_brake(s);
         self.recorder = Recorder::new(
             s.control_period,
@@ -330,9 +370,13 @@ impl Experiment {
             cmd.brake = brake;
         }
         let t = pending.measured.t;
-        let tau = self.actuator.apply(cmd.torque);
+        let applied = self.actuator.apply(cmd);
+        let tau = applied.torque;
         let dt = self.scene.control_period;
-        let brake_engaged = self.brake.as_mut().is_some_and(|b| b.update(cmd.brake, dt));
+        let brake_engaged = self
+            .brake
+            .as_mut()
+            .is_some_and(|b| b.update(applied.brake, dt));
         self.plant.step(&PlantInput {
             torque: tau,
             brake_engaged,

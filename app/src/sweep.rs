@@ -2,7 +2,7 @@
 //! (`[sweep] seeds = N`, with `[sweep.draw]` saying what each seed draws), run in parallel. The
 //! runs are independent and collected in order, so results do not depend on the thread count.
 
-use crate::experiment::{Experiment, ExperimentError, RunResult};
+use crate::experiment::{Experiment, RunResult};
 use crate::output::{report_json, write_atomically};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Override, Scene, SceneError};
@@ -122,12 +122,55 @@ impl SweepSpec {
     }
 }
 
-/// One run of a sweep: its grid values, its seed, and its numbers.
-#[derive(Clone, Debug, PartialEq)]
+/// One run of a sweep: its grid values, its seed, what it drew, how it ended and its numbers.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Row {
+    /// The run's index in the whole sweep (a shard runs some of them).
+    pub run: usize,
     pub point: Vec<(String, f64)>,
     pub seed: u64,
+    /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
+    pub drawn: Vec<(String, f64)>,
+    pub status: Status,
     pub values: Vec<(String, f64)>,
+}
+
+/// How a sweep's run ended. Only `Ok` runs enter the statistics; the others are counted.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Status {
+    #[default]
+    Ok,
+    /// The controller refused the point's plan (the run did not start).
+    Refused(String),
+    /// The plant diverged (the numbers are those up to the divergence).
+    Diverged(String),
+}
+
+impl Status {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Refused(_) => "refused",
+            Status::Diverged(_) => "diverged",
+        }
+    }
+
+    pub fn reason(&self) -> &str {
+        match self {
+            Status::Ok => "",
+            Status::Refused(r) | Status::Diverged(r) => r,
+        }
+    }
+
+    /// The status that [`Status::as_str`] names, with its reason; None for another name.
+    pub fn from_parts(status: &str, reason: String) -> Option<Status> {
+        match status {
+            "ok" => Some(Status::Ok),
+            "refused" => Some(Status::Refused(reason)),
+            "diverged" => Some(Status::Diverged(reason)),
+            _ => None,
+        }
+    }
 }
 
 /// Statistics of one column over the runs.
@@ -168,13 +211,6 @@ pub enum SweepError {
     /// A grid point's scene does not load.
     #[error("{error} (at sweep point [{point}])")]
     Point { point: String, error: SceneError },
-    /// A point's plan was refused (before any run).
-    #[error("{error} (at sweep point [{point}], seed {seed})")]
-    Refused {
-        point: String,
-        seed: u64,
-        error: ExperimentError,
-    },
     /// The scene has no `[sweep]` table.
     #[error("{0}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)")]
     NoSweep(String),
@@ -243,15 +279,19 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
         for i in 0..seeds {
             let seed = base.seed.wrapping_add(i);
             let mut s = scene.clone();
-            if spec.seeds.is_some() {
-                draw(&mut s, &spec.draw, seed);
-            }
+            let drawn = if spec.seeds.is_some() {
+                draw(&mut s, &spec.draw, seed)
+            } else {
+                Vec::new()
+            };
             out.push((
                 s,
                 Row {
+                    run: out.len(),
                     point: point.clone(),
                     seed,
-                    values: Vec::new(),
+                    drawn,
+                    ..Row::default()
                 },
             ));
         }
@@ -261,21 +301,28 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
 
 /// Applies one seed's draws to a scene: the sensors' noise seed, brake lags, count phases and
 /// the plant's parameters (the controller keeps its own model where the scene says so).
-fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) {
+/// Returns what was drawn, as `draw.<name>` columns.
+fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
     s.seed = seed;
+    let mut drawn = Vec::new();
+    let mut note = |key: &str, v: f64| drawn.push((format!("draw.{key}"), v));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
     let uniform = |[lo, hi]: [f64; 2], rng: &mut ChaCha8Rng| lo + (hi - lo) * rng.random::<f64>();
     if let Some(b) = s.brake.as_mut() {
         if let Some(r) = d.release_lag {
             b.params.release_lag = uniform(r, &mut rng);
+            note("release_lag", b.params.release_lag);
         }
         if let Some(r) = d.engage_lag {
             b.params.engage_lag = uniform(r, &mut rng);
+            note("engage_lag", b.params.engage_lag);
         }
     }
     if d.count_phase {
         s.sensors.count_phase = [rng.random::<f64>(), rng.random::<f64>()];
+        note("phi_count_phase", s.sensors.count_phase[0]);
+        note("psi_count_phase", s.sensors.count_phase[1]);
     }
     let scale = |sigma: f64, rng: &mut ChaCha8Rng| {
         let z: f64 = StandardNormal.sample(rng);
@@ -289,36 +336,70 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) {
     a.rotor_inertia *= scale(d.inertia_sigma, &mut rng);
     a.joint1.viscous *= scale(d.friction_sigma, &mut rng);
     a.joint1.coulomb *= scale(d.friction_sigma, &mut rng);
+    if d.inertia_sigma > 0.0 {
+        note("link1.mass", a.link1.mass);
+        note("link1.inertia", a.link1.inertia);
+        note("link2.mass", a.link2.mass);
+        note("link2.inertia", a.link2.inertia);
+        note("rotor_inertia", a.rotor_inertia);
+    }
+    if d.friction_sigma > 0.0 {
+        note("joint1.viscous", a.joint1.viscous);
+        note("joint1.coulomb", a.joint1.coulomb);
+    }
+    drawn
 }
 
 /// Runs every scene of the sweep on the current rayon pool.
 pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
-    run_scenes(scenes(path)?, progress)
+    run_shard(path, progress, None)
 }
 
-/// Runs the scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
-pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> Result<SweepResult, SweepError> {
+/// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("expected K/N with 1 <= K <= N, got `{s}`");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k < 1 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Runs the sweep's scenes (those of `shard`, if given) on the current rayon pool.
+pub fn run_shard(
+    path: &Path,
+    progress: bool,
+    shard: Option<Shard>,
+) -> Result<SweepResult, SweepError> {
+    let mut scenes = scenes(path)?;
+    if let Some(Shard { k, n }) = shard {
+        scenes.retain(|(_, row)| row.run % n == k - 1);
+    }
+    Ok(run_scenes(scenes, progress))
+}
+
+/// Runs scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
+pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> SweepResult {
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
-    let experiments: Vec<Result<Experiment, ExperimentError>> =
-        scenes.par_iter().map(|(s, _)| Experiment::new(s)).collect();
-    let mut ready = Vec::with_capacity(experiments.len());
-    for (e, (_, row)) in experiments.into_iter().zip(&scenes) {
-        match e {
-            Ok(e) => ready.push(e),
-            Err(error) => {
-                return Err(SweepError::Refused {
-                    point: label(&row.point),
-                    seed: row.seed,
-                    error,
-                });
-            }
-        }
-    }
     let bar = if progress {
-        ProgressBar::new(ready.len() as u64)
+        ProgressBar::new(scenes.len() as u64)
     } else {
         ProgressBar::hidden()
     };
@@ -326,37 +407,26 @@ pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> Result<SweepResu
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
             .expect("the template is valid"),
     );
-    let results: Vec<RunResult> = ready
+    // Each run is built, run and reduced to its row on a worker: a sweep holds one trace per
+    // thread and a row per run, never all the runs.
+    let rows: Vec<Row> = scenes
         .into_par_iter()
-        .map(|e| {
-            let r = e.run();
+        .map(|(scene, row)| {
+            let row = run_point(&scene, row);
             bar.inc(1);
-            r
+            row
         })
         .collect();
     bar.finish_and_clear();
-    let rows = results
-        .iter()
-        .zip(scenes)
-        .map(|(r, (_, row))| measured(row, r))
-        .collect();
-    Ok(collect(name, rows))
+    collect(name, rows)
 }
 
-/// A run's row: its grid values and seed, with the run's numbers.
-pub fn measured(row: Row, r: &RunResult) -> Row {
-    Row {
-        values: numbers(r),
-        ..row
-    }
-}
-
-/// The sweep's table from its rows, in order: the columns in the order they first appear,
-/// and each column's aggregate.
-pub fn collect(scene: String, rows: Vec<Row>) -> SweepResult {
+/// The sweep's result from its rows, in order: the columns (in order of first appearance) and
+/// the statistics of its `ok` rows.
+pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
-        for (k, _) in row.point.iter().chain(&row.values) {
+        for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
             if !columns.contains(k) {
                 columns.push(k.clone());
             }
@@ -365,21 +435,47 @@ pub fn collect(scene: String, rows: Vec<Row>) -> SweepResult {
     let aggregates = columns
         .iter()
         .filter_map(|c| {
-            let xs: Vec<f64> = rows.iter().filter_map(|r| value(r, c)).collect();
+            let xs: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.status == Status::Ok)
+                .filter_map(|r| value(r, c))
+                .collect();
             aggregate(&xs).map(|a| (c.clone(), a))
         })
         .collect();
     SweepResult {
-        scene,
+        scene: name,
         rows,
         columns,
         aggregates,
     }
 }
 
+/// One point's run, as a row: refused and diverged runs are marked, not fatal.
+pub fn run_point(scene: &Scene, row: Row) -> Row {
+    match Experiment::new(scene) {
+        Err(why) => Row {
+            status: Status::Refused(why.to_string()),
+            ..row
+        },
+        Ok(e) => {
+            let r = e.run();
+            Row {
+                status: r
+                    .stopped
+                    .as_ref()
+                    .map_or(Status::Ok, |e| Status::Diverged(e.to_string())),
+                values: numbers(&r),
+                ..row
+            }
+        }
+    }
+}
+
 fn value(r: &Row, column: &str) -> Option<f64> {
     r.point
         .iter()
+        .chain(&r.drawn)
         .chain(&r.values)
         .find(|(k, _)| k == column)
         .map(|(_, v)| *v)
@@ -444,14 +540,120 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
     })
 }
 
+/// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
+/// the scene gives every run's point, seed and draws, the shards its status and numbers.
+pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+    let scenes = scenes(path).map_err(|e| e.to_string())?;
+    let name = scenes
+        .first()
+        .map(|(s, _)| s.name.clone())
+        .unwrap_or_default();
+    let mut rows: Vec<Option<Row>> = vec![None; scenes.len()];
+    for dir in dirs {
+        let file = dir.join("summary.csv");
+        let text =
+            std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let at = |line: usize, what: String| format!("{}:{line}: {what}", file.display());
+        let mut lines = text.lines();
+        let header = csv_fields(lines.next().unwrap_or_default());
+        if header.get(..4) != Some(&["run", "seed", "status", "reason"].map(String::from)[..]) {
+            return Err(at(1, "expected the header of a sweep's summary.csv".into()));
+        }
+        for (i, line) in lines.enumerate() {
+            let f = csv_fields(line);
+            let run: usize = f[0]
+                .parse()
+                .map_err(|_| at(i + 2, format!("bad run `{}`", f[0])))?;
+            let Some((_, base)) = scenes.get(run) else {
+                return Err(at(i + 2, format!("run {run} is not in {}", path.display())));
+            };
+            if rows[run].is_some() {
+                return Err(at(i + 2, format!("run {run} is in two shards")));
+            }
+            let reason = f.get(3).cloned().unwrap_or_default();
+            let name = f.get(2).map(String::as_str).unwrap_or_default();
+            let status = Status::from_parts(name, reason)
+                .ok_or_else(|| at(i + 2, format!("bad status `{name}`")))?;
+            let known: Vec<&String> = base
+                .point
+                .iter()
+                .chain(&base.drawn)
+                .map(|(k, _)| k)
+                .collect();
+            let mut values = Vec::new();
+            for (key, cell) in header.iter().zip(&f).skip(4) {
+                if cell.is_empty() || known.contains(&key) {
+                    continue;
+                }
+                let v = cell
+                    .parse()
+                    .map_err(|_| at(i + 2, format!("bad number `{cell}`")))?;
+                values.push((key.clone(), v));
+            }
+            rows[run] = Some(Row {
+                status,
+                values,
+                ..base.clone()
+            });
+        }
+    }
+    let missing: Vec<String> = (0..rows.len())
+        .filter(|&i| rows[i].is_none())
+        .map(|i| i.to_string())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("the shards lack runs {}", missing.join(", ")));
+    }
+    Ok(collect(name, rows.into_iter().flatten().collect()))
+}
+
+/// The fields of one `summary.csv` line (a quoted field may hold commas and doubled quotes).
+fn csv_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        let field = fields.last_mut().expect("one field at least");
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(String::new()),
+            _ => field.push(c),
+        }
+    }
+    fields
+}
+
+/// A CSV field on one line: quoted when it holds a comma or a quote.
+fn csv_text(s: &str) -> String {
+    // One row per line: a line break in a reason becomes a space.
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s
+    }
+}
+
 /// `summary.csv`: a header, then one row per run (an empty field where a run lacks a column).
 pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
-    let mut header = vec!["run".to_string(), "seed".to_string()];
+    let mut header = ["run", "seed", "status", "reason"]
+        .map(String::from)
+        .to_vec();
     header.extend(r.columns.iter().cloned());
     writeln!(w, "{}", header.join(","))?;
     let mut num = ryu::Buffer::new();
-    for (i, row) in r.rows.iter().enumerate() {
-        let mut line = format!("{i},{}", row.seed);
+    for row in &r.rows {
+        let mut line = format!(
+            "{},{},{},{}",
+            row.run,
+            row.seed,
+            row.status.as_str(),
+            csv_text(row.status.reason())
+        );
         for c in &r.columns {
             line.push(',');
             if let Some(v) = value(row, c) {
@@ -475,9 +677,74 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
                     "abs_max": a.abs_max, "abs_mean": a.abs_mean }),
         );
     }
-    let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "aggregates": aggregates });
+    let count = |status: &str| {
+        r.rows
+            .iter()
+            .filter(|x| x.status.as_str() == status)
+            .count()
+    };
+    // The aggregates are over the `ok` runs only.
+    let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "ok": count("ok"),
+                          "refused": count("refused"), "diverged": count("diverged"),
+                          "aggregates": aggregates });
     write_atomically(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(name: &str, sweep: &str) -> SweepResult {
+        let dir =
+            std::env::temp_dir().join(format!("underarm-sweep-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.toml");
+        let text = format!(
+            "name = \"s\"\nduration = 0.05\n[brake]\n[actuator]\ntorque_limit = 1e9\n\
+             [plant]\nengine = \"analytic\"\n[controller]\nkind = \"open_loop\"\n\
+             torque = {{ kind = \"step\", amplitude = 0.1 }}\n{sweep}"
+        );
+        std::fs::write(&path, text).unwrap();
+        let r = run(&path, false).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        r
+    }
+
+    #[test]
+    fn a_diverged_run_is_a_marked_row_kept_out_of_the_statistics() {
+        let r = sweep(
+            "diverged",
+            "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1, 1e9] }\n",
+        );
+        let status: Vec<&str> = r.rows.iter().map(|x| x.status.as_str()).collect();
+        assert_eq!(status, ["ok", "diverged"]);
+        assert!(r.rows[1].status.reason().contains("diverged"));
+        let peak = r.aggregate("peak_torque").unwrap();
+        assert_eq!((peak.min, peak.max), (0.1, 0.1));
+    }
+
+    #[test]
+    fn drawn_values_are_columns() {
+        let r = sweep(
+            "drawn",
+            "[sweep]\nseeds = 2\n[sweep.draw]\nrelease_lag = [0.01, 0.02]\ncount_phase = true\n",
+        );
+        for row in &r.rows {
+            let keys: Vec<&str> = row.drawn.iter().map(|(k, _)| k.as_str()).collect();
+            assert_eq!(
+                keys,
+                [
+                    "draw.release_lag",
+                    "draw.phi_count_phase",
+                    "draw.psi_count_phase"
+                ]
+            );
+            assert!((0.01..=0.02).contains(&row.drawn[0].1));
+        }
+        assert_ne!(r.rows[0].drawn, r.rows[1].drawn, "each seed draws its own");
+        assert!(r.columns.iter().any(|c| c == "draw.release_lag"));
+    }
 }

@@ -7,11 +7,42 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use underarm::experiment::Experiment;
-use underarm::sweep::{self, Row, SweepError, SweepResult};
+use underarm::sweep::{self, Row, Status, SweepError, SweepResult};
 
-/// One run's row as Python values: `([(key, value)], seed, [(column, value)])`.
-type PyRow = (Vec<(String, f64)>, u64, Vec<(String, f64)>);
+/// One run's row as Python values: `(run, [(key, value)], seed, [(draw.key, value)], status,
+/// reason, [(column, value)])`.
+type PyRow = (
+    usize,
+    Vec<(String, f64)>,
+    u64,
+    Vec<(String, f64)>,
+    String,
+    String,
+    Vec<(String, f64)>,
+);
+
+fn to_py(row: Row) -> PyRow {
+    let (status, reason) = (row.status.as_str().to_string(), row.status.reason().into());
+    (
+        row.run, row.point, row.seed, row.drawn, status, reason, row.values,
+    )
+}
+
+fn from_py((run, point, seed, drawn, status, reason, values): PyRow) -> PyResult<Row> {
+    let status = Status::from_parts(&status, reason).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "run {run}: expected status ok, refused or diverged, got {status:?}"
+        ))
+    })?;
+    Ok(Row {
+        run,
+        point,
+        seed,
+        drawn,
+        status,
+        values,
+    })
+}
 
 fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
     match e {
@@ -20,14 +51,13 @@ fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
             s.message = e.to_string();
             errors::scene_error(py, &s)
         }
-        SweepError::Refused { error, .. } => errors::plan_refused(py, error),
-        other => errors::scene_error(
+        SweepError::NoSweep(file) => errors::scene_error(
             py,
             &underarm::scene::SceneError {
-                file: String::new(),
+                file: file.clone(),
                 line: None,
                 key: Some("sweep".into()),
-                message: other.to_string(),
+                message: e.to_string(),
             },
         ),
     }
@@ -37,7 +67,7 @@ fn scenes(py: Python<'_>, scene: &Scene) -> PyResult<Vec<(underarm::scene::Scene
     sweep::scenes_of(&scene.scene).map_err(|e| sweep_error(py, &e))
 }
 
-/// Every run of `scene`'s sweep on `threads` threads (default: all cores).
+/// Every run of `scene`'s sweep on `threads` threads (default: all cores), as `underarm sweep`.
 #[pyfunction]
 #[pyo3(signature = (scene, threads = None))]
 pub fn sweep_local(py: Python<'_>, scene: &Scene, threads: Option<usize>) -> PyResult<Sweep> {
@@ -47,9 +77,7 @@ pub fn sweep_local(py: Python<'_>, scene: &Scene, threads: Option<usize>) -> PyR
         .build()
         .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
     let result = py.detach(|| pool.install(|| sweep::run_scenes(runs, false)));
-    result
-        .map(|result| Sweep { result })
-        .map_err(|e| sweep_error(py, &e))
+    Ok(Sweep { result })
 }
 
 /// How many runs `scene`'s sweep has.
@@ -58,36 +86,32 @@ pub fn sweep_len(py: Python<'_>, scene: &Scene) -> PyResult<usize> {
     Ok(scenes(py, scene)?.len())
 }
 
-/// Runs `start..end` of the sweep's runs one after another (a Ray task's share).
+/// Runs `start..end` of the sweep's runs one after another (a Ray task's share), each as
+/// `underarm sweep` runs a point: a refused or diverged run is a row with its status.
 #[pyfunction]
 pub fn sweep_rows(py: Python<'_>, scene: &Scene, start: usize, end: usize) -> PyResult<Vec<PyRow>> {
-    let runs = scenes(py, scene)?;
-    let runs = runs.get(start..end).ok_or_else(|| {
-        PyValueError::new_err(format!("runs {start}..{end} of a sweep of {}", runs.len()))
-    })?;
-    let mut out = Vec::with_capacity(runs.len());
-    for (s, row) in runs {
-        let e = Experiment::new(s).map_err(|e| errors::plan_refused(py, &e))?;
-        let row = sweep::measured(row.clone(), &py.detach(|| e.run()));
-        out.push((row.point, row.seed, row.values));
+    let mut runs = scenes(py, scene)?;
+    let n = runs.len();
+    if start > end || end > n {
+        return Err(PyValueError::new_err(format!(
+            "runs {start}..{end} of a sweep of {n}"
+        )));
     }
-    Ok(out)
+    let rows = py.detach(|| {
+        runs.drain(start..end)
+            .map(|(s, row)| to_py(sweep::run_point(&s, row)))
+            .collect()
+    });
+    Ok(rows)
 }
 
 /// The sweep's table from the rows of all its runs, in order.
 #[pyfunction]
-pub fn sweep_collect(scene: &Scene, rows: Vec<PyRow>) -> Sweep {
-    let rows = rows
-        .into_iter()
-        .map(|(point, seed, values)| Row {
-            point,
-            seed,
-            values,
-        })
-        .collect();
-    Sweep {
+pub fn sweep_collect(scene: &Scene, rows: Vec<PyRow>) -> PyResult<Sweep> {
+    let rows = rows.into_iter().map(from_py).collect::<PyResult<_>>()?;
+    Ok(Sweep {
         result: sweep::collect(scene.scene.name.clone(), rows),
-    }
+    })
 }
 
 /// A sweep's results, as `underarm sweep` writes them.
@@ -99,6 +123,7 @@ pub struct Sweep {
 fn value(row: &Row, column: &str) -> Option<f64> {
     row.point
         .iter()
+        .chain(&row.drawn)
         .chain(&row.values)
         .find(|(k, _)| k == column)
         .map(|(_, v)| *v)
@@ -111,23 +136,25 @@ impl Sweep {
         self.result.scene.clone()
     }
 
-    /// The columns after `run` and `seed`: the grid's keys, then the runs' numbers.
+    /// The columns after `run`, `seed`, `status` and `reason`: the grid's keys, the draws, then
+    /// the runs' numbers.
     #[getter]
     fn columns(&self) -> Vec<String> {
         self.result.columns.clone()
     }
 
-    /// `summary.csv`'s rows: one dict per run (`run`, `seed`, then the columns; None where a
-    /// run lacks one).
+    /// `summary.csv`'s rows: one dict per run (`run`, `seed`, `status`, `reason`, then the
+    /// columns; None where a run lacks one).
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let r = &self.result;
         r.rows
             .iter()
-            .enumerate()
-            .map(|(i, row)| {
+            .map(|row| {
                 let d = PyDict::new(py);
-                d.set_item("run", i)?;
+                d.set_item("run", row.run)?;
                 d.set_item("seed", row.seed)?;
+                d.set_item("status", row.status.as_str())?;
+                d.set_item("reason", row.status.reason())?;
                 for c in &r.columns {
                     d.set_item(c, value(row, c))?;
                 }
