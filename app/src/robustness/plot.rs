@@ -1,7 +1,7 @@
 //! The benchmark's plot: success rate against level, one panel per family.
 
 use super::{Benchmark, tables::shown};
-use crate::plot::{DrawError, FONT, Figure, Range, chart, rgb};
+use crate::plot::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -76,18 +76,25 @@ impl Figure for SuccessCurves {
             .collect()
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
         root.fill(&rgb(style::BACKGROUND))?;
-        let body = root.titled(&self.title, (FONT, 20))?;
+        let body = root.titled(&self.title, (FONT, layers.text.title))?;
         let areas = body.split_evenly((self.rows(), COLUMNS));
         for ((p, (x, y)), area) in self.panels.iter().zip(self.panels()).zip(&areas) {
-            let mut c = chart(area, &p.title, &x, &y)?;
-            c.configure_mesh()
-                .x_desc(p.x_label.as_str())
-                .y_desc("success [%]")
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .light_line_style(WHITE)
-                .draw()?;
+            let mut c = chart(
+                area,
+                &p.title,
+                (&x, &p.x_label),
+                (&y, "success [%]"),
+                &layers.text,
+            )?;
+            if !layers.data {
+                continue;
+            }
             let color = rgb(style::PSI);
             c.draw_series(LineSeries::new(
                 p.points.iter().copied(),
