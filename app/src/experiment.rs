@@ -450,18 +450,31 @@ impl Experiment {
             .controller
             .report(self.recorder.truth(), self.scene.control_period);
         let final_state = self.recorder.current();
-        let trace = self.recorder.into_trace();
-        let peak_torque = trace
-            .samples
-            .iter()
-            .map(|s| s.tau.abs())
-            .fold(0.0, f64::max);
+        let (first_slip, aim, arrival) = (self.first_slip, self.aim, self.at_aim_since);
         RunResult {
+            peak_torque: peak_torque(self.recorder.trace()),
             final_state,
             scene: self.scene,
-            trace,
+            trace: self.recorder.into_trace(),
             report,
-            peak_torque,
+            first_slip,
+            aim,
+            arrival,
+            wall_time,
+            stopped,
+        }
+    }
+
+    /// The results so far of an experiment that may run on (the trace copied).
+    pub fn results_so_far(&self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
+        RunResult {
+            peak_torque: peak_torque(self.recorder.trace()),
+            final_state: self.recorder.current(),
+            scene: self.scene.clone(),
+            trace: self.recorder.trace().clone(),
+            report: self
+                .controller
+                .report(self.recorder.truth(), self.scene.control_period),
             first_slip: self.first_slip,
             aim: self.aim,
             arrival: self.at_aim_since,
@@ -469,6 +482,15 @@ impl Experiment {
             stopped,
         }
     }
+}
+
+/// N m: the largest torque the actuator delivered.
+fn peak_torque(trace: &Trace) -> f64 {
+    trace
+        .samples
+        .iter()
+        .map(|s| s.tau.abs())
+        .fold(0.0, f64::max)
 }
 
 /// What a run produced.

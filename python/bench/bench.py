@@ -22,10 +22,18 @@ import numpy as np
 import underarm
 
 KP, KD, SETPOINT = 60.0, 8.0, 1.0
+# Table I's joint-1 friction (N m s/rad, N m) and a 12 N m actuator, written into both models
+# rather than left to underarm's defaults.
+VISCOUS, COULOMB, TORQUE_LIMIT = 2.2, 4.3, 12.0
 
 SCENE = f"""
 name = "bench-pd-free-elbow"
 duration = {{duration}}
+[arm.joint1]
+viscous = {VISCOUS}
+coulomb = {COULOMB}
+[actuator]
+torque_limit = {TORQUE_LIMIT}
 [initial]
 psi = "pi/6"
 [output]
@@ -37,14 +45,14 @@ kp = {KP}
 kd = {KD}
 """
 
-# Arai & Tachi's Table I arm (underarm's defaults) in MJCF: a horizontal plane (no gravity),
-# joint-1 viscous 2.2 N m s/rad and Coulomb 4.3 N m, a free elbow, RK4 at 1 ms.
-MJCF = """
+# Arai & Tachi's Table I arm (underarm's default links) in MJCF: a horizontal plane (no
+# gravity), the joint-1 friction and torque limit above, a free elbow, RK4 at 1 ms.
+MJCF = f"""
 <mujoco model="underarm-table1">
   <option timestep="0.001" integrator="RK4" gravity="0 0 0"/>
   <worldbody>
     <body name="link1">
-      <joint name="j1" type="hinge" axis="0 0 1" damping="2.2" frictionloss="4.3"/>
+      <joint name="j1" type="hinge" axis="0 0 1" damping="{VISCOUS}" frictionloss="{COULOMB}"/>
       <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.24 0.24 0.4675"/>
       <body name="link2" pos="0.3 0 0">
         <joint name="j2" type="hinge" axis="0 0 1"/>
@@ -52,7 +60,7 @@ MJCF = """
       </body>
     </body>
   </worldbody>
-  <actuator><motor joint="j1" ctrllimited="true" ctrlrange="-12 12"/></actuator>
+  <actuator><motor joint="j1" ctrllimited="true" ctrlrange="-{TORQUE_LIMIT} {TORQUE_LIMIT}"/></actuator>
 </mujoco>
 """
 

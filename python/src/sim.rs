@@ -7,9 +7,8 @@ use crate::scene::Scene;
 use crate::trace;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use underarm::brake::BrakeState;
-use underarm::experiment::{Experiment, RunResult, StepError};
-use underarm_control::{ArmState, Command, Controller, Measurement, Report};
+use underarm::experiment::{Experiment, StepError};
+use underarm_control::{ArmState, Command, Controller, Measurement};
 
 /// The controller slot of a stepped experiment: the caller commands every step.
 pub struct External;
@@ -166,27 +165,9 @@ impl Sim {
 
     /// `summary.json`'s content for the steps run so far.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let trace = self.exp.trace().clone();
-        let result = RunResult {
-            scene: self.exp.scene().clone(),
-            final_state: self.exp.state(),
-            report: Report::default(),
-            peak_torque: trace
-                .samples
-                .iter()
-                .map(|s| s.tau.abs())
-                .fold(0.0, f64::max),
-            first_slip: trace
-                .samples
-                .iter()
-                .find(|s| s.brake == BrakeState::Slipping)
-                .map(|s| s.measured.t),
-            trace,
-            wall_time: self.wall_time,
-            stopped: self.diverged.clone(),
-            aim: None,
-            arrival: None,
-        };
+        let result = self
+            .exp
+            .results_so_far(self.wall_time, self.diverged.clone());
         trace::json(py, &underarm::output::summary(&result))
     }
 

@@ -33,6 +33,20 @@ def test_the_env_passes_gymnasiums_checker(scene):
         check_env(env.unwrapped, skip_render_check=True)
 
 
+def test_built_from_a_scene_file_the_action_is_the_torque_over_the_actuators_limit(scenes):
+    env = gymnasium.make("underarm/ArmBrake-v0", scene=scenes / "pd_setpoint.toml", target=(1.0, 0.5))
+    obs, _ = env.reset(seed=3)
+    limit = underarm.Scene.load(scenes / "pd_setpoint.toml").torque_limit
+    for action in ([0.5, 1.0], [-2.0, -1.0]):
+        obs, *_ = env.step(np.array(action, dtype=np.float32))
+    sim = env.unwrapped.sim
+    m = sim.sense()
+    assert obs.tolist() == [m.phi, m.psi, m.phi_dot, m.psi_dot, 1.0, 0.5]
+    trace = sim.trace()
+    assert trace["tau_cmd"].tolist() == [0.5 * limit, -limit]
+    assert trace["brake_cmd"].tolist() == ["engage", "release"]
+
+
 def rollout(scene, seed):
     env = gymnasium.make("underarm/Arm-v0", scene=scene, target=(0.5, 0.2), initial_noise=0.1)
     obs, _ = env.reset(seed=seed)

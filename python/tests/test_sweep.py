@@ -2,6 +2,7 @@
 
 import csv
 import io
+from math import pi
 import pathlib
 import subprocess
 
@@ -13,17 +14,18 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def corner_of_the_grid(scenes):
-    """A 2 x 2 corner of scenes/arai/grid.toml (four PTP moves), short enough for a test."""
+    """A corner of scenes/arai/grid.toml, short enough for a test: four PTP moves, and two
+    targets at psi = 2.25 rad, near the singular configuration, whose plans are refused."""
     text = (scenes / "arai" / "grid.toml").read_text()
     grid = next(line for line in text.splitlines() if line.startswith("grid = "))
-    small = 'grid = { "controller.target.phi" = [0, "pi/2"], "controller.target.psi" = ["pi/12", "pi/2"] }'
+    small = ('grid = { "controller.target.phi" = [0, "pi/2"], '
+             '"controller.target.psi" = ["pi/12", "pi/2", 2.25] }')
     return text.replace(grid, small)
 
 
-def cli_summary(tmp_path, text):
-    """`underarm sweep`'s summary.csv for the scene `text`."""
-    path = tmp_path / "grid.toml"
-    path.write_text(text)
+def cli_summary(path):
+    """`underarm sweep`'s summary.csv for the scene file at `path`."""
+    tmp_path = path.parent
     binary = ROOT / "target" / "release" / "underarm"
     assert binary.exists(), "build the command line first: cargo build --release"
     subprocess.run([binary, "sweep", path, "--out", tmp_path / "cli"], check=True, capture_output=True)
@@ -34,23 +36,33 @@ def rows(text):
     return list(csv.reader(io.StringIO(text)))
 
 
-def as_table(result):
-    return [[str(row[c]) for c in result.columns] for row in result.table]
-
-
 @pytest.fixture
 def grid(scenes, tmp_path):
-    text = corner_of_the_grid(scenes)
-    return underarm.Scene.from_toml(text, base_dir=scenes / "arai"), cli_summary(tmp_path, text)
+    # A file, so that the refusals' reasons name the same file both ways.
+    path = tmp_path / "grid.toml"
+    path.write_text(corner_of_the_grid(scenes))
+    return underarm.Scene.load(path), cli_summary(path)
 
 
 def test_a_local_sweep_gives_the_clis_summary_csv(grid):
     scene, expected = grid
     result = underarm.sweep(scene, backend="local")
     assert result.to_csv() == expected
-    assert len(result.table) == 4
     assert result.columns == rows(expected)[0]
-    assert result.table[0]["controller.target.phi"] == 0.0
+    assert [r["status"] for r in result.table] == ["ok", "ok", "refused"] * 2
+    assert [r["run"] for r in result.table] == list(range(6))
+    assert [r["controller.target.psi"] for r in result.table[:3]] == [pi / 12, pi / 2, 2.25]
+    for row, line in zip(result.table, rows(expected)[1:], strict=True):
+        assert [str(row[c]) for c in result.columns[:4]] == line[:4]
+        for c, cell in zip(result.columns[4:], line[4:], strict=True):
+            assert (row[c] is None) == (cell == ""), c
+            if cell:
+                assert row[c] == float(cell), c
+    refused = result.table[2]
+    assert "below the controllability margin" in refused["reason"]
+    assert refused["peak_torque"] is None
+    ok_peaks = [r["peak_torque"] for r in result.table if r["status"] == "ok"]
+    assert result.aggregates["peak_torque"]["max"] == max(ok_peaks)
 
 
 def test_a_ray_sweep_gives_the_clis_summary_csv_row_for_row(grid):
