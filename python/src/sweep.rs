@@ -46,9 +46,10 @@ fn from_py((run, point, seed, drawn, status, reason, values): PyRow) -> PyResult
 
 fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
     match e {
-        SweepError::Scene(s) | SweepError::Point { error: s, .. } => {
-            let mut s = s.clone();
-            s.message = e.to_string();
+        SweepError::Scene(s) => errors::scene_error(py, s),
+        SweepError::Point { point, error } => {
+            let mut s = error.clone();
+            s.message = format!("{} (at sweep point [{point}])", s.message);
             errors::scene_error(py, &s)
         }
         SweepError::NoSweep(file) => errors::scene_error(
@@ -57,7 +58,7 @@ fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
                 file: file.clone(),
                 line: None,
                 key: Some("sweep".into()),
-                message: e.to_string(),
+                message: "no [sweep] table (expected `grid = {...}` or `seeds = N`)".into(),
             },
         ),
     }

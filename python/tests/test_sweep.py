@@ -77,3 +77,17 @@ def test_a_ray_sweep_gives_the_clis_summary_csv_row_for_row(grid):
     assert result.to_csv() == expected
     local = underarm.sweep(scene, backend="local")
     assert result.table == local.table
+
+
+def test_a_scene_without_a_sweep_or_with_a_bad_point_is_a_scene_error(scenes):
+    text = (scenes / "arai" / "grid.toml").read_text()
+    with pytest.raises(underarm.SceneError, match=r"^<toml>: `sweep`: no \[sweep\] table") as e:
+        underarm.sweep(underarm.Scene.from_toml(text.split("[sweep]")[0]))
+    assert e.value.key == "sweep"
+    bad = text.replace('"controller.target.phi" = { from = 0, to = "pi/2", step = "pi/12" }',
+                       '"arm.link2.mass" = [-1]')
+    with pytest.raises(underarm.SceneError) as e:
+        underarm.sweep(underarm.Scene.from_toml(bad))
+    assert e.value.key == "arm.link2.mass"
+    assert str(e.value).count("<toml>") == 1, str(e.value)
+    assert "expected a positive number, got -1 (at sweep point [arm.link2.mass = -1" in str(e.value)
