@@ -238,6 +238,7 @@ fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
         plant.step(&PlantInput {
             torque: 0.5 * (TAU * 1.5 * t).sin(),
             brake_engaged: false,
+            ..Default::default()
         });
     }
     std::hint::black_box(plant.state());
@@ -262,6 +263,7 @@ fn sine(k: usize) -> PlantInput {
     PlantInput {
         torque: 0.5 * (TAU * 1.5 * k as f64 * 1e-3).sin(),
         brake_engaged: false,
+        ..Default::default()
     }
 }
 
