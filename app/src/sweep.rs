@@ -185,6 +185,16 @@ impl Status {
             Status::Refused(r) | Status::Diverged(r) => r,
         }
     }
+
+    /// The status that [`Status::as_str`] names, with its reason; None for another name.
+    pub fn from_parts(status: &str, reason: String) -> Option<Status> {
+        match status {
+            "ok" => Some(Status::Ok),
+            "refused" => Some(Status::Refused(reason)),
+            "diverged" => Some(Status::Diverged(reason)),
+            _ => None,
+        }
+    }
 }
 
 /// Statistics of one column over the runs.
@@ -403,6 +413,11 @@ pub fn run_shard(
     if let Some(Shard { k, n }) = shard {
         scenes.retain(|(_, row)| row.run % n == k - 1);
     }
+    Ok(run_scenes(scenes, progress))
+}
+
+/// Runs scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
+pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> SweepResult {
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -427,11 +442,12 @@ pub fn run_shard(
         })
         .collect();
     bar.finish_and_clear();
-    Ok(result_of(name, rows))
+    collect(name, rows)
 }
 
-/// The sweep's columns (in order of first appearance) and the statistics of its `ok` rows.
-fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
+/// The sweep's result from its rows, in order: the columns (in order of first appearance) and
+/// the statistics of its `ok` rows.
+pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
         for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
@@ -460,7 +476,7 @@ fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
 }
 
 /// One point's run, as a row: refused and diverged runs are marked, not fatal.
-fn run_point(scene: &Scene, row: Row) -> Row {
+pub fn run_point(scene: &Scene, row: Row) -> Row {
     match Experiment::new(scene) {
         Err(why) => Row {
             status: Status::Refused(why.to_string()),
@@ -579,12 +595,9 @@ pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, St
                 return Err(at(i + 2, format!("run {run} is in two shards")));
             }
             let reason = f.get(3).cloned().unwrap_or_default();
-            let status = match f.get(2).map(String::as_str) {
-                Some("ok") => Status::Ok,
-                Some("refused") => Status::Refused(reason),
-                Some("diverged") => Status::Diverged(reason),
-                other => return Err(at(i + 2, format!("bad status {other:?}"))),
-            };
+            let name = f.get(2).map(String::as_str).unwrap_or_default();
+            let status = Status::from_parts(name, reason)
+                .ok_or_else(|| at(i + 2, format!("bad status `{name}`")))?;
             let known: Vec<&String> = base
                 .point
                 .iter()
@@ -615,7 +628,7 @@ pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, St
     if !missing.is_empty() {
         return Err(format!("the shards lack runs {}", missing.join(", ")));
     }
-    Ok(result_of(name, rows.into_iter().flatten().collect()))
+    Ok(collect(name, rows.into_iter().flatten().collect()))
 }
 
 /// The fields of one `summary.csv` line (a quoted field may hold commas and doubled quotes).
@@ -649,34 +662,37 @@ fn csv_text(s: &str) -> String {
     }
 }
 
+/// `summary.csv`: a header, then one row per run (an empty field where a run lacks a column).
+pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
+    let mut header = ["run", "seed", "status", "reason"]
+        .map(String::from)
+        .to_vec();
+    header.extend(r.columns.iter().cloned());
+    writeln!(w, "{}", header.join(","))?;
+    let mut num = ryu::Buffer::new();
+    for row in &r.rows {
+        let mut line = format!(
+            "{},{},{},{}",
+            row.run,
+            row.seed,
+            row.status.as_str(),
+            csv_text(row.status.reason())
+        );
+        for c in &r.columns {
+            line.push(',');
+            if let Some(v) = value(row, c) {
+                line.push_str(num.format(v));
+            }
+        }
+        writeln!(w, "{line}")?;
+    }
+    Ok(())
+}
+
 /// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir` (a
 /// staging folder).
 pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
-    write_new(&dir.join("summary.csv"), |w| {
-        let mut header = ["run", "seed", "status", "reason"]
-            .map(String::from)
-            .to_vec();
-        header.extend(r.columns.iter().cloned());
-        writeln!(w, "{}", header.join(","))?;
-        let mut num = ryu::Buffer::new();
-        for row in &r.rows {
-            let mut line = format!(
-                "{},{},{},{}",
-                row.run,
-                row.seed,
-                row.status.as_str(),
-                csv_text(row.status.reason())
-            );
-            for c in &r.columns {
-                line.push(',');
-                if let Some(v) = value(row, c) {
-                    line.push_str(num.format(v));
-                }
-            }
-            writeln!(w, "{line}")?;
-        }
-        Ok(())
-    })?;
+    write_new(&dir.join("summary.csv"), |w| write_csv(w, r))?;
     let mut aggregates = Map::new();
     for (c, a) in &r.aggregates {
         aggregates.insert(

@@ -5,7 +5,10 @@ mod controller;
 mod errors;
 mod run;
 mod scene;
+mod sim;
+mod sweep;
 mod trace;
+mod vec_sim;
 
 use pyo3::prelude::*;
 
@@ -14,6 +17,13 @@ fn _underarm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<run::Run>()?;
     m.add_class::<controller::PyMeasurement>()?;
+    m.add_class::<sim::Sim>()?;
+    m.add_class::<vec_sim::VecSim>()?;
+    m.add_class::<sweep::Sweep>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_len, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_collect, m)?)?;
     Ok(())
 }

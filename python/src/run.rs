@@ -69,10 +69,10 @@ impl Run {
 
     fn __repr__(&self) -> String {
         format!(
-            "Run({:?}, steps={}, diverged={})",
+            "Run({:?}, steps={}, stopped={})",
             self.result.scene.name,
             self.result.trace.samples.len(),
-            self.result.divergence().is_some()
+            self.result.stopped.is_some()
         )
     }
 }
@@ -90,8 +90,7 @@ pub fn run(
 ) -> PyResult<Run> {
     let result = match controller {
         None => {
-            let e = Experiment::new(&scene.scene)
-                .map_err(|why| errors::plan_refused(py, &scene.scene.file, why))?;
+            let e = Experiment::new(&scene.scene).map_err(|e| errors::plan_refused(py, &e))?;
             py.detach(|| e.run())
         }
         Some(step) => run_python(py, &scene.scene, step)?,
@@ -109,9 +108,12 @@ fn run_python(
     step: Py<PyAny>,
 ) -> PyResult<RunResult> {
     let (controller, failure) = PyController::new(step);
-    let mut e = Experiment::with_controller(scene, Box::new(controller));
+    let mut e = Experiment::builder(scene)
+        .controller(Box::new(controller))
+        .build()
+        .map_err(|e| errors::plan_refused(py, &e))?;
     let start = std::time::Instant::now();
-    let mut divergence = None;
+    let mut stopped = None;
     while !e.is_done() {
         let stepped = e.step();
         if let Some((err, k)) = failure.lock().expect("never poisoned").take() {
@@ -127,10 +129,10 @@ fn run_python(
             )?;
             return Err(err);
         }
-        if let Err(d) = stepped {
-            divergence = Some(d);
+        if let Err(s) = stepped {
+            stopped = Some(s);
             break;
         }
     }
-    Ok(e.finish(start.elapsed().as_secs_f64(), divergence))
+    Ok(e.finish(start.elapsed().as_secs_f64(), stopped))
 }

@@ -14,9 +14,8 @@ FIXED = [
 
 def test_a_python_pd_gives_the_builtin_pd_trace_to_the_last_bit(scenes):
     scene = underarm.Scene.load(scenes / "pd_setpoint.toml")
-    text = scene.to_toml()
-    assert 'setpoint = "1 rad"' in text and "kp = 60.0" in text and "kd = 8.0" in text
-    kp, kd, setpoint = 60.0, 8.0, 1.0
+    assert scene.get("controller.setpoint") == "1 rad"
+    kp, kd, setpoint = scene.get("controller.kp"), scene.get("controller.kd"), 1.0
 
     def pd(m):
         # control/src/pd.rs: kp * (phi_d - phi) - kd * phi_dot, in that order.

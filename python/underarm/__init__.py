@@ -7,18 +7,22 @@ The simulation runs in Rust (the `underarm` crate); this package is a thin layer
 import os
 
 from . import _underarm
-from ._underarm import Measurement, Run, Scene
-from .errors import OutputError, PlanRefused, SceneError, UnderarmError
+from ._underarm import Measurement, Run, Scene, Sim, VecSim
+from .errors import Diverged, OutputError, PlanRefused, SceneError, UnderarmError
 
 __all__ = [
+    "Diverged",
     "Measurement",
     "OutputError",
     "PlanRefused",
     "Run",
     "Scene",
     "SceneError",
+    "Sim",
     "UnderarmError",
+    "VecSim",
     "run",
+    "sweep",
 ]
 
 
@@ -55,3 +59,6 @@ def run(scene, controller=None, out=None):
         else:
             raise TypeError("expected a controller(m) callable or an object with step(m)")
     return _underarm.run(_scene(scene), step, None if out is None else os.fspath(out))
+
+
+from .sweep import Sweep, sweep  # noqa: E402 (needs `_scene`)
