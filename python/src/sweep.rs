@@ -194,9 +194,12 @@ impl Sweep {
     /// Writes `summary.csv`, `summary.json` and the sweep's plots into `dir`.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
         py.detach(|| -> Result<(), String> {
-            sweep::write(&dir, &self.result).map_err(|e| e.to_string())?;
-            underarm::plot::write_sweep_plots(&dir, &self.result).map_err(|e| e.to_string())?;
-            Ok(())
+            // As `underarm sweep` writes: into a private staging folder, committed whole.
+            let staging = underarm::staging::Staging::new(&dir).map_err(|e| e.to_string())?;
+            sweep::write(staging.path(), &self.result).map_err(|e| e.to_string())?;
+            underarm::plot::write_sweep_plots(staging.path(), &self.result)
+                .map_err(|e| e.to_string())?;
+            staging.commit().map_err(|e| e.to_string())
         })
         .map_err(|e| errors::output_error(py, &dir, e))
     }
