@@ -27,6 +27,10 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "phase",
 ];
 
+/// Last columns of a trace whose arm was pulled from outside (`Experiment::perturb`): the
+/// joint torques, N m.
+pub const DISTURBANCE_COLUMNS: [&str; 2] = ["disturbance1", "disturbance2"];
+
 /// Writes a new file at `path` (failing if anything, a link included, is already there), to the
 /// disk before it returns. Runs write into a [`crate::staging::Staging`] folder, which makes the
 /// whole set appear at once.
@@ -43,9 +47,31 @@ pub fn write_new(
     w.into_inner().map_err(|e| e.into_error())?.sync_all()
 }
 
+/// Replaces the file at `path` whole (the viewer's saves): written as a new private file beside
+/// it ([`write_new`]: never through a link, never a name another writer shares), then renamed
+/// over it, which replaces a link at `path` rather than writing its target.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    static WRITES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()));
+    let written = write_new(&tmp, write).and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
 pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
     let mut header: Vec<&str> = TRACE_COLUMNS.to_vec();
     header.extend(trace.channels.iter().map(String::as_str));
+    let perturbed = !trace.disturbance.is_empty();
+    if perturbed {
+        header.extend(DISTURBANCE_COLUMNS);
+    }
     writeln!(w, "{}", header.join(","))?;
     // Rows are formatted in parallel, block by block, and written in order.
     let blocks: Vec<String> = (0..trace.samples.len())
@@ -56,7 +82,13 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
             let end = (start + ROWS_PER_BLOCK).min(trace.samples.len());
             let mut block = String::with_capacity((end - start) * 256);
             for k in start..end {
-                push_row(&mut block, &trace.samples[k], trace.values_at(k));
+                if perturbed {
+                    let mut values = trace.values_at(k).to_vec();
+                    values.extend(trace.disturbance[k]);
+                    push_row(&mut block, &trace.samples[k], &values);
+                } else {
+                    push_row(&mut block, &trace.samples[k], trace.values_at(k));
+                }
             }
             block
         })
