@@ -31,23 +31,6 @@ pub const TRACE_COLUMNS: &[&str] = &[
 /// joint torques, N m.
 pub const DISTURBANCE_COLUMNS: [&str; 2] = ["disturbance1", "disturbance2"];
 
-/// Replaces the file at `path` whole: written to a new private file beside it (never through
-/// a link), synced, then renamed over it (a link at `path` is replaced, not followed). For files
-/// a user saves again and again, such as the window's saved scene.
-pub fn replace_file(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> io::Result<()> {
-    let name = path.file_name().unwrap_or_default().to_string_lossy();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let _ = std::fs::remove_file(&tmp);
-    let result = write_new(&tmp, write).and_then(|()| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
 /// Writes a new file at `path` (failing if anything, a link included, is already there), to the
 /// disk before it returns. Runs write into a [`crate::staging::Staging`] folder, which makes the
 /// whole set appear at once.
@@ -62,6 +45,24 @@ pub fn write_new(
     let mut w = BufWriter::new(file);
     write(&mut w)?;
     w.into_inner().map_err(|e| e.into_error())?.sync_all()
+}
+
+/// Replaces the file at `path` whole (the viewer's saves): written as a new private file beside
+/// it ([`write_new`]: never through a link, never a name another writer shares), then renamed
+/// over it, which replaces a link at `path` rather than writing its target.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    static WRITES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()));
+    let written = write_new(&tmp, write).and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
