@@ -174,9 +174,19 @@ fn the_window_takes_a_slider_edit_a_pull_a_save_and_a_reload() {
     for _ in 0..3 {
         x.xdotool(&["key", "plus"]);
     }
-    std::thread::sleep(Duration::from_secs(3));
+    // Saved until the trace holds the whole run (3 s at 1 ms and its header): under load the
+    // run takes longer than its 3 s / 8.
+    let mut text = save();
+    wait_for("the edited run's end", || {
+        let rows = std::fs::read_to_string(out.join("trace.csv")).map_or(0, |t| t.lines().count());
+        if rows == 3001 {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(500));
+        text = save();
+        false
+    });
     let shot1 = screenshot(1);
-    let text = save();
     let kp: f64 = text
         .lines()
         .find_map(|l| l.strip_prefix("kp = "))

@@ -55,6 +55,8 @@ fn the_pd_law_gives_the_pd_trace() {
     let out = scratch("library-pd");
     for (scene, name) in [(&builtin, "pd"), (&mine, "brake_pd")] {
         let r = Experiment::new(scene).unwrap().run();
+        // write_run writes new files into a folder that exists (the CLI's staging folder).
+        std::fs::create_dir_all(out.join(name)).unwrap();
         underarm::output::write_run(&out.join(name), &r).unwrap();
     }
     assert_eq!(
