@@ -51,6 +51,10 @@ fn the_published_scheme_and_the_minimum_time_run_in_one_figure() {
     assert!(problems.is_empty(), "{problems:?}");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("figures");
     std::fs::create_dir_all(&out).expect("the figures folder");
+    // Plots are written as new files: last run's go first.
+    for ext in ["png", "svg"] {
+        let _ = std::fs::remove_file(out.join(format!("arai_fig8_min_time.{ext}")));
+    }
     let files = plot::write(&figure, &out, "arai_fig8_min_time").expect("written");
     assert!(files.iter().all(|f| f.exists()), "{files:?}");
 }
