@@ -69,17 +69,23 @@ impl RunInfo {
 /// The joint targets `[phi, psi]` a controller aims at, and a phase-plane target `(psi, psi')`
 /// where it has a non-zero rate there.
 fn targets(spec: &ControllerSpec) -> ([Option<f64>; 2], Option<(f64, f64)>) {
-    match spec {
-        ControllerSpec::AraiPtp(s) => ([Some(s.target.phi.0), Some(s.target.psi.0)], None),
-        ControllerSpec::AraiTrack(s) => ([None, Some(s.psi_end.0)], None),
-        ControllerSpec::AraiStep(s) => ([None, Some(s.psi_step.0)], None),
-        ControllerSpec::HongVibration(s) => {
-            let t = &s.target;
-            let phase = (t.psi_dot != 0.0).then_some((t.psi.0, t.psi_dot));
-            ([t.phi.map(|a| a.0), Some(t.psi.0)], phase)
-        }
-        ControllerSpec::Pd(s) => ([Some(s.setpoint.0), None], None),
-        _ => ([None, None], None),
+    use crate::scene::controller::{
+        AraiPtpSpec, AraiStepSpec, AraiTrackSpec, HongVibrationSpec, PdSpec,
+    };
+    if let Some(s) = spec.settings::<AraiPtpSpec>() {
+        ([Some(s.target.phi.0), Some(s.target.psi.0)], None)
+    } else if let Some(s) = spec.settings::<AraiTrackSpec>() {
+        ([None, Some(s.psi_end.0)], None)
+    } else if let Some(s) = spec.settings::<AraiStepSpec>() {
+        ([None, Some(s.psi_step.0)], None)
+    } else if let Some(s) = spec.settings::<HongVibrationSpec>() {
+        let t = &s.target;
+        let phase = (t.psi_dot != 0.0).then_some((t.psi.0, t.psi_dot));
+        ([t.phi.map(|a| a.0), Some(t.psi.0)], phase)
+    } else if let Some(s) = spec.settings::<PdSpec>() {
+        ([Some(s.setpoint.0), None], None)
+    } else {
+        ([None, None], None)
     }
 }
 
