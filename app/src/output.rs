@@ -204,8 +204,10 @@ pub fn summary(result: &RunResult) -> Value {
     Value::Object(m)
 }
 
-/// Writes `trace.csv` and `summary.json` into `dir` (a staging folder: neither may exist).
+/// Writes `trace.csv` and `summary.json` into `dir` (created if needed; neither file may exist:
+/// the command line writes into a [`crate::staging::Staging`] folder).
 pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
+    std::fs::create_dir_all(dir)?;
     write_new(&dir.join("trace.csv"), |w| write_trace(w, &result.trace))?;
     let summary = summary(result);
     write_new(&dir.join("summary.json"), |w| {
