@@ -142,9 +142,10 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
 fn sweep_seconds(scene: &Scene, runs: usize) -> f64 {
     use rayon::prelude::*;
     let scenes: Vec<Scene> = (0..runs as u64)
-        .map(|seed| Scene {
-            seed,
-            ..scene.clone()
+        .map(|seed| {
+            let mut s = scene.clone();
+            s.seed = seed;
+            s
         })
         .collect();
     let start = Instant::now();
@@ -271,6 +272,8 @@ fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
     let result = Experiment::new(scene)
         .expect("the sine scene's plan is accepted")
         .run();
-    output::write_run(out, &result).expect("the temporary folder is writable");
+    let staging = crate::staging::Staging::new(out).expect("the temporary folder is writable");
+    output::write_run(staging.path(), &result).expect("the temporary folder is writable");
+    staging.commit().expect("the temporary folder is writable");
     start.elapsed().as_secs_f64()
 }

@@ -58,20 +58,22 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
-    /// An empty record of a run starting at `initial`, sized for `steps` samples.
+    /// An empty record of a run starting at `initial`, sized for `steps` samples (at most
+    /// [`crate::experiment::PREALLOCATED`] up front).
     pub(crate) fn new(
         control_period: f64,
         channels: Vec<String>,
         initial: ArmState,
         steps: usize,
     ) -> Self {
-        let mut truth = Vec::with_capacity(steps + 1);
+        let reserved = steps.min(crate::experiment::PREALLOCATED);
+        let mut truth = Vec::with_capacity(reserved + 1);
         truth.push(initial);
         Recorder {
             trace: Trace {
                 control_period,
                 channels,
-                samples: Vec::with_capacity(steps),
+                samples: Vec::with_capacity(reserved),
                 values: Vec::new(),
                 disturbance: Vec::new(),
             },

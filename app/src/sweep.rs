@@ -3,7 +3,7 @@
 //! runs are independent and collected in order, so results do not depend on the thread count.
 
 use crate::experiment::{Experiment, RunResult};
-use crate::output::{report_json, write_atomically};
+use crate::output::{report_json, write_new};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Override, Scene, SceneError};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -59,6 +59,14 @@ pub struct DrawSpec {
 }
 
 impl Axis {
+    /// How many values the axis takes (checked by [`SweepSpec::check`] first for a range).
+    pub fn count(&self) -> usize {
+        match self {
+            Axis::Values(v) => v.len(),
+            Axis::Range { from, to, step } => ((to.0 - from.0) / step.0).round() as usize + 1,
+        }
+    }
+
     pub fn values(&self) -> Vec<f64> {
         match self {
             Axis::Values(v) => v.iter().map(|a| a.0).collect(),
@@ -95,6 +103,22 @@ impl SweepSpec {
         }
         if self.seeds == Some(0) {
             return Err(FieldError::new("seeds", "expected at least 1, got 0"));
+        }
+        let points: f64 = self.grid.values().map(|a| a.count() as f64).product();
+        let runs = points * self.seeds.unwrap_or(1) as f64;
+        if runs > crate::scene::limits::MAX_SWEEP_RUNS {
+            let key = if self.seeds.is_some() {
+                "seeds"
+            } else {
+                "grid"
+            };
+            return Err(FieldError::new(
+                key,
+                format!(
+                    "expected at most {:e} runs in the sweep, got {runs:e}",
+                    crate::scene::limits::MAX_SWEEP_RUNS
+                ),
+            ));
         }
         let d = &self.draw;
         for (k, range) in [("release_lag", d.release_lag), ("engage_lag", d.engage_lag)] {
@@ -159,6 +183,16 @@ impl Status {
         match self {
             Status::Ok => "",
             Status::Refused(r) | Status::Diverged(r) => r,
+        }
+    }
+
+    /// The status that [`Status::as_str`] names, with its reason; None for another name.
+    pub fn from_parts(status: &str, reason: String) -> Option<Status> {
+        match status {
+            "ok" => Some(Status::Ok),
+            "refused" => Some(Status::Refused(reason)),
+            "diverged" => Some(Status::Diverged(reason)),
+            _ => None,
         }
     }
 }
@@ -379,6 +413,11 @@ pub fn run_shard(
     if let Some(Shard { k, n }) = shard {
         scenes.retain(|(_, row)| row.run % n == k - 1);
     }
+    Ok(run_scenes(scenes, progress))
+}
+
+/// Runs scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
+pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> SweepResult {
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -403,11 +442,12 @@ pub fn run_shard(
         })
         .collect();
     bar.finish_and_clear();
-    Ok(result_of(name, rows))
+    collect(name, rows)
 }
 
-/// The sweep's columns (in order of first appearance) and the statistics of its `ok` rows.
-fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
+/// The sweep's result from its rows, in order: the columns (in order of first appearance) and
+/// the statistics of its `ok` rows.
+pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
         for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
@@ -436,7 +476,7 @@ fn result_of(name: String, rows: Vec<Row>) -> SweepResult {
 }
 
 /// One point's run, as a row: refused and diverged runs are marked, not fatal.
-fn run_point(scene: &Scene, row: Row) -> Row {
+pub fn run_point(scene: &Scene, row: Row) -> Row {
     match Experiment::new(scene) {
         Err(why) => Row {
             status: Status::Refused(why.to_string()),
@@ -555,12 +595,9 @@ pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, St
                 return Err(at(i + 2, format!("run {run} is in two shards")));
             }
             let reason = f.get(3).cloned().unwrap_or_default();
-            let status = match f.get(2).map(String::as_str) {
-                Some("ok") => Status::Ok,
-                Some("refused") => Status::Refused(reason),
-                Some("diverged") => Status::Diverged(reason),
-                other => return Err(at(i + 2, format!("bad status {other:?}"))),
-            };
+            let name = f.get(2).map(String::as_str).unwrap_or_default();
+            let status = Status::from_parts(name, reason)
+                .ok_or_else(|| at(i + 2, format!("bad status `{name}`")))?;
             let known: Vec<&String> = base
                 .point
                 .iter()
@@ -591,7 +628,7 @@ pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, St
     if !missing.is_empty() {
         return Err(format!("the shards lack runs {}", missing.join(", ")));
     }
-    Ok(result_of(name, rows.into_iter().flatten().collect()))
+    Ok(collect(name, rows.into_iter().flatten().collect()))
 }
 
 /// The fields of one `summary.csv` line (a quoted field may hold commas and doubled quotes).
@@ -625,34 +662,37 @@ fn csv_text(s: &str) -> String {
     }
 }
 
-/// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir`.
-pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    write_atomically(&dir.join("summary.csv"), |w| {
-        let mut header = ["run", "seed", "status", "reason"]
-            .map(String::from)
-            .to_vec();
-        header.extend(r.columns.iter().cloned());
-        writeln!(w, "{}", header.join(","))?;
-        let mut num = ryu::Buffer::new();
-        for row in &r.rows {
-            let mut line = format!(
-                "{},{},{},{}",
-                row.run,
-                row.seed,
-                row.status.as_str(),
-                csv_text(row.status.reason())
-            );
-            for c in &r.columns {
-                line.push(',');
-                if let Some(v) = value(row, c) {
-                    line.push_str(num.format(v));
-                }
+/// `summary.csv`: a header, then one row per run (an empty field where a run lacks a column).
+pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
+    let mut header = ["run", "seed", "status", "reason"]
+        .map(String::from)
+        .to_vec();
+    header.extend(r.columns.iter().cloned());
+    writeln!(w, "{}", header.join(","))?;
+    let mut num = ryu::Buffer::new();
+    for row in &r.rows {
+        let mut line = format!(
+            "{},{},{},{}",
+            row.run,
+            row.seed,
+            row.status.as_str(),
+            csv_text(row.status.reason())
+        );
+        for c in &r.columns {
+            line.push(',');
+            if let Some(v) = value(row, c) {
+                line.push_str(num.format(v));
             }
-            writeln!(w, "{line}")?;
         }
-        Ok(())
-    })?;
+        writeln!(w, "{line}")?;
+    }
+    Ok(())
+}
+
+/// Writes `summary.csv` (one row per run) and `summary.json` (the aggregates) into `dir` (a
+/// staging folder).
+pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
+    write_new(&dir.join("summary.csv"), |w| write_csv(w, r))?;
     let mut aggregates = Map::new();
     for (c, a) in &r.aggregates {
         aggregates.insert(
@@ -671,7 +711,7 @@ pub fn write(dir: &Path, r: &SweepResult) -> io::Result<()> {
     let summary = json!({ "scene": r.scene, "runs": r.rows.len(), "ok": count("ok"),
                           "refused": count("refused"), "diverged": count("diverged"),
                           "aggregates": aggregates });
-    write_atomically(&dir.join("summary.json"), |w| {
+    write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })

@@ -21,8 +21,8 @@ pub struct PyMeasurement {
     pub psi_dot: f64,
 }
 
-impl PyMeasurement {
-    fn new(m: &Measurement) -> Self {
+impl From<&Measurement> for PyMeasurement {
+    fn from(m: &Measurement) -> Self {
         PyMeasurement {
             step: m.step,
             t: m.t,
@@ -115,7 +115,6 @@ impl PyController {
 
 impl Controller for PyController {
     fn step(&mut self, m: &Measurement) -> Command {
-        let k = m.step;
         let mut failure = self
             .failure
             .lock()
@@ -124,11 +123,11 @@ impl Controller for PyController {
             return Command::default();
         }
         Python::attach(|py| {
-            let called = Bound::new(py, PyMeasurement::new(m))
+            let called = Bound::new(py, PyMeasurement::from(m))
                 .and_then(|m| self.step.bind(py).call1((m,)))
                 .and_then(|out| command(&out));
             called.unwrap_or_else(|e| {
-                *failure = Some((e, k));
+                *failure = Some((e, m.step));
                 Command::default()
             })
         })

@@ -28,12 +28,18 @@ impl Run {
 /// them off) the plots.
 pub fn write(py: Python<'_>, dir: &Path, result: &RunResult) -> PyResult<()> {
     py.detach(|| -> Result<(), String> {
-        underarm::output::write_run(dir, result).map_err(|e| e.to_string())?;
+        // As the command line does: into a staging folder, put in place as one set.
+        let staging = underarm::staging::Staging::new(dir).map_err(|e| e.to_string())?;
+        underarm::output::write_run(staging.path(), result).map_err(|e| e.to_string())?;
         if result.scene.plots {
-            underarm::plot::write_run_plots(dir, result, underarm::plot::Window::default())
-                .map_err(|e| e.to_string())?;
+            underarm::plot::write_run_plots(
+                staging.path(),
+                result,
+                underarm::plot::Window::default(),
+            )
+            .map_err(|e| e.to_string())?;
         }
-        Ok(())
+        staging.commit().map_err(|e| e.to_string())
     })
     .map_err(|e| errors::output_error(py, dir, e))
 }
@@ -63,10 +69,10 @@ impl Run {
 
     fn __repr__(&self) -> String {
         format!(
-            "Run({:?}, steps={}, diverged={})",
+            "Run({:?}, steps={}, stopped={})",
             self.result.scene.name,
             self.result.trace.samples.len(),
-            self.result.divergence().is_some()
+            self.result.stopped.is_some()
         )
     }
 }
@@ -84,8 +90,7 @@ pub fn run(
 ) -> PyResult<Run> {
     let result = match controller {
         None => {
-            let e = Experiment::new(&scene.scene)
-                .map_err(|why| errors::plan_refused(py, &scene.scene.file, why))?;
+            let e = Experiment::new(&scene.scene).map_err(|e| errors::plan_refused(py, &e))?;
             py.detach(|| e.run())
         }
         Some(step) => run_python(py, &scene.scene, step)?,
@@ -103,9 +108,12 @@ fn run_python(
     step: Py<PyAny>,
 ) -> PyResult<RunResult> {
     let (controller, failure) = PyController::new(step);
-    let mut e = Experiment::with_controller(scene, Box::new(controller));
+    let mut e = Experiment::builder(scene)
+        .controller(Box::new(controller))
+        .build()
+        .map_err(|e| errors::plan_refused(py, &e))?;
     let start = std::time::Instant::now();
-    let mut divergence = None;
+    let mut stopped = None;
     while !e.is_done() {
         let stepped = e.step();
         if let Some((err, k)) = failure.lock().expect("never poisoned").take() {
@@ -121,10 +129,10 @@ fn run_python(
             )?;
             return Err(err);
         }
-        if let Err(d) = stepped {
-            divergence = Some(d);
+        if let Err(s) = stepped {
+            stopped = Some(s);
             break;
         }
     }
-    Ok(e.finish(start.elapsed().as_secs_f64(), divergence))
+    Ok(e.finish(start.elapsed().as_secs_f64(), stopped))
 }

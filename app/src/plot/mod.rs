@@ -6,6 +6,7 @@
 //! [`lint`] checks that a figure is fit for print (text size, legends off the data).
 
 pub(crate) mod axis;
+mod comparison;
 mod histogram;
 mod legend;
 mod lint;
@@ -19,6 +20,7 @@ mod sweep_map;
 mod sweep_plots;
 
 pub use axis::{Range, decimate};
+pub use comparison::Comparison;
 pub use histogram::Histogram;
 pub use legend::{Entry, Swatch};
 pub use lint::lint;
@@ -171,9 +173,11 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
         move |source| PlotError::Io { path, source }
     };
     let png_path = dir.join(format!("{stem}.png"));
-    std::fs::write(&png_path, encode_png(&rgb, w, h)).map_err(io(&png_path))?;
+    let png = encode_png(&rgb, w, h);
+    crate::output::write_new(&png_path, |f| f.write_all(&png)).map_err(io(&png_path))?;
     let svg_path = dir.join(format!("{stem}.svg"));
-    std::fs::write(&svg_path, svg(figure).map_err(draw_err)?).map_err(io(&svg_path))?;
+    let svg = svg(figure).map_err(draw_err)?;
+    crate::output::write_new(&svg_path, |f| f.write_all(svg.as_bytes())).map_err(io(&svg_path))?;
     Ok(vec![png_path, svg_path])
 }
 

@@ -10,7 +10,8 @@ use super::{
 };
 use crate::experiment::RunResult;
 use crate::record::Trace;
-use crate::scene::{ControllerSpec, Scene};
+use crate::scene::Scene;
+use crate::scene::controller::Goal;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -49,7 +50,10 @@ impl RunInfo {
     }
 
     pub fn of_scene(scene: &Scene, window: Window) -> RunInfo {
-        let (target, phase_target) = targets(&scene.controller);
+        let Goal {
+            joints: target,
+            phase: phase_target,
+        } = scene.controller.goal();
         RunInfo {
             title: scene.name.clone(),
             lengths: [scene.arm.link1.length, scene.arm.link2.length],
@@ -63,29 +67,6 @@ impl RunInfo {
             window,
             figure: scene.figure,
         }
-    }
-}
-
-/// The joint targets `[phi, psi]` a controller aims at, and a phase-plane target `(psi, psi')`
-/// where it has a non-zero rate there.
-fn targets(spec: &ControllerSpec) -> ([Option<f64>; 2], Option<(f64, f64)>) {
-    use crate::scene::controller::{
-        AraiPtpSpec, AraiStepSpec, AraiTrackSpec, HongVibrationSpec, PdSpec,
-    };
-    if let Some(s) = spec.settings::<AraiPtpSpec>() {
-        ([Some(s.target.phi.0), Some(s.target.psi.0)], None)
-    } else if let Some(s) = spec.settings::<AraiTrackSpec>() {
-        ([None, Some(s.psi_end.0)], None)
-    } else if let Some(s) = spec.settings::<AraiStepSpec>() {
-        ([None, Some(s.psi_step.0)], None)
-    } else if let Some(s) = spec.settings::<HongVibrationSpec>() {
-        let t = &s.target;
-        let phase = (t.psi_dot != 0.0).then_some((t.psi.0, t.psi_dot));
-        ([t.phi.map(|a| a.0), Some(t.psi.0)], phase)
-    } else if let Some(s) = spec.settings::<PdSpec>() {
-        ([Some(s.setpoint.0), None], None)
-    } else {
-        ([None, None], None)
     }
 }
 

@@ -25,7 +25,7 @@ impl AnimationFormat {
 
 pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
     let bytes = crate::plot::encode_png(&frame.rgb(), frame.width, frame.height);
-    std::fs::write(path, bytes).map_err(|e| RenderError::write(path, e))
+    crate::output::write_new(path, |w| w.write_all(&bytes)).map_err(|e| RenderError::write(path, e))
 }
 
 /// An endlessly repeating animation, written frame by frame as the frames are drawn (each shown
@@ -52,7 +52,7 @@ impl AnimationWriter {
         (width, height): (u32, u32),
     ) -> Result<AnimationWriter, RenderError> {
         let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
-        let file = File::create(path).map_err(|e| err(&e))?;
+        let file = File::create_new(path).map_err(|e| err(&e))?;
         let out = BufWriter::new(file.try_clone().map_err(|e| err(&e))?);
         let encoder = match format {
             AnimationFormat::Gif => {

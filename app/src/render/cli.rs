@@ -3,9 +3,10 @@
 use super::animation::AnimationFormat;
 use super::gpu::RenderError;
 use super::live::Live;
+use super::offscreen::Offscreen;
 use super::run::{RenderOptions, render_run};
 use super::window::{ViewOptions, run_window};
-use crate::cli::{EXIT_BAD_INPUT, divergence_status, file_names, load, output_dir, run_and_write};
+use crate::cli::{EXIT_BAD_INPUT, commit, file_names, load, output_dir, run_staged, run_status};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -32,6 +33,9 @@ pub struct RenderArgs {
     /// Seconds between the stick diagram's poses.
     #[arg(long, default_value_t = 0.05)]
     pub stick_interval: f64,
+    /// Exit 3 when the controller's goal failed or it warned (after writing the results).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -81,9 +85,21 @@ pub fn render(args: RenderArgs) -> ExitCode {
         eprintln!("error: --fps, --width, --height and --stick-interval must be positive");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
+    match Offscreen::check_size(args.width, args.height) {
+        // Without an adapter the run goes on; its files are written and the lack reported.
+        Ok(()) | Err(RenderError::NoAdapter(_)) => {}
+        Err(e @ RenderError::Size(_)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     let dir = output_dir(&scene, args.out);
-    let result = match run_and_write(&scene, &dir, crate::plot::Window::default()) {
-        Ok(r) => r,
+    let staged = match run_staged(&scene, &dir, crate::plot::Window::default()) {
+        Ok(s) => s,
         Err(code) => return code,
     };
     let opts = RenderOptions {
@@ -98,8 +114,20 @@ pub fn render(args: RenderArgs) -> ExitCode {
         stick_interval: args.stick_interval,
     };
     let lengths = [scene.arm.link1.length, scene.arm.link2.length];
-    match render_run(&dir, lengths, scene.torque_limit, &result.trace, &opts) {
+    let trace = &staged.result.trace;
+    let rendered = render_run(
+        staged.staging.path(),
+        lengths,
+        scene.torque_limit,
+        trace,
+        &opts,
+    );
+    match rendered {
         Ok(files) => {
+            let result = match commit(staged) {
+                Ok(r) => r,
+                Err(code) => return code,
+            };
             let frames = files
                 .iter()
                 .filter(|f| f.parent().is_some_and(|p| p.ends_with("frames")))
@@ -117,9 +145,12 @@ pub fn render(args: RenderArgs) -> ExitCode {
             } else {
                 println!("rendered: {}", file_names(&others));
             }
-            divergence_status(&result)
+            run_status(&result, args.strict)
         }
         Err(e @ RenderError::NoAdapter(_)) => {
+            if let Err(code) = commit(staged) {
+                return code;
+            }
             eprintln!(
                 "error: {e}; the run's files and plots are in {}",
                 dir.display()

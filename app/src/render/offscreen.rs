@@ -215,18 +215,8 @@ pub struct Offscreen {
 impl Offscreen {
     /// A `width` x `height` target on the first adapter found (no display needed).
     pub fn new(width: u32, height: u32) -> Result<Offscreen, RenderError> {
-        let mut found = Err(RenderError::NoAdapter("no backend tried".into()));
-        for backends in gpu::backend_tries() {
-            let desc = wgpu::InstanceDescriptor {
-                backends,
-                ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
-            };
-            found = gpu::device(&wgpu::Instance::new(desc), None);
-            if !matches!(found, Err(RenderError::NoAdapter(_))) {
-                break;
-            }
-        }
-        let (adapter, device, queue) = found?;
+        let (adapter, device, queue) = headless_device()?;
+        fits(&device, width, height)?;
         let target = Target::new(&device, FORMAT, [width, height]);
         let renderer = FlatRenderer::new(&device, FORMAT);
         let ctx = egui::Context::default();
@@ -239,6 +229,13 @@ impl Offscreen {
             ctx,
             renderer,
         })
+    }
+
+    /// Whether frames of `width` x `height` fit the adapter's limits, without building the
+    /// renderer (a check before a run).
+    pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+        let (_, device, _) = headless_device()?;
+        fits(&device, width, height)
     }
 
     /// The adapter's name (for example "llvmpipe (LLVM 15.0.6, 256 bits)" for lavapipe).
@@ -307,4 +304,36 @@ impl Offscreen {
             .free_textures(output.textures_delta.free.iter().copied());
         self.target.read(&self.device)
     }
+}
+
+/// A frame's texture and its read-back buffer within the device's limits.
+/// The first adapter found without a display, trying the backends in turn.
+fn headless_device() -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {
+    let mut found = Err(RenderError::NoAdapter("no backend tried".into()));
+    for backends in gpu::backend_tries() {
+        let desc = wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+        };
+        found = gpu::device(&wgpu::Instance::new(desc), None);
+        if !matches!(found, Err(RenderError::NoAdapter(_))) {
+            break;
+        }
+    }
+    found
+}
+
+fn fits(device: &wgpu::Device, width: u32, height: u32) -> Result<(), RenderError> {
+    let limits = device.limits();
+    let max = limits.max_texture_dimension_2d;
+    let align = u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let bytes = (4 * u64::from(width)).div_ceil(align) * align * u64::from(height);
+    if width > max || height > max || bytes > limits.max_buffer_size {
+        return Err(RenderError::Size(format!(
+            "--width {width} --height {height}: expected at most {max} x {max} pixels and \
+             {} bytes a frame (the adapter's limits), got {bytes} bytes",
+            limits.max_buffer_size
+        )));
+    }
+    Ok(())
 }

@@ -7,7 +7,7 @@
 
 use serde::Deserialize;
 use underarm::scene::angle::Angle;
-use underarm::scene::controller::{Context, Targets};
+use underarm::scene::controller::{Context, Goal, Targets};
 use underarm::scene::{ControllerSettings, FieldError, Refusal, Registry, Scene};
 use underarm::scene::{finite, non_negative};
 use underarm_control::{BrakeCommand, Command, Controller, Measurement};
@@ -70,6 +70,13 @@ impl ControllerSettings for BrakePdSettings {
         Targets {
             phi: Some("setpoint"),
             psi: None,
+        }
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [Some(self.setpoint.0), None],
+            phase: None,
         }
     }
 }

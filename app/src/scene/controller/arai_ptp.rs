@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings, Scoring, Targets};
+use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
@@ -198,7 +198,7 @@ impl ControllerSettings for AraiPtpSpec {
                 self.torque_bound.unwrap_or(scene.torque_limit),
             ),
         }
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Refusal::at(plan_error_key(&e), e.to_string()))?;
         if plan.positioning_time() > scene.duration {
             return Err(Refusal::at(
                 "duration",
@@ -228,5 +228,30 @@ impl ControllerSettings for AraiPtpSpec {
             phi: Some("target.phi"),
             psi: Some("target.psi"),
         }
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [Some(self.target.phi.0), Some(self.target.psi.0)],
+            phase: None,
+        }
+    }
+}
+
+/// The scene key a refused plan founders on.
+fn plan_error_key(e: &PlanError) -> &'static str {
+    match e {
+        PlanError::NearUncontrollable { .. } => "controller.target.psi",
+        PlanError::TorqueLimit { .. } => "actuator.torque_limit",
+        PlanError::BrakeSlip { .. } => "brake.holding_torque",
+        PlanError::TooShort { .. } => "duration",
+        PlanError::Unreachable { .. } => "controller.target.phi",
+        PlanError::TooSlow { .. } => "controller.tau_max",
+        PlanError::BadParameter { what, .. } => match *what {
+            "torque_bound" => "controller.torque_bound",
+            "tau_max" => "controller.tau_max",
+            _ => "control_period",
+        },
+        PlanError::NoMinTimePlan { .. } => "controller.torque_bound",
     }
 }

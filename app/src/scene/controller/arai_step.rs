@@ -4,7 +4,7 @@
 use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
-use super::{Context, ControllerSettings, Scoring};
+use super::{Context, ControllerSettings, Goal, Scoring};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
@@ -79,5 +79,12 @@ impl ControllerSettings for AraiStepSpec {
 
     fn scoring(&self) -> Scoring {
         Scoring::AraiFinal
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [None, Some(self.psi_step.0)],
+            phase: None,
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! or a phase-plane point as in his Fig. 10).
 
 use super::hong_model::ModelSpec;
-use super::{Context, ControllerSettings, Scoring, Targets};
+use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
@@ -244,6 +244,14 @@ impl ControllerSettings for HongVibrationSpec {
         Targets {
             phi: Some("target.phi"),
             psi: Some("target.psi"),
+        }
+    }
+
+    fn goal(&self) -> Goal {
+        let t = &self.target;
+        Goal {
+            joints: [t.phi.map(|a| a.0), Some(t.psi.0)],
+            phase: (t.psi_dot != 0.0).then_some((t.psi.0, t.psi_dot)),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! `kind = "pd"`: joint-1 PD to a set point.
 
-use super::{Context, ControllerSettings, Targets};
+use super::{Context, ControllerSettings, Goal, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, Refusal, Scene, finite, non_negative};
 use serde::Deserialize;
@@ -44,6 +44,13 @@ impl ControllerSettings for PdSpec {
         Targets {
             phi: Some("setpoint"),
             psi: None,
+        }
+    }
+
+    fn goal(&self) -> Goal {
+        Goal {
+            joints: [Some(self.setpoint.0), None],
+            phase: None,
         }
     }
 }
