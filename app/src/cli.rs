@@ -120,12 +120,15 @@ pub const EXIT_STRICT: u8 = 3;
 /// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
 ///
 /// ```no_run
+/// # use underarm::scene::{ControllerSettings, Refusal, Scene, controller::PdSpec};
+/// # // A kind of one's own; here it only wraps the built-in PD (see `examples/brake_pd`).
 /// # #[derive(serde::Deserialize, Clone, Debug)]
-/// # struct MySettings;
-/// # impl underarm::scene::ControllerSettings for MySettings {
-/// #     fn build(&self, _: &underarm::scene::Scene)
-/// #         -> Result<Box<dyn underarm_control::Controller>, underarm::scene::Refusal> {
-/// #         unimplemented!()
+/// # #[serde(transparent)]
+/// # struct MySettings(PdSpec);
+/// # impl ControllerSettings for MySettings {
+/// #     fn build(&self, scene: &Scene)
+/// #         -> Result<Box<dyn underarm_control::Controller>, Refusal> {
+/// #         self.0.build(scene)
 /// #     }
 /// # }
 /// fn main() -> std::process::ExitCode {

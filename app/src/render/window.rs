@@ -74,8 +74,9 @@ struct Controls {
     reload: bool,
     /// Where the side panel's content begins, points.
     panel_left: f32,
-    /// Where the widgets a test may drive were drawn (points), by name.
-    layout: BTreeMap<String, [f32; 4]>,
+    /// Where the widgets a test may drive were drawn (points), by name: kept only when
+    /// [`LAYOUT_VAR`] names a file to write them to.
+    layout: Option<BTreeMap<String, [f32; 4]>>,
 }
 
 /// A recording in progress.
@@ -101,6 +102,7 @@ struct App {
 /// Opens the window and runs until it is closed (or `opts.frames` have been drawn).
 pub fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
     let event_loop = EventLoop::new().map_err(|e| RenderError::Window(e.to_string()))?;
+    let layout_file = std::env::var_os(LAYOUT_VAR).map(PathBuf::from);
     let mut app = App {
         live,
         controls: Controls {
@@ -112,7 +114,7 @@ pub fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
             record: false,
             reload: false,
             panel_left: f32::MAX,
-            layout: BTreeMap::new(),
+            layout: layout_file.as_ref().map(|_| BTreeMap::new()),
         },
         opts,
         gfx: None,
@@ -121,7 +123,7 @@ pub fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
         screenshots: 0,
         recordings: 0,
         recording: None,
-        layout_file: std::env::var_os(LAYOUT_VAR).map(PathBuf::from),
+        layout_file,
     };
     event_loop
         .run_app(&mut app)
@@ -407,10 +409,10 @@ impl App {
             }
         }
         gfx.queue.present(surface_texture);
-        if let Some(path) = &self.layout_file
+        if let (Some(path), Some(layout)) = (&self.layout_file, &self.controls.layout)
             && self.frames.is_multiple_of(10)
         {
-            write_layout(path, &self.controls.layout);
+            write_layout(path, layout);
         }
         if last || quit {
             event_loop.exit();
@@ -538,11 +540,11 @@ fn arm_view(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
     };
     paint(&painter, response.rect, &pose, &trail);
     let view = View::fit(response.rect, lengths);
-    for (name, p) in ["base", "elbow", "end"].iter().zip(pose.joints()) {
-        let at = view.to_screen(p);
-        controls
-            .layout
-            .insert(format!("arm.{name}"), [at.x, at.y, at.x, at.y]);
+    if let Some(layout) = controls.layout.as_mut() {
+        for (name, p) in ["base", "elbow", "end"].iter().zip(pose.joints()) {
+            let at = view.to_screen(p);
+            layout.insert(format!("arm.{name}"), [at.x, at.y, at.x, at.y]);
+        }
     }
     let ctrl = ui.input(|i| i.modifiers.command);
     let pointer = response.interact_pointer_pos().map(|p| view.to_world(p));
@@ -708,15 +710,17 @@ fn settings(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
         let r = ui.add(slider);
         // The rail: the slider's first SLIDER_WIDTH points.
         let rect = r.rect;
-        controls.layout.insert(
-            format!("slider.{}", p.key),
-            [
-                rect.min.x,
-                rect.min.y,
-                rect.min.x + SLIDER_WIDTH,
-                rect.max.y,
-            ],
-        );
+        if let Some(layout) = controls.layout.as_mut() {
+            layout.insert(
+                format!("slider.{}", p.key),
+                [
+                    rect.min.x,
+                    rect.min.y,
+                    rect.min.x + SLIDER_WIDTH,
+                    rect.max.y,
+                ],
+            );
+        }
         if r.changed() {
             edit = Some((i, v));
         }
