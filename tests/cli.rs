@@ -51,6 +51,37 @@ fn default_run_writes_trace_and_summary_and_says_where() {
 }
 
 #[test]
+fn trace_every_writes_every_nth_row_and_the_same_summary() {
+    let dir = scratch("cli-trace-every");
+    let thinned = GOOD.replace(
+        "engine = \"rapier\"",
+        "engine = \"rapier\"\n\n[output]\ntrace_every = 7\nplots = false",
+    );
+    std::fs::write(dir.join("all.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("thin.toml"), thinned).unwrap();
+    for name in ["all", "thin"] {
+        let o = underarm(&["run", &format!("{name}.toml"), "--out", name], &dir);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    let all = read("all/trace.csv");
+    let rows: Vec<&str> = all.lines().collect();
+    let expected: Vec<&str> = std::iter::once(rows[0])
+        .chain(rows[1..].iter().step_by(7).copied())
+        .collect();
+    assert_eq!(expected.len(), 1 + 3000usize.div_ceil(7));
+    assert!(read("thin/trace.csv").lines().eq(expected));
+    let summary = |f: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(&read(f)).unwrap();
+        let m = v.as_object_mut().unwrap();
+        m.remove("wall_time_s");
+        m.remove("file");
+        v
+    };
+    assert_eq!(summary("all/summary.json"), summary("thin/summary.json"));
+}
+
+#[test]
 fn same_scene_same_binary_gives_identical_traces() {
     let dir = scratch("cli-determinism");
     let scene = dir.join("scene.toml");
@@ -156,6 +187,30 @@ fn bad_input_is_named_by_file_line_and_key() {
             42,
             "initial.psi",
             "cannot read `pi/zero` as an angle",
+        ),
+        (
+            "no rows",
+            "engine = \"rapier\"",
+            "engine = \"rapier\"\n\n[output]\ntrace_every = 0",
+            48,
+            "output.trace_every",
+            "expected an integer >= 1",
+        ),
+        (
+            "fractional rows",
+            "engine = \"rapier\"",
+            "engine = \"rapier\"\n\n[output]\ntrace_every = 2.5",
+            48,
+            "output.trace_every",
+            "expected u64",
+        ),
+        (
+            "negative rows",
+            "engine = \"rapier\"",
+            "engine = \"rapier\"\n\n[output]\ntrace_every = -3",
+            48,
+            "output.trace_every",
+            "",
         ),
         (
             "unknown controller",

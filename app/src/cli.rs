@@ -1,6 +1,7 @@
 //! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
 use crate::experiment::{Experiment, RunResult};
+use crate::record::Kept;
 use crate::scene::{Registry, Scene};
 use crate::staging::{OutputError, Staging};
 use crate::{headline, output, plot};
@@ -224,7 +225,7 @@ fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bo
         );
     }
     let dir = output_dir(&scene, out);
-    let staged = match run_staged(&scene, &dir, window.window()) {
+    let staged = match run_staged(&scene, &dir, window.window(), Kept::ForPlots) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -248,6 +249,15 @@ fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bo
 /// folder), its name returned; or a note saying why not (a missing graphics adapter is no error
 /// of the run's).
 fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
+    if result.trace.samples.len() < result.steps {
+        println!(
+            "note: no animation: the run's {} periods are more than the {} kept whole in memory \
+             (`underarm render` draws long runs)",
+            result.steps,
+            crate::decimation::MAX_SAMPLES
+        );
+        return None;
+    }
     #[cfg(feature = "render")]
     match crate::render::render_animation(dir, scene, &result.trace) {
         Ok(path) => return path.file_name().map(PathBuf::from),
@@ -278,27 +288,41 @@ pub struct Staged {
     plots: Vec<PathBuf>,
 }
 
-/// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
-/// the plots into a staging folder for `dir`; nothing is created before the plan is accepted.
-pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Staged, ExitCode> {
-    let experiment = match Experiment::new(scene) {
+/// Runs `scene` and writes `trace.csv` (streamed as the run goes), `summary.json` and (unless
+/// the scene turns them off) the plots into a staging folder for `dir`, keeping what `kept`
+/// says of the trace in memory; nothing is created before the plan is accepted.
+pub fn run_staged(
+    scene: &Scene,
+    dir: &Path,
+    window: plot::Window,
+    kept: Kept,
+) -> Result<Staged, ExitCode> {
+    let mut experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
             eprintln!("error: {why}");
             return Err(ExitCode::from(EXIT_BAD_INPUT));
         }
     };
-    let result = experiment.run();
     let staging = Staging::new(dir).map_err(output_failure)?;
-    if let Err(e) = output::write_run(staging.path(), &result) {
+    let cannot_write = |e: &std::io::Error| {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
-        return Err(ExitCode::FAILURE);
+        ExitCode::FAILURE
+    };
+    let trace = staging.path().join("trace.csv");
+    experiment
+        .stream_trace(&trace, scene.trace_every, kept)
+        .map_err(|e| cannot_write(&e))?;
+    let result = experiment.run();
+    if let Some(Err(e)) = &result.streamed {
+        return Err(cannot_write(e));
     }
+    output::write_summary(staging.path(), &result).map_err(|e| cannot_write(&e))?;
     let s = &result.final_state;
     println!(
         "{}: {} steps in {:.3} s wall; final phi = {:.6} rad, psi = {:.6} rad; peak torque {:.3} N m{}",
         scene.name,
-        result.trace.samples.len(),
+        result.steps,
         result.wall_time,
         s.phi,
         s.psi,
@@ -352,7 +376,7 @@ pub fn run_and_write(
     dir: &Path,
     window: plot::Window,
 ) -> Result<RunResult, ExitCode> {
-    commit(run_staged(scene, dir, window)?)
+    commit(run_staged(scene, dir, window, Kept::ForPlots)?)
 }
 
 /// An output folder that cannot be written: refused (bad input) or failed.

@@ -10,9 +10,11 @@ use crate::brake::{Brake, BrakeState};
 use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
-use crate::record::{Recorder, Sample, Trace};
+use crate::record::{Kept, Recorder, Sample, Trace};
 use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene, SceneError};
 use crate::sensors::Sensors;
+use std::io;
+use std::path::Path;
 use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
@@ -296,8 +298,20 @@ impl Experiment {
         self.recorder.len() >= self.steps
     }
 
+    /// The trace so far; on a run streamed for plots ([`Experiment::stream_trace`]), the copy
+    /// kept of it.
     pub fn trace(&self) -> &Trace {
         self.recorder.trace()
+    }
+
+    /// From the first step on, writes `trace.csv` to `path` (a new file) as the run goes,
+    /// every `every`-th row (`[output] trace_every`), through a bounded buffer; memory keeps
+    /// what `kept` says, and the true states only for a controller that
+    /// [reads them](Controller::reads_truth). The streamed file has no disturbance columns
+    /// ([`Experiment::perturb`] is for runs kept whole). A [`reset`](Experiment::reset) ends it.
+    pub fn stream_trace(&mut self, path: &Path, every: usize, kept: Kept) -> io::Result<()> {
+        let reads = self.controller.reads_truth();
+        self.recorder.stream(path, every, kept, reads)
     }
 
     /// The plant's true state now.
@@ -485,8 +499,7 @@ impl Experiment {
             brake,
             phase,
         };
-        self.recorder.push(sample, &self.values, next);
-        self.recorder.push_disturbance(self.disturbance);
+        self.recorder.push(sample, &self.values, self.disturbance, next);
         let finite = [next.phi, next.psi, next.phi_dot, next.psi_dot]
             .iter()
             .all(|x| x.is_finite());
@@ -522,14 +535,16 @@ impl Experiment {
     }
 
     /// The run's results so far; `stopped` says why it ended early, if it did.
-    pub fn finish(self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
+    pub fn finish(mut self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
         let report = self
             .controller
             .report(self.recorder.truth(), self.scene.control_period);
         let final_state = self.recorder.current();
         let (first_slip, aim, arrival) = (self.first_slip, self.aim, self.at_aim_since);
         RunResult {
-            peak_torque: peak_torque(self.recorder.trace()),
+            peak_torque: self.recorder.peak_torque(),
+            steps: self.recorder.len(),
+            streamed: self.recorder.finish_stream(),
             final_state,
             scene: self.scene,
             trace: self.recorder.into_trace(),
@@ -542,10 +557,13 @@ impl Experiment {
         }
     }
 
-    /// The results so far of an experiment that may run on (the trace copied).
+    /// The results so far of an experiment that may run on (the trace copied; a streamed one
+    /// is not finished).
     pub fn results_so_far(&self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
         RunResult {
-            peak_torque: peak_torque(self.recorder.trace()),
+            peak_torque: self.recorder.peak_torque(),
+            steps: self.recorder.len(),
+            streamed: None,
             final_state: self.recorder.current(),
             scene: self.scene.clone(),
             trace: self.recorder.trace().clone(),
@@ -561,19 +579,16 @@ impl Experiment {
     }
 }
 
-/// N m: the largest torque the actuator delivered.
-fn peak_torque(trace: &Trace) -> f64 {
-    trace
-        .samples
-        .iter()
-        .map(|s| s.tau.abs())
-        .fold(0.0, f64::max)
-}
-
 /// What a run produced.
 pub struct RunResult {
     pub scene: Scene,
+    /// The samples, or on a run streamed for plots the copy kept of them.
     pub trace: Trace,
+    /// Control periods run.
+    pub steps: usize,
+    /// Whether the streamed trace ([`Experiment::stream_trace`]) was written whole; `None` when
+    /// it was not streamed.
+    pub streamed: Option<io::Result<()>>,
     pub final_state: ArmState,
     /// The controller's own results.
     pub report: Report,

@@ -49,6 +49,7 @@ pub mod actuator;
 pub mod bench;
 pub mod brake;
 pub mod cli;
+pub mod decimation;
 pub mod experiment;
 pub mod headline;
 pub mod kinematics;

@@ -65,7 +65,10 @@ pub fn write_atomically(
     written
 }
 
-pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
+/// Writes `trace` as `trace.csv`, every `every`-th row from the first (`[output] trace_every`).
+/// Rows are formatted in parallel, a few blocks at a time, and written in order: the text held
+/// does not grow with the trace.
+pub fn write_trace(w: &mut dyn Write, trace: &Trace, every: usize) -> io::Result<()> {
     let mut header: Vec<&str> = TRACE_COLUMNS.to_vec();
     header.extend(trace.channels.iter().map(String::as_str));
     let perturbed = !trace.disturbance.is_empty();
@@ -73,28 +76,31 @@ pub fn write_trace(w: &mut dyn Write, trace: &Trace) -> io::Result<()> {
         header.extend(DISTURBANCE_COLUMNS);
     }
     writeln!(w, "{}", header.join(","))?;
-    // Rows are formatted in parallel, block by block, and written in order.
-    let blocks: Vec<String> = (0..trace.samples.len())
-        .step_by(ROWS_PER_BLOCK)
-        .collect::<Vec<_>>()
-        .into_par_iter()
-        .map(|start| {
-            let end = (start + ROWS_PER_BLOCK).min(trace.samples.len());
-            let mut block = String::with_capacity((end - start) * 256);
-            for k in start..end {
-                if perturbed {
-                    let mut values = trace.values_at(k).to_vec();
-                    values.extend(trace.disturbance[k]);
+    let every = every.max(1);
+    let rows = trace.samples.len().div_ceil(every);
+    let blocks = rows.div_ceil(ROWS_PER_BLOCK);
+    let group = 2 * rayon::current_num_threads();
+    for first in (0..blocks).step_by(group) {
+        let text: Vec<String> = (first..blocks.min(first + group))
+            .into_par_iter()
+            .map(|b| {
+                let end = rows.min((b + 1) * ROWS_PER_BLOCK);
+                let mut block = String::with_capacity((end - b * ROWS_PER_BLOCK) * 256);
+                let mut values = Vec::new();
+                for k in (b * ROWS_PER_BLOCK..end).map(|r| r * every) {
+                    values.clear();
+                    values.extend_from_slice(trace.values_at(k));
+                    if perturbed {
+                        values.extend(trace.disturbance[k]);
+                    }
                     push_row(&mut block, &trace.samples[k], &values);
-                } else {
-                    push_row(&mut block, &trace.samples[k], trace.values_at(k));
                 }
-            }
-            block
-        })
-        .collect();
-    for block in blocks {
-        w.write_all(block.as_bytes())?;
+                block
+            })
+            .collect();
+        for block in text {
+            w.write_all(block.as_bytes())?;
+        }
     }
     Ok(())
 }
@@ -175,11 +181,11 @@ pub fn summary(result: &RunResult) -> Value {
         json!(format!("{:?}", scene.engine).to_lowercase()),
     );
     m.insert("controller".into(), json!(scene.controller.kind()));
-    m.insert("steps".into(), json!(result.trace.samples.len()));
+    m.insert("steps".into(), json!(result.steps));
     m.insert("control_period".into(), json!(scene.control_period));
     m.insert(
         "duration".into(),
-        json!(result.trace.samples.len() as f64 * scene.control_period),
+        json!(result.steps as f64 * scene.control_period),
     );
     m.insert("final_state".into(), state_json(&result.final_state));
     m.insert("peak_torque".into(), number(result.peak_torque));
@@ -204,11 +210,25 @@ pub fn summary(result: &RunResult) -> Value {
     Value::Object(m)
 }
 
-/// Writes `trace.csv` and `summary.json` into `dir` (created if needed; neither file may exist:
-/// the command line writes into a [`crate::staging::Staging`] folder).
+/// Writes `trace.csv` (every `[output] trace_every`-th row) and `summary.json` into `dir`
+/// (created if needed; neither file may exist: the command line writes into a
+/// [`crate::staging::Staging`] folder).
 pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
+    if result.streamed.is_some() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the run's trace was streamed to its file as it ran: write only its summary",
+        ));
+    }
     std::fs::create_dir_all(dir)?;
-    write_new(&dir.join("trace.csv"), |w| write_trace(w, &result.trace))?;
+    write_new(&dir.join("trace.csv"), |w| {
+        write_trace(w, &result.trace, result.scene.trace_every)
+    })?;
+    write_summary(dir, result)
+}
+
+/// Writes `summary.json` into `dir` (beside a trace streamed there as the run went).
+pub fn write_summary(dir: &Path, result: &RunResult) -> io::Result<()> {
     let summary = summary(result);
     write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

@@ -1,7 +1,12 @@
 //! The run's record: one sample per control period, kept in memory and written as
-//! `trace.csv`. The experiment writes through one [`Recorder`].
+//! `trace.csv`, or streamed to it as the run goes. The experiment writes through one
+//! [`Recorder`].
 
 use crate::brake::BrakeState;
+use crate::decimation::Decimation;
+use crate::trace_stream::TraceStream;
+use std::io;
+use std::path::Path;
 use underarm_control::{ArmState, BrakeCommand, Measurement};
 
 /// One control period: the true state at its start, what the sensors gave, and what was done.
@@ -49,12 +54,30 @@ impl Trace {
     }
 }
 
-/// What an experiment records as it runs: the trace, and the true state at every control-period
-/// boundary (one more than the samples, for the controller's report).
-#[derive(Clone, Debug)]
+/// What stays in memory of a streamed trace ([`crate::experiment::Experiment::stream_trace`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kept {
+    /// Every sample (a render draws its frames from them).
+    Whole,
+    /// The plots' copy: every sample of a short run, the extremes of each bucket of a long one
+    /// (at most [`crate::decimation::MAX_SAMPLES`]).
+    ForPlots,
+}
+
+/// What an experiment records as it runs: the trace (or, streamed to a file, what is kept of
+/// it), the true state at every control-period boundary (one more than the samples, for the
+/// controller's report) unless the controller does not read it, and the peak torque.
 pub(crate) struct Recorder {
     trace: Trace,
+    /// On a run streamed for plots only: `trace` is the decimated copy.
+    decimation: Option<Decimation>,
+    stream: Option<TraceStream>,
+    /// Every boundary so far, or only the last one when `keep_truth` is false.
     truth: Vec<ArmState>,
+    keep_truth: bool,
+    /// Samples recorded.
+    len: usize,
+    peak_torque: f64,
 }
 
 impl Recorder {
@@ -77,37 +100,78 @@ impl Recorder {
                 values: Vec::new(),
                 disturbance: Vec::new(),
             },
+            decimation: None,
+            stream: None,
             truth,
+            keep_truth: true,
+            len: 0,
+            peak_torque: 0.0,
         }
     }
 
-    /// One control period: its sample, the controller's values (one per channel) and the true
-    /// state it ended in.
-    pub(crate) fn push(&mut self, sample: Sample, values: &[f64], next: ArmState) {
+    /// From the first sample on, writes the rows to `path` (a new file; every `every`-th row)
+    /// and keeps what `kept` says, and the truth history only if `keep_truth`.
+    pub(crate) fn stream(
+        &mut self,
+        path: &Path,
+        every: usize,
+        kept: Kept,
+        keep_truth: bool,
+    ) -> io::Result<()> {
+        if self.len > 0 {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "a trace is streamed from the first step on",
+            ));
+        }
+        self.stream = Some(TraceStream::create(path, &self.trace.channels, every)?);
+        if kept == Kept::ForPlots {
+            self.decimation = Some(Decimation::new(&self.trace.channels));
+        }
+        self.keep_truth = keep_truth;
+        Ok(())
+    }
+
+    /// One control period: its sample, the controller's values (one per channel), the joint
+    /// torques from outside the arm and the true state it ended in. The disturbance is kept
+    /// from the first nonzero one on (with zeros for the samples before it).
+    pub(crate) fn push(&mut self, sample: Sample, values: &[f64], d: [f64; 2], next: ArmState) {
         debug_assert_eq!(values.len(), self.trace.channels.len());
-        self.trace.samples.push(sample);
-        self.trace.values.extend_from_slice(values);
-        self.truth.push(next);
-    }
-
-    /// The disturbance of the sample just pushed: kept from the first nonzero one on (with
-    /// zeros for the samples before it).
-    pub(crate) fn push_disturbance(&mut self, d: [f64; 2]) {
-        let t = &mut self.trace;
-        if t.disturbance.is_empty() && d == [0.0; 2] {
-            return;
+        if let Some(s) = &mut self.stream {
+            s.push(&sample, values);
         }
-        t.disturbance.resize(t.samples.len() - 1, [0.0; 2]);
-        t.disturbance.push(d);
+        self.peak_torque = self.peak_torque.max(sample.tau.abs());
+        let t = &mut self.trace;
+        t.samples.push(sample);
+        t.values.extend_from_slice(values);
+        if !t.disturbance.is_empty() || d != [0.0; 2] {
+            t.disturbance.resize(t.samples.len() - 1, [0.0; 2]);
+            t.disturbance.push(d);
+        }
+        if let Some(dec) = &mut self.decimation {
+            dec.pushed(t, self.len);
+        }
+        self.len += 1;
+        if self.keep_truth {
+            self.truth.push(next);
+        } else {
+            self.truth[0] = next;
+        }
     }
 
     /// Samples recorded.
     pub(crate) fn len(&self) -> usize {
-        self.trace.samples.len()
+        self.len
     }
 
+    /// The trace, or on a run streamed for plots the copy kept of it.
     pub(crate) fn trace(&self) -> &Trace {
         &self.trace
+    }
+
+    /// N m: the largest torque the actuator delivered.
+    pub(crate) fn peak_torque(&self) -> f64 {
+        self.peak_torque
     }
 
     /// The true state now (at the end of the last sample).
@@ -126,9 +190,14 @@ impl Recorder {
             .expect("the record holds the initial state") = state;
     }
 
-    /// The true state at every boundary so far.
+    /// The true state at every boundary so far; empty when it is not kept.
     pub(crate) fn truth(&self) -> &[ArmState] {
-        &self.truth
+        if self.keep_truth { &self.truth } else { &[] }
+    }
+
+    /// Writes the rest of a streamed trace and syncs it; `None` when the trace is not streamed.
+    pub(crate) fn finish_stream(&mut self) -> Option<io::Result<()>> {
+        self.stream.take().map(TraceStream::finish)
     }
 
     pub(crate) fn into_trace(self) -> Trace {

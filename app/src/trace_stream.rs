@@ -194,7 +194,7 @@ mod tests {
         // Several blocks and a partial one.
         let t = trace(2 * BLOCK_ROWS + 17);
         let mut whole = Vec::new();
-        write_trace(&mut whole, &t).unwrap();
+        write_trace(&mut whole, &t, 1).unwrap();
         assert!(streamed(&t, 1) == String::from_utf8(whole).unwrap());
     }
 

@@ -118,6 +118,13 @@ pub trait Controller: Send {
         None
     }
 
+    /// Whether `report` reads the true states. A runner that streams its trace keeps the
+    /// history only for a controller that does (32 bytes a period); one that says `false` is
+    /// given an empty history.
+    fn reads_truth(&self) -> bool {
+        true
+    }
+
     /// End-of-run results, given the true state at every control period (index = step).
     fn report(&self, _truth: &[ArmState], _control_period: f64) -> Report {
         Report::default()

@@ -125,6 +125,10 @@ impl Controller for OpenLoop {
             brake: self.brake,
         }
     }
+
+    fn reads_truth(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

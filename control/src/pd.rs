@@ -24,4 +24,8 @@ impl Controller for Pd {
     fn record(&self, values: &mut Vec<f64>) {
         values.push(self.phi_d);
     }
+
+    fn reads_truth(&self) -> bool {
+        false
+    }
 }

@@ -98,7 +98,12 @@ pub fn render(args: RenderArgs) -> ExitCode {
         }
     }
     let dir = output_dir(&scene, args.out);
-    let staged = match run_staged(&scene, &dir, crate::plot::Window::default()) {
+    let staged = match run_staged(
+        &scene,
+        &dir,
+        crate::plot::Window::default(),
+        crate::record::Kept::Whole,
+    ) {
         Ok(s) => s,
         Err(code) => return code,
     };

@@ -270,7 +270,7 @@ impl Live {
         };
         let text = self.scene.to_toml();
         write(scene, &|w| w.write_all(text.as_bytes()))?;
-        write(trace, &|w| crate::output::write_trace(w, self.trace()))?;
+        write(trace, &|w| crate::output::write_trace(w, self.trace(), self.scene.trace_every))?;
         self.message = Some(format!("saved {} and {}", scene.display(), trace.display()));
         Ok(())
     }
@@ -516,7 +516,7 @@ mod tests {
             .unwrap()
             .run();
         let mut csv = Vec::new();
-        crate::output::write_trace(&mut csv, &again.trace).unwrap();
+        crate::output::write_trace(&mut csv, &again.trace, 1).unwrap();
         assert_eq!(std::fs::read(&trace).unwrap(), csv);
         assert!(
             std::fs::read_to_string(&scene)
@@ -554,7 +554,7 @@ mod tests {
         let psi = |l: &Live| l.experiment.state().psi;
         assert!((psi(&pulled) - psi(&quiet)).abs() > 0.01);
         let mut csv = Vec::new();
-        crate::output::write_trace(&mut csv, pulled.trace()).unwrap();
+        crate::output::write_trace(&mut csv, pulled.trace(), 1).unwrap();
         let header = String::from_utf8(csv).unwrap();
         assert!(
             header

@@ -158,4 +158,6 @@ pub struct OutputFile {
     pub figure: Option<String>,
     /// Also draw `animation.gif` (needs the `render` feature and a graphics adapter).
     pub animation: Option<bool>,
+    /// Write every N-th row of `trace.csv` (from `t = 0`), N >= 1; default 1.
+    pub trace_every: Option<u64>,
 }

@@ -60,6 +60,8 @@ pub struct Scene {
     pub figure: Option<crate::plot::PaperFigure>,
     /// `[output] animation`: `underarm run` also draws `animation.gif`.
     pub animation: bool,
+    /// `[output] trace_every`: `trace.csv` keeps every N-th row (`t = 0, N T, 2 N T, ...`).
+    pub trace_every: usize,
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<crate::sweep::SweepSpec>,
@@ -623,6 +625,15 @@ fn resolve(
             })?),
         },
         animation: raw.output.animation.unwrap_or(false),
+        trace_every: match raw.output.trace_every.unwrap_or(1) {
+            0 => {
+                return Err(FieldError::new(
+                    "output.trace_every",
+                    "expected an integer >= 1 (every N-th row is written), got 0",
+                ));
+            }
+            n => usize::try_from(n).unwrap_or(usize::MAX),
+        },
         controller,
         sweep: None,
         robustness: None,
