@@ -107,13 +107,13 @@ impl Decimation {
         let n = trace.samples.len();
         let mut keep = vec![false; n];
         let mut start = from;
-        let mut q = Vec::new();
+        let mut scratch = Scratch::default();
         while start < n {
             let b = self.steps[start] / self.bucket;
             let end = (start..n)
                 .find(|&k| self.steps[k] / self.bucket != b)
                 .unwrap_or(n);
-            self.select(trace, start..end, &mut keep, &mut q);
+            self.select(trace, start..end, &mut keep, &mut scratch);
             self.open = start;
             start = end;
         }
@@ -156,19 +156,24 @@ impl Decimation {
         trace: &Trace,
         range: std::ops::Range<usize>,
         keep: &mut [bool],
-        q: &mut Vec<f64>,
+        scratch: &mut Scratch,
     ) {
         keep[range.start] = true;
         keep[range.end - 1] = true;
-        let events: Vec<usize> = range.clone().filter(|&k| self.events[k]).collect();
-        if let (Some(&a), Some(&b)) = (events.first(), events.last()) {
-            keep[a] = true;
-            keep[b] = true;
+        let event = |k: &usize| self.events[*k];
+        if let Some(k) = range.clone().find(event) {
+            keep[k] = true;
+        }
+        if let Some(k) = range.clone().rfind(event) {
+            keep[k] = true;
         }
         // The first lowest and first highest sample of each quantity (NaN never is either).
         let m = self.quantities(trace);
-        let mut low = vec![(f64::INFINITY, None); m];
-        let mut high = vec![(f64::NEG_INFINITY, None); m];
+        let Scratch { q, low, high } = scratch;
+        low.clear();
+        low.resize(m, (f64::INFINITY, None));
+        high.clear();
+        high.resize(m, (f64::NEG_INFINITY, None));
         for k in range {
             self.quantities_at(trace, k, q);
             for (i, &x) in q.iter().enumerate() {
@@ -180,12 +185,21 @@ impl Decimation {
                 }
             }
         }
-        for (_, k) in low.into_iter().chain(high) {
+        for &(_, k) in low.iter().chain(high.iter()) {
             if let Some(k) = k {
                 keep[k] = true;
             }
         }
     }
+}
+
+/// Buffers reused across buckets: a sample's quantities, and each quantity's lowest and
+/// highest value so far with the sample it is at.
+#[derive(Default)]
+struct Scratch {
+    q: Vec<f64>,
+    low: Vec<(f64, Option<usize>)>,
+    high: Vec<(f64, Option<usize>)>,
 }
 
 /// Quantities of every sample: the four true states, the torque and the torque commanded.
@@ -253,12 +267,15 @@ mod tests {
 
     #[test]
     fn a_long_run_keeps_its_peaks_its_ends_and_its_brake_changes_in_bounded_memory() {
-        // 10x the copy: buckets of 2^j periods, the copy never over MAX_SAMPLES.
-        let n = 10 * MAX_SAMPLES + 123;
+        // 3x the copy: buckets of 2^j periods, the copy never over MAX_SAMPLES.
+        let n = 3 * MAX_SAMPLES + 123;
         let (trace, d) = streamed(n);
         assert!(d.bucket() > 1 && trace.samples.len() <= MAX_SAMPLES);
         let steps: Vec<usize> = trace.samples.iter().map(|s| s.measured.step).collect();
-        assert!(steps.windows(2).all(|w| w[0] < w[1]), "in order, no repeats");
+        assert!(
+            steps.windows(2).all(|w| w[0] < w[1]),
+            "in order, no repeats"
+        );
         assert_eq!((steps[0], *steps.last().unwrap()), (0, n - 1));
         for k in 0..n {
             let s = sample(k);

@@ -499,7 +499,8 @@ impl Experiment {
             brake,
             phase,
         };
-        self.recorder.push(sample, &self.values, self.disturbance, next);
+        self.recorder
+            .push(sample, &self.values, self.disturbance, next);
         let finite = [next.phi, next.psi, next.phi_dot, next.psi_dot]
             .iter()
             .all(|x| x.is_finite());

@@ -270,7 +270,9 @@ impl Live {
         };
         let text = self.scene.to_toml();
         write(scene, &|w| w.write_all(text.as_bytes()))?;
-        write(trace, &|w| crate::output::write_trace(w, self.trace(), self.scene.trace_every))?;
+        write(trace, &|w| {
+            crate::output::write_trace(w, self.trace(), self.scene.trace_every)
+        })?;
         self.message = Some(format!("saved {} and {}", scene.display(), trace.display()));
         Ok(())
     }
