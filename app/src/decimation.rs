@@ -121,10 +121,7 @@ impl Decimation {
         let mut kept = 0;
         let channels = trace.channels.len();
         let pulled = !trace.disturbance.is_empty();
-        for k in 0..n {
-            if !keep[k] {
-                continue;
-            }
+        for k in (0..n).filter(|&k| keep[k]) {
             if kept < k {
                 trace.samples.swap(kept, k);
                 trace
