@@ -12,10 +12,9 @@ use underarm_control::ArmState;
 pub struct RapierPlant {
     world: PhysicsWorld,
     joint: MultibodyJointHandle,
-    /// The body the motor torque acts on: link 1, or the rotor behind a compliant gear.
-    driven: RigidBodyHandle,
-    /// Links 1 and 2, where a disturbance's couples act.
-    bodies: [RigidBodyHandle; 2],
+    /// The bodies couples act on: the rotor (behind a compliant gear, where the motor torque
+    /// acts), link 1 (the motor torque without a gear, and a disturbance's) and link 2.
+    bodies: [Option<RigidBodyHandle>; 3],
     /// The rotor's multibody link id and DoF, with a compliant gear.
     rotor: Option<(usize, usize)>,
     /// Generalized-coordinate indices of joints 1 and 2 in the multibody.
@@ -24,6 +23,9 @@ pub struct RapierPlant {
     links: [usize; 2],
     cfg: PlantConfig,
     brake_engaged: bool,
+    /// The couples last put on `bodies`: a body is touched only when its couple changes, since
+    /// each touch queues it for the next step's user-change pass.
+    couples: [f64; 3],
 }
 
 impl RapierPlant {
@@ -129,13 +131,13 @@ impl RapierPlant {
         let mut plant = RapierPlant {
             world,
             joint: h2,
-            driven: rotor.unwrap_or(link1),
-            bodies: [link1, link2],
+            bodies: [rotor, Some(link1), Some(link2)],
             rotor: rotor_dof,
             dof,
             links,
             cfg: *cfg,
             brake_engaged: false,
+            couples: [0.0; 3],
         };
         plant.set_joint2_friction(false);
         plant
@@ -208,28 +210,26 @@ impl Plant for RapierPlant {
             self.set_joint2_friction(input.brake_engaged);
         }
         // Joint torques (d1, d2) on the relative angles are the couples d1 - d2 on link 1 and
-        // d2 on link 2 (link 2 turns by phi + psi).
+        // d2 on link 2 (link 2 turns by phi + psi); the motor's torque acts on the rotor, or on
+        // link 1 without a gear.
         let [d1, d2] = input.disturbance;
-        let couples = [
-            (self.driven, input.torque),
-            (self.bodies[0], d1 - d2),
-            (self.bodies[1], d2),
-        ];
-        for &(h, _) in &couples {
+        let couples = match self.rotor {
+            Some(_) => [input.torque, d1 - d2, d2],
+            None => [0.0, input.torque + (d1 - d2), d2],
+        };
+        for ((h, couple), last) in self.bodies.into_iter().zip(couples).zip(&mut self.couples) {
+            // Bitwise, so that a NaN couple is applied (and diverges) like any other.
+            let Some(h) = h.filter(|_| couple.to_bits() != last.to_bits()) else {
+                continue;
+            };
             let body = self
                 .world
                 .bodies
                 .get_mut(h)
                 .expect("the arm's bodies exist");
             body.reset_torques(true);
-        }
-        for (h, couple) in couples.into_iter().filter(|c| c.1 != 0.0) {
-            let body = self
-                .world
-                .bodies
-                .get_mut(h)
-                .expect("the arm's bodies exist");
             body.add_torque(couple, true);
+            *last = couple;
         }
         for _ in 0..self.cfg.substeps {
             self.world.step();
