@@ -3,6 +3,8 @@
 
 mod arai_support;
 
+use rayon::prelude::*;
+use underarm::scene::Override;
 use underarm_control::arai::{PtpRequest, min_time};
 
 #[test]
@@ -23,47 +25,76 @@ fn all_42_targets_within_1_3e_3() {
 }
 
 #[test]
-fn min_time_arrives_everywhere_with_plans_near_each_limit() {
-    let r = arai_support::sweep("grid_min_time.toml", 2);
-    assert_eq!(r.rows.len(), 42);
-    let scene = arai_support::scene("grid_min_time.toml");
-    let model = scene.arm.model();
-    let mut worst: f64 = 0.0;
-    for row in &r.rows {
-        let get = |k: &str| {
-            row.point
-                .iter()
-                .chain(&row.values)
-                .find(|(c, _)| c == k)
-                .map(|(_, v)| *v)
-        };
-        let (phi, psi) = (
-            get("controller.target.phi").expect("phi"),
-            get("controller.target.psi").expect("psi"),
-        );
-        let request = PtpRequest {
-            phi0: 0.0,
-            psi0: 0.0,
-            phi_end: phi,
-            psi_end: psi,
-            tau_max: 12.0,
-            dt: scene.control_period,
-            torque_limit: Some(scene.torque_limit),
-            holding_torque: Some(12.0),
-        };
-        // The planner's own limit: continuous time, no headroom.
-        let limit = min_time::limit(&model, &request, 19.3).expect("a limit");
-        let arrival = get("arrival").unwrap_or_else(|| panic!("({phi}, {psi}) never arrives"));
-        // The plan keeps 3 % of the bound for feedback and rounds each phase to whole periods.
-        let plan = get("positioning_time").expect("a plan");
-        assert!(
-            plan <= 1.15 * limit,
-            "({phi:.4}, {psi:.4}): plan {plan} s, limit {limit:.4} s"
-        );
-        worst = worst.max(arrival / limit);
-        assert_eq!(get("brake_slipped"), Some(0.0));
+fn min_time_arrives_everywhere_within_1_15_x_of_each_limit() {
+    // Issue 11: every target arrives within one count, within 1.15 x of its own limit, at the
+    // four corners of the paper's brake lags (release 10-20 ms, engage 20-50 ms), no slip.
+    let base = arai_support::scene("grid_min_time.toml");
+    let model = base.arm.model();
+    let targets: Vec<(f64, f64)> = underarm::sweep::scenes_of(&base)
+        .expect("the grid")
+        .iter()
+        .map(|(s, _)| {
+            let spec = s
+                .controller
+                .settings::<underarm::scene::controller::AraiPtpSpec>()
+                .expect("an arai_ptp scene");
+            (spec.target.phi.0, spec.target.psi.0)
+        })
+        .collect();
+    assert_eq!(targets.len(), 42);
+    // Each limit from the planner's own search, in continuous time, without headroom or
+    // rounding to periods (min_time.rs checks it against the reference at Fig. 8's move and
+    // that a 4 x finer step moves it by under 0.1 ms).
+    let limits: Vec<f64> = targets
+        .par_iter()
+        .map(|&(phi_end, psi_end)| {
+            let request = PtpRequest {
+                phi0: 0.0,
+                psi0: 0.0,
+                phi_end,
+                psi_end,
+                tau_max: 12.0,
+                dt: base.control_period,
+                torque_limit: Some(base.torque_limit),
+                holding_torque: Some(12.0),
+            };
+            min_time::limit(&model, &request, 19.3).expect("a limit")
+        })
+        .collect();
+    for release in [0.010, 0.020] {
+        for engage in [0.020, 0.050] {
+            let mut scene = base.clone();
+            scene
+                .apply(&[
+                    Override::new("brake.release_lag", release),
+                    Override::new("brake.engage_lag", engage),
+                ])
+                .expect("the lags");
+            let r = underarm::sweep::run_scenes(
+                underarm::sweep::scenes_of(&scene).expect("the grid"),
+                false,
+            );
+            let mut ratios = Vec::new();
+            for ((row, (phi, psi)), limit) in r.rows.iter().zip(&targets).zip(&limits) {
+                let get = |k: &str| row.values.iter().find(|(c, _)| c == k).map(|(_, v)| *v);
+                let at = format!("({phi:.4}, {psi:.4}), lags {release} / {engage} s");
+                let arrival = get("arrival").unwrap_or_else(|| panic!("{at}: never arrives"));
+                let ratio = arrival / limit;
+                assert!(
+                    ratio <= 1.15,
+                    "{at}: arrival {arrival} s, limit {limit:.4} s ({ratio:.3} x)"
+                );
+                assert_eq!(get("brake_slipped"), Some(0.0), "{at}");
+                ratios.push(ratio);
+            }
+            ratios.sort_by(f64::total_cmp);
+            // Measured: worst 1.09-1.12 x, median 1.05-1.06 x.
+            println!(
+                "grid, min_time, lags {release} / {engage} s: arrival / limit worst {:.3}, \
+                 median {:.3}",
+                ratios[41],
+                0.5 * (ratios[20] + ratios[21])
+            );
+        }
     }
-    // Arrival, measured on the arm, against each limit: short moves of joint 2 spend longer
-    // settling than planning (see the README).
-    println!("grid, min_time: worst arrival / limit {worst:.3}");
 }

@@ -101,7 +101,7 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
                 let plan = number(&r.report, "positioning_time");
                 assert!(plan <= 1.05 * limit, "{at}: plan {plan} s");
                 // Issue 11: arrival measured on the arm within 1.10 x the limit (0.743 s and
-                // 1.068 s). Measured: 1.03-1.06 x at 19.3 N m, 1.05-1.06 x at 12 N m.
+                // 1.068 s). Measured: 1.02 x at 19.3 N m, 1.04-1.05 x at 12 N m.
                 assert!(arrival <= 1.10 * limit, "{at}: arrival {arrival} s");
                 println!(
                     "{at}: plan {plan} s, arrival {arrival} s ({:.3} x)",

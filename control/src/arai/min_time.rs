@@ -30,6 +30,8 @@ use nalgebra::Vector2;
 pub const HEADROOM: f64 = 0.03;
 /// The largest `|phi'(T1)|` searched, rad/s, and the scan's step.
 const V_SCAN: (f64, f64) = (8.0, 0.5);
+/// The finer scan's step about the best point, as a fraction of the scan's.
+const FINER: f64 = 10.0;
 /// The longest motion of joint 2 considered, s.
 const MAX_MOTION: f64 = 5.0;
 /// RK4 steps per control period for the coupled motion.
@@ -115,26 +117,33 @@ impl Search {
         }
     }
 
-    /// The best `(v1, x1)` over the scans and their refinements.
+    /// The best `(v1, x1)`: a scan of `v1`, a finer one about its best point, then golden
+    /// section. The move's time can jump up in `v1` right past its minimum (at (0, 5 pi / 12)
+    /// from 0.475 s at 0.80 rad/s to 0.554 s at 0.90 rad/s): the scan alone, in 0.5 rad/s
+    /// steps, settled on 0.536 s there.
     fn best(&self) -> Option<Candidate> {
         let (vmax, step) = V_SCAN;
-        let n = (vmax / step).round() as i64;
-        let mut best: Option<Candidate> = None;
-        for i in -n..=n {
-            if let Some(c) = self.for_rate(i as f64 * step)
-                && best.is_none_or(|b| c.time < b.time)
-            {
-                best = Some(c);
-            }
-        }
-        let b = best?;
-        let refined = golden(b.v1 - step, b.v1 + step, 1e-3, |v| {
+        let coarse = self.scan(-vmax, vmax, step)?;
+        let fine = self
+            .scan(coarse.v1 - step, coarse.v1 + step, step / FINER)
+            .filter(|c| c.time < coarse.time)
+            .unwrap_or(coarse);
+        let h = step / FINER;
+        let (v1, _) = golden(fine.v1 - h, fine.v1 + h, 1e-3, |v| {
             self.for_rate(v).map_or(f64::INFINITY, |c| c.time)
         });
-        Some(match self.for_rate(refined) {
-            Some(c) if c.time < b.time => c,
-            _ => b,
+        Some(match self.for_rate(v1) {
+            Some(c) if c.time < fine.time => c,
+            _ => fine,
         })
+    }
+
+    /// The best candidate of `v1` from `lo` to `hi` in steps of `step`.
+    fn scan(&self, lo: f64, hi: f64, step: f64) -> Option<Candidate> {
+        let n = ((hi - lo) / step).round() as usize;
+        (0..=n)
+            .filter_map(|i| self.for_rate(lo + i as f64 * step))
+            .min_by(|a, b| a.time.total_cmp(&b.time))
     }
 
     /// The best split of joint 1's travel for `phi'(T1) = v1`.
@@ -159,9 +168,12 @@ impl Search {
             return None;
         }
         let h = (hi - lo) / SCAN as f64;
-        let x1 = golden(best_x - h, best_x + h, 1e-5, time);
-        let t = time(x1).min(best_t);
-        let x1 = if time(x1) <= best_t { x1 } else { best_x };
+        let (x1, t) = golden(best_x - h, best_x + h, 1e-5, time);
+        let (x1, t) = if t <= best_t {
+            (x1, t)
+        } else {
+            (best_x, best_t)
+        };
         Some(Candidate {
             v1,
             x1,
@@ -504,6 +516,15 @@ mod tests {
             let t = limit(&m, &request(), bound).unwrap();
             assert!((t - reference).abs() < 1.5e-3, "{bound} N m: {t} s");
         }
+        // Converged in the step: a 4 x finer one moves it by under 0.1 ms (so it does at the
+        // grid's (0, pi/12) and (pi/12, pi/12) too).
+        let fine = PtpRequest {
+            dt: 2.5e-4,
+            ..request()
+        };
+        let (t, t_fine) = (limit(&m, &request(), 19.3), limit(&m, &fine, 19.3));
+        let (t, t_fine) = (t.unwrap(), t_fine.unwrap());
+        assert!((t - t_fine).abs() < 1e-4, "{t} s, {t_fine} s at 0.25 ms");
     }
 
     #[test]

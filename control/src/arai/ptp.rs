@@ -41,7 +41,17 @@ pub struct PtpController {
     period: Period,
     record: [f64; 5],
     band: [f64; 2],
+    /// The torque the bound clipped off the last command, owed to the next (see [`CARRY`]).
+    carry: f64,
 }
+
+/// The most torque the bound's clipping carries into the next period, N m. Law A(8)'s
+/// `phi'` term swings by about 1.5 N m each time joint 1's 200 000 P/R encoder steps, so a plan
+/// near the bound has its feedback clipped on one side only: on the 42-target grid at 19.3 N m
+/// that bias left joint 2 up to a count past its target after short moves. Carried over, the
+/// clipped part keeps the feedback's impulse (the arm integrates torque over far more than a
+/// period); capped at two swings, so a demand that stays over the bound owes no more than that.
+pub const CARRY: f64 = 3.0;
 
 /// Periods joint 2 must read its target count before the engage is commanded: the brake bites
 /// 20-50 ms later, and joint 2 must not be on its way out of the count by then.
@@ -94,6 +104,7 @@ impl PtpController {
             period: Period::I,
             record: [0.0; 5],
             band,
+            carry: 0.0,
         }
     }
 
@@ -337,7 +348,9 @@ impl Controller for PtpController {
     fn step(&mut self, m: &Measurement) -> Command {
         let mut c = self.command(m);
         if let Some(b) = self.plan.torque_bound {
-            c.torque = c.torque.clamp(-b, b);
+            let wanted = c.torque + self.carry;
+            c.torque = wanted.clamp(-b, b);
+            self.carry = (wanted - c.torque).clamp(-CARRY, CARRY);
         }
         c
     }

@@ -38,23 +38,31 @@ pub fn root(f: impl Fn(f64) -> Option<f64>, mut a: f64, mut b: f64, tol: f64) ->
     b
 }
 
-/// The minimum of a unimodal `f` on `[a, b]` by golden section, to within `tol`.
-pub fn golden(mut a: f64, mut b: f64, tol: f64, f: impl Fn(f64) -> f64) -> f64 {
+/// The minimum of a unimodal `f` on `[a, b]` by golden section, to within `tol`: the best
+/// point evaluated, so that a jump in `f` next to its minimum (where a faster plan stops
+/// existing) leaves the result on the minimum's side.
+pub fn golden(mut a: f64, mut b: f64, tol: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
     const R: f64 = 0.618_033_988_749_894_8;
     let (mut c, mut d) = (b - R * (b - a), a + R * (b - a));
     let (mut fc, mut fd) = (f(c), f(d));
+    let mut best = if fc <= fd { (c, fc) } else { (d, fd) };
     while (b - a).abs() > tol {
-        if fc < fd {
+        let x = if fc < fd {
             (b, d, fd) = (d, c, fc);
             c = b - R * (b - a);
             fc = f(c);
+            (c, fc)
         } else {
             (a, c, fc) = (c, d, fd);
             d = a + R * (b - a);
             fd = f(d);
+            (d, fd)
+        };
+        if x.1 < best.1 {
+            best = x;
         }
     }
-    0.5 * (a + b)
+    best
 }
 
 #[cfg(test)]
@@ -68,7 +76,10 @@ mod tests {
         // A function undefined past its root.
         let x = root(|x| (x < 1.5).then_some(x - 1.0), 0.0, 2.0, 1e-12);
         assert!((x - 1.0).abs() < 1e-11, "{x}");
-        let m = golden(-1.0, 4.0, 1e-9, |x| (x - 0.7) * (x - 0.7));
+        let (m, _) = golden(-1.0, 4.0, 1e-9, |x| (x - 0.7) * (x - 0.7));
         assert!((m - 0.7).abs() < 1e-8);
+        // A minimum at the edge of a jump: the result stays on its side.
+        let (m, fm) = golden(0.0, 1.0, 1e-6, |x| if x <= 0.8 { 1.0 - x } else { 2.0 });
+        assert!((m - 0.8).abs() < 1e-5 && fm < 0.21, "{m} {fm}");
     }
 }
