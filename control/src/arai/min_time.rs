@@ -119,8 +119,8 @@ impl Search {
 
     /// The best `(v1, x1)`: a scan of `v1`, a finer one about its best point, then golden
     /// section. The move's time can jump up in `v1` right past its minimum (at (0, 5 pi / 12)
-    /// from 0.475 s at 0.80 rad/s to 0.554 s at 0.90 rad/s): the scan alone, in 0.5 rad/s
-    /// steps, settled on 0.536 s there.
+    /// and 19.3 N m from 0.475 s at 0.80 rad/s to 0.554 s at 0.90 rad/s): the scan in 0.5 rad/s
+    /// steps and golden section about its best point settled on 0.536 s there (at 18.7 N m).
     fn best(&self) -> Option<Candidate> {
         let (vmax, step) = V_SCAN;
         let coarse = self.scan(-vmax, vmax, step)?;
