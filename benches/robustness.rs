@@ -50,8 +50,9 @@ fn main() {
             std::env::temp_dir().join(format!("underarm-robustness-bench-{}", std::process::id()));
         let before = load_average();
         let (cpu0, start) = (cpu_time(), Instant::now());
-        let (bench, _) = underarm::robustness::write(&scene, None, &out, false)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let (bench, _) =
+            underarm::robustness::write(&scene, None, &out, &underarm::progress::Silent)
+                .unwrap_or_else(|e| panic!("{e}"));
         let wall = start.elapsed().as_secs_f64();
         let cpu = cpu_time() - cpu0;
         let rows: usize = bench.cells.iter().map(|c| c.runs).sum();

@@ -236,3 +236,150 @@ fn check_accepts_every_shipped_scene() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// `--set`, `--duration` and `--seed` edit the scene after it is read, through the loader's
+/// checks: the run is the one of the file edited so, byte for byte.
+#[test]
+fn set_duration_and_seed_edit_the_scene() {
+    let dir = scratch("cli-set");
+    let noisy = GOOD.replace(
+        "psi_counts_per_rev = 0",
+        "psi_counts_per_rev = 0\npsi_noise = 1e-3",
+    );
+    std::fs::write(dir.join("s.toml"), &noisy).unwrap();
+    let edits = [
+        "--set",
+        "plant.engine=analytic",
+        "--set",
+        "controller.torque.amplitude=1",
+        "--set",
+        "plant.substeps=2",
+        "--duration",
+        "0.25",
+        "--seed",
+        "7",
+    ];
+    let mut args = vec!["run", "s.toml", "--out", "a"];
+    args.extend(edits);
+    let o = underarm(&args, &dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let edited = format!("seed = 7\n{noisy}")
+        .replace("duration = 3.0", "duration = 0.25")
+        .replace("amplitude = 0.5", "amplitude = 1.0")
+        .replace("engine = \"rapier\"", "engine = \"analytic\"\nsubsteps = 2");
+    std::fs::write(dir.join("edited.toml"), edited).unwrap();
+    let o = underarm(&["run", "edited.toml", "--out", "b"], &dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a = std::fs::read_to_string(dir.join("a/trace.csv")).unwrap();
+    let b = std::fs::read_to_string(dir.join("b/trace.csv")).unwrap();
+    assert_eq!(a.lines().count(), 251, "header + 0.25 s at 1 ms");
+    assert!(a == b, "the edits differ from the edited file");
+    // Another seed draws other noise.
+    let mut args = vec!["run", "s.toml", "--out", "c"];
+    args.extend(&edits[..8]);
+    args.extend(["--seed", "8"]);
+    assert!(underarm(&args, &dir).status.success());
+    assert!(std::fs::read_to_string(dir.join("c/trace.csv")).unwrap() != a);
+    // A sweep's table can come from the command line too.
+    let o = underarm(
+        &[
+            "sweep",
+            "s.toml",
+            "--out",
+            "sw",
+            "--set",
+            "plant.engine=analytic",
+            "--set",
+            "sweep.seeds=3",
+            "--duration",
+            "0.05",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join("sw/summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+}
+
+/// A bad edit is named by its flag, exits 2 and writes nothing.
+#[test]
+fn a_bad_edit_names_its_flag() {
+    let dir = scratch("cli-set-bad");
+    std::fs::write(dir.join("s.toml"), GOOD).unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["run", "s.toml", "--set", "plant.substeps=x"],
+            "--set plant.substeps=x: ",
+        ),
+        (
+            &["check", "s.toml", "--set", "plant.substep=3"],
+            "--set plant.substep=3: unknown field `substep`",
+        ),
+        (
+            &["sweep", "s.toml", "--duration=-1"],
+            "--duration -1: expected a positive number",
+        ),
+        (
+            &["render", "s.toml", "--set", "arm.link1.mass=heavy"],
+            "--set arm.link1.mass=heavy: ",
+        ),
+        (
+            &[
+                "robustness",
+                "s.toml",
+                "--set",
+                "controller.torque.wobble=1",
+            ],
+            "--set controller.torque.wobble=1: unknown field `wobble`",
+        ),
+        (&["run", "s.toml", "--set", "nokey"], "expected `key=value`"),
+        (&["run", "s.toml", "--seed=-3"], "--seed <N>"),
+    ];
+    for (args, said) in cases {
+        let mut args = args.to_vec();
+        args.extend(["--out", "o"]);
+        if args[0] == "check" {
+            args.truncate(args.len() - 2);
+        }
+        let o = underarm(&args, &dir);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(said), "{args:?}: `{said}` in `{err}`");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!dir.join("o").exists(), "{args:?}: nothing written");
+    }
+}
+
+/// The progress bar is drawn on a terminal only: a run of a few seconds under a pseudo-terminal
+/// (`script`, util-linux) shows it; the same run with stderr to a pipe does not.
+#[test]
+fn a_progress_bar_on_a_terminal_only() {
+    let dir = scratch("cli-progress");
+    // 500 000 physics steps: seconds on either plant, longer than the bar's 1 s delay.
+    let edits = "--duration 5 --set plant.substeps=100 --set output.plots=false";
+    let bin = env!("CARGO_BIN_EXE_underarm");
+    std::fs::write(dir.join("s.toml"), GOOD).unwrap();
+    let o = std::process::Command::new("script")
+        .args([
+            "-qec",
+            &format!("{bin} run s.toml --out t {edits}"),
+            "/dev/null",
+        ])
+        .current_dir(&dir)
+        .output()
+        .expect("`script` (util-linux) runs");
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("control periods"),
+        "no bar on a terminal: {said}"
+    );
+    let args: Vec<&str> = ["run", "s.toml", "--out", "p"]
+        .into_iter()
+        .chain(edits.split(' '))
+        .collect();
+    let o = underarm(&args, &dir);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("control periods"), "a bar into a pipe: {err}");
+}

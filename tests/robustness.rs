@@ -52,7 +52,7 @@ fn bench(
         .unwrap();
     let mut csv = Vec::new();
     let b = pool
-        .install(|| underarm::robustness::run(&s, None, &mut csv, false))
+        .install(|| underarm::robustness::run(&s, None, &mut csv, &underarm::progress::Silent))
         .unwrap();
     (b, String::from_utf8(csv).unwrap())
 }

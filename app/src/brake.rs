@@ -3,6 +3,22 @@
 
 use underarm_control::BrakeCommand;
 
+/// The `[brake]` table: the brake's parameters and how it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BrakeSpec {
+    pub params: BrakeParams,
+    pub initially: BrakeInitially,
+}
+
+/// How the brake starts (`[brake] initially`).
+#[derive(serde::Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BrakeInitially {
+    #[default]
+    Released,
+    Holding,
+}
+
 /// What the brake is doing during a control period.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum BrakeState {

@@ -1,13 +1,23 @@
 //! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
+#[cfg(feature = "render")]
+mod render;
+#[cfg(feature = "render")]
+pub use render::{EXIT_NO_ADAPTER, RenderArgs, ViewArgs};
+
 use crate::experiment::{Experiment, RunResult};
+use crate::progress::Progress;
 use crate::scene::{Registry, Scene};
 use crate::staging::{OutputError, Staging};
 use crate::{headline, output, plot};
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressFinish, ProgressStyle};
 use rayon::prelude::*;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -33,6 +43,8 @@ pub enum Command {
         /// Exit 3 when the controller's goal failed or it warned (after writing the results).
         #[arg(long)]
         strict: bool,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
     /// summary.json.
@@ -47,6 +59,8 @@ pub enum Command {
         /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
         #[arg(long)]
         shard: Option<crate::sweep::Shard>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Join the output folders of a sweep's shards into the whole sweep's files.
     Merge {
@@ -56,6 +70,9 @@ pub enum Command {
         /// Output folder (default: out/<scene name>-sweep).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The edits the shards ran with.
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Benchmark a scene's controller under perturbations of the plant (its `[robustness]`
     /// table) and write robustness.csv, robustness.json, robustness.md and robustness.png.
@@ -70,11 +87,15 @@ pub enum Command {
         /// Worker threads (default: all cores); the results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Check scenes without running them.
     Check {
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Measure plant and end-to-end speed.
     Bench {
@@ -85,10 +106,10 @@ pub enum Command {
     /// Run a scene and render it off-screen: frames/, an animation and stick.png (plus the run's
     /// files and plots).
     #[cfg(feature = "render")]
-    Render(crate::render::cli::RenderArgs),
+    Render(RenderArgs),
     /// Open a window on a scene running live.
     #[cfg(feature = "render")]
-    View(crate::render::cli::ViewArgs),
+    View(ViewArgs),
 }
 
 /// The time window the plots cover (the whole run by default).
@@ -100,6 +121,66 @@ pub struct PlotWindow {
     /// Plot up to this time, s.
     #[arg(long)]
     pub to: Option<f64>,
+}
+
+/// Scene keys set on the command line, after the file is read and through all its checks.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SceneEdits {
+    /// Set a scene key (repeatable): `--set controller.kp=40`, `--set plant.engine=analytic`;
+    /// a number keeps the type of the one it replaces.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<crate::scene::Override>,
+    /// The scene's `duration`, s.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// The scene's `seed` (sensor and actuator noise, sweep draws).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
+    pub seed: Option<u64>,
+}
+
+impl SceneEdits {
+    /// Each edit with the flag that asked for it.
+    fn overrides(&self) -> Vec<(String, crate::scene::Override)> {
+        use crate::scene::Override;
+        let mut out: Vec<(String, Override)> = self
+            .set
+            .iter()
+            .map(|o| (format!("--set {o}"), o.clone()))
+            .collect();
+        if let Some(d) = self.duration {
+            out.push((format!("--duration {d}"), Override::new("duration", d)));
+        }
+        if let Some(n) = self.seed {
+            // The parser keeps it within a TOML integer.
+            out.push((format!("--seed {n}"), Override::new("seed", n as i64)));
+        }
+        out
+    }
+
+    /// Sets the edits in `scene` together; an error names the flag whose key it is about.
+    pub fn apply(&self, scene: &mut Scene) -> Result<(), String> {
+        let edits = self.overrides();
+        if edits.is_empty() {
+            return Ok(());
+        }
+        let overrides: Vec<_> = edits.iter().map(|(_, o)| o.clone()).collect();
+        scene.apply(&overrides).map_err(|e| {
+            let about = |key: &str| {
+                e.key.as_deref().is_some_and(|k| {
+                    k == key
+                        || k.strip_prefix(key).is_some_and(|r| r.starts_with('.'))
+                        || key.strip_prefix(k).is_some_and(|r| r.starts_with('.'))
+                })
+            };
+            match edits.iter().rev().find(|(_, o)| about(&o.key)) {
+                Some((flag, _)) => format!("{flag}: {}", e.message),
+                None => {
+                    let flags: Vec<&str> = edits.iter().map(|(f, _)| f.as_str()).collect();
+                    format!("{e} (with {})", flags.join(", "))
+                }
+            }
+        })
+    }
 }
 
 impl PlotWindow {
@@ -164,56 +245,69 @@ pub fn main_with(cli: Cli) -> ExitCode {
         out: None,
         window: PlotWindow::default(),
         strict: false,
+        edits: SceneEdits::default(),
     }) {
         Command::Run {
             scene,
             out,
             window,
             strict,
-        } => run(scene.as_deref(), out, window, strict),
-        Command::Check { scenes } => check(&scenes),
+            edits,
+        } => run(scene.as_deref(), &edits, out, window, strict),
+        Command::Check { scenes, edits } => check(&scenes, &edits),
         Command::Sweep {
             scene,
             out,
             threads,
             shard,
-        } => sweep(&scene, out, threads, shard),
-        Command::Merge { scene, shards, out } => match crate::sweep::merge(&scene, &shards) {
-            Ok(result) => write_sweep(&scene, out, &result),
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_BAD_INPUT)
-            }
-        },
+            edits,
+        } => sweep(&scene, &edits, out, threads, shard),
+        Command::Merge {
+            scene,
+            shards,
+            out,
+            edits,
+        } => merge(&scene, &edits, &shards, out),
         Command::Robustness {
             scene,
             out,
             runs,
             threads,
-        } => robustness(&scene, out, runs.map(|n| n as usize), threads),
+            edits,
+        } => robustness(&scene, &edits, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
             crate::bench::run(quick);
             ExitCode::SUCCESS
         }
         #[cfg(feature = "render")]
-        Command::Render(args) => crate::render::cli::render(args),
+        Command::Render(args) => render::render(args),
         #[cfg(feature = "render")]
-        Command::View(args) => crate::render::cli::view(args),
+        Command::View(args) => render::view(args),
     }
 }
 
-pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
-    match scene {
-        None => Ok(Scene::default_scene()),
-        Some(path) => Scene::load(path).map_err(|e| {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
-        }),
-    }
+/// The scene file at `scene` (the embedded default if none) with the command line's edits.
+pub fn load(scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, ExitCode> {
+    let bad = |e: String| {
+        eprintln!("error: {e}");
+        ExitCode::from(EXIT_BAD_INPUT)
+    };
+    let mut scene = match scene {
+        None => Scene::default_scene(),
+        Some(path) => Scene::load(path).map_err(|e| bad(e.to_string()))?,
+    };
+    edits.apply(&mut scene).map_err(bad)?;
+    Ok(scene)
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bool) -> ExitCode {
-    let scene = match load(path) {
+fn run(
+    path: Option<&Path>,
+    edits: &SceneEdits,
+    out: Option<PathBuf>,
+    window: PlotWindow,
+    strict: bool,
+) -> ExitCode {
+    let scene = match load(path, edits) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -288,7 +382,7 @@ pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Sta
             return Err(ExitCode::from(EXIT_BAD_INPUT));
         }
     };
-    let result = experiment.run();
+    let result = experiment.run_with(&Bar::new("control periods"));
     let staging = Staging::new(dir).map_err(output_failure)?;
     if let Err(e) = output::write_run(staging.path(), &result) {
         eprintln!("error: cannot write the results to {}: {e}", dir.display());
@@ -413,15 +507,21 @@ pub fn divergence_status(result: &RunResult) -> ExitCode {
 
 fn sweep(
     path: &Path,
+    edits: &SceneEdits,
     out: Option<PathBuf>,
     threads: Option<usize>,
     shard: Option<crate::sweep::Shard>,
 ) -> ExitCode {
+    let scene = match load(Some(path), edits) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
     let pool = match worker_pool(threads) {
         Ok(p) => p,
         Err(code) => return code,
     };
-    let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
+    let bar = Bar::new("runs");
+    let result = match pool.install(|| crate::sweep::run_shard(&scene, shard, &bar)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -429,6 +529,20 @@ fn sweep(
         }
     };
     write_sweep(path, out, &result)
+}
+
+fn merge(path: &Path, edits: &SceneEdits, shards: &[PathBuf], out: Option<PathBuf>) -> ExitCode {
+    let scene = match load(Some(path), edits) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    match crate::sweep::merge(&scene, shards) {
+        Ok(result) => write_sweep(path, out, &result),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
 }
 
 /// Writes a sweep's files and plots and says what they hold.
@@ -502,11 +616,12 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepRe
 
 fn robustness(
     path: &Path,
+    edits: &SceneEdits,
     out: Option<PathBuf>,
     runs: Option<usize>,
     threads: Option<usize>,
 ) -> ExitCode {
-    let scene = match load(Some(path)) {
+    let scene = match load(Some(path), edits) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -521,7 +636,8 @@ fn robustness(
         Ok(s) => s,
         Err(e) => return output_failure(e),
     };
-    let files = pool.install(|| crate::robustness::write(&scene, runs, staging.path(), true));
+    let files =
+        pool.install(|| crate::robustness::write(&scene, runs, staging.path(), &Bar::new("runs")));
     let (bench, files) = match files {
         Ok(r) => r,
         Err(e) => {
@@ -547,10 +663,10 @@ fn robustness(
     ExitCode::SUCCESS
 }
 
-fn check(paths: &[PathBuf]) -> ExitCode {
+fn check(paths: &[PathBuf], edits: &SceneEdits) -> ExitCode {
     let mut bad = 0;
     for path in paths {
-        match check_scene(path) {
+        match check_scene(path, edits) {
             Ok(()) => println!("ok: {}", path.display()),
             Err(errors) => {
                 for e in errors.iter().take(SHOWN_ERRORS) {
@@ -573,14 +689,17 @@ fn check(paths: &[PathBuf]) -> ExitCode {
 /// Errors `check` prints for one scene before it counts the rest.
 const SHOWN_ERRORS: usize = 10;
 
-/// Loads a scene and builds its controller, and for a sweep every point's.
-fn check_scene(path: &Path) -> Result<(), Vec<String>> {
-    let scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+/// Loads a scene, with the edits, and builds its controller, and for a sweep every point's.
+fn check_scene(path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
+    let mut scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+    edits
+        .apply(&mut scene)
+        .map_err(|e| vec![format!("{}: {e}", path.display())])?;
     Experiment::new(&scene).map_err(|why| vec![why.to_string()])?;
     if scene.sweep.is_none() {
         return Ok(());
     }
-    let points = crate::sweep::scenes(path).map_err(|e| vec![e.to_string()])?;
+    let points = crate::sweep::scenes_of(&scene).map_err(|e| vec![e.to_string()])?;
     let refused: Vec<String> = points
         .par_iter()
         .filter_map(|(s, row)| {
@@ -613,4 +732,54 @@ fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
             eprintln!("error: cannot start the worker threads: {e}");
             ExitCode::FAILURE
         })
+}
+
+/// A progress bar on stderr, drawn only where stderr is a terminal and only once the work has
+/// gone on for [`Bar::DELAY`] (a short run shows none); cleared when the work ends.
+pub(crate) struct Bar {
+    bar: ProgressBar,
+    terminal: bool,
+    shown: AtomicBool,
+}
+
+impl Bar {
+    const DELAY: Duration = Duration::from_secs(1);
+
+    /// A bar counting `unit` ("runs", "frames").
+    pub(crate) fn new(unit: &str) -> Bar {
+        let bar = ProgressBar::hidden().with_finish(ProgressFinish::AndClear);
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} ({{eta}} left)"
+            ))
+            .expect("the template is valid"),
+        );
+        Bar {
+            bar,
+            terminal: std::io::stderr().is_terminal(),
+            shown: AtomicBool::new(false),
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn start(&self, total: u64) {
+        self.bar.set_length(total);
+        self.bar.set_position(0);
+        self.bar.reset_elapsed();
+    }
+
+    fn advance(&self, n: u64) {
+        self.bar.inc(n);
+        if self.terminal
+            && self.bar.elapsed() >= Bar::DELAY
+            && !self.shown.swap(true, Ordering::Relaxed)
+        {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }

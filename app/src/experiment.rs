@@ -6,17 +6,23 @@
 //! both with the scene's controller in between; a caller may sit there instead.
 
 use crate::actuator::Actuator;
+use crate::brake::BrakeInitially;
 use crate::brake::{Brake, BrakeState};
 use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
+use crate::progress::{Progress, Silent};
 use crate::record::{Recorder, Sample, Trace};
-use crate::scene::{BrakeInitially, Engine, PhiEncoder, Scene, SceneError};
+use crate::scene::{Engine, Scene, SceneError};
+use crate::sensors::PhiEncoder;
 use crate::sensors::Sensors;
 use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
 pub const RUNAWAY_SPEED: f64 = 1e4;
+
+/// Control periods between two reports of [`Experiment::run_with`]'s progress.
+pub const PROGRESS_EVERY: usize = 1024;
 
 /// Why an experiment could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -508,15 +514,25 @@ impl Experiment {
     }
 
     /// Runs to the end (or to a failed step, keeping what was recorded).
-    pub fn run(mut self) -> RunResult {
+    pub fn run(self) -> RunResult {
+        self.run_with(&Silent)
+    }
+
+    /// As [`Experiment::run`], telling `progress` of every [`PROGRESS_EVERY`] control periods.
+    pub fn run_with(mut self, progress: &dyn Progress) -> RunResult {
         let start = std::time::Instant::now();
         let mut stopped = None;
+        progress.start(self.steps.saturating_sub(self.recorder.len()) as u64);
         while !self.is_done() {
             if let Err(e) = self.step() {
                 stopped = Some(e);
                 break;
             }
+            if self.recorder.len().is_multiple_of(PROGRESS_EVERY) {
+                progress.advance(PROGRESS_EVERY as u64);
+            }
         }
+        progress.finish();
         let wall_time = start.elapsed().as_secs_f64();
         self.finish(wall_time, stopped)
     }

@@ -55,6 +55,7 @@ pub mod kinematics;
 pub mod output;
 pub mod plant;
 pub mod plot;
+pub mod progress;
 pub mod record;
 #[cfg(feature = "render")]
 pub mod render;

@@ -2,13 +2,36 @@
 //! low-pass (Hong's 10 Hz potentiometer filter), encoder quantization, and velocities by
 //! backward difference.
 
-use crate::scene::SensorSpec;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::f64::consts::TAU;
 use underarm_control::filter::lowpass_gain;
 use underarm_control::{ArmState, Measurement};
+
+/// Joint sensors: encoder resolution (0 = ideal), count phase, low-pass filter, noise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorSpec {
+    pub counts_per_rev: [u64; 2],
+    /// Where, within one count, the encoder's edges fall (0.5: rounds to the nearest count).
+    pub count_phase: [f64; 2],
+    /// First-order low-pass cut-off, Hz (0 = none).
+    pub lowpass_hz: f64,
+    /// Gaussian noise standard deviation on each angle, rad.
+    pub noise: [f64; 2],
+    /// Which side of the gear the joint-1 encoder reads.
+    pub phi_encoder: PhiEncoder,
+}
+
+/// Where the joint-1 encoder sits: on link 1 (the output, behind the gear) or on the motor
+/// (its counts referred to the output through the gear ratio).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhiEncoder {
+    #[default]
+    Link,
+    Motor,
+}
 
 pub struct Sensors {
     spec: SensorSpec,

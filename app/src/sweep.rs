@@ -4,147 +4,16 @@
 
 use crate::experiment::{Experiment, RunResult};
 use crate::output::{report_json, write_new};
-use crate::scene::angle::Angle;
+use crate::progress::Progress;
+use crate::scene::sweep::DrawSpec;
 use crate::scene::{FieldError, Override, Scene, SceneError};
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
-use serde::Deserialize;
 use serde_json::{Map, Value, json};
-use std::collections::BTreeMap;
 use std::io;
 use std::path::Path;
-
-/// The `[sweep]` table.
-#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SweepSpec {
-    /// Scene keys (dotted, e.g. `controller.target.psi`) and the values each takes; the runs
-    /// are every combination, keys in sorted order.
-    #[serde(default)]
-    pub grid: BTreeMap<String, Axis>,
-    /// Runs per grid point, each with its own seed and draws.
-    pub seeds: Option<u64>,
-    #[serde(default)]
-    pub draw: DrawSpec,
-}
-
-/// The values of one grid key: a list, or `{ from, to, step }` (both ends included).
-#[derive(Deserialize, Clone, Debug, PartialEq)]
-#[serde(untagged)]
-pub enum Axis {
-    Values(Vec<Angle>),
-    Range { from: Angle, to: Angle, step: Angle },
-}
-
-/// What each seed draws (nothing unless named).
-#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct DrawSpec {
-    /// Brake release lag, uniform in `[lo, hi]`, s.
-    pub release_lag: Option<[f64; 2]>,
-    /// Brake engage lag, uniform in `[lo, hi]`, s.
-    pub engage_lag: Option<[f64; 2]>,
-    /// Both encoders' count phase, uniform in `[0, 1)`.
-    #[serde(default)]
-    pub count_phase: bool,
-    /// Relative standard deviation of the plant's masses and inertias (links, rotor).
-    #[serde(default)]
-    pub inertia_sigma: f64,
-    /// Relative standard deviation of the plant's friction coefficients.
-    #[serde(default)]
-    pub friction_sigma: f64,
-}
-
-impl Axis {
-    /// How many values the axis takes (checked by [`SweepSpec::check`] first for a range).
-    pub fn count(&self) -> usize {
-        match self {
-            Axis::Values(v) => v.len(),
-            Axis::Range { from, to, step } => ((to.0 - from.0) / step.0).round() as usize + 1,
-        }
-    }
-
-    pub fn values(&self) -> Vec<f64> {
-        match self {
-            Axis::Values(v) => v.iter().map(|a| a.0).collect(),
-            Axis::Range { from, to, step } => {
-                let n = ((to.0 - from.0) / step.0).round() as usize;
-                (0..=n).map(|i| from.0 + i as f64 * step.0).collect()
-            }
-        }
-    }
-}
-
-impl SweepSpec {
-    pub fn check(&self) -> Result<(), FieldError> {
-        for (key, axis) in &self.grid {
-            let k = format!("grid.{key}");
-            match axis {
-                Axis::Values(v) if v.is_empty() => {
-                    return Err(FieldError::new(k, "expected at least one value"));
-                }
-                Axis::Range { from, to, step } => {
-                    let n = (to.0 - from.0) / step.0;
-                    if !(0.0..1e6).contains(&n) {
-                        return Err(FieldError::new(
-                            k,
-                            format!(
-                                "expected a step that goes from {} to {} in fewer than a million points, got {}",
-                                from.0, to.0, step.0
-                            ),
-                        ));
-                    }
-                }
-                Axis::Values(_) => {}
-            }
-        }
-        if self.seeds == Some(0) {
-            return Err(FieldError::new("seeds", "expected at least 1, got 0"));
-        }
-        let points: f64 = self.grid.values().map(|a| a.count() as f64).product();
-        let runs = points * self.seeds.unwrap_or(1) as f64;
-        if runs > crate::scene::limits::MAX_SWEEP_RUNS {
-            let key = if self.seeds.is_some() {
-                "seeds"
-            } else {
-                "grid"
-            };
-            return Err(FieldError::new(
-                key,
-                format!(
-                    "expected at most {:e} runs in the sweep, got {runs:e}",
-                    crate::scene::limits::MAX_SWEEP_RUNS
-                ),
-            ));
-        }
-        let d = &self.draw;
-        for (k, range) in [("release_lag", d.release_lag), ("engage_lag", d.engage_lag)] {
-            if let Some([lo, hi]) = range
-                && !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi)
-            {
-                return Err(FieldError::new(
-                    format!("draw.{k}"),
-                    format!("expected [lo, hi] with 0 <= lo <= hi, got [{lo}, {hi}]"),
-                ));
-            }
-        }
-        for (k, v) in [
-            ("inertia_sigma", d.inertia_sigma),
-            ("friction_sigma", d.friction_sigma),
-        ] {
-            if !(v.is_finite() && (0.0..0.3).contains(&v)) {
-                return Err(FieldError::new(
-                    format!("draw.{k}"),
-                    format!("expected a relative deviation in [0, 0.3), got {v}"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// One run of a sweep: its grid values, its seed, what it drew, how it ended and its numbers.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -374,9 +243,9 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
     drawn
 }
 
-/// Runs every scene of the sweep on the current rayon pool.
-pub fn run(path: &Path, progress: bool) -> Result<SweepResult, SweepError> {
-    run_shard(path, progress, None)
+/// Runs every scene of the sweep in the scene file `path` on the current rayon pool.
+pub fn run(path: &Path, progress: &dyn Progress) -> Result<SweepResult, SweepError> {
+    run_shard(&Scene::load(path)?, None, progress)
 }
 
 /// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
@@ -403,13 +272,13 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// Runs the sweep's scenes (those of `shard`, if given) on the current rayon pool.
+/// Runs the scenes of `base`'s sweep (those of `shard`, if given) on the current rayon pool.
 pub fn run_shard(
-    path: &Path,
-    progress: bool,
+    base: &Scene,
     shard: Option<Shard>,
+    progress: &dyn Progress,
 ) -> Result<SweepResult, SweepError> {
-    let mut scenes = scenes(path)?;
+    let mut scenes = scenes_of(base)?;
     if let Some(Shard { k, n }) = shard {
         scenes.retain(|(_, row)| row.run % n == k - 1);
     }
@@ -417,31 +286,23 @@ pub fn run_shard(
 }
 
 /// Runs scenes of a sweep ([`scenes_of`]) on the current rayon pool, collected in order.
-pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: bool) -> SweepResult {
+pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: &dyn Progress) -> SweepResult {
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
-    let bar = if progress {
-        ProgressBar::new(scenes.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
-            .expect("the template is valid"),
-    );
+    progress.start(scenes.len() as u64);
     // Each run is built, run and reduced to its row on a worker: a sweep holds one trace per
     // thread and a row per run, never all the runs.
     let rows: Vec<Row> = scenes
         .into_par_iter()
         .map(|(scene, row)| {
             let row = run_point(&scene, row);
-            bar.inc(1);
+            progress.advance(1);
             row
         })
         .collect();
-    bar.finish_and_clear();
+    progress.finish();
     collect(name, rows)
 }
 
@@ -565,9 +426,9 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
 }
 
 /// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
-/// the scene gives every run's point, seed and draws, the shards its status and numbers.
-pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
-    let scenes = scenes(path).map_err(|e| e.to_string())?;
+/// `base`'s sweep gives every run's point, seed and draws, the shards its status and numbers.
+pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+    let scenes = scenes_of(base).map_err(|e| e.to_string())?;
     let name = scenes
         .first()
         .map(|(s, _)| s.name.clone())
@@ -589,7 +450,7 @@ pub fn merge(path: &Path, dirs: &[std::path::PathBuf]) -> Result<SweepResult, St
                 .parse()
                 .map_err(|_| at(i + 2, format!("bad run `{}`", f[0])))?;
             let Some((_, base)) = scenes.get(run) else {
-                return Err(at(i + 2, format!("run {run} is not in {}", path.display())));
+                return Err(at(i + 2, format!("run {run} is not in {}", base.file)));
             };
             if rows[run].is_some() {
                 return Err(at(i + 2, format!("run {run} is in two shards")));
@@ -732,7 +593,7 @@ mod tests {
              torque = {{ kind = \"step\", amplitude = 0.1 }}\n{sweep}"
         );
         std::fs::write(&path, text).unwrap();
-        let r = run(&path, false).unwrap();
+        let r = run(&path, &crate::progress::Silent).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
         r
     }

@@ -77,7 +77,8 @@ pub fn sweep_local(py: Python<'_>, scene: &Scene, threads: Option<usize>) -> PyR
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
-    let result = py.detach(|| pool.install(|| sweep::run_scenes(runs, false)));
+    let result =
+        py.detach(|| pool.install(|| sweep::run_scenes(runs, &underarm::progress::Silent)));
     Ok(Sweep { result })
 }
 

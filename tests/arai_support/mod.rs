@@ -59,6 +59,6 @@ pub fn sweep(name: &str, threads: usize) -> underarm::sweep::SweepResult {
         .num_threads(threads)
         .build()
         .expect("a pool");
-    pool.install(|| underarm::sweep::run(&scene_path(name), false))
+    pool.install(|| underarm::sweep::run(&scene_path(name), &underarm::progress::Silent))
         .unwrap_or_else(|e| panic!("{e}"))
 }

@@ -2,7 +2,6 @@
 //! wgpu, off-screen (frames, animations, stick diagram) or in a window.
 
 mod animation;
-pub mod cli;
 mod flat;
 mod fonts;
 mod gpu;

@@ -5,6 +5,7 @@ use super::gpu::RenderError;
 use super::offscreen::Offscreen;
 use super::pose::{ArmPose, paint_stick};
 use crate::plot::sample_every;
+use crate::progress::Progress;
 use crate::record::Trace;
 use std::path::{Path, PathBuf};
 
@@ -90,13 +91,14 @@ pub fn render_animation(
 }
 
 /// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
-/// (APNG) and `stick.png`. Returns the files written.
+/// (APNG) and `stick.png`, telling `progress` of each frame. Returns the files written.
 pub fn render_run(
     dir: &Path,
     lengths: [f64; 2],
     torque_limit: f64,
     trace: &Trace,
     opts: &RenderOptions,
+    progress: &dyn Progress,
 ) -> Result<Vec<PathBuf>, RenderError> {
     let mut gpu = Offscreen::new(opts.width, opts.height)?;
     let mut written = Vec::new();
@@ -114,6 +116,7 @@ pub fn render_run(
         (opts.width, opts.height),
     )?;
     // Each frame goes to the encoder as it is drawn: memory does not grow with the run.
+    progress.start(times.len() as u64);
     for (i, k) in times.into_iter().enumerate() {
         let pose = ArmPose::from_trace(trace, k, lengths, torque_limit);
         let frame = gpu.render(&pose, &trail(trace, k, lengths))?;
@@ -123,7 +126,9 @@ pub fn render_run(
             written.push(path);
         }
         animation.push(&frame)?;
+        progress.advance(1);
     }
+    progress.finish();
     animation.finish()?;
     written.push(anim);
 

@@ -22,8 +22,8 @@ pub use tables::{PLANT_COLUMNS, write_json, write_markdown};
 use crate::experiment::Experiment;
 use crate::output::write_new;
 use crate::plot::PlotError;
+use crate::progress::Progress;
 use crate::scene::Scene;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -89,7 +89,7 @@ pub fn write(
     scene: &Scene,
     runs: Option<usize>,
     dir: &Path,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<(Benchmark, Vec<PathBuf>), WriteError> {
     std::fs::create_dir_all(dir)?;
     let start = std::time::Instant::now();
@@ -129,7 +129,7 @@ pub fn run(
     scene: &Scene,
     runs: Option<usize>,
     csv: &mut dyn Write,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> io::Result<Benchmark> {
     let mut nominal = scene.clone();
     let spec = nominal.robustness.take().unwrap_or_default();
@@ -161,15 +161,7 @@ pub fn run(
             .filter(|((_, l), _)| *l != 0.0)
             .map(|(_, &v)| if v { runs } else { 1 })
             .sum::<usize>();
-    let bar = if progress {
-        ProgressBar::new(to_run as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
-            .expect("the template is valid"),
-    );
+    progress.start(to_run as u64);
     let seed = |i: usize| nominal.seed.wrapping_add(i as u64);
     let with_seed = |r: &Run, i: usize| Run {
         seed: seed(i),
@@ -180,7 +172,7 @@ pub fn run(
         .into_par_iter()
         .map(|i| {
             let r = one_run(&nominal, None, seed(i), criterion, None);
-            bar.inc(1);
+            progress.advance(1);
             r
         })
         .collect();
@@ -221,7 +213,7 @@ pub fn run(
                     criterion,
                     reference.as_ref(),
                 );
-                bar.inc(1);
+                progress.advance(1);
                 Some(r)
             })
             .collect();
@@ -242,7 +234,7 @@ pub fn run(
             }
         }
     }
-    bar.finish_and_clear();
+    progress.finish();
     Ok(Benchmark {
         scene: nominal.name.clone(),
         file: nominal.file.clone(),

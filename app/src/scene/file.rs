@@ -83,14 +83,6 @@ pub struct Joint2File {
     pub coulomb: Option<f64>,
 }
 
-#[derive(Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum BrakeInitially {
-    #[default]
-    Released,
-    Holding,
-}
-
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct BrakeFile {
@@ -98,7 +90,7 @@ pub struct BrakeFile {
     pub release_lag: Option<f64>,
     pub engage_lag: Option<f64>,
     #[serde(default)]
-    pub initially: BrakeInitially,
+    pub initially: crate::brake::BrakeInitially,
 }
 
 #[derive(Deserialize, Debug, Default)]
@@ -120,7 +112,7 @@ pub struct SensorsFile {
     pub lowpass_hz: Option<f64>,
     pub phi_noise: Option<f64>,
     pub psi_noise: Option<f64>,
-    pub phi_encoder: Option<super::PhiEncoder>,
+    pub phi_encoder: Option<crate::sensors::PhiEncoder>,
 }
 
 #[derive(Deserialize, Debug, Default)]

@@ -7,14 +7,16 @@ pub mod error;
 pub mod file;
 pub mod limits;
 pub mod overrides;
+pub mod sweep;
 
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
 pub use error::{FieldError, Refusal, SceneError, Source};
-pub use file::{BrakeInitially, Engine, Joint2Mode};
+pub use file::{Engine, Joint2Mode};
 pub use overrides::Override;
 
-use crate::brake::BrakeParams;
+use crate::brake::{BrakeParams, BrakeSpec};
 use crate::experiment::RUNAWAY_SPEED;
+use crate::sensors::SensorSpec;
 use file::SceneFile;
 use limits::within;
 use std::path::{Path, PathBuf};
@@ -62,43 +64,13 @@ pub struct Scene {
     pub animation: bool,
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
-    pub sweep: Option<crate::sweep::SweepSpec>,
+    pub sweep: Option<sweep::SweepSpec>,
     /// The `[robustness]` table, read by `underarm robustness`.
     pub robustness: Option<crate::robustness::RobustnessSpec>,
     /// The TOML text the scene was read from (overrides edit it and read it again).
     pub(crate) source: Arc<str>,
     /// The controller kinds it was read with (and is read again with after an override).
     pub(crate) registry: Registry,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BrakeSpec {
-    pub params: BrakeParams,
-    pub initially: BrakeInitially,
-}
-
-/// Joint sensors: encoder resolution (0 = ideal), count phase, low-pass filter, noise.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorSpec {
-    pub counts_per_rev: [u64; 2],
-    /// Where, within one count, the encoder's edges fall (0.5: rounds to the nearest count).
-    pub count_phase: [f64; 2],
-    /// First-order low-pass cut-off, Hz (0 = none).
-    pub lowpass_hz: f64,
-    /// Gaussian noise standard deviation on each angle, rad.
-    pub noise: [f64; 2],
-    /// Which side of the gear the joint-1 encoder reads.
-    pub phi_encoder: PhiEncoder,
-}
-
-/// Where the joint-1 encoder sits: on link 1 (the output, behind the gear) or on the motor
-/// (its counts referred to the output through the gear ratio).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PhiEncoder {
-    #[default]
-    Link,
-    Motor,
 }
 
 impl Scene {
@@ -275,10 +247,7 @@ impl Scene {
 }
 
 /// Reads and checks `[sweep]`.
-fn sweep_table(
-    value: Spanned<DeValue<'_>>,
-    src: &Source,
-) -> Result<crate::sweep::SweepSpec, SceneError> {
+fn sweep_table(value: Spanned<DeValue<'_>>, src: &Source) -> Result<sweep::SweepSpec, SceneError> {
     let span = value.span();
     let DeValue::Table(table) = value.into_inner() else {
         return Err(src.error(FieldError::new(
@@ -286,7 +255,7 @@ fn sweep_table(
             "expected a table: [sweep] with `grid = {...}` or `seeds = N`",
         )));
     };
-    let spec: crate::sweep::SweepSpec =
+    let spec: sweep::SweepSpec =
         serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
             .map_err(|e| src.serde_error("sweep", e))?;
     spec.check().map_err(|e| {

@@ -40,6 +40,16 @@ impl Override {
     }
 }
 
+impl std::fmt::Display for Override {
+    /// `key=value`, as [`Override`]'s `FromStr` reads it.
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match &self.value {
+            NewValue::Typed(v) => write!(f, "{}={v}", self.key),
+            NewValue::Text(t) => write!(f, "{}={t}", self.key),
+        }
+    }
+}
+
 impl std::str::FromStr for Override {
     type Err = String;
 
@@ -193,6 +203,8 @@ mod tests {
         assert!("=3".parse::<Override>().is_err());
         let o: Override = "controller.kp = 5".parse().unwrap();
         assert_eq!(o, Override::text("controller.kp", "5"));
+        assert_eq!(o.to_string(), "controller.kp=5");
+        assert_eq!(Override::new("seed", 3).to_string(), "seed=3");
     }
 
     #[test]

@@ -5,8 +5,9 @@ use super::arai_common::{
     GainsSpec, LawSpec, ModelSpec, check_h2, check_pole, default_h2, law, schedule,
 };
 use super::{Context, ControllerSettings, Goal, Scoring, Targets};
+use crate::brake::BrakeInitially;
 use crate::scene::angle::Angle;
-use crate::scene::{BrakeInitially, FieldError, Refusal, Scene, finite, positive};
+use crate::scene::{FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 use underarm_control::Controller;

@@ -2,9 +2,7 @@
 
 use super::{Context, ControllerSettings};
 use crate::scene::angle::Angle;
-use crate::scene::{
-    BrakeInitially, FieldError, Refusal, Scene, finite, limits, non_negative, positive,
-};
+use crate::scene::{FieldError, Refusal, Scene, finite, limits, non_negative, positive};
 use serde::Deserialize;
 use std::path::Path;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
@@ -180,7 +178,7 @@ impl ControllerSettings for OpenLoopSpec {
             })
             .collect();
         let initial = match scene.brake.map(|b| b.initially) {
-            Some(BrakeInitially::Holding) => BrakeCommand::Engage,
+            Some(crate::brake::BrakeInitially::Holding) => BrakeCommand::Engage,
             _ => BrakeCommand::Release,
         };
         Ok(Box::new(OpenLoop::new(signal, schedule, initial)))

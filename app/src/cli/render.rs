@@ -1,12 +1,12 @@
 //! The `render` and `view` verbs.
 
-use super::animation::AnimationFormat;
-use super::gpu::RenderError;
-use super::live::Live;
-use super::offscreen::Offscreen;
-use super::run::{RenderOptions, render_run};
-use super::window::{ViewOptions, run_window};
-use crate::cli::{EXIT_BAD_INPUT, commit, file_names, load, output_dir, run_staged, run_status};
+use super::{
+    Bar, EXIT_BAD_INPUT, SceneEdits, commit, file_names, load, output_dir, run_staged, run_status,
+};
+use crate::render::{
+    AnimationFormat, Live, Offscreen, RenderError, RenderOptions, ViewOptions, render_run,
+    run_window,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -36,6 +36,8 @@ pub struct RenderArgs {
     /// Exit 3 when the controller's goal failed or it warned (after writing the results).
     #[arg(long)]
     pub strict: bool,
+    #[command(flatten)]
+    pub edits: SceneEdits,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -72,7 +74,7 @@ pub struct ViewArgs {
 pub const EXIT_NO_ADAPTER: u8 = 2;
 
 pub fn render(args: RenderArgs) -> ExitCode {
-    let scene = match load(args.scene.as_deref()) {
+    let scene = match load(args.scene.as_deref(), &args.edits) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -121,6 +123,7 @@ pub fn render(args: RenderArgs) -> ExitCode {
         scene.torque_limit,
         trace,
         &opts,
+        &Bar::new("frames"),
     );
     match rendered {
         Ok(files) => {
@@ -182,7 +185,7 @@ fn no_display() -> Option<String> {
 }
 
 pub fn view(args: ViewArgs) -> ExitCode {
-    let scene = match load(args.scene.as_deref()) {
+    let scene = match load(args.scene.as_deref(), &SceneEdits::default()) {
         Ok(s) => s,
         Err(code) => return code,
     };
