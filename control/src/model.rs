@@ -28,6 +28,15 @@ impl Friction {
     }
 }
 
+/// `x` with `m x = r`, by Cramer's rule (the one 2x2 solve of the crate and the app).
+pub fn solve2(m: &Matrix2<f64>, r: &Vector2<f64>) -> Vector2<f64> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Vector2::new(
+        (m[(1, 1)] * r.x - m[(0, 1)] * r.y) / det,
+        (m[(0, 0)] * r.y - m[(1, 0)] * r.x) / det,
+    )
+}
+
 /// `sgn` with `sgn(0) = 0`, as the papers' friction terms use it.
 pub fn sign(x: f64) -> f64 {
     if x > 0.0 {
@@ -90,6 +99,25 @@ pub struct ArmState {
     pub psi: f64,
     pub phi_dot: f64,
     pub psi_dot: f64,
+}
+
+impl From<ArmState> for [f64; 4] {
+    /// `[phi, psi, phi', psi']`, as the integrators take it.
+    fn from(s: ArmState) -> [f64; 4] {
+        [s.phi, s.psi, s.phi_dot, s.psi_dot]
+    }
+}
+
+impl From<[f64; 4]> for ArmState {
+    /// From `[phi, psi, phi', psi']`.
+    fn from([phi, psi, phi_dot, psi_dot]: [f64; 4]) -> ArmState {
+        ArmState {
+            phi,
+            psi,
+            phi_dot,
+            psi_dot,
+        }
+    }
 }
 
 /// The arm's inertial coefficients and friction, the form both papers' controllers use.
@@ -187,12 +215,7 @@ impl ArmModel {
     /// friction, brake), from `M q'' + bias = tau`.
     pub fn accelerations(&self, s: &ArmState, tau: Vector2<f64>) -> Vector2<f64> {
         let m = self.mass_matrix(s.psi);
-        let rhs = tau - self.bias(s);
-        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        Vector2::new(
-            (m[(1, 1)] * rhs.x - m[(0, 1)] * rhs.y) / det,
-            (m[(0, 0)] * rhs.y - m[(1, 0)] * rhs.x) / det,
-        )
+        solve2(&m, &(tau - self.bias(s)))
     }
 
     /// Kinetic energy `q'^T M q' / 2`.

@@ -2,7 +2,9 @@
 //! joints (stick and breakaway instants located by bisection, velocities zeroed exactly).
 
 use super::{Gear, Plant, PlantConfig, PlantInput, joint2_dry_friction};
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
+use underarm_control::integrate;
+use underarm_control::model::solve2;
 use underarm_control::{ArmModel, ArmState, Friction};
 
 /// How each joint moves during a stretch of integration.
@@ -72,19 +74,9 @@ impl Rotor {
             let spring = g.stiffness * (angle - phi) + g.damping * (rate - s.phi_dot);
             (motor - spring - self.friction.viscous * rate - c * direction) / self.inertia
         };
-        let (x, w) = (self.angle, v);
-        let k1 = (w, acc(0.0, x, w));
-        let k2 = (
-            w + h / 2.0 * k1.1,
-            acc(h / 2.0, x + h / 2.0 * k1.0, w + h / 2.0 * k1.1),
-        );
-        let k3 = (
-            w + h / 2.0 * k2.1,
-            acc(h / 2.0, x + h / 2.0 * k2.0, w + h / 2.0 * k2.1),
-        );
-        let k4 = (w + h * k3.1, acc(h, x + h * k3.0, w + h * k3.1));
-        let mut next = w + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-        self.angle = x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        let [angle, mut next] =
+            integrate::rk4(0.0, [self.angle, v], h, |t, y| [y[1], acc(t, y[0], y[1])]);
+        self.angle = angle;
         if next * direction < 0.0 {
             next = 0.0;
         }
@@ -257,14 +249,6 @@ fn solve(
     (acc, reaction)
 }
 
-fn solve2(m: &Matrix2<f64>, r: &Vector2<f64>) -> Vector2<f64> {
-    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-    Vector2::new(
-        (m[(1, 1)] * r.x - m[(0, 1)] * r.y) / det,
-        (m[(0, 0)] * r.y - m[(1, 0)] * r.x) / det,
-    )
-}
-
 /// The consistent modes at a state: moving joints slide their way; a joint at rest with dry
 /// friction sticks if the reaction it needs is within its friction level, else it breaks away in
 /// the direction it accelerates. The most-stuck consistent combination wins (for a positive
@@ -350,16 +334,8 @@ fn derivative(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loa
 }
 
 fn rk4(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loads, h: f64) -> ArmState {
-    let at = |s: &ArmState, k: &[f64; 4], c: f64| ArmState {
-        phi: s.phi + c * k[0],
-        psi: s.psi + c * k[1],
-        phi_dot: s.phi_dot + c * k[2],
-        psi_dot: s.psi_dot + c * k[3],
-    };
-    let k1 = derivative(model, s, modes, loads);
-    let k2 = derivative(model, &at(s, &k1, h / 2.0), modes, loads);
-    let k3 = derivative(model, &at(s, &k2, h / 2.0), modes, loads);
-    let k4 = derivative(model, &at(s, &k3, h), modes, loads);
-    let k: [f64; 4] = std::array::from_fn(|i| (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0);
-    at(s, &k, h)
+    integrate::rk4_mean(0.0, (*s).into(), h, |_, x| {
+        derivative(model, &(*x).into(), modes, loads)
+    })
+    .into()
 }

@@ -323,15 +323,7 @@ mod tests {
             trace.values.extend([alpha, omega]);
             for i in 0..sub {
                 let ti = t + i as f64 * h;
-                let add = |a: [f64; 2], b: [f64; 2], s: f64| [a[0] + s * b[0], a[1] + s * b[1]];
-                let k1 = f(ti, x);
-                let k2 = f(ti + 0.5 * h, add(x, k1, 0.5 * h));
-                let k3 = f(ti + 0.5 * h, add(x, k2, 0.5 * h));
-                let k4 = f(ti + h, add(x, k3, h));
-                x = [
-                    x[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-                    x[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-                ];
+                x = underarm_control::integrate::rk4(ti, x, h, |t, x| f(t, *x));
             }
         }
         trace

@@ -283,23 +283,11 @@ impl Search {
             );
             [s.phi_dot, s.psi_dot, a.x, a.y]
         };
-        let add = |s: &ArmState, d: [f64; 4], c: f64| ArmState {
-            phi: s.phi + c * d[0],
-            psi: s.psi + c * d[1],
-            phi_dot: s.phi_dot + c * d[2],
-            psi_dot: s.psi_dot + c * d[3],
-        };
-        let mut x = *s;
+        let mut x: [f64; 4] = (*s).into();
         for _ in 0..SUBSTEPS {
-            let k1 = f(&x);
-            let k2 = f(&add(&x, k1, h / 2.0));
-            let k3 = f(&add(&x, k2, h / 2.0));
-            let k4 = f(&add(&x, k3, h));
-            let d: [f64; 4] =
-                std::array::from_fn(|i| (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0);
-            x = add(&x, d, h);
+            x = crate::integrate::rk4_mean(0.0, x, h, |_, x| f(&(*x).into()));
         }
-        x
+        x.into()
     }
 
     /// The plan for `(v1, x1)` in whole control periods.

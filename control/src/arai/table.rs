@@ -143,22 +143,11 @@ mod tests {
     }
 
     fn rk4(s: ArmState, t: f64, h: f64, f: &dyn Fn(&ArmState, f64) -> Vector2<f64>) -> ArmState {
-        let add = |s: &ArmState, d: (f64, f64, Vector2<f64>), c: f64| ArmState {
-            phi: s.phi + c * d.0,
-            psi: s.psi + c * d.1,
-            phi_dot: s.phi_dot + c * d.2.x,
-            psi_dot: s.psi_dot + c * d.2.y,
-        };
-        let d = |s: &ArmState, t: f64| (s.phi_dot, s.psi_dot, f(s, t));
-        let k1 = d(&s, t);
-        let k2 = d(&add(&s, k1, h / 2.0), t + h / 2.0);
-        let k3 = d(&add(&s, k2, h / 2.0), t + h / 2.0);
-        let k4 = d(&add(&s, k3, h), t + h);
-        ArmState {
-            phi: s.phi + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
-            psi: s.psi + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
-            phi_dot: s.phi_dot + h / 6.0 * (k1.2.x + 2.0 * k2.2.x + 2.0 * k3.2.x + k4.2.x),
-            psi_dot: s.psi_dot + h / 6.0 * (k1.2.y + 2.0 * k2.2.y + 2.0 * k3.2.y + k4.2.y),
-        }
+        crate::integrate::rk4(t, s.into(), h, |t, x| {
+            let s = ArmState::from(*x);
+            let a = f(&s, t);
+            [s.phi_dot, s.psi_dot, a.x, a.y]
+        })
+        .into()
     }
 }

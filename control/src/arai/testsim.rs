@@ -162,20 +162,10 @@ impl Sim {
 }
 
 fn rk4(s: ArmState, h: f64, f: &dyn Fn(&ArmState) -> Vector2<f64>) -> ArmState {
-    let add = |s: &ArmState, d: &(f64, f64, Vector2<f64>), c: f64| ArmState {
-        phi: s.phi + c * d.0,
-        psi: s.psi + c * d.1,
-        phi_dot: s.phi_dot + c * d.2.x,
-        psi_dot: s.psi_dot + c * d.2.y,
-    };
-    let d = |s: &ArmState| (s.phi_dot, s.psi_dot, f(s));
-    let k1 = d(&s);
-    let k2 = d(&add(&s, &k1, h / 2.0));
-    let k3 = d(&add(&s, &k2, h / 2.0));
-    let k4 = d(&add(&s, &k3, h));
-    let mut out = s;
-    for (w, k) in [(1.0, k1), (2.0, k2), (2.0, k3), (1.0, k4)] {
-        out = add(&out, &k, w * h / 6.0);
-    }
-    out
+    crate::integrate::rk4(0.0, s.into(), h, |_, x| {
+        let s = ArmState::from(*x);
+        let a = f(&s);
+        [s.phi_dot, s.psi_dot, a.x, a.y]
+    })
+    .into()
 }

@@ -38,15 +38,7 @@ impl Averaged {
 
     /// One RK4 step of length `h`.
     pub fn step(&self, y: [f64; 2], h: f64) -> [f64; 2] {
-        let at = |y: [f64; 2], k: [f64; 2], s: f64| [y[0] + s * k[0], y[1] + s * k[1]];
-        let k1 = self.derivative(y);
-        let k2 = self.derivative(at(y, k1, h / 2.0));
-        let k3 = self.derivative(at(y, k2, h / 2.0));
-        let k4 = self.derivative(at(y, k3, h));
-        [
-            y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-            y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        ]
+        crate::integrate::rk4(0.0, y, h, |_, y| self.derivative(*y))
     }
 }
 

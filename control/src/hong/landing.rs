@@ -49,17 +49,8 @@ impl Joint2 {
     /// `steps` RK4 steps of `h` of `(theta2, theta2', theta1')` under the joint-1 acceleration
     /// `acc`.
     pub fn rk4(&self, mut s: [f64; 3], acc: f64, h: f64, steps: usize) -> [f64; 3] {
-        let f = |s: [f64; 3]| [s[1], self.acceleration(s, acc), acc];
-        let at =
-            |s: [f64; 3], k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
         for _ in 0..steps {
-            let k1 = f(s);
-            let k2 = f(at(s, k1, h / 2.0));
-            let k3 = f(at(s, k2, h / 2.0));
-            let k4 = f(at(s, k3, h));
-            s = std::array::from_fn(|i| {
-                s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
+            s = crate::integrate::rk4(0.0, s, h, |_, s| [s[1], self.acceleration(*s, acc), acc]);
         }
         s
     }

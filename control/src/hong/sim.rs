@@ -36,18 +36,7 @@ fn derivative(m: &ArmModel, s: &ArmState, tau: f64) -> [f64; 4] {
 }
 
 fn rk4(m: &ArmModel, s: &ArmState, tau: f64, h: f64) -> ArmState {
-    let add = |s: &ArmState, k: &[f64; 4], c: f64| ArmState {
-        phi: s.phi + c * k[0],
-        psi: s.psi + c * k[1],
-        phi_dot: s.phi_dot + c * k[2],
-        psi_dot: s.psi_dot + c * k[3],
-    };
-    let k1 = derivative(m, s, tau);
-    let k2 = derivative(m, &add(s, &k1, h / 2.0), tau);
-    let k3 = derivative(m, &add(s, &k2, h / 2.0), tau);
-    let k4 = derivative(m, &add(s, &k3, h), tau);
-    let k: [f64; 4] = std::array::from_fn(|i| (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0);
-    add(s, &k, h)
+    crate::integrate::rk4_mean(0.0, (*s).into(), h, |_, x| derivative(m, &(*x).into(), tau)).into()
 }
 
 /// Runs `c` on the plant `m` for `duration`; the true state at every control period.
