@@ -3,7 +3,7 @@
 #[cfg(feature = "render")]
 mod render;
 #[cfg(feature = "render")]
-pub use render::{EXIT_NO_ADAPTER, RenderArgs, ViewArgs};
+pub(crate) use render::{RenderArgs, ViewArgs};
 
 use crate::experiment::{Experiment, RunResult};
 use crate::progress::Progress;
@@ -25,13 +25,13 @@ use std::time::Duration;
     version,
     about = "Experiments on underactuated planar arms"
 )]
-pub struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub(crate) command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
-pub enum Command {
+pub(crate) enum Command {
     /// Run a scene (the embedded default if none) and write trace.csv and summary.json.
     Run {
         scene: Option<PathBuf>,
@@ -114,28 +114,28 @@ pub enum Command {
 
 /// The time window the plots cover (the whole run by default).
 #[derive(clap::Args, Debug, Clone, Copy, Default)]
-pub struct PlotWindow {
+pub(crate) struct PlotWindow {
     /// Plot from this time on, s.
     #[arg(long)]
-    pub from: Option<f64>,
+    pub(crate) from: Option<f64>,
     /// Plot up to this time, s.
     #[arg(long)]
-    pub to: Option<f64>,
+    pub(crate) to: Option<f64>,
 }
 
 /// Scene keys set on the command line, after the file is read and through all its checks.
 #[derive(clap::Args, Debug, Clone, Default)]
-pub struct SceneEdits {
+pub(crate) struct SceneEdits {
     /// Set a scene key (repeatable): `--set controller.kp=40`, `--set plant.engine=analytic`;
     /// a number keeps the type of the one it replaces.
     #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<crate::scene::Override>,
+    pub(crate) set: Vec<crate::scene::Override>,
     /// The scene's `duration`, s.
     #[arg(long, value_name = "S")]
-    pub duration: Option<f64>,
+    pub(crate) duration: Option<f64>,
     /// The scene's `seed` (sensor and actuator noise, sweep draws).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
-    pub seed: Option<u64>,
+    pub(crate) seed: Option<u64>,
 }
 
 impl SceneEdits {
@@ -158,7 +158,7 @@ impl SceneEdits {
     }
 
     /// Sets the edits in `scene` together; an error names the flag whose key it is about.
-    pub fn apply(&self, scene: &mut Scene) -> Result<(), String> {
+    pub(crate) fn apply(&self, scene: &mut Scene) -> Result<(), String> {
         let edits = self.overrides();
         if edits.is_empty() {
             return Ok(());
@@ -184,7 +184,7 @@ impl SceneEdits {
 }
 
 impl PlotWindow {
-    pub fn window(self) -> plot::Window {
+    pub(crate) fn window(self) -> plot::Window {
         plot::Window {
             from: self.from,
             to: self.to,
@@ -193,9 +193,9 @@ impl PlotWindow {
 }
 
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
-pub const EXIT_BAD_INPUT: u8 = 2;
+pub(crate) const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status under `--strict` for a run whose controller failed its goal or warned.
-pub const EXIT_STRICT: u8 = 3;
+pub(crate) const EXIT_STRICT: u8 = 3;
 
 /// The whole command line with `registry`'s controller kinds: what a `main` of a few lines
 /// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
@@ -239,7 +239,7 @@ pub fn start(registry: Registry) -> ExitCode {
 }
 
 /// Runs one parsed command line, with the process-wide [`Registry::global`]'s kinds.
-pub fn main_with(cli: Cli) -> ExitCode {
+pub(crate) fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
@@ -287,7 +287,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
 }
 
 /// The scene file at `scene` (the embedded default if none) with the command line's edits.
-pub fn load(scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, ExitCode> {
+pub(crate) fn load(scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, ExitCode> {
     let bad = |e: String| {
         eprintln!("error: {e}");
         ExitCode::from(EXIT_BAD_INPUT)
@@ -360,21 +360,25 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
-pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+pub(crate) fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
     out.or_else(|| scene.output_dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
 /// A run whose files are written into its staging folder but not yet in place.
-pub struct Staged {
-    pub result: RunResult,
-    pub staging: Staging,
+pub(crate) struct Staged {
+    pub(crate) result: RunResult,
+    pub(crate) staging: Staging,
     plots: Vec<PathBuf>,
 }
 
 /// Runs `scene` and writes `trace.csv`, `summary.json` and (unless the scene turns them off)
 /// the plots into a staging folder for `dir`; nothing is created before the plan is accepted.
-pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Staged, ExitCode> {
+pub(crate) fn run_staged(
+    scene: &Scene,
+    dir: &Path,
+    window: plot::Window,
+) -> Result<Staged, ExitCode> {
     let experiment = match Experiment::new(scene) {
         Ok(e) => e,
         Err(why) => {
@@ -426,7 +430,7 @@ pub fn run_staged(scene: &Scene, dir: &Path, window: plot::Window) -> Result<Sta
 }
 
 /// Puts a staged run's files in place, saying where.
-pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
+pub(crate) fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
     let dir = staged.staging.target().to_path_buf();
     staged.staging.commit().map_err(output_failure)?;
     println!(
@@ -440,17 +444,8 @@ pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
     Ok(staged.result)
 }
 
-/// Runs `scene` and puts `trace.csv`, `summary.json` and the plots into `dir` as one set.
-pub fn run_and_write(
-    scene: &Scene,
-    dir: &Path,
-    window: plot::Window,
-) -> Result<RunResult, ExitCode> {
-    commit(run_staged(scene, dir, window)?)
-}
-
 /// An output folder that cannot be written: refused (bad input) or failed.
-pub fn output_failure(e: OutputError) -> ExitCode {
+pub(crate) fn output_failure(e: OutputError) -> ExitCode {
     eprintln!("error: {e}");
     match e {
         OutputError::Refused { .. } => ExitCode::from(EXIT_BAD_INPUT),
@@ -459,7 +454,7 @@ pub fn output_failure(e: OutputError) -> ExitCode {
 }
 
 /// The files' names, comma-separated.
-pub fn file_names(files: &[PathBuf]) -> String {
+pub(crate) fn file_names(files: &[PathBuf]) -> String {
     let names: Vec<String> = files
         .iter()
         .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
@@ -468,7 +463,7 @@ pub fn file_names(files: &[PathBuf]) -> String {
 }
 
 /// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
-pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
+pub(crate) fn run_status(result: &RunResult, strict: bool) -> ExitCode {
     if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
@@ -492,7 +487,7 @@ pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
 }
 
 /// Success, or the divergence reported and a failure status.
-pub fn divergence_status(result: &RunResult) -> ExitCode {
+pub(crate) fn divergence_status(result: &RunResult) -> ExitCode {
     match &result.stopped {
         Some(d) => {
             eprintln!(

@@ -11,69 +11,69 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
-pub struct RenderArgs {
+pub(crate) struct RenderArgs {
     /// The scene (the embedded default if none).
-    pub scene: Option<PathBuf>,
+    pub(crate) scene: Option<PathBuf>,
     /// Output folder (default as for `run`).
     #[arg(long)]
-    pub out: Option<PathBuf>,
+    pub(crate) out: Option<PathBuf>,
     /// Frames per second of simulated time.
     #[arg(long, default_value_t = 25)]
-    pub fps: u32,
+    pub(crate) fps: u32,
     /// The animation's format.
     #[arg(long, value_enum, default_value_t = Format::Gif)]
-    pub format: Format,
+    pub(crate) format: Format,
     #[arg(long, default_value_t = 640)]
-    pub width: u32,
+    pub(crate) width: u32,
     #[arg(long, default_value_t = 480)]
-    pub height: u32,
+    pub(crate) height: u32,
     /// Write only the animation and stick.png, not every frame.
     #[arg(long)]
-    pub no_frames: bool,
+    pub(crate) no_frames: bool,
     /// Seconds between the stick diagram's poses.
     #[arg(long, default_value_t = 0.05)]
-    pub stick_interval: f64,
+    pub(crate) stick_interval: f64,
     /// Exit 3 when the controller's goal failed or it warned (after writing the results).
     #[arg(long)]
-    pub strict: bool,
+    pub(crate) strict: bool,
     #[command(flatten)]
-    pub edits: SceneEdits,
+    pub(crate) edits: SceneEdits,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
-pub enum Format {
+pub(crate) enum Format {
     Gif,
     Apng,
 }
 
 #[derive(clap::Args, Debug)]
-pub struct ViewArgs {
+pub(crate) struct ViewArgs {
     /// The scene (the embedded default if none).
-    pub scene: Option<PathBuf>,
+    pub(crate) scene: Option<PathBuf>,
     /// Close after this many frames (a smoke test).
     #[arg(long)]
-    pub frames: Option<u64>,
+    pub(crate) frames: Option<u64>,
     /// Save the last frame as PNG (with --frames).
     #[arg(long, requires = "frames")]
-    pub screenshot: Option<PathBuf>,
+    pub(crate) screenshot: Option<PathBuf>,
     #[arg(long, default_value_t = 1100)]
-    pub width: u32,
+    pub(crate) width: u32,
     #[arg(long, default_value_t = 700)]
-    pub height: u32,
+    pub(crate) height: u32,
     /// Folder for screenshots, recordings and the saved run (default: the scene's output
     /// folder, as for `run`, with `-view` added).
     #[arg(long)]
-    pub out: Option<PathBuf>,
+    pub(crate) out: Option<PathBuf>,
     /// Where Ctrl+S writes the edited scene (default: beside the scene file,
     /// `<name>.edited.toml`; for the embedded default scene, in the output folder).
     #[arg(long)]
-    pub save: Option<PathBuf>,
+    pub(crate) save: Option<PathBuf>,
 }
 
 /// Exit status when there is no graphics adapter (the run's files and plots are written).
-pub const EXIT_NO_ADAPTER: u8 = 2;
+pub(crate) const EXIT_NO_ADAPTER: u8 = 2;
 
-pub fn render(args: RenderArgs) -> ExitCode {
+pub(crate) fn render(args: RenderArgs) -> ExitCode {
     let scene = match load(args.scene.as_deref(), &args.edits) {
         Ok(s) => s,
         Err(code) => return code,
@@ -184,7 +184,7 @@ fn no_display() -> Option<String> {
     )
 }
 
-pub fn view(args: ViewArgs) -> ExitCode {
+pub(crate) fn view(args: ViewArgs) -> ExitCode {
     let scene = match load(args.scene.as_deref(), &SceneEdits::default()) {
         Ok(s) => s,
         Err(code) => return code,
