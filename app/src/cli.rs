@@ -1,5 +1,6 @@
 //! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
+mod bench;
 #[cfg(feature = "render")]
 mod render;
 #[cfg(feature = "render")]
@@ -276,7 +277,7 @@ pub(crate) fn main_with(cli: Cli) -> ExitCode {
             edits,
         } => robustness(&scene, &edits, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
-            crate::bench::run(quick);
+            bench::run(quick);
             ExitCode::SUCCESS
         }
         #[cfg(feature = "render")]

@@ -46,7 +46,6 @@
 //! ```
 
 pub mod actuator;
-pub mod bench;
 pub mod brake;
 pub mod cli;
 pub mod experiment;

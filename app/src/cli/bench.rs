@@ -13,11 +13,11 @@ use std::time::Instant;
 /// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
 const MUJOCO_300S_RUN: f64 = 2.75;
 
-pub fn run(quick: bool) {
+pub(crate) fn run(quick: bool) {
     // The free elbow under a sine: the former default scene.
     let scene = Scene::parse(
         "scenes/open_loop_sine.toml",
-        include_str!("../../scenes/open_loop_sine.toml"),
+        include_str!("../../../scenes/open_loop_sine.toml"),
         std::path::Path::new("."),
     )
     .expect("the shipped sine scene parses");
@@ -229,7 +229,7 @@ fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, S
     })
 }
 
-const MUJOCO_SCRIPT: &str = include_str!("../../scripts/mujoco_rollout.py");
+const MUJOCO_SCRIPT: &str = include_str!("../../../scripts/mujoco_rollout.py");
 
 fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
     let start = Instant::now();
