@@ -3,10 +3,10 @@
 
 pub mod angle;
 pub mod controller;
-pub mod error;
-pub mod file;
+mod error;
+mod file;
 pub mod limits;
-pub mod overrides;
+mod overrides;
 pub mod sweep;
 
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
