@@ -1,5 +1,5 @@
 //! The run's record: one sample per control period, kept in memory and written as
-//! `trace.csv`. The experiment writes through one [`Recorder`].
+//! `trace.csv`. The experiment writes through one `Recorder`.
 
 use crate::brake::BrakeState;
 use underarm_control::{ArmState, BrakeCommand, Measurement};

@@ -15,9 +15,9 @@ pub const PAD: f64 = 0.05;
 pub const LARGEST: f64 = f64::MAX / 8.0;
 
 impl Range {
-    /// The smallest interval holding every finite value, padded by [`PAD`]; a flat or empty set
+    /// The smallest interval holding every finite value, padded by `PAD`; a flat or empty set
     /// gets a unit-wide interval around its value (or zero). Values are clamped to
-    /// `±`[`LARGEST`] so that the span and its padding stay finite.
+    /// `±LARGEST` so that the span and its padding stay finite.
     pub fn of(values: impl IntoIterator<Item = f64>) -> Range {
         let (lo, hi) = values
             .into_iter()

@@ -9,7 +9,7 @@ const CLEARANCE: usize = 3;
 /// What keeps `figure` from print: text smaller than 1/50 of its height (the SVG's font sizes),
 /// and legends that touch the data. A legend's pixels are those that change when it is left
 /// out, the data's those that change when it is left out; no data pixel may lie within
-/// [`CLEARANCE`] of a legend pixel. Empty when the figure passes.
+/// `CLEARANCE` of a legend pixel. Empty when the figure passes.
 pub fn lint(figure: &impl Figure) -> Vec<String> {
     let (w, h) = figure.size();
     let mut problems = Vec::new();

@@ -1,7 +1,7 @@
 //! The papers' figures redrawn from a run, as PNG and SVG (plotters, bundled DejaVu Sans).
 //!
 //! Each figure is a value holding plain data (so the sweep and Hong code can build one from
-//! whatever they computed) that draws itself on any plotters backend; [`write`] renders it to
+//! whatever they computed) that draws itself on any plotters backend; [`write()`] renders it to
 //! `STEM.png` and `STEM.svg`. [`run_figures`] picks the figures a run's trace supports, and
 //! [`lint`] checks that a figure is fit for print (text size, legends off the data).
 

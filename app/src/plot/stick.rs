@@ -50,7 +50,7 @@ pub fn sample_every(trace: &Trace, interval: f64) -> Vec<usize> {
 /// The samples of `ks` a readable diagram draws: the first, the last, each brake command
 /// change, and a pose whenever the elbow or the end point has moved `spacing` from the last
 /// drawn pose. `spacing` starts at a twelfth of the reach and doubles until at most
-/// [`MAX_POSES`] remain, so a long run in place gives few poses and a fast move many.
+/// `MAX_POSES` remain, so a long run in place gives few poses and a fast move many.
 pub fn adaptive_poses(trace: &Trace, lengths: [f64; 2], ks: std::ops::Range<usize>) -> Vec<usize> {
     if ks.is_empty() {
         return Vec::new();
