@@ -1,14 +1,25 @@
 //! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
 
+mod bench;
+#[cfg(feature = "render")]
+mod render;
+#[cfg(feature = "render")]
+pub(crate) use render::{RenderArgs, ViewArgs};
+
 use crate::experiment::{Experiment, RunResult};
 use crate::record::Kept;
+use crate::progress::Progress;
 use crate::scene::{Registry, Scene};
 use crate::staging::{OutputError, Staging};
 use crate::{headline, output, plot};
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressFinish, ProgressStyle};
 use rayon::prelude::*;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -16,13 +27,13 @@ use std::process::ExitCode;
     version,
     about = "Experiments on underactuated planar arms"
 )]
-pub struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub(crate) command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
-pub enum Command {
+pub(crate) enum Command {
     /// Run a scene (the embedded default if none) and write trace.csv and summary.json.
     Run {
         scene: Option<PathBuf>,
@@ -34,6 +45,8 @@ pub enum Command {
         /// Exit 3 when the controller's goal failed or it warned (after writing the results).
         #[arg(long)]
         strict: bool,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Run a scene over its `[sweep]` grid or seeds, in parallel, and write summary.csv and
     /// summary.json.
@@ -48,6 +61,8 @@ pub enum Command {
         /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
         #[arg(long)]
         shard: Option<crate::sweep::Shard>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Join the output folders of a sweep's shards into the whole sweep's files.
     Merge {
@@ -57,6 +72,9 @@ pub enum Command {
         /// Output folder (default: out/<scene name>-sweep).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The edits the shards ran with.
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Benchmark a scene's controller under perturbations of the plant (its `[robustness]`
     /// table) and write robustness.csv, robustness.json, robustness.md and robustness.png.
@@ -71,11 +89,15 @@ pub enum Command {
         /// Worker threads (default: all cores); the results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Check scenes without running them.
     Check {
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
+        #[command(flatten)]
+        edits: SceneEdits,
     },
     /// Measure plant and end-to-end speed.
     Bench {
@@ -86,25 +108,85 @@ pub enum Command {
     /// Run a scene and render it off-screen: frames/, an animation and stick.png (plus the run's
     /// files and plots).
     #[cfg(feature = "render")]
-    Render(crate::render::cli::RenderArgs),
+    Render(RenderArgs),
     /// Open a window on a scene running live.
     #[cfg(feature = "render")]
-    View(crate::render::cli::ViewArgs),
+    View(ViewArgs),
 }
 
 /// The time window the plots cover (the whole run by default).
 #[derive(clap::Args, Debug, Clone, Copy, Default)]
-pub struct PlotWindow {
+pub(crate) struct PlotWindow {
     /// Plot from this time on, s.
     #[arg(long)]
-    pub from: Option<f64>,
+    pub(crate) from: Option<f64>,
     /// Plot up to this time, s.
     #[arg(long)]
-    pub to: Option<f64>,
+    pub(crate) to: Option<f64>,
+}
+
+/// Scene keys set on the command line, after the file is read and through all its checks.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct SceneEdits {
+    /// Set a scene key (repeatable): `--set controller.kp=40`, `--set plant.engine=analytic`;
+    /// a number keeps the type of the one it replaces.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub(crate) set: Vec<crate::scene::Override>,
+    /// The scene's `duration`, s.
+    #[arg(long, value_name = "S")]
+    pub(crate) duration: Option<f64>,
+    /// The scene's `seed` (sensor and actuator noise, sweep draws).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
+    pub(crate) seed: Option<u64>,
+}
+
+impl SceneEdits {
+    /// Each edit with the flag that asked for it.
+    fn overrides(&self) -> Vec<(String, crate::scene::Override)> {
+        use crate::scene::Override;
+        let mut out: Vec<(String, Override)> = self
+            .set
+            .iter()
+            .map(|o| (format!("--set {o}"), o.clone()))
+            .collect();
+        if let Some(d) = self.duration {
+            out.push((format!("--duration {d}"), Override::new("duration", d)));
+        }
+        if let Some(n) = self.seed {
+            // The parser keeps it within a TOML integer.
+            out.push((format!("--seed {n}"), Override::new("seed", n as i64)));
+        }
+        out
+    }
+
+    /// Sets the edits in `scene` together; an error names the flag whose key it is about.
+    pub(crate) fn apply(&self, scene: &mut Scene) -> Result<(), String> {
+        let edits = self.overrides();
+        if edits.is_empty() {
+            return Ok(());
+        }
+        let overrides: Vec<_> = edits.iter().map(|(_, o)| o.clone()).collect();
+        scene.apply(&overrides).map_err(|e| {
+            let about = |key: &str| {
+                e.key.as_deref().is_some_and(|k| {
+                    k == key
+                        || k.strip_prefix(key).is_some_and(|r| r.starts_with('.'))
+                        || key.strip_prefix(k).is_some_and(|r| r.starts_with('.'))
+                })
+            };
+            match edits.iter().rev().find(|(_, o)| about(&o.key)) {
+                Some((flag, _)) => format!("{flag}: {}", e.message),
+                None => {
+                    let flags: Vec<&str> = edits.iter().map(|(f, _)| f.as_str()).collect();
+                    format!("{e} (with {})", flags.join(", "))
+                }
+            }
+        })
+    }
 }
 
 impl PlotWindow {
-    pub fn window(self) -> plot::Window {
+    pub(crate) fn window(self) -> plot::Window {
         plot::Window {
             from: self.from,
             to: self.to,
@@ -113,9 +195,9 @@ impl PlotWindow {
 }
 
 /// Exit status for bad input (a scene that does not parse or check, or a refused plan).
-pub const EXIT_BAD_INPUT: u8 = 2;
+pub(crate) const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status under `--strict` for a run whose controller failed its goal or warned.
-pub const EXIT_STRICT: u8 = 3;
+pub(crate) const EXIT_STRICT: u8 = 3;
 
 /// The whole command line with `registry`'s controller kinds: what a `main` of a few lines
 /// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
@@ -159,62 +241,75 @@ pub fn start(registry: Registry) -> ExitCode {
 }
 
 /// Runs one parsed command line, with the process-wide [`Registry::global`]'s kinds.
-pub fn main_with(cli: Cli) -> ExitCode {
+pub(crate) fn main_with(cli: Cli) -> ExitCode {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
         window: PlotWindow::default(),
         strict: false,
+        edits: SceneEdits::default(),
     }) {
         Command::Run {
             scene,
             out,
             window,
             strict,
-        } => run(scene.as_deref(), out, window, strict),
-        Command::Check { scenes } => check(&scenes),
+            edits,
+        } => run(scene.as_deref(), &edits, out, window, strict),
+        Command::Check { scenes, edits } => check(&scenes, &edits),
         Command::Sweep {
             scene,
             out,
             threads,
             shard,
-        } => sweep(&scene, out, threads, shard),
-        Command::Merge { scene, shards, out } => match crate::sweep::merge(&scene, &shards) {
-            Ok(result) => write_sweep(&scene, out, &result),
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_BAD_INPUT)
-            }
-        },
+            edits,
+        } => sweep(&scene, &edits, out, threads, shard),
+        Command::Merge {
+            scene,
+            shards,
+            out,
+            edits,
+        } => merge(&scene, &edits, &shards, out),
         Command::Robustness {
             scene,
             out,
             runs,
             threads,
-        } => robustness(&scene, out, runs.map(|n| n as usize), threads),
+            edits,
+        } => robustness(&scene, &edits, out, runs.map(|n| n as usize), threads),
         Command::Bench { quick } => {
-            crate::bench::run(quick);
+            bench::run(quick);
             ExitCode::SUCCESS
         }
         #[cfg(feature = "render")]
-        Command::Render(args) => crate::render::cli::render(args),
+        Command::Render(args) => render::render(args),
         #[cfg(feature = "render")]
-        Command::View(args) => crate::render::cli::view(args),
+        Command::View(args) => render::view(args),
     }
 }
 
-pub fn load(scene: Option<&Path>) -> Result<Scene, ExitCode> {
-    match scene {
-        None => Ok(Scene::default_scene()),
-        Some(path) => Scene::load(path).map_err(|e| {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
-        }),
-    }
+/// The scene file at `scene` (the embedded default if none) with the command line's edits.
+pub(crate) fn load(scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, ExitCode> {
+    let bad = |e: String| {
+        eprintln!("error: {e}");
+        ExitCode::from(EXIT_BAD_INPUT)
+    };
+    let mut scene = match scene {
+        None => Scene::default_scene(),
+        Some(path) => Scene::load(path).map_err(|e| bad(e.to_string()))?,
+    };
+    edits.apply(&mut scene).map_err(bad)?;
+    Ok(scene)
 }
 
-fn run(path: Option<&Path>, out: Option<PathBuf>, window: PlotWindow, strict: bool) -> ExitCode {
-    let scene = match load(path) {
+fn run(
+    path: Option<&Path>,
+    edits: &SceneEdits,
+    out: Option<PathBuf>,
+    window: PlotWindow,
+    strict: bool,
+) -> ExitCode {
+    let scene = match load(path, edits) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -276,22 +371,22 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
-pub fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+pub(crate) fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
     out.or_else(|| scene.output_dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
 /// A run whose files are written into its staging folder but not yet in place.
-pub struct Staged {
-    pub result: RunResult,
-    pub staging: Staging,
+pub(crate) struct Staged {
+    pub(crate) result: RunResult,
+    pub(crate) staging: Staging,
     plots: Vec<PathBuf>,
 }
 
 /// Runs `scene` and writes `trace.csv` (streamed as the run goes), `summary.json` and (unless
 /// the scene turns them off) the plots into a staging folder for `dir`, keeping what `kept`
 /// says of the trace in memory; nothing is created before the plan is accepted.
-pub fn run_staged(
+pub(crate) fn run_staged(
     scene: &Scene,
     dir: &Path,
     window: plot::Window,
@@ -313,7 +408,7 @@ pub fn run_staged(
     experiment
         .stream_trace(&trace, scene.trace_every, kept)
         .map_err(|e| cannot_write(&e))?;
-    let result = experiment.run();
+    let result = experiment.run_with(&Bar::new("control periods"));
     if let Some(Err(e)) = &result.streamed {
         return Err(cannot_write(e));
     }
@@ -356,7 +451,7 @@ pub fn run_staged(
 }
 
 /// Puts a staged run's files in place, saying where.
-pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
+pub(crate) fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
     let dir = staged.staging.target().to_path_buf();
     staged.staging.commit().map_err(output_failure)?;
     println!(
@@ -370,17 +465,8 @@ pub fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
     Ok(staged.result)
 }
 
-/// Runs `scene` and puts `trace.csv`, `summary.json` and the plots into `dir` as one set.
-pub fn run_and_write(
-    scene: &Scene,
-    dir: &Path,
-    window: plot::Window,
-) -> Result<RunResult, ExitCode> {
-    commit(run_staged(scene, dir, window, Kept::ForPlots)?)
-}
-
 /// An output folder that cannot be written: refused (bad input) or failed.
-pub fn output_failure(e: OutputError) -> ExitCode {
+pub(crate) fn output_failure(e: OutputError) -> ExitCode {
     eprintln!("error: {e}");
     match e {
         OutputError::Refused { .. } => ExitCode::from(EXIT_BAD_INPUT),
@@ -389,7 +475,7 @@ pub fn output_failure(e: OutputError) -> ExitCode {
 }
 
 /// The files' names, comma-separated.
-pub fn file_names(files: &[PathBuf]) -> String {
+pub(crate) fn file_names(files: &[PathBuf]) -> String {
     let names: Vec<String> = files
         .iter()
         .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
@@ -398,7 +484,7 @@ pub fn file_names(files: &[PathBuf]) -> String {
 }
 
 /// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
-pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
+pub(crate) fn run_status(result: &RunResult, strict: bool) -> ExitCode {
     if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
@@ -422,7 +508,7 @@ pub fn run_status(result: &RunResult, strict: bool) -> ExitCode {
 }
 
 /// Success, or the divergence reported and a failure status.
-pub fn divergence_status(result: &RunResult) -> ExitCode {
+pub(crate) fn divergence_status(result: &RunResult) -> ExitCode {
     match &result.stopped {
         Some(d) => {
             eprintln!(
@@ -437,15 +523,21 @@ pub fn divergence_status(result: &RunResult) -> ExitCode {
 
 fn sweep(
     path: &Path,
+    edits: &SceneEdits,
     out: Option<PathBuf>,
     threads: Option<usize>,
     shard: Option<crate::sweep::Shard>,
 ) -> ExitCode {
+    let scene = match load(Some(path), edits) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
     let pool = match worker_pool(threads) {
         Ok(p) => p,
         Err(code) => return code,
     };
-    let result = match pool.install(|| crate::sweep::run_shard(path, true, shard)) {
+    let bar = Bar::new("runs");
+    let result = match pool.install(|| crate::sweep::run_shard(&scene, shard, &bar)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -453,6 +545,20 @@ fn sweep(
         }
     };
     write_sweep(path, out, &result)
+}
+
+fn merge(path: &Path, edits: &SceneEdits, shards: &[PathBuf], out: Option<PathBuf>) -> ExitCode {
+    let scene = match load(Some(path), edits) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    match crate::sweep::merge(&scene, shards) {
+        Ok(result) => write_sweep(path, out, &result),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
 }
 
 /// Writes a sweep's files and plots and says what they hold.
@@ -526,11 +632,12 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepRe
 
 fn robustness(
     path: &Path,
+    edits: &SceneEdits,
     out: Option<PathBuf>,
     runs: Option<usize>,
     threads: Option<usize>,
 ) -> ExitCode {
-    let scene = match load(Some(path)) {
+    let scene = match load(Some(path), edits) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -545,7 +652,8 @@ fn robustness(
         Ok(s) => s,
         Err(e) => return output_failure(e),
     };
-    let files = pool.install(|| crate::robustness::write(&scene, runs, staging.path(), true));
+    let files =
+        pool.install(|| crate::robustness::write(&scene, runs, staging.path(), &Bar::new("runs")));
     let (bench, files) = match files {
         Ok(r) => r,
         Err(e) => {
@@ -571,10 +679,10 @@ fn robustness(
     ExitCode::SUCCESS
 }
 
-fn check(paths: &[PathBuf]) -> ExitCode {
+fn check(paths: &[PathBuf], edits: &SceneEdits) -> ExitCode {
     let mut bad = 0;
     for path in paths {
-        match check_scene(path) {
+        match check_scene(path, edits) {
             Ok(()) => println!("ok: {}", path.display()),
             Err(errors) => {
                 for e in errors.iter().take(SHOWN_ERRORS) {
@@ -597,14 +705,17 @@ fn check(paths: &[PathBuf]) -> ExitCode {
 /// Errors `check` prints for one scene before it counts the rest.
 const SHOWN_ERRORS: usize = 10;
 
-/// Loads a scene and builds its controller, and for a sweep every point's.
-fn check_scene(path: &Path) -> Result<(), Vec<String>> {
-    let scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+/// Loads a scene, with the edits, and builds its controller, and for a sweep every point's.
+fn check_scene(path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
+    let mut scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+    edits
+        .apply(&mut scene)
+        .map_err(|e| vec![format!("{}: {e}", path.display())])?;
     Experiment::new(&scene).map_err(|why| vec![why.to_string()])?;
     if scene.sweep.is_none() {
         return Ok(());
     }
-    let points = crate::sweep::scenes(path).map_err(|e| vec![e.to_string()])?;
+    let points = crate::sweep::scenes_of(&scene).map_err(|e| vec![e.to_string()])?;
     let refused: Vec<String> = points
         .par_iter()
         .filter_map(|(s, row)| {
@@ -637,4 +748,54 @@ fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
             eprintln!("error: cannot start the worker threads: {e}");
             ExitCode::FAILURE
         })
+}
+
+/// A progress bar on stderr, drawn only where stderr is a terminal and only once the work has
+/// gone on for [`Bar::DELAY`] (a short run shows none); cleared when the work ends.
+pub(crate) struct Bar {
+    bar: ProgressBar,
+    terminal: bool,
+    shown: AtomicBool,
+}
+
+impl Bar {
+    const DELAY: Duration = Duration::from_secs(1);
+
+    /// A bar counting `unit` ("runs", "frames").
+    pub(crate) fn new(unit: &str) -> Bar {
+        let bar = ProgressBar::hidden().with_finish(ProgressFinish::AndClear);
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} ({{eta}} left)"
+            ))
+            .expect("the template is valid"),
+        );
+        Bar {
+            bar,
+            terminal: std::io::stderr().is_terminal(),
+            shown: AtomicBool::new(false),
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn start(&self, total: u64) {
+        self.bar.set_length(total);
+        self.bar.set_position(0);
+        self.bar.reset_elapsed();
+    }
+
+    fn advance(&self, n: u64) {
+        self.bar.inc(n);
+        if self.terminal
+            && self.bar.elapsed() >= Bar::DELAY
+            && !self.shown.swap(true, Ordering::Relaxed)
+        {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }

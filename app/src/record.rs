@@ -1,6 +1,6 @@
 //! The run's record: one sample per control period, kept in memory and written as
 //! `trace.csv`, or streamed to it as the run goes. The experiment writes through one
-//! [`Recorder`].
+//! `Recorder`.
 
 use crate::brake::BrakeState;
 use crate::decimation::Decimation;
