@@ -99,3 +99,30 @@ fn model_mismatch_misses_open_loop() {
     );
     assert!(!flag(&r, &["landed"]));
 }
+
+/// A target 0.27 rad short of the centre, 0.5 -> 1.3 by #1: from the turn on the far side
+/// (2.32 rad), `alpha3 = 1.3` would bring joint 2 back over the centre at 0.63 rad/s, where
+/// stopping at 1.3 takes under 0.32 with `alpha_max`; the turn-back amplitude is capped by
+/// eq. 33 (`reachable` in control/src/hong/machine.rs) and it lands in one pass. On the analytic
+/// plant: on Rapier, joint 1 still turns at 1.1e-3 rad/s at the last boundary (the tracking
+/// loop's transient after the last short period), the fit misjudges it and joint 2 keeps
+/// 2.9e-4 rad/s after the stop (README, Hong).
+#[test]
+fn a_target_near_the_centre_lands_in_one_pass() {
+    let path = "scenes/hong/free_0p5_1p3.toml";
+    let mut scene = load(path);
+    scene
+        .apply(&[underarm::scene::Override::text("plant.engine", "analytic")])
+        .expect("engine is a key");
+    let r = run_scene(&scene, path);
+    let (psi, v) = (
+        number(&r, &["final_error", "psi"]),
+        number(&r, &["landing_velocity"]),
+    );
+    println!("{path} (analytic): psi error {psi:.2e} rad, rate {v:.2e} rad/s");
+    assert_eq!(number(&r, &["rounds"]), 0.0, "{path}: went round again");
+    assert!(flag(&r, &["landed"]), "{path} did not land at rest");
+    let (worst, after) = held_on_trace(&r, 1.3, 10.0);
+    println!("{path} (analytic): {worst:.2e} rad off over the {after:.1} s after");
+    assert!(after >= 10.0 && worst <= HOLD, "{path}: {worst} rad off");
+}

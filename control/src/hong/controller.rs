@@ -127,6 +127,7 @@ impl HongVibration {
             psi: m.psi,
             e1: m.phi - (self.plan.phi_d + v.offset()),
             rate: v.rate(),
+            alpha: v.alpha,
             phase: v.phase(),
             omega: v.omega,
             boundary,
@@ -482,6 +483,11 @@ pub(super) mod tests_support {
     }
 
     pub fn land_with(psi0: f64, target: f64, duration: f64, settings: Settings) -> Report {
+        land_from([psi0, 0.0], target, duration, settings)
+    }
+
+    /// From joint 2 at `x0 = (theta2, theta2')`.
+    pub fn land_from(x0: [f64; 2], target: f64, duration: f64, settings: Settings) -> Report {
         let arm = sim::hong_arm();
         let model = arm.model();
         assert_eq!(model.d(), settings.d);
@@ -504,7 +510,8 @@ pub(super) mod tests_support {
             &model,
             &mut c,
             ArmState {
-                psi: psi0,
+                psi: x0[0],
+                psi_dot: x0[1],
                 ..Default::default()
             },
             1e-3,
@@ -520,13 +527,15 @@ mod tests {
     use crate::interface::ReportValue;
     use std::f64::consts::FRAC_PI_4;
 
-    /// From 0.5 the centre is crossed too fast for `alpha_max = 1.3` to stop joint 2 at 2.2
-    /// (eq. 34 asks for about 1.9): it runs past, and goes round again by #1'.
+    /// From 0.5 moving at 0.8 rad/s, joint 2 crosses the centre too fast for `alpha_max = 1.3`
+    /// to stop it at 2.2, whatever `alpha1` is (by eq. 33 it reaches the centre at 0.8 rad/s even
+    /// with `alpha1 = 0`, and stopping at 2.2 takes under 0.49): it runs past, and goes round
+    /// again by #1'.
     #[test]
     fn overshoot_goes_round_again() {
         let mut s = settings(1.0);
         s.alpha_max = 1.3;
-        let r = land_with(0.5, 2.2, 60.0, s);
+        let r = land_from([0.5, 0.8], 2.2, 60.0, s);
         let names = |k| match r.get(k) {
             Some(ReportValue::List(l)) => l.clone(),
             other => panic!("{other:?}"),

@@ -13,6 +13,7 @@
 //! coupling `d` and the scale of the friction are fitted too (the ripple alone fixes `d`).
 
 use super::landing::Joint2;
+use crate::model::sign;
 use std::collections::VecDeque;
 
 /// One control period's reading and reference.
@@ -21,8 +22,9 @@ pub struct Sample {
     pub psi: f64,
     /// Joint 1's tracking error `theta1 - theta1_ref`, measured.
     pub e1: f64,
-    /// The reference's `theta1'`, the vibration's phase `omega t` and frequency.
+    /// The reference's `theta1'`, the vibration's amplitude, phase `omega t` and frequency.
     pub rate: f64,
+    pub alpha: f64,
     pub phase: f64,
     pub omega: f64,
     /// Whether a vibration period starts here.
@@ -39,6 +41,76 @@ pub struct Fit {
     pub friction_scale: f64,
     /// RMS of the readings about the fitted motion, rad.
     pub rms: f64,
+}
+
+/// RK4 steps per control period in the fit's shots and the landing's periods. Joint 1's
+/// acceleration is held over a control period, so joint 2's motion within one is smooth on its
+/// own slow scale (rates of a few rad/s), but for the jump of Coulomb friction where its rate
+/// reverses, where the step is split ([`Joint2::step`]). One step of 1 ms then misses sixteen
+/// by under 1e-8 rad over 3 s at `alpha_max` (unit test): a thousandth of the fit's error on
+/// the angle.
+pub(super) const STEPS: usize = 1;
+
+/// Joint 2's state `(theta2, theta2', theta1')` with the sensitivities `tx`, `tv` of `theta2`,
+/// `theta2'` to the fit's parameters `(theta2(0), theta2'(0), d, friction scale)`.
+#[derive(Clone, Copy, Debug)]
+struct Tangent {
+    s: [f64; 3],
+    tx: [f64; 4],
+    tv: [f64; 4],
+}
+
+impl Tangent {
+    /// The derivative under Hong eq. 35b with the coupling `d` and the friction of `j2` scaled
+    /// by `fs`, joint 1 accelerating at `acc`, Coulomb friction's sign held at `sgn`.
+    fn derivative(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, sgn: f64) -> Tangent {
+        let [x, v, w] = self.s;
+        let (sn, cs) = x.sin_cos();
+        let friction = j2.f_v * v + j2.f_c * sgn;
+        let g = -(1.0 + d * cs) * acc - d * w * w * sn - fs * friction;
+        let (gx, gv) = (d * sn * acc - d * w * w * cs, -fs * j2.f_v);
+        let gp = [0.0, 0.0, -cs * acc - w * w * sn, -friction];
+        Tangent {
+            s: [v, g, acc],
+            tx: self.tv,
+            tv: std::array::from_fn(|i| gx * self.tx[i] + gv * self.tv[i] + gp[i]),
+        }
+    }
+
+    fn add(&self, k: &Tangent, c: f64) -> Tangent {
+        Tangent {
+            s: std::array::from_fn(|i| self.s[i] + c * k.s[i]),
+            tx: std::array::from_fn(|i| self.tx[i] + c * k.tx[i]),
+            tv: std::array::from_fn(|i| self.tv[i] + c * k.tv[i]),
+        }
+    }
+
+    fn rk4(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64, sgn: f64) -> Tangent {
+        let k1 = self.derivative(j2, d, fs, acc, sgn);
+        let k2 = self.add(&k1, h / 2.0).derivative(j2, d, fs, acc, sgn);
+        let k3 = self.add(&k2, h / 2.0).derivative(j2, d, fs, acc, sgn);
+        let k4 = self.add(&k3, h).derivative(j2, d, fs, acc, sgn);
+        let sum = k1.add(&k2, 2.0).add(&k3, 2.0).add(&k4, 1.0);
+        self.add(&sum, h / 6.0)
+    }
+
+    /// One step of `h`, split where joint 2's rate reverses as [`Joint2::step`] splits it (the
+    /// sensitivities' jump there is left out: they only steer the Gauss-Newton steps).
+    fn step(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64) -> Tangent {
+        let sgn = sign(self.s[1]);
+        let end = self.rk4(j2, d, fs, acc, h, sgn);
+        let scaled = Joint2 {
+            d,
+            f_v: j2.f_v * fs,
+            f_c: j2.f_c * fs,
+        };
+        match scaled.reversal(self.s, end.s, acc, h) {
+            None => end,
+            Some(t) => self
+                .rk4(j2, d, fs, acc, t, sgn)
+                .rk4(j2, d, fs, acc, h - t, -sgn),
+        }
+    }
 }
 
 pub struct BoundaryFit {
@@ -83,11 +155,12 @@ impl BoundaryFit {
 
     /// The model `j2` shot from `x0` through the window, joint 1 at the rates `rates`: the
     /// simulated angle at each reading and the state `(theta2, theta2', theta1')` at each boundary.
+    /// One RK4 step per control period (see [`STEPS`]).
     fn shoot(&self, j2: &Joint2, x0: [f64; 2], rates: &[f64], out: &mut Vec<f64>) -> Vec<[f64; 3]> {
         out.clear();
         let mut boundaries = Vec::new();
         let mut s = [x0[0], x0[1], rates[0]];
-        let h = self.dt / 4.0;
+        let h = self.dt / STEPS as f64;
         for (k, sample) in self.samples.iter().enumerate() {
             out.push(s[0]);
             if sample.boundary {
@@ -96,14 +169,49 @@ impl BoundaryFit {
             if k + 1 == self.samples.len() {
                 break;
             }
-            s = j2.rk4(s, (rates[k + 1] - rates[k]) / self.dt, h, 4);
+            s = j2.rk4(s, (rates[k + 1] - rates[k]) / self.dt, h, STEPS);
         }
         boundaries
     }
 
+    /// [`BoundaryFit::shoot`] of the model `j2` scaled by `p = (theta2(0), theta2'(0), d,
+    /// friction scale)`, with the angle's sensitivity to `p` at each reading (`jac`), from the
+    /// variational equations of Hong eq. 35b carried through the same RK4 steps: one pass for
+    /// what a finite-difference Jacobian took a shot per parameter for.
+    fn shoot_with_sensitivities(
+        &self,
+        j2: &Joint2,
+        p: [f64; 4],
+        rates: &[f64],
+        out: &mut Vec<f64>,
+        jac: &mut Vec<[f64; 4]>,
+    ) {
+        out.clear();
+        jac.clear();
+        let mut y = Tangent {
+            s: [p[0], p[1], rates[0]],
+            tx: [1.0, 0.0, 0.0, 0.0],
+            tv: [0.0, 1.0, 0.0, 0.0],
+        };
+        let h = self.dt / STEPS as f64;
+        for k in 0..self.samples.len() {
+            out.push(y.s[0]);
+            jac.push(y.tx);
+            if k + 1 == self.samples.len() {
+                break;
+            }
+            let acc = (rates[k + 1] - rates[k]) / self.dt;
+            for _ in 0..STEPS {
+                y = y.step(j2, p[2], p[3], acc, h);
+            }
+        }
+    }
+
     /// Joint 1's rate at each reading, and what is left of its tracking error: the reference
-    /// plus the least-squares `e1 = c0 + c1 tau + a sin(omega t) + b cos(omega t)`, with `a`
-    /// and `b` for each frequency in the window.
+    /// plus the least-squares `e1 = c0 + c1 tau + alpha (a sin(omega t) + b cos(omega t))`, with
+    /// `a` and `b` for each frequency in the window. The harmonic is the tracking loop's response
+    /// to the vibration, linear in its amplitude: a window whose amplitude changes at one
+    /// frequency (a turn back at 0.25, a cruise at 1.2) misfits it with a fixed `a`, `b`.
     fn joint1(&self) -> Option<(Vec<f64>, Vec<f64>)> {
         let mut omegas: Vec<f64> = Vec::new();
         for s in &self.samples {
@@ -113,35 +221,39 @@ impl BoundaryFit {
         }
         let cols = 2 + 2 * omegas.len();
         let t_end = (self.samples.len() - 1) as f64 * self.dt;
-        let row = |k: usize, s: &Sample| {
-            let mut r = nalgebra::DVector::<f64>::zeros(cols);
+        let mut r = vec![0.0; cols];
+        let row = |k: usize, s: &Sample, r: &mut [f64]| {
+            r.fill(0.0);
             r[0] = 1.0;
             r[1] = k as f64 * self.dt - t_end;
             if let Some(j) = omegas.iter().position(|&w| w == s.omega) {
                 let (sn, cs) = s.phase.sin_cos();
-                r[2 + 2 * j] = sn;
-                r[3 + 2 * j] = cs;
+                r[2 + 2 * j] = s.alpha * sn;
+                r[3 + 2 * j] = s.alpha * cs;
             }
-            r
         };
         let mut ata = nalgebra::DMatrix::<f64>::zeros(cols, cols);
         let mut atb = nalgebra::DVector::<f64>::zeros(cols);
         for (k, s) in self.samples.iter().enumerate() {
-            let r = row(k, s);
-            ata += &r * r.transpose();
-            atb += &r * s.e1;
+            row(k, s, &mut r);
+            for i in 0..cols {
+                atb[i] += r[i] * s.e1;
+                for j in 0..cols {
+                    ata[(i, j)] += r[i] * r[j];
+                }
+            }
         }
         let c = ata.cholesky()?.solve(&atb);
         let mut rates = Vec::with_capacity(self.samples.len());
         let mut left = Vec::with_capacity(self.samples.len());
         for (k, s) in self.samples.iter().enumerate() {
-            let r = row(k, s);
+            row(k, s, &mut r);
             let harmonic = omegas.iter().position(|&w| w == s.omega).map_or(0.0, |j| {
                 let (sn, cs) = s.phase.sin_cos();
-                s.omega * (c[2 + 2 * j] * cs - c[3 + 2 * j] * sn)
+                s.alpha * s.omega * (c[2 + 2 * j] * cs - c[3 + 2 * j] * sn)
             });
             rates.push(s.rate + c[1] + harmonic);
-            left.push(s.e1 - r.dot(&c));
+            left.push(s.e1 - r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>());
         }
         Some((rates, left))
     }
@@ -193,41 +305,29 @@ impl BoundaryFit {
             (true, true) => 4,
         };
         let mut p = [guess[0], guess[1], self.d, self.friction_scale];
-        let steps = [1e-6, 1e-5, 1e-4 * self.d.max(1e-3), 1e-3];
-        let (mut sim, mut sim_h) = (Vec::new(), Vec::new());
+        // what a step of each parameter must be under for the fit to have converged
+        let scales = [1e-6, 1e-5, 1e-4 * self.d.max(1e-3), 1e-3];
+        let (mut sim, mut jac) = (Vec::new(), Vec::new());
         let residuals =
             |sim: &[f64]| -> Vec<f64> { q.iter().zip(sim).map(|(q, y)| q - y).collect() };
         for _ in 0..3 {
-            let model = self.model(j2, [p[2], p[3]]);
-            self.shoot(&model, [p[0], p[1]], &rates, &mut sim);
+            self.shoot_with_sensitivities(j2, p, &rates, &mut sim, &mut jac);
             let r = residuals(&sim);
-            let mut cols = Vec::with_capacity(np);
-            for i in 0..np {
-                let mut q = p;
-                q[i] += steps[i];
-                let model = self.model(j2, [q[2], q[3]]);
-                self.shoot(&model, [q[0], q[1]], &rates, &mut sim_h);
-                cols.push(
-                    sim_h
-                        .iter()
-                        .zip(&sim)
-                        .map(|(a, b)| (a - b) / steps[i])
-                        .collect::<Vec<_>>(),
-                );
-            }
             let mut ata = nalgebra::DMatrix::<f64>::zeros(np, np);
             let mut atr = nalgebra::DVector::<f64>::zeros(np);
-            for i in 0..np {
-                atr[i] = cols[i].iter().zip(&r).map(|(a, b)| a * b).sum();
-                for j in 0..np {
-                    ata[(i, j)] = cols[i].iter().zip(&cols[j]).map(|(a, b)| a * b).sum();
+            for (g, e) in jac.iter().zip(&r) {
+                for i in 0..np {
+                    atr[i] += g[i] * e;
+                    for j in 0..np {
+                        ata[(i, j)] += g[i] * g[j];
+                    }
                 }
             }
             let delta = ata.cholesky()?.solve(&atr);
             for i in 0..np {
                 p[i] += delta[i];
             }
-            if delta.iter().zip(&steps).all(|(d, s)| d.abs() < 0.01 * s) {
+            if delta.iter().zip(&scales).all(|(d, s)| d.abs() < 0.01 * s) {
                 break;
             }
         }

@@ -19,12 +19,59 @@ pub struct Joint2 {
 }
 
 impl Joint2 {
-    fn acceleration(&self, x: [f64; 3], theta1_ddot: f64) -> f64 {
+    /// `theta2''` with Coulomb friction's sign held at `sgn`.
+    pub(super) fn acceleration(&self, x: [f64; 3], theta1_ddot: f64, sgn: f64) -> f64 {
         let (psi, psi_dot, phi_dot) = (x[0], x[1], x[2]);
         -(1.0 + self.d * psi.cos()) * theta1_ddot
             - self.d * phi_dot * phi_dot * psi.sin()
             - self.f_v * psi_dot
-            - self.f_c * sign(psi_dot)
+            - self.f_c * sgn
+    }
+
+    /// One RK4 step of `h` with Coulomb friction's sign held at `sgn`.
+    fn rk4_signed(&self, s: [f64; 3], acc: f64, h: f64, sgn: f64) -> [f64; 3] {
+        let f = |s: [f64; 3]| [s[1], self.acceleration(s, acc, sgn), acc];
+        let at =
+            |s: [f64; 3], k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
+        let k1 = f(s);
+        let k2 = f(at(s, k1, h / 2.0));
+        let k3 = f(at(s, k2, h / 2.0));
+        let k4 = f(at(s, k3, h));
+        std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    }
+
+    /// Where within a step of `h` from `s` (ending at `end` with the sign of `s` held) joint 2's
+    /// rate changes sign, if it does on a passive joint: there Coulomb friction jumps, and an
+    /// RK4 step over the jump errs by up to `f_c h` in the rate at every reversal (twice a
+    /// vibration period; 4e-5 rad over 3 s at `omega1` with 1 ms steps). Newton on the rate.
+    pub(super) fn reversal(&self, s: [f64; 3], end: [f64; 3], acc: f64, h: f64) -> Option<f64> {
+        let sgn = sign(s[1]);
+        if self.f_c == 0.0 || sgn == 0.0 || sign(end[1]) == sgn {
+            return None;
+        }
+        let mut t = h * s[1] / (s[1] - end[1]);
+        for _ in 0..2 {
+            let m = self.rk4_signed(s, acc, t, sgn);
+            let slope = self.acceleration(m, acc, sgn);
+            if slope == 0.0 {
+                break;
+            }
+            t = (t - m[1] / slope).clamp(0.0, h);
+        }
+        Some(t)
+    }
+
+    /// One step of `h`, split at a reversal of joint 2 ([`Joint2::reversal`]).
+    pub fn step(&self, s: [f64; 3], acc: f64, h: f64) -> [f64; 3] {
+        let sgn = sign(s[1]);
+        let end = self.rk4_signed(s, acc, h, sgn);
+        match self.reversal(s, end, acc, h) {
+            None => end,
+            Some(t) => {
+                let m = self.rk4_signed(s, acc, t, sgn);
+                self.rk4_signed(m, acc, h - t, -sgn)
+            }
+        }
     }
 
     /// How far joint 2 slides from the rate `v` once joint 1 is held, on its friction alone
@@ -46,33 +93,25 @@ impl Joint2 {
         self.f_v > 0.0 || self.f_c > 0.0
     }
 
-    /// `steps` RK4 steps of `h` of `(theta2, theta2', theta1')` under the joint-1 acceleration
-    /// `acc`.
+    /// `steps` steps of `h` ([`Joint2::step`]) of `(theta2, theta2', theta1')` under the joint-1
+    /// acceleration `acc`.
     pub fn rk4(&self, mut s: [f64; 3], acc: f64, h: f64, steps: usize) -> [f64; 3] {
-        let f = |s: [f64; 3]| [s[1], self.acceleration(s, acc), acc];
-        let at =
-            |s: [f64; 3], k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
         for _ in 0..steps {
-            let k1 = f(s);
-            let k2 = f(at(s, k1, h / 2.0));
-            let k3 = f(at(s, k2, h / 2.0));
-            let k4 = f(at(s, k3, h));
-            s = std::array::from_fn(|i| {
-                s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
+            s = self.step(s, acc, h);
         }
         s
     }
 
     /// `(theta2, theta2')` after one period of `n` control periods of `dt` at amplitude `alpha`,
     /// from `x` at its start, joint 1 following the held accelerations of
-    /// [`super::vibration::Vibration`] (RK4, four steps per control period).
+    /// [`super::vibration::Vibration`] (one step per control period, see
+    /// [`super::estimate::STEPS`]).
     pub fn period(&self, x: [f64; 2], alpha: f64, n: usize, dt: f64) -> [f64; 2] {
         let mut s = [x[0], x[1], 0.0];
         for j in 0..n {
             let (a0, a1) = (TAU * j as f64 / n as f64, TAU * (j + 1) as f64 / n as f64);
             let acc = alpha * (a1.sin() - a0.sin()) / dt;
-            s = self.rk4(s, acc, dt / 4.0, 4);
+            s = self.step(s, acc, dt);
         }
         [s[0], s[1]]
     }
@@ -242,6 +281,38 @@ mod tests {
             (x[0] - target).abs() < 1e-5 && x[1].abs() < 1e-6,
             "{x:?} after {periods}"
         );
+    }
+
+    /// One RK4 step per control period (the fit's shots and the landing's periods) against
+    /// sixteen: 3 s of vibration at `alpha_max`, at `omega1` and `omega2`, free and passive.
+    #[test]
+    fn one_rk4_step_per_control_period_is_enough() {
+        let dt = 1e-3;
+        for f in [0.0, 0.05] {
+            let j2 = Joint2 {
+                d: 1.0,
+                f_v: f,
+                f_c: f,
+            };
+            for omega in [6.0 * PI, 30.0 * PI] {
+                let n = whole_period(omega, dt).0;
+                let (mut a, mut b) = ([0.5, 0.3, 0.0], [0.5, 0.3, 0.0]);
+                let mut worst: f64 = 0.0;
+                for j in 0..3000 {
+                    let phase = |j: usize| TAU * (j % n) as f64 / n as f64;
+                    let acc = 1.67 * (phase(j + 1).sin() - phase(j).sin()) / dt;
+                    a = j2.rk4(a, acc, dt, 1);
+                    b = j2.rk4(b, acc, dt / 16.0, 16);
+                    worst = worst.max((a[0] - b[0]).abs());
+                }
+                println!(
+                    "f = {f}, omega = {omega:.1}: {worst:.2e} rad, rate {:.2e}",
+                    (a[1] - b[1]).abs()
+                );
+                // measured: 1.1e-9 rad at most (free, omega2)
+                assert!(worst < 2e-9, "f = {f}, omega = {omega}: {worst}");
+            }
+        }
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! decided once per period from the joint's state at the period boundary (Hong's conditions
 //! on `theta2` must be read there: within a period it carries a ripple at `omega`).
 
-use super::averaging::{Averaged, Phase, amplitude};
+use super::averaging::{Averaged, Phase, amplitude, invariant};
 use super::compensation::TargetOrbit;
 use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
@@ -92,6 +92,10 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
+/// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
+/// [`Machine::reachable`]); the rest is headroom for the cruise's re-aims and the landing's braking.
+const REACH: f64 = 0.9;
+
 /// What the next period does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Decision {
@@ -168,14 +172,15 @@ impl Machine {
             events: Vec::new(),
         };
         if target_rate == 0.0 {
-            m.plan(x0[0]);
+            m.plan(x0);
         } else {
             m.start_cruise(x0)?;
         }
         Ok(m)
     }
 
-    fn plan(&mut self, psi: f64) {
+    fn plan(&mut self, x: [f64; 2]) {
+        let psi = x[0];
         let p = Pattern::table1(psi, self.target[0]);
         self.target[0] = p.landing_angle(psi, self.target[0]);
         self.approach = approach_direction(self.target[0]);
@@ -209,8 +214,13 @@ impl Machine {
         self.pattern = Some(p);
         self.history.push(p);
         self.index = 0;
-        self.alpha = self.s.alpha1;
         self.omega = self.s.omega1;
+        // #2 crosses the centre once, on `alpha1`, before the cruise
+        self.alpha = if p.base == Base::Two {
+            self.reachable(x, self.s.alpha1)
+        } else {
+            self.s.alpha1
+        };
     }
 
     pub fn step(&self) -> Step {
@@ -279,6 +289,36 @@ impl Machine {
         Some(alpha)
     }
 
+    /// `alpha`, or less: the largest amplitude under which joint 2, from the boundary state `x`,
+    /// crosses the centre slowly enough for the cruise to stop it on the target with
+    /// `REACH * alpha_max`. Free, the averaged motion keeps the invariant of Hong eq. 33 across the
+    /// crossing, and an amplitude switch at the centre (`cos y1 = 0`) leaves it unchanged, so the
+    /// condition is `I(y; alpha) <= I((y1d, 0); REACH alpha_max)`. From a turn point at
+    /// `y1` the cap is `alpha_max REACH |cos y1d / cos y1|`: a target near the centre needs a slow
+    /// crossing (0.5 -> 1.3 by #1 turns at 2.32 rad and may come back on at most 0.65, not
+    /// `alpha3 = 1.3`). Where no amplitude reaches (the joint already too fast), `alpha` is kept
+    /// and the cruise starts over.
+    fn reachable(&self, x: [f64; 2], alpha: f64) -> f64 {
+        let reach = REACH * self.s.alpha_max;
+        // the target's averaged image moves with the frequency (by the ripple's offset, 0.1 rad
+        // at `omega1` near 1.3): take the one nearer the centre, the harder to stop at
+        let yd = [self.omega, self.s.omega2]
+            .map(|w| self.phase(reach, w).to_averaged([self.target[0], 0.0]))
+            .into_iter()
+            .min_by(|a, b| a[0].cos().abs().total_cmp(&b[0].cos().abs()))
+            .expect("two images");
+        let mut cap = alpha;
+        for _ in 0..3 {
+            let y = self.phase(cap, self.omega).to_averaged(x);
+            let budget = invariant(self.d(), reach, yd) - y[1] * y[1];
+            if budget <= 0.0 {
+                return alpha;
+            }
+            cap = alpha.min((2.0 * budget).sqrt() / (self.d() * y[0].cos().abs()));
+        }
+        cap
+    }
+
     fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), String> {
         let alpha0 = self.aim(x, self.omega, Compensation::Eq34).ok_or_else(|| {
             format!(
@@ -326,8 +366,10 @@ impl Machine {
                     .map_or(self.s.alpha1, |a| self.s.alpha2_ratio * a)
             }
             Step::AlphaMax => self.s.alpha_max,
-            Step::TurnBack if self.pattern.is_some_and(|p| p.base == Base::Three) => self.s.alpha4,
-            Step::TurnBack => self.s.alpha3,
+            Step::TurnBack if self.pattern.is_some_and(|p| p.base == Base::Three) => {
+                self.reachable(x, self.s.alpha4)
+            }
+            Step::TurnBack => self.reachable(x, self.s.alpha3),
             _ => self.alpha,
         };
         if self.step() == Step::Cruise && self.start_cruise(x).is_err() {
@@ -342,7 +384,7 @@ impl Machine {
         if self.rounds > self.s.max_rounds {
             self.index = self.sequence.len() - 1;
         } else {
-            self.plan(x[0]);
+            self.plan(x);
         }
     }
 

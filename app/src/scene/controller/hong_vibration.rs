@@ -91,8 +91,16 @@ fn default_rest_rate() -> f64 {
 fn default_alpha2_ratio() -> f64 {
     0.8
 }
+/// Where `omega2` takes over, rad, argued from the averaged approach to a rest target at
+/// `alpha_max`: its rate at a distance `s` is `sqrt(k s)`, `k = (d alpha_max)^2 |sin 2 y1d| / 2`
+/// (eq. 33), so joint 2 spends `2 sqrt(delta / k)` in the band. An `omega1` boundary must fall in
+/// it (`delta >= k T1^2 / 4`), and the band must hold the `omega1` ripple's offset of the
+/// boundary samples, `(alpha_max / omega1)(1 + d cos y1d)`, which the first-order change of
+/// variables removes only to `O(1/omega1^2)`: on Hong's arm (`d = 1`, `omega1 = 6 pi`, `y1d`
+/// near `pi/4`) 0.04 rad and 0.15 rad. From the band, the landing plan must reach the target
+/// within its 20 `omega2` periods `T2`, `delta <= k (10 T2)^2`: 0.62 rad. 0.2 sits between.
 fn default_delta() -> f64 {
-    0.1
+    0.2
 }
 /// Four times the fit's error on the angle (2.5e-5 rad), a third of an encoder count.
 fn default_tolerance() -> f64 {
