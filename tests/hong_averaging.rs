@@ -9,8 +9,10 @@ fn averaging_holds_at_4pi_fig2() {
     let r = run("scenes/hong/averaging_4pi.toml");
     let dev = number(&r, &["averaging_deviation"]);
     println!("alpha 0.5, omega 4 pi: once-per-period deviation {dev:.5} rad over 20 s");
-    // Averaging errors are O((alpha (1 + d) / omega)^2) = O(6e-3) rad per unit time scale.
-    assert!(dev < 0.05, "{dev}");
+    // The first-order change of variables leaves O((alpha (1 + d) / omega)^2) = 6.3e-3 rad
+    // (alpha = 0.5, d = 1, omega = 4 pi); measured 3.4e-3.
+    let (alpha, d, omega) = (0.5, 1.0, 4.0 * std::f64::consts::PI);
+    assert!(dev < (alpha * (1.0 + d) / omega).powi(2), "{dev}");
     assert!(flag(&r, &["averaged_model_holds"]));
     // the phase portraits' data is in the trace
     for c in ["y1", "y2", "avg_psi", "boundary"] {

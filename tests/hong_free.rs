@@ -41,7 +41,9 @@ pub fn landed_at_rest(path: &str) -> RunResult {
 fn pattern1_lands_at_rest_at_pi_over_4_fig7() {
     let r = landed_at_rest("scenes/hong/pattern1.toml");
     assert_eq!(text(&r, &["pattern"]), "#1");
-    assert!(number(&r, &["final_error", "phi"]).abs() < 1e-4);
+    // joint 1 is held on its encoder: within one count (2 pi / 200 000 = 3.1e-5 rad; measured
+    // 1.2e-5)
+    assert!(number(&r, &["final_error", "phi"]).abs() < std::f64::consts::TAU / 200_000.0);
 }
 
 /// Moves of our own over a well (#1) and into the neighbouring quarter (#2').
@@ -65,8 +67,9 @@ fn free_from_0p4_lands_at_rest_fig8() {
 /// Hong's 10 Hz filtered potentiometers: the filter delays and shrinks the ripple in the
 /// readings and lags the joint-1 feedback. Read as they come, the run does not land. Undone by
 /// a controller that knows the filter, joint 2 reaches the target, but the potentiometers'
-/// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted rate too coarse for
-/// the rest band: it arrives within 3e-4 rad and drifts on at about 1.4e-4 rad/s (measured).
+/// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted state too coarse for
+/// the landing's bands: it comes to rest 1.5e-4 rad off, at 3.0e-5 rad/s (measured; 1.4e-4 rad/s
+/// before the one-step shots); the bounds sit at twice the worst seen.
 #[test]
 fn potentiometer_filter_costs_fig8_its_landing() {
     let r = run("scenes/hong/potentiometer.toml");
