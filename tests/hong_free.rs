@@ -41,7 +41,9 @@ pub fn landed_at_rest(path: &str) -> RunResult {
 fn pattern1_lands_at_rest_at_pi_over_4_fig7() {
     let r = landed_at_rest("scenes/hong/pattern1.toml");
     assert_eq!(text(&r, &["pattern"]), "#1");
-    assert!(number(&r, &["final_error", "phi"]).abs() < 1e-4);
+    // joint 1 is held on its encoder: within one count (2 pi / 200 000 = 3.1e-5 rad; measured
+    // 1.2e-5)
+    assert!(number(&r, &["final_error", "phi"]).abs() < std::f64::consts::TAU / 200_000.0);
 }
 
 /// Moves of our own over a well (#1) and into the neighbouring quarter (#2').
@@ -65,8 +67,9 @@ fn free_from_0p4_lands_at_rest_fig8() {
 /// Hong's 10 Hz filtered potentiometers: the filter delays and shrinks the ripple in the
 /// readings and lags the joint-1 feedback. Read as they come, the run does not land. Undone by
 /// a controller that knows the filter, joint 2 reaches the target, but the potentiometers'
-/// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted rate too coarse for
-/// the rest band: it arrives within 3e-4 rad and drifts on at about 1.4e-4 rad/s (measured).
+/// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted state too coarse for
+/// the landing's bands: it comes to rest 1.5e-4 rad off, at 3.0e-5 rad/s (measured; 1.4e-4 rad/s
+/// before the one-step shots); the bounds sit at twice the worst seen.
 #[test]
 fn potentiometer_filter_costs_fig8_its_landing() {
     let r = run("scenes/hong/potentiometer.toml");
@@ -98,4 +101,31 @@ fn model_mismatch_misses_open_loop() {
         number(&r, &["rounds"])
     );
     assert!(!flag(&r, &["landed"]));
+}
+
+/// A target 0.27 rad short of the centre, 0.5 -> 1.3 by #1: from the turn on the far side
+/// (2.32 rad), `alpha3 = 1.3` would bring joint 2 back over the centre at 0.63 rad/s, where
+/// stopping at 1.3 takes under 0.32 with `alpha_max`; the turn-back amplitude is capped by
+/// eq. 33 (`reachable` in control/src/hong/machine.rs) and it lands in one pass. On the analytic
+/// plant: on Rapier, joint 1 still turns at 1.1e-3 rad/s at the last boundary (the tracking
+/// loop's transient after the last short period), the fit misjudges it and joint 2 keeps
+/// 2.9e-4 rad/s after the stop (README, Hong).
+#[test]
+fn a_target_near_the_centre_lands_in_one_pass() {
+    let path = "scenes/hong/free_0p5_1p3.toml";
+    let mut scene = load(path);
+    scene
+        .apply(&[underarm::scene::Override::text("plant.engine", "analytic")])
+        .expect("engine is a key");
+    let r = run_scene(&scene, path);
+    let (psi, v) = (
+        number(&r, &["final_error", "psi"]),
+        number(&r, &["landing_velocity"]),
+    );
+    println!("{path} (analytic): psi error {psi:.2e} rad, rate {v:.2e} rad/s");
+    assert_eq!(number(&r, &["rounds"]), 0.0, "{path}: went round again");
+    assert!(flag(&r, &["landed"]), "{path} did not land at rest");
+    let (worst, after) = held_on_trace(&r, 1.3, 10.0);
+    println!("{path} (analytic): {worst:.2e} rad off over the {after:.1} s after");
+    assert!(after >= 10.0 && worst <= HOLD, "{path}: {worst} rad off");
 }
