@@ -17,6 +17,8 @@ fn default_run_writes_trace_and_summary_and_says_where() {
     );
     let said = String::from_utf8_lossy(&out.stdout);
     assert!(said.contains("out/fig8-ptp/trace.csv"), "{said}");
+    // The headline gives the arrival measured on the arm (summary `arrival`), not the plan's.
+    assert!(said.contains("arrived at 0.958 s (measured)"), "{said}");
     let trace = std::fs::read_to_string(dir.join("out/fig8-ptp/trace.csv")).unwrap();
     assert!(trace.starts_with("t,phi,psi,phi_dot,psi_dot,"));
     assert_eq!(
@@ -437,4 +439,45 @@ fn a_progress_bar_on_a_terminal_only() {
     assert!(o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("control periods"), "a bar into a pipe: {err}");
+}
+
+/// `--strict` fails a run (exit 3) whose state never stays within its arrival band, and passes
+/// the same run with the default one-count band.
+#[test]
+fn strict_fails_a_run_that_never_arrives() {
+    let dir = scratch("cli-strict-arrival");
+    let ptp =
+        include_str!("../scenes/arai/ptp.toml").replace("[output]\n", "[output]\nplots = false\n");
+    let tight = ptp.replace(
+        "law = \"8\"",
+        "law = \"8\"\narrival_band = { phi = 1e-9, psi = 1e-9 }",
+    );
+    std::fs::write(dir.join("ptp.toml"), &ptp).unwrap();
+    std::fs::write(dir.join("tight.toml"), &tight).unwrap();
+    let ok = underarm(&["run", "ptp.toml", "--strict"], &dir);
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let out = underarm(&["run", "tight.toml", "--strict"], &dir);
+    let (said, err) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(3), "{said}{err}");
+    assert!(
+        said.contains("did not arrive within the arrival band"),
+        "{said}"
+    );
+    assert!(
+        err.contains("the goal failed (did not arrive within the arrival band)"),
+        "{err}"
+    );
+    // Without --strict the same run exits 0 and says so.
+    assert_eq!(
+        underarm(&["run", "tight.toml"], &dir).status.code(),
+        Some(0)
+    );
 }

@@ -428,7 +428,7 @@ pub(crate) fn run_staged(
             ""
         }
     );
-    let verdict = headline::verdict(&result.report);
+    let verdict = headline::of_run(&result);
     if let Some(h) = &verdict.headline {
         println!("{}: {h}", scene.controller.kind());
     }
@@ -488,7 +488,7 @@ pub(crate) fn run_status(result: &RunResult, strict: bool) -> ExitCode {
     if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
-    let verdict = headline::verdict(&result.report);
+    let verdict = headline::of_run(&result);
     if let Some(why) = &verdict.failed {
         eprintln!(
             "error: {}: the goal failed ({why}) under --strict",

@@ -1,7 +1,9 @@
 //! What a run says when it ends: the controller's headline result and its warnings, read off
 //! its report (Arai: the plan, arrival and final errors; Hong: landed or not, the error, the
-//! landing velocity and the rounds), and whether its goal failed (for `--strict`).
+//! landing velocity and the rounds), the arrival measured on the arm where the run had an aim,
+//! and whether its goal failed (for `--strict`).
 
+use crate::experiment::RunResult;
 use underarm_control::{Report, ReportValue};
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -76,6 +78,29 @@ fn arrival(r: &Report) -> Option<String> {
         ReportValue::List(_) => None,
     }
 }
+
+/// [`verdict`] of the run's report, with the arrival measured on the arm when the controller
+/// aimed at a target: not arriving within the band is a failed goal.
+pub fn of_run(result: &RunResult) -> Verdict {
+    let mut v = verdict(&result.report);
+    if result.aim.is_some() && result.stopped.is_none() {
+        let said = match result.arrival {
+            Some(t) => format!("arrived at {t:.3} s (measured)"),
+            None => {
+                v.failed.get_or_insert_with(|| NOT_ARRIVED.into());
+                NOT_ARRIVED.to_string()
+            }
+        };
+        v.headline = Some(match v.headline {
+            Some(h) => format!("{said}; {h}"),
+            None => said,
+        });
+    }
+    v
+}
+
+/// What a run with an aim says when its state never stayed within the band to the end.
+const NOT_ARRIVED: &str = "did not arrive within the arrival band";
 
 pub fn verdict(r: &Report) -> Verdict {
     let warnings = match r.get("warnings") {
