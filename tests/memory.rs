@@ -62,6 +62,23 @@ fn a_streamed_run_writes_the_whole_runs_trace_and_summary() {
 }
 
 #[test]
+fn the_default_scene_run_long_gives_the_whole_runs_summary() {
+    // Arai's PTP move, then 20 s of the brake holding (and slipping): the streamed run keeps
+    // period II's boundaries and the last one of the true history, the whole run every one.
+    let dir = scratch("default");
+    let mut s = scene("scenes/default.toml");
+    s.duration = 20.0;
+    let whole = Experiment::new(&s).unwrap().run();
+    let mut e = Experiment::new(&s).unwrap();
+    e.stream_trace(&dir.join("trace.csv"), 1, Kept::ForPlots)
+        .unwrap();
+    let streamed = e.run();
+    assert!(matches!(streamed.streamed, Some(Ok(()))));
+    assert_eq!(summary_of(&streamed), summary_of(&whole));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_long_streamed_run_holds_a_bounded_copy_that_keeps_the_peaks() {
     // 3 x the copy of PD on the analytic plant, released: the arm swings on joint 2 all along.
     let dir = scratch("long");

@@ -312,8 +312,8 @@ impl Experiment {
 
     /// From the first step on, writes `trace.csv` to `path` (a new file) as the run goes,
     /// every `every`-th row (`[output] trace_every`), through a bounded buffer; memory keeps
-    /// what `kept` says, and the true states only for a controller that
-    /// [reads them](Controller::reads_truth). The streamed file has no disturbance columns
+    /// what `kept` says, and of the true states those the controller
+    /// [reads](Controller::reads_truth). The streamed file has no disturbance columns
     /// ([`Experiment::perturb`] is for runs kept whole). A [`reset`](Experiment::reset) ends it.
     pub fn stream_trace(&mut self, path: &Path, every: usize, kept: Kept) -> io::Result<()> {
         let reads = self.controller.reads_truth();

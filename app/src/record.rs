@@ -7,7 +7,7 @@ use crate::decimation::Decimation;
 use crate::trace_stream::TraceStream;
 use std::io;
 use std::path::Path;
-use underarm_control::{ArmState, BrakeCommand, Measurement};
+use underarm_control::{ArmState, BrakeCommand, Measurement, TruthRead};
 
 /// One control period: the true state at its start, what the sensors gave, and what was done.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,16 +65,16 @@ pub enum Kept {
 }
 
 /// What an experiment records as it runs: the trace (or, streamed to a file, what is kept of
-/// it), the true state at every control-period boundary (one more than the samples, for the
-/// controller's report) unless the controller does not read it, and the peak torque.
+/// it), the true states at the control-period boundaries (one more than the samples) that the
+/// controller's report reads, and the peak torque.
 pub(crate) struct Recorder {
     trace: Trace,
     /// On a run streamed for plots only: `trace` is the decimated copy.
     decimation: Option<Decimation>,
     stream: Option<TraceStream>,
-    /// Every boundary so far, or only the last one when `keep_truth` is false.
+    /// The boundaries `keep_truth` says, the last one always at the end.
     truth: Vec<ArmState>,
-    keep_truth: bool,
+    keep_truth: TruthRead,
     /// Samples recorded.
     len: usize,
     peak_torque: f64,
@@ -103,20 +103,20 @@ impl Recorder {
             decimation: None,
             stream: None,
             truth,
-            keep_truth: true,
+            keep_truth: TruthRead::All,
             len: 0,
             peak_torque: 0.0,
         }
     }
 
     /// From the first sample on, writes the rows to `path` (a new file; every `every`-th row)
-    /// and keeps what `kept` says, and the truth history only if `keep_truth`.
+    /// and keeps what `kept` says, and of the true history what `keep_truth` says.
     pub(crate) fn stream(
         &mut self,
         path: &Path,
         every: usize,
         kept: Kept,
-        keep_truth: bool,
+        keep_truth: TruthRead,
     ) -> io::Result<()> {
         if self.len > 0 {
             return Err(io::Error::new(
@@ -152,10 +152,15 @@ impl Recorder {
             dec.pushed(t, self.len);
         }
         self.len += 1;
-        if self.keep_truth {
+        let kept = match self.keep_truth {
+            TruthRead::Nothing => 0,
+            TruthRead::All => usize::MAX,
+            TruthRead::FirstAndLast(n) => n,
+        };
+        if self.truth.len() <= kept {
             self.truth.push(next);
         } else {
-            self.truth[0] = next;
+            *self.truth.last_mut().expect("the record holds the initial state") = next;
         }
     }
 
@@ -190,9 +195,12 @@ impl Recorder {
             .expect("the record holds the initial state") = state;
     }
 
-    /// The true state at every boundary so far; empty when it is not kept.
+    /// The true states the controller reads ([`TruthRead`]); empty when it reads none.
     pub(crate) fn truth(&self) -> &[ArmState] {
-        if self.keep_truth { &self.truth } else { &[] }
+        match self.keep_truth {
+            TruthRead::Nothing => &[],
+            _ => &self.truth,
+        }
     }
 
     /// Writes the rest of a streamed trace and syncs it; `None` when the trace is not streamed.
@@ -202,5 +210,51 @@ impl Recorder {
 
     pub(crate) fn into_trace(self) -> Trace {
         self.trace
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A recorder streamed with `read`, after `n` periods whose boundary `k` has `phi = k`.
+    fn held(read: TruthRead, n: usize) -> Vec<f64> {
+        let dir = std::env::temp_dir().join(format!("underarm-record-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("{read:?}-{n}.csv"));
+        let _ = std::fs::remove_file(&path);
+        let state = |k: usize| ArmState {
+            phi: k as f64,
+            ..ArmState::default()
+        };
+        let mut r = Recorder::new(1e-3, Vec::new(), state(0), n);
+        r.stream(&path, 1, Kept::ForPlots, read).unwrap();
+        for k in 0..n {
+            let sample = Sample {
+                truth: state(k),
+                measured: Measurement::default(),
+                tau_cmd: 0.0,
+                tau: 0.0,
+                brake_cmd: BrakeCommand::Release,
+                brake: BrakeState::Released,
+                phase: "run",
+            };
+            r.push(sample, &[], [0.0; 2], state(k + 1));
+        }
+        assert_eq!(r.current(), state(n));
+        let truth = r.truth().iter().map(|s| s.phi).collect();
+        r.finish_stream().unwrap().unwrap();
+        std::fs::remove_file(&path).unwrap();
+        truth
+    }
+
+    #[test]
+    fn a_streamed_record_keeps_the_boundaries_the_report_reads() {
+        assert_eq!(held(TruthRead::All, 5), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(held(TruthRead::Nothing, 5), Vec::<f64>::new());
+        assert_eq!(held(TruthRead::FirstAndLast(3), 9), [0.0, 1.0, 2.0, 9.0]);
+        // A run no longer than the prefix and the last: every boundary.
+        assert_eq!(held(TruthRead::FirstAndLast(3), 3), [0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(held(TruthRead::FirstAndLast(3), 1), [0.0, 1.0]);
     }
 }

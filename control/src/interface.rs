@@ -92,6 +92,19 @@ impl Aim {
     }
 }
 
+/// The true states a controller's [`Controller::report`] reads, so that a streamed run keeps
+/// no more of the history than that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TruthRead {
+    /// None: `report` is given an empty history.
+    Nothing,
+    /// Every boundary of the run (index = step).
+    All,
+    /// The first `n` boundaries and the last one: `report` is given them in that order (a run
+    /// of at most `n + 1` boundaries: all of them, index = step).
+    FirstAndLast(usize),
+}
+
 /// A controller: a per-step system that sees measurements and returns a command.
 ///
 /// Its plan (tables, schedules) is built before the run. It never sees the true state while it
@@ -118,11 +131,10 @@ pub trait Controller: Send {
         None
     }
 
-    /// Whether `report` reads the true states. A runner that streams its trace keeps the
-    /// history only for a controller that does (32 bytes a period); one that says `false` is
-    /// given an empty history.
-    fn reads_truth(&self) -> bool {
-        true
+    /// Which true states `report` reads. A runner that streams its trace keeps only those
+    /// (32 bytes a boundary); see [`TruthRead`] for what `report` is then given.
+    fn reads_truth(&self) -> TruthRead {
+        TruthRead::All
     }
 
     /// End-of-run results, given the true state at every control period (index = step).

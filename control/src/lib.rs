@@ -10,5 +10,7 @@ pub mod model;
 pub mod open_loop;
 pub mod pd;
 
-pub use interface::{Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
+pub use interface::{
+    Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
+};
 pub use model::{ArmModel, ArmParams, ArmState, Friction, Link};

@@ -1,6 +1,6 @@
 //! Open-loop control: joint-1 torque as a function of time, and a timed brake schedule.
 
-use crate::interface::{BrakeCommand, Command, Controller, Measurement};
+use crate::interface::{BrakeCommand, Command, Controller, Measurement, TruthRead};
 use std::f64::consts::TAU;
 
 /// A torque signal `tau(t)`, N m.
@@ -126,8 +126,8 @@ impl Controller for OpenLoop {
         }
     }
 
-    fn reads_truth(&self) -> bool {
-        false
+    fn reads_truth(&self) -> TruthRead {
+        TruthRead::Nothing
     }
 }
 

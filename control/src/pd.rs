@@ -1,6 +1,6 @@
 //! Joint-1 PD control to a set point: `tau = kp (phi_d - phi) - kd phi'`.
 
-use crate::interface::{BrakeCommand, Command, Controller, Measurement};
+use crate::interface::{BrakeCommand, Command, Controller, Measurement, TruthRead};
 
 pub struct Pd {
     pub phi_d: f64,
@@ -25,7 +25,7 @@ impl Controller for Pd {
         values.push(self.phi_d);
     }
 
-    fn reads_truth(&self) -> bool {
-        false
+    fn reads_truth(&self) -> TruthRead {
+        TruthRead::Nothing
     }
 }

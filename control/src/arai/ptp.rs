@@ -13,7 +13,9 @@ use super::profile::{PhiPoint, Transfer};
 use super::report::final_error;
 use super::search::root;
 use super::settle::Settle;
-use crate::interface::{Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
+use crate::interface::{
+    Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
+};
 use crate::model::{ArmModel, ArmState};
 
 pub struct PtpController {
@@ -375,6 +377,12 @@ impl Controller for PtpController {
             psi: r.psi_end,
             band: self.band,
         })
+    }
+
+    /// Period II's boundaries (the tracking error) and the last one (the final error).
+    fn reads_truth(&self) -> TruthRead {
+        let [ni, nii, _] = self.plan.steps;
+        TruthRead::FirstAndLast(ni + nii)
     }
 
     fn report(&self, truth: &[ArmState], _control_period: f64) -> Report {
