@@ -160,7 +160,10 @@ impl Recorder {
         if self.truth.len() <= kept {
             self.truth.push(next);
         } else {
-            *self.truth.last_mut().expect("the record holds the initial state") = next;
+            *self
+                .truth
+                .last_mut()
+                .expect("the record holds the initial state") = next;
         }
     }
 
