@@ -36,6 +36,7 @@ pub use sweep_plots::write_sweep_plots;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
@@ -224,8 +225,13 @@ pub(crate) fn plot_dims<DB: DrawingBackend>(
     Ok(c.plotting_area().dim_in_pixel())
 }
 
+/// Tick labels on the y axis.
+const Y_LABELS: usize = 5;
+
 /// The common chart frame: optional caption, label areas sized for the text, and the axes
-/// (tick labels, descriptions, a light mesh) drawn.
+/// (tick labels, descriptions, a light mesh) drawn. A y range too narrow for plotters' labels
+/// gets [`axis::Ticks`]' offsets, their common value written above the axis (the top margin
+/// grown by a line for it).
 pub(crate) fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
@@ -233,21 +239,49 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
     (y, y_desc): (&Range, &str),
     text: &Text,
 ) -> Result<Chart<'a, DB>, DrawError> {
+    let ticks = axis::Ticks::new(*y, Y_LABELS);
+    let offset = ticks.offset();
     let mut b = builder(area, text);
     if !caption.is_empty() {
         b.caption(caption, (FONT, text.label));
     }
+    if offset.is_some() {
+        b.margin_top(1.6 * text.small);
+    }
     let mut c = b.build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)?;
+    let y_label = |v: &f64| {
+        ticks.label(*v).unwrap_or_else(|| {
+            use plotters::coord::ranged1d::ValueFormatter;
+            plotters::coord::types::RangedCoordf64::format(v)
+        })
+    };
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
         .x_labels(6)
-        .y_labels(5)
+        .y_labels(Y_LABELS)
+        .y_label_formatter(&y_label)
         .label_style((FONT, text.small))
         .axis_desc_style((FONT, text.label))
         .light_line_style(WHITE)
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
+    if let Some(offset) = offset {
+        let (left, top) = c.plotting_area().get_base_pixel();
+        let (x0, y0) = area.get_base_pixel();
+        let style = TextStyle::from((FONT, text.small).into_font())
+            .color(&BLACK)
+            .pos(text_anchor::Pos::new(
+                text_anchor::HPos::Left,
+                text_anchor::VPos::Bottom,
+            ));
+        let gap = (0.25 * text.small) as i32;
+        area.draw(&plotters::element::Text::new(
+            offset,
+            (left - x0, top - y0 - gap),
+            style,
+        ))?;
+    }
     Ok(c)
 }
 

@@ -388,7 +388,8 @@ impl TimeSeries {
             if !layers.data {
                 continue;
             }
-            c.draw_series(self.brake.iter().map(|s| {
+            let px = c.plotting_area().dim_in_pixel().0 as usize;
+            c.draw_series(shading(&self.brake, self.t, px).into_iter().map(|s| {
                 let state = if s.slipping {
                     BrakeState::Slipping
                 } else {
@@ -425,7 +426,6 @@ impl TimeSeries {
                     ))?;
                 }
             }
-            let px = c.plotting_area().dim_in_pixel().0 as usize;
             for curve in &panel.curves {
                 draw_curve(&mut c, curve, px)?;
             }
@@ -473,14 +473,22 @@ pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64, f64)> {
         .collect()
 }
 
-/// The engaged intervals, each sample covering one control period from its time.
+/// The engaged intervals, each sample covering the time up to the next one (the last, one
+/// control period): on the plots' copy of a long run, a kept sample stands for the periods up
+/// to the next kept one.
 pub fn brake_spans(trace: &Trace) -> Vec<Span> {
     let mut spans: Vec<Span> = Vec::new();
+    let n = trace.samples.len();
     for (k, s) in trace.samples.iter().enumerate() {
         if !s.brake.is_engaged() {
             continue;
         }
-        let (t0, t1) = (trace.time(k), trace.time(k) + trace.control_period);
+        let t0 = trace.time(k);
+        let t1 = if k + 1 < n {
+            trace.time(k + 1)
+        } else {
+            t0 + trace.control_period
+        };
         let slipping = s.brake == BrakeState::Slipping;
         match spans.last_mut() {
             Some(last) if last.slipping == slipping && (last.t1 - t0).abs() < 1e-9 => last.t1 = t1,
@@ -488,6 +496,47 @@ pub fn brake_spans(trace: &Trace) -> Vec<Span> {
         }
     }
     spans
+}
+
+/// The brake's shading over `t` drawn `columns` pixels wide: each column takes the engaged
+/// state that covers most of it (none when the brake is engaged for less than half of it), and
+/// neighbouring columns of one state make one span. A long run whose brake flicks between
+/// holding and slipping many times a pixel is drawn with at most one rectangle a column.
+pub fn shading(spans: &[Span], t: Range, columns: usize) -> Vec<Span> {
+    let columns = columns.max(1);
+    let width = (t.hi - t.lo) / columns as f64;
+    // Per column: the time held and the time slipping.
+    let mut cover = vec![[0.0f64; 2]; columns];
+    for s in spans {
+        let (a, b) = (s.t0.max(t.lo), s.t1.min(t.hi));
+        if b <= a {
+            continue;
+        }
+        let first = (((a - t.lo) / width) as usize).min(columns - 1);
+        let last = (((b - t.lo) / width).ceil() as usize).clamp(first + 1, columns);
+        for (c, cell) in cover.iter_mut().enumerate().take(last).skip(first) {
+            let lo = t.lo + c as f64 * width;
+            cell[usize::from(s.slipping)] += (b.min(lo + width) - a.max(lo)).max(0.0);
+        }
+    }
+    let state =
+        |[held, slipping]: [f64; 2]| (held + slipping >= 0.5 * width).then_some(slipping > held);
+    let mut out: Vec<Span> = Vec::new();
+    let mut open: Option<(usize, bool)> = None;
+    for c in 0..=columns {
+        let now = cover.get(c).copied().and_then(state);
+        if open.map(|o| o.1) != now {
+            if let Some((c0, slipping)) = open {
+                out.push(Span {
+                    t0: t.lo + c0 as f64 * width,
+                    t1: t.lo + c as f64 * width,
+                    slipping,
+                });
+            }
+            open = now.map(|slipping| (c, slipping));
+        }
+    }
+    out
 }
 
 impl Figure for TimeSeries {
@@ -510,5 +559,104 @@ impl Figure for TimeSeries {
         root.fill(&rgb(style::BACKGROUND))?;
         let root = root.titled(&self.title, (FONT, layers.text.title))?;
         self.draw_panels(&root, layers)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::Sample;
+    use underarm_control::{ArmState, Measurement};
+
+    /// `n` samples `dt` apart with the brake holding, slipping every `slip_every`-th sample;
+    /// `psi` creeps by a tenth of a microradian about pi/6.
+    fn held_trace(n: usize, dt: f64, slip_every: usize) -> Trace {
+        let samples = (0..n)
+            .map(|k| Sample {
+                truth: ArmState {
+                    phi: 1.0,
+                    psi: std::f64::consts::FRAC_PI_6 + 1e-7 * (k as f64 * 0.37).sin(),
+                    ..ArmState::default()
+                },
+                measured: Measurement {
+                    t: k as f64 * dt,
+                    ..Measurement::default()
+                },
+                tau_cmd: 0.1,
+                tau: 0.1,
+                brake_cmd: BrakeCommand::Engage,
+                brake: if k % slip_every == 0 {
+                    BrakeState::Slipping
+                } else {
+                    BrakeState::Holding
+                },
+                phase: "hold",
+            })
+            .collect();
+        Trace {
+            control_period: 1e-3,
+            samples,
+            ..Trace::default()
+        }
+    }
+
+    #[test]
+    fn a_long_runs_flicking_brake_is_shaded_per_pixel_column() {
+        // The plots' copy of a 3 h run (2^18 samples), its brake slipping every other sample:
+        // 131 072 spans of each state, drawn as at most one rectangle a pixel column.
+        let n = crate::decimation::MAX_SAMPLES;
+        let trace = held_trace(n, 10_800.0 / n as f64, 2);
+        let series = TimeSeries::from_trace("3 h", &trace, &Marks::default(), Window::default());
+        assert_eq!(series.brake.len(), n);
+        let svg = super::super::svg(&series).unwrap();
+        let rects = svg.matches("<rect").count();
+        let columns = 1200 * series.panels.len();
+        assert!(rects < columns, "{rects} rectangles");
+        assert!(svg.len() < 1 << 20, "{} bytes", svg.len());
+        // And it prints: psi's axis, 2e-7 rad wide, is labelled by offsets from 0.5235988.
+        assert_eq!(super::super::lint(&series), Vec::<String>::new());
+        assert!(svg.contains("+0.5235988") && svg.contains("-5e-8"));
+        // Slipping half the time and holding half: each column is one or the other, all shaded.
+        let shade = shading(&series.brake, series.t, 900);
+        assert!(!shade.is_empty() && shade.len() <= 900);
+        assert_eq!((shade[0].t0, shade.last().unwrap().t1), (0.0, series.t.hi));
+        assert!(shade.windows(2).all(|w| w[0].t1 == w[1].t0));
+    }
+
+    #[test]
+    fn wide_spans_keep_their_edges_to_a_column() {
+        // Held 0.1..0.5 s, slipping 0.5..0.6 s, released after: 900 columns of 1.11 ms.
+        let spans = [
+            Span {
+                t0: 0.1,
+                t1: 0.5,
+                slipping: false,
+            },
+            Span {
+                t0: 0.5,
+                t1: 0.6,
+                slipping: true,
+            },
+        ];
+        let t = Range::exact(0.0, 1.0);
+        let width = 1.0 / 900.0;
+        let shade = shading(&spans, t, 900);
+        assert_eq!(shade.len(), 2, "{shade:?}");
+        for (a, b) in shade.iter().zip(&spans) {
+            assert_eq!(a.slipping, b.slipping);
+            assert!(
+                (a.t0 - b.t0).abs() <= width && (a.t1 - b.t1).abs() <= width,
+                "{a:?}"
+            );
+        }
+        // A slip of a tenth of a column inside a hold is held; a lone one is not drawn.
+        let blip = |t0: f64, slipping| Span {
+            t0,
+            t1: t0 + 0.1 * width,
+            slipping,
+        };
+        let shade = shading(&[spans[0], blip(0.3, true)], t, 900);
+        assert!(shade.len() == 1 && !shade[0].slipping, "{shade:?}");
+        assert!(shading(&[blip(0.8, true)], t, 900).is_empty());
     }
 }
