@@ -2,7 +2,7 @@
 //! lands (Hong Sec. III), everything through the partial feedback linearization.
 
 use super::averaging::{Phase, frequency_warning};
-use super::estimate::{BoundaryFit, Sample};
+use super::estimate::{BoundaryFit, Sample, Tracking};
 use super::landing::Joint2;
 use super::linearization::torque;
 use super::machine::{Decision, Feedback, Machine, Settings, Step};
@@ -63,6 +63,8 @@ pub struct HongVibration {
     fit: BoundaryFit,
     /// The drive and friction scales last fitted (1 until then, and without feedback).
     scales: [f64; 2],
+    /// Joint 1's tracking error last fitted (feedback only).
+    tracking: Option<Tracking>,
     machine: Option<Machine>,
     /// Control periods so far.
     k: usize,
@@ -87,8 +89,14 @@ impl HongVibration {
         HongVibration {
             unfilter: plan.unfilter_hz.map(|fc| Unfilter::new(fc, control_period)),
             vibration: Vibration::new(control_period),
-            fit: BoundaryFit::new(control_period, FIT_SPAN, plan.model.d()),
+            fit: BoundaryFit::new(
+                control_period,
+                FIT_SPAN,
+                plan.model.d(),
+                [plan.gains.kp, plan.gains.kv],
+            ),
             scales: [1.0, 1.0],
+            tracking: None,
             machine: None,
             k: 0,
             k_start,
@@ -143,6 +151,7 @@ impl HongVibration {
             Some(fit) => {
                 if per_period {
                     self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
+                    self.tracking = fit.tracking;
                 }
                 fit.x
             }
@@ -236,7 +245,7 @@ impl Controller for HongVibration {
             if self.boundary_due {
                 let x = self.boundary_state(m);
                 let machine = self.machine.as_mut().expect("vibrating");
-                machine.learn(self.scales[0], self.scales[1]);
+                machine.learn(self.scales[0], self.scales[1], self.tracking);
                 let decision = machine.on_boundary(m.t, x);
                 let v = &self.vibration;
                 self.y = Phase {

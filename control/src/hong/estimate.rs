@@ -12,7 +12,7 @@
 //! part of Hong eq. 21b) and is taken off the readings. With `feedback = "per_period"` the
 //! coupling `d` and the scale of the friction are fitted too (the ripple alone fixes `d`).
 
-use super::landing::Joint2;
+use super::landing::{Joint1Error, Joint2};
 use crate::model::sign;
 use std::collections::VecDeque;
 
@@ -41,6 +41,35 @@ pub struct Fit {
     pub friction_scale: f64,
     /// RMS of the readings about the fitted motion, rad.
     pub rms: f64,
+    /// Joint 1's tracking loop as fitted (with `free` only).
+    pub tracking: Option<Tracking>,
+}
+
+/// Joint 1's tracking error at a boundary and the disturbance that drives it
+/// ([`BoundaryFit::tracked_joint1`]), for the landing to predict it by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracking {
+    /// `(e1, e1')` of the loop's part of the error.
+    pub state: [f64; 2],
+    /// `(kp, kv)`.
+    pub loop_gains: [f64; 2],
+    /// `(omega, (b_s, b_c))` for each frequency the window saw (`omega = 0`: none).
+    pub disturbance: [(f64, [f64; 2]); 2],
+}
+
+impl Tracking {
+    /// The error the landing at `omega` starts from (no disturbance where it was not seen).
+    pub fn at(&self, omega: f64) -> Joint1Error {
+        let seen = self
+            .disturbance
+            .iter()
+            .find(|(w, _)| (w - omega).abs() < 1e-9);
+        Joint1Error {
+            state: self.state,
+            disturbance: seen.map_or([0.0; 2], |d| d.1),
+            loop_gains: self.loop_gains,
+        }
+    }
 }
 
 /// RK4 steps per control period in the fit's shots and the landing's periods. Joint 1's
@@ -122,11 +151,14 @@ pub struct BoundaryFit {
     friction_scale: f64,
     max_samples: usize,
     dt: f64,
+    /// Joint 1's tracking gains `(kp, kv)`.
+    loop_gains: [f64; 2],
 }
 
 impl BoundaryFit {
-    /// Keeps the whole periods of at most `span` seconds of readings.
-    pub fn new(dt: f64, span: f64, d: f64) -> Self {
+    /// Keeps the whole periods of at most `span` seconds of readings; joint 1 tracks its
+    /// reference with the gains `(kp, kv)`.
+    pub fn new(dt: f64, span: f64, d: f64, loop_gains: [f64; 2]) -> Self {
         BoundaryFit {
             samples: VecDeque::new(),
             start: None,
@@ -134,6 +166,7 @@ impl BoundaryFit {
             friction_scale: 1.0,
             max_samples: (span / dt).round() as usize,
             dt,
+            loop_gains,
         }
     }
 
@@ -205,6 +238,96 @@ impl BoundaryFit {
                 y = y.step(j2, p[2], p[3], acc, h);
             }
         }
+    }
+
+    /// Joint 1's rate at each reading, and what is left of its tracking error: the reference
+    /// plus the least-squares `e1 = c0 + c1 tau + sum_i c_i g_i`, where each `g_i` is the
+    /// tracking loop's response (`g'' + kv g' + kp g = w`) to a disturbance `w`: the vibration's
+    /// `alpha sin(omega t)` and `alpha cos(omega t)` at each frequency in the window (the
+    /// partial feedback linearization of a wrong model errs in proportion to the reference's
+    /// acceleration), and the loop's own transient from the window's first reading (`w = 0`
+    /// from the states (1, 0) and (0, 1)). A harmonic with fixed coefficients is the steady
+    /// state of the same response, but the landing changes the amplitude every period at
+    /// `omega2`, one loop time constant `2 / kv`: on Fig. 11 with link-2 mass, inertia and
+    /// friction 20-40 % off it left 2.6e-4 rad of `e1`, the filtered responses 2e-5.
+    fn tracked_joint1(&self) -> Option<(Vec<f64>, Vec<f64>, Tracking)> {
+        let mut omegas: Vec<f64> = Vec::new();
+        for s in &self.samples {
+            if s.rate != 0.0 && !omegas.contains(&s.omega) {
+                omegas.push(s.omega);
+            }
+        }
+        let n = self.samples.len();
+        let cols = 4 + 2 * omegas.len();
+        let t_end = (n - 1) as f64 * self.dt;
+        let [kp, kv] = self.loop_gains;
+        // each column's value and rate at each reading, the loop stepped semi-implicitly
+        let mut g = vec![[0.0; 2]; cols];
+        g[2] = [1.0, 0.0];
+        g[3] = [0.0, 1.0];
+        let mut value = vec![vec![0.0; cols]; n];
+        let mut rate = vec![vec![0.0; cols]; n];
+        for (k, s) in self.samples.iter().enumerate() {
+            g[0] = [1.0, 0.0];
+            g[1] = [k as f64 * self.dt - t_end, 1.0];
+            for i in 0..cols {
+                value[k][i] = g[i][0];
+                rate[k][i] = g[i][1];
+            }
+            let (sn, cs) = s.phase.sin_cos();
+            let j = omegas.iter().position(|&w| w == s.omega);
+            for (i, gi) in g.iter_mut().enumerate().skip(2) {
+                let w = match j {
+                    Some(j) if i == 4 + 2 * j => s.alpha * sn,
+                    Some(j) if i == 5 + 2 * j => s.alpha * cs,
+                    _ => 0.0,
+                };
+                gi[1] += self.dt * (w - kv * gi[1] - kp * gi[0]);
+                gi[0] += self.dt * gi[1];
+            }
+        }
+        let mut ata = nalgebra::DMatrix::<f64>::zeros(cols, cols);
+        let mut atb = nalgebra::DVector::<f64>::zeros(cols);
+        for (r, s) in value.iter().zip(&self.samples) {
+            for i in 0..cols {
+                atb[i] += r[i] * s.e1;
+                for j in 0..cols {
+                    ata[(i, j)] += r[i] * r[j];
+                }
+            }
+        }
+        let c = ata.cholesky()?.solve(&atb);
+        let dot = |r: &[f64]| r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
+        let rates = self
+            .samples
+            .iter()
+            .zip(&rate)
+            .map(|(s, r)| s.rate + dot(r))
+            .collect();
+        let left = self
+            .samples
+            .iter()
+            .zip(&value)
+            .map(|(s, r)| s.e1 - dot(r))
+            .collect();
+        // the loop's part of `e1` at the last reading, and the disturbance at each frequency
+        let end = |r: &[f64]| {
+            r[2..]
+                .iter()
+                .zip(c.iter().skip(2))
+                .map(|(a, b)| a * b)
+                .sum()
+        };
+        let mut disturbance = [(0.0, [0.0; 2]); 2];
+        for (d, (j, &w)) in disturbance.iter_mut().zip(omegas.iter().enumerate()) {
+            *d = (w, [c[4 + 2 * j], c[5 + 2 * j]]);
+        }
+        let tracking = Tracking {
+            state: [end(&value[n - 1]), end(&rate[n - 1])],
+            loop_gains: self.loop_gains,
+            disturbance,
+        };
+        Some((rates, left, tracking))
     }
 
     /// Joint 1's rate at each reading, and what is left of its tracking error: the reference
@@ -291,7 +414,13 @@ impl BoundaryFit {
             }
         }
         let n = self.samples.len();
-        let (rates, left) = self.joint1()?;
+        let (rates, left, tracking) = if free {
+            let (rates, left, tracking) = self.tracked_joint1()?;
+            (rates, left, Some(tracking))
+        } else {
+            let (rates, left) = self.joint1()?;
+            (rates, left, None)
+        };
         let q: Vec<f64> = self
             .samples
             .iter()
@@ -352,6 +481,7 @@ impl BoundaryFit {
             d: self.d,
             friction_scale: self.friction_scale,
             rms,
+            tracking,
         })
     }
 

@@ -102,22 +102,85 @@ impl Joint2 {
     /// [`super::vibration::Vibration`] (one step per control period, see
     /// [`super::estimate::STEPS`]).
     pub fn period(&self, x: [f64; 2], alpha: f64, n: usize, dt: f64) -> [f64; 2] {
-        let mut s = [x[0], x[1], 0.0];
-        for j in 0..n {
-            let (a0, a1) = (TAU * j as f64 / n as f64, TAU * (j + 1) as f64 / n as f64);
-            let acc = alpha * (a1.sin() - a0.sin()) / dt;
-            s = self.step(s, acc, dt);
-        }
-        [s[0], s[1]]
+        self.tracked_period(x, alpha, n, dt, None).0
     }
 
-    /// After `first` for one period and `rest` for `m` more (amplitudes squared).
-    fn periods(&self, x: [f64; 2], a2: [f64; 2], m: usize, n: usize, dt: f64) -> [f64; 2] {
-        let mut x = self.period(x, a2[0].max(0.0).sqrt(), n, dt);
-        for _ in 0..m {
-            x = self.period(x, a2[1].max(0.0).sqrt(), n, dt);
+    /// [`Joint2::period`] with joint 1 off its reference by `e1` ([`Joint1Error`]): `x` and the
+    /// result are joint 2's momentum form `theta2' + (1 + d cos theta2) theta1'`, the rate joint
+    /// 2 keeps once joint 1 is held.
+    fn tracked_period(
+        &self,
+        x: [f64; 2],
+        alpha: f64,
+        n: usize,
+        dt: f64,
+        mut e1: Option<Joint1Error>,
+    ) -> ([f64; 2], Option<Joint1Error>) {
+        let k = |psi: f64| 1.0 + self.d * psi.cos();
+        let w0 = e1.map_or(0.0, |e| e.state[1]);
+        let mut s = [x[0], x[1] - k(x[0]) * w0, w0];
+        for j in 0..n {
+            let (a0, a1) = (TAU * j as f64 / n as f64, TAU * (j + 1) as f64 / n as f64);
+            let mut acc = alpha * (a1.sin() - a0.sin()) / dt;
+            if let Some(e) = &mut e1 {
+                acc += e.step(alpha, a0, dt);
+            }
+            s = self.step(s, acc, dt);
         }
-        x
+        match e1 {
+            Some(_) => ([s[0], s[1] + k(s[0]) * s[2]], e1),
+            None => ([s[0], s[1]], None),
+        }
+    }
+
+    /// Where joint 2 ends once joint 1, held from here, has returned from `e1` to its set
+    /// point: the kinematic part of Hong eq. 21b, `-(1 + d cos theta2)` times joint 1's move.
+    pub fn returned(&self, psi: f64, e1: Option<Joint1Error>) -> f64 {
+        psi + e1.map_or(0.0, |e| (1.0 + self.d * psi.cos()) * e.state[0])
+    }
+
+    /// After `first` for one period and `rest` for `m` more (amplitudes squared), and where
+    /// joint 2 is once joint 1 has returned to its set point.
+    fn periods(
+        &self,
+        x: [f64; 2],
+        a2: [f64; 2],
+        m: usize,
+        n: usize,
+        dt: f64,
+        e1: Option<Joint1Error>,
+    ) -> [f64; 2] {
+        let (mut x, mut e1) = self.tracked_period(x, a2[0].max(0.0).sqrt(), n, dt, e1);
+        for _ in 0..m {
+            (x, e1) = self.tracked_period(x, a2[1].max(0.0).sqrt(), n, dt, e1);
+        }
+        [self.returned(x[0], e1), x[1]]
+    }
+}
+
+/// Joint 1's tracking error `e1 = theta1 - theta1_ref` as the boundary fit found it
+/// ([`super::estimate`]): the loop `e1'' + kv e1' + kp e1 = alpha (b_s sin(omega t) + b_c
+/// cos(omega t))` at the landing's frequency, stepped as the fit steps it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint1Error {
+    /// `(e1, e1')` now, less the fit's constant offset (the loop holds that one).
+    pub state: [f64; 2],
+    /// `(b_s, b_c)`, zero where the fit has not seen the frequency.
+    pub disturbance: [f64; 2],
+    /// `(kp, kv)`.
+    pub loop_gains: [f64; 2],
+}
+
+impl Joint1Error {
+    /// One control period at amplitude `alpha` from the phase `phase`: joint 1's acceleration
+    /// over it, beyond the reference's.
+    fn step(&mut self, alpha: f64, phase: f64, dt: f64) -> f64 {
+        let ([kp, kv], [bs, bc]) = (self.loop_gains, self.disturbance);
+        let (sn, cs) = phase.sin_cos();
+        let [e, w] = self.state;
+        let w1 = w + dt * (alpha * (bs * sn + bc * cs) - kv * w - kp * e);
+        self.state = [e + dt * w1, w1];
+        (w1 - w) / dt
     }
 }
 
@@ -147,6 +210,7 @@ pub fn plan(
     max_periods: usize,
     alpha_max: f64,
     tolerance: f64,
+    e1: Option<Joint1Error>,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -172,7 +236,7 @@ pub fn plan(
             let a_rest = ((2.0 * s - v * period) / (period * period * mf * (mf + 1.0))).max(0.0);
             [(v / period - mf * a_rest).max(0.0) / c, a_rest / c]
         };
-        if let Some(a2) = solve(j2, x, target, guess, m, n, dt) {
+        if let Some(a2) = solve(j2, x, target, guess, m, n, dt, e1) {
             if m == 0 && periods == 1 && a2[0] < 0.0 {
                 return None;
             }
@@ -186,6 +250,7 @@ pub fn plan(
 }
 
 /// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, the rate only).
+#[allow(clippy::too_many_arguments)]
 fn solve(
     j2: &Joint2,
     x: [f64; 2],
@@ -194,6 +259,7 @@ fn solve(
     m: usize,
     n: usize,
     dt: f64,
+    e1: Option<Joint1Error>,
 ) -> Option<[f64; 2]> {
     let end_rate = MARGIN * x[1];
     // a passive joint slides on after the stop
@@ -205,7 +271,7 @@ fn solve(
         }
     };
     let residual = |a2: [f64; 2]| {
-        let e = j2.periods(x, a2, m, n, dt);
+        let e = j2.periods(x, a2, m, n, dt, e1);
         [e[0] + slide(e[1]) - target, e[1] - end_rate]
     };
     let scale = a2[0].max(a2[1]).max(1e-4);
@@ -235,8 +301,18 @@ fn solve(
         if det == 0.0 || !det.is_finite() {
             return None;
         }
-        let da = (j[1][1] * r[0] - j[0][1] * r[1]) / det;
-        let db = (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+        let mut da = (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        let mut db = (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+        // joint 1's transient bends the amplitudes' map: a full step may leave the amplitudes
+        // (a negative square flattens it), so a step is halved until it stays there
+        if e1.is_some() {
+            for _ in 0..8 {
+                if a2[0] - da >= 0.0 && a2[1] - db >= 0.0 {
+                    break;
+                }
+                (da, db) = (0.5 * da, 0.5 * db);
+            }
+        }
         a2 = [a2[0] - da, a2[1] - db];
         if da.abs().max(db.abs()) < 1e-10 * scale {
             break;
@@ -264,7 +340,7 @@ mod tests {
         // approaching from the centre's side, moving left, 0.05 rad out
         let mut x = [target + 0.05, -0.2];
         let mut periods = 0;
-        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4) {
+        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None) {
             x = j2.period(x, l.alpha, n, dt);
             periods += 1;
             if (x[0] - target).abs() < 1e-4 && x[1].abs() < 1e-6 {

@@ -4,6 +4,7 @@
 
 use super::averaging::{Averaged, Phase, amplitude, invariant};
 use super::compensation::TargetOrbit;
+use super::estimate::Tracking;
 use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
 use super::vibration::whole_period;
@@ -135,6 +136,8 @@ pub struct Machine {
     orbit: Option<TargetOrbit>,
     /// The drive and friction scales the model is corrected by (1 without feedback).
     scales: [f64; 2],
+    /// Joint 1's tracking error as last fitted (feedback `per_period` only).
+    tracking: Option<Tracking>,
     /// The landing plan of the period under way.
     pub landing: Option<landing::Landing>,
     /// The patterns followed, the Table I one first and one more for each start-over.
@@ -166,6 +169,7 @@ impl Machine {
             crossing_direction: 0.0,
             orbit: None,
             scales: [1.0, 1.0],
+            tracking: None,
             landing: None,
             history: Vec::new(),
             rounds: 0,
@@ -252,10 +256,12 @@ impl Machine {
         [self.s.f_v * self.scales[1], self.s.f_c * self.scales[1]]
     }
 
-    /// Corrects the model by the scales fitted at this boundary (feedback `per_period`).
-    pub fn learn(&mut self, drive: f64, friction: f64) {
+    /// Corrects the model by the scales fitted at this boundary, and takes joint 1's tracking
+    /// error into the landing (feedback `per_period`).
+    pub fn learn(&mut self, drive: f64, friction: f64, tracking: Option<Tracking>) {
         if self.s.feedback == Feedback::PerPeriod && drive > 0.0 {
             self.scales = [drive, friction.max(0.0)];
+            self.tracking = tracking;
         }
     }
 
@@ -440,7 +446,6 @@ impl Machine {
         if self.target[1] != 0.0 {
             return self.fine_moving(x);
         }
-        let remaining = self.approach * (self.target[0] - x[0]);
         let toward = self.approach * x[1];
         let tol = self.s.tolerance;
         let [f_v, f_c] = self.friction();
@@ -451,9 +456,14 @@ impl Machine {
         };
         // the fit's error on the rate (up to 5e-5 rad/s) takes half the rate band;
         // a passive joint slides to rest on its friction, no farther than half the tolerance (the
-        // friction model's error on the slide stays small)
+        // friction model's error on the slide stays small); joint 1 off its reference moves joint 2
+        // as it returns to it (feedback only)
+        let e1 = self
+            .tracking
+            .map(|t| t.at(whole_period(self.omega, self.s.control_period).1));
+        let remaining = self.approach * (self.target[0] - j2.returned(x[0], e1));
         let at_rest = if j2.passive() {
-            let rest = x[0] + sign(x[1]) * j2.coast(x[1]);
+            let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
             toward >= 0.0
                 && j2.coast(x[1]) <= 0.5 * tol
                 && (self.target[0] - rest).abs() <= 0.5 * tol
@@ -473,9 +483,17 @@ impl Machine {
             LANDING_PERIODS,
             self.s.alpha_max,
             tol,
+            e1,
         );
+        let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
         if let Some(l) = self.landing {
             self.alpha = l.alpha;
+        } else if e1.is_some() && (self.target[0] - rest).abs() <= 10.0 * tol {
+            // with feedback, a landing the plan cannot finish but that comes to rest within ten
+            // tolerances (the 1e-3 rad band at the scenes' 1e-4) is kept: a round more
+            // ends on the same last periods of the same model, and misses as far (the grid:
+            // 4 of 32 corners within 1e-3 rad with the start-over, 19 without)
+            self.index += 1;
         } else if remaining < -tol || (toward > 0.0 && remaining <= tol) {
             // past the target, or on it too fast for `alpha_max` to stop it
             self.start_over(x, t, Event::Overshoot);
