@@ -43,3 +43,37 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
     assert!(!open_ok, "the open loop landed");
     assert!(closed_ok, "per_period missed by {closed_e}");
 }
+
+/// Three corners of `model_error_grid.toml` that the closed loop lost in whole rounds before
+/// joint 1's tracking error entered the landing (0.02-1.8 rad off): each lands within the band.
+#[test]
+fn per_period_feedback_lands_hard_corners_of_the_grid() {
+    let path = "scenes/hong/model_error_grid.toml";
+    // (inertia, mass, COM, viscous, Coulomb) of link 2 and joint 2, in the plant
+    let corners = [
+        [0.006, 0.8, 0.12, 0.00075, 0.00075],
+        [0.006, 1.2, 0.18, 0.00075, 0.00225],
+        [0.009, 0.8, 0.18, 0.00075, 0.00225],
+    ];
+    for c in corners {
+        let mut scene = load(path);
+        let keys = [
+            "arm.link2.inertia",
+            "arm.link2.mass",
+            "arm.link2.com",
+            "arm.joint2.viscous",
+            "arm.joint2.coulomb",
+        ];
+        let mut set: Vec<Override> = keys
+            .iter()
+            .zip(c)
+            .map(|(k, v)| Override::new(*k, v))
+            .collect();
+        set.push(Override::text("controller.feedback", "per_period"));
+        scene.apply(&set).expect("grid keys");
+        let r = run_scene(&scene, path);
+        let (ok, e) = lands_within_band(&r);
+        println!("{c:?}: {e:.2e} rad, at rest {ok}");
+        assert!(ok, "{c:?}: missed by {e}");
+    }
+}
