@@ -488,7 +488,7 @@ pub(crate) fn run_status(result: &RunResult, strict: bool) -> ExitCode {
     if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
-    let verdict = headline::of_run(&result);
+    let verdict = headline::of_run(result);
     if let Some(why) = &verdict.failed {
         eprintln!(
             "error: {}: the goal failed ({why}) under --strict",
