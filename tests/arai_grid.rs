@@ -72,7 +72,7 @@ fn min_time_arrives_everywhere_within_1_15_x_of_each_limit() {
                 .expect("the lags");
             let r = underarm::sweep::run_scenes(
                 underarm::sweep::scenes_of(&scene).expect("the grid"),
-                false,
+                &underarm::progress::Silent,
             );
             let mut ratios = Vec::new();
             for ((row, (phi, psi)), limit) in r.rows.iter().zip(&targets).zip(&limits) {
