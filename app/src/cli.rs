@@ -7,8 +7,8 @@ mod render;
 pub(crate) use render::{RenderArgs, ViewArgs};
 
 use crate::experiment::{Experiment, RunResult};
-use crate::record::Kept;
 use crate::progress::Progress;
+use crate::record::Kept;
 use crate::scene::{Registry, Scene};
 use crate::staging::{OutputError, Staging};
 use crate::{headline, output, plot};

@@ -21,10 +21,10 @@ use std::path::Path;
 use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
-pub const RUNAWAY_SPEED: f64 = 1e4;
+pub(crate) const RUNAWAY_SPEED: f64 = 1e4;
 
 /// Control periods between two reports of [`Experiment::run_with`]'s progress.
-pub const PROGRESS_EVERY: usize = 1024;
+pub(crate) const PROGRESS_EVERY: usize = 1024;
 
 /// Why an experiment could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -272,7 +272,7 @@ impl Experiment {
 
     /// The scene's plant, sensors, actuator and brake driven by `controller`, which may have
     /// been built for another scene (a controller whose model is not the plant).
-    pub fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
+    pub(crate) fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
         assemble(scene.clone(), controller, ControllerSource::Given, None)
     }
 
@@ -370,7 +370,7 @@ impl Experiment {
 
     /// From the next step on, `Some` command replaces the controller's brake command; `None`
     /// gives it back.
-    pub fn override_brake(&mut self, command: Option<BrakeCommand>) {
+    pub(crate) fn override_brake(&mut self, command: Option<BrakeCommand>) {
         self.brake_override = command;
     }
 
@@ -378,7 +378,7 @@ impl Experiment {
     /// forces: a pull on a link through the link's Jacobian), held until changed; `[0.0; 2]`
     /// ends the pull. They act on the plant beside the motor's torque, past the actuator's
     /// limit, and the trace records them (`trace.csv`'s `disturbance1`, `disturbance2`).
-    pub fn perturb(&mut self, disturbance: [f64; 2]) {
+    pub(crate) fn perturb(&mut self, disturbance: [f64; 2]) {
         self.disturbance = disturbance;
     }
 
@@ -406,7 +406,7 @@ impl Experiment {
     /// The experiment's controller's command for the sensed measurement (sensing first if
     /// needed); its recorded values go with this step. A non-finite reading never reaches the
     /// controller: the command is then a NaN torque, and [`Experiment::apply`] stops the run.
-    pub fn command(&mut self) -> Command {
+    pub(crate) fn command(&mut self) -> Command {
         let m = self.sense();
         if !finite(&m) {
             return Command {
@@ -533,7 +533,7 @@ impl Experiment {
     }
 
     /// As [`Experiment::run`], telling `progress` of every [`PROGRESS_EVERY`] control periods.
-    pub fn run_with(mut self, progress: &dyn Progress) -> RunResult {
+    pub(crate) fn run_with(mut self, progress: &dyn Progress) -> RunResult {
         let start = std::time::Instant::now();
         let mut stopped = None;
         progress.start(self.steps.saturating_sub(self.recorder.len()) as u64);

@@ -5,13 +5,13 @@
 use underarm_control::{Report, ReportValue};
 
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Verdict {
+pub(crate) struct Verdict {
     /// One line, or none for a controller without a goal (open loop, PD).
-    pub headline: Option<String>,
+    pub(crate) headline: Option<String>,
     /// The controller's warnings (model mismatch, frequency, ...).
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
     /// Why the goal was not reached, if it was not.
-    pub failed: Option<String>,
+    pub(crate) failed: Option<String>,
 }
 
 fn number(r: &Report, key: &str) -> Option<f64> {
@@ -77,7 +77,7 @@ fn arrival(r: &Report) -> Option<String> {
     }
 }
 
-pub fn verdict(r: &Report) -> Verdict {
+pub(crate) fn verdict(r: &Report) -> Verdict {
     let warnings = match r.get("warnings") {
         Some(ReportValue::List(l)) => l
             .iter()

@@ -12,7 +12,7 @@ pub fn joints(lengths: [f64; 2], phi: f64, psi: f64) -> [(f64, f64); 3] {
 
 /// The `(phi, psi)` placing the end point at `end`, with `psi` of the sign of `psi_sign`
 /// (elbow side); a point out of reach is pulled onto the workspace's boundary along its ray.
-pub fn inverse(lengths: [f64; 2], end: (f64, f64), psi_sign: f64) -> (f64, f64) {
+pub(crate) fn inverse(lengths: [f64; 2], end: (f64, f64), psi_sign: f64) -> (f64, f64) {
     let [l1, l2] = lengths;
     let r = end.0.hypot(end.1).clamp((l1 - l2).abs(), l1 + l2);
     let c = ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
@@ -23,14 +23,14 @@ pub fn inverse(lengths: [f64; 2], end: (f64, f64), psi_sign: f64) -> (f64, f64) 
 
 /// A point of the arm: on link `link` (0 or 1), `s` metres out from the joint it turns about.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LinkPoint {
-    pub link: usize,
-    pub s: f64,
+pub(crate) struct LinkPoint {
+    pub(crate) link: usize,
+    pub(crate) s: f64,
 }
 
 impl LinkPoint {
     /// The point of either link nearest to `p` (metres).
-    pub fn nearest(lengths: [f64; 2], phi: f64, psi: f64, p: (f64, f64)) -> LinkPoint {
+    pub(crate) fn nearest(lengths: [f64; 2], phi: f64, psi: f64, p: (f64, f64)) -> LinkPoint {
         let j = joints(lengths, phi, psi);
         let on = |link: usize| {
             let (a, b) = (j[link], j[link + 1]);
@@ -45,7 +45,7 @@ impl LinkPoint {
     }
 
     /// Where the point is at `(phi, psi)`, metres.
-    pub fn position(self, lengths: [f64; 2], phi: f64, psi: f64) -> (f64, f64) {
+    pub(crate) fn position(self, lengths: [f64; 2], phi: f64, psi: f64) -> (f64, f64) {
         let [base, elbow, _] = joints(lengths, phi, psi);
         let (from, angle) = if self.link == 0 {
             (base, phi)
@@ -56,7 +56,7 @@ impl LinkPoint {
     }
 
     /// The joint torques `J^T f` (N m) of a force `f` (N) applied at the point.
-    pub fn torques(self, lengths: [f64; 2], phi: f64, psi: f64, f: (f64, f64)) -> [f64; 2] {
+    pub(crate) fn torques(self, lengths: [f64; 2], phi: f64, psi: f64, f: (f64, f64)) -> [f64; 2] {
         let p = self.position(lengths, phi, psi);
         // Joint 1 turns the whole point about the base, joint 2 only a point of link 2 about
         // the elbow: tau_i = (r_i x f), r_i from the joint to the point.

@@ -29,12 +29,12 @@ pub const TRACE_COLUMNS: &[&str] = &[
 
 /// Last columns of a trace whose arm was pulled from outside (`Experiment::perturb`): the
 /// joint torques, N m.
-pub const DISTURBANCE_COLUMNS: [&str; 2] = ["disturbance1", "disturbance2"];
+pub(crate) const DISTURBANCE_COLUMNS: [&str; 2] = ["disturbance1", "disturbance2"];
 
 /// Writes a new file at `path` (failing if anything, a link included, is already there), to the
 /// disk before it returns. Runs write into a [`crate::staging::Staging`] folder, which makes the
 /// whole set appear at once.
-pub fn write_new(
+pub(crate) fn write_new(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
@@ -50,7 +50,7 @@ pub fn write_new(
 /// Replaces the file at `path` whole (the viewer's saves): written as a new private file beside
 /// it ([`write_new`]: never through a link, never a name another writer shares), then renamed
 /// over it, which replaces a link at `path` rather than writing its target.
-pub fn write_atomically(
+pub(crate) fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
@@ -139,14 +139,14 @@ pub(crate) fn push_row(line: &mut String, s: &Sample, values: &[f64]) {
     line.push('\n');
 }
 
-pub fn state_json(s: &ArmState) -> Value {
+pub(crate) fn state_json(s: &ArmState) -> Value {
     json!({ "phi": number(s.phi), "psi": number(s.psi), "phi_dot": number(s.phi_dot),
             "psi_dot": number(s.psi_dot) })
 }
 
 /// A number as JSON; JSON has no NaN or infinity, so those are written as the strings `"NaN"`,
 /// `"inf"` and `"-inf"` rather than silently as `null`.
-pub fn number(x: f64) -> Value {
+pub(crate) fn number(x: f64) -> Value {
     if x.is_finite() {
         json!(x)
     } else {
@@ -154,7 +154,7 @@ pub fn number(x: f64) -> Value {
     }
 }
 
-pub fn report_json(r: &Report) -> Map<String, Value> {
+pub(crate) fn report_json(r: &Report) -> Map<String, Value> {
     r.0.iter()
         .map(|(k, v)| (k.clone(), value_json(v)))
         .collect()
@@ -228,7 +228,7 @@ pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
 }
 
 /// Writes `summary.json` into `dir` (beside a trace streamed there as the run went).
-pub fn write_summary(dir: &Path, result: &RunResult) -> io::Result<()> {
+pub(crate) fn write_summary(dir: &Path, result: &RunResult) -> io::Result<()> {
     let summary = summary(result);
     write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

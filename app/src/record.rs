@@ -37,7 +37,7 @@ pub struct Trace {
 
 impl Trace {
     /// The controller's values for sample `k`.
-    pub fn values_at(&self, k: usize) -> &[f64] {
+    pub(crate) fn values_at(&self, k: usize) -> &[f64] {
         let n = self.channels.len();
         &self.values[k * n..(k + 1) * n]
     }

@@ -10,7 +10,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 /// The file every committed set holds: the mark that lets the next run replace the folder.
-pub const MARKER: &str = ".underarm";
+pub(crate) const MARKER: &str = ".underarm";
 
 /// Why an output folder cannot be written.
 #[derive(Debug, thiserror::Error)]
@@ -90,7 +90,7 @@ impl Staging {
     }
 
     /// The folder the set will appear as.
-    pub fn target(&self) -> &Path {
+    pub(crate) fn target(&self) -> &Path {
         &self.target
     }
 

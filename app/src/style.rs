@@ -14,18 +14,18 @@ pub const LINK1: Rgb = [31, 90, 180];
 pub const LINK2: Rgb = [220, 110, 20];
 pub const JOINT: Rgb = [30, 30, 30];
 /// The controller's desired arm (the ghost) and desired curves.
-pub const DESIRED: Rgb = [150, 150, 150];
-pub const TRAIL: Rgb = [120, 60, 160];
+pub(crate) const DESIRED: Rgb = [150, 150, 150];
+pub(crate) const TRAIL: Rgb = [120, 60, 160];
 /// The joint-1 torque.
-pub const TORQUE: Rgb = [200, 30, 60];
-pub const PHI: Rgb = LINK1;
-pub const PSI: Rgb = LINK2;
+pub(crate) const TORQUE: Rgb = [200, 30, 60];
+pub(crate) const PHI: Rgb = LINK1;
+pub(crate) const PSI: Rgb = LINK2;
 /// Desired curves in plots (dashed), darker than the ghost arm to read on white.
-pub const REFERENCE: Rgb = [90, 90, 90];
+pub(crate) const REFERENCE: Rgb = [90, 90, 90];
 /// Targets and limits (dotted lines), and the arrival mark.
-pub const MARK: Rgb = [20, 20, 20];
+pub(crate) const MARK: Rgb = [20, 20, 20];
 /// The mouse perturbation in the window.
-pub const PERTURB: Rgb = [0, 150, 150];
+pub(crate) const PERTURB: Rgb = [0, 150, 150];
 
 /// The brake disk's colour for each state: green released, amber while a command's lag runs,
 /// red holding, magenta slipping.

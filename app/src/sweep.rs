@@ -118,11 +118,6 @@ fn label(point: &[(String, f64)]) -> String {
         .join(", ")
 }
 
-/// The scenes of a sweep, in order, each with its grid values and seed.
-pub fn scenes(path: &Path) -> Result<Vec<(Scene, Row)>, SweepError> {
-    scenes_of(&Scene::load(path)?)
-}
-
 /// The scenes of `base`'s sweep, in order, each with its grid values and seed.
 pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
     let spec = base
@@ -250,9 +245,9 @@ pub fn run(path: &Path, progress: &dyn Progress) -> Result<SweepResult, SweepErr
 
 /// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    pub k: usize,
-    pub n: usize,
+pub(crate) struct Shard {
+    pub(crate) k: usize,
+    pub(crate) n: usize,
 }
 
 impl std::str::FromStr for Shard {
@@ -273,7 +268,7 @@ impl std::str::FromStr for Shard {
 }
 
 /// Runs the scenes of `base`'s sweep (those of `shard`, if given) on the current rayon pool.
-pub fn run_shard(
+pub(crate) fn run_shard(
     base: &Scene,
     shard: Option<Shard>,
     progress: &dyn Progress,
@@ -427,7 +422,7 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
 
 /// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
 /// `base`'s sweep gives every run's point, seed and draws, the shards its status and numbers.
-pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+pub(crate) fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
     let scenes = scenes_of(base).map_err(|e| e.to_string())?;
     let name = scenes
         .first()

@@ -12,9 +12,9 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 /// Rows per block handed to the writer thread.
-pub const BLOCK_ROWS: usize = 4096;
+pub(crate) const BLOCK_ROWS: usize = 4096;
 /// Blocks waiting in the channel; the run waits when the writer is this far behind.
-pub const BLOCKS_QUEUED: usize = 2;
+pub(crate) const BLOCKS_QUEUED: usize = 2;
 
 /// Samples of one block and their controller values (`channels` per sample).
 #[derive(Default)]
@@ -23,7 +23,7 @@ struct Block {
     values: Vec<f64>,
 }
 
-pub struct TraceStream {
+pub(crate) struct TraceStream {
     block: Block,
     channels: usize,
     every: usize,
@@ -35,7 +35,11 @@ pub struct TraceStream {
 
 impl TraceStream {
     /// Creates `path` (which must not exist) with the header row; `every` >= 1 thins the rows.
-    pub fn create(path: &Path, channels: &[String], every: usize) -> io::Result<TraceStream> {
+    pub(crate) fn create(
+        path: &Path,
+        channels: &[String],
+        every: usize,
+    ) -> io::Result<TraceStream> {
         let file = std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
@@ -60,7 +64,7 @@ impl TraceStream {
     }
 
     /// Offers the next sample (one per control period, in order).
-    pub fn push(&mut self, sample: &Sample, values: &[f64]) {
+    pub(crate) fn push(&mut self, sample: &Sample, values: &[f64]) {
         let keep = self.offered.is_multiple_of(self.every);
         self.offered += 1;
         if !keep {
@@ -84,7 +88,7 @@ impl TraceStream {
     }
 
     /// Writes what is left and syncs the file to the disk.
-    pub fn finish(mut self) -> io::Result<()> {
+    pub(crate) fn finish(mut self) -> io::Result<()> {
         if !self.block.samples.is_empty() {
             self.send();
         }

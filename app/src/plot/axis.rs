@@ -3,16 +3,16 @@
 /// A closed axis interval.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
-    pub lo: f64,
-    pub hi: f64,
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
 }
 
 /// Fraction of the data's span added on each side of an axis.
-pub const PAD: f64 = 0.05;
+pub(crate) const PAD: f64 = 0.05;
 
 /// The largest magnitude an axis shows (an eighth of `f64::MAX`: the span and padding of
 /// `±LARGEST` are finite; plotters never returns from an infinite span).
-pub const LARGEST: f64 = f64::MAX / 8.0;
+pub(crate) const LARGEST: f64 = f64::MAX / 8.0;
 
 impl Range {
     /// The smallest interval holding every finite value, padded by `PAD`; a flat or empty set
@@ -53,31 +53,11 @@ impl Range {
             }
         }
     }
-
-    pub fn union(self, other: Range) -> Range {
-        Range {
-            lo: self.lo.min(other.lo),
-            hi: self.hi.max(other.hi),
-        }
-    }
-
-    /// Widens the shorter of two ranges so that both have the same span (equal-aspect plots).
-    pub fn equalize(self, other: Range) -> (Range, Range) {
-        let span = (self.hi - self.lo).max(other.hi - other.lo);
-        let grow = |r: Range| {
-            let c = 0.5 * (r.lo + r.hi);
-            Range {
-                lo: c - 0.5 * span,
-                hi: c + 0.5 * span,
-            }
-        };
-        (grow(self), grow(other))
-    }
 }
 
 /// At most about `max_points` points of a curve: each bucket of consecutive points is replaced
 /// by its first, lowest, highest and last points (in their order), so peaks survive.
-pub fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
     let buckets = (max_points / 4).max(1);
     if points.len() <= max_points {
         return points.to_vec();

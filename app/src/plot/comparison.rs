@@ -15,9 +15,9 @@ const PANELS: [&str; 3] = ["torque [N m]", "phi [rad]", "psi [rad]"];
 
 #[derive(Clone, Debug)]
 pub struct Comparison {
-    pub title: String,
+    pub(crate) title: String,
     /// Each run's caption and time series.
-    pub runs: Vec<(String, TimeSeries)>,
+    pub(crate) runs: Vec<(String, TimeSeries)>,
 }
 
 impl Comparison {

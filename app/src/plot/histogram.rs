@@ -19,7 +19,7 @@ pub struct Histogram {
 
 impl Histogram {
     /// Bin edges spanning the values (and the marks) and the count in each bin.
-    pub fn counts(&self) -> (Range, Vec<usize>) {
+    pub(crate) fn counts(&self) -> (Range, Vec<usize>) {
         let bins = self.bins.max(1);
         let finite = self.values.iter().copied().filter(|v| v.is_finite());
         let (lo, hi) = finite

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 /// How an entry's sample looks.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Swatch {
+pub(crate) enum Swatch {
     Line(Rgb),
     Dashed(Rgb),
     Dotted(Rgb),
@@ -20,13 +20,13 @@ pub enum Swatch {
 
 /// One legend entry.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Entry {
-    pub label: String,
-    pub swatch: Swatch,
+pub(crate) struct Entry {
+    pub(crate) label: String,
+    pub(crate) swatch: Swatch,
 }
 
 impl Entry {
-    pub fn new(label: impl Into<String>, swatch: Swatch) -> Entry {
+    pub(crate) fn new(label: impl Into<String>, swatch: Swatch) -> Entry {
         Entry {
             label: label.into(),
             swatch,
@@ -36,7 +36,7 @@ impl Entry {
 
 /// The width a legend column needs for `entries`, px (swatch, gap and the longest label at
 /// about 0.6 em per character).
-pub fn width(entries: &[Entry], layers: &Layers) -> u32 {
+pub(crate) fn width(entries: &[Entry], layers: &Layers) -> u32 {
     let em = super::Text::em(layers.text.small);
     let chars = entries
         .iter()
@@ -47,7 +47,7 @@ pub fn width(entries: &[Entry], layers: &Layers) -> u32 {
 }
 
 /// Draws `entries` top-down in `area` (a strip beside the plots), from `top` px.
-pub fn draw<DB: DrawingBackend>(
+pub(crate) fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[Entry],
     top: i32,

@@ -19,18 +19,19 @@ pub(crate) mod stick;
 mod sweep_map;
 mod sweep_plots;
 
-pub use axis::{Range, decimate};
+pub use axis::Range;
+pub(crate) use axis::decimate;
 pub use comparison::Comparison;
 pub use histogram::Histogram;
-pub use legend::{Entry, Swatch};
 pub use lint::lint;
-pub use paper::{PAPER_FIGURES, PaperFigure};
-pub use phase::{PhasePortrait, once_per_period};
-pub use run::{AnyFigure, Marks, RunInfo, Window, run_figures, write_plots, write_run_plots};
+pub(crate) use paper::PAPER_FIGURES;
+pub use paper::{PaperFigure, PaperPlot};
+pub use phase::PhasePortrait;
+pub(crate) use phase::once_per_period;
+pub use run::{AnyFigure, RunInfo, run_figures, write_plots, write_run_plots};
 pub use schedule::AmplitudeSchedule;
-pub use series::TimeSeries;
-pub use series::envelope;
-pub use stick::{StickDiagram, adaptive_poses, sample_every};
+pub use series::{Marks, TimeSeries, Window};
+pub use stick::{StickDiagram, sample_every};
 pub use sweep_map::ErrorMap;
 pub use sweep_plots::write_sweep_plots;
 
@@ -63,18 +64,18 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawE
 
 /// Text sizes, in plotters' units (the SVG font size is a size / 1.24).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Text {
+pub(crate) struct Text {
     /// Tick labels, legends and notes: the smallest text.
-    pub small: f64,
+    pub(crate) small: f64,
     /// Axis descriptions and panel titles.
-    pub label: f64,
-    pub title: f64,
+    pub(crate) label: f64,
+    pub(crate) title: f64,
 }
 
 impl Text {
     /// For a figure `height` pixels tall: the smallest text's em is 1/47 of it (at least 13 px),
     /// readable when the figure is printed a column wide.
-    pub fn for_height(height: u32) -> Text {
+    pub(crate) fn for_height(height: u32) -> Text {
         let small = 1.24 * (f64::from(height) / 47.0).max(13.0);
         Text {
             small,
@@ -84,7 +85,7 @@ impl Text {
     }
 
     /// The em size in pixels of text drawn at plotters size `size`.
-    pub fn em(size: f64) -> f64 {
+    pub(crate) fn em(size: f64) -> f64 {
         size / 1.24
     }
 }
@@ -94,13 +95,13 @@ impl Text {
 /// [`lint`] draws a figure without one or the other to find where each lands.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Layers {
-    pub data: bool,
-    pub legend: bool,
-    pub text: Text,
+    pub(crate) data: bool,
+    pub(crate) legend: bool,
+    pub(crate) text: Text,
 }
 
 impl Layers {
-    pub fn all(height: u32) -> Layers {
+    pub(crate) fn all(height: u32) -> Layers {
         Layers {
             data: true,
             legend: true,
@@ -135,7 +136,7 @@ fn register_font() {
 }
 
 /// The figure drawn into an RGB buffer with the given layers.
-pub fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, DrawError> {
+pub(crate) fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, DrawError> {
     register_font();
     let (w, h) = figure.size();
     let mut rgb = vec![0u8; (w * h * 3) as usize];
@@ -148,7 +149,7 @@ pub fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, DrawErro
 }
 
 /// The figure as SVG text.
-pub fn svg(figure: &impl Figure) -> Result<String, DrawError> {
+pub(crate) fn svg(figure: &impl Figure) -> Result<String, DrawError> {
     register_font();
     let (w, h) = figure.size();
     let mut svg = String::new();
@@ -182,7 +183,7 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
 }
 
 /// An 8-bit RGB PNG in memory.
-pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
+pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);

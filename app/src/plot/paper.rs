@@ -36,7 +36,7 @@ pub enum PaperFigure {
 }
 
 /// Every paper figure by its name (the scene key's value and the file's stem).
-pub const PAPER_FIGURES: &[(&str, PaperFigure)] = &[
+pub(crate) const PAPER_FIGURES: &[(&str, PaperFigure)] = &[
     ("arai_fig6a", PaperFigure::AraiFig6a),
     ("arai_fig6b", PaperFigure::AraiFig6b),
     ("arai_fig7", PaperFigure::AraiFig7),
@@ -51,7 +51,7 @@ pub const PAPER_FIGURES: &[(&str, PaperFigure)] = &[
 ];
 
 impl PaperFigure {
-    pub fn parse(name: &str) -> Option<PaperFigure> {
+    pub(crate) fn parse(name: &str) -> Option<PaperFigure> {
         PAPER_FIGURES
             .iter()
             .find(|(n, _)| *n == name)
@@ -86,7 +86,7 @@ impl PaperFigure {
 
 /// One panel of a paper figure, with its sub-caption.
 #[derive(Clone, Debug)]
-pub enum Cell {
+pub(crate) enum Cell {
     Series(String, TimeSeries),
     Stick(StickDiagram),
     Phase(String, PhasePortrait),
@@ -96,11 +96,10 @@ pub enum Cell {
 /// A paper figure drawn from a run: its panels on a grid of `columns`.
 #[derive(Clone, Debug)]
 pub struct PaperPlot {
-    pub figure: PaperFigure,
-    pub title: String,
-    pub cells: Vec<Cell>,
-    pub columns: usize,
-    pub size: (u32, u32),
+    pub(crate) title: String,
+    pub(crate) cells: Vec<Cell>,
+    pub(crate) columns: usize,
+    pub(crate) size: (u32, u32),
 }
 
 /// Joint 2 and joint 1 in Hong's symbols.
@@ -109,7 +108,7 @@ const THETA1: &str = "theta1 = phi [rad]";
 
 impl PaperPlot {
     /// `figure` from the run `trace` of the scene `info` describes.
-    pub fn new(figure: PaperFigure, info: &RunInfo, trace: &Trace) -> PaperPlot {
+    pub(crate) fn new(figure: PaperFigure, info: &RunInfo, trace: &Trace) -> PaperPlot {
         use PaperFigure::*;
         let title = format!("{} ({})", figure.caption(), info.title);
         let series = || TimeSeries::from_trace("", trace, &info.marks, info.window);
@@ -196,7 +195,6 @@ impl PaperPlot {
             }
         };
         PaperPlot {
-            figure,
             title,
             cells,
             columns,

@@ -29,7 +29,7 @@ pub struct PhasePortrait {
 /// Indices of the samples nearest each whole vibration period: the phase `int omega dt` is
 /// accumulated while `alpha != 0` (the vibration runs) and a sample is taken each time it passes
 /// a multiple of `2 pi`, and at the vibration's start.
-pub fn once_per_period(t: &[f64], omega: &[f64], alpha: &[f64]) -> Vec<usize> {
+pub(crate) fn once_per_period(t: &[f64], omega: &[f64], alpha: &[f64]) -> Vec<usize> {
     let n = t.len().min(omega.len()).min(alpha.len());
     let mut out = Vec::new();
     // `phase` is the vibration's phase at `t[k]`; `last` the previous vibrating sample's.
@@ -56,7 +56,12 @@ pub fn once_per_period(t: &[f64], omega: &[f64], alpha: &[f64]) -> Vec<usize> {
 /// The averaged free motion's orbit through `(y1, y2)` at amplitude `alpha`: the level set of
 /// Hong's invariant H(33), `(d^2 alpha^2 / 2) cos^2 y1 + y2^2 = const`, over `y1` in `x`, as
 /// polylines (both signs of `y2`, split where the orbit does not exist).
-pub fn averaged_orbit(d: f64, alpha: f64, through: (f64, f64), x: Range) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn averaged_orbit(
+    d: f64,
+    alpha: f64,
+    through: (f64, f64),
+    x: Range,
+) -> Vec<Vec<(f64, f64)>> {
     let k = 0.5 * d * d * alpha * alpha;
     let c = k * through.0.cos().powi(2) + through.1 * through.1;
     let n = 600;
@@ -86,7 +91,7 @@ impl PhasePortrait {
 
     /// The axes holding the full motion, the samples, the target and (when there is nothing
     /// else) the averaged curves.
-    pub fn data_ranges(&self) -> (Range, Range) {
+    pub(crate) fn data_ranges(&self) -> (Range, Range) {
         if self.full.is_empty() && self.samples.is_empty() {
             let pts: Vec<(f64, f64)> = self.averaged.iter().flatten().copied().collect();
             return (
@@ -126,7 +131,7 @@ impl PhasePortrait {
     }
 
     /// Draws the portrait into `area` (no title, no background), its legend beside it.
-    pub fn draw_panel<DB: DrawingBackend>(
+    pub(crate) fn draw_panel<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         layers: &Layers,

@@ -3,7 +3,7 @@
 
 use super::ErrorMap;
 use super::paper::{PaperFigure, PaperPlot};
-use super::series::Window as SeriesWindow;
+use super::series::Window;
 use super::{
     AmplitudeSchedule, DrawError, Figure, Histogram, Layers, PhasePortrait, PlotError, Range,
     StickDiagram, TimeSeries, once_per_period, phase::averaged_orbit, write,
@@ -16,25 +16,23 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-pub use super::series::Marks;
-/// The time window the plots cover.
-pub type Window = SeriesWindow;
+pub(crate) use super::series::Marks;
 
 /// What the plots need to know of the scene and the run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunInfo {
     /// Shown in every title (the scene's name).
-    pub title: String,
+    pub(crate) title: String,
     /// `[L, link 2 length]`, m.
-    pub lengths: [f64; 2],
+    pub(crate) lengths: [f64; 2],
     /// Hong's `d = m2 l1 l2c / (m2 l2c^2 + I2)`, for the averaged orbits.
-    pub d: f64,
-    pub marks: Marks,
+    pub(crate) d: f64,
+    pub(crate) marks: Marks,
     /// A phase-plane target `(psi, psi')` (Hong's Fig. 10).
-    pub phase_target: Option<(f64, f64)>,
-    pub window: Window,
+    pub(crate) phase_target: Option<(f64, f64)>,
+    pub(crate) window: Window,
     /// The paper figure the scene reproduces.
-    pub figure: Option<PaperFigure>,
+    pub(crate) figure: Option<PaperFigure>,
 }
 
 impl RunInfo {
@@ -49,7 +47,7 @@ impl RunInfo {
         info
     }
 
-    pub fn of_scene(scene: &Scene, window: Window) -> RunInfo {
+    pub(crate) fn of_scene(scene: &Scene, window: Window) -> RunInfo {
         let Goal {
             joints: target,
             phase: phase_target,

@@ -54,7 +54,7 @@ impl AmplitudeSchedule {
 
 impl AmplitudeSchedule {
     /// Draws the panels into `area` (no title, no background).
-    pub fn draw_panels<DB: DrawingBackend>(
+    pub(crate) fn draw_panels<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         layers: &Layers,

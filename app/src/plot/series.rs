@@ -26,18 +26,18 @@ const LIMIT_SCALE: f64 = 2.5;
 
 /// How a curve is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Line {
+pub(crate) enum Line {
     Solid,
     Dashed,
 }
 
 /// One curve of a panel.
 #[derive(Clone, Debug)]
-pub struct Curve {
-    pub label: String,
-    pub points: Vec<(f64, f64)>,
-    pub color: Rgb,
-    pub line: Line,
+pub(crate) struct Curve {
+    pub(crate) label: String,
+    pub(crate) points: Vec<(f64, f64)>,
+    pub(crate) color: Rgb,
+    pub(crate) line: Line,
 }
 
 /// The plotting width, px, a curve's density is judged against.
@@ -45,7 +45,7 @@ const PLOT_PX: f64 = 900.0;
 
 impl Curve {
     /// Whether the curve reverses too often to be read as a line (drawn as its envelope).
-    pub fn dense(&self) -> bool {
+    pub(crate) fn dense(&self) -> bool {
         let reversals = self
             .points
             .windows(3)
@@ -57,26 +57,26 @@ impl Curve {
 
 /// A horizontal reference line (a target, a limit), dotted.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Level {
-    pub label: String,
-    pub values: Vec<f64>,
+pub(crate) struct Level {
+    pub(crate) label: String,
+    pub(crate) values: Vec<f64>,
 }
 
 /// One panel: its y-axis label, curves and reference lines, and notes for its legend.
 #[derive(Clone, Debug)]
-pub struct Panel {
-    pub y_label: String,
-    pub curves: Vec<Curve>,
-    pub levels: Vec<Level>,
-    pub notes: Vec<String>,
+pub(crate) struct Panel {
+    pub(crate) y_label: String,
+    pub(crate) curves: Vec<Curve>,
+    pub(crate) levels: Vec<Level>,
+    pub(crate) notes: Vec<String>,
 }
 
 /// An interval during which the brake was engaged.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Span {
-    pub t0: f64,
-    pub t1: f64,
-    pub slipping: bool,
+pub(crate) struct Span {
+    pub(crate) t0: f64,
+    pub(crate) t1: f64,
+    pub(crate) slipping: bool,
 }
 
 /// What the time series marks besides the curves.
@@ -98,12 +98,12 @@ pub struct Window {
 }
 
 impl Window {
-    pub fn contains(&self, t: f64) -> bool {
+    pub(crate) fn contains(&self, t: f64) -> bool {
         self.from.is_none_or(|a| t >= a - 1e-12) && self.to.is_none_or(|b| t <= b + 1e-12)
     }
 
     /// The indices of the trace's samples inside the window.
-    pub fn samples(&self, trace: &Trace) -> std::ops::Range<usize> {
+    pub(crate) fn samples(&self, trace: &Trace) -> std::ops::Range<usize> {
         let n = trace.samples.len();
         let start = (0..n).find(|&k| self.contains(trace.time(k))).unwrap_or(n);
         let end = (start..n)
@@ -115,13 +115,13 @@ impl Window {
 
 #[derive(Clone, Debug)]
 pub struct TimeSeries {
-    pub title: String,
-    pub t: Range,
-    pub panels: Vec<Panel>,
-    pub brake: Vec<Span>,
+    pub(crate) title: String,
+    pub(crate) t: Range,
+    pub(crate) panels: Vec<Panel>,
+    pub(crate) brake: Vec<Span>,
     /// Brake command changes: time and the new command.
-    pub switches: Vec<(f64, BrakeCommand)>,
-    pub arrival: Option<f64>,
+    pub(crate) switches: Vec<(f64, BrakeCommand)>,
+    pub(crate) arrival: Option<f64>,
 }
 
 impl TimeSeries {
@@ -274,7 +274,7 @@ impl TimeSeries {
     }
 
     /// Only the named panels (by y label), in that order.
-    pub fn keep(mut self, labels: &[&str]) -> TimeSeries {
+    pub(crate) fn keep(mut self, labels: &[&str]) -> TimeSeries {
         let mut kept = Vec::new();
         for l in labels {
             if let Some(i) = self.panels.iter().position(|p| p.y_label == *l) {
@@ -359,7 +359,7 @@ impl TimeSeries {
     }
 
     /// Draws the panels into `area` (no title, no background).
-    pub fn draw_panels<DB: DrawingBackend>(
+    pub(crate) fn draw_panels<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         layers: &Layers,
@@ -458,7 +458,7 @@ fn draw_curve<DB: DrawingBackend>(
 }
 
 /// Per bucket of consecutive points (`buckets` of them): its mid time, lowest and highest value.
-pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64, f64)> {
+pub(crate) fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64, f64)> {
     let size = points.len().div_ceil(buckets.max(1)).max(1);
     points
         .chunks(size)
@@ -474,7 +474,7 @@ pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64, f64)> {
 }
 
 /// The engaged intervals, each sample covering one control period from its time.
-pub fn brake_spans(trace: &Trace) -> Vec<Span> {
+pub(crate) fn brake_spans(trace: &Trace) -> Vec<Span> {
     let mut spans: Vec<Span> = Vec::new();
     for (k, s) in trace.samples.iter().enumerate() {
         if !s.brake.is_engaged() {

@@ -12,25 +12,25 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The most poses a diagram shows (Arai's Fig. 8 has about twenty).
-pub const MAX_POSES: usize = 30;
+pub(crate) const MAX_POSES: usize = 30;
 
 /// One drawn pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StickPose {
-    pub t: f64,
-    pub phi: f64,
-    pub psi: f64,
-    pub brake: BrakeState,
+pub(crate) struct StickPose {
+    pub(crate) t: f64,
+    pub(crate) phi: f64,
+    pub(crate) psi: f64,
+    pub(crate) brake: BrakeState,
 }
 
 #[derive(Clone, Debug)]
 pub struct StickDiagram {
-    pub title: String,
+    pub(crate) title: String,
     /// Link lengths `[L, l2_total]`, m.
-    pub lengths: [f64; 2],
-    pub poses: Vec<StickPose>,
+    pub(crate) lengths: [f64; 2],
+    pub(crate) poses: Vec<StickPose>,
     /// The target `(phi, psi)`, drawn dashed.
-    pub target: Option<(f64, f64)>,
+    pub(crate) target: Option<(f64, f64)>,
 }
 
 /// Indices of the samples every `interval` seconds from the first, and the last one.
@@ -51,7 +51,11 @@ pub fn sample_every(trace: &Trace, interval: f64) -> Vec<usize> {
 /// change, and a pose whenever the elbow or the end point has moved `spacing` from the last
 /// drawn pose. `spacing` starts at a twelfth of the reach and doubles until at most
 /// `MAX_POSES` remain, so a long run in place gives few poses and a fast move many.
-pub fn adaptive_poses(trace: &Trace, lengths: [f64; 2], ks: std::ops::Range<usize>) -> Vec<usize> {
+pub(crate) fn adaptive_poses(
+    trace: &Trace,
+    lengths: [f64; 2],
+    ks: std::ops::Range<usize>,
+) -> Vec<usize> {
     if ks.is_empty() {
         return Vec::new();
     }
@@ -174,7 +178,7 @@ impl StickDiagram {
     }
 
     /// Draws the diagram into `area` (no title, no background).
-    pub fn draw_panel<DB: DrawingBackend>(
+    pub(crate) fn draw_panel<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         layers: &Layers,

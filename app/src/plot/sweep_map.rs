@@ -39,7 +39,7 @@ fn cells(c: &[f64]) -> Range {
 
 impl ErrorMap {
     /// The colour scale: `log10` of the floor and of the largest error.
-    pub fn scale(&self) -> (f64, f64) {
+    pub(crate) fn scale(&self) -> (f64, f64) {
         let floor = self.floor.max(1e-12);
         let top = self
             .error

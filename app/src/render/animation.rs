@@ -9,13 +9,13 @@ use std::path::{Path, PathBuf};
 
 /// The animation's container.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AnimationFormat {
+pub(crate) enum AnimationFormat {
     Gif,
     Apng,
 }
 
 impl AnimationFormat {
-    pub fn extension(self) -> &'static str {
+    pub(crate) fn extension(self) -> &'static str {
         match self {
             AnimationFormat::Gif => "gif",
             AnimationFormat::Apng => "png",
@@ -30,7 +30,7 @@ pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
 
 /// An endlessly repeating animation, written frame by frame as the frames are drawn (each shown
 /// for `1/fps` s): only the encoder's state is held, never the frames.
-pub struct AnimationWriter {
+pub(crate) struct AnimationWriter {
     path: PathBuf,
     encoder: Encoder,
     /// The file again, to sync it once the encoder has written its end.
@@ -44,7 +44,7 @@ enum Encoder {
 
 impl AnimationWriter {
     /// Creates `path` for `frames` frames of `width` x `height` (APNG states the count first).
-    pub fn create(
+    pub(crate) fn create(
         path: &Path,
         format: AnimationFormat,
         fps: u32,
@@ -78,7 +78,7 @@ impl AnimationWriter {
         })
     }
 
-    pub fn push(&mut self, f: &Frame) -> Result<(), RenderError> {
+    pub(crate) fn push(&mut self, f: &Frame) -> Result<(), RenderError> {
         let path = &self.path;
         let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
         match &mut self.encoder {
@@ -94,7 +94,7 @@ impl AnimationWriter {
     }
 
     /// Ends the file (and syncs it to the disk).
-    pub fn finish(self) -> Result<(), RenderError> {
+    pub(crate) fn finish(self) -> Result<(), RenderError> {
         let path = &self.path;
         let err = |e: &dyn std::fmt::Display| RenderError::write(path, e);
         match self.encoder {

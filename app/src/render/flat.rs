@@ -59,7 +59,7 @@ struct Draw {
 }
 
 impl FlatRenderer {
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> FlatRenderer {
+    pub(crate) fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> FlatRenderer {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("flat egui"),
             source: wgpu::ShaderSource::Wgsl(SHADER.into()),
@@ -149,7 +149,7 @@ impl FlatRenderer {
     }
 
     /// Applies egui's texture uploads (whole images and partial updates at `pos`).
-    pub fn set_textures(
+    pub(crate) fn set_textures(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -254,14 +254,14 @@ impl FlatRenderer {
     }
 
     /// Drops the textures egui freed.
-    pub fn free_textures(&mut self, free: impl IntoIterator<Item = egui::TextureId>) {
+    pub(crate) fn free_textures(&mut self, free: impl IntoIterator<Item = egui::TextureId>) {
         for id in free {
             self.textures.remove(&id);
         }
     }
 
     /// Uploads `jobs`' meshes and draws them in order into `pass`.
-    pub fn draw(
+    pub(crate) fn draw(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-pub fn install(ctx: &egui::Context) {
+pub(crate) fn install(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::empty();
     let bytes: &'static [u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
     fonts.font_data.insert(

@@ -2,7 +2,7 @@
 
 /// The variable that turns a missing adapter from "skip with a message" into a failure (CI sets
 /// it, so a green run always rendered).
-pub const REQUIRE_GPU_VAR: &str = "UNDERARM_REQUIRE_GPU";
+pub(crate) const REQUIRE_GPU_VAR: &str = "UNDERARM_REQUIRE_GPU";
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
@@ -27,7 +27,7 @@ pub enum RenderError {
 }
 
 impl RenderError {
-    pub fn write(path: &std::path::Path, e: impl std::fmt::Display) -> RenderError {
+    pub(crate) fn write(path: &std::path::Path, e: impl std::fmt::Display) -> RenderError {
         RenderError::Write {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -44,7 +44,7 @@ pub fn gpu_required() -> bool {
 /// (Vulkan, Metal, DX12) and only then GL. Mesa's EGL prints an `error:` line about
 /// `XDG_RUNTIME_DIR` whenever GL is initialised without a desktop session, so it is not
 /// touched where a Vulkan driver (lavapipe included) is found.
-pub fn backend_tries() -> Vec<wgpu::Backends> {
+pub(crate) fn backend_tries() -> Vec<wgpu::Backends> {
     if std::env::var_os("WGPU_BACKEND").is_some() {
         vec![wgpu::Backends::all().with_env()]
     } else {
@@ -53,7 +53,7 @@ pub fn backend_tries() -> Vec<wgpu::Backends> {
 }
 
 /// An adapter for off-screen work (or one compatible with `surface`), and its device.
-pub fn device(
+pub(crate) fn device(
     instance: &wgpu::Instance,
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<(wgpu::Adapter, wgpu::Device, wgpu::Queue), RenderError> {

@@ -15,14 +15,14 @@ use underarm_control::BrakeCommand;
 
 /// Who commands the brake.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BrakeMode {
+pub(crate) enum BrakeMode {
     Controller,
     Engage,
     Release,
 }
 
 impl BrakeMode {
-    pub fn next(self) -> BrakeMode {
+    pub(crate) fn next(self) -> BrakeMode {
         match self {
             BrakeMode::Controller => BrakeMode::Engage,
             BrakeMode::Engage => BrakeMode::Release,
@@ -30,7 +30,7 @@ impl BrakeMode {
         }
     }
 
-    pub fn label(self) -> &'static str {
+    pub(crate) fn label(self) -> &'static str {
         match self {
             BrakeMode::Controller => "controller",
             BrakeMode::Engage => "forced on",
@@ -71,28 +71,28 @@ struct Watched {
 
 /// A pull on a link: the point grabbed and where the mouse holds it (metres).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pull {
-    pub point: LinkPoint,
-    pub to: (f64, f64),
+pub(crate) struct Pull {
+    pub(crate) point: LinkPoint,
+    pub(crate) to: (f64, f64),
 }
 
-pub struct Live {
-    pub scene: Scene,
+pub(crate) struct Live {
+    pub(crate) scene: Scene,
     experiment: Experiment,
-    pub params: Vec<Param>,
-    pub choices: Vec<Choice>,
-    pub brake: BrakeMode,
+    pub(crate) params: Vec<Param>,
+    pub(crate) choices: Vec<Choice>,
+    pub(crate) brake: BrakeMode,
     /// Why the run stopped or an edit was refused, or what was saved.
-    pub message: Option<String>,
+    pub(crate) message: Option<String>,
     watched: Option<Watched>,
     pull: Option<Pull>,
     /// The sample shown instead of the latest (scrubbing or replaying a run).
-    pub replay: Option<usize>,
+    pub(crate) replay: Option<usize>,
 }
 
 impl Live {
     /// The scene live; `path` is its file, watched for changes (none for the embedded default).
-    pub fn new(scene: Scene, path: Option<&Path>) -> Result<Live, String> {
+    pub(crate) fn new(scene: Scene, path: Option<&Path>) -> Result<Live, String> {
         let experiment = Experiment::new(&scene).map_err(|e| e.to_string())?;
         let mut live = Live {
             params: Vec::new(),
@@ -162,20 +162,20 @@ impl Live {
         (out, choices)
     }
 
-    pub fn trace(&self) -> &Trace {
+    pub(crate) fn trace(&self) -> &Trace {
         self.experiment.trace()
     }
 
-    pub fn experiment(&self) -> &Experiment {
+    pub(crate) fn experiment(&self) -> &Experiment {
         &self.experiment
     }
 
-    pub fn is_done(&self) -> bool {
+    pub(crate) fn is_done(&self) -> bool {
         self.experiment.is_done()
     }
 
     /// One control period; false (and a message) once the run has ended or diverged.
-    pub fn step(&mut self) -> bool {
+    pub(crate) fn step(&mut self) -> bool {
         if self.experiment.is_done() {
             return false;
         }
@@ -201,7 +201,7 @@ impl Live {
     }
 
     /// Starts the run again from the scene's initial state, keeping the brake mode.
-    pub fn restart(&mut self) {
+    pub(crate) fn restart(&mut self) {
         match Experiment::new(&self.scene) {
             Ok(mut e) => {
                 e.override_brake(self.brake.command());
@@ -213,27 +213,27 @@ impl Live {
         }
     }
 
-    pub fn cycle_brake(&mut self) {
+    pub(crate) fn cycle_brake(&mut self) {
         self.brake = self.brake.next();
         self.experiment.override_brake(self.brake.command());
     }
 
     /// Sets `params[i]` and restarts; an edit the scene loader or the controller refuses is
     /// undone, with the reason in `message`.
-    pub fn set_param(&mut self, i: usize, value: f64) {
+    pub(crate) fn set_param(&mut self, i: usize, value: f64) {
         let key = self.params[i].key.clone();
         self.apply(&[Override::new(key, value)]);
     }
 
     /// Sets `choices[i]` to one of its words and restarts (undone if refused, as for a slider).
-    pub fn set_choice(&mut self, i: usize, word: &str) {
+    pub(crate) fn set_choice(&mut self, i: usize, word: &str) {
         let key = self.choices[i].key.clone();
         self.apply(&[Override::new(key, word)]);
     }
 
     /// Starts (`Some`) or ends a pull on the arm: the link point nearest to `from` (metres)
     /// is pulled towards `to` by a spring from the next step on.
-    pub fn pull(&mut self, from_to: Option<((f64, f64), (f64, f64))>) {
+    pub(crate) fn pull(&mut self, from_to: Option<((f64, f64), (f64, f64))>) {
         self.pull = from_to.map(|(from, to)| {
             let s = self.experiment.state();
             Pull {
@@ -250,7 +250,7 @@ impl Live {
     }
 
     /// The pull now: the grabbed point (where it is) and the mouse (metres).
-    pub fn pulling(&self) -> Option<((f64, f64), (f64, f64))> {
+    pub(crate) fn pulling(&self) -> Option<((f64, f64), (f64, f64))> {
         let s = self.experiment.state();
         self.pull
             .map(|p| (p.point.position(self.lengths(), s.phi, s.psi), p.to))
@@ -263,7 +263,7 @@ impl Live {
     /// Writes the edited scene (`scene`) and the run so far (`trace`): a scene that runs the
     /// same as what the window ran, edits and all (a pull is not part of the scene, only of the
     /// trace).
-    pub fn save(&mut self, scene: &Path, trace: &Path) -> Result<(), String> {
+    pub(crate) fn save(&mut self, scene: &Path, trace: &Path) -> Result<(), String> {
         let write = |path: &Path, f: &dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()>| {
             crate::output::write_atomically(path, f)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))
@@ -279,7 +279,7 @@ impl Live {
 
     /// Loads the scene file again if it changed since it was read (or if `force`); the edits
     /// made in the window give way to the file. True when the scene was reloaded.
-    pub fn reload_if_changed(&mut self, force: bool) -> bool {
+    pub(crate) fn reload_if_changed(&mut self, force: bool) -> bool {
         let Some(w) = self.watched.as_mut() else {
             return false;
         };
@@ -313,7 +313,7 @@ impl Live {
 
     /// Drags the target: the joint angles putting the end point at `end` (metres), on the
     /// elbow side the target already has, written to whichever target keys the controller has.
-    pub fn set_target(&mut self, end: (f64, f64)) {
+    pub(crate) fn set_target(&mut self, end: (f64, f64)) {
         let targets = self.scene.controller.targets();
         let key = |k: Option<&str>| k.map(|k| format!("controller.{k}"));
         let (phi_key, psi_key) = (key(targets.phi), key(targets.psi));
@@ -366,7 +366,7 @@ impl Live {
 
     /// The latest sample as a pose, or the replayed one (the scene's initial state before the
     /// first step).
-    pub fn pose(&self) -> ArmPose {
+    pub(crate) fn pose(&self) -> ArmPose {
         let lengths = self.lengths();
         let trace = self.experiment.trace();
         if let Some(k) = self.replay.filter(|&k| k < trace.samples.len()) {

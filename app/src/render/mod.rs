@@ -12,11 +12,11 @@ mod pose;
 mod run;
 mod window;
 
-pub use animation::{AnimationFormat, AnimationWriter, write_png};
-pub use gpu::{REQUIRE_GPU_VAR, RenderError, gpu_required};
-pub use live::{BrakeMode, Live};
+pub(crate) use animation::AnimationFormat;
+pub use animation::write_png;
+pub use gpu::{RenderError, gpu_required};
+pub(crate) use live::Live;
 pub use offscreen::{Frame, Offscreen};
-pub use params::{Choice, Param, Quantity};
-pub use pose::{ArmPose, View, paint, paint_stick};
-pub use run::{RenderOptions, render_animation, render_run, trail};
-pub use window::{HELP, ViewOptions, run_window};
+pub use pose::{ArmPose, View};
+pub(crate) use run::{RenderOptions, render_animation, render_run, trail};
+pub(crate) use window::{ViewOptions, run_window};

@@ -11,9 +11,9 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// An RGBA8 image, rows top to bottom.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
-    pub width: u32,
-    pub height: u32,
-    pub rgba: Vec<u8>,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) rgba: Vec<u8>,
 }
 
 impl Frame {
@@ -38,9 +38,9 @@ impl Frame {
 
 /// Where a pass draws: a texture view of `size` pixels, cleared to `clear` (sRGB bytes).
 pub(super) struct Dest<'a> {
-    pub view: &'a wgpu::TextureView,
-    pub size: [u32; 2],
-    pub clear: crate::style::Rgb,
+    pub(crate) view: &'a wgpu::TextureView,
+    pub(crate) size: [u32; 2],
+    pub(crate) clear: crate::style::Rgb,
 }
 
 /// Uploads egui's texture changes, records its meshes into a pass that clears the destination,
@@ -105,16 +105,20 @@ fn unorm(c: crate::style::Rgb) -> wgpu::Color {
 
 /// A texture to draw into and a buffer to copy it back through.
 pub(super) struct Target {
-    pub texture: wgpu::Texture,
-    pub view: wgpu::TextureView,
+    pub(crate) texture: wgpu::Texture,
+    pub(crate) view: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
-    pub size: [u32; 2],
+    pub(crate) size: [u32; 2],
     bgra: bool,
 }
 
 impl Target {
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, size: [u32; 2]) -> Target {
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        size: [u32; 2],
+    ) -> Target {
         let [width, height] = size;
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("frame"),
@@ -154,7 +158,7 @@ impl Target {
     }
 
     /// Records the copy of the texture into the read-back buffer.
-    pub fn copy(&self, encoder: &mut wgpu::CommandEncoder) {
+    pub(crate) fn copy(&self, encoder: &mut wgpu::CommandEncoder) {
         let [width, height] = self.size;
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),
@@ -175,7 +179,7 @@ impl Target {
     }
 
     /// Waits for the copy and returns the image as RGBA.
-    pub fn read(&self, device: &wgpu::Device) -> Result<Frame, RenderError> {
+    pub(crate) fn read(&self, device: &wgpu::Device) -> Result<Frame, RenderError> {
         let [width, height] = self.size;
         let slice = self.readback.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
@@ -233,7 +237,7 @@ impl Offscreen {
 
     /// Whether frames of `width` x `height` fit the adapter's limits, without building the
     /// renderer (a check before a run).
-    pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    pub(crate) fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
         let (_, device, _) = headless_device()?;
         fits(&device, width, height)
     }
@@ -249,7 +253,7 @@ impl Offscreen {
     }
 
     /// One frame of whatever `draw` paints over the whole target.
-    pub fn render_with(
+    pub(crate) fn render_with(
         &mut self,
         draw: impl Fn(&egui::Painter, egui::Rect),
     ) -> Result<Frame, RenderError> {

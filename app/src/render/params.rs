@@ -8,7 +8,7 @@ use toml::{Table, Value};
 
 /// What a number is, read from its key's last part.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Quantity {
+pub(crate) enum Quantity {
     /// A joint angle or target, rad: a slider over a full turn about zero.
     Angle,
     /// An amplitude, step or noise of an angle, rad: from zero up.
@@ -32,7 +32,7 @@ pub enum Quantity {
 }
 
 impl Quantity {
-    pub fn of(key: &str) -> Quantity {
+    pub(crate) fn of(key: &str) -> Quantity {
         let k = key.rsplit('.').next().unwrap_or(key);
         match k {
             "phi" | "psi" | "setpoint" | "phi_end" | "psi_end" => Quantity::Angle,
@@ -56,7 +56,7 @@ impl Quantity {
         }
     }
 
-    pub fn unit(self) -> &'static str {
+    pub(crate) fn unit(self) -> &'static str {
         match self {
             Quantity::Angle | Quantity::AngleSize => "rad",
             Quantity::Frequency => "rad/s",
@@ -72,12 +72,12 @@ impl Quantity {
         }
     }
 
-    pub fn logarithmic(self) -> bool {
+    pub(crate) fn logarithmic(self) -> bool {
         self == Quantity::Gain
     }
 
     /// The slider's range for a setting now at `value`.
-    pub fn range(self, value: f64) -> (f64, f64) {
+    pub(crate) fn range(self, value: f64) -> (f64, f64) {
         match self {
             Quantity::Angle => {
                 let r = PI.max(1.5 * value.abs());
@@ -93,17 +93,17 @@ impl Quantity {
 
 /// A number of the scene offered as a slider.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Param {
+pub(crate) struct Param {
     /// Dotted key, for example `controller.target.psi` or `arm.joint1.viscous`.
-    pub key: String,
-    pub value: f64,
-    pub min: f64,
-    pub max: f64,
-    pub quantity: Quantity,
+    pub(crate) key: String,
+    pub(crate) value: f64,
+    pub(crate) min: f64,
+    pub(crate) max: f64,
+    pub(crate) quantity: Quantity,
 }
 
 impl Param {
-    pub fn new(key: &str, value: f64) -> Param {
+    pub(crate) fn new(key: &str, value: f64) -> Param {
         let quantity = Quantity::of(key);
         let (min, max) = quantity.range(value);
         Param {
@@ -118,15 +118,15 @@ impl Param {
 
 /// A setting that is one of a few words, offered as a combo box.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Choice {
-    pub key: String,
-    pub value: String,
-    pub options: &'static [&'static str],
+pub(crate) struct Choice {
+    pub(crate) key: String,
+    pub(crate) value: String,
+    pub(crate) options: &'static [&'static str],
 }
 
 /// The settings that take one of a few words, and their words (as the scene loader spells
 /// them).
-pub const CHOICES: &[(&str, &[&str])] = &[
+pub(crate) const CHOICES: &[(&str, &[&str])] = &[
     ("controller.law", &["5", "8", "observer"]),
     ("controller.gains", &["scheduled", "fixed"]),
     ("controller.model", &["plant", "arai_table1"]),
@@ -138,13 +138,13 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("brake.initially", &["released", "holding"]),
 ];
 
-pub fn choices_of(key: &str) -> Option<&'static [&'static str]> {
+pub(crate) fn choices_of(key: &str) -> Option<&'static [&'static str]> {
     CHOICES.iter().find(|(k, _)| *k == key).map(|(_, o)| *o)
 }
 
 /// Every number (or number written as text, such as `"6pi"` or `"60 deg"`) under `t` as a
 /// slider, and every word setting of [`CHOICES`] as a choice.
-pub fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices: &mut Vec<Choice>) {
+pub(crate) fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices: &mut Vec<Choice>) {
     for (k, v) in t {
         let key = format!("{prefix}.{k}");
         if let (Some(options), Value::String(s)) = (choices_of(&key), v) {

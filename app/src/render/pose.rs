@@ -27,7 +27,12 @@ pub struct ArmPose {
 impl ArmPose {
     /// Sample `k` of a run. The ghost uses the `phi_d` / `psi_d` channels when recorded (a
     /// missing one takes the true angle).
-    pub fn from_trace(trace: &Trace, k: usize, lengths: [f64; 2], torque_limit: f64) -> ArmPose {
+    pub(crate) fn from_trace(
+        trace: &Trace,
+        k: usize,
+        lengths: [f64; 2],
+        torque_limit: f64,
+    ) -> ArmPose {
         let s = &trace.samples[k];
         let channel = |name: &str| {
             let i = trace.channels.iter().position(|c| c == name)?;
@@ -60,9 +65,9 @@ impl ArmPose {
 /// reach filling 45 % of the shorter side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
-    pub centre: Pos2,
+    pub(crate) centre: Pos2,
     /// Pixels per metre.
-    pub scale: f32,
+    pub(crate) scale: f32,
 }
 
 impl View {
@@ -81,7 +86,7 @@ impl View {
         )
     }
 
-    pub fn to_world(&self, p: Pos2) -> (f64, f64) {
+    pub(crate) fn to_world(&self, p: Pos2) -> (f64, f64) {
         (
             ((p.x - self.centre.x) / self.scale) as f64,
             ((self.centre.y - p.y) / self.scale) as f64,
@@ -89,12 +94,12 @@ impl View {
     }
 
     /// Link width in pixels (28 mm drawn, at least 4 px).
-    pub fn link_width(&self) -> f32 {
+    pub(crate) fn link_width(&self) -> f32 {
         (0.028 * self.scale).max(4.0)
     }
 }
 
-pub fn color(c: Rgb) -> Color32 {
+pub(crate) fn color(c: Rgb) -> Color32 {
     Color32::from_rgb(c[0], c[1], c[2])
 }
 
@@ -105,7 +110,7 @@ fn faded(c: Rgb, alpha: f32) -> Color32 {
 /// Paints the workspace, trail (end points in metres, oldest first), ghost arm, torque arc, arm
 /// and text overlay into `rect`, over a background of `style::BACKGROUND` (the caller's: a
 /// full-size fill costs a CPU renderer far more than clearing to that colour).
-pub fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]) {
+pub(crate) fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]) {
     let view = View::fit(rect, pose.lengths);
     let w = view.link_width();
     let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
@@ -219,7 +224,7 @@ fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
 
 /// Arai's Fig. 8 as a frame: every pose superimposed (first and last bold), link 2 in the
 /// brake's colour (over the background, as for [`paint`]).
-pub fn paint_stick(painter: &Painter, rect: Rect, poses: &[ArmPose], interval: f64) {
+pub(crate) fn paint_stick(painter: &Painter, rect: Rect, poses: &[ArmPose], interval: f64) {
     let Some(first) = poses.first() else { return };
     let view = View::fit(rect, first.lengths);
     let w = view.link_width();

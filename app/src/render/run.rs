@@ -10,16 +10,16 @@ use crate::record::Trace;
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct RenderOptions {
-    pub width: u32,
-    pub height: u32,
+pub(crate) struct RenderOptions {
+    pub(crate) width: u32,
+    pub(crate) height: u32,
     /// Frames per second of simulated time.
-    pub fps: u32,
-    pub format: AnimationFormat,
+    pub(crate) fps: u32,
+    pub(crate) format: AnimationFormat,
     /// Also write every frame as `frames/frame_NNNNN.png`.
-    pub frames: bool,
+    pub(crate) frames: bool,
     /// Time between the stick diagram's poses, s.
-    pub stick_interval: f64,
+    pub(crate) stick_interval: f64,
 }
 
 impl Default for RenderOptions {
@@ -41,7 +41,7 @@ const TRAIL_SECONDS: f64 = 1.0;
 const TRAIL_STEP: f64 = 0.01;
 
 /// The end point's positions over the trail before sample `k`, oldest first.
-pub fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64)> {
+pub(crate) fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64)> {
     let step = ((TRAIL_STEP / trace.control_period).round() as usize).max(1);
     let span = (TRAIL_SECONDS / trace.control_period).round() as usize;
     let start = k.saturating_sub(span);
@@ -59,7 +59,7 @@ pub fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64)> {
 
 /// A short animation of a run for `underarm run` (`[output] animation`): `dir/animation.gif`,
 /// 480x360 at 20 frames per second of simulated time.
-pub fn render_animation(
+pub(crate) fn render_animation(
     dir: &Path,
     scene: &crate::scene::Scene,
     trace: &Trace,
@@ -92,7 +92,7 @@ pub fn render_animation(
 
 /// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
 /// (APNG) and `stick.png`, telling `progress` of each frame. Returns the files written.
-pub fn render_run(
+pub(crate) fn render_run(
     dir: &Path,
     lengths: [f64; 2],
     torque_limit: f64,

@@ -16,7 +16,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
-pub const HELP: &str = "Space play/pause · S step · +/- speed · R restart · B brake · ←/→ scrub · \
+pub(crate) const HELP: &str = "Space play/pause · S step · +/- speed · R restart · B brake · ←/→ scrub · \
                         drag: target · Ctrl+drag: pull · Ctrl+S save · F12 screenshot · \
                         V record · F5 reload · Esc quit";
 
@@ -35,20 +35,20 @@ const SLIDER_WIDTH: f32 = 140.0;
 const WATCH_EVERY: u64 = 30;
 /// Set to a path, the window writes there (as JSON, every few frames) where its sliders and
 /// the arm's joints are on the screen: for tests that drive it with synthetic input.
-pub const LAYOUT_VAR: &str = "UNDERARM_VIEW_LAYOUT";
+pub(crate) const LAYOUT_VAR: &str = "UNDERARM_VIEW_LAYOUT";
 
 #[derive(Clone, Debug, Default)]
-pub struct ViewOptions {
+pub(crate) struct ViewOptions {
     /// Exit after this many frames (a smoke test).
-    pub frames: Option<u64>,
+    pub(crate) frames: Option<u64>,
     /// Save the last frame here (PNG) before exiting.
-    pub screenshot: Option<PathBuf>,
-    pub size: [u32; 2],
+    pub(crate) screenshot: Option<PathBuf>,
+    pub(crate) size: [u32; 2],
     /// Where screenshots (`screenshot-N.png`), recordings (`recording-N.gif`) and the run
     /// saved with the scene (`trace.csv`) go.
-    pub out: PathBuf,
+    pub(crate) out: PathBuf,
     /// Where Ctrl+S writes the edited scene.
-    pub save_scene: PathBuf,
+    pub(crate) save_scene: PathBuf,
 }
 
 struct Gfx {
@@ -100,7 +100,7 @@ struct App {
 }
 
 /// Opens the window and runs until it is closed (or `opts.frames` have been drawn).
-pub fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
+pub(crate) fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
     let event_loop = EventLoop::new().map_err(|e| RenderError::Window(e.to_string()))?;
     let layout_file = std::env::var_os(LAYOUT_VAR).map(PathBuf::from);
     let mut app = App {

@@ -50,7 +50,7 @@ impl Family {
         Family::InitialState,
     ];
 
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Family::Masses => "masses",
             Family::Friction => "friction",
@@ -65,7 +65,7 @@ impl Family {
     }
 
     /// What is perturbed, for tables and plots.
-    pub fn description(self) -> &'static str {
+    pub(crate) fn description(self) -> &'static str {
         match self {
             Family::Masses => "link masses, COMs, inertias",
             Family::Friction => "joint friction",
@@ -80,7 +80,7 @@ impl Family {
     }
 
     /// The levels run unless `[robustness.levels]` says otherwise.
-    pub fn default_levels(self) -> Vec<f64> {
+    pub(crate) fn default_levels(self) -> Vec<f64> {
         match self {
             Family::Masses => vec![0.0, 0.02, 0.05, 0.1, 0.2, 0.3],
             Family::Friction => vec![0.0, 0.25, 0.5, 0.75, 1.0],
@@ -95,7 +95,7 @@ impl Family {
     }
 
     /// How a level is shown: its unit and the factor from the level (SI) to it.
-    pub fn unit(self) -> (&'static str, f64) {
+    pub(crate) fn unit(self) -> (&'static str, f64) {
         match self {
             Family::Masses | Family::Friction => ("± %", 100.0),
             Family::HoldingTorque => ("− %", 100.0),
@@ -110,7 +110,7 @@ impl Family {
 
     /// Whether each run draws its own perturbation (signs); the noise families' draws are the
     /// noise itself.
-    pub fn draws_signs(self) -> bool {
+    pub(crate) fn draws_signs(self) -> bool {
         matches!(
             self,
             Family::Masses | Family::Friction | Family::BrakeLag | Family::InitialState
@@ -118,7 +118,7 @@ impl Family {
     }
 
     /// Why a level cannot be run, if it cannot.
-    pub fn check_level(self, level: f64) -> Result<(), String> {
+    pub(crate) fn check_level(self, level: f64) -> Result<(), String> {
         if !(level.is_finite() && level >= 0.0) {
             return Err(format!("expected levels >= 0, got {level}"));
         }
@@ -134,7 +134,7 @@ impl Family {
     }
 
     /// Why the family does not apply to `scene`, if it does not.
-    pub fn inapplicable(self, scene: &Scene) -> Option<&'static str> {
+    pub(crate) fn inapplicable(self, scene: &Scene) -> Option<&'static str> {
         match self {
             Family::BrakeLag | Family::HoldingTorque if scene.brake.is_none() => {
                 Some("the scene has no [brake]")
@@ -149,7 +149,7 @@ impl Family {
     /// Perturbs the plant side of `scene` (the controller is built from the scene as written) by
     /// `level`, with signs drawn from `seed`: the same seed draws the same signs at every level,
     /// so a run's perturbation grows along one direction as the level grows.
-    pub fn apply(self, scene: &mut Scene, level: f64, seed: u64) {
+    pub(crate) fn apply(self, scene: &mut Scene, level: f64, seed: u64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         // stream 0 is the sensors', 1 a sweep's draws, 2 the actuator's noise
         rng.set_stream(3);

@@ -14,10 +14,11 @@ mod success;
 mod tables;
 
 pub use family::Family;
-pub use plot::SuccessCurves;
-pub use spec::{Band, DEFAULT_RUNS, Plan, RobustnessSpec};
-pub use success::{Criterion, Verdict};
-pub use tables::{PLANT_COLUMNS, write_json, write_markdown};
+pub(crate) use plot::SuccessCurves;
+pub use spec::{Band, Plan, RobustnessSpec};
+pub use success::Criterion;
+pub(crate) use success::Verdict;
+pub(crate) use tables::{PLANT_COLUMNS, write_json, write_markdown};
 
 use crate::experiment::Experiment;
 use crate::output::write_new;

@@ -11,21 +11,21 @@ const COLUMNS: usize = 3;
 
 /// One panel's data: its title, the x label and the points (level shown in its unit, success %).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Panel {
-    pub title: String,
-    pub x_label: String,
-    pub points: Vec<(f64, f64)>,
+pub(crate) struct Panel {
+    pub(crate) title: String,
+    pub(crate) x_label: String,
+    pub(crate) points: Vec<(f64, f64)>,
 }
 
 /// The success curves of a benchmark.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SuccessCurves {
-    pub title: String,
-    pub panels: Vec<Panel>,
+pub(crate) struct SuccessCurves {
+    pub(crate) title: String,
+    pub(crate) panels: Vec<Panel>,
 }
 
 impl SuccessCurves {
-    pub fn of(b: &Benchmark) -> SuccessCurves {
+    pub(crate) fn of(b: &Benchmark) -> SuccessCurves {
         let panels = b
             .plan
             .families

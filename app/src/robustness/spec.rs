@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 
 /// Runs per level unless `[robustness] runs` or `--runs` says otherwise: the Hong scenes'
 /// 15-20 s runs then finish within a minute on two cores (README, Robustness).
-pub const DEFAULT_RUNS: usize = 20;
+pub(crate) const DEFAULT_RUNS: usize = 20;
 
 /// `[robustness]`, every key optional.
 #[derive(Deserialize, Clone, Debug, Default, PartialEq)]
@@ -27,8 +27,8 @@ pub struct RobustnessSpec {
 #[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Band {
-    pub phi: f64,
-    pub psi: f64,
+    pub(crate) phi: f64,
+    pub(crate) psi: f64,
 }
 
 /// The benchmark a scene asks for, resolved: families and their levels, in order.
@@ -43,7 +43,7 @@ pub struct Plan {
 
 impl RobustnessSpec {
     /// Checks values; keys are relative to `[robustness]`.
-    pub fn check(&self) -> Result<(), FieldError> {
+    pub(crate) fn check(&self) -> Result<(), FieldError> {
         if self.runs == Some(0) {
             return Err(FieldError::new("runs", "expected at least 1, got 0"));
         }
@@ -86,7 +86,7 @@ impl RobustnessSpec {
     }
 
     /// A family named in `families` that does not apply to `scene` is an error.
-    pub fn applies_to(&self, scene: &Scene) -> Result<(), FieldError> {
+    pub(crate) fn applies_to(&self, scene: &Scene) -> Result<(), FieldError> {
         for family in self.families.iter().flatten() {
             if let Some(why) = family.inapplicable(scene) {
                 return Err(FieldError::new(
@@ -100,7 +100,7 @@ impl RobustnessSpec {
 
     /// The families and levels to run on `scene` (those that apply), `runs` overriding the
     /// table's run count.
-    pub fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
+    pub(crate) fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
         let mut families = Vec::new();
         let mut skipped = Vec::new();
         for &family in self.families.as_deref().unwrap_or(&Family::ALL) {

@@ -29,24 +29,20 @@ pub enum Criterion {
 
 /// One run's score.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Verdict {
+pub(crate) struct Verdict {
     /// `None` for a success, else its kind (`refused`, `diverged`, `panicked`, `slipped`,
     /// `missed`, `not_arrived`, `not_landed`, `model_fails`, `no_reference`) and a sentence.
-    pub failure: Option<(&'static str, String)>,
+    pub(crate) failure: Option<(&'static str, String)>,
     /// The final errors the criterion reads, rad (`None` where it reads none).
-    pub error: [Option<f64>; 2],
+    pub(crate) error: [Option<f64>; 2],
 }
 
 impl Verdict {
-    pub fn failed(kind: &'static str, detail: impl Into<String>) -> Verdict {
+    pub(crate) fn failed(kind: &'static str, detail: impl Into<String>) -> Verdict {
         Verdict {
             failure: Some((kind, detail.into())),
             error: [None, None],
         }
-    }
-
-    pub fn success(&self) -> bool {
-        self.failure.is_none()
     }
 }
 
@@ -65,7 +61,7 @@ fn count(scene: &Scene, joint: usize) -> f64 {
 impl Criterion {
     /// The criterion for `scene`'s controller; `band` replaces the reference band's default of
     /// one count of each encoder.
-    pub fn of(scene: &Scene, band: Option<Band>) -> Criterion {
+    pub(crate) fn of(scene: &Scene, band: Option<Band>) -> Criterion {
         match scene.controller.scoring() {
             Scoring::Arrival => Criterion::Arrival,
             Scoring::AraiFinal => {
@@ -90,7 +86,7 @@ impl Criterion {
     }
 
     /// A sentence for the outputs.
-    pub fn description(&self) -> String {
+    pub(crate) fn description(&self) -> String {
         match self {
             Criterion::Arrival => {
                 "`arrival` (both joints within the controller's arrival band, brake holding, to \
@@ -116,7 +112,7 @@ impl Criterion {
 
     /// Scores a finished run; `reference` is the unperturbed run's final state with the same
     /// seed (read by [`Criterion::Reference`] only).
-    pub fn judge(&self, r: &RunResult, reference: Option<&ArmState>) -> Verdict {
+    pub(crate) fn judge(&self, r: &RunResult, reference: Option<&ArmState>) -> Verdict {
         if let Some(d) = r.divergence() {
             return Verdict::failed("diverged", d.to_string());
         }

@@ -7,7 +7,7 @@ use serde_json::{Map, Value, json};
 use std::io::{self, Write};
 
 /// The plant's values each row records (scene keys), whether or not its family drew them.
-pub const PLANT_COLUMNS: [&str; 20] = [
+pub(crate) const PLANT_COLUMNS: [&str; 20] = [
     "arm.link1.mass",
     "arm.link1.com",
     "arm.link1.inertia",
@@ -105,7 +105,7 @@ pub(super) fn write_row(
 }
 
 /// `robustness.json`: the rate per family and level, and the score.
-pub fn write_json(w: &mut dyn Write, b: &Benchmark, wall_time: f64) -> io::Result<()> {
+pub(crate) fn write_json(w: &mut dyn Write, b: &Benchmark, wall_time: f64) -> io::Result<()> {
     let families: Vec<Value> = b
         .plan
         .families
@@ -157,7 +157,7 @@ pub(super) fn shown(family: Family, level: f64) -> String {
 }
 
 /// `robustness.md`: one row per family, the success at each level, then the score.
-pub fn write_markdown(w: &mut dyn Write, b: &Benchmark) -> io::Result<()> {
+pub(crate) fn write_markdown(w: &mut dyn Write, b: &Benchmark) -> io::Result<()> {
     writeln!(
         w,
         "Robustness of `{}` (`{}`), {} runs per level; success: {}.\n",
