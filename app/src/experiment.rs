@@ -39,7 +39,7 @@ pub enum ExperimentError {
 pub(crate) const PREALLOCATED: usize = 1 << 16;
 
 /// The run went non-finite or ran away: a NaN or an infinity in the state, a reading or the
-/// torque, or a joint rate over [`RUNAWAY_SPEED`].
+/// torque, or a joint rate over `RUNAWAY_SPEED`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub struct Divergence {
     pub t: f64,
@@ -50,7 +50,7 @@ pub struct Divergence {
 /// What went non-finite or ran away first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Cause {
-    /// The plant's state: a NaN, an infinity, or a joint rate over [`RUNAWAY_SPEED`].
+    /// The plant's state: a NaN, an infinity, or a joint rate over `RUNAWAY_SPEED`.
     State,
     /// A sensor reading (angles and rates as measured).
     Reading(Measurement),
@@ -314,7 +314,7 @@ impl Experiment {
     /// every `every`-th row (`[output] trace_every`), through a bounded buffer; memory keeps
     /// what `kept` says, and the true states only for a controller that
     /// [reads them](Controller::reads_truth). The streamed file has no disturbance columns
-    /// ([`Experiment::perturb`] is for runs kept whole). A [`reset`](Experiment::reset) ends it.
+    /// (`Experiment::perturb` is for runs kept whole). A [`reset`](Experiment::reset) ends it.
     pub fn stream_trace(&mut self, path: &Path, every: usize, kept: Kept) -> io::Result<()> {
         let reads = self.controller.reads_truth();
         self.recorder.stream(path, every, kept, reads)
@@ -423,7 +423,7 @@ impl Experiment {
 
     /// The second half of a step: `cmd` (torque and brake) held for one control period, and
     /// the period recorded. Senses first if [`Experiment::sense`] was not called. A step whose
-    /// command did not come from [`Experiment::command`] records NaN for the controller's
+    /// command did not come from `Experiment::command` records NaN for the controller's
     /// channels and the phase `external`. A non-finite reading or torque is a divergence, and
     /// the plant is not stepped.
     pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {

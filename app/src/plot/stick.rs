@@ -101,7 +101,7 @@ fn fit_aspect(x: Range, y: Range, w: f64, h: f64) -> (Range, Range) {
 }
 
 impl StickDiagram {
-    /// The true poses [`adaptive_poses`] picks in `window`.
+    /// The true poses `adaptive_poses` picks in `window`.
     pub fn from_trace(
         title: &str,
         lengths: [f64; 2],

@@ -56,7 +56,7 @@ impl Joint2 {
         Some(t)
     }
 
-    /// One step of `h`, split at a reversal of joint 2 ([`Joint2::reversal`]).
+    /// One step of `h`, split at a reversal of joint 2 (`Joint2::reversal`).
     pub fn step(&self, s: [f64; 3], acc: f64, h: f64) -> [f64; 3] {
         let sgn = sign(s[1]);
         let end = self.rk4_signed(s, acc, h, sgn);
@@ -100,7 +100,7 @@ impl Joint2 {
     /// `(theta2, theta2')` after one period of `n` control periods of `dt` at amplitude `alpha`,
     /// from `x` at its start, joint 1 following the held accelerations of
     /// [`super::vibration::Vibration`] (one step per control period, see
-    /// [`super::estimate::STEPS`]).
+    /// `estimate::STEPS`).
     pub fn period(&self, x: [f64; 2], alpha: f64, n: usize, dt: f64) -> [f64; 2] {
         let mut s = [x[0], x[1], 0.0];
         for j in 0..n {
