@@ -86,7 +86,7 @@ impl View {
         )
     }
 
-    pub(crate) fn to_world(&self, p: Pos2) -> (f64, f64) {
+    pub(crate) fn to_world(self, p: Pos2) -> (f64, f64) {
         (
             ((p.x - self.centre.x) / self.scale) as f64,
             ((self.centre.y - p.y) / self.scale) as f64,
