@@ -21,10 +21,10 @@ use std::path::Path;
 use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
 
 /// Joint rates beyond this, rad/s, mean the plant has run away.
-pub const RUNAWAY_SPEED: f64 = 1e4;
+pub(crate) const RUNAWAY_SPEED: f64 = 1e4;
 
 /// Control periods between two reports of [`Experiment::run_with`]'s progress.
-pub const PROGRESS_EVERY: usize = 1024;
+pub(crate) const PROGRESS_EVERY: usize = 1024;
 
 /// Why an experiment could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -39,7 +39,7 @@ pub enum ExperimentError {
 pub(crate) const PREALLOCATED: usize = 1 << 16;
 
 /// The run went non-finite or ran away: a NaN or an infinity in the state, a reading or the
-/// torque, or a joint rate over [`RUNAWAY_SPEED`].
+/// torque, or a joint rate over `RUNAWAY_SPEED`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub struct Divergence {
     pub t: f64,
@@ -50,7 +50,7 @@ pub struct Divergence {
 /// What went non-finite or ran away first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Cause {
-    /// The plant's state: a NaN, an infinity, or a joint rate over [`RUNAWAY_SPEED`].
+    /// The plant's state: a NaN, an infinity, or a joint rate over `RUNAWAY_SPEED`.
     State,
     /// A sensor reading (angles and rates as measured).
     Reading(Measurement),
@@ -272,7 +272,7 @@ impl Experiment {
 
     /// The scene's plant, sensors, actuator and brake driven by `controller`, which may have
     /// been built for another scene (a controller whose model is not the plant).
-    pub fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
+    pub(crate) fn with_controller(scene: &Scene, controller: Box<dyn Controller>) -> Experiment {
         assemble(scene.clone(), controller, ControllerSource::Given, None)
     }
 
@@ -314,7 +314,7 @@ impl Experiment {
     /// every `every`-th row (`[output] trace_every`), through a bounded buffer; memory keeps
     /// what `kept` says, and of the true states those the controller
     /// [reads](Controller::reads_truth). The streamed file has no disturbance columns
-    /// ([`Experiment::perturb`] is for runs kept whole). A [`reset`](Experiment::reset) ends it.
+    /// (`Experiment::perturb` is for runs kept whole). A [`reset`](Experiment::reset) ends it.
     pub fn stream_trace(&mut self, path: &Path, every: usize, kept: Kept) -> io::Result<()> {
         let reads = self.controller.reads_truth();
         self.recorder.stream(path, every, kept, reads)
@@ -370,7 +370,7 @@ impl Experiment {
 
     /// From the next step on, `Some` command replaces the controller's brake command; `None`
     /// gives it back.
-    pub fn override_brake(&mut self, command: Option<BrakeCommand>) {
+    pub(crate) fn override_brake(&mut self, command: Option<BrakeCommand>) {
         self.brake_override = command;
     }
 
@@ -378,7 +378,7 @@ impl Experiment {
     /// forces: a pull on a link through the link's Jacobian), held until changed; `[0.0; 2]`
     /// ends the pull. They act on the plant beside the motor's torque, past the actuator's
     /// limit, and the trace records them (`trace.csv`'s `disturbance1`, `disturbance2`).
-    pub fn perturb(&mut self, disturbance: [f64; 2]) {
+    pub(crate) fn perturb(&mut self, disturbance: [f64; 2]) {
         self.disturbance = disturbance;
     }
 
@@ -406,7 +406,7 @@ impl Experiment {
     /// The experiment's controller's command for the sensed measurement (sensing first if
     /// needed); its recorded values go with this step. A non-finite reading never reaches the
     /// controller: the command is then a NaN torque, and [`Experiment::apply`] stops the run.
-    pub fn command(&mut self) -> Command {
+    pub(crate) fn command(&mut self) -> Command {
         let m = self.sense();
         if !finite(&m) {
             return Command {
@@ -423,7 +423,7 @@ impl Experiment {
 
     /// The second half of a step: `cmd` (torque and brake) held for one control period, and
     /// the period recorded. Senses first if [`Experiment::sense`] was not called. A step whose
-    /// command did not come from [`Experiment::command`] records NaN for the controller's
+    /// command did not come from `Experiment::command` records NaN for the controller's
     /// channels and the phase `external`. A non-finite reading or torque is a divergence, and
     /// the plant is not stepped.
     pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {
@@ -533,7 +533,7 @@ impl Experiment {
     }
 
     /// As [`Experiment::run`], telling `progress` of every [`PROGRESS_EVERY`] control periods.
-    pub fn run_with(mut self, progress: &dyn Progress) -> RunResult {
+    pub(crate) fn run_with(mut self, progress: &dyn Progress) -> RunResult {
         let start = std::time::Instant::now();
         let mut stopped = None;
         progress.start(self.steps.saturating_sub(self.recorder.len()) as u64);

@@ -7,13 +7,13 @@ use crate::experiment::RunResult;
 use underarm_control::{Report, ReportValue};
 
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Verdict {
+pub(crate) struct Verdict {
     /// One line, or none for a controller without a goal (open loop, PD).
-    pub headline: Option<String>,
+    pub(crate) headline: Option<String>,
     /// The controller's warnings (model mismatch, frequency, ...).
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
     /// Why the goal was not reached, if it was not.
-    pub failed: Option<String>,
+    pub(crate) failed: Option<String>,
 }
 
 fn number(r: &Report, key: &str) -> Option<f64> {
@@ -81,7 +81,7 @@ fn arrival(r: &Report) -> Option<String> {
 
 /// [`verdict`] of the run's report, with the arrival measured on the arm when the controller
 /// aimed at a target: not arriving within the band is a failed goal.
-pub fn of_run(result: &RunResult) -> Verdict {
+pub(crate) fn of_run(result: &RunResult) -> Verdict {
     let mut v = verdict(&result.report);
     if result.aim.is_some() && result.stopped.is_none() {
         let said = match result.arrival {
@@ -102,7 +102,7 @@ pub fn of_run(result: &RunResult) -> Verdict {
 /// What a run with an aim says when its state never stayed within the band to the end.
 const NOT_ARRIVED: &str = "did not arrive within the arrival band";
 
-pub fn verdict(r: &Report) -> Verdict {
+pub(crate) fn verdict(r: &Report) -> Verdict {
     let warnings = match r.get("warnings") {
         Some(ReportValue::List(l)) => l
             .iter()
