@@ -46,7 +46,7 @@ pub struct Fit {
 }
 
 /// Joint 1's tracking error at a boundary and the disturbance that drives it
-/// ([`BoundaryFit::tracked_joint1`]), for the landing to predict it by.
+/// (`BoundaryFit::tracked_joint1`), for the landing to predict it by.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tracking {
     /// `(e1, e1')` of the loop's part of the error.
