@@ -4,9 +4,8 @@
 //! (`arai_fig8_min_time.png`).
 
 use super::run::RunInfo;
-use super::{DrawError, FONT, Figure, Layers, Range, TimeSeries, Window, rgb};
+use super::{DrawError, FONT, Figure, Layers, Range, TimeSeries, Window};
 use crate::experiment::RunResult;
-use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -68,8 +67,7 @@ impl Figure for Comparison {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         let columns = root.split_evenly((1, self.runs.len().max(1)));
         for ((caption, s), area) in self.runs.iter().zip(&columns) {
             s.draw_panels(&area.titled(caption, (FONT, layers.text.label))?, layers)?;

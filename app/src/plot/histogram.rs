@@ -2,7 +2,7 @@
 //! lines (for example the encoder resolution).
 
 use super::legend::{self, Entry, Swatch};
-use super::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
+use super::{DrawError, Figure, Layers, Range, chart, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -83,8 +83,7 @@ impl Figure for Histogram {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         let entries = self.entries();
         let (w, _) = root.dim_in_pixel();
         let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));

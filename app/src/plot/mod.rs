@@ -196,6 +196,16 @@ pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
     out
 }
 
+/// A figure's page: `root` filled with the background, `title` above what is left for the panels.
+pub(crate) fn page<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    layers: &Layers,
+) -> Result<DrawingArea<DB, Shift>, DrawError> {
+    root.fill(&rgb(crate::style::BACKGROUND))?;
+    Ok(root.titled(title, (FONT, layers.text.title))?)
+}
+
 pub(crate) fn rgb(c: crate::style::Rgb) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }

@@ -5,10 +5,9 @@ use super::run::{RunInfo, vibration_portrait};
 use super::series::Line;
 use super::{
     AmplitudeSchedule, DrawError, FONT, Figure, Layers, PhasePortrait, Range, StickDiagram,
-    TimeSeries, rgb,
+    TimeSeries,
 };
 use crate::record::Trace;
-use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -251,8 +250,7 @@ impl Figure for PaperPlot {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         let rows = self.cells.len().div_ceil(self.columns.max(1));
         let areas = root.split_evenly((rows, self.columns.max(1)));
         for (cell, area) in self.cells.iter().zip(&areas) {

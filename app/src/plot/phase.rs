@@ -3,7 +3,7 @@
 //! the legend beside the plot.
 
 use super::legend::{self, Entry, Swatch};
-use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
+use super::{DrawError, Figure, Layers, Range, chart, decimate, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -200,8 +200,7 @@ impl Figure for PhasePortrait {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         self.draw_panel(&root, layers)
     }
 }

@@ -1,7 +1,7 @@
 //! The amplitude schedule of Hong's Fig. 10(c): `alpha(t)` as the controller switched it, with
 //! the frequency `omega(t)` below when given.
 
-use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
+use super::{DrawError, Figure, Layers, Range, chart, decimate, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -93,8 +93,7 @@ impl Figure for AmplitudeSchedule {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         self.draw_panels(&root, layers)
     }
 }

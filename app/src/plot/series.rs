@@ -4,7 +4,7 @@
 //! the brake's commands and engaged periods, and the arrival.
 
 use super::legend::{self, Entry, Swatch};
-use super::{DrawError, FONT, Figure, Layers, Range, chart, decimate, rgb};
+use super::{DrawError, Figure, Layers, Range, chart, decimate, rgb};
 use crate::brake::BrakeState;
 use crate::record::Trace;
 use crate::style::{self, Rgb};
@@ -556,8 +556,7 @@ impl Figure for TimeSeries {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         self.draw_panels(&root, layers)
     }
 }

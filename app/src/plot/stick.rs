@@ -3,7 +3,7 @@
 //! colours and the elbow in the brake's state, the target arm dashed.
 
 use super::legend::{self, Entry, Swatch};
-use super::{DrawError, FONT, Figure, Layers, Range, Window, chart, plot_dims, rgb};
+use super::{DrawError, Figure, Layers, Range, Window, chart, plot_dims, rgb};
 use crate::brake::BrakeState;
 use crate::kinematics::joints;
 use crate::record::Trace;
@@ -247,8 +247,7 @@ impl Figure for StickDiagram {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         self.draw_panel(&root, layers)
     }
 }

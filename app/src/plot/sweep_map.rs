@@ -1,8 +1,7 @@
 //! A sweep's error map: one cell per target of the grid (Arai's `phi_end` x `psi_end` grid),
 //! coloured by the error on a log scale.
 
-use super::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
-use crate::style;
+use super::{DrawError, FONT, Figure, Layers, Range, chart};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -66,8 +65,7 @@ impl Figure for ErrorMap {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let root = root.titled(&self.title, (FONT, layers.text.title))?;
+        let root = super::page(root, &self.title, layers)?;
         let (w, _) = root.dim_in_pixel();
         let (map, bar) = root.split_horizontally(w - (8.0 * layers.text.small) as u32);
         let (xr, yr) = (cells(&self.x), cells(&self.y));

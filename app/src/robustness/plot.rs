@@ -1,7 +1,7 @@
 //! The benchmark's plot: success rate against level, one panel per family.
 
 use super::{Benchmark, tables::shown};
-use crate::plot::{DrawError, FONT, Figure, Layers, Range, chart, rgb};
+use crate::plot::{DrawError, Figure, Layers, Range, chart, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -81,8 +81,7 @@ impl Figure for SuccessCurves {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        root.fill(&rgb(style::BACKGROUND))?;
-        let body = root.titled(&self.title, (FONT, layers.text.title))?;
+        let body = crate::plot::page(root, &self.title, layers)?;
         let areas = body.split_evenly((self.rows(), COLUMNS));
         for ((p, (x, y)), area) in self.panels.iter().zip(self.panels()).zip(&areas) {
             let mut c = chart(
