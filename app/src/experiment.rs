@@ -123,6 +123,16 @@ struct Pending {
     controller: bool,
 }
 
+/// A control period prepared up to the plant's step ([`Experiment::prepare`]).
+pub(crate) struct Prepared {
+    pending: Pending,
+    /// The command, the brake override applied.
+    cmd: Command,
+    phase: &'static str,
+    /// What acts on the plant over the period.
+    input: PlantInput,
+}
+
 /// A scene running one control period at a time.
 pub struct Experiment {
     scene: Scene,
@@ -427,6 +437,14 @@ impl Experiment {
     /// channels and the phase `external`. A non-finite reading or torque is a divergence, and
     /// the plant is not stepped.
     pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {
+        let period = self.prepare(cmd)?;
+        self.input_to_plant(&period);
+        self.conclude(period)
+    }
+
+    /// [`Experiment::apply`] up to the plant's step: the command through the actuator and the
+    /// brake, checked, and the controller's values taken.
+    pub(crate) fn prepare(&mut self, cmd: Command) -> Result<Prepared, StepError> {
         self.sense();
         let Some(pending) = self.pending.take() else {
             unreachable!("sense() leaves a pending measurement");
@@ -463,19 +481,42 @@ impl Experiment {
         if let Some(brake) = self.brake_override {
             cmd.brake = brake;
         }
-        let t = pending.measured.t;
         let applied = self.actuator.apply(cmd);
-        let tau = applied.torque;
         let dt = self.scene.control_period;
         let brake_engaged = self
             .brake
             .as_mut()
             .is_some_and(|b| b.update(applied.brake, dt));
-        self.plant.step(&PlantInput {
-            torque: tau,
-            brake_engaged,
-            disturbance: self.disturbance,
-        });
+        Ok(Prepared {
+            pending,
+            cmd,
+            phase,
+            input: PlantInput {
+                torque: applied.torque,
+                brake_engaged,
+                disturbance: self.disturbance,
+            },
+        })
+    }
+
+    /// Steps the plant with the prepared period's input (on a batch's arm, puts the input on
+    /// it for the batch's step).
+    pub(crate) fn input_to_plant(&mut self, period: &Prepared) {
+        self.plant.step(&period.input);
+    }
+
+    /// [`Experiment::apply`] after the plant's step: the period recorded and the new state
+    /// checked.
+    pub(crate) fn conclude(&mut self, period: Prepared) -> Result<(), StepError> {
+        let Prepared {
+            pending,
+            cmd,
+            phase,
+            input,
+        } = period;
+        let t = pending.measured.t;
+        let tau = input.torque;
+        let dt = self.scene.control_period;
         let next = self.plant.state();
         let brake = self.brake.as_ref().map_or(BrakeState::Released, |b| {
             b.state(self.plant.joint2_sliding())

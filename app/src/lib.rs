@@ -52,6 +52,7 @@ pub mod decimation;
 pub mod experiment;
 mod headline;
 pub mod kinematics;
+mod lockstep;
 pub mod output;
 pub mod plant;
 pub mod plot;

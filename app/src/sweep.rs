@@ -2,7 +2,8 @@
 //! (`[sweep] seeds = N`, with `[sweep.draw]` saying what each seed draws), run in parallel. The
 //! runs are independent and collected in order, so results do not depend on the thread count.
 
-use crate::experiment::{Experiment, RunResult};
+use crate::experiment::{Experiment, ExperimentError, RunResult};
+use crate::lockstep;
 use crate::output::{report_json, write_new};
 use crate::progress::Progress;
 use crate::scene::sweep::DrawSpec;
@@ -287,18 +288,67 @@ pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: &dyn Progress) -> SweepRe
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
     progress.start(scenes.len() as u64);
-    // Each run is built, run and reduced to its row on a worker: a sweep holds one trace per
-    // thread and a row per run, never all the runs.
-    let rows: Vec<Row> = scenes
+    // Each chunk is built, run and reduced to its rows on a worker: a sweep holds a chunk's
+    // traces per thread and a row per run, never all the runs. Every run's numbers are those
+    // of the run on a plant of its own, whatever the chunks.
+    let mut rows: Vec<(usize, Row)> = chunks(scenes, rayon::current_num_threads())
         .into_par_iter()
-        .map(|(scene, row)| {
-            let row = run_point(&scene, row);
-            progress.advance(1);
-            row
+        .flat_map_iter(|chunk| {
+            let rows = run_chunk(chunk);
+            progress.advance(rows.len() as u64);
+            rows
         })
         .collect();
     progress.finish();
-    collect(name, rows)
+    rows.sort_by_key(|(i, _)| *i);
+    collect(name, rows.into_iter().map(|(_, row)| row).collect())
+}
+
+/// Runs stepped on one Rapier world at most (the fixed cost of its step shared; 8 arms take
+/// 54 % of one arm's instructions per arm, 32 arms 50 %).
+const BATCH: usize = 16;
+
+/// The scenes, each with its place in the sweep, in chunks that run together: Rapier runs
+/// with the same step settings, up to [`BATCH`] of them and no more than spreads the group over
+/// `threads`; every other run alone.
+fn chunks(scenes: Vec<(Scene, Row)>, threads: usize) -> Vec<Vec<(usize, Scene, Row)>> {
+    let mut groups: Vec<Vec<(usize, Scene, Row)>> = Vec::new();
+    let mut group_of = std::collections::HashMap::new();
+    for (i, (scene, row)) in scenes.into_iter().enumerate() {
+        match lockstep::settings(&scene) {
+            Some(key) => {
+                let g = *group_of.entry(key).or_insert_with(|| {
+                    groups.push(Vec::new());
+                    groups.len() - 1
+                });
+                groups[g].push((i, scene, row));
+            }
+            None => groups.push(vec![(i, scene, row)]),
+        }
+    }
+    let mut out = Vec::new();
+    for group in groups {
+        let size = group.len().div_ceil(threads.max(1)).clamp(1, BATCH);
+        let mut group = group.into_iter().peekable();
+        while group.peek().is_some() {
+            out.push(group.by_ref().take(size).collect());
+        }
+    }
+    out
+}
+
+/// One chunk's rows, each with its place in the sweep.
+fn run_chunk(chunk: Vec<(usize, Scene, Row)>) -> Vec<(usize, Row)> {
+    if let [(i, scene, row)] = &chunk[..] {
+        return vec![(*i, run_point(scene, row.clone()))];
+    }
+    let scenes: Vec<&Scene> = chunk.iter().map(|(_, s, _)| s).collect();
+    let results = lockstep::run(&scenes);
+    chunk
+        .into_iter()
+        .zip(results)
+        .map(|((i, _, row), result)| (i, row_of(row, result)))
+        .collect()
 }
 
 /// The sweep's result from its rows, in order: the columns (in order of first appearance) and
@@ -333,22 +383,24 @@ pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
 
 /// One point's run, as a row: refused and diverged runs are marked, not fatal.
 pub fn run_point(scene: &Scene, row: Row) -> Row {
-    match Experiment::new(scene) {
+    row_of(row, Experiment::new(scene).map(Experiment::run))
+}
+
+/// A run's row: its status and numbers, or the refusal of its plan.
+fn row_of(row: Row, result: Result<RunResult, ExperimentError>) -> Row {
+    match result {
         Err(why) => Row {
             status: Status::Refused(why.to_string()),
             ..row
         },
-        Ok(e) => {
-            let r = e.run();
-            Row {
-                status: r
-                    .stopped
-                    .as_ref()
-                    .map_or(Status::Ok, |e| Status::Diverged(e.to_string())),
-                values: numbers(&r),
-                ..row
-            }
-        }
+        Ok(r) => Row {
+            status: r
+                .stopped
+                .as_ref()
+                .map_or(Status::Ok, |e| Status::Diverged(e.to_string())),
+            values: numbers(&r),
+            ..row
+        },
     }
 }
 

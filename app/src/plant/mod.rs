@@ -3,6 +3,7 @@
 //! yardstick the first is checked against.
 
 pub mod analytic;
+pub mod batch;
 pub mod rapier;
 
 use underarm_control::{ArmParams, ArmState};

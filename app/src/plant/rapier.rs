@@ -11,10 +11,18 @@ use underarm_control::ArmState;
 
 pub struct RapierPlant {
     world: PhysicsWorld,
+    arm: Arm,
+}
+
+/// One arm's bodies and multibody in a world (its own, or a [`batch`](super::batch)'s shared
+/// with other arms: they share no DoF, so each steps as in a world of its own).
+pub(crate) struct Arm {
     joint: MultibodyJointHandle,
     /// The bodies couples act on: the rotor (behind a compliant gear, where the motor torque
     /// acts), link 1 (the motor torque without a gear, and a disturbance's) and link 2.
     bodies: [Option<RigidBodyHandle>; 3],
+    /// Every body of the arm, the fixed base first (what removing it takes out of the world).
+    all_bodies: Vec<RigidBodyHandle>,
     /// The rotor's multibody link id and DoF, with a compliant gear.
     rotor: Option<(usize, usize)>,
     /// Generalized-coordinate indices of joints 1 and 2 in the multibody.
@@ -28,14 +36,27 @@ pub struct RapierPlant {
     couples: [f64; 3],
 }
 
+/// A world without gravity stepping `cfg`'s physics steps.
+pub(crate) fn world_for(cfg: &PlantConfig) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = cfg.control_period / cfg.substeps as f64;
+    world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
+    world
+}
+
 impl RapierPlant {
     pub fn new(cfg: &PlantConfig) -> Self {
-        let arm = &cfg.arm;
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = cfg.control_period / cfg.substeps as f64;
-        world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
+        let mut world = world_for(cfg);
+        let arm = Arm::insert(&mut world, cfg);
+        RapierPlant { world, arm }
+    }
+}
 
+impl Arm {
+    /// Builds the arm of `cfg` into `world` (whose step must be `cfg`'s).
+    pub(crate) fn insert(world: &mut PhysicsWorld, cfg: &PlantConfig) -> Arm {
+        let arm = &cfg.arm;
         let link_body = |link: &underarm_control::Link| {
             RigidBodyBuilder::dynamic()
                 .additional_mass_properties(MassProperties::new(
@@ -128,10 +149,13 @@ impl RapierPlant {
         mb.forward_kinematics(bodies, false);
         mb.update_rigid_bodies(&mut world.bodies, false);
 
-        let mut plant = RapierPlant {
-            world,
+        let mut plant = Arm {
             joint: h2,
             bodies: [rotor, Some(link1), Some(link2)],
+            all_bodies: [Some(base), rotor, Some(link1), Some(link2)]
+                .into_iter()
+                .flatten()
+                .collect(),
             rotor: rotor_dof,
             dof,
             links,
@@ -139,14 +163,13 @@ impl RapierPlant {
             brake_engaged: false,
             couples: [0.0; 3],
         };
-        plant.set_joint2_friction(false);
+        plant.set_joint2_friction(world, false);
         plant
     }
 
-    fn set_joint2_friction(&mut self, brake_engaged: bool) {
+    fn set_joint2_friction(&mut self, world: &mut PhysicsWorld, brake_engaged: bool) {
         let level = joint2_dry_friction(&self.cfg, brake_engaged);
-        let (mb, _) = self
-            .world
+        let (mb, _) = world
             .multibody_joints
             .get_mut(self.joint)
             .expect("joint 2 exists");
@@ -154,28 +177,26 @@ impl RapierPlant {
         self.brake_engaged = brake_engaged;
     }
 
-    fn multibody(&self) -> &Multibody {
-        self.world
+    fn multibody<'w>(&self, world: &'w PhysicsWorld) -> &'w Multibody {
+        world
             .multibody_joints
             .get(self.joint)
             .expect("joint 2 exists")
             .0
     }
-}
 
-impl Plant for RapierPlant {
-    fn motor_angle(&self) -> f64 {
+    pub(crate) fn motor_angle(&self, world: &PhysicsWorld) -> f64 {
         match self.rotor {
             Some((link, _)) => self
-                .multibody()
+                .multibody(world)
                 .link(link)
                 .map_or(f64::NAN, |l| l.joint().coords()[2]),
-            None => self.state().phi,
+            None => self.state(world).phi,
         }
     }
 
-    fn state(&self) -> ArmState {
-        let mb = self.multibody();
+    pub(crate) fn state(&self, world: &PhysicsWorld) -> ArmState {
+        let mb = self.multibody(world);
         let angle = |i: usize| {
             mb.link(self.links[i])
                 .map_or(f64::NAN, |l| l.joint().coords()[2])
@@ -196,18 +217,10 @@ impl Plant for RapierPlant {
         }
     }
 
-    fn set_state(&mut self, state: ArmState) {
-        let brake_engaged = self.brake_engaged;
-        *self = RapierPlant::new(&PlantConfig {
-            initial: state,
-            ..self.cfg
-        });
-        self.set_joint2_friction(brake_engaged);
-    }
-
-    fn step(&mut self, input: &PlantInput) {
+    /// Puts `input` on the arm for the world's next steps.
+    pub(crate) fn set_input(&mut self, world: &mut PhysicsWorld, input: &PlantInput) {
         if input.brake_engaged != self.brake_engaged {
-            self.set_joint2_friction(input.brake_engaged);
+            self.set_joint2_friction(world, input.brake_engaged);
         }
         // Joint torques (d1, d2) on the relative angles are the couples d1 - d2 on link 1 and
         // d2 on link 2 (link 2 turns by phi + psi); the motor's torque acts on the rotor, or on
@@ -222,16 +235,58 @@ impl Plant for RapierPlant {
             let Some(h) = h.filter(|_| couple.to_bits() != last.to_bits()) else {
                 continue;
             };
-            let body = self
-                .world
-                .bodies
-                .get_mut(h)
-                .expect("the arm's bodies exist");
+            let body = world.bodies.get_mut(h).expect("the arm's bodies exist");
             body.reset_torques(true);
             body.add_torque(couple, true);
             *last = couple;
         }
-        for _ in 0..self.cfg.substeps {
+    }
+
+    /// Takes the arm's bodies (and with them its multibody) out of `world`.
+    pub(crate) fn remove(self, world: &mut PhysicsWorld) {
+        for h in self.all_bodies.into_iter().rev() {
+            world.remove_body(h);
+        }
+    }
+
+    /// The same arm rebuilt in `world` at `state` (the gear's spring relaxed), its brake as it
+    /// was.
+    pub(crate) fn rebuilt(self, world: &mut PhysicsWorld, state: ArmState) -> Arm {
+        let (cfg, brake_engaged) = (self.cfg, self.brake_engaged);
+        self.remove(world);
+        let mut arm = Arm::insert(
+            world,
+            &PlantConfig {
+                initial: state,
+                ..cfg
+            },
+        );
+        arm.set_joint2_friction(world, brake_engaged);
+        arm
+    }
+}
+
+impl Plant for RapierPlant {
+    fn motor_angle(&self) -> f64 {
+        self.arm.motor_angle(&self.world)
+    }
+
+    fn state(&self) -> ArmState {
+        self.arm.state(&self.world)
+    }
+
+    fn set_state(&mut self, state: ArmState) {
+        let brake_engaged = self.arm.brake_engaged;
+        *self = RapierPlant::new(&PlantConfig {
+            initial: state,
+            ..self.arm.cfg
+        });
+        self.arm.set_joint2_friction(&mut self.world, brake_engaged);
+    }
+
+    fn step(&mut self, input: &PlantInput) {
+        self.arm.set_input(&mut self.world, input);
+        for _ in 0..self.arm.cfg.substeps {
             self.world.step();
         }
     }

@@ -1,0 +1,69 @@
+//! Experiments stepped in lockstep on one Rapier world: every period, each run senses, its
+//! controller commands and the command is put on its arm; one batch step moves every arm; each
+//! run records its period. A run that ends, refuses its plan or diverges leaves the world and
+//! the others step on, each bit for bit as on a plant of its own.
+
+use crate::experiment::{Experiment, ExperimentError, RunResult};
+use crate::plant::batch::{BatchArm, RapierBatch, SharedBatch, StepSettings, lock};
+use crate::scene::{Engine, Scene};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Whether `scene` can run on a batch, and with which others: the step settings its plant
+/// shares with them. `None` for a plant that is not Rapier's.
+pub(crate) fn settings(scene: &Scene) -> Option<StepSettings> {
+    (scene.engine == Engine::Rapier).then(|| StepSettings::of(&scene.plant_config()))
+}
+
+/// Runs `scenes` (whose [`settings`] are all the same `Some`) on one world, each to its end;
+/// the results in order, a refused plan as its error.
+pub(crate) fn run(scenes: &[&Scene]) -> Vec<Result<RunResult, ExperimentError>> {
+    let Some(first) = scenes.first() else {
+        return Vec::new();
+    };
+    let batch: SharedBatch = Arc::new(Mutex::new(RapierBatch::new(&first.plant_config())));
+    let start = Instant::now();
+    let mut results: Vec<Option<Result<RunResult, ExperimentError>>> =
+        scenes.iter().map(|_| None).collect();
+    let mut live = Vec::with_capacity(scenes.len());
+    for (i, scene) in scenes.iter().enumerate() {
+        let built = match BatchArm::join(&batch, &scene.plant_config()) {
+            Ok(arm) => Experiment::builder(scene).plant(Box::new(arm)).build(),
+            // `settings` is the batch's: a scene that steps otherwise runs on its own plant.
+            Err(_) => Experiment::new(scene),
+        };
+        match built {
+            Ok(e) => live.push((i, e)),
+            Err(why) => results[i] = Some(Err(why)),
+        }
+    }
+    let mut stepped = Vec::with_capacity(live.len());
+    while !live.is_empty() {
+        for (i, mut e) in live.drain(..) {
+            if e.is_done() {
+                results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), None)));
+                continue;
+            }
+            let cmd = e.command();
+            match e.prepare(cmd) {
+                Ok(period) => {
+                    e.input_to_plant(&period);
+                    stepped.push((i, e, period));
+                }
+                Err(why) => {
+                    results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), Some(why))));
+                }
+            }
+        }
+        lock(&batch).step();
+        for (i, mut e, period) in stepped.drain(..) {
+            match e.conclude(period) {
+                Ok(()) => live.push((i, e)),
+                Err(why) => {
+                    results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), Some(why))));
+                }
+            }
+        }
+    }
+    results.into_iter().flatten().collect()
+}
