@@ -3,7 +3,7 @@
 //! run records its period. A run that ends, refuses its plan or diverges leaves the world and
 //! the others step on, each bit for bit as on a plant of its own.
 
-use crate::experiment::{Experiment, ExperimentError, RunResult};
+use crate::experiment::{Experiment, ExperimentError, Prepared, RunResult, StepError};
 use crate::plant::batch::{BatchArm, RapierBatch, SharedBatch, StepSettings, lock};
 use crate::scene::{Engine, Scene};
 use std::sync::{Arc, Mutex};
@@ -25,7 +25,8 @@ pub(crate) fn run(scenes: &[&Scene]) -> Vec<Result<RunResult, ExperimentError>> 
     let start = Instant::now();
     let mut results: Vec<Option<Result<RunResult, ExperimentError>>> =
         scenes.iter().map(|_| None).collect();
-    let mut live = Vec::with_capacity(scenes.len());
+    // The experiments stay where they are (each is large): a slot empties when its run ends.
+    let mut live: Vec<Option<Experiment>> = Vec::with_capacity(scenes.len());
     for (i, scene) in scenes.iter().enumerate() {
         let built = match BatchArm::join(&batch, &scene.plant_config()) {
             Ok(arm) => Experiment::builder(scene).plant(Box::new(arm)).build(),
@@ -33,35 +34,41 @@ pub(crate) fn run(scenes: &[&Scene]) -> Vec<Result<RunResult, ExperimentError>> 
             Err(_) => Experiment::new(scene),
         };
         match built {
-            Ok(e) => live.push((i, e)),
-            Err(why) => results[i] = Some(Err(why)),
+            Ok(e) => live.push(Some(e)),
+            Err(why) => {
+                live.push(None);
+                results[i] = Some(Err(why));
+            }
         }
     }
-    let mut stepped = Vec::with_capacity(live.len());
-    while !live.is_empty() {
-        for (i, mut e) in live.drain(..) {
+    let mut periods: Vec<Option<Prepared>> = live.iter().map(|_| None).collect();
+    let end = |slot: &mut Option<Experiment>, why: Option<StepError>| {
+        slot.take()
+            .map(|e| Ok(e.finish(start.elapsed().as_secs_f64(), why)))
+    };
+    while live.iter().any(Option::is_some) {
+        for (i, (slot, period)) in live.iter_mut().zip(&mut periods).enumerate() {
+            let Some(e) = slot.as_mut() else { continue };
             if e.is_done() {
-                results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), None)));
+                results[i] = end(slot, None);
                 continue;
             }
             let cmd = e.command();
             match e.prepare(cmd) {
-                Ok(period) => {
-                    e.input_to_plant(&period);
-                    stepped.push((i, e, period));
+                Ok(p) => {
+                    e.input_to_plant(&p);
+                    *period = Some(p);
                 }
-                Err(why) => {
-                    results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), Some(why))));
-                }
+                Err(why) => results[i] = end(slot, Some(why)),
             }
         }
         lock(&batch).step();
-        for (i, mut e, period) in stepped.drain(..) {
-            match e.conclude(period) {
-                Ok(()) => live.push((i, e)),
-                Err(why) => {
-                    results[i] = Some(Ok(e.finish(start.elapsed().as_secs_f64(), Some(why))));
-                }
+        for (i, (slot, period)) in live.iter_mut().zip(&mut periods).enumerate() {
+            let (Some(e), Some(p)) = (slot.as_mut(), period.take()) else {
+                continue;
+            };
+            if let Err(why) = e.conclude(p) {
+                results[i] = end(slot, Some(why));
             }
         }
     }

@@ -304,13 +304,18 @@ pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: &dyn Progress) -> SweepRe
     collect(name, rows.into_iter().map(|(_, row)| row).collect())
 }
 
-/// Runs stepped on one Rapier world at most (the fixed cost of its step shared; 8 arms take
-/// 54 % of one arm's instructions per arm, 32 arms 50 %).
-const BATCH: usize = 16;
+/// Runs stepped on one Rapier world at most: the fixed cost of its step is shared (per arm and
+/// 1 ms step, one arm alone takes 25 600 instructions, 8 arms 13 900, 32 arms 12 700).
+const BATCH: usize = 32;
 
-/// The scenes, each with its place in the sweep, in chunks that run together: Rapier runs
-/// with the same step settings, up to [`BATCH`] of them and no more than spreads the group over
-/// `threads`; every other run alone.
+/// Samples a chunk's runs keep at most between them (each keeps its whole trace): the plots'
+/// copy of one long run, so that a chunk of long runs holds no more than one run did.
+const CHUNK_SAMPLES: usize = crate::decimation::MAX_SAMPLES;
+
+/// The scenes, each with its place in the sweep, in chunks that run together: Rapier runs with
+/// the same step settings, split evenly into chunks of at most [`BATCH`] runs and
+/// [`CHUNK_SAMPLES`] samples, a multiple of `threads` of them where there are enough runs;
+/// every other run alone.
 fn chunks(scenes: Vec<(Scene, Row)>, threads: usize) -> Vec<Vec<(usize, Scene, Row)>> {
     let mut groups: Vec<Vec<(usize, Scene, Row)>> = Vec::new();
     let mut group_of = std::collections::HashMap::new();
@@ -328,9 +333,13 @@ fn chunks(scenes: Vec<(Scene, Row)>, threads: usize) -> Vec<Vec<(usize, Scene, R
     }
     let mut out = Vec::new();
     for group in groups {
-        let size = group.len().div_ceil(threads.max(1)).clamp(1, BATCH);
-        let mut group = group.into_iter().peekable();
-        while group.peek().is_some() {
+        let n = group.len();
+        let steps = group.iter().map(|(_, s, _)| s.steps()).max().unwrap_or(0);
+        let most = BATCH.min(CHUNK_SAMPLES / steps.max(1)).max(1);
+        let count = n.div_ceil(most).next_multiple_of(threads.max(1)).min(n);
+        let mut group = group.into_iter();
+        for c in 0..count {
+            let size = n / count + usize::from(c < n % count);
             out.push(group.by_ref().take(size).collect());
         }
     }

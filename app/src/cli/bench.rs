@@ -5,7 +5,9 @@ use crate::output;
 use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
+use crate::progress::Silent;
 use crate::scene::{Engine, Scene};
+use crate::sweep::{self, Row};
 use std::f64::consts::TAU;
 use std::path::Path;
 use std::time::Instant;
@@ -81,9 +83,10 @@ pub(crate) fn run(quick: bool) {
 }
 
 /// The sweep work of issue 10 in one run: `runs` open-loop runs of the 3 s default scene (free
-/// elbow, 1 ms), in parallel, each keeping its summary only, on the Rapier plant at the scene's
-/// 4 solver iterations and at 1; then MuJoCo's C `rollout` on the same arm, torque and threads,
-/// with its Euler and RK4 integrators. Each line gives run 0's max |psi| error against the
+/// elbow, 1 ms) through the sweep's path (in lockstep, chunks of runs on one Rapier world per
+/// thread), each reduced to its row, on the Rapier plant at the scene's 4 solver iterations and
+/// at 1, and at 1 with a world per run; then MuJoCo's C `rollout` on the same arm, torque and
+/// threads, with its Euler and RK4 integrators. Every time is the best of three. Each line gives run 0's max |psi| error against the
 /// analytic plant, so speed is read beside accuracy.
 fn sweep_against_mujoco(scene: &Scene, runs: usize) {
     let threads = rayon::current_num_threads();
@@ -102,18 +105,22 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
             .fold(0.0, f64::max)
     };
     let mut rapier = Vec::new();
-    for iterations in [scene.solver_iterations, 1] {
+    for (iterations, alone) in [(scene.solver_iterations, false), (1, false), (1, true)] {
         let mut s = scene.clone();
         s.solver_iterations = iterations;
-        let secs = sweep_seconds(&s, runs);
+        // The best of three, as MuJoCo's rollout is timed.
+        let secs = (0..3)
+            .map(|_| sweep_seconds(&s, runs, alone))
+            .fold(f64::INFINITY, f64::min);
         let psi = trajectory(&mut RapierPlant::new(&s.plant_config()), s.steps());
-        rapier.push((iterations, secs, error(&psi)));
+        rapier.push((iterations, alone, secs, error(&psi)));
     }
     let mujoco = mujoco_rollout(runs, scene.steps(), threads);
-    for (iterations, secs, err) in &rapier {
+    for (iterations, alone, secs, err) in &rapier {
         let mut line = format!(
-            "  rapier, {iterations} solver iteration{}  {secs:>7.3} s   max |psi error| {err:.1e}",
-            if *iterations == 1 { " " } else { "s" }
+            "  rapier, {iterations} solver iteration{}, {:<15}  {secs:>7.3} s   max |psi error| {err:.1e}",
+            if *iterations == 1 { " " } else { "s" },
+            if *alone { "a world per run" } else { "lockstep" }
         );
         if let Ok(m) = &mujoco {
             line += &format!(
@@ -138,27 +145,36 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
     }
 }
 
-/// Seconds for `runs` seeded copies of `scene`, run as a sweep runs them.
-fn sweep_seconds(scene: &Scene, runs: usize) -> f64 {
+/// Seconds for `runs` seeded copies of `scene` through the sweep's own path (in lockstep on
+/// one Rapier world per chunk of runs), or with `alone` each on a plant of its own.
+fn sweep_seconds(scene: &Scene, runs: usize, alone: bool) -> f64 {
     use rayon::prelude::*;
-    let scenes: Vec<Scene> = (0..runs as u64)
-        .map(|seed| {
+    let scenes: Vec<(Scene, Row)> = (0..runs)
+        .map(|run| {
             let mut s = scene.clone();
-            s.seed = seed;
-            s
+            s.seed = run as u64;
+            let row = Row {
+                run,
+                seed: s.seed,
+                ..Row::default()
+            };
+            (s, row)
         })
         .collect();
     let start = Instant::now();
-    let finals: Vec<f64> = scenes
-        .par_iter()
-        .map(|s| {
-            let r = Experiment::new(s)
-                .expect("the default scene's plan is accepted")
-                .run();
-            r.final_state.psi
-        })
-        .collect();
-    std::hint::black_box(finals);
+    let rows = if alone {
+        scenes
+            .into_par_iter()
+            .map(|(s, row)| sweep::run_point(&s, row))
+            .collect()
+    } else {
+        sweep::run_scenes(scenes, &Silent).rows
+    };
+    assert!(
+        rows.iter().all(|r| r.status == sweep::Status::Ok),
+        "the default scene's runs end well"
+    );
+    std::hint::black_box(rows);
     start.elapsed().as_secs_f64()
 }
 
