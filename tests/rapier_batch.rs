@@ -18,8 +18,11 @@ fn bits(s: ArmState) -> [u64; 4] {
     [s.phi, s.psi, s.phi_dot, s.psi_dot].map(f64::to_bits)
 }
 
-/// Five arms unlike each other, and what drives each at step `k`.
-fn arms() -> Vec<(PlantConfig, fn(usize) -> PlantInput)> {
+/// What drives an arm at step `k`.
+type Drive = fn(usize) -> PlantInput;
+
+/// Five arms unlike each other, and what drives each.
+fn arms() -> Vec<(PlantConfig, Drive)> {
     let base = scene(BANG_BANG).plant_config();
     let mut heavy = base;
     heavy.arm.link2.mass *= 1.7;
@@ -110,7 +113,10 @@ fn every_arm_of_a_batch_moves_as_in_a_world_of_its_own() {
     assert!(batch.state(ids[3]).is_err(), "a removed arm is gone");
     let mut other = arms[0].0;
     other.solver_iterations = 1;
-    assert!(batch.add(&other).is_err(), "an arm stepping otherwise does not join");
+    assert!(
+        batch.add(&other).is_err(),
+        "an arm stepping otherwise does not join"
+    );
 }
 
 /// The sweep's rows, and each point run on a plant of its own, as text (NaN equal to NaN).
@@ -137,7 +143,8 @@ fn a_sweep_in_lockstep_gives_every_run_its_own_numbers() {
     let text = format!(
         "{}\n[sweep]\nseeds = 7\ngrid = {{ \"controller.torque.amplitude\" = [40.0, 1e9] }}\n\
          [sweep.draw]\nrelease_lag = [0.01, 0.02]\ninertia_sigma = 0.1\nfriction_sigma = 0.1\n",
-        BANG_BANG.replace("duration = 1.2", "duration = 0.4")
+        BANG_BANG
+            .replace("duration = 1.2", "duration = 0.4")
             .replace("torque_limit = 40.0", "torque_limit = 1e9")
     );
     for threads in [1, 3] {

@@ -120,7 +120,11 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
         let mut line = format!(
             "  rapier, {iterations} solver iteration{}, {:<15}  {secs:>7.3} s   max |psi error| {err:.1e}",
             if *iterations == 1 { " " } else { "s" },
-            if *alone { "a world per run" } else { "lockstep" }
+            if *alone {
+                "a world per run"
+            } else {
+                "lockstep"
+            }
         );
         if let Ok(m) = &mujoco {
             line += &format!(
