@@ -3,7 +3,9 @@
 //!
 //! A step splits as MuJoCo's `mj_step1`/`mj_step2` do: [`Experiment::sense`] reads the sensors,
 //! [`Experiment::apply`] applies a command for one control period. [`Experiment::step`] does
-//! both with the scene's controller in between; a caller may sit there instead.
+//! both with the scene's controller in between; a caller may sit there instead. `apply` itself
+//! splits at the plant's step (`prepare`, the input to the plant, `conclude`), so that runs on
+//! one Rapier world share its step (`crate::lockstep`).
 
 use crate::actuator::Actuator;
 use crate::brake::BrakeInitially;
