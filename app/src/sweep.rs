@@ -305,7 +305,8 @@ pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: &dyn Progress) -> SweepRe
 }
 
 /// Runs stepped on one Rapier world at most: the fixed cost of its step is shared (per arm and
-/// 1 ms step, one arm alone takes 25 600 instructions, 8 arms 13 900, 32 arms 12 700).
+/// 1 ms step with 1 solver iteration, the world's step takes 25 300 instructions for one arm
+/// alone, 13 900 each for 8, 13 000 each for 32).
 const BATCH: usize = 32;
 
 /// Samples a chunk's runs keep at most between them (each keeps its whole trace): the plots'
