@@ -26,6 +26,27 @@ fn lands_within_band(r: &RunResult) -> (bool, f64) {
     (end.psi_dot.abs() < 1e-4 && e <= BAND, e)
 }
 
+/// On the right model the closed loop lands as precisely as the open loop: `landed` (within the
+/// controller's `tolerance`, 1e-4 rad, and at rest: `rest_rate` on the free joint, stopped on the
+/// passive one). The free fit finds the model right there (`d` within 4e-4, the friction scale
+/// within 1.1 %), so the boundary is fitted as without feedback. Measured: Fig. 7 3.2e-5 rad at
+/// 2.1e-6 rad/s (open loop the same), Fig. 11 -1.0e-5 rad (open loop -7.0e-6); before, Fig. 7
+/// ran past the target three times and Fig. 11 stopped 1.6e-4 rad off.
+#[test]
+fn per_period_feedback_on_the_right_model_lands_as_the_open_loop_does() {
+    for path in [
+        "scenes/hong/pattern1_per_period.toml",
+        "scenes/hong/passive_20_30_per_period.toml",
+    ] {
+        let r = run(path);
+        let e = number(&r, &["final_error", "psi"]);
+        let v = number(&r, &["landing_velocity"]);
+        println!("{path}: {e:.2e} rad, {v:.2e} rad/s");
+        assert!(flag(&r, &["landed"]), "{path}: {e:.2e} rad, {v:.2e} rad/s");
+        assert_eq!(number(&r, &["rounds"]), 0.0, "{path}");
+    }
+}
+
 /// Link-2 inertia 20 % over and the slip ring at half its friction, in the plant only: the open
 /// loop misses, the closed loop lands.
 #[test]

@@ -142,6 +142,17 @@ impl Tangent {
     }
 }
 
+/// How far the fitted coupling may be from the model's, relatively, for the model to stand:
+/// the Rapier plant's drive follows its own model to 1 % (the landing's `MARGIN`), and on the
+/// right model the fit keeps `d` within 4e-4 of it (Fig. 7, Fig. 11, feedback `per_period`),
+/// while refitting it there costs the boundary rate 1.3e-4 rad/s, over the landing's band. A
+/// coupling off by more is a wrong model: 3.7-24 % at the corners of `model_error_grid.toml`.
+pub const D_BAND: f64 = 0.01;
+
+/// The same for the friction scale (a passive joint): on the right model the fit keeps it within
+/// 1.1 % of 1 (Fig. 11), five times that stands.
+pub const FRICTION_BAND: f64 = 0.05;
+
 pub struct BoundaryFit {
     samples: VecDeque<Sample>,
     /// The state at the window's first reading, from the last fit.
@@ -382,7 +393,10 @@ impl BoundaryFit {
     }
 
     /// The fit at the last reading (a boundary), on the model `j2`; with `free`, `d` and the
-    /// friction scale are fitted as well.
+    /// friction scale are fitted as well, and joint 1's tracking error is taken as its loop's
+    /// response. Where the free fit finds the model right to within what the fit tells on the
+    /// right model ([`D_BAND`], [`FRICTION_BAND`]), the model stands and the boundary is
+    /// fitted as without feedback (the open loop's estimate, from the same readings).
     pub fn fit(&mut self, j2: &Joint2, free: bool) -> Option<Fit> {
         let n = self.samples.len();
         if n < 8 {
@@ -413,6 +427,37 @@ impl BoundaryFit {
                 self.samples.drain(..b);
             }
         }
+        let model = [j2.d, 1.0];
+        let (fit, start) = if free {
+            let (fitted, start) = self.solve(j2, guess, [self.d, self.friction_scale], true)?;
+            // carried to the next boundary's free fit, whichever fit is used here
+            self.d = fitted.d;
+            self.friction_scale = fitted.friction_scale;
+            let friction = j2.f_v > 0.0 || j2.f_c > 0.0;
+            let stands = (fitted.d / j2.d - 1.0).abs() <= D_BAND
+                && (!friction || (fitted.friction_scale - 1.0).abs() <= FRICTION_BAND);
+            if stands {
+                self.solve(j2, guess, model, false)?
+            } else {
+                (fitted, start)
+            }
+        } else {
+            self.solve(j2, guess, model, false)?
+        };
+        self.start = Some(start);
+        Some(fit)
+    }
+
+    /// Gauss-Newton from `guess` and the parameters `p = (d, friction scale)` (fitted with
+    /// `free`, else held), joint 1 by [`BoundaryFit::tracked_joint1`] with `free`, else by
+    /// [`BoundaryFit::joint1`]; the fit and the state at the window's first reading.
+    fn solve(
+        &self,
+        j2: &Joint2,
+        guess: [f64; 2],
+        params: [f64; 2],
+        free: bool,
+    ) -> Option<(Fit, [f64; 2])> {
         let n = self.samples.len();
         let (rates, left, tracking) = if free {
             let (rates, left, tracking) = self.tracked_joint1()?;
@@ -433,9 +478,9 @@ impl BoundaryFit {
             (true, false) => 3,
             (true, true) => 4,
         };
-        let mut p = [guess[0], guess[1], self.d, self.friction_scale];
+        let mut p = [guess[0], guess[1], params[0], params[1]];
         // what a step of each parameter must be under for the fit to have converged
-        let scales = [1e-6, 1e-5, 1e-4 * self.d.max(1e-3), 1e-3];
+        let scales = [1e-6, 1e-5, 1e-4 * params[0].max(1e-3), 1e-3];
         let (mut sim, mut jac) = (Vec::new(), Vec::new());
         let residuals =
             |sim: &[f64]| -> Vec<f64> { q.iter().zip(sim).map(|(q, y)| q - y).collect() };
@@ -471,18 +516,14 @@ impl BoundaryFit {
         // theta2) theta1'` once joint 1 is held there
         let end = *states.last()?;
         let end = [end[0], end[1] + (1.0 + model.d * end[0].cos()) * end[2]];
-        self.start = Some([p[0], p[1]]);
-        if free {
-            self.d = p[2];
-            self.friction_scale = p[3].max(0.0);
-        }
-        Some(Fit {
+        let fit = Fit {
             x: end,
-            d: self.d,
-            friction_scale: self.friction_scale,
+            d: p[2],
+            friction_scale: if free { p[3].max(0.0) } else { p[3] },
             rms,
             tracking,
-        })
+        };
+        Some((fit, [p[0], p[1]]))
     }
 
     fn model(&self, j2: &Joint2, p: [f64; 2]) -> Joint2 {
