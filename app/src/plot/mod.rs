@@ -7,6 +7,7 @@
 
 pub(crate) mod axis;
 mod comparison;
+mod corners;
 mod histogram;
 mod legend;
 mod lint;
@@ -22,6 +23,7 @@ mod sweep_plots;
 pub use axis::Range;
 pub(crate) use axis::decimate;
 pub use comparison::Comparison;
+pub use corners::CornerErrors;
 pub use histogram::Histogram;
 pub use lint::lint;
 pub(crate) use paper::PAPER_FIGURES;

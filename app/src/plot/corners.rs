@@ -1,0 +1,140 @@
+//! One final error per grid point for several controllers, on a log scale, with a band: Hong's
+//! open loop against `feedback = "per_period"` over the corners of `model_error_grid.toml`
+//! (`examples/hong_model_error_grid.rs`).
+
+use super::legend::{self, Entry, Swatch};
+use super::{DrawError, Figure, Layers, Range, chart, rgb};
+use crate::style;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The smallest error drawn, rad: the log scale's floor (a smaller error is drawn on it).
+const FLOOR: f64 = 1e-6;
+
+#[derive(Clone, Debug, Default)]
+pub struct CornerErrors {
+    pub title: String,
+    pub x_label: String,
+    /// Each controller's caption and, per grid point, `|error|` (rad) and whether the joint came
+    /// to rest; a point not at rest is drawn hollow.
+    pub series: Vec<(String, Vec<(f64, bool)>)>,
+    /// The band an error must be within, rad (a dashed line).
+    pub band: f64,
+}
+
+/// The series' colours, in order.
+const COLOURS: [style::Rgb; 2] = [style::TORQUE, style::PHI];
+
+impl CornerErrors {
+    fn points(&self) -> usize {
+        self.series.iter().map(|(_, v)| v.len()).max().unwrap_or(0)
+    }
+
+    /// `log10 |error|` of a point, floored.
+    fn y(e: f64) -> f64 {
+        if e.is_finite() {
+            e.max(FLOOR).log10()
+        } else {
+            1.0
+        }
+    }
+
+    fn ranges(&self) -> (Range, Range) {
+        let x = Range::exact(-0.5, self.points() as f64 - 0.5);
+        let ys = self
+            .series
+            .iter()
+            .flat_map(|(_, v)| v.iter().map(|p| Self::y(p.0)))
+            .chain([Self::y(self.band)]);
+        let y = Range::of(ys);
+        (x, Range::exact(y.lo.floor(), y.hi.ceil()))
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let mut e: Vec<Entry> = self
+            .series
+            .iter()
+            .enumerate()
+            .map(|(i, (caption, _))| {
+                Entry::new(caption.as_str(), Swatch::Dot(COLOURS[i % COLOURS.len()]))
+            })
+            .collect();
+        e.push(Entry::new("hollow: not at rest", Swatch::None));
+        e.push(Entry::new(
+            format!("band {:.0e} rad", self.band),
+            Swatch::Dashed(style::MARK),
+        ));
+        e
+    }
+}
+
+impl Figure for CornerErrors {
+    fn size(&self) -> (u32, u32) {
+        (1200, 560)
+    }
+
+    fn panels(&self) -> Vec<(Range, Range)> {
+        vec![self.ranges()]
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layers: &Layers,
+    ) -> Result<(), DrawError> {
+        let root = super::page(root, &self.title, layers)?;
+        let entries = self.entries();
+        let (w, _) = root.dim_in_pixel();
+        let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));
+        let (x, y) = self.ranges();
+        let y_label = "log10 |error| [rad]";
+        let mut c = chart(&plot, "", (&x, &self.x_label), (&y, y_label), &layers.text)?;
+        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        if !layers.data {
+            return Ok(());
+        }
+        let band = Self::y(self.band);
+        c.draw_series(DashedLineSeries::new(
+            [(x.lo, band), (x.hi, band)],
+            7,
+            5,
+            rgb(style::MARK).stroke_width(2),
+        ))?;
+        let r = (0.4 * layers.text.small) as i32;
+        let n = self.series.len().max(1) as f64;
+        for (i, (_, points)) in self.series.iter().enumerate() {
+            let colour = rgb(COLOURS[i % COLOURS.len()]);
+            // side by side within a grid point
+            let dx = 0.25 * (i as f64 - 0.5 * (n - 1.0));
+            c.draw_series(points.iter().enumerate().map(|(k, &(e, rest))| {
+                let style = if rest {
+                    colour.filled()
+                } else {
+                    colour.stroke_width(2)
+                };
+                Circle::new((k as f64 + dx, Self::y(e)), r, style)
+            }))?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_are_drawn_on_a_floored_log_scale() {
+        assert_eq!(CornerErrors::y(1e-3), -3.0);
+        assert_eq!(CornerErrors::y(0.0), FLOOR.log10());
+        let f = CornerErrors {
+            series: vec![("a".into(), vec![(2e-5, true), (0.5, false)])],
+            band: 1e-3,
+            ..Default::default()
+        };
+        let (x, y) = f.ranges();
+        assert_eq!((x.lo, x.hi), (-0.5, 1.5));
+        assert_eq!((y.lo, y.hi), (-5.0, 0.0));
+        assert_eq!(super::super::lint(&f), Vec::<String>::new());
+    }
+}
