@@ -81,6 +81,27 @@ fn zero_perturbation_succeeds_every_run_for_both_papers() {
     assert_eq!(b.score(), 1.0, "{:?}", b.cells);
 }
 
+/// Hong's closed loop (`feedback = "per_period"`) unperturbed on its scenes' own plant (Rapier):
+/// landed at rest within `tolerance`, as the open loop, at level 0 of every family (issue 13;
+/// both scored 0 % before the fit let the right model stand).
+#[test]
+fn zero_perturbation_succeeds_for_hong_closed_loop() {
+    let zero: Vec<(Family, &[f64])> = Family::ALL
+        .iter()
+        .filter(|f| !matches!(f, Family::BrakeLag | Family::HoldingTorque))
+        .map(|&f| (f, &[0.0][..]))
+        .collect();
+    for path in [
+        "scenes/hong/pattern1_per_period.toml",
+        "scenes/hong/passive_20_30_per_period.toml",
+    ] {
+        let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (b, _) = bench(s, &zero, 1, 2);
+        assert_eq!(b.score(), 1.0, "{path}: {:?}", b.cells);
+    }
+}
+
 /// A delay or a lag of the torque takes phase from the feedback loops (`omega tau` at their
 /// 41.5 rad/s poles): small ones (1-2 ms, 0.04-0.08 rad) leave the move as it was, 10 ms
 /// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) the move itself:
