@@ -49,7 +49,13 @@ fn passive_averaging_spirals_into_the_focus_fig9() {
     let r = run("scenes/hong/averaging_passive.toml");
     let dev = number(&r, &["averaging_deviation"]);
     println!("passive, alpha 1, omega 10 pi: deviation {dev:.4} rad over 20 s");
-    assert!(dev < 0.05, "{dev}");
+    // The transform's O((alpha (1 + d) / omega)^2) = 4.1e-3 rad (alpha = 1, d = 1, omega = 10 pi)
+    // plus the friction averaged to first order: its O(1/omega) error on the slow rate,
+    // `f_c / omega` with `f_c = 0.05 rad/s^2` (`f_v |y2|` is no larger), summed over the 20 s:
+    // 0.032 rad. Measured 0.0123.
+    let (alpha, d, omega, f_c, span) = (1.0, 1.0, 10.0 * std::f64::consts::PI, 0.05, 20.0);
+    let bound = (alpha * (1.0 + d) / omega).powi(2) + f_c * span / omega;
+    assert!(dev < bound, "{dev} against {bound}");
     let (y1, y2) = (
         r.trace.channel("y1").unwrap(),
         r.trace.channel("y2").unwrap(),

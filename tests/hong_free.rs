@@ -30,6 +30,12 @@ pub fn landed_at_rest(path: &str) -> RunResult {
         "{path}: the run ends too soon"
     );
     assert!(hold <= HOLD, "{path}: drifts {hold} rad");
+    let bound = free_hold_bound(&r);
+    println!("{path}: hold {hold:.2e} rad against {bound:.2e} from the stop state");
+    assert!(
+        hold <= bound,
+        "{path}: {hold} rad off, the stop says {bound}"
+    );
     // the same read off the trace: the true angle over the 10 s after the phase turns to `hold`
     let (worst, after) = held_on_trace(&r, number(&r, &["landing_angle"]), 10.0);
     assert!(after >= 10.0, "{path}: {after} s after the stop");
@@ -69,7 +75,9 @@ fn free_from_0p4_lands_at_rest_fig8() {
 /// a controller that knows the filter, joint 2 reaches the target, but the potentiometers'
 /// 1e-4 rad of noise, amplified 16 times by the undoing, leaves the fitted state too coarse for
 /// the landing's bands: it comes to rest 1.5e-4 rad off, at 3.0e-5 rad/s (measured; 1.4e-4 rad/s
-/// before the one-step shots); the bounds sit at twice the worst seen.
+/// before the one-step shots). The angle's bound sits at twice that; the rate's is `rest_rate`
+/// (9e-5 rad/s): the stop waits for a fitted rate under half of it, and the noisy fit errs on the
+/// rate by no more than that again.
 #[test]
 fn potentiometer_filter_costs_fig8_its_landing() {
     let r = run("scenes/hong/potentiometer.toml");
@@ -85,7 +93,7 @@ fn potentiometer_filter_costs_fig8_its_landing() {
         number(&r, &["landing_velocity"]),
     );
     println!("undone: psi error {psi:.2e} rad, rate {v:.2e} rad/s");
-    assert!(psi.abs() < 3e-4 && v.abs() < 3e-4, "{psi} {v}");
+    assert!(psi.abs() < 3e-4 && v.abs() < 9e-5, "{psi} {v}");
 }
 
 /// What model error does to the open loop: the plant's `d` is 1.1, the controller's 1. The

@@ -23,13 +23,20 @@ fn every_cell_lands_with_the_tables_pattern() {
             let e = number(&r, &["final_error", "psi"]);
             let hold = number(&r, &["hold_error"]);
             println!(
-                "{path} {name}: psi error {e:.2e} rad, rate {:.2e} rad/s, hold {hold:.2e} rad, rounds {}",
+                "{path} {name}: psi error {e:.2e} rad, rate {:.2e} rad/s, hold {hold:.2e} rad \
+                 (stop state: {:.2e}), rounds {}",
                 number(&r, &["landing_velocity"]),
+                free_hold_bound(&r),
                 number(&r, &["rounds"])
             );
             assert!(e.abs() <= 1e-4, "{path}: {e}");
             assert!(number(&r, &["hold_time"]) >= 10.0, "{path}");
             assert!(hold <= 1e-3, "{path}: {hold}");
+            let bound = free_hold_bound(&r);
+            assert!(
+                hold <= bound,
+                "{path}: {hold} rad off, the stop says {bound}"
+            );
             let (on_trace, after) = held_on_trace(&r, number(&r, &["landing_angle"]), 10.0);
             assert!(
                 after >= 10.0 && on_trace <= 1e-3,

@@ -74,3 +74,15 @@ pub fn held_on_trace(r: &RunResult, target: f64, span: f64) -> (f64, f64) {
     let after = r.trace.time(samples.len() - 1) - t_stop;
     (worst, after)
 }
+
+/// What the watched hold of a free joint can be, from its stop: joint 2 keeps its momentum
+/// `theta2' + (1 + d cos theta2) theta1'` once joint 1 is held, the rate `landing_velocity`
+/// reads, and shifts by `(1 + d cos theta2) e1` while joint 1 settles from its error at the stop
+/// (Hong eq. 21b's kinematic part; `1 + d cos <= 2` on Hong's arm, `d = 1`). Over `hold_time`:
+/// `|psi error| + |landing rate| hold_time + 2 |phi error|`. A hold within it moved only as the
+/// stop state says.
+pub fn free_hold_bound(r: &RunResult) -> f64 {
+    number(r, &["final_error", "psi"]).abs()
+        + number(r, &["landing_velocity"]).abs() * number(r, &["hold_time"])
+        + 2.0 * number(r, &["final_error", "phi"]).abs()
+}
