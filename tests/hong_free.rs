@@ -114,13 +114,15 @@ fn model_mismatch_misses_open_loop() {
 /// A target 0.27 rad short of the centre, 0.5 -> 1.3 by #1: from the turn on the far side
 /// (2.32 rad), `alpha3 = 1.3` would bring joint 2 back over the centre at 0.63 rad/s, where
 /// stopping at 1.3 takes under 0.32 with `alpha_max`; the turn-back amplitude is capped by
-/// eq. 33 (`reachable` in control/src/hong/machine.rs) and it lands in one pass. On the analytic
-/// plant: on Rapier, joint 1 still turns at 1.1e-3 rad/s at the last boundary (the tracking
-/// loop's transient after the last short period), the fit misjudges it and joint 2 keeps
-/// 2.9e-4 rad/s after the stop (README, Hong).
+/// eq. 33 (`reachable` in control/src/hong/machine.rs) and it lands in one pass, at rest, on the
+/// analytic plant and on Rapier at the scene's 8 solver iterations. At Rapier's default 4 it
+/// does not (joint 2 keeps 2.9e-4 rad/s after the stop: the scene's comment).
 #[test]
 fn a_target_near_the_centre_lands_in_one_pass() {
     let path = "scenes/hong/free_0p5_1p3.toml";
+    let r = landed_at_rest(path);
+    assert_eq!(text(&r, &["pattern"]), "#1");
+    assert_eq!(number(&r, &["rounds"]), 0.0, "{path}: went round again");
     let mut scene = load(path);
     scene
         .apply(&[underarm::scene::Override::text("plant.engine", "analytic")])
