@@ -3,7 +3,7 @@
 //! (`examples/hong_model_error_grid.rs`).
 
 use super::legend::{self, Entry, Swatch};
-use super::{DrawError, Figure, Layers, Range, chart, rgb};
+use super::{DrawError, Figure, Layers, Range, TickLabels, chart_with, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -87,8 +87,15 @@ impl Figure for CornerErrors {
         let (w, _) = root.dim_in_pixel();
         let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));
         let (x, y) = self.ranges();
-        let y_label = "log10 |error| [rad]";
-        let mut c = chart(&plot, "", (&x, &self.x_label), (&y, y_label), &layers.text)?;
+        // corners are numbered; the y axis is log10 of the error, labelled in powers of ten
+        let index = |v: &f64| format!("{v:.0}");
+        let power = |v: &f64| format!("1e{v:.0}");
+        let labels = TickLabels {
+            x: Some(&index),
+            y: Some(&power),
+        };
+        let axes = ((&x, self.x_label.as_str()), (&y, "|error| [rad]"));
+        let mut c = chart_with(&plot, "", axes.0, axes.1, &layers.text, labels)?;
         legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
         if !layers.data {
             return Ok(());

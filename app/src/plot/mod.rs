@@ -248,9 +248,28 @@ const Y_LABELS: usize = 5;
 pub(crate) fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
+    x: (&Range, &str),
+    y: (&Range, &str),
+    text: &Text,
+) -> Result<Chart<'a, DB>, DrawError> {
+    chart_with(area, caption, x, y, text, TickLabels::default())
+}
+
+/// Tick-label formatters for [`chart_with`]; `None` keeps [`chart`]'s.
+#[derive(Default)]
+pub(crate) struct TickLabels<'f> {
+    pub(crate) x: Option<&'f dyn Fn(&f64) -> String>,
+    pub(crate) y: Option<&'f dyn Fn(&f64) -> String>,
+}
+
+/// [`chart`] with its tick labels written by `labels` (integer indices, powers of ten).
+pub(crate) fn chart_with<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
     (x, x_desc): (&Range, &str),
     (y, y_desc): (&Range, &str),
     text: &Text,
+    labels: TickLabels,
 ) -> Result<Chart<'a, DB>, DrawError> {
     let ticks = axis::Ticks::new(*y, Y_LABELS);
     let offset = ticks.offset();
@@ -262,17 +281,19 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
         b.margin_top(1.6 * text.small);
     }
     let mut c = b.build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)?;
-    let y_label = |v: &f64| {
-        ticks.label(*v).unwrap_or_else(|| {
-            use plotters::coord::ranged1d::ValueFormatter;
-            plotters::coord::types::RangedCoordf64::format(v)
-        })
+    use plotters::coord::ranged1d::ValueFormatter;
+    let plain = |v: &f64| plotters::coord::types::RangedCoordf64::format(v);
+    let x_label = |v: &f64| labels.x.map_or_else(|| plain(v), |f| f(v));
+    let y_label = |v: &f64| match labels.y {
+        Some(f) => f(v),
+        None => ticks.label(*v).unwrap_or_else(|| plain(v)),
     };
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
         .x_labels(6)
         .y_labels(Y_LABELS)
+        .x_label_formatter(&x_label)
         .y_label_formatter(&y_label)
         .label_style((FONT, text.small))
         .axis_desc_style((FONT, text.label))
