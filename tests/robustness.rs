@@ -8,8 +8,10 @@ mod cli_support;
 use cli_support::{scratch, underarm};
 use std::collections::BTreeMap;
 use std::path::Path;
+use underarm::experiment::Experiment;
 use underarm::robustness::{Benchmark, Family, RobustnessSpec};
 use underarm::scene::{Engine, Scene};
+use underarm_control::ReportValue;
 
 fn scene(path: &str) -> Scene {
     let mut s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
@@ -144,7 +146,12 @@ fn refused_plans_and_divergences_are_failures_with_their_reason() {
             .iter()
             .all(|c| c.failures.get("refused") == Some(&2))
     );
-    assert!(csv.contains("longer than the run's duration"), "{csv}");
+    // every row keeps its reason, the rows that share a refused run included
+    assert_eq!(
+        csv.matches("longer than the run's duration").count(),
+        4,
+        "{csv}"
+    );
 
     // 1e6 N m on the free arm: joint rates pass 1e4 rad/s within milliseconds
     let text = "name = \"runaway\"\nduration = 0.1\n[actuator]\ntorque_limit = 1e7\n\
@@ -152,7 +159,65 @@ fn refused_plans_and_divergences_are_failures_with_their_reason() {
     let s = Scene::parse("runaway.toml", text, Path::new(".")).unwrap();
     let (b, csv) = bench(s, &[(Family::TorqueLag, &[0.0, 0.001])], 1, 2);
     assert_eq!(b.score(), 0.0);
-    assert_eq!(csv.matches(",diverged,").count(), 2, "{csv}");
+    let diverged: Vec<&str> = csv.lines().filter(|l| l.contains(",diverged,")).collect();
+    assert_eq!(diverged.len(), 2, "{csv}");
+    assert!(
+        diverged
+            .iter()
+            .all(|l| l.ends_with("rad/s\"") && l.contains("the plant diverged at t = ")),
+        "{csv}"
+    );
+}
+
+/// Rows whose plants agree bit for bit and draw no noise share one run: every level 0, and
+/// `initial_state`'s two drawn signs make its 8 runs at a level 4 runs. A row that shared a run
+/// is what a run of its own plant gives.
+#[test]
+fn rows_alike_share_one_run_and_read_as_their_own_run() {
+    let s = ptp();
+    let (b, csv) = bench(
+        s.clone(),
+        &[
+            (Family::InitialState, &[0.0, 0.001]),
+            (Family::TorqueLag, &[0.0, 0.001]),
+        ],
+        8,
+        2,
+    );
+    // the unperturbed run, the four sign patterns, the one lag
+    assert_eq!(b.runs_made, 1 + 4 + 1);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .filter(|l| l.starts_with("initial_state,0.001,"))
+        .map(|l| l.split(',').collect())
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let start = |r: &[&str]| -> [f64; 2] {
+        ["initial.phi", "initial.psi"].map(|c| r[col(c)].parse().unwrap())
+    };
+    let last = rows.last().unwrap();
+    assert!(rows[..7].iter().any(|r| start(r) == start(last)), "{csv}");
+    let mut plant = s.clone();
+    plant.seed = s.seed + 7;
+    [plant.initial.phi, plant.initial.psi] = start(last);
+    let own = Experiment::builder(&plant)
+        .controller(s.controller.build(&s).unwrap())
+        .build()
+        .unwrap()
+        .run();
+    let Some(ReportValue::Map(error)) = own.report.get("final_error") else {
+        panic!("no final_error in {:?}", own.report)
+    };
+    for joint in ["phi", "psi"] {
+        let Some(ReportValue::Number(e)) = error.get(joint) else {
+            panic!("no {joint} error")
+        };
+        let shared: f64 = last[col(&format!("error_{joint}"))].parse().unwrap();
+        assert_eq!(shared.to_bits(), e.to_bits(), "{joint}");
+    }
+    let arrived = own.arrival.is_some() && own.first_slip.is_none();
+    assert_eq!(last[col("success")], if arrived { "1" } else { "0" });
 }
 
 #[test]

@@ -108,15 +108,6 @@ impl Family {
         }
     }
 
-    /// Whether each run draws its own perturbation (signs); the noise families' draws are the
-    /// noise itself.
-    pub(crate) fn draws_signs(self) -> bool {
-        matches!(
-            self,
-            Family::Masses | Family::Friction | Family::BrakeLag | Family::InitialState
-        )
-    }
-
     /// Why a level cannot be run, if it cannot.
     pub(crate) fn check_level(self, level: f64) -> Result<(), String> {
         if !(level.is_finite() && level >= 0.0) {

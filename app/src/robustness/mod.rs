@@ -9,6 +9,7 @@
 
 mod family;
 mod plot;
+mod reuse;
 mod spec;
 mod success;
 mod tables;
@@ -26,7 +27,8 @@ use crate::plot::PlotError;
 use crate::progress::Progress;
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::collections::BTreeMap;
+use reuse::RunKey;
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::{self, Write};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -60,6 +62,8 @@ pub struct Benchmark {
     pub plan: Plan,
     /// Family by family, level by level, in the plan's order.
     pub cells: Vec<Cell>,
+    /// The runs made: one per distinct plant, and one per row that draws noise.
+    pub runs_made: usize,
 }
 
 impl Benchmark {
@@ -124,6 +128,16 @@ struct Run {
     plant: [Option<f64>; PLANT_COLUMNS.len()],
 }
 
+/// Where a row's run comes from.
+enum Source {
+    /// The unperturbed run with this run number.
+    Base(usize),
+    /// This chunk's job with this index (a run that draws noise: its own).
+    Job(usize),
+    /// The run of this key, run in this chunk or an earlier one.
+    Shared(RunKey),
+}
+
 /// Runs the benchmark of `scene` (its `[robustness]` table, `runs` overriding its run count) on
 /// the current rayon pool, writing `robustness.csv`'s rows to `csv` as they are decided.
 pub fn run(
@@ -142,28 +156,31 @@ pub fn run(
         .iter()
         .flat_map(|(f, levels)| levels.iter().map(move |&l| (*f, l)))
         .collect();
-    // A run's seed reaches only the sensors' and the actuator's noise, and the families'
-    // signs: where none of them is drawn, every run of a cell is its first one.
-    let noisy =
-        |s: &Scene| s.sensors.noise.iter().any(|&n| n > 0.0) || s.actuator.torque_noise > 0.0;
-    let base_runs = if noisy(&nominal) { runs } else { 1 };
-    let varies: Vec<bool> = cells
-        .iter()
-        .map(|&(family, level)| {
-            let mut s = nominal.clone();
-            family.apply(&mut s, level, 0);
-            level != 0.0 && (family.draws_signs() || noisy(&s))
-        })
-        .collect();
-    let to_run = base_runs
-        + cells
-            .iter()
-            .zip(&varies)
-            .filter(|((_, l), _)| *l != 0.0)
-            .map(|(_, &v)| if v { runs } else { 1 })
-            .sum::<usize>();
-    progress.start(to_run as u64);
     let seed = |i: usize| nominal.seed.wrapping_add(i as u64);
+    let total = cells.len() * runs;
+    // Row `j` is run `j % runs` of cell `j / runs`; its key, if perturbed (level 0 is the base).
+    let perturbation = |j: usize| {
+        let (family, level) = cells[j / runs];
+        (level != 0.0).then_some((family, level))
+    };
+    let key = |j: usize| {
+        perturbation(j).map(|p| RunKey::of(&reuse::plant(&nominal, Some(p), seed(j % runs))))
+    };
+    let nominal_key = RunKey::of(&reuse::plant(&nominal, None, seed(0)));
+    let base_runs = if nominal_key.is_noisy() { runs } else { 1 };
+    // The runs to make, decided before any is made: the base, then every noisy row and the
+    // first row of every other key.
+    let mut distinct: HashSet<RunKey> = HashSet::new();
+    if !nominal_key.is_noisy() {
+        distinct.insert(nominal_key.clone());
+    }
+    let to_run = base_runs
+        + (0..total)
+            .filter_map(key)
+            .filter(|k| k.is_noisy() || distinct.insert(k.clone()))
+            .count();
+    drop(distinct);
+    progress.start(to_run as u64);
     let with_seed = |r: &Run, i: usize| Run {
         seed: seed(i),
         ..r.clone()
@@ -178,6 +195,11 @@ pub fn run(
         })
         .collect();
     let base_run = |i: usize| with_seed(&base[i.min(base_runs - 1)], i);
+    // The runs of noise-free keys, each made once (bounded by the distinct plants, not the runs).
+    let mut shared: HashMap<RunKey, Run> = HashMap::new();
+    if !nominal_key.is_noisy() {
+        shared.insert(nominal_key, base[0].clone());
+    }
     tables::write_header(csv)?;
     let mut out: Vec<Cell> = cells
         .iter()
@@ -189,27 +211,39 @@ pub fn run(
             failures: BTreeMap::new(),
         })
         .collect();
-    let total = cells.len() * runs;
     let chunk = 64 * rayon::current_num_threads();
-    // the first run of the cell being written, for the cells whose runs are all alike
-    let mut first: Option<Run> = None;
-    for start in (0..total).step_by(chunk) {
-        let end = (start + chunk).min(total);
-        let done: Vec<Option<Run>> = (start..end)
-            .into_par_iter()
-            .map(|j| {
-                let (c, i) = (j / runs, j % runs);
-                let (family, level) = cells[c];
-                if level == 0.0 {
-                    return Some(base_run(i));
+    let mut next = 0;
+    while next < total {
+        // this chunk's rows: up to `chunk` new runs, or 16 chunks of rows
+        let start = next;
+        // (row, key where the run is shared)
+        let mut jobs: Vec<(usize, Option<RunKey>)> = Vec::new();
+        let mut sources: Vec<Source> = Vec::new();
+        let mut pending: HashSet<RunKey> = HashSet::new();
+        while next < total && jobs.len() < chunk && sources.len() < 16 * chunk {
+            sources.push(match key(next) {
+                None => Source::Base(next % runs),
+                Some(k) if k.is_noisy() => {
+                    jobs.push((next, None));
+                    Source::Job(jobs.len() - 1)
                 }
-                if i > 0 && !varies[c] {
-                    return None;
+                Some(k) => {
+                    if !shared.contains_key(&k) && pending.insert(k.clone()) {
+                        jobs.push((next, Some(k.clone())));
+                    }
+                    Source::Shared(k)
                 }
+            });
+            next += 1;
+        }
+        let mut done: Vec<Option<Run>> = jobs
+            .par_iter()
+            .map(|&(j, _)| {
+                let i = j % runs;
                 let reference = base_run(i).end;
                 let r = one_run(
                     &nominal,
-                    Some((family, level)),
+                    perturbation(j),
                     seed(i),
                     criterion,
                     reference.as_ref(),
@@ -218,15 +252,18 @@ pub fn run(
                 Some(r)
             })
             .collect();
-        for (j, r) in (start..end).zip(done) {
-            let i = j % runs;
-            let r = match r {
-                Some(r) => r,
-                None => with_seed(first.as_ref().expect("a cell's first run comes first"), i),
-            };
-            if i == 0 {
-                first = Some(r.clone());
+        for ((_, k), r) in jobs.into_iter().zip(&mut done) {
+            if let Some(k) = k {
+                shared.insert(k, r.take().expect("a job's run is taken once"));
             }
+        }
+        for (j, source) in (start..next).zip(sources) {
+            let i = j % runs;
+            let r = match source {
+                Source::Base(i) => base_run(i),
+                Source::Job(n) => done[n].take().expect("a noisy run is its row's alone"),
+                Source::Shared(k) => with_seed(&shared[&k], i),
+            };
             let cell = &mut out[j / runs];
             tables::write_row(csv, cell.family, cell.level, i, &r)?;
             match &r.verdict.failure {
@@ -243,6 +280,7 @@ pub fn run(
         criterion,
         plan,
         cells: out,
+        runs_made: to_run,
     })
 }
 
@@ -256,10 +294,7 @@ fn one_run(
 ) -> Run {
     let mut model = nominal.clone();
     model.seed = seed;
-    let mut plant = model.clone();
-    if let Some((family, level)) = perturbation {
-        family.apply(&mut plant, level, seed);
-    }
+    let plant = reuse::plant(nominal, perturbation, seed);
     let values = tables::plant_values(&plant);
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let controller = model.controller.build(&model).map_err(|r| r.message)?;
