@@ -1,5 +1,5 @@
 //! `cargo bench --bench robustness [SCENE...]`: the default benchmark of each scene (the
-//! papers' by default) timed once: wall time, the process's CPU time over it and the machine's
+//! README's six by default) timed once: wall time, the process's CPU time over it and the machine's
 //! load average, so that a measurement on a shared machine can be read (CPU time / cores is
 //! the wall time an idle machine would take).
 
@@ -9,8 +9,11 @@ use underarm::scene::Scene;
 
 const SCENES: &[&str] = &[
     "scenes/arai/ptp.toml",
+    "scenes/arai/ptp_min_time.toml",
     "scenes/hong/pattern1.toml",
     "scenes/hong/passive_20_30.toml",
+    "scenes/hong/pattern1_per_period.toml",
+    "scenes/hong/passive_20_30_per_period.toml",
 ];
 
 /// User plus system CPU time of this process so far, s.
@@ -57,10 +60,11 @@ fn main() {
         let cpu = cpu_time() - cpu0;
         let rows: usize = bench.cells.iter().map(|c| c.runs).sum();
         println!(
-            "  {}: {rows} rows ({} per level), score {:.1} %: {wall:.1} s wall, {cpu:.1} s CPU \
-             ({:.1} s on {cores} idle cores); load average {before} before, {} after",
+            "  {}: {rows} rows ({} per level) from {} runs, score {:.1} %: {wall:.1} s wall, \
+             {cpu:.1} s CPU ({:.1} s on {cores} idle cores); load average {before} before, {} after",
             path.display(),
             bench.plan.runs,
+            bench.runs_made,
             100.0 * bench.score(),
             cpu / cores as f64,
             load_average()

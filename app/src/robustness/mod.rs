@@ -134,8 +134,8 @@ enum Source {
     Base(usize),
     /// This chunk's job with this index (a run that draws noise: its own).
     Job(usize),
-    /// The run of this key, run in this chunk or an earlier one.
-    Shared(RunKey),
+    /// The shared run in this slot, made in this chunk or an earlier one.
+    Shared(usize),
 }
 
 /// Runs the benchmark of `scene` (its `[robustness]` table, `runs` overriding its run count) on
@@ -195,10 +195,13 @@ pub fn run(
         })
         .collect();
     let base_run = |i: usize| with_seed(&base[i.min(base_runs - 1)], i);
-    // The runs of noise-free keys, each made once (bounded by the distinct plants, not the runs).
-    let mut shared: HashMap<RunKey, Run> = HashMap::new();
+    // The runs of noise-free keys, each made once into its slot (as many as there are
+    // distinct plants, not runs).
+    let mut slot_of: HashMap<RunKey, usize> = HashMap::new();
+    let mut shared: Vec<Option<Run>> = Vec::new();
     if !nominal_key.is_noisy() {
-        shared.insert(nominal_key, base[0].clone());
+        slot_of.insert(nominal_key, 0);
+        shared.push(Some(base[0].clone()));
     }
     tables::write_header(csv)?;
     let mut out: Vec<Cell> = cells
@@ -216,10 +219,9 @@ pub fn run(
     while next < total {
         // this chunk's rows: up to `chunk` new runs, or 16 chunks of rows
         let start = next;
-        // (row, key where the run is shared)
-        let mut jobs: Vec<(usize, Option<RunKey>)> = Vec::new();
+        // (row, slot where the run is shared)
+        let mut jobs: Vec<(usize, Option<usize>)> = Vec::new();
         let mut sources: Vec<Source> = Vec::new();
-        let mut pending: HashSet<RunKey> = HashSet::new();
         while next < total && jobs.len() < chunk && sources.len() < 16 * chunk {
             sources.push(match key(next) {
                 None => Source::Base(next % runs),
@@ -227,12 +229,11 @@ pub fn run(
                     jobs.push((next, None));
                     Source::Job(jobs.len() - 1)
                 }
-                Some(k) => {
-                    if !shared.contains_key(&k) && pending.insert(k.clone()) {
-                        jobs.push((next, Some(k.clone())));
-                    }
-                    Source::Shared(k)
-                }
+                Some(k) => Source::Shared(*slot_of.entry(k).or_insert_with(|| {
+                    shared.push(None);
+                    jobs.push((next, Some(shared.len() - 1)));
+                    shared.len() - 1
+                })),
             });
             next += 1;
         }
@@ -252,9 +253,9 @@ pub fn run(
                 Some(r)
             })
             .collect();
-        for ((_, k), r) in jobs.into_iter().zip(&mut done) {
-            if let Some(k) = k {
-                shared.insert(k, r.take().expect("a job's run is taken once"));
+        for ((_, slot), r) in jobs.into_iter().zip(&mut done) {
+            if let Some(slot) = slot {
+                shared[slot] = r.take();
             }
         }
         for (j, source) in (start..next).zip(sources) {
@@ -262,7 +263,12 @@ pub fn run(
             let r = match source {
                 Source::Base(i) => base_run(i),
                 Source::Job(n) => done[n].take().expect("a noisy run is its row's alone"),
-                Source::Shared(k) => with_seed(&shared[&k], i),
+                Source::Shared(slot) => with_seed(
+                    shared[slot]
+                        .as_ref()
+                        .expect("a shared run is made before its rows"),
+                    i,
+                ),
             };
             let cell = &mut out[j / runs];
             tables::write_row(csv, cell.family, cell.level, i, &r)?;
