@@ -200,6 +200,14 @@ const MARGIN: f64 = 0.03;
 /// The landing from the boundary state `x` onto `target` at rest, in periods at `omega`, if one
 /// within `max_periods` and `alpha_max` exists. Within `tolerance` of the target, a joint still
 /// moving is stopped in one period wherever that takes it.
+///
+/// `left` is what the previous boundary's plan had left after its first period: the plan keeps
+/// that end, where it can. Planned afresh at every boundary, the uniform deceleration's count
+/// `2 s / (v T)` hardly falls (17-19 periods all through 0.5 -> 1.9 on a passive joint): the
+/// front-loaded braking of each plan shrinks `s` and `v` alike, the joint approaches geometrically
+/// and never arrives. On a passive joint beyond the centre that is a stall: the drive there
+/// only brakes, the friction (dithered by the ripple, at least about 0.01 rad/s^2 there) outgrows
+/// the ever smaller deceleration wanted, and the joint stops 5-7 mrad short.
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -211,6 +219,7 @@ pub fn plan(
     alpha_max: f64,
     tolerance: f64,
     e1: Option<Joint1Error>,
+    left: Option<usize>,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -222,12 +231,14 @@ pub fn plan(
     let s = if s * v > 0.0 { s } else { 0.0 };
     // the drive near the target per unit amplitude squared, for the first guess
     let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
-    let periods = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
-    if periods > max_periods {
+    let fresh = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
+    let kept = left.filter(|&k| k >= 2);
+    let fresh = (fresh <= max_periods).then_some([fresh, fresh + 1]);
+    if kept.is_none() && fresh.is_none() {
         return None;
     }
     let (s, v) = (s.abs(), v.abs());
-    for periods in [periods, periods + 1] {
+    for periods in kept.into_iter().chain(fresh.into_iter().flatten()) {
         let m = periods - 1;
         let guess = if m == 0 {
             [v / period / c, 0.0]
@@ -274,17 +285,20 @@ fn solve(
         let e = j2.periods(x, a2, m, n, dt, e1);
         [e[0] + slide(e[1]) - target, e[1] - end_rate]
     };
+    // one period fixes one of the two: a free joint keeps its rate, so that; a passive joint
+    // keeps where it slides to, so that (its rate then goes in the slide)
+    let k = if j2.passive() { 0 } else { 1 };
     let scale = a2[0].max(a2[1]).max(1e-4);
     for _ in 0..8 {
         let r = residual(a2);
         let h = 1e-4 * scale;
         if m == 0 {
             let r1 = residual([a2[0] + h, 0.0]);
-            let slope = (r1[1] - r[1]) / h;
+            let slope = (r1[k] - r[k]) / h;
             if slope == 0.0 {
                 return None;
             }
-            let step = r[1] / slope;
+            let step = r[k] / slope;
             a2[0] -= step;
             if step.abs() < 1e-10 * scale {
                 break;
@@ -340,7 +354,7 @@ mod tests {
         // approaching from the centre's side, moving left, 0.05 rad out
         let mut x = [target + 0.05, -0.2];
         let mut periods = 0;
-        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None) {
+        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None) {
             x = j2.period(x, l.alpha, n, dt);
             periods += 1;
             if (x[0] - target).abs() < 1e-4 && x[1].abs() < 1e-6 {

@@ -484,6 +484,7 @@ impl Machine {
             self.s.alpha_max,
             tol,
             e1,
+            self.landing.map(|l| l.periods - 1),
         );
         let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
         if let Some(l) = self.landing {
