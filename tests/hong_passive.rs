@@ -99,3 +99,52 @@ fn eq40_compensates_twice_the_friction_where_eq34_does_not() {
     );
     assert!(!flag(&r, &["landed"]));
 }
+
+/// Passive moves of our own over the reachable range, on the scene's arm and friction (eq. 40),
+/// both ways, near the centre and across it: each lands at rest within the scene's tolerance
+/// (1e-4 rad). Across the centre the target lies beyond it, where the averaged drive only
+/// brakes: a landing that arrives short of energy stays short (0.5 -> 1.9 and 0.5 -> 2.0 stalled
+/// 7.2e-3 and 5.5e-3 rad short while the landing re-planned itself a constant 17-19 periods out).
+#[test]
+fn passive_moves_over_the_reachable_range_land_at_rest() {
+    const MOVES: [(f64, f64); 14] = [
+        (0.3, 0.9),
+        (0.8, 1.5),
+        (1.0, 0.4),
+        (1.2, 0.6),
+        (1.4, 2.2),
+        (2.0, 1.2),
+        (2.5, 1.8),
+        (1.2, 2.0),
+        (0.8, 2.4),
+        (2.2, 1.0),
+        (0.5, 2.1),
+        (2.6, 1.0),
+        (0.5, 1.9),
+        (0.5, 2.0),
+    ];
+    let path = "scenes/hong/passive_0p6_1p2.toml";
+    let mut missed = Vec::new();
+    for (from, to) in MOVES {
+        let mut scene = load(path);
+        for (key, value) in [
+            ("initial.psi", from),
+            ("controller.target.psi", to),
+            ("duration", 40.0),
+        ] {
+            scene.set(key, value).expect("the key is the scene's");
+        }
+        let r = run_scene(&scene, path);
+        let e = number(&r, &["final_error", "psi"]);
+        let landed = flag(&r, &["landed"]) && flag(&r, &["at_rest"]);
+        println!(
+            "{from:.1} -> {to:.1}: landed {landed}, psi error {e:.2e} rad at rest, {} rounds, {:.2} s",
+            number(&r, &["rounds"]),
+            number(&r, &["time_to_target"])
+        );
+        if !landed || e.abs() > 1e-4 {
+            missed.push((from, to, e));
+        }
+    }
+    assert!(missed.is_empty(), "{missed:?}");
+}
