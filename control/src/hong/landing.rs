@@ -202,12 +202,14 @@ const MARGIN: f64 = 0.03;
 /// moving is stopped in one period wherever that takes it.
 ///
 /// `left` is what the previous boundary's plan had left after its first period: the plan keeps
-/// that end, where it can. Planned afresh at every boundary, the uniform deceleration's count
-/// `2 s / (v T)` hardly falls (17-19 periods all through 0.5 -> 1.9 on a passive joint): the
-/// front-loaded braking of each plan shrinks `s` and `v` alike, the joint approaches geometrically
-/// and never arrives. On a passive joint beyond the centre that is a stall: the drive there
-/// only brakes, the friction (dithered by the ripple, at least about 0.01 rad/s^2 there) outgrows
-/// the ever smaller deceleration wanted, and the joint stops 5-7 mrad short.
+/// that end where it can, while it is two periods or more out (one period fixes only one end
+/// condition, see [`solve`], and is planned afresh). Planned afresh at every boundary, the
+/// uniform deceleration's count `2 s / (v T)` hardly falls (17-19 periods all through
+/// 0.5 -> 1.9 on a passive joint): the front-loaded braking of each plan shrinks `s` and `v`
+/// alike, and the joint closes in geometrically. On a passive joint beyond the centre that is a
+/// stall: the drive there only brakes, the friction (dithered by the ripple, at best 0.010
+/// rad/s^2 at (1.888, 0.019), measured on the model) outgrows the ever smaller deceleration
+/// wanted, and the joint stops 5-7 mrad short.
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -260,7 +262,7 @@ pub fn plan(
     None
 }
 
-/// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, the rate only).
+/// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).
 #[allow(clippy::too_many_arguments)]
 fn solve(
     j2: &Joint2,
@@ -366,6 +368,41 @@ mod tests {
             (x[0] - target).abs() < 1e-5 && x[1].abs() < 1e-6,
             "{x:?} after {periods}"
         );
+    }
+
+    /// A passive joint beyond the centre (the drive only brakes), on the model itself as the
+    /// controller re-plans it (the state of 0.5 -> 1.9 on the Rapier plant as its landing began):
+    /// keeping the previous plan's end, it comes to rest on the target; planned afresh every
+    /// period, it closes in geometrically and its friction stops it short.
+    #[test]
+    fn a_passive_joint_beyond_the_centre_lands_on_the_plans_end() {
+        let j2 = Joint2 {
+            d: 1.0,
+            f_v: 0.05,
+            f_c: 0.05,
+        };
+        let (omega, dt, target, tol) = (30.0 * PI, 1e-3, 1.9, 1e-4);
+        let n = whole_period(omega, dt).0;
+        // `Ok(miss)` at rest, or `Err(state)` where no plan is left
+        let land = |keep: bool| -> Result<f64, [f64; 2]> {
+            let mut x = [1.81, 0.139];
+            let mut last: Option<Landing> = None;
+            loop {
+                let rest = x[0] + sign(x[1]) * j2.coast(x[1]);
+                if x[1] >= 0.0 && j2.coast(x[1]) <= 0.5 * tol && (target - rest).abs() <= 0.5 * tol
+                {
+                    return Ok(target - rest);
+                }
+                let left = last.filter(|_| keep).map(|l| l.periods - 1);
+                last = plan(&j2, x, target, omega, dt, 20, 1.67, tol, None, left);
+                x = j2.period(x, last.ok_or(x)?.alpha, n, dt);
+            }
+        };
+        let (kept, afresh) = (land(true), land(false));
+        println!("kept: {kept:?}, afresh: {afresh:?}");
+        assert!(kept.is_ok_and(|e| e.abs() <= 0.5 * tol), "{kept:?}");
+        // afresh, no plan is left while the joint, still moving on, is millimetres short
+        assert!(afresh.is_err_and(|x| target - x[0] > 1e-3), "{afresh:?}");
     }
 
     /// One RK4 step per control period (the fit's shots and the landing's periods) against
