@@ -203,7 +203,7 @@ const MARGIN: f64 = 0.03;
 ///
 /// `left` is what the previous boundary's plan had left after its first period: the plan keeps
 /// that end where it can, while it is two periods or more out (one period fixes only one end
-/// condition, see [`solve`], and is planned afresh). Planned afresh at every boundary, the
+/// condition, see `solve`, and is planned afresh). Planned afresh at every boundary, the
 /// uniform deceleration's count `2 s / (v T)` hardly falls (17-19 periods all through
 /// 0.5 -> 1.9 on a passive joint): the front-loaded braking of each plan shrinks `s` and `v`
 /// alike, and the joint closes in geometrically. On a passive joint beyond the centre that is a
