@@ -65,8 +65,11 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
     assert!(closed_ok, "per_period missed by {closed_e}");
 }
 
-/// Three corners of `model_error_grid.toml` that the closed loop lost in whole rounds before
-/// joint 1's tracking error entered the landing (0.02-1.8 rad off): each lands within the band.
+/// Corners of `model_error_grid.toml` the closed loop once missed: the first three lost in whole
+/// rounds before joint 1's tracking error entered the landing (0.02-1.8 rad off), the other six
+/// at rest 1.1e-3-0.92 rad off while the landing took joint 1 back to its set point rather than
+/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table).
+/// Each lands within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
     let path = "scenes/hong/model_error_grid.toml";
@@ -75,6 +78,12 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.006, 0.8, 0.12, 0.00075, 0.00075],
         [0.006, 1.2, 0.18, 0.00075, 0.00225],
         [0.009, 0.8, 0.18, 0.00075, 0.00225],
+        [0.006, 1.2, 0.12, 0.00075, 0.00075],
+        [0.006, 1.2, 0.18, 0.00075, 0.00075],
+        [0.009, 0.8, 0.12, 0.00225, 0.00075],
+        [0.009, 1.2, 0.18, 0.00225, 0.00075],
+        [0.006, 1.2, 0.12, 0.00075, 0.00225],
+        [0.006, 1.2, 0.12, 0.00225, 0.00225],
     ];
     for c in corners {
         let mut scene = load(path);

@@ -472,6 +472,7 @@ pub(super) mod tests_support {
             max_rounds: 2,
             rest_rate: 1e-4,
             feedback: crate::hong::machine::Feedback::None,
+            joint1_stick: 0.0,
         }
     }
 

@@ -58,8 +58,9 @@ pub struct Tracking {
 }
 
 impl Tracking {
-    /// The error the landing at `omega` starts from (no disturbance where it was not seen).
-    pub fn at(&self, omega: f64) -> Joint1Error {
+    /// The error the landing at `omega` starts from (no disturbance where it was not seen), with
+    /// joint 1 held `stick` short of its set point.
+    pub fn at(&self, omega: f64, stick: f64) -> Joint1Error {
         let seen = self
             .disturbance
             .iter()
@@ -68,6 +69,7 @@ impl Tracking {
             state: self.state,
             disturbance: seen.map_or([0.0; 2], |d| d.1),
             loop_gains: self.loop_gains,
+            stick,
         }
     }
 }

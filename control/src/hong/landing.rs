@@ -133,10 +133,11 @@ impl Joint2 {
         }
     }
 
-    /// Where joint 2 ends once joint 1, held from here, has returned from `e1` to its set
-    /// point: the kinematic part of Hong eq. 21b, `-(1 + d cos theta2)` times joint 1's move.
+    /// Where joint 2 ends once joint 1, held from here, has returned from `e1` towards its set
+    /// point, stopping `stick` short of it: the kinematic part of Hong eq. 21b,
+    /// `-(1 + d cos theta2)` times joint 1's move.
     pub fn returned(&self, psi: f64, e1: Option<Joint1Error>) -> f64 {
-        psi + e1.map_or(0.0, |e| (1.0 + self.d * psi.cos()) * e.state[0])
+        psi + e1.map_or(0.0, |e| (1.0 + self.d * psi.cos()) * e.held_move())
     }
 
     /// After `first` for one period and `rest` for `m` more (amplitudes squared), and where
@@ -169,9 +170,18 @@ pub struct Joint1Error {
     pub disturbance: [f64; 2],
     /// `(kp, kv)`.
     pub loop_gains: [f64; 2],
+    /// How far short of its set point joint 1 stops once held ([`super::machine::Settings`]).
+    pub stick: f64,
 }
 
 impl Joint1Error {
+    /// How far joint 1 moves once held: back towards its set point, to where its Coulomb
+    /// friction holds it against the loop (none from within `stick`).
+    fn held_move(&self) -> f64 {
+        let e = self.state[0];
+        e - sign(e) * e.abs().min(self.stick)
+    }
+
     /// One control period at amplitude `alpha` from the phase `phase`: joint 1's acceleration
     /// over it, beyond the reference's.
     fn step(&mut self, alpha: f64, phase: f64, dt: f64) -> f64 {

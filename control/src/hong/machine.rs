@@ -78,6 +78,9 @@ pub struct Settings {
     /// The largest averaged rate a landing at rest accepts, rad/s.
     pub rest_rate: f64,
     pub feedback: Feedback,
+    /// How far from its set point joint 1 stays once held: the hold's PD torque `kp M11 e1`
+    /// falls to joint 1's Coulomb friction at `f_c1 / (kp M11)` (3.5e-4 rad on Hong's arm), rad.
+    pub joint1_stick: f64,
 }
 
 /// What the vibration learns from the arm while it runs.
@@ -458,9 +461,12 @@ impl Machine {
         // a passive joint slides to rest on its friction, no farther than half the tolerance (the
         // friction model's error on the slide stays small); joint 1 off its reference moves joint 2
         // as it returns to it (feedback only)
-        let e1 = self
-            .tracking
-            .map(|t| t.at(whole_period(self.omega, self.s.control_period).1));
+        let e1 = self.tracking.map(|t| {
+            t.at(
+                whole_period(self.omega, self.s.control_period).1,
+                self.s.joint1_stick,
+            )
+        });
         let remaining = self.approach * (self.target[0] - j2.returned(x[0], e1));
         let at_rest = if j2.passive() {
             let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);

@@ -217,6 +217,7 @@ impl ControllerSettings for HongVibrationSpec {
                 FeedbackSpec::None => Feedback::None,
                 FeedbackSpec::PerPeriod => Feedback::PerPeriod,
             },
+            joint1_stick: model.joint1.coulomb / (self.kp * model.m11(self.target.psi.0)),
         };
         let plan = Plan {
             model,
