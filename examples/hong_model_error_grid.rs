@@ -18,22 +18,31 @@ const SCENE: &str = "scenes/hong/model_error_grid.toml";
 /// The band for a wrong model: at rest within 1e-3 rad of the target.
 const BAND: f64 = 1e-3;
 
+/// The value under `key` in a row's `(key, value)` pairs; NaN where it is missing.
+fn lookup(pairs: &[(String, f64)], key: &str) -> f64 {
+    pairs
+        .iter()
+        .find(|(k, _)| k == key)
+        .map_or(f64::NAN, |(_, v)| *v)
+}
+
 /// What the sweep's row says of a corner: `|final_error.psi|` and whether joint 2 came to rest.
 fn outcome(row: &Row) -> (f64, bool) {
-    let value = |k: &str| {
-        row.values
-            .iter()
-            .find(|(c, _)| c == k)
-            .map_or(f64::NAN, |(_, v)| *v)
-    };
     match row.status {
-        Status::Ok => (value("final_error.psi").abs(), value("at_rest") == 1.0),
+        Status::Ok => (
+            lookup(&row.values, "final_error.psi").abs(),
+            lookup(&row.values, "at_rest") == 1.0,
+        ),
         _ => (f64::NAN, false),
     }
 }
 
+fn load() -> Result<Scene, String> {
+    Scene::load(Path::new(SCENE)).map_err(|e| e.to_string())
+}
+
 fn corners(feedback: &str) -> Result<Vec<Row>, String> {
-    let mut scene = Scene::load(Path::new(SCENE)).map_err(|e| e.to_string())?;
+    let mut scene = load()?;
     scene
         .apply(&[Override::text("controller.feedback", feedback)])
         .map_err(|e| e.to_string())?;
@@ -41,32 +50,25 @@ fn corners(feedback: &str) -> Result<Vec<Row>, String> {
     Ok(sweep::run_scenes(scenes, &Silent).rows)
 }
 
-/// The corner's plant values, in percent off the controller's model.
-fn corner(row: &Row) -> String {
-    let nominal = |k: &str| match k {
-        "arm.link2.inertia" => 0.0075,
-        "arm.link2.mass" => 1.0,
-        "arm.link2.com" => 0.15,
-        _ => 0.0015,
-    };
+/// The swept keys with their values in the scene's arm (Hong's, which the controller keeps).
+fn nominal(scene: &Scene) -> [(&'static str, f64); 5] {
+    let (link2, joint2) = (scene.arm.link2, scene.arm.joint2);
     [
-        "arm.link2.inertia",
-        "arm.link2.mass",
-        "arm.link2.com",
-        "arm.joint2.viscous",
-        "arm.joint2.coulomb",
+        ("arm.link2.inertia", link2.inertia),
+        ("arm.link2.mass", link2.mass),
+        ("arm.link2.com", link2.com),
+        ("arm.joint2.viscous", joint2.viscous),
+        ("arm.joint2.coulomb", joint2.coulomb),
     ]
-    .iter()
-    .map(|k| {
-        let v = row
-            .point
-            .iter()
-            .find(|(c, _)| c == k)
-            .map_or(f64::NAN, |p| p.1);
-        format!("{:+.0}", 100.0 * (v / nominal(k) - 1.0))
-    })
-    .collect::<Vec<_>>()
-    .join(" | ")
+}
+
+/// The corner's plant values, in percent off the controller's model.
+fn corner(row: &Row, nominal: &[(&str, f64)]) -> String {
+    nominal
+        .iter()
+        .map(|(k, v0)| format!("{:+.0}", 100.0 * (lookup(&row.point, k) / v0 - 1.0)))
+        .collect::<Vec<_>>()
+        .join(" | ")
 }
 
 /// `|error| | at rest`, with a tick where the corner is at rest within the band.
@@ -79,6 +81,7 @@ fn run(out: &Path) -> Result<(), String> {
     if out.exists() {
         return Err(format!("{} exists: give a new folder", out.display()));
     }
+    let nominal = nominal(&load()?);
     let open = corners("none")?;
     let closed = corners("per_period")?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -95,7 +98,7 @@ fn run(out: &Path) -> Result<(), String> {
         md += &format!(
             "| {} | {} | {} | {} |\n",
             o.run,
-            corner(o),
+            corner(o, &nominal),
             cell(oo),
             cell(co)
         );

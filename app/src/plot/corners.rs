@@ -84,8 +84,7 @@ impl Figure for CornerErrors {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         let entries = self.entries();
-        let (w, _) = root.dim_in_pixel();
-        let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));
+        let (plot, side) = legend::split(&root, &entries, layers);
         let (x, y) = self.ranges();
         // corners are numbered; the y axis is log10 of the error, labelled in powers of ten
         let index = |v: &f64| format!("{v:.0}");

@@ -85,8 +85,7 @@ impl Figure for Histogram {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         let entries = self.entries();
-        let (w, _) = root.dim_in_pixel();
-        let (plot, side) = root.split_horizontally(w - legend::width(&entries, layers).min(w / 2));
+        let (plot, side) = legend::split(&root, &entries, layers);
         let (x, y) = self.ranges();
         let (edges, counts) = self.counts();
         let mut c = chart(&plot, "", (&x, &self.x_label), (&y, "count"), &layers.text)?;

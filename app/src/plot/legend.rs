@@ -46,6 +46,17 @@ pub(crate) fn width(entries: &[Entry], layers: &Layers) -> u32 {
     (em * (3.4 + 0.62 * chars as f64)).ceil() as u32
 }
 
+/// `area` split into the plots and, on the right, a legend column wide enough for `entries` (at
+/// most half the width).
+pub(crate) fn split<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+    layers: &Layers,
+) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    let (w, _) = area.dim_in_pixel();
+    area.split_horizontally(w - width(entries, layers).min(w / 2))
+}
+
 /// Draws `entries` top-down in `area` (a strip beside the plots), from `top` px.
 pub(crate) fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,

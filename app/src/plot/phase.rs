@@ -137,9 +137,7 @@ impl PhasePortrait {
         layers: &Layers,
     ) -> Result<(), DrawError> {
         let entries = self.entries();
-        let (w, _) = area.dim_in_pixel();
-        let lw = legend::width(&entries, layers).min(w / 2);
-        let (plot, side) = area.split_horizontally(w - lw);
+        let (plot, side) = legend::split(area, &entries, layers);
         let (x, y) = self.ranges();
         let mut c = chart(
             &plot,

@@ -184,9 +184,7 @@ impl StickDiagram {
         layers: &Layers,
     ) -> Result<(), DrawError> {
         let entries = self.entries();
-        let (w, _) = area.dim_in_pixel();
-        let lw = legend::width(&entries, layers).min(w / 2);
-        let (plot, side) = area.split_horizontally(w - lw);
+        let (plot, side) = legend::split(area, &entries, layers);
         // Equal scales: the ranges are widened to the plotting area's aspect.
         let (px, py) = plot_dims(&plot, &layers.text)?;
         let (x, y) = self.data_ranges();
