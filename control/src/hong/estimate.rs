@@ -83,18 +83,19 @@ impl Tracking {
 pub(super) const STEPS: usize = 1;
 
 /// Joint 2's state `(theta2, theta2', theta1')` with the sensitivities `tx`, `tv` of `theta2`,
-/// `theta2'` to the fit's parameters `(theta2(0), theta2'(0), d, friction scale)`.
+/// `theta2'` to the first `N` of the fit's parameters `(theta2(0), theta2'(0), d, friction
+/// scale)`, those it fits (each sensitivity is carried on its own, so the held ones are left out).
 #[derive(Clone, Copy, Debug)]
-struct Tangent {
+struct Tangent<const N: usize> {
     s: [f64; 3],
-    tx: [f64; 4],
-    tv: [f64; 4],
+    tx: [f64; N],
+    tv: [f64; N],
 }
 
-impl Tangent {
+impl<const N: usize> Tangent<N> {
     /// The derivative under Hong eq. 35b with the coupling `d` and the friction of `j2` scaled
     /// by `fs`, joint 1 accelerating at `acc`, Coulomb friction's sign held at `sgn`.
-    fn derivative(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, sgn: f64) -> Tangent {
+    fn derivative(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, sgn: f64) -> Self {
         let [x, v, w] = self.s;
         let (sn, cs) = x.sin_cos();
         let friction = j2.f_v * v + j2.f_c * sgn;
@@ -108,7 +109,7 @@ impl Tangent {
         }
     }
 
-    fn add(&self, k: &Tangent, c: f64) -> Tangent {
+    fn add(&self, k: &Self, c: f64) -> Self {
         Tangent {
             s: std::array::from_fn(|i| self.s[i] + c * k.s[i]),
             tx: std::array::from_fn(|i| self.tx[i] + c * k.tx[i]),
@@ -116,7 +117,7 @@ impl Tangent {
         }
     }
 
-    fn rk4(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64, sgn: f64) -> Tangent {
+    fn rk4(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64, sgn: f64) -> Self {
         let k1 = self.derivative(j2, d, fs, acc, sgn);
         let k2 = self.add(&k1, h / 2.0).derivative(j2, d, fs, acc, sgn);
         let k3 = self.add(&k2, h / 2.0).derivative(j2, d, fs, acc, sgn);
@@ -127,7 +128,7 @@ impl Tangent {
 
     /// One step of `h`, split where joint 2's rate reverses as [`Joint2::step`] splits it (the
     /// sensitivities' jump there is left out: they only steer the Gauss-Newton steps).
-    fn step(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64) -> Tangent {
+    fn step(&self, j2: &Joint2, d: f64, fs: f64, acc: f64, h: f64) -> Self {
         let sgn = sign(self.s[1]);
         let end = self.rk4(j2, d, fs, acc, h, sgn);
         let scaled = Joint2 {
@@ -199,20 +200,20 @@ impl BoundaryFit {
         self.samples.len().saturating_sub(1) as f64 * self.dt
     }
 
-    /// The model `j2` shot from `x0` through the window, joint 1 at the rates `rates`: the
-    /// simulated angle at each reading and the state `(theta2, theta2', theta1')` at each boundary.
-    /// One RK4 step per control period (see [`STEPS`]).
+    /// The model `j2` shot from `x0` through the window's first `rates.len()` readings, joint 1
+    /// at the rates `rates`: the simulated angle at each reading and the state `(theta2,
+    /// theta2', theta1')` at each boundary. One RK4 step per control period (see [`STEPS`]).
     fn shoot(&self, j2: &Joint2, x0: [f64; 2], rates: &[f64], out: &mut Vec<f64>) -> Vec<[f64; 3]> {
         out.clear();
         let mut boundaries = Vec::new();
         let mut s = [x0[0], x0[1], rates[0]];
         let h = self.dt / STEPS as f64;
-        for (k, sample) in self.samples.iter().enumerate() {
+        for (k, sample) in self.samples.iter().take(rates.len()).enumerate() {
             out.push(s[0]);
             if sample.boundary {
                 boundaries.push(s);
             }
-            if k + 1 == self.samples.len() {
+            if k + 1 == rates.len() {
                 break;
             }
             s = j2.rk4(s, (rates[k + 1] - rates[k]) / self.dt, h, STEPS);
@@ -221,23 +222,23 @@ impl BoundaryFit {
     }
 
     /// [`BoundaryFit::shoot`] of the model `j2` scaled by `p = (theta2(0), theta2'(0), d,
-    /// friction scale)`, with the angle's sensitivity to `p` at each reading (`jac`), from the
-    /// variational equations of Hong eq. 35b carried through the same RK4 steps: one pass for
-    /// what a finite-difference Jacobian took a shot per parameter for.
-    fn shoot_with_sensitivities(
+    /// friction scale)`, with the angle's sensitivity to the first `N` of `p` at each reading
+    /// (`jac`), from the variational equations of Hong eq. 35b carried through the same RK4
+    /// steps: one pass for what a finite-difference Jacobian took a shot per parameter for.
+    fn shoot_with_sensitivities<const N: usize>(
         &self,
         j2: &Joint2,
         p: [f64; 4],
         rates: &[f64],
         out: &mut Vec<f64>,
-        jac: &mut Vec<[f64; 4]>,
+        jac: &mut Vec<[f64; N]>,
     ) {
         out.clear();
         jac.clear();
-        let mut y = Tangent {
+        let mut y = Tangent::<N> {
             s: [p[0], p[1], rates[0]],
-            tx: [1.0, 0.0, 0.0, 0.0],
-            tv: [0.0, 1.0, 0.0, 0.0],
+            tx: std::array::from_fn(|i| if i == 0 { 1.0 } else { 0.0 }),
+            tv: std::array::from_fn(|i| if i == 1 { 1.0 } else { 0.0 }),
         };
         let h = self.dt / STEPS as f64;
         for k in 0..self.samples.len() {
@@ -407,25 +408,13 @@ impl BoundaryFit {
         // drop whole periods from the front beyond the span
         let mut guess = self.start.unwrap_or([self.samples[0].psi, 0.0]);
         if n > self.max_samples {
-            let model = self.model(j2, [self.d, self.friction_scale]);
-            let mut sim = Vec::new();
-            let rates: Vec<f64> = self.samples.iter().map(|s| s.rate).collect();
-            let states = self.shoot(&model, guess, &rates, &mut sim);
             let excess = n - self.max_samples;
-            let mut b = 0;
-            for k in 1..=excess {
-                if self.samples[k].boundary {
-                    b = k;
-                }
-            }
-            if b > 0 {
-                let count = self
-                    .samples
-                    .iter()
-                    .take(b + 1)
-                    .filter(|s| s.boundary)
-                    .count();
-                guess = [states[count - 1][0], states[count - 1][1]];
+            // the last boundary among them, the new first reading: shot to it from the old one
+            if let Some(b) = (1..=excess).rev().find(|&k| self.samples[k].boundary) {
+                let model = self.model(j2, [self.d, self.friction_scale]);
+                let rates: Vec<f64> = self.samples.iter().take(b + 1).map(|s| s.rate).collect();
+                let [x, v, _] = *self.shoot(&model, guess, &rates, &mut Vec::new()).last()?;
+                guess = [x, v];
                 self.samples.drain(..b);
             }
         }
@@ -475,45 +464,20 @@ impl BoundaryFit {
             .map(|(s, e)| s.psi + (1.0 + j2.d * s.psi.cos()) * e)
             .collect();
         let friction = j2.f_v > 0.0 || j2.f_c > 0.0;
-        let np = match (free, friction) {
-            (false, _) => 2,
-            (true, false) => 3,
-            (true, true) => 4,
-        };
         let mut p = [guess[0], guess[1], params[0], params[1]];
-        // what a step of each parameter must be under for the fit to have converged
-        let scales = [1e-6, 1e-5, 1e-4 * params[0].max(1e-3), 1e-3];
-        let (mut sim, mut jac) = (Vec::new(), Vec::new());
-        let residuals =
-            |sim: &[f64]| -> Vec<f64> { q.iter().zip(sim).map(|(q, y)| q - y).collect() };
-        for _ in 0..3 {
-            self.shoot_with_sensitivities(j2, p, &rates, &mut sim, &mut jac);
-            let r = residuals(&sim);
-            let mut ata = nalgebra::DMatrix::<f64>::zeros(np, np);
-            let mut atr = nalgebra::DVector::<f64>::zeros(np);
-            for (g, e) in jac.iter().zip(&r) {
-                for i in 0..np {
-                    atr[i] += g[i] * e;
-                    for j in 0..np {
-                        ata[(i, j)] += g[i] * g[j];
-                    }
-                }
-            }
-            let delta = ata.cholesky()?.solve(&atr);
-            for i in 0..np {
-                p[i] += delta[i];
-            }
-            if delta.iter().zip(&scales).all(|(d, s)| d.abs() < 0.01 * s) {
-                break;
-            }
-        }
+        match (free, friction) {
+            (false, _) => self.gauss_newton::<2>(j2, &mut p, &rates, &q),
+            (true, false) => self.gauss_newton::<3>(j2, &mut p, &rates, &q),
+            (true, true) => self.gauss_newton::<4>(j2, &mut p, &rates, &q),
+        }?;
         if !p.iter().all(|v| v.is_finite()) || p[2] <= 0.0 {
             return None;
         }
         let model = self.model(j2, [p[2], p[3]]);
+        let mut sim = Vec::new();
         let states = self.shoot(&model, [p[0], p[1]], &rates, &mut sim);
-        let r = residuals(&sim);
-        let rms = (r.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();
+        let squares = q.iter().zip(&sim).map(|(q, y)| (q - y) * (q - y));
+        let rms = (squares.sum::<f64>() / n as f64).sqrt();
         // the last reading is a boundary; joint 2 keeps the momentum `theta2' + (1 + d cos
         // theta2) theta1'` once joint 1 is held there
         let end = *states.last()?;
@@ -526,6 +490,45 @@ impl BoundaryFit {
             tracking,
         };
         Some((fit, [p[0], p[1]]))
+    }
+
+    /// Up to three Gauss-Newton steps of the first `N` of `p = (theta2(0), theta2'(0), d,
+    /// friction scale)` (the others held) against the readings `q`, joint 1 at `rates`; `None`
+    /// where the normal equations are singular.
+    fn gauss_newton<const N: usize>(
+        &self,
+        j2: &Joint2,
+        p: &mut [f64; 4],
+        rates: &[f64],
+        q: &[f64],
+    ) -> Option<()> {
+        // what a step of each parameter must be under for the fit to have converged
+        let scales = [1e-6, 1e-5, 1e-4 * p[2].max(1e-3), 1e-3];
+        let (mut sim, mut jac) = (Vec::new(), Vec::<[f64; N]>::new());
+        for _ in 0..3 {
+            self.shoot_with_sensitivities(j2, *p, rates, &mut sim, &mut jac);
+            let (mut ata, mut atr) = ([[0.0; N]; N], [0.0; N]);
+            for ((g, y), q) in jac.iter().zip(&sim).zip(q) {
+                let e = q - y;
+                for (i, gi) in g.iter().enumerate() {
+                    atr[i] += gi * e;
+                    for (a, gj) in ata[i].iter_mut().zip(g) {
+                        *a += gi * gj;
+                    }
+                }
+            }
+            let ata = nalgebra::DMatrix::from_fn(N, N, |i, j| ata[i][j]);
+            let delta = ata
+                .cholesky()?
+                .solve(&nalgebra::DVector::from_column_slice(&atr));
+            for (p, d) in p.iter_mut().zip(delta.iter()) {
+                *p += d;
+            }
+            if delta.iter().zip(&scales).all(|(d, s)| d.abs() < 0.01 * s) {
+                break;
+            }
+        }
+        Some(())
     }
 
     fn model(&self, j2: &Joint2, p: [f64; 2]) -> Joint2 {
