@@ -304,19 +304,9 @@ pub fn run_scenes(scenes: Vec<(Scene, Row)>, progress: &dyn Progress) -> SweepRe
     collect(name, rows.into_iter().map(|(_, row)| row).collect())
 }
 
-/// Runs stepped on one Rapier world at most: the fixed cost of its step is shared (per arm and
-/// 1 ms step with 1 solver iteration, the world's step takes 25 300 instructions for one arm
-/// alone, 13 900 each for 8, 13 000 each for 32).
-const BATCH: usize = 32;
-
-/// Samples a chunk's runs keep at most between them (each keeps its whole trace): the plots'
-/// copy of one long run, so that a chunk of long runs holds no more than one run did.
-const CHUNK_SAMPLES: usize = crate::decimation::MAX_SAMPLES;
-
 /// The scenes, each with its place in the sweep, in chunks that run together: Rapier runs with
-/// the same step settings, split evenly into chunks of at most [`BATCH`] runs and
-/// [`CHUNK_SAMPLES`] samples, a multiple of `threads` of them where there are enough runs;
-/// every other run alone.
+/// the same step settings, split into worlds by [`lockstep::world_sizes`]; every other run
+/// alone.
 fn chunks(scenes: Vec<(Scene, Row)>, threads: usize) -> Vec<Vec<(usize, Scene, Row)>> {
     let mut groups: Vec<Vec<(usize, Scene, Row)>> = Vec::new();
     let mut group_of = std::collections::HashMap::new();
@@ -336,11 +326,8 @@ fn chunks(scenes: Vec<(Scene, Row)>, threads: usize) -> Vec<Vec<(usize, Scene, R
     for group in groups {
         let n = group.len();
         let steps = group.iter().map(|(_, s, _)| s.steps()).max().unwrap_or(0);
-        let most = BATCH.min(CHUNK_SAMPLES / steps.max(1)).max(1);
-        let count = n.div_ceil(most).next_multiple_of(threads.max(1)).min(n);
         let mut group = group.into_iter();
-        for c in 0..count {
-            let size = n / count + usize::from(c < n % count);
+        for size in lockstep::world_sizes(n, steps, threads) {
             out.push(group.by_ref().take(size).collect());
         }
     }

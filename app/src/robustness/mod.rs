@@ -4,12 +4,14 @@
 //! Each [`Family`] perturbs the plant only: the controller is built from the scene as written,
 //! so it keeps its model and plan. Every run is scored by its kind's [`Criterion`]; refused
 //! plans, divergences and panics are failures with their reason, never an abort. Runs go to the
-//! rayon pool in chunks and their rows are written in order as each chunk finishes: memory
-//! stays flat in the number of runs, and `robustness.csv` does not depend on the thread count.
+//! rayon pool in chunks (Rapier runs in lockstep worlds, [`runs`]) and their rows are written in
+//! order as each chunk finishes: memory stays flat in the number of runs, and `robustness.csv`
+//! does not depend on the thread count.
 
 mod family;
 mod plot;
 mod reuse;
+mod runs;
 mod spec;
 mod success;
 mod tables;
@@ -21,16 +23,14 @@ pub use success::Criterion;
 pub(crate) use success::Verdict;
 pub(crate) use tables::{PLANT_COLUMNS, write_json, write_markdown};
 
-use crate::experiment::Experiment;
 use crate::output::write_new;
 use crate::plot::PlotError;
 use crate::progress::Progress;
 use crate::scene::Scene;
-use rayon::prelude::*;
 use reuse::RunKey;
+use runs::Job;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::{self, Write};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use underarm_control::ArmState;
 
@@ -186,14 +186,12 @@ pub fn run(
         ..r.clone()
     };
     // The unperturbed runs: every family's level 0, and the reference criterion's reference.
-    let base: Vec<Run> = (0..base_runs)
-        .into_par_iter()
-        .map(|i| {
-            let r = one_run(&nominal, None, seed(i), criterion, None);
-            progress.advance(1);
-            r
-        })
-        .collect();
+    let base_jobs = (0..base_runs).map(|i| Job {
+        perturbation: None,
+        seed: seed(i),
+        reference: None,
+    });
+    let base = runs::make(&nominal, base_jobs.collect(), criterion, progress);
     let base_run = |i: usize| with_seed(&base[i.min(base_runs - 1)], i);
     // The runs of noise-free keys, each made once into its slot (as many as there are
     // distinct plants, not runs).
@@ -237,22 +235,13 @@ pub fn run(
             });
             next += 1;
         }
-        let mut done: Vec<Option<Run>> = jobs
-            .par_iter()
-            .map(|&(j, _)| {
-                let i = j % runs;
-                let reference = base_run(i).end;
-                let r = one_run(
-                    &nominal,
-                    perturbation(j),
-                    seed(i),
-                    criterion,
-                    reference.as_ref(),
-                );
-                progress.advance(1);
-                Some(r)
-            })
-            .collect();
+        let to_make = jobs.iter().map(|&(j, _)| Job {
+            perturbation: perturbation(j),
+            seed: seed(j % runs),
+            reference: base_run(j % runs).end,
+        });
+        let made = runs::make(&nominal, to_make.collect(), criterion, progress);
+        let mut done: Vec<Option<Run>> = made.into_iter().map(Some).collect();
         for ((_, slot), r) in jobs.into_iter().zip(&mut done) {
             if let Some(slot) = slot {
                 shared[slot] = r.take();
@@ -288,50 +277,4 @@ pub fn run(
         cells: out,
         runs_made: to_run,
     })
-}
-
-/// One run of `nominal` with the plant perturbed, the controller built from `nominal` itself.
-fn one_run(
-    nominal: &Scene,
-    perturbation: Option<(Family, f64)>,
-    seed: u64,
-    criterion: Criterion,
-    reference: Option<&ArmState>,
-) -> Run {
-    let mut model = nominal.clone();
-    model.seed = seed;
-    let plant = reuse::plant(nominal, perturbation, seed);
-    let values = tables::plant_values(&plant);
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let controller = model.controller.build(&model).map_err(|r| r.message)?;
-        Ok::<_, String>(Experiment::with_controller(&plant, controller).run())
-    }));
-    let (verdict, end) = match outcome {
-        Ok(Ok(result)) => {
-            // the run's own final state is its reference when it is the unperturbed run
-            let reference = reference.or(perturbation.is_none().then_some(&result.final_state));
-            (
-                criterion.judge(&result, reference),
-                Some(result.final_state),
-            )
-        }
-        Ok(Err(why)) => (
-            Verdict::failed("refused", format!("plan refused: {why}")),
-            None,
-        ),
-        Err(panic) => {
-            let why = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "a panic without a message".into());
-            (Verdict::failed("panicked", why), None)
-        }
-    };
-    Run {
-        seed,
-        verdict,
-        end,
-        plant: values,
-    }
 }
