@@ -145,6 +145,42 @@ impl<const N: usize> Tangent<N> {
     }
 }
 
+/// The normal equations `A^T A c = A^T b` of a linear least-squares fit, summed row by row.
+struct Normal {
+    cols: usize,
+    /// `A^T A`, row-major.
+    ata: Vec<f64>,
+    atb: Vec<f64>,
+}
+
+impl Normal {
+    fn new(cols: usize) -> Normal {
+        Normal {
+            cols,
+            ata: vec![0.0; cols * cols],
+            atb: vec![0.0; cols],
+        }
+    }
+
+    /// Adds the row `r` of `A` with its `b`.
+    fn add(&mut self, r: &[f64], b: f64) {
+        let rows = self.ata.chunks_exact_mut(self.cols).zip(&mut self.atb);
+        for ((ata, atb), ri) in rows.zip(r) {
+            *atb += ri * b;
+            for (a, rj) in ata.iter_mut().zip(r) {
+                *a += ri * rj;
+            }
+        }
+    }
+
+    /// The least-squares `c`, if `A^T A` is positive definite.
+    fn solve(self) -> Option<nalgebra::DVector<f64>> {
+        let ata = nalgebra::DMatrix::from_row_slice(self.cols, self.cols, &self.ata);
+        let atb = nalgebra::DVector::from_vec(self.atb);
+        Some(ata.cholesky()?.solve(&atb))
+    }
+}
+
 /// How far the fitted coupling may be from the model's, relatively, for the model to stand:
 /// the Rapier plant's drive follows its own model to 1 % (the landing's `MARGIN`), and on the
 /// right model the fit keeps `d` within 4e-4 of it (Fig. 7, Fig. 11, feedback `per_period`),
@@ -279,14 +315,15 @@ impl BoundaryFit {
         let mut g = vec![[0.0; 2]; cols];
         g[2] = [1.0, 0.0];
         g[3] = [0.0, 1.0];
-        let mut value = vec![vec![0.0; cols]; n];
-        let mut rate = vec![vec![0.0; cols]; n];
-        for (k, s) in self.samples.iter().enumerate() {
+        let (mut value, mut rate) = (vec![0.0; n * cols], vec![0.0; n * cols]);
+        let rows = value
+            .chunks_exact_mut(cols)
+            .zip(rate.chunks_exact_mut(cols));
+        for ((k, s), (value, rate)) in self.samples.iter().enumerate().zip(rows) {
             g[0] = [1.0, 0.0];
             g[1] = [k as f64 * self.dt - t_end, 1.0];
-            for i in 0..cols {
-                value[k][i] = g[i][0];
-                rate[k][i] = g[i][1];
+            for ((v, r), gi) in value.iter_mut().zip(rate.iter_mut()).zip(&g) {
+                (*v, *r) = (gi[0], gi[1]);
             }
             let (sn, cs) = s.phase.sin_cos();
             let j = omegas.iter().position(|&w| w == s.omega);
@@ -300,28 +337,22 @@ impl BoundaryFit {
                 gi[0] += self.dt * gi[1];
             }
         }
-        let mut ata = nalgebra::DMatrix::<f64>::zeros(cols, cols);
-        let mut atb = nalgebra::DVector::<f64>::zeros(cols);
-        for (r, s) in value.iter().zip(&self.samples) {
-            for i in 0..cols {
-                atb[i] += r[i] * s.e1;
-                for j in 0..cols {
-                    ata[(i, j)] += r[i] * r[j];
-                }
-            }
+        let mut normal = Normal::new(cols);
+        for (r, s) in value.chunks_exact(cols).zip(&self.samples) {
+            normal.add(r, s.e1);
         }
-        let c = ata.cholesky()?.solve(&atb);
+        let c = normal.solve()?;
         let dot = |r: &[f64]| r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
         let rates = self
             .samples
             .iter()
-            .zip(&rate)
+            .zip(rate.chunks_exact(cols))
             .map(|(s, r)| s.rate + dot(r))
             .collect();
         let left = self
             .samples
             .iter()
-            .zip(&value)
+            .zip(value.chunks_exact(cols))
             .map(|(s, r)| s.e1 - dot(r))
             .collect();
         // the loop's part of `e1` at the last reading, and the disturbance at each frequency
@@ -337,7 +368,7 @@ impl BoundaryFit {
             *d = (w, [c[4 + 2 * j], c[5 + 2 * j]]);
         }
         let tracking = Tracking {
-            state: [end(&value[n - 1]), end(&rate[n - 1])],
+            state: [end(&value[(n - 1) * cols..]), end(&rate[(n - 1) * cols..])],
             loop_gains: self.loop_gains,
             disturbance,
         };
@@ -369,18 +400,12 @@ impl BoundaryFit {
                 r[3 + 2 * j] = s.alpha * cs;
             }
         };
-        let mut ata = nalgebra::DMatrix::<f64>::zeros(cols, cols);
-        let mut atb = nalgebra::DVector::<f64>::zeros(cols);
+        let mut normal = Normal::new(cols);
         for (k, s) in self.samples.iter().enumerate() {
             row(k, s, &mut r);
-            for i in 0..cols {
-                atb[i] += r[i] * s.e1;
-                for j in 0..cols {
-                    ata[(i, j)] += r[i] * r[j];
-                }
-            }
+            normal.add(&r, s.e1);
         }
-        let c = ata.cholesky()?.solve(&atb);
+        let c = normal.solve()?;
         let mut rates = Vec::with_capacity(self.samples.len());
         let mut left = Vec::with_capacity(self.samples.len());
         for (k, s) in self.samples.iter().enumerate() {
@@ -507,20 +532,11 @@ impl BoundaryFit {
         let (mut sim, mut jac) = (Vec::new(), Vec::<[f64; N]>::new());
         for _ in 0..3 {
             self.shoot_with_sensitivities(j2, *p, rates, &mut sim, &mut jac);
-            let (mut ata, mut atr) = ([[0.0; N]; N], [0.0; N]);
+            let mut normal = Normal::new(N);
             for ((g, y), q) in jac.iter().zip(&sim).zip(q) {
-                let e = q - y;
-                for (i, gi) in g.iter().enumerate() {
-                    atr[i] += gi * e;
-                    for (a, gj) in ata[i].iter_mut().zip(g) {
-                        *a += gi * gj;
-                    }
-                }
+                normal.add(g, q - y);
             }
-            let ata = nalgebra::DMatrix::from_fn(N, N, |i, j| ata[i][j]);
-            let delta = ata
-                .cholesky()?
-                .solve(&nalgebra::DVector::from_column_slice(&atr));
+            let delta = normal.solve()?;
             for (p, d) in p.iter_mut().zip(delta.iter()) {
                 *p += d;
             }
