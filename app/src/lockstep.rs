@@ -38,13 +38,10 @@ pub(crate) fn settings(scene: &Scene) -> Option<StepSettings> {
 /// A panic's payload.
 pub(crate) type Panic = Box<dyn Any + Send>;
 
-/// How a run on a shared world ended.
-pub(crate) enum End {
-    /// Its duration run, or stopped by a step error: its results.
-    Ran(RunResult),
-    /// A panic in its own part of a period (sensing, its controller, its record, its results).
-    Panicked(Panic),
-}
+/// How a run on a shared world ended: its results (its duration run, or stopped by a step
+/// error), or a panic in its own part of a period (sensing, its controller, its record, its
+/// results).
+pub(crate) type End = Result<RunResult, Panic>;
 
 /// Steps `live` (experiments on arms of `batch`, `None` for an index without one) together,
 /// each to its end, which `end` is given with the run's index as it comes; the wall time runs
@@ -56,13 +53,11 @@ pub(crate) fn step_together(
     start: Instant,
     mut end: impl FnMut(usize, End),
 ) -> Result<(), Panic> {
-    let finish =
-        |e: Experiment, why: Option<StepError>| match catch_unwind(AssertUnwindSafe(|| {
+    let finish = |e: Experiment, why: Option<StepError>| -> End {
+        catch_unwind(AssertUnwindSafe(|| {
             e.finish(start.elapsed().as_secs_f64(), why)
-        })) {
-            Ok(result) => End::Ran(result),
-            Err(panic) => End::Panicked(panic),
-        };
+        }))
+    };
     // The experiments stay where they are (each is large): a slot empties when its run ends.
     let mut periods: Vec<Option<Prepared>> = live.iter().map(|_| None).collect();
     while live.iter().any(Option::is_some) {
@@ -85,7 +80,7 @@ pub(crate) fn step_together(
                 }
                 Err(panic) => {
                     drop(slot.take());
-                    end(i, End::Panicked(panic));
+                    end(i, Err(panic));
                 }
             }
         }
@@ -107,7 +102,7 @@ pub(crate) fn step_together(
                 }
                 Err(panic) => {
                     drop(slot.take());
-                    end(i, End::Panicked(panic));
+                    end(i, Err(panic));
                 }
             }
         }
@@ -141,8 +136,8 @@ pub(crate) fn run(scenes: &[&Scene]) -> Vec<Result<RunResult, ExperimentError>> 
         }
     }
     let stepped = step_together(&batch, live, start, |i, end| match end {
-        End::Ran(result) => results[i] = Some(Ok(result)),
-        End::Panicked(panic) => resume_unwind(panic),
+        Ok(result) => results[i] = Some(Ok(result)),
+        Err(panic) => resume_unwind(panic),
     });
     if let Err(panic) = stepped {
         resume_unwind(panic);

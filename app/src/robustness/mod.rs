@@ -212,7 +212,9 @@ pub fn run(
             failures: BTreeMap::new(),
         })
         .collect();
-    let chunk = 64 * rayon::current_num_threads();
+    // A chunk ends as its last world does, the other threads idle: few chunks, few such tails
+    // (a chunk holds its runs' rows only; a world's runs their traces).
+    let chunk = 256 * rayon::current_num_threads();
     let mut next = 0;
     while next < total {
         // this chunk's rows: up to `chunk` new runs, or 16 chunks of rows

@@ -8,7 +8,7 @@ use super::success::Verdict;
 use super::tables::plant_values;
 use super::{Criterion, Family, Run, reuse};
 use crate::experiment::{Experiment, RunResult};
-use crate::lockstep::{self, End, Panic};
+use crate::lockstep::{self, Panic};
 use crate::plant::batch::{BatchArm, RapierBatch, SharedBatch};
 use crate::progress::Progress;
 use crate::scene::Scene;
@@ -94,11 +94,7 @@ fn together(
         }
         // a world whose step panicked leaves its runs without an end: they are made alone below
         let _ = lockstep::step_together(&batch, live, start, |i, end| {
-            let outcome = match end {
-                End::Ran(result) => Ok(Ok(result)),
-                End::Panicked(panic) => Err(panic),
-            };
-            ends[i] = Some(judge(outcome, &jobs[i], criterion));
+            ends[i] = Some(judge(end.map(Ok), &jobs[i], criterion));
         });
     }
     jobs.iter()
