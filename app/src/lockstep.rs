@@ -79,7 +79,7 @@ pub(crate) fn step_together(
                     }
                 }
                 Err(panic) => {
-                    drop(slot.take());
+                    leave(slot);
                     end(i, Err(panic));
                 }
             }
@@ -101,13 +101,19 @@ pub(crate) fn step_together(
                     }
                 }
                 Err(panic) => {
-                    drop(slot.take());
+                    leave(slot);
                     end(i, Err(panic));
                 }
             }
         }
     }
     Ok(())
+}
+
+/// Takes a run that panicked out of the world (its arm as well; a panic there is the run's own,
+/// already told).
+fn leave(slot: &mut Option<Experiment>) {
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(slot.take())));
 }
 
 /// Runs `scenes` (whose [`settings`] are all the same `Some`) on one world, each to its end;
