@@ -159,6 +159,9 @@ pub struct BoundaryFit {
     samples: VecDeque<Sample>,
     /// The state at the window's first reading, from the last fit.
     start: Option<[f64; 2]>,
+    /// `(theta2, theta2' + (1 + d cos theta2) theta1')` at each boundary of the window, from
+    /// the last fit (the free fit's guess).
+    boundaries: Vec<[f64; 2]>,
     /// The fitted parameters, carried from fit to fit.
     d: f64,
     friction_scale: f64,
@@ -175,6 +178,7 @@ impl BoundaryFit {
         BoundaryFit {
             samples: VecDeque::new(),
             start: None,
+            boundaries: Vec::new(),
             d,
             friction_scale: 1.0,
             max_samples: (span / dt).round() as usize,
@@ -189,6 +193,7 @@ impl BoundaryFit {
         self.samples.clear();
         self.samples.extend(last);
         self.start = Some(x);
+        self.boundaries.clear();
     }
 
     pub fn push(&mut self, s: Sample) {
@@ -407,10 +412,6 @@ impl BoundaryFit {
         // drop whole periods from the front beyond the span
         let mut guess = self.start.unwrap_or([self.samples[0].psi, 0.0]);
         if n > self.max_samples {
-            let model = self.model(j2, [self.d, self.friction_scale]);
-            let mut sim = Vec::new();
-            let rates: Vec<f64> = self.samples.iter().map(|s| s.rate).collect();
-            let states = self.shoot(&model, guess, &rates, &mut sim);
             let excess = n - self.max_samples;
             let mut b = 0;
             for k in 1..=excess {
@@ -425,13 +426,25 @@ impl BoundaryFit {
                     .take(b + 1)
                     .filter(|s| s.boundary)
                     .count();
-                guess = [states[count - 1][0], states[count - 1][1]];
+                // the free fit takes the new first reading's state from its own last motion
+                // (`boundaries`); the open loop shoots the model there on the reference's rates
+                if !free {
+                    let model = self.model(j2, [self.d, self.friction_scale]);
+                    let rates: Vec<f64> = self.samples.iter().map(|s| s.rate).collect();
+                    let states = self.shoot(&model, guess, &rates, &mut Vec::new());
+                    guess = [states[count - 1][0], states[count - 1][1]];
+                }
                 self.samples.drain(..b);
+                self.boundaries
+                    .drain(..(count - 1).min(self.boundaries.len()));
+                self.start = Some(guess);
             }
         }
         let model = [j2.d, 1.0];
-        let (fit, start) = if free {
-            let (fitted, start) = self.solve(j2, guess, [self.d, self.friction_scale], true)?;
+        let (fit, start, boundaries) = if free {
+            let guess = self.boundaries.first().copied().unwrap_or(guess);
+            let (fitted, start, boundaries) =
+                self.solve(j2, guess, [self.d, self.friction_scale], true)?;
             // carried to the next boundary's free fit, whichever fit is used here
             self.d = fitted.d;
             self.friction_scale = fitted.friction_scale;
@@ -439,27 +452,32 @@ impl BoundaryFit {
             let stands = (fitted.d / j2.d - 1.0).abs() <= D_BAND
                 && (!friction || (fitted.friction_scale - 1.0).abs() <= FRICTION_BAND);
             if stands {
-                self.solve(j2, guess, model, false)?
+                self.solve(j2, start, model, false)?
             } else {
-                (fitted, start)
+                (fitted, start, boundaries)
             }
         } else {
             self.solve(j2, guess, model, false)?
         };
         self.start = Some(start);
+        self.boundaries = boundaries;
         Some(fit)
     }
 
     /// Gauss-Newton from `guess` and the parameters `p = (d, friction scale)` (fitted with
     /// `free`, else held), joint 1 by [`BoundaryFit::tracked_joint1`] with `free`, else by
-    /// [`BoundaryFit::joint1`]; the fit and the state at the window's first reading.
+    /// [`BoundaryFit::joint1`]; the fit, the state at the window's first reading, and joint 2's
+    /// momentum form at each boundary of the window. With `free`, `guess` is in momentum form:
+    /// joint 1 runs up to 0.16 rad/s off its reference at a boundary on a wrong model (link-2
+    /// inertia, mass +20 %, COM -20 %), and `theta2'` there depends on how the window's fit of
+    /// joint 1 places that rate, the momentum does not.
     fn solve(
         &self,
         j2: &Joint2,
         guess: [f64; 2],
         params: [f64; 2],
         free: bool,
-    ) -> Option<(Fit, [f64; 2])> {
+    ) -> Option<(Fit, [f64; 2], Vec<[f64; 2]>)> {
         let n = self.samples.len();
         let (rates, left, tracking) = if free {
             let (rates, left, tracking) = self.tracked_joint1()?;
@@ -481,6 +499,9 @@ impl BoundaryFit {
             (true, true) => 4,
         };
         let mut p = [guess[0], guess[1], params[0], params[1]];
+        if free {
+            p[1] -= (1.0 + params[0] * guess[0].cos()) * rates[0];
+        }
         // what a step of each parameter must be under for the fit to have converged
         let scales = [1e-6, 1e-5, 1e-4 * params[0].max(1e-3), 1e-3];
         let (mut sim, mut jac) = (Vec::new(), Vec::new());
@@ -516,8 +537,8 @@ impl BoundaryFit {
         let rms = (r.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();
         // the last reading is a boundary; joint 2 keeps the momentum `theta2' + (1 + d cos
         // theta2) theta1'` once joint 1 is held there
-        let end = *states.last()?;
-        let end = [end[0], end[1] + (1.0 + model.d * end[0].cos()) * end[2]];
+        let momentum = |s: &[f64; 3]| [s[0], s[1] + (1.0 + model.d * s[0].cos()) * s[2]];
+        let end = momentum(states.last()?);
         let fit = Fit {
             x: end,
             d: p[2],
@@ -525,7 +546,8 @@ impl BoundaryFit {
             rms,
             tracking,
         };
-        Some((fit, [p[0], p[1]]))
+        let boundaries = states.iter().map(momentum).collect();
+        Some((fit, [p[0], p[1]], boundaries))
     }
 
     fn model(&self, j2: &Joint2, p: [f64; 2]) -> Joint2 {
