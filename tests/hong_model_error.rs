@@ -68,8 +68,10 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// Corners of `model_error_grid.toml` the closed loop once missed: the first three lost in whole
 /// rounds before joint 1's tracking error entered the landing (0.02-1.8 rad off), the other six
 /// at rest 1.1e-3-0.92 rad off while the landing took joint 1 back to its set point rather than
-/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table).
-/// Each lands within the band.
+/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table);
+/// the last (corner 19, link-2 inertia and mass +20 %, COM -20 %, `d` +9.6 %) 0.85 rad off after
+/// the boundary fit diverged (`d` fitted 1e2-1e10) once its window first shortened. Each lands
+/// within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
     let path = "scenes/hong/model_error_grid.toml";
@@ -84,6 +86,7 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.009, 1.2, 0.18, 0.00225, 0.00075],
         [0.006, 1.2, 0.12, 0.00075, 0.00225],
         [0.006, 1.2, 0.12, 0.00225, 0.00225],
+        [0.009, 1.2, 0.12, 0.00075, 0.00225],
     ];
     for c in corners {
         let mut scene = load(path);

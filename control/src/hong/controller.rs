@@ -336,13 +336,16 @@ impl Controller for HongVibration {
         let mut landed = ended;
         let mut fields = Report::default();
         if let Some(at_stop) = truth.get(k_stop) {
-            // a passive joint coasts to rest on its friction; a free one keeps its rate
+            // a passive joint coasts to rest on its friction, read where it stays at rest to the
+            // end of the run (joint 1's return can turn it on the way: a first zero of its rate
+            // read 6.8e-5 rad off where it came to rest 1.8e-3 off); a free one keeps its rate;
             // a moving target (Hong Fig. 10) is scored where it is reached
             let moving_target = self.plan.target_psi_dot != 0.0;
             let k_rest = if self.plan.passive && !moving_target {
                 (k_stop..truth.len())
-                    .find(|&k| truth[k].psi_dot.abs() < 1e-4)
-                    .unwrap_or(truth.len() - 1)
+                    .rev()
+                    .find(|&k| truth[k].psi_dot.abs() >= 1e-4)
+                    .map_or(k_stop, |k| (k + 1).min(truth.len() - 1))
             } else {
                 k_stop
             };
