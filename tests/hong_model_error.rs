@@ -30,7 +30,7 @@ fn lands_within_band(r: &RunResult) -> (bool, f64) {
 /// controller's `tolerance`, 1e-4 rad, and at rest: `rest_rate` on the free joint, stopped on the
 /// passive one). The free fit finds the model right there (`d` within 4e-4, the friction scale
 /// within 1.1 %), so the boundary is fitted as without feedback. Measured: Fig. 7 3.2e-5 rad at
-/// 2.1e-6 rad/s (open loop the same), Fig. 11 -2.6e-5 rad (open loop -7.0e-6); before, Fig. 7
+/// 2.1e-6 rad/s (open loop the same), Fig. 11 -2.6e-5 rad (open loop -1.1e-5); before, Fig. 7
 /// ran past the target three times and Fig. 11 stopped 1.6e-4 rad off.
 #[test]
 fn per_period_feedback_on_the_right_model_lands_as_the_open_loop_does() {
