@@ -68,7 +68,10 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// Corners of `model_error_grid.toml` the closed loop once missed: the first three lost in whole
 /// rounds before joint 1's tracking error entered the landing (0.02-1.8 rad off), the other six
 /// at rest 1.1e-3-0.92 rad off while the landing took joint 1 back to its set point rather than
-/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table).
+/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table),
+/// the last two at rest 2.5e-3 and 1.1e-3 rad past the target where the viscous and Coulomb
+/// friction are off in opposite directions and the fit's one scale for the two mispredicted the
+/// slide after the stop (corners 8 and 16: now nudged back from rest, 2.2e-4 and 2.6e-5 rad).
 /// Each lands within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
@@ -84,6 +87,8 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.009, 1.2, 0.18, 0.00225, 0.00075],
         [0.006, 1.2, 0.12, 0.00075, 0.00225],
         [0.006, 1.2, 0.12, 0.00225, 0.00225],
+        [0.006, 0.8, 0.12, 0.00225, 0.00075],
+        [0.006, 0.8, 0.12, 0.00075, 0.00225],
     ];
     for c in corners {
         let mut scene = load(path);

@@ -56,6 +56,11 @@ const SETTLE: f64 = 0.1;
 /// The longest span of readings a boundary's fit takes (see [`super::estimate`]).
 const FIT_SPAN: f64 = 3.0;
 
+/// How long joint 2's reading must stay on one count after a landing for the joint to be at
+/// rest, s: a 24 000-count encoder's count (2.6e-4 rad) unchanged over it bounds the rate by
+/// 8.7e-4 rad/s, which the slip ring's Coulomb friction (0.05 rad/s^2) stops within 8e-6 rad.
+const REST_WAIT: f64 = 0.3;
+
 pub struct HongVibration {
     plan: Plan,
     unfilter: Option<Unfilter>,
@@ -73,6 +78,10 @@ pub struct HongVibration {
     /// Joint 2's averaged state estimated at the last boundary (for the trace).
     y: [f64; 2],
     stopped: Option<(usize, f64)>,
+    /// Since the stop (feedback only, passive joint): joint 2's reading and the control period
+    /// it was first seen, and whether the machine has been told the rest.
+    still: Option<(f64, usize)>,
+    told: bool,
     started: Option<f64>,
     schedule: Vec<Switch>,
     warnings: Vec<String>,
@@ -104,6 +113,8 @@ impl HongVibration {
             // The averaged state is first known at the first boundary of the vibration.
             y: [f64::NAN; 2],
             stopped: None,
+            still: None,
+            told: false,
             started: None,
             schedule: Vec::new(),
             warnings: Vec::new(),
@@ -166,6 +177,7 @@ impl HongVibration {
             Decision::Stop => {
                 self.vibration.stop();
                 self.stopped = Some((self.k, t));
+                (self.still, self.told) = (None, false);
                 self.schedule.push(Switch {
                     t,
                     step,
@@ -220,6 +232,42 @@ impl HongVibration {
     fn vibrating(&self) -> bool {
         self.machine.is_some() && self.stopped.is_none()
     }
+
+    /// After a landing on a passive joint (feedback `per_period`): once joint 2 is at rest
+    /// ([`REST_WAIT`]), the machine may nudge it onto the target ([`Machine::nudge`]).
+    fn after_stop(&mut self, m: &Measurement) {
+        let watch = self.plan.passive
+            && self.plan.settings.feedback == Feedback::PerPeriod
+            && self.failure.is_none()
+            && self.stopped.is_some()
+            && !self.told;
+        if !watch {
+            return;
+        }
+        match self.still {
+            Some((psi, since)) if psi == m.psi => {
+                let wait = (REST_WAIT / self.plan.settings.control_period).round() as usize;
+                if self.k - since < wait {
+                    return;
+                }
+            }
+            _ => {
+                self.still = Some((m.psi, self.k));
+                return;
+            }
+        }
+        self.told = true;
+        let Some(machine) = self.machine.as_mut() else {
+            return;
+        };
+        let decision = machine.nudge(m.psi, m.phi - self.plan.phi_d);
+        if let Decision::Vibrate { .. } = decision {
+            self.stopped = None;
+            self.fit.restart([m.psi, 0.0]);
+            self.apply(m.t, decision);
+            self.at_boundary = true;
+        }
+    }
 }
 
 impl Controller for HongVibration {
@@ -243,9 +291,17 @@ impl Controller for HongVibration {
         } else if self.vibrating() {
             self.fit.push(self.sample(m, self.boundary_due));
             if self.boundary_due {
-                let x = self.boundary_state(m);
+                // a nudge starts at rest and needs no fit: the landing has ended
+                let nudging = self.machine.as_ref().is_some_and(Machine::nudging);
+                let x = if nudging {
+                    [m.psi, m.psi_dot]
+                } else {
+                    self.boundary_state(m)
+                };
                 let machine = self.machine.as_mut().expect("vibrating");
-                machine.learn(self.scales[0], self.scales[1], self.tracking);
+                if !nudging {
+                    machine.learn(self.scales[0], self.scales[1], self.tracking);
+                }
                 let decision = machine.on_boundary(m.t, x);
                 let v = &self.vibration;
                 self.y = Phase {
@@ -258,6 +314,8 @@ impl Controller for HongVibration {
                 self.apply(m.t, decision);
                 self.at_boundary = true;
             }
+        } else {
+            self.after_stop(m);
         }
         let v = &self.vibration;
         let g = self.plan.gains;

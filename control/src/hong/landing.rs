@@ -83,6 +83,28 @@ impl Joint2 {
         }
     }
 
+    /// The Coulomb friction under which joint 2, with this viscous friction, slides `slide` from
+    /// the rate `v` ([`Joint2::coast`] solved for `f_c` by bisection: the slide falls as `f_c`
+    /// grows, from `v / f_v` at none); `None` where no Coulomb friction gives that slide.
+    pub fn coulomb_for(&self, v: f64, slide: f64) -> Option<f64> {
+        let v = v.abs();
+        if slide <= 0.0 || v == 0.0 || (self.f_v > 0.0 && slide >= v / self.f_v) {
+            return None;
+        }
+        // pure Coulomb friction slides `v^2 / (2 f_c)`, viscous friction only shortens that
+        let (mut lo, mut hi) = (0.0, v * v / (2.0 * slide));
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let j2 = Joint2 { f_c: mid, ..*self };
+            if j2.coast(v) > slide {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+
     /// Whether joint 2 has friction (a passive joint).
     pub fn passive(&self) -> bool {
         self.f_v > 0.0 || self.f_c > 0.0
@@ -272,6 +294,30 @@ pub fn plan(
     None
 }
 
+/// The amplitude of one period at `omega` that takes a passive joint at rest at `psi` to slide
+/// to rest on `target`, if one under `alpha_max` does: the averaged drive pushes joint 2 one way
+/// only (towards the focus, Hong eq. 38), so a joint that came to rest past the target, the
+/// approach being against the drive, is pushed back, and one short of it is not.
+pub fn nudge(
+    j2: &Joint2,
+    psi: f64,
+    target: f64,
+    omega: f64,
+    dt: f64,
+    alpha_max: f64,
+    e1: Option<Joint1Error>,
+) -> Option<f64> {
+    let (n, omega) = whole_period(omega, dt);
+    let period = TAU / omega;
+    let s = (target - psi).abs();
+    // the first guess: the rate that slides `s` (Coulomb friction alone, or viscous), gained in
+    // one period of the drive near the target
+    let v = (2.0 * j2.f_c * s).sqrt() + j2.f_v * s;
+    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
+    let a2 = solve(j2, [psi, 0.0], target, [v / period / c, 0.0], 0, n, dt, e1)?;
+    (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
+}
+
 /// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -444,6 +490,23 @@ mod tests {
                 // measured: 1.1e-9 rad at most (free, omega2)
                 assert!(worst < 2e-9, "f = {f}, omega = {omega}: {worst}");
             }
+        }
+    }
+
+    /// The Coulomb friction learned from a slide is the one that slid it, viscous friction
+    /// given; a slide no Coulomb friction gives (longer than viscous friction alone) has none.
+    #[test]
+    fn the_coulomb_friction_of_a_slide_is_found_again() {
+        for (f_v, f_c, v) in [
+            (0.128, 0.043, 0.012),
+            (0.043, 0.128, 0.012),
+            (0.05, 0.05, 0.2),
+        ] {
+            let j2 = Joint2 { d: 1.0, f_v, f_c };
+            let guess = Joint2 { f_c: 1.0, ..j2 };
+            let found = guess.coulomb_for(v, j2.coast(v)).expect("a slide");
+            assert!((found / f_c - 1.0).abs() < 1e-9, "{found} for {f_c}");
+            assert_eq!(guess.coulomb_for(v, 1.01 * v / f_v), None);
         }
     }
 

@@ -96,6 +96,18 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
+/// The most nudges from rest after a landing ([`Machine::nudge`]): each leaves a few tenths of
+/// the miss (measured on `model_error_grid.toml`: corner 8 from 2.4e-3 rad to 7.9e-4, 2.6e-4 and
+/// 2.2e-4).
+const NUDGES: usize = 3;
+
+/// The shortest slide after a landing, in tolerances, that the Coulomb friction is learned from
+/// ([`Machine::nudge`]): the fit's angle at the last boundary is up to 5e-4 rad off under a wrong
+/// model (corners 8 and 16 of `model_error_grid.toml`) and the reading at rest a count (2.6e-4
+/// rad), so a slide of the band (1e-3 rad) gives `f_c` to a few tens of percent; a shorter one
+/// is mostly those errors (corner 0: 0.0067 rad/s^2 for the plant's 0.043, from 2.8e-4 rad).
+const LEARN_SLIDE: f64 = 10.0;
+
 /// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
 /// [`Machine::reachable`]); the rest is headroom for the cruise's re-aims and the landing's braking.
 const REACH: f64 = 0.9;
@@ -137,12 +149,19 @@ pub struct Machine {
     last: f64,
     crossing_direction: f64,
     orbit: Option<TargetOrbit>,
-    /// The drive and friction scales the model is corrected by (1 without feedback).
-    scales: [f64; 2],
+    /// The drive, viscous and Coulomb friction scales the model is corrected by (1 without
+    /// feedback).
+    scales: [f64; 3],
     /// Joint 1's tracking error as last fitted (feedback `per_period` only).
     tracking: Option<Tracking>,
     /// The landing plan of the period under way.
     pub landing: Option<landing::Landing>,
+    /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
+    /// slide to rest starts there).
+    stop: Option<[f64; 2]>,
+    /// Nudges from rest so far, and whether the period under way is one.
+    nudges: usize,
+    nudging: bool,
     /// The patterns followed, the Table I one first and one more for each start-over.
     pub history: Vec<Pattern>,
     pub rounds: usize,
@@ -171,9 +190,12 @@ impl Machine {
             last: x0[0],
             crossing_direction: 0.0,
             orbit: None,
-            scales: [1.0, 1.0],
+            scales: [1.0; 3],
             tracking: None,
             landing: None,
+            stop: None,
+            nudges: 0,
+            nudging: false,
             history: Vec::new(),
             rounds: 0,
             events: Vec::new(),
@@ -256,20 +278,91 @@ impl Machine {
     }
 
     fn friction(&self) -> [f64; 2] {
-        [self.s.f_v * self.scales[1], self.s.f_c * self.scales[1]]
+        [self.s.f_v * self.scales[1], self.s.f_c * self.scales[2]]
     }
 
     /// Corrects the model by the scales fitted at this boundary, and takes joint 1's tracking
     /// error into the landing (feedback `per_period`).
     pub fn learn(&mut self, drive: f64, friction: f64, tracking: Option<Tracking>) {
         if self.s.feedback == Feedback::PerPeriod && drive > 0.0 {
-            self.scales = [drive, friction.max(0.0)];
+            self.scales = [drive, friction.max(0.0), friction.max(0.0)];
             self.tracking = tracking;
         }
     }
 
-    pub fn scales(&self) -> [f64; 2] {
+    pub fn scales(&self) -> [f64; 3] {
         self.scales
+    }
+
+    /// Whether the period under way is a nudge from rest (no boundary fit: it starts at rest).
+    pub fn nudging(&self) -> bool {
+        self.nudging
+    }
+
+    /// After a landing on a passive joint, joint 2 at rest at `psi` and joint 1 held `e1` off
+    /// its set point (feedback `per_period`): at rest past the target by more than `tolerance`,
+    /// one period at `omega2` pushes it back ([`landing::nudge`], joint 1's tracking error as
+    /// last fitted), up to [`NUDGES`] times. The first time, a slide since the landing's last
+    /// boundary longer than [`LEARN_SLIDE`] tolerances sets the Coulomb friction the nudges are
+    /// planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
+    /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
+    /// `2 f_c / (pi R)` as viscous friction is one, and the fit finds one scale for the two, while
+    /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
+    /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3).
+    pub fn nudge(&mut self, psi: f64, e1: f64) -> Decision {
+        let [f_v, f_c] = self.friction();
+        let mut j2 = Joint2 {
+            d: self.d(),
+            f_v,
+            f_c,
+        };
+        if self.s.feedback != Feedback::PerPeriod
+            || !j2.passive()
+            || self.target[1] != 0.0
+            || self.step() != Step::Done
+            || self.rounds > self.s.max_rounds
+            || self.nudges >= NUDGES
+        {
+            return Decision::Stop;
+        }
+        if let Some([from, v]) = self.stop.take()
+            && sign(psi - from) == sign(v)
+            && (psi - from).abs() > LEARN_SLIDE * self.s.tolerance
+            && self.s.f_c > 0.0
+            && let Some(f) = j2.coulomb_for(v, (psi - from).abs())
+        {
+            j2.f_c = f;
+            self.scales[2] = f / self.s.f_c;
+        }
+        let past = self.approach * (self.target[0] - psi) < -self.s.tolerance;
+        let omega = whole_period(self.s.omega2, self.s.control_period).1;
+        let e1 = self.tracking.map(|t| landing::Joint1Error {
+            state: [e1, 0.0],
+            ..t.at(omega, self.s.joint1_stick)
+        });
+        let alpha = past
+            .then(|| {
+                landing::nudge(
+                    &j2,
+                    psi,
+                    self.target[0],
+                    self.s.omega2,
+                    self.s.control_period,
+                    self.s.alpha_max,
+                    e1,
+                )
+            })
+            .flatten();
+        let Some(alpha) = alpha else {
+            return Decision::Stop;
+        };
+        self.nudges += 1;
+        self.nudging = true;
+        // back to the landing's step, for one period
+        self.index -= 1;
+        self.alpha = alpha;
+        self.omega = self.s.omega2;
+        self.decision()
     }
 
     fn phase(&self, alpha: f64, omega: f64) -> Phase {
@@ -423,6 +516,10 @@ impl Machine {
                     self.reaim(x);
                 }
             }
+            Step::Fine if self.nudging => {
+                self.nudging = false;
+                self.index += 1;
+            }
             Step::Fine => self.fine(t, x),
             _ => {}
         }
@@ -468,6 +565,7 @@ impl Machine {
             )
         });
         let remaining = self.approach * (self.target[0] - j2.returned(x[0], e1));
+        self.stop = Some([j2.returned(x[0], e1), x[1]]);
         let at_rest = if j2.passive() {
             let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
             toward >= 0.0
