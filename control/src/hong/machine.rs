@@ -96,9 +96,9 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
-/// The most nudges from rest after a landing ([`Machine::nudge`]): each leaves a few tenths of
-/// the miss (measured on `model_error_grid.toml`: corner 8 from 2.4e-3 rad to 7.9e-4, 2.6e-4 and
-/// 2.2e-4).
+/// The most nudges from rest after a landing ([`Machine::nudge`]): each leaves a third to two
+/// thirds of the miss (measured on `model_error_grid.toml`: corner 8 from 2.5e-3 rad to 7.5e-4,
+/// 3.1e-4 and 2.2e-4; corner 16 from 1.1e-3 to 3.7e-4, 2.0e-4 and 2.6e-5).
 const NUDGES: usize = 3;
 
 /// The shortest slide after a landing, in tolerances, that the Coulomb friction is learned from
