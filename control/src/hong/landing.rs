@@ -493,6 +493,35 @@ mod tests {
         }
     }
 
+    /// On the model itself (corner 8's joint 2 of `model_error_grid.toml`), a nudge from rest
+    /// past Fig. 11's target slides to rest on it; from short of it (the drive pushes away) there
+    /// is none.
+    #[test]
+    fn a_nudge_from_rest_past_the_target_slides_onto_it() {
+        let j2 = Joint2 {
+            d: 1.096,
+            f_v: 0.128,
+            f_c: 0.043,
+        };
+        let (omega, dt, target) = (30.0 * PI, 1e-3, 30f64.to_radians());
+        let n = whole_period(omega, dt).0;
+        for miss in [2.5e-3, 2.6e-4] {
+            let psi = target - miss;
+            let alpha = nudge(&j2, psi, target, omega, dt, 1.67, None).expect("a nudge");
+            let x = j2.period([psi, 0.0], alpha, n, dt);
+            let rest = x[0] + sign(x[1]) * j2.coast(x[1]);
+            println!(
+                "{miss:.1e} rad: alpha {alpha:.3}, at rest {:.1e} off",
+                rest - target
+            );
+            assert!((rest - target).abs() < 1e-9, "{miss}: {}", rest - target);
+            assert_eq!(
+                nudge(&j2, target + miss, target, omega, dt, 1.67, None),
+                None
+            );
+        }
+    }
+
     /// The Coulomb friction learned from a slide is the one that slid it, viscous friction
     /// given; a slide no Coulomb friction gives (longer than viscous friction alone) has none.
     #[test]
