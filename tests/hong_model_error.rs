@@ -73,7 +73,9 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// boundary fit diverged (`d` fitted 1e2-1e10) once its window first shortened; corners 8 and 16
 /// at rest 2.5e-3 and 1.1e-3 rad past the target where the viscous and Coulomb friction are off
 /// in opposite directions and the fit's one scale for the two mispredicted the slide after the
-/// stop (now nudged back from rest). Each lands within the band.
+/// stop (now nudged back from rest); corners 3, 11 and 27 (`d` +9.6 % as 19) 1.5e-3, 4.7e-3
+/// and 1.8e-3 rad off at rest, 11 short after three nudges planned on the Coulomb friction of
+/// the slide (now on that of the last nudge). Each lands within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
     let path = "scenes/hong/model_error_grid.toml";
@@ -91,6 +93,9 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.009, 1.2, 0.12, 0.00075, 0.00225],
         [0.006, 0.8, 0.12, 0.00225, 0.00075],
         [0.006, 0.8, 0.12, 0.00075, 0.00225],
+        [0.009, 1.2, 0.12, 0.00075, 0.00075],
+        [0.009, 1.2, 0.12, 0.00225, 0.00075],
+        [0.009, 1.2, 0.12, 0.00225, 0.00225],
     ];
     for c in corners {
         let mut scene = load(path);

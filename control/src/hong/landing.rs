@@ -318,6 +318,62 @@ pub fn nudge(
     (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
 }
 
+/// How far from the friction it was planned on a nudge's move may set the Coulomb friction
+/// ([`Nudged::coulomb_for`]): plant and model 50 % off either way (the range) are up to
+/// 3x apart. A move that only a friction beyond that explains is not friction's: on
+/// `model_error_grid.toml`'s corners 3 and 27, joint 1 stays 7e-4 rad off its set point where
+/// the model has it return to 3.5e-4, and that return alone moves joint 2 further than the
+/// nudge did (100 times the friction fitted them).
+const NUDGE_FRICTION: f64 = 4.0;
+
+/// A nudge as it was planned: from rest at `psi` (the reading), one period at `alpha` and
+/// `omega`, joint 1 off its reference by `e1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nudged {
+    pub psi: f64,
+    pub alpha: f64,
+    pub omega: f64,
+    pub e1: Option<Joint1Error>,
+}
+
+impl Nudged {
+    /// Where the nudge leaves joint 2 at rest on `j2`.
+    fn rest(&self, j2: &Joint2, dt: f64) -> f64 {
+        let n = whole_period(self.omega, dt).0;
+        let e = j2.periods(
+            [self.psi, 0.0],
+            [self.alpha * self.alpha, 0.0],
+            0,
+            n,
+            dt,
+            self.e1,
+        );
+        e[0] + sign(e[1]) * j2.coast(e[1])
+    }
+
+    /// The Coulomb friction under which this nudge, on `j2`'s drive and viscous friction, moved
+    /// joint 2 to rest at `psi`, within a factor [`NUDGE_FRICTION`] of `j2`'s (bisection: the
+    /// move falls as `f_c` grows); `None` where none there gives that move.
+    pub fn coulomb_for(&self, j2: &Joint2, psi: f64, dt: f64) -> Option<f64> {
+        let moved = psi - self.psi;
+        let at = |f_c: f64| sign(moved) * (self.rest(&Joint2 { f_c, ..*j2 }, dt) - self.psi);
+        let hi = NUDGE_FRICTION * j2.f_c;
+        if moved == 0.0 || at(j2.f_c / NUDGE_FRICTION) < moved.abs() || at(hi) > moved.abs() {
+            return None;
+        }
+        let (mut lo, mut hi) = (j2.f_c / NUDGE_FRICTION, hi);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if at(mid) > moved.abs() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+}
+
 /// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -537,6 +593,36 @@ mod tests {
             assert!((found / f_c - 1.0).abs() < 1e-9, "{found} for {f_c}");
             assert_eq!(guess.coulomb_for(v, 1.01 * v / f_v), None);
         }
+    }
+
+    /// The Coulomb friction learned from a nudge is the one it moved under, viscous friction
+    /// and drive given; a move no friction within a factor `NUDGE_FRICTION` gives sets none.
+    #[test]
+    fn the_coulomb_friction_of_a_nudge_is_found_again() {
+        let (omega, dt, target) = (30.0 * PI, 1e-3, 30f64.to_radians());
+        let j2 = Joint2 {
+            d: 1.096,
+            f_v: 0.086,
+            f_c: 0.029,
+        };
+        let planned = Joint2 { f_c: 0.016, ..j2 };
+        let psi = target - 4.7e-3;
+        let alpha = nudge(&planned, psi, target, omega, dt, 1.67, None).expect("a nudge");
+        let n = Nudged {
+            psi,
+            alpha,
+            omega,
+            e1: None,
+        };
+        let found = n
+            .coulomb_for(&planned, n.rest(&j2, dt), dt)
+            .expect("a friction");
+        assert!(
+            (found / j2.f_c - 1.0).abs() < 1e-6,
+            "{found} for {}",
+            j2.f_c
+        );
+        assert_eq!(n.coulomb_for(&planned, psi + 1e-5, dt), None);
     }
 
     #[test]

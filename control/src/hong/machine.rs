@@ -159,9 +159,10 @@ pub struct Machine {
     /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
     /// slide to rest starts there).
     stop: Option<[f64; 2]>,
-    /// Nudges from rest so far, and whether the period under way is one.
+    /// Nudges from rest so far, whether the period under way is one, and the last one as planned.
     nudges: usize,
     nudging: bool,
+    nudged: Option<landing::Nudged>,
     /// The patterns followed, the Table I one first and one more for each start-over.
     pub history: Vec<Pattern>,
     pub rounds: usize,
@@ -196,6 +197,7 @@ impl Machine {
             stop: None,
             nudges: 0,
             nudging: false,
+            nudged: None,
             history: Vec::new(),
             rounds: 0,
             events: Vec::new(),
@@ -308,7 +310,10 @@ impl Machine {
     /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
     /// `2 f_c / (pi R)` as viscous friction is one, and the fit finds one scale for the two, while
     /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
-    /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3).
+    /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3). After a
+    /// nudge, the Coulomb friction is the one under which that nudge moved joint 2 as far as it
+    /// did ([`landing::Nudged::coulomb_for`]; corner 11: the first moved 2.1e-3 of 4.7e-3 rad
+    /// on 0.016 rad/s^2 learned from the slide, the second, on 0.062, 2.4e-3 of 2.6e-3).
     pub fn nudge(&mut self, psi: f64, e1: f64) -> Decision {
         let [f_v, f_c] = self.friction();
         let mut j2 = Joint2 {
@@ -325,11 +330,18 @@ impl Machine {
         {
             return Decision::Stop;
         }
-        if let Some([from, v]) = self.stop.take()
-            && sign(psi - from) == sign(v)
-            && (psi - from).abs() > LEARN_SLIDE * self.s.tolerance
-            && self.s.f_c > 0.0
-            && let Some(f) = j2.coulomb_for(v, (psi - from).abs())
+        let slide = self.stop.take();
+        let learned = self
+            .nudged
+            .take()
+            .and_then(|n| n.coulomb_for(&j2, psi, self.s.control_period));
+        if self.s.f_c > 0.0
+            && let Some(f) = learned.or_else(|| {
+                let [from, v] = slide?;
+                (sign(psi - from) == sign(v) && (psi - from).abs() > LEARN_SLIDE * self.s.tolerance)
+                    .then(|| j2.coulomb_for(v, (psi - from).abs()))
+                    .flatten()
+            })
         {
             j2.f_c = f;
             self.scales[2] = f / self.s.f_c;
@@ -356,6 +368,12 @@ impl Machine {
         let Some(alpha) = alpha else {
             return Decision::Stop;
         };
+        self.nudged = Some(landing::Nudged {
+            psi,
+            alpha,
+            omega: self.s.omega2,
+            e1,
+        });
         self.nudges += 1;
         self.nudging = true;
         // back to the landing's step, for one period
