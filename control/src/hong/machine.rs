@@ -348,9 +348,10 @@ impl Machine {
         }
         let past = self.approach * (self.target[0] - psi) < -self.s.tolerance;
         let omega = whole_period(self.s.omega2, self.s.control_period).1;
+        // joint 1 at rest `e1` off its set point is held there: it stops there again
         let e1 = self.tracking.map(|t| landing::Joint1Error {
             state: [e1, 0.0],
-            ..t.at(omega, self.s.joint1_stick)
+            ..t.at(omega, self.s.joint1_stick.max(e1.abs()))
         });
         let alpha = past
             .then(|| {
