@@ -75,7 +75,8 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// in opposite directions and the fit's one scale for the two mispredicted the slide after the
 /// stop (now nudged back from rest); corners 3, 11 and 27 (`d` +9.6 % as 19) 1.5e-3, 4.7e-3
 /// and 1.8e-3 rad off at rest, 11 short after three nudges planned on the Coulomb friction of
-/// the slide (now on that of the last nudge). Each lands within the band.
+/// the slide (now on that of the last nudge); corner 14 (`d` -18 %) 1.0e-3 rad short after a
+/// nudge aimed at the whole miss slid twice as far (now at half). Each lands within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
     let path = "scenes/hong/model_error_grid.toml";
@@ -96,6 +97,7 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.009, 1.2, 0.12, 0.00075, 0.00075],
         [0.009, 1.2, 0.12, 0.00225, 0.00075],
         [0.009, 1.2, 0.12, 0.00225, 0.00225],
+        [0.009, 0.8, 0.18, 0.00225, 0.00075],
     ];
     for c in corners {
         let mut scene = load(path);

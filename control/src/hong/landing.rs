@@ -295,13 +295,13 @@ pub fn plan(
 }
 
 /// The amplitude of one period at `omega` that takes a passive joint at rest at `psi` to slide
-/// to rest on `target`, if one under `alpha_max` does: the averaged drive pushes joint 2 one way
+/// to rest at `aim`, if one under `alpha_max` does: the averaged drive pushes joint 2 one way
 /// only (towards the focus, Hong eq. 38), so a joint that came to rest past the target, the
 /// approach being against the drive, is pushed back, and one short of it is not.
 pub fn nudge(
     j2: &Joint2,
     psi: f64,
-    target: f64,
+    aim: f64,
     omega: f64,
     dt: f64,
     alpha_max: f64,
@@ -309,12 +309,12 @@ pub fn nudge(
 ) -> Option<f64> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
-    let s = (target - psi).abs();
+    let s = (aim - psi).abs();
     // the first guess: the rate that slides `s` (Coulomb friction alone, or viscous), gained in
     // one period of the drive near the target
     let v = (2.0 * j2.f_c * s).sqrt() + j2.f_v * s;
-    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
-    let a2 = solve(j2, [psi, 0.0], target, [v / period / c, 0.0], 0, n, dt, e1)?;
+    let c = 0.25 * j2.d * j2.d * (2.0 * aim).sin().abs();
+    let a2 = solve(j2, [psi, 0.0], aim, [v / period / c, 0.0], 0, n, dt, e1)?;
     (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
 }
 

@@ -96,10 +96,19 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
-/// The most nudges from rest after a landing ([`Machine::nudge`]): each leaves a third to two
-/// thirds of the miss (measured on `model_error_grid.toml`: corner 8 from 2.5e-3 rad to 7.5e-4,
-/// 3.1e-4 and 2.2e-4; corner 16 from 1.1e-3 to 3.7e-4, 2.0e-4 and 2.6e-5).
-const NUDGES: usize = 3;
+/// The share of the miss a nudge from rest aims to take ([`Machine::nudge`]): the plant's
+/// Coulomb friction may be half the model's (the issue's -50 %), and a slide on it goes as
+/// `1 / f_c`, so a nudge aimed at the whole miss may slide twice as far, past the target to
+/// where the drive cannot push back (corner 14 of `model_error_grid.toml`: 2.2e-3 rad slid for
+/// 1.0e-3 planned, on 0.054 rad/s^2 where the plant has 0.021); aimed at half, it lands short at
+/// worst, and the next one goes on from there.
+const NUDGE_AIM: f64 = 0.5;
+
+/// The most nudges from rest after a landing ([`Machine::nudge`]): each aims at half the miss
+/// ([`NUDGE_AIM`]), so six take the largest miss at rest on `model_error_grid.toml`, 4.7e-3 rad
+/// (corner 11), to under `tolerance` (1e-4 rad; 4.7e-3 / 2^6 = 7e-5) if each does as planned;
+/// the grid's corners take up to 5.
+const NUDGES: usize = 6;
 
 /// The shortest slide after a landing, in tolerances, that the Coulomb friction is learned from
 /// ([`Machine::nudge`]): the fit's angle at the last boundary is up to 5e-4 rad off under a wrong
@@ -303,8 +312,8 @@ impl Machine {
 
     /// After a landing on a passive joint, joint 2 at rest at `psi` and joint 1 held `e1` off
     /// its set point (feedback `per_period`): at rest past the target by more than `tolerance`,
-    /// one period at `omega2` pushes it back ([`landing::nudge`], joint 1's tracking error as
-    /// last fitted), up to [`NUDGES`] times. The first time, a slide since the landing's last
+    /// one period at `omega2` pushes it back, aimed at [`NUDGE_AIM`] of the miss
+    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to [`NUDGES`] times. The first time, a slide since the landing's last
     /// boundary longer than [`LEARN_SLIDE`] tolerances sets the Coulomb friction the nudges are
     /// planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
     /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
@@ -312,8 +321,9 @@ impl Machine {
     /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
     /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3). After a
     /// nudge, the Coulomb friction is the one under which that nudge moved joint 2 as far as it
-    /// did ([`landing::Nudged::coulomb_for`]; corner 11: the first moved 2.1e-3 of 4.7e-3 rad
-    /// on 0.016 rad/s^2 learned from the slide, the second, on 0.062, 2.4e-3 of 2.6e-3).
+    /// did ([`landing::Nudged::coulomb_for`]; corner 11, at rest 4.7e-3 rad past: on 0.016
+    /// rad/s^2 from the slide the first moved 1.0e-3 of the 2.4e-3 aimed at, then on 0.049,
+    /// 0.031 and 0.016 learned from each last one to 1.1e-3, 3.7e-4 and 2.8e-5 rad).
     pub fn nudge(&mut self, psi: f64, e1: f64) -> Decision {
         let [f_v, f_c] = self.friction();
         let mut j2 = Joint2 {
@@ -358,7 +368,7 @@ impl Machine {
                 landing::nudge(
                     &j2,
                     psi,
-                    self.target[0],
+                    psi + NUDGE_AIM * (self.target[0] - psi),
                     self.s.omega2,
                     self.s.control_period,
                     self.s.alpha_max,
