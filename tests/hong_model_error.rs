@@ -69,9 +69,14 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// rounds before joint 1's tracking error entered the landing (0.02-1.8 rad off), the other six
 /// at rest 1.1e-3-0.92 rad off while the landing took joint 1 back to its set point rather than
 /// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table);
-/// the last (corner 19, link-2 inertia and mass +20 %, COM -20 %, `d` +9.6 %) 0.85 rad off after
-/// the boundary fit diverged (`d` fitted 1e2-1e10) once its window first shortened. Each lands
-/// within the band.
+/// corner 19 (link-2 inertia and mass +20 %, COM -20 %, `d` +9.6 %) 0.85 rad off after the
+/// boundary fit diverged (`d` fitted 1e2-1e10) once its window first shortened; corners 8 and 16
+/// at rest 2.5e-3 and 1.1e-3 rad past the target where the viscous and Coulomb friction are off
+/// in opposite directions and the fit's one scale for the two mispredicted the slide after the
+/// stop (now nudged back from rest); corners 3, 11 and 27 (`d` +9.6 % as 19) 1.5e-3, 4.7e-3
+/// and 1.8e-3 rad off at rest, 11 short after three nudges planned on the Coulomb friction of
+/// the slide (now on that of the last nudge); corner 14 (`d` -18 %) 1.0e-3 rad short after a
+/// nudge aimed at the whole miss slid twice as far (now at half). Each lands within the band.
 #[test]
 fn per_period_feedback_lands_hard_corners_of_the_grid() {
     let path = "scenes/hong/model_error_grid.toml";
@@ -87,6 +92,12 @@ fn per_period_feedback_lands_hard_corners_of_the_grid() {
         [0.006, 1.2, 0.12, 0.00075, 0.00225],
         [0.006, 1.2, 0.12, 0.00225, 0.00225],
         [0.009, 1.2, 0.12, 0.00075, 0.00225],
+        [0.006, 0.8, 0.12, 0.00225, 0.00075],
+        [0.006, 0.8, 0.12, 0.00075, 0.00225],
+        [0.009, 1.2, 0.12, 0.00075, 0.00075],
+        [0.009, 1.2, 0.12, 0.00225, 0.00075],
+        [0.009, 1.2, 0.12, 0.00225, 0.00225],
+        [0.009, 0.8, 0.18, 0.00225, 0.00075],
     ];
     for c in corners {
         let mut scene = load(path);

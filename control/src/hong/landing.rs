@@ -83,6 +83,28 @@ impl Joint2 {
         }
     }
 
+    /// The Coulomb friction under which joint 2, with this viscous friction, slides `slide` from
+    /// the rate `v` ([`Joint2::coast`] solved for `f_c` by bisection: the slide falls as `f_c`
+    /// grows, from `v / f_v` at none); `None` where no Coulomb friction gives that slide.
+    pub fn coulomb_for(&self, v: f64, slide: f64) -> Option<f64> {
+        let v = v.abs();
+        if slide <= 0.0 || v == 0.0 || (self.f_v > 0.0 && slide >= v / self.f_v) {
+            return None;
+        }
+        // pure Coulomb friction slides `v^2 / (2 f_c)`, viscous friction only shortens that
+        let (mut lo, mut hi) = (0.0, v * v / (2.0 * slide));
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let j2 = Joint2 { f_c: mid, ..*self };
+            if j2.coast(v) > slide {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+
     /// Whether joint 2 has friction (a passive joint).
     pub fn passive(&self) -> bool {
         self.f_v > 0.0 || self.f_c > 0.0
@@ -272,6 +294,86 @@ pub fn plan(
     None
 }
 
+/// The amplitude of one period at `omega` that takes a passive joint at rest at `psi` to slide
+/// to rest at `aim`, if one under `alpha_max` does: the averaged drive pushes joint 2 one way
+/// only (towards the focus, Hong eq. 38), so a joint that came to rest past the target, the
+/// approach being against the drive, is pushed back, and one short of it is not.
+pub fn nudge(
+    j2: &Joint2,
+    psi: f64,
+    aim: f64,
+    omega: f64,
+    dt: f64,
+    alpha_max: f64,
+    e1: Option<Joint1Error>,
+) -> Option<f64> {
+    let (n, omega) = whole_period(omega, dt);
+    let period = TAU / omega;
+    let s = (aim - psi).abs();
+    // the first guess: the rate that slides `s` (Coulomb friction alone, or viscous), gained in
+    // one period of the drive near the target
+    let v = (2.0 * j2.f_c * s).sqrt() + j2.f_v * s;
+    let c = 0.25 * j2.d * j2.d * (2.0 * aim).sin().abs();
+    let a2 = solve(j2, [psi, 0.0], aim, [v / period / c, 0.0], 0, n, dt, e1)?;
+    (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
+}
+
+/// How far from the friction it was planned on a nudge's move may set the Coulomb friction
+/// ([`Nudged::coulomb_for`]): plant and model 50 % off either way (the range) are up to
+/// 3x apart. A move that only a friction beyond that explains is not friction's: on
+/// `model_error_grid.toml`'s corners 3 and 27, joint 1 stays 7e-4 rad off its set point where
+/// the model has it return to 3.5e-4, and that return alone moves joint 2 further than the
+/// nudge did (100 times the friction fitted them).
+const NUDGE_FRICTION: f64 = 4.0;
+
+/// A nudge as it was planned: from rest at `psi` (the reading), one period at `alpha` and
+/// `omega`, joint 1 off its reference by `e1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nudged {
+    pub psi: f64,
+    pub alpha: f64,
+    pub omega: f64,
+    pub e1: Option<Joint1Error>,
+}
+
+impl Nudged {
+    /// Where the nudge leaves joint 2 at rest on `j2`.
+    fn rest(&self, j2: &Joint2, dt: f64) -> f64 {
+        let n = whole_period(self.omega, dt).0;
+        let e = j2.periods(
+            [self.psi, 0.0],
+            [self.alpha * self.alpha, 0.0],
+            0,
+            n,
+            dt,
+            self.e1,
+        );
+        e[0] + sign(e[1]) * j2.coast(e[1])
+    }
+
+    /// The Coulomb friction under which this nudge, on `j2`'s drive and viscous friction, moved
+    /// joint 2 to rest at `psi`, within a factor [`NUDGE_FRICTION`] of `j2`'s (bisection: the
+    /// move falls as `f_c` grows); `None` where none there gives that move.
+    pub fn coulomb_for(&self, j2: &Joint2, psi: f64, dt: f64) -> Option<f64> {
+        let moved = psi - self.psi;
+        let at = |f_c: f64| sign(moved) * (self.rest(&Joint2 { f_c, ..*j2 }, dt) - self.psi);
+        let hi = NUDGE_FRICTION * j2.f_c;
+        if moved == 0.0 || at(j2.f_c / NUDGE_FRICTION) < moved.abs() || at(hi) > moved.abs() {
+            return None;
+        }
+        let (mut lo, mut hi) = (j2.f_c / NUDGE_FRICTION, hi);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if at(mid) > moved.abs() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+}
+
 /// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -445,6 +547,82 @@ mod tests {
                 assert!(worst < 2e-9, "f = {f}, omega = {omega}: {worst}");
             }
         }
+    }
+
+    /// On the model itself (corner 8's joint 2 of `model_error_grid.toml`), a nudge from rest
+    /// past Fig. 11's target slides to rest on it; from short of it (the drive pushes away) there
+    /// is none.
+    #[test]
+    fn a_nudge_from_rest_past_the_target_slides_onto_it() {
+        let j2 = Joint2 {
+            d: 1.096,
+            f_v: 0.128,
+            f_c: 0.043,
+        };
+        let (omega, dt, target) = (30.0 * PI, 1e-3, 30f64.to_radians());
+        let n = whole_period(omega, dt).0;
+        for miss in [2.5e-3, 2.6e-4] {
+            let psi = target - miss;
+            let alpha = nudge(&j2, psi, target, omega, dt, 1.67, None).expect("a nudge");
+            let x = j2.period([psi, 0.0], alpha, n, dt);
+            let rest = x[0] + sign(x[1]) * j2.coast(x[1]);
+            println!(
+                "{miss:.1e} rad: alpha {alpha:.3}, at rest {:.1e} off",
+                rest - target
+            );
+            assert!((rest - target).abs() < 1e-9, "{miss}: {}", rest - target);
+            assert_eq!(
+                nudge(&j2, target + miss, target, omega, dt, 1.67, None),
+                None
+            );
+        }
+    }
+
+    /// The Coulomb friction learned from a slide is the one that slid it, viscous friction
+    /// given; a slide no Coulomb friction gives (longer than viscous friction alone) has none.
+    #[test]
+    fn the_coulomb_friction_of_a_slide_is_found_again() {
+        for (f_v, f_c, v) in [
+            (0.128, 0.043, 0.012),
+            (0.043, 0.128, 0.012),
+            (0.05, 0.05, 0.2),
+        ] {
+            let j2 = Joint2 { d: 1.0, f_v, f_c };
+            let guess = Joint2 { f_c: 1.0, ..j2 };
+            let found = guess.coulomb_for(v, j2.coast(v)).expect("a slide");
+            assert!((found / f_c - 1.0).abs() < 1e-9, "{found} for {f_c}");
+            assert_eq!(guess.coulomb_for(v, 1.01 * v / f_v), None);
+        }
+    }
+
+    /// The Coulomb friction learned from a nudge is the one it moved under, viscous friction
+    /// and drive given; a move no friction within a factor `NUDGE_FRICTION` gives sets none.
+    #[test]
+    fn the_coulomb_friction_of_a_nudge_is_found_again() {
+        let (omega, dt, target) = (30.0 * PI, 1e-3, 30f64.to_radians());
+        let j2 = Joint2 {
+            d: 1.096,
+            f_v: 0.086,
+            f_c: 0.029,
+        };
+        let planned = Joint2 { f_c: 0.016, ..j2 };
+        let psi = target - 4.7e-3;
+        let alpha = nudge(&planned, psi, target, omega, dt, 1.67, None).expect("a nudge");
+        let n = Nudged {
+            psi,
+            alpha,
+            omega,
+            e1: None,
+        };
+        let found = n
+            .coulomb_for(&planned, n.rest(&j2, dt), dt)
+            .expect("a friction");
+        assert!(
+            (found / j2.f_c - 1.0).abs() < 1e-6,
+            "{found} for {}",
+            j2.f_c
+        );
+        assert_eq!(n.coulomb_for(&planned, psi + 1e-5, dt), None);
     }
 
     #[test]

@@ -96,6 +96,27 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
+/// The share of the miss a nudge from rest aims to take ([`Machine::nudge`]): the plant's
+/// Coulomb friction may be half the model's (the issue's -50 %), and a slide on it goes as
+/// `1 / f_c`, so a nudge aimed at the whole miss may slide twice as far, past the target to
+/// where the drive cannot push back (corner 14 of `model_error_grid.toml`: 2.2e-3 rad slid for
+/// 1.0e-3 planned, on 0.054 rad/s^2 where the plant has 0.021); aimed at half, it lands short at
+/// worst, and the next one goes on from there.
+const NUDGE_AIM: f64 = 0.5;
+
+/// The most nudges from rest after a landing ([`Machine::nudge`]): each aims at half the miss
+/// ([`NUDGE_AIM`]), so six take the largest miss at rest on `model_error_grid.toml`, 4.7e-3 rad
+/// (corner 11), to under `tolerance` (1e-4 rad; 4.7e-3 / 2^6 = 7e-5) if each does as planned;
+/// the grid's corners take up to 5.
+const NUDGES: usize = 6;
+
+/// The shortest slide after a landing, in tolerances, that the Coulomb friction is learned from
+/// ([`Machine::nudge`]): the fit's angle at the last boundary is up to 5e-4 rad off under a wrong
+/// model (corners 8 and 16 of `model_error_grid.toml`) and the reading at rest a count (2.6e-4
+/// rad), so a slide of the band (1e-3 rad) gives `f_c` to a few tens of percent; a shorter one
+/// is mostly those errors (corner 0: 0.0067 rad/s^2 for the plant's 0.043, from 2.8e-4 rad).
+const LEARN_SLIDE: f64 = 10.0;
+
 /// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
 /// [`Machine::reachable`]); the rest is headroom for the cruise's re-aims and the landing's braking.
 const REACH: f64 = 0.9;
@@ -137,12 +158,20 @@ pub struct Machine {
     last: f64,
     crossing_direction: f64,
     orbit: Option<TargetOrbit>,
-    /// The drive and friction scales the model is corrected by (1 without feedback).
-    scales: [f64; 2],
+    /// The drive, viscous and Coulomb friction scales the model is corrected by (1 without
+    /// feedback).
+    scales: [f64; 3],
     /// Joint 1's tracking error as last fitted (feedback `per_period` only).
     tracking: Option<Tracking>,
     /// The landing plan of the period under way.
     pub landing: Option<landing::Landing>,
+    /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
+    /// slide to rest starts there).
+    stop: Option<[f64; 2]>,
+    /// Nudges from rest so far, whether the period under way is one, and the last one as planned.
+    nudges: usize,
+    nudging: bool,
+    nudged: Option<landing::Nudged>,
     /// The patterns followed, the Table I one first and one more for each start-over.
     pub history: Vec<Pattern>,
     pub rounds: usize,
@@ -171,9 +200,13 @@ impl Machine {
             last: x0[0],
             crossing_direction: 0.0,
             orbit: None,
-            scales: [1.0, 1.0],
+            scales: [1.0; 3],
             tracking: None,
             landing: None,
+            stop: None,
+            nudges: 0,
+            nudging: false,
+            nudged: None,
             history: Vec::new(),
             rounds: 0,
             events: Vec::new(),
@@ -256,20 +289,109 @@ impl Machine {
     }
 
     fn friction(&self) -> [f64; 2] {
-        [self.s.f_v * self.scales[1], self.s.f_c * self.scales[1]]
+        [self.s.f_v * self.scales[1], self.s.f_c * self.scales[2]]
     }
 
     /// Corrects the model by the scales fitted at this boundary, and takes joint 1's tracking
     /// error into the landing (feedback `per_period`).
     pub fn learn(&mut self, drive: f64, friction: f64, tracking: Option<Tracking>) {
         if self.s.feedback == Feedback::PerPeriod && drive > 0.0 {
-            self.scales = [drive, friction.max(0.0)];
+            self.scales = [drive, friction.max(0.0), friction.max(0.0)];
             self.tracking = tracking;
         }
     }
 
-    pub fn scales(&self) -> [f64; 2] {
+    pub fn scales(&self) -> [f64; 3] {
         self.scales
+    }
+
+    /// Whether the period under way is a nudge from rest (no boundary fit: it starts at rest).
+    pub fn nudging(&self) -> bool {
+        self.nudging
+    }
+
+    /// After a landing on a passive joint, joint 2 at rest at `psi` and joint 1 held `e1` off
+    /// its set point (feedback `per_period`): at rest past the target by more than `tolerance`,
+    /// one period at `omega2` pushes it back, aimed at [`NUDGE_AIM`] of the miss
+    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to [`NUDGES`] times. The first time, a slide since the landing's last
+    /// boundary longer than [`LEARN_SLIDE`] tolerances sets the Coulomb friction the nudges are
+    /// planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
+    /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
+    /// `2 f_c / (pi R)` as viscous friction is one, and the fit finds one scale for the two, while
+    /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
+    /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3). After a
+    /// nudge, the Coulomb friction is the one under which that nudge moved joint 2 as far as it
+    /// did ([`landing::Nudged::coulomb_for`]; corner 11, at rest 4.7e-3 rad past: on 0.016
+    /// rad/s^2 from the slide the first moved 1.0e-3 of the 2.4e-3 aimed at, then on 0.049,
+    /// 0.031 and 0.016 learned from each last one to 1.1e-3, 3.7e-4 and 2.8e-5 rad).
+    pub fn nudge(&mut self, psi: f64, e1: f64) -> Decision {
+        let [f_v, f_c] = self.friction();
+        let mut j2 = Joint2 {
+            d: self.d(),
+            f_v,
+            f_c,
+        };
+        if self.s.feedback != Feedback::PerPeriod
+            || !j2.passive()
+            || self.target[1] != 0.0
+            || self.step() != Step::Done
+            || self.rounds > self.s.max_rounds
+            || self.nudges >= NUDGES
+        {
+            return Decision::Stop;
+        }
+        let slide = self.stop.take();
+        let learned = self
+            .nudged
+            .take()
+            .and_then(|n| n.coulomb_for(&j2, psi, self.s.control_period));
+        if self.s.f_c > 0.0
+            && let Some(f) = learned.or_else(|| {
+                let [from, v] = slide?;
+                (sign(psi - from) == sign(v) && (psi - from).abs() > LEARN_SLIDE * self.s.tolerance)
+                    .then(|| j2.coulomb_for(v, (psi - from).abs()))
+                    .flatten()
+            })
+        {
+            j2.f_c = f;
+            self.scales[2] = f / self.s.f_c;
+        }
+        let past = self.approach * (self.target[0] - psi) < -self.s.tolerance;
+        let omega = whole_period(self.s.omega2, self.s.control_period).1;
+        // joint 1 at rest `e1` off its set point is held there: it stops there again
+        let e1 = self.tracking.map(|t| landing::Joint1Error {
+            state: [e1, 0.0],
+            ..t.at(omega, self.s.joint1_stick.max(e1.abs()))
+        });
+        let alpha = past
+            .then(|| {
+                landing::nudge(
+                    &j2,
+                    psi,
+                    psi + NUDGE_AIM * (self.target[0] - psi),
+                    self.s.omega2,
+                    self.s.control_period,
+                    self.s.alpha_max,
+                    e1,
+                )
+            })
+            .flatten();
+        let Some(alpha) = alpha else {
+            return Decision::Stop;
+        };
+        self.nudged = Some(landing::Nudged {
+            psi,
+            alpha,
+            omega: self.s.omega2,
+            e1,
+        });
+        self.nudges += 1;
+        self.nudging = true;
+        // back to the landing's step, for one period
+        self.index -= 1;
+        self.alpha = alpha;
+        self.omega = self.s.omega2;
+        self.decision()
     }
 
     fn phase(&self, alpha: f64, omega: f64) -> Phase {
@@ -423,6 +545,10 @@ impl Machine {
                     self.reaim(x);
                 }
             }
+            Step::Fine if self.nudging => {
+                self.nudging = false;
+                self.index += 1;
+            }
             Step::Fine => self.fine(t, x),
             _ => {}
         }
@@ -468,6 +594,7 @@ impl Machine {
             )
         });
         let remaining = self.approach * (self.target[0] - j2.returned(x[0], e1));
+        self.stop = Some([j2.returned(x[0], e1), x[1]]);
         let at_rest = if j2.passive() {
             let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
             toward >= 0.0
