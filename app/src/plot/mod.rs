@@ -198,14 +198,23 @@ pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
     out
 }
 
-/// A figure's page: `root` filled with the background, `title` above what is left for the panels.
+/// A figure's page: `root` filled with the background, `title` above what is left for the panels,
+/// its font made smaller where it would run wider than the page (a long scene name).
 pub(crate) fn page<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     layers: &Layers,
 ) -> Result<DrawingArea<DB, Shift>, DrawError> {
     root.fill(&rgb(crate::style::BACKGROUND))?;
-    Ok(root.titled(title, (FONT, layers.text.title))?)
+    let size = layers.text.title;
+    let (wide, _) = root.estimate_text_size(title, &(FONT, size).into_text_style(root))?;
+    let room = 0.96 * f64::from(root.dim_in_pixel().0);
+    let size = if f64::from(wide) > room {
+        size * room / f64::from(wide)
+    } else {
+        size
+    };
+    Ok(root.titled(title, (FONT, size))?)
 }
 
 pub(crate) fn rgb(c: crate::style::Rgb) -> RGBColor {

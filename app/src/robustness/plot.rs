@@ -1,7 +1,7 @@
 //! The benchmark's plot: success rate against level, one panel per family.
 
 use super::{Benchmark, tables::shown};
-use crate::plot::{DrawError, Figure, Layers, Range, chart, rgb};
+use crate::plot::{DrawError, Figure, Layers, Range, TickLabels, chart_with, rgb};
 use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -44,10 +44,13 @@ impl SuccessCurves {
             .collect();
         SuccessCurves {
             title: format!(
-                "{} ({}): success rate, {} runs per level; score {:.1} %",
+                "{} ({}): success rate, {} per level; score {:.1} %",
                 b.scene,
                 b.controller,
-                b.plan.runs,
+                match b.plan.runs {
+                    1 => "1 run".to_string(),
+                    n => format!("{n} runs"),
+                },
                 100.0 * b.score()
             ),
             panels,
@@ -84,12 +87,17 @@ impl Figure for SuccessCurves {
         let body = crate::plot::page(root, &self.title, layers)?;
         let areas = body.split_evenly((self.rows(), COLUMNS));
         for ((p, (x, y)), area) in self.panels.iter().zip(self.panels()).zip(&areas) {
-            let mut c = chart(
+            let labels = TickLabels {
+                x: Some(&short),
+                y: Some(&short),
+            };
+            let mut c = chart_with(
                 area,
                 &p.title,
                 (&x, &p.x_label),
                 (&y, "success [%]"),
                 &layers.text,
+                labels,
             )?;
             if !layers.data {
                 continue;
@@ -102,5 +110,14 @@ impl Figure for SuccessCurves {
             c.draw_series(p.points.iter().map(|&q| Circle::new(q, 4, color.filled())))?;
         }
         Ok(())
+    }
+}
+
+/// A tick label without trailing zeros ("20", "0.02"), so that the levels' ticks stay apart.
+fn short(v: &f64) -> String {
+    let s = format!("{v:.6}");
+    match s.trim_end_matches('0').trim_end_matches('.') {
+        "-0" => "0".to_string(),
+        t => t.to_string(),
     }
 }
