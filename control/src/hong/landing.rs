@@ -92,17 +92,10 @@ impl Joint2 {
             return None;
         }
         // pure Coulomb friction slides `v^2 / (2 f_c)`, viscous friction only shortens that
-        let (mut lo, mut hi) = (0.0, v * v / (2.0 * slide));
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            let j2 = Joint2 { f_c: mid, ..*self };
-            if j2.coast(v) > slide {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Some(0.5 * (lo + hi))
+        let hi = v * v / (2.0 * slide);
+        Some(bisect(0.0, hi, 60, |f_c| {
+            Joint2 { f_c, ..*self }.coast(v) > slide
+        }))
     }
 
     /// Whether joint 2 has friction (a passive joint).
@@ -361,17 +354,22 @@ impl Nudged {
         if moved == 0.0 || at(j2.f_c / NUDGE_FRICTION) < moved.abs() || at(hi) > moved.abs() {
             return None;
         }
-        let (mut lo, mut hi) = (j2.f_c / NUDGE_FRICTION, hi);
-        for _ in 0..40 {
-            let mid = 0.5 * (lo + hi);
-            if at(mid) > moved.abs() {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Some(0.5 * (lo + hi))
+        let lo = j2.f_c / NUDGE_FRICTION;
+        Some(bisect(lo, hi, 40, |f_c| at(f_c) > moved.abs()))
     }
+}
+
+/// The point of `[lo, hi]` where `below` turns from true to false, after `halvings` bisections.
+fn bisect(mut lo: f64, mut hi: f64, halvings: usize, below: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..halvings {
+        let mid = 0.5 * (lo + hi);
+        if below(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).

@@ -313,9 +313,9 @@ impl Machine {
     /// After a landing on a passive joint, joint 2 at rest at `psi` and joint 1 held `e1` off
     /// its set point (feedback `per_period`): at rest past the target by more than `tolerance`,
     /// one period at `omega2` pushes it back, aimed at [`NUDGE_AIM`] of the miss
-    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to [`NUDGES`] times. The first time, a slide since the landing's last
-    /// boundary longer than [`LEARN_SLIDE`] tolerances sets the Coulomb friction the nudges are
-    /// planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
+    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to [`NUDGES`] times.
+    /// The first time, a slide since the landing's last boundary longer than [`LEARN_SLIDE`]
+    /// tolerances sets the Coulomb friction the nudges are planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
     /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
     /// `2 f_c / (pi R)` as viscous friction is one, and the fit finds one scale for the two, while
     /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
@@ -593,10 +593,11 @@ impl Machine {
                 self.s.joint1_stick,
             )
         });
-        let remaining = self.approach * (self.target[0] - j2.returned(x[0], e1));
-        self.stop = Some([j2.returned(x[0], e1), x[1]]);
+        let returned = j2.returned(x[0], e1);
+        let remaining = self.approach * (self.target[0] - returned);
+        self.stop = Some([returned, x[1]]);
+        let rest = returned + sign(x[1]) * j2.coast(x[1]);
         let at_rest = if j2.passive() {
-            let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
             toward >= 0.0
                 && j2.coast(x[1]) <= 0.5 * tol
                 && (self.target[0] - rest).abs() <= 0.5 * tol
@@ -619,7 +620,6 @@ impl Machine {
             e1,
             self.landing.map(|l| l.periods - 1),
         );
-        let rest = j2.returned(x[0], e1) + sign(x[1]) * j2.coast(x[1]);
         if let Some(l) = self.landing {
             self.alpha = l.alpha;
         } else if e1.is_some() && (self.target[0] - rest).abs() <= 10.0 * tol {
