@@ -26,7 +26,7 @@ use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measure
 pub(crate) const RUNAWAY_SPEED: f64 = 1e4;
 
 /// Control periods between two reports of [`Experiment::run_with`]'s progress.
-pub(crate) const PROGRESS_EVERY: usize = 1024;
+pub const PROGRESS_EVERY: usize = 1024;
 
 /// Why an experiment could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -576,7 +576,7 @@ impl Experiment {
     }
 
     /// As [`Experiment::run`], telling `progress` of every [`PROGRESS_EVERY`] control periods.
-    pub(crate) fn run_with(mut self, progress: &dyn Progress) -> RunResult {
+    pub fn run_with(mut self, progress: &dyn Progress) -> RunResult {
         let start = std::time::Instant::now();
         let mut stopped = None;
         progress.start(self.steps.saturating_sub(self.recorder.len()) as u64);

@@ -7,8 +7,9 @@
 //!
 //! A controller of your own is a [`Controller`](underarm_control::Controller); its kind, a
 //! settings type registered once in a [`Registry`](scene::Registry), lets scenes name it, and
-//! [`cli::start`] gives a binary of your own every verb with it (`examples/brake_pd` in the
-//! repository is a whole crate doing so):
+//! `underarm_cli::start` (the crate `underarm-cli`, the command line's front end, apart so that
+//! this library compiles no clap) gives a binary of your own every verb with it
+//! (`examples/brake_pd` in the repository is a whole crate doing so):
 //!
 //! ```
 //! use underarm::experiment::Experiment;
@@ -47,10 +48,8 @@
 
 pub mod actuator;
 pub mod brake;
-pub mod cli;
 pub mod decimation;
 pub mod experiment;
-mod headline;
 pub mod kinematics;
 mod lockstep;
 pub mod output;

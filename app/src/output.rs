@@ -228,7 +228,7 @@ pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
 }
 
 /// Writes `summary.json` into `dir` (beside a trace streamed there as the run went).
-pub(crate) fn write_summary(dir: &Path, result: &RunResult) -> io::Result<()> {
+pub fn write_summary(dir: &Path, result: &RunResult) -> io::Result<()> {
     let summary = summary(result);
     write_new(&dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

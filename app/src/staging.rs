@@ -90,7 +90,7 @@ impl Staging {
     }
 
     /// The folder the set will appear as.
-    pub(crate) fn target(&self) -> &Path {
+    pub fn target(&self) -> &Path {
         &self.target
     }
 

@@ -244,9 +244,9 @@ pub fn run(path: &Path, progress: &dyn Progress) -> Result<SweepResult, SweepErr
     run_shard(&Scene::load(path)?, None, progress)
 }
 
-/// `--shard K/N`: the runs whose index `i` has `i % N == K - 1`.
+/// `--shard K/N` (parsed from `"K/N"`): the runs whose index `i` has `i % N == K - 1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Shard {
+pub struct Shard {
     pub(crate) k: usize,
     pub(crate) n: usize,
 }
@@ -269,7 +269,7 @@ impl std::str::FromStr for Shard {
 }
 
 /// Runs the scenes of `base`'s sweep (those of `shard`, if given) on the current rayon pool.
-pub(crate) fn run_shard(
+pub fn run_shard(
     base: &Scene,
     shard: Option<Shard>,
     progress: &dyn Progress,
@@ -471,7 +471,7 @@ fn aggregate(xs: &[f64]) -> Option<Aggregate> {
 
 /// Joins the `summary.csv` files of a sweep's shards (in `dirs`) into the whole sweep's result:
 /// `base`'s sweep gives every run's point, seed and draws, the shards its status and numbers.
-pub(crate) fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
+pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, String> {
     let scenes = scenes_of(base).map_err(|e| e.to_string())?;
     let name = scenes
         .first()

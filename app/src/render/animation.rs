@@ -9,8 +9,10 @@ use std::path::{Path, PathBuf};
 
 /// The animation's container.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum AnimationFormat {
+pub enum AnimationFormat {
+    /// `animation.gif`.
     Gif,
+    /// `animation.png`, an animated PNG.
     Apng,
 }
 

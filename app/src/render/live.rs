@@ -289,11 +289,13 @@ impl Live {
         }
         w.modified = now;
         let path = w.path.clone();
-        match Scene::load(&path).map_err(|e| e.to_string()).and_then(|s| {
-            Experiment::new(&s)
-                .map(|e| (s, e))
-                .map_err(|e| e.to_string())
-        }) {
+        match Scene::load_with(&path, self.scene.registry())
+            .map_err(|e| e.to_string())
+            .and_then(|s| {
+                Experiment::new(&s)
+                    .map(|e| (s, e))
+                    .map_err(|e| e.to_string())
+            }) {
             Ok((scene, mut experiment)) => {
                 experiment.override_brake(self.brake.command());
                 self.scene = scene;

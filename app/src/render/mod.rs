@@ -12,11 +12,10 @@ mod pose;
 mod run;
 mod window;
 
-pub(crate) use animation::AnimationFormat;
-pub use animation::write_png;
+pub use animation::{AnimationFormat, write_png};
 pub use gpu::{RenderError, gpu_required};
-pub(crate) use live::Live;
 pub use offscreen::{Frame, Offscreen};
 pub use pose::{ArmPose, View};
-pub(crate) use run::{RenderOptions, render_animation, render_run, trail};
-pub(crate) use window::{ViewOptions, run_window};
+pub(crate) use run::trail;
+pub use run::{RenderOptions, render_animation, render_run};
+pub use window::{ViewError, ViewOptions, view};

@@ -237,7 +237,7 @@ impl Offscreen {
 
     /// Whether frames of `width` x `height` fit the adapter's limits, without building the
     /// renderer (a check before a run).
-    pub(crate) fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
         let (_, device, _) = headless_device()?;
         fits(&device, width, height)
     }

@@ -220,7 +220,7 @@ mod tests {
     /// the key.
     #[test]
     fn every_choice_loads() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
         let hong = Scene::load(&root.join("hong/passive_20_30.toml")).unwrap();
         // An Arai PTP move that leaves its plan's bound to the defaults.
         let arai = Scene::parse(

@@ -9,17 +9,22 @@ use crate::progress::Progress;
 use crate::record::Trace;
 use std::path::{Path, PathBuf};
 
+/// How [`render_run`] draws a run (default: 640x480 at 25 frames per second, a GIF, every
+/// frame written, a stick pose every 0.05 s).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct RenderOptions {
-    pub(crate) width: u32,
-    pub(crate) height: u32,
+pub struct RenderOptions {
+    /// Frame width, pixels.
+    pub width: u32,
+    /// Frame height, pixels.
+    pub height: u32,
     /// Frames per second of simulated time.
-    pub(crate) fps: u32,
-    pub(crate) format: AnimationFormat,
+    pub fps: u32,
+    /// The animation's container.
+    pub format: AnimationFormat,
     /// Also write every frame as `frames/frame_NNNNN.png`.
-    pub(crate) frames: bool,
+    pub frames: bool,
     /// Time between the stick diagram's poses, s.
-    pub(crate) stick_interval: f64,
+    pub stick_interval: f64,
 }
 
 impl Default for RenderOptions {
@@ -59,7 +64,7 @@ pub(crate) fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64
 
 /// A short animation of a run for `underarm run` (`[output] animation`): `dir/animation.gif`,
 /// 480x360 at 20 frames per second of simulated time.
-pub(crate) fn render_animation(
+pub fn render_animation(
     dir: &Path,
     scene: &crate::scene::Scene,
     trace: &Trace,
@@ -92,7 +97,7 @@ pub(crate) fn render_animation(
 
 /// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
 /// (APNG) and `stick.png`, telling `progress` of each frame. Returns the files written.
-pub(crate) fn render_run(
+pub fn render_run(
     dir: &Path,
     lengths: [f64; 2],
     torque_limit: f64,

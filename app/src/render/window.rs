@@ -6,10 +6,11 @@ use super::live::Live;
 use super::offscreen::{Dest, Target, draw_egui};
 use super::pose::{View, color, paint};
 use crate::brake::BrakeState;
+use crate::scene::Scene;
 use crate::style;
 use egui::{Color32, Key, Modifiers, Sense, Stroke, Ui};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
@@ -37,18 +38,39 @@ const WATCH_EVERY: u64 = 30;
 /// the arm's joints are on the screen: for tests that drive it with synthetic input.
 pub(crate) const LAYOUT_VAR: &str = "UNDERARM_VIEW_LAYOUT";
 
+/// How [`view`] opens its window.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct ViewOptions {
+pub struct ViewOptions {
     /// Exit after this many frames (a smoke test).
-    pub(crate) frames: Option<u64>,
+    pub frames: Option<u64>,
     /// Save the last frame here (PNG) before exiting.
-    pub(crate) screenshot: Option<PathBuf>,
-    pub(crate) size: [u32; 2],
+    pub screenshot: Option<PathBuf>,
+    /// The window's inner size, pixels.
+    pub size: [u32; 2],
     /// Where screenshots (`screenshot-N.png`), recordings (`recording-N.gif`) and the run
     /// saved with the scene (`trace.csv`) go.
-    pub(crate) out: PathBuf,
+    pub out: PathBuf,
     /// Where Ctrl+S writes the edited scene.
-    pub(crate) save_scene: PathBuf,
+    pub save_scene: PathBuf,
+}
+
+/// Why [`view`] showed no window or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ViewError {
+    /// The scene's plan was refused: there is no run to show.
+    #[error("{0}")]
+    Refused(String),
+    /// The window or its renderer failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Opens a window on `scene` running live (`path`: its file, watched for changes and reloaded
+/// with the scene's own registry; none for the embedded default) until it is closed, or
+/// `opts.frames` have been drawn.
+pub fn view(scene: Scene, path: Option<&Path>, opts: ViewOptions) -> Result<(), ViewError> {
+    let live = Live::new(scene, path).map_err(ViewError::Refused)?;
+    Ok(run_window(live, opts)?)
 }
 
 struct Gfx {
@@ -100,7 +122,7 @@ struct App {
 }
 
 /// Opens the window and runs until it is closed (or `opts.frames` have been drawn).
-pub(crate) fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
+fn run_window(live: Live, opts: ViewOptions) -> Result<(), RenderError> {
     let event_loop = EventLoop::new().map_err(|e| RenderError::Window(e.to_string()))?;
     let layout_file = std::env::var_os(LAYOUT_VAR).map(PathBuf::from);
     let mut app = App {

@@ -50,7 +50,8 @@ impl Family {
         Family::InitialState,
     ];
 
-    pub(crate) fn name(self) -> &'static str {
+    /// The family's name in the benchmark's files and messages.
+    pub fn name(self) -> &'static str {
         match self {
             Family::Masses => "masses",
             Family::Friction => "friction",

@@ -76,9 +76,9 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Loads a scene file, its controller one of the process-wide [`Registry::global`]'s kinds.
+    /// Loads a scene file, its controller one of the built-in kinds ([`Registry::builtin`]).
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        Scene::load_with(path, &Registry::global())
+        Scene::load_with(path, &Registry::builtin())
     }
 
     /// Loads a scene file, its controller one of `registry`'s kinds.
@@ -94,15 +94,21 @@ impl Scene {
         Scene::parse_with(&file, &text, &dir, registry)
     }
 
+    /// The embedded default scene ([`DEFAULT_SCENE`]), with the built-in kinds.
     pub fn default_scene() -> Scene {
-        Scene::parse("<default scene>", DEFAULT_SCENE, Path::new("."))
+        Scene::default_scene_with(&Registry::builtin())
+    }
+
+    /// The embedded default scene, read with `registry`'s kinds (which its edits may name).
+    pub fn default_scene_with(registry: &Registry) -> Scene {
+        Scene::parse_with("<default scene>", DEFAULT_SCENE, Path::new("."), registry)
             .expect("the embedded default scene is valid")
     }
 
     /// Parses and checks a scene's text (`file` names it in messages, `dir` resolves relative
-    /// paths inside it), its controller one of the process-wide [`Registry::global`]'s kinds.
+    /// paths inside it), its controller one of the built-in kinds ([`Registry::builtin`]).
     pub fn parse(file: &str, text: &str, dir: &Path) -> Result<Scene, SceneError> {
-        Scene::parse_with(file, text, dir, &Registry::global())
+        Scene::parse_with(file, text, dir, &Registry::builtin())
     }
 
     /// As [`Scene::parse`], the controller one of `registry`'s kinds.

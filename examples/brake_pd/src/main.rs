@@ -2,5 +2,5 @@
 //! `render` and `view` all know it.
 
 fn main() -> std::process::ExitCode {
-    underarm::cli::start(underarm_brake_pd::registry())
+    underarm_cli::start(underarm_brake_pd::registry())
 }

@@ -20,7 +20,7 @@ use std::any::Any;
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
-use std::sync::{Arc, OnceLock, RwLock};
+use std::sync::{Arc, OnceLock};
 use toml::Spanned;
 use toml::de::DeTable;
 use underarm_control::Controller;
@@ -172,9 +172,6 @@ fn builtin() -> Registry {
     r
 }
 
-/// The registry [`Scene::load`] and [`Scene::parse`] read (`None`: the built-in kinds).
-static GLOBAL: RwLock<Option<Registry>> = RwLock::new(None);
-
 impl Registry {
     /// No kinds at all.
     pub fn empty() -> Self {
@@ -204,18 +201,6 @@ impl Registry {
 
     pub fn contains(&self, name: &str) -> bool {
         self.kinds.contains_key(name)
-    }
-
-    /// The process-wide registry, read by [`Scene::load`] and [`Scene::parse`]: the built-in
-    /// kinds unless [`Registry::install`] set another.
-    pub fn global() -> Registry {
-        let global = GLOBAL.read().unwrap_or_else(|e| e.into_inner());
-        global.clone().unwrap_or_else(Registry::builtin)
-    }
-
-    /// Makes this the process-wide registry (as `underarm::cli::start` does with its own).
-    pub fn install(self) {
-        *GLOBAL.write().unwrap_or_else(|e| e.into_inner()) = Some(self);
     }
 
     /// Reads `[controller]`'s settings for `kind`.

@@ -3,7 +3,7 @@
 //! landing velocity and the rounds), the arrival measured on the arm where the run had an aim,
 //! and whether its goal failed (for `--strict`).
 
-use crate::experiment::RunResult;
+use underarm::experiment::RunResult;
 use underarm_control::{Report, ReportValue};
 
 #[derive(Clone, Debug, Default, PartialEq)]

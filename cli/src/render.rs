@@ -1,14 +1,12 @@
 //! The `render` and `view` verbs.
 
-use super::{
-    Bar, EXIT_BAD_INPUT, SceneEdits, commit, file_names, load, output_dir, run_staged, run_status,
-};
-use crate::render::{
-    AnimationFormat, Live, Offscreen, RenderError, RenderOptions, ViewOptions, render_run,
-    run_window,
-};
+use super::{Bar, SceneEdits, commit, file_names, load, output_dir, run_staged, run_status};
+use crate::error::Error;
 use std::path::PathBuf;
-use std::process::ExitCode;
+use underarm::render::{
+    AnimationFormat, Offscreen, RenderError, RenderOptions, ViewOptions, render_run,
+};
+use underarm::scene::Registry;
 
 #[derive(clap::Args, Debug)]
 pub(crate) struct RenderArgs {
@@ -70,45 +68,28 @@ pub(crate) struct ViewArgs {
     pub(crate) save: Option<PathBuf>,
 }
 
-/// Exit status when there is no graphics adapter (the run's files and plots are written).
-pub(crate) const EXIT_NO_ADAPTER: u8 = 2;
-
-pub(crate) fn render(args: RenderArgs) -> ExitCode {
-    let scene = match load(args.scene.as_deref(), &args.edits) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error> {
+    let scene = load(registry, args.scene.as_deref(), &args.edits)?;
     if args.fps == 0
         || args.width == 0
         || args.height == 0
         || args.stick_interval.is_nan()
         || args.stick_interval <= 0.0
     {
-        eprintln!("error: --fps, --width, --height and --stick-interval must be positive");
-        return ExitCode::from(EXIT_BAD_INPUT);
+        return Err(Error::RenderOptions);
     }
     match Offscreen::check_size(args.width, args.height) {
         // Without an adapter the run goes on; its files are written and the lack reported.
         Ok(()) | Err(RenderError::NoAdapter(_)) => {}
-        Err(e @ RenderError::Size(_)) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(e) => return Err(Error::RenderSetup(e)),
     }
     let dir = output_dir(&scene, args.out);
-    let staged = match run_staged(
+    let staged = run_staged(
         &scene,
         &dir,
-        crate::plot::Window::default(),
-        crate::record::Kept::Whole,
-    ) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+        underarm::plot::Window::default(),
+        underarm::record::Kept::Whole,
+    )?;
     let opts = RenderOptions {
         width: args.width,
         height: args.height,
@@ -132,10 +113,7 @@ pub(crate) fn render(args: RenderArgs) -> ExitCode {
     );
     match rendered {
         Ok(files) => {
-            let result = match commit(staged) {
-                Ok(r) => r,
-                Err(code) => return code,
-            };
+            let result = commit(staged)?;
             let frames = files
                 .iter()
                 .filter(|f| f.parent().is_some_and(|p| p.ends_with("frames")))
@@ -155,20 +133,11 @@ pub(crate) fn render(args: RenderArgs) -> ExitCode {
             }
             run_status(&result, args.strict)
         }
-        Err(e @ RenderError::NoAdapter(_)) => {
-            if let Err(code) = commit(staged) {
-                return code;
-            }
-            eprintln!(
-                "error: {e}; the run's files and plots are in {}",
-                dir.display()
-            );
-            ExitCode::from(EXIT_NO_ADAPTER)
+        Err(source @ RenderError::NoAdapter(_)) => {
+            commit(staged)?;
+            Err(Error::RenderedNoAdapter { source, dir })
         }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => Err(Error::Render(e)),
     }
 }
 
@@ -189,14 +158,10 @@ fn no_display() -> Option<String> {
     )
 }
 
-pub(crate) fn view(args: ViewArgs) -> ExitCode {
-    let scene = match load(args.scene.as_deref(), &SceneEdits::default()) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+pub(crate) fn view(registry: &Registry, args: ViewArgs) -> Result<(), Error> {
+    let scene = load(registry, args.scene.as_deref(), &SceneEdits::default())?;
     if let Some(why) = no_display() {
-        eprintln!("error: {why}");
-        return ExitCode::from(EXIT_NO_ADAPTER);
+        return Err(Error::NoDisplay(why));
     }
     let out = args.out.unwrap_or_else(|| {
         let mut dir = output_dir(&scene, None).into_os_string();
@@ -210,13 +175,6 @@ pub(crate) fn view(args: ViewArgs) -> ExitCode {
         }
         None => out.join(format!("{}.toml", scene.name)),
     });
-    let live = match Live::new(scene, args.scene.as_deref()) {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
     let opts = ViewOptions {
         frames: args.frames,
         screenshot: args.screenshot,
@@ -224,15 +182,5 @@ pub(crate) fn view(args: ViewArgs) -> ExitCode {
         out,
         save_scene,
     };
-    match run_window(live, opts) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e @ RenderError::NoAdapter(_)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_NO_ADAPTER)
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    Ok(underarm::render::view(scene, args.scene.as_deref(), opts)?)
 }

@@ -1,25 +1,28 @@
-//! The command line: `run`, `check`, `bench`, and with the `render` feature `render` and `view`.
+//! The command line of underarm, a front end of the library `underarm`: `run`, `check`,
+//! `sweep`, `merge`, `robustness`, `bench`, and with the `render` feature `render` and `view`.
+//! [`start`] gives a binary of one's own every verb with its own controller kinds.
 
+mod bar;
 mod bench;
+mod error;
+mod headline;
 #[cfg(feature = "render")]
 mod render;
-#[cfg(feature = "render")]
-pub(crate) use render::{RenderArgs, ViewArgs};
 
-use crate::experiment::{Experiment, RunResult};
-use crate::progress::Progress;
-use crate::record::Kept;
-use crate::scene::{Registry, Scene};
-use crate::staging::{OutputError, Staging};
-use crate::{headline, output, plot};
+use bar::Bar;
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressFinish, ProgressStyle};
+use error::Error;
 use rayon::prelude::*;
-use std::io::IsTerminal;
+#[cfg(feature = "render")]
+use render::{RenderArgs, ViewArgs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use underarm::experiment::{Experiment, RunResult};
+use underarm::record::Kept;
+use underarm::scene::{Override, Registry, Scene};
+use underarm::staging::Staging;
+use underarm::sweep::{Shard, SweepResult};
+use underarm::{output, plot};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -60,7 +63,7 @@ pub(crate) enum Command {
         threads: Option<usize>,
         /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
         #[arg(long)]
-        shard: Option<crate::sweep::Shard>,
+        shard: Option<Shard>,
         #[command(flatten)]
         edits: SceneEdits,
     },
@@ -131,7 +134,7 @@ pub(crate) struct SceneEdits {
     /// Set a scene key (repeatable): `--set controller.kp=40`, `--set plant.engine=analytic`;
     /// a number keeps the type of the one it replaces.
     #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub(crate) set: Vec<crate::scene::Override>,
+    pub(crate) set: Vec<Override>,
     /// The scene's `duration`, s.
     #[arg(long, value_name = "S")]
     pub(crate) duration: Option<f64>,
@@ -142,8 +145,7 @@ pub(crate) struct SceneEdits {
 
 impl SceneEdits {
     /// Each edit with the flag that asked for it.
-    fn overrides(&self) -> Vec<(String, crate::scene::Override)> {
-        use crate::scene::Override;
+    fn overrides(&self) -> Vec<(String, Override)> {
         let mut out: Vec<(String, Override)> = self
             .set
             .iter()
@@ -160,7 +162,7 @@ impl SceneEdits {
     }
 
     /// Sets the edits in `scene` together; an error names the flag whose key it is about.
-    pub(crate) fn apply(&self, scene: &mut Scene) -> Result<(), String> {
+    pub(crate) fn apply(&self, scene: &mut Scene) -> Result<(), Error> {
         let edits = self.overrides();
         if edits.is_empty() {
             return Ok(());
@@ -174,13 +176,13 @@ impl SceneEdits {
                         || key.strip_prefix(k).is_some_and(|r| r.starts_with('.'))
                 })
             };
-            match edits.iter().rev().find(|(_, o)| about(&o.key)) {
+            Error::Edit(match edits.iter().rev().find(|(_, o)| about(&o.key)) {
                 Some((flag, _)) => format!("{flag}: {}", e.message),
                 None => {
                     let flags: Vec<&str> = edits.iter().map(|(f, _)| f.as_str()).collect();
                     format!("{e} (with {})", flags.join(", "))
                 }
-            }
+            })
         })
     }
 }
@@ -193,11 +195,6 @@ impl PlotWindow {
         }
     }
 }
-
-/// Exit status for bad input (a scene that does not parse or check, or a refused plan).
-pub(crate) const EXIT_BAD_INPUT: u8 = 2;
-/// Exit status under `--strict` for a run whose controller failed its goal or warned.
-pub(crate) const EXIT_STRICT: u8 = 3;
 
 /// The whole command line with `registry`'s controller kinds: what a `main` of a few lines
 /// calls to give every verb (`run`, `check`, `sweep`, `render`, `view`, ...) kinds of its own.
@@ -217,7 +214,7 @@ pub(crate) const EXIT_STRICT: u8 = 3;
 /// fn main() -> std::process::ExitCode {
 ///     let mut kinds = underarm::scene::Registry::builtin();
 ///     kinds.register::<MySettings>("my_kind");
-///     underarm::cli::start(kinds)
+///     underarm_cli::start(kinds)
 /// }
 /// ```
 pub fn start(registry: Registry) -> ExitCode {
@@ -236,12 +233,14 @@ pub fn start(registry: Registry) -> ExitCode {
         // SAFETY: no other thread exists yet to read the environment.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
-    registry.install();
-    main_with(Cli::parse())
+    match main_with(Cli::parse(), &registry) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => e.report(),
+    }
 }
 
-/// Runs one parsed command line, with the process-wide [`Registry::global`]'s kinds.
-pub(crate) fn main_with(cli: Cli) -> ExitCode {
+/// Runs one parsed command line, its scenes read with `registry`'s kinds.
+fn main_with(cli: Cli, registry: &Registry) -> Result<(), Error> {
     match cli.command.unwrap_or(Command::Run {
         scene: None,
         out: None,
@@ -255,64 +254,66 @@ pub(crate) fn main_with(cli: Cli) -> ExitCode {
             window,
             strict,
             edits,
-        } => run(scene.as_deref(), &edits, out, window, strict),
-        Command::Check { scenes, edits } => check(&scenes, &edits),
+        } => run(registry, scene.as_deref(), &edits, out, window, strict),
+        Command::Check { scenes, edits } => check(registry, &scenes, &edits),
         Command::Sweep {
             scene,
             out,
             threads,
             shard,
             edits,
-        } => sweep(&scene, &edits, out, threads, shard),
+        } => sweep(registry, &scene, &edits, out, threads, shard),
         Command::Merge {
             scene,
             shards,
             out,
             edits,
-        } => merge(&scene, &edits, &shards, out),
+        } => merge(registry, &scene, &edits, &shards, out),
         Command::Robustness {
             scene,
             out,
             runs,
             threads,
             edits,
-        } => robustness(&scene, &edits, out, runs.map(|n| n as usize), threads),
+        } => robustness(
+            registry,
+            &scene,
+            &edits,
+            out,
+            runs.map(|n| n as usize),
+            threads,
+        ),
         Command::Bench { quick } => {
             bench::run(quick);
-            ExitCode::SUCCESS
+            Ok(())
         }
         #[cfg(feature = "render")]
-        Command::Render(args) => render::render(args),
+        Command::Render(args) => render::render(registry, args),
         #[cfg(feature = "render")]
-        Command::View(args) => render::view(args),
+        Command::View(args) => render::view(registry, args),
     }
 }
 
-/// The scene file at `scene` (the embedded default if none) with the command line's edits.
-pub(crate) fn load(scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, ExitCode> {
-    let bad = |e: String| {
-        eprintln!("error: {e}");
-        ExitCode::from(EXIT_BAD_INPUT)
-    };
+/// The scene file at `scene` (the embedded default if none), read with `registry`'s kinds, with
+/// the command line's edits.
+fn load(registry: &Registry, scene: Option<&Path>, edits: &SceneEdits) -> Result<Scene, Error> {
     let mut scene = match scene {
-        None => Scene::default_scene(),
-        Some(path) => Scene::load(path).map_err(|e| bad(e.to_string()))?,
+        None => Scene::default_scene_with(registry),
+        Some(path) => Scene::load_with(path, registry)?,
     };
-    edits.apply(&mut scene).map_err(bad)?;
+    edits.apply(&mut scene)?;
     Ok(scene)
 }
 
 fn run(
+    registry: &Registry,
     path: Option<&Path>,
     edits: &SceneEdits,
     out: Option<PathBuf>,
     window: PlotWindow,
     strict: bool,
-) -> ExitCode {
-    let scene = match load(path, edits) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+) -> Result<(), Error> {
+    let scene = load(registry, path, edits)?;
     if path.is_none() {
         println!(
             "running the default scene `{}` (give a scene file to run another)",
@@ -320,24 +321,17 @@ fn run(
         );
     }
     let dir = output_dir(&scene, out);
-    let staged = match run_staged(&scene, &dir, window.window(), Kept::ForPlots) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+    let staged = run_staged(&scene, &dir, window.window(), Kept::ForPlots)?;
     let animation = if scene.animation {
         animate(&scene, staged.staging.path(), &staged.result)
     } else {
         None
     };
-    match commit(staged) {
-        Ok(result) => {
-            if let Some(name) = animation {
-                println!("animation: {}", dir.join(name).display());
-            }
-            run_status(&result, strict)
-        }
-        Err(code) => code,
+    let result = commit(staged)?;
+    if let Some(name) = animation {
+        println!("animation: {}", dir.join(name).display());
     }
+    run_status(&result, strict)
 }
 
 /// `[output] animation`: a short `animation.gif` of the run drawn into `dir` (the run's staging
@@ -349,14 +343,14 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
             "note: no animation: the run's {} periods are more than the {} kept whole in memory \
              (`underarm render` draws long runs)",
             result.steps,
-            crate::decimation::MAX_SAMPLES
+            underarm::decimation::MAX_SAMPLES
         );
         return None;
     }
     #[cfg(feature = "render")]
-    match crate::render::render_animation(dir, scene, &result.trace) {
+    match underarm::render::render_animation(dir, scene, &result.trace) {
         Ok(path) => return path.file_name().map(PathBuf::from),
-        Err(crate::render::RenderError::NoAdapter(why)) => println!(
+        Err(underarm::render::RenderError::NoAdapter(why)) => println!(
             "note: no animation: no graphics adapter ({why}); on Debian or Ubuntu \
              `apt-get install mesa-vulkan-drivers` gives a CPU one"
         ),
@@ -371,48 +365,42 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
-pub(crate) fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
     out.or_else(|| scene.output_dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
 /// A run whose files are written into its staging folder but not yet in place.
-pub(crate) struct Staged {
-    pub(crate) result: RunResult,
-    pub(crate) staging: Staging,
+struct Staged {
+    result: RunResult,
+    staging: Staging,
     plots: Vec<PathBuf>,
 }
 
 /// Runs `scene` and writes `trace.csv` (streamed as the run goes), `summary.json` and (unless
 /// the scene turns them off) the plots into a staging folder for `dir`, keeping what `kept`
 /// says of the trace in memory; nothing is created before the plan is accepted.
-pub(crate) fn run_staged(
+fn run_staged(
     scene: &Scene,
     dir: &Path,
     window: plot::Window,
     kept: Kept,
-) -> Result<Staged, ExitCode> {
-    let mut experiment = match Experiment::new(scene) {
-        Ok(e) => e,
-        Err(why) => {
-            eprintln!("error: {why}");
-            return Err(ExitCode::from(EXIT_BAD_INPUT));
-        }
-    };
-    let staging = Staging::new(dir).map_err(output_failure)?;
-    let cannot_write = |e: &std::io::Error| {
-        eprintln!("error: cannot write the results to {}: {e}", dir.display());
-        ExitCode::FAILURE
+) -> Result<Staged, Error> {
+    let mut experiment = Experiment::new(scene)?;
+    let staging = Staging::new(dir)?;
+    let cannot_write = |source: std::io::Error| Error::Write {
+        dir: dir.to_path_buf(),
+        source,
     };
     let trace = staging.path().join("trace.csv");
     experiment
         .stream_trace(&trace, scene.trace_every, kept)
-        .map_err(|e| cannot_write(&e))?;
-    let result = experiment.run_with(&Bar::new("control periods"));
-    if let Some(Err(e)) = &result.streamed {
+        .map_err(cannot_write)?;
+    let mut result = experiment.run_with(&Bar::new("control periods"));
+    if let Some(Err(e)) = result.streamed.take() {
         return Err(cannot_write(e));
     }
-    output::write_summary(staging.path(), &result).map_err(|e| cannot_write(&e))?;
+    output::write_summary(staging.path(), &result).map_err(cannot_write)?;
     let s = &result.final_state;
     println!(
         "{}: {} steps in {:.3} s wall; final phi = {:.6} rad, psi = {:.6} rad; peak torque {:.3} N m{}",
@@ -436,10 +424,7 @@ pub(crate) fn run_staged(
         eprintln!("warning: {}: {w}", scene.file);
     }
     let plots = if scene.plots {
-        plot::write_run_plots(staging.path(), &result, window).map_err(|e| {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        })?
+        plot::write_run_plots(staging.path(), &result, window)?
     } else {
         Vec::new()
     };
@@ -451,9 +436,9 @@ pub(crate) fn run_staged(
 }
 
 /// Puts a staged run's files in place, saying where.
-pub(crate) fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
+fn commit(staged: Staged) -> Result<RunResult, Error> {
     let dir = staged.staging.target().to_path_buf();
-    staged.staging.commit().map_err(output_failure)?;
+    staged.staging.commit()?;
     println!(
         "results: {}, {}",
         dir.join("trace.csv").display(),
@@ -465,17 +450,8 @@ pub(crate) fn commit(staged: Staged) -> Result<RunResult, ExitCode> {
     Ok(staged.result)
 }
 
-/// An output folder that cannot be written: refused (bad input) or failed.
-pub(crate) fn output_failure(e: OutputError) -> ExitCode {
-    eprintln!("error: {e}");
-    match e {
-        OutputError::Refused { .. } => ExitCode::from(EXIT_BAD_INPUT),
-        OutputError::Busy { .. } | OutputError::Io { .. } => ExitCode::FAILURE,
-    }
-}
-
 /// The files' names, comma-separated.
-pub(crate) fn file_names(files: &[PathBuf]) -> String {
+fn file_names(files: &[PathBuf]) -> String {
     let names: Vec<String> = files
         .iter()
         .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
@@ -483,100 +459,76 @@ pub(crate) fn file_names(files: &[PathBuf]) -> String {
     names.join(", ")
 }
 
-/// [`divergence_status`], and under `strict` exit 3 for a failed goal or a warning.
-pub(crate) fn run_status(result: &RunResult, strict: bool) -> ExitCode {
+/// [`divergence_status`], and under `strict` a failed goal or a warning (exit 3).
+fn run_status(result: &RunResult, strict: bool) -> Result<(), Error> {
     if result.stopped.is_some() || !strict {
         return divergence_status(result);
     }
     let verdict = headline::of_run(result);
-    if let Some(why) = &verdict.failed {
-        eprintln!(
-            "error: {}: the goal failed ({why}) under --strict",
-            result.scene.file
-        );
-        return ExitCode::from(EXIT_STRICT);
+    let file = || result.scene.file.clone();
+    if let Some(why) = verdict.failed {
+        return Err(Error::GoalFailed { file: file(), why });
     }
     if !verdict.warnings.is_empty() {
-        eprintln!(
-            "error: {}: {} warning(s) under --strict",
-            result.scene.file,
-            verdict.warnings.len()
-        );
-        return ExitCode::from(EXIT_STRICT);
+        return Err(Error::Warned {
+            file: file(),
+            count: verdict.warnings.len(),
+        });
     }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
-/// Success, or the divergence reported and a failure status.
-pub(crate) fn divergence_status(result: &RunResult) -> ExitCode {
+/// Success, or the divergence as the error.
+fn divergence_status(result: &RunResult) -> Result<(), Error> {
     match &result.stopped {
-        Some(d) => {
-            eprintln!(
-                "error: {}: {d}; the trace up to that point is kept",
-                result.scene.file
-            );
-            ExitCode::FAILURE
-        }
-        None => ExitCode::SUCCESS,
+        Some(d) => Err(Error::Diverged {
+            file: result.scene.file.clone(),
+            source: d.clone(),
+        }),
+        None => Ok(()),
     }
 }
 
 fn sweep(
+    registry: &Registry,
     path: &Path,
     edits: &SceneEdits,
     out: Option<PathBuf>,
     threads: Option<usize>,
-    shard: Option<crate::sweep::Shard>,
-) -> ExitCode {
-    let scene = match load(Some(path), edits) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let pool = match worker_pool(threads) {
-        Ok(p) => p,
-        Err(code) => return code,
-    };
+    shard: Option<Shard>,
+) -> Result<(), Error> {
+    let scene = load(registry, Some(path), edits)?;
+    let pool = worker_pool(threads)?;
     let bar = Bar::new("runs");
-    let result = match pool.install(|| crate::sweep::run_shard(&scene, shard, &bar)) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
+    let result = pool.install(|| underarm::sweep::run_shard(&scene, shard, &bar))?;
     write_sweep(path, out, &result)
 }
 
-fn merge(path: &Path, edits: &SceneEdits, shards: &[PathBuf], out: Option<PathBuf>) -> ExitCode {
-    let scene = match load(Some(path), edits) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    match crate::sweep::merge(&scene, shards) {
-        Ok(result) => write_sweep(path, out, &result),
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
-        }
-    }
+fn merge(
+    registry: &Registry,
+    path: &Path,
+    edits: &SceneEdits,
+    shards: &[PathBuf],
+    out: Option<PathBuf>,
+) -> Result<(), Error> {
+    let scene = load(registry, Some(path), edits)?;
+    let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
+    write_sweep(path, out, &result)
 }
 
 /// Writes a sweep's files and plots and says what they hold.
-fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepResult) -> ExitCode {
+fn write_sweep(path: &Path, out: Option<PathBuf>, result: &SweepResult) -> Result<(), Error> {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    let staging = match Staging::new(&dir) {
-        Ok(s) => s,
-        Err(e) => return output_failure(e),
-    };
-    if let Err(e) = crate::sweep::write(staging.path(), result) {
-        eprintln!("error: cannot write the results to {}: {e}", dir.display());
-        return ExitCode::FAILURE;
-    }
+    let staging = Staging::new(&dir)?;
+    underarm::sweep::write(staging.path(), result).map_err(|source| Error::Write {
+        dir: dir.clone(),
+        source,
+    })?;
     println!("{}: {} runs", result.scene, result.rows.len());
     let refused = result
         .rows
         .iter()
-        .filter(|r| matches!(r.status, crate::sweep::Status::Refused(_)))
+        .filter(|r| matches!(r.status, underarm::sweep::Status::Refused(_)))
         .count();
     if refused > 0 {
         eprintln!(
@@ -598,16 +550,8 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepRe
             );
         }
     }
-    let plots = match plot::write_sweep_plots(staging.path(), result) {
-        Ok(files) => files,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    if let Err(e) = staging.commit() {
-        return output_failure(e);
-    }
+    let plots = plot::write_sweep_plots(staging.path(), result)?;
+    staging.commit()?;
     println!(
         "results: {}, {}",
         dir.join("summary.csv").display(),
@@ -619,51 +563,36 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &crate::sweep::SweepRe
     if result
         .rows
         .iter()
-        .any(|r| matches!(r.status, crate::sweep::Status::Diverged(_)))
+        .any(|r| matches!(r.status, underarm::sweep::Status::Diverged(_)))
     {
-        eprintln!(
-            "error: {}: some runs diverged (marked in summary.csv, left out of the statistics)",
-            path.display()
-        );
-        return ExitCode::FAILURE;
+        return Err(Error::SweepDiverged {
+            scene: path.to_path_buf(),
+        });
     }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
 fn robustness(
+    registry: &Registry,
     path: &Path,
     edits: &SceneEdits,
     out: Option<PathBuf>,
     runs: Option<usize>,
     threads: Option<usize>,
-) -> ExitCode {
-    let scene = match load(Some(path), edits) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let pool = match worker_pool(threads) {
-        Ok(p) => p,
-        Err(code) => return code,
-    };
+) -> Result<(), Error> {
+    let scene = load(registry, Some(path), edits)?;
+    let pool = worker_pool(threads)?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
     let start = std::time::Instant::now();
-    let staging = match Staging::new(&dir) {
-        Ok(s) => s,
-        Err(e) => return output_failure(e),
-    };
-    let files =
-        pool.install(|| crate::robustness::write(&scene, runs, staging.path(), &Bar::new("runs")));
-    let (bench, files) = match files {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: cannot write the results to {}: {e}", dir.display());
-            return ExitCode::FAILURE;
-        }
-    };
-    if let Err(e) = staging.commit() {
-        return output_failure(e);
-    }
+    let staging = Staging::new(&dir)?;
+    let (bench, files) = pool
+        .install(|| underarm::robustness::write(&scene, runs, staging.path(), &Bar::new("runs")))
+        .map_err(|source| Error::WriteBenchmark {
+            dir: dir.clone(),
+            source,
+        })?;
+    staging.commit()?;
     println!(
         "{}: {} families, {} runs per level, score {:.1} % ({:.1} s wall)",
         bench.scene,
@@ -676,13 +605,13 @@ fn robustness(
         println!("  skipped {}: {why}", family.name());
     }
     println!("results: {}: {}", dir.display(), file_names(&files));
-    ExitCode::SUCCESS
+    Ok(())
 }
 
-fn check(paths: &[PathBuf], edits: &SceneEdits) -> ExitCode {
-    let mut bad = 0;
+fn check(registry: &Registry, paths: &[PathBuf], edits: &SceneEdits) -> Result<(), Error> {
+    let mut failed = 0;
     for path in paths {
-        match check_scene(path, edits) {
+        match check_scene(registry, path, edits) {
             Ok(()) => println!("ok: {}", path.display()),
             Err(errors) => {
                 for e in errors.iter().take(SHOWN_ERRORS) {
@@ -691,14 +620,14 @@ fn check(paths: &[PathBuf], edits: &SceneEdits) -> ExitCode {
                 if errors.len() > SHOWN_ERRORS {
                     eprintln!("error: ... and {} more", errors.len() - SHOWN_ERRORS);
                 }
-                bad += 1;
+                failed += 1;
             }
         }
     }
-    if bad == 0 {
-        ExitCode::SUCCESS
+    if failed == 0 {
+        Ok(())
     } else {
-        ExitCode::from(EXIT_BAD_INPUT)
+        Err(Error::Checks { failed })
     }
 }
 
@@ -706,8 +635,8 @@ fn check(paths: &[PathBuf], edits: &SceneEdits) -> ExitCode {
 const SHOWN_ERRORS: usize = 10;
 
 /// Loads a scene, with the edits, and builds its controller, and for a sweep every point's.
-fn check_scene(path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
-    let mut scene = Scene::load(path).map_err(|e| vec![e.to_string()])?;
+fn check_scene(registry: &Registry, path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
+    let mut scene = Scene::load_with(path, registry).map_err(|e| vec![e.to_string()])?;
     edits
         .apply(&mut scene)
         .map_err(|e| vec![format!("{}: {e}", path.display())])?;
@@ -715,7 +644,7 @@ fn check_scene(path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
     if scene.sweep.is_none() {
         return Ok(());
     }
-    let points = crate::sweep::scenes_of(&scene).map_err(|e| vec![e.to_string()])?;
+    let points = underarm::sweep::scenes_of(&scene).map_err(|e| vec![e.to_string()])?;
     let refused: Vec<String> = points
         .par_iter()
         .filter_map(|(s, row)| {
@@ -740,62 +669,8 @@ fn check_scene(path: &Path, edits: &SceneEdits) -> Result<(), Vec<String>> {
 }
 
 /// The rayon pool for `--threads` (0 or none: one worker per core).
-fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ExitCode> {
-    rayon::ThreadPoolBuilder::new()
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
+    Ok(rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| {
-            eprintln!("error: cannot start the worker threads: {e}");
-            ExitCode::FAILURE
-        })
-}
-
-/// A progress bar on stderr, drawn only where stderr is a terminal and only once the work has
-/// gone on for [`Bar::DELAY`] (a short run shows none); cleared when the work ends.
-pub(crate) struct Bar {
-    bar: ProgressBar,
-    terminal: bool,
-    shown: AtomicBool,
-}
-
-impl Bar {
-    const DELAY: Duration = Duration::from_secs(1);
-
-    /// A bar counting `unit` ("runs", "frames").
-    pub(crate) fn new(unit: &str) -> Bar {
-        let bar = ProgressBar::hidden().with_finish(ProgressFinish::AndClear);
-        bar.set_style(
-            ProgressStyle::with_template(&format!(
-                "{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} ({{eta}} left)"
-            ))
-            .expect("the template is valid"),
-        );
-        Bar {
-            bar,
-            terminal: std::io::stderr().is_terminal(),
-            shown: AtomicBool::new(false),
-        }
-    }
-}
-
-impl Progress for Bar {
-    fn start(&self, total: u64) {
-        self.bar.set_length(total);
-        self.bar.set_position(0);
-        self.bar.reset_elapsed();
-    }
-
-    fn advance(&self, n: u64) {
-        self.bar.inc(n);
-        if self.terminal
-            && self.bar.elapsed() >= Bar::DELAY
-            && !self.shown.swap(true, Ordering::Relaxed)
-        {
-            self.bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
-    }
-
-    fn finish(&self) {
-        self.bar.finish_and_clear();
-    }
+        .build()?)
 }

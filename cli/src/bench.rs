@@ -1,16 +1,16 @@
 //! `underarm bench`: plant and end-to-end speed, measured in one run on this machine.
 
-use crate::experiment::Experiment;
-use crate::output;
-use crate::plant::analytic::AnalyticPlant;
-use crate::plant::rapier::RapierPlant;
-use crate::plant::{Plant, PlantInput};
-use crate::progress::Silent;
-use crate::scene::{Engine, Scene};
-use crate::sweep::{self, Row};
 use std::f64::consts::TAU;
 use std::path::Path;
 use std::time::Instant;
+use underarm::experiment::Experiment;
+use underarm::output;
+use underarm::plant::analytic::AnalyticPlant;
+use underarm::plant::rapier::RapierPlant;
+use underarm::plant::{Plant, PlantInput};
+use underarm::progress::Silent;
+use underarm::scene::{Engine, Scene};
+use underarm::sweep::{self, Row};
 
 /// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
 const MUJOCO_300S_RUN: f64 = 2.75;
@@ -19,7 +19,7 @@ pub(crate) fn run(quick: bool) {
     // The free elbow under a sine: the former default scene.
     let scene = Scene::parse(
         "scenes/open_loop_sine.toml",
-        include_str!("../../../scenes/open_loop_sine.toml"),
+        include_str!("../../scenes/open_loop_sine.toml"),
         std::path::Path::new("."),
     )
     .expect("the shipped sine scene parses");
@@ -249,7 +249,7 @@ fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, S
     })
 }
 
-const MUJOCO_SCRIPT: &str = include_str!("../../../scripts/mujoco_rollout.py");
+const MUJOCO_SCRIPT: &str = include_str!("../../scripts/mujoco_rollout.py");
 
 fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
     let start = Instant::now();
@@ -266,7 +266,7 @@ fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
 }
 
 /// Max |psi| difference between the Rapier and analytic plants over 3 s of the sine drive.
-fn psi_error(cfg: &crate::plant::PlantConfig) -> f64 {
+fn psi_error(cfg: &underarm::plant::PlantConfig) -> f64 {
     let mut r = RapierPlant::new(cfg);
     let mut a = AnalyticPlant::new(cfg);
     (0..3000)
@@ -292,7 +292,7 @@ fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
     let result = Experiment::new(scene)
         .expect("the sine scene's plan is accepted")
         .run();
-    let staging = crate::staging::Staging::new(out).expect("the temporary folder is writable");
+    let staging = underarm::staging::Staging::new(out).expect("the temporary folder is writable");
     output::write_run(staging.path(), &result).expect("the temporary folder is writable");
     staging.commit().expect("the temporary folder is writable");
     start.elapsed().as_secs_f64()

@@ -1,3 +1,0 @@
-fn main() -> std::process::ExitCode {
-    underarm::cli::start(underarm::scene::Registry::builtin())
-}

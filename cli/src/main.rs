@@ -1,0 +1,3 @@
+fn main() -> std::process::ExitCode {
+    underarm_cli::start(underarm::scene::Registry::builtin())
+}
