@@ -9,11 +9,15 @@ use crate::model::ArmState;
 pub struct Measurement {
     /// The control period's index (0 for the first); `t` is `step` control periods.
     pub step: usize,
+    /// Time at the start of the period, s.
     pub t: f64,
+    /// Joint 1's measured angle, rad.
     pub phi: f64,
+    /// Joint 2's measured angle relative to link 1, rad.
     pub psi: f64,
-    /// Backward differences of the measured angles, as on the hardware.
+    /// Joint 1's backward difference of the measured angle, rad/s, as on the hardware.
     pub phi_dot: f64,
+    /// Joint 2's backward difference, rad/s.
     pub psi_dot: f64,
 }
 
@@ -21,11 +25,14 @@ pub struct Measurement {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum BrakeCommand {
     #[default]
+    /// Joint 2 free to move (the brake off).
     Release,
+    /// Joint 2 held by the brake's holding torque.
     Engage,
 }
 
 impl BrakeCommand {
+    /// The command as a trace writes it: `"release"` or `"engage"`.
     pub fn as_str(self) -> &'static str {
         match self {
             BrakeCommand::Release => "release",
@@ -39,16 +46,22 @@ impl BrakeCommand {
 pub struct Command {
     /// Joint-1 torque, N m (before the actuator's limit).
     pub torque: f64,
+    /// The brake on joint 2.
     pub brake: BrakeCommand,
 }
 
 /// A value in a controller's end-of-run report.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ReportValue {
+    /// A number (in the unit its key names).
     Number(f64),
+    /// A sentence or a name.
     Text(String),
+    /// A yes or no.
     Bool(bool),
+    /// A sequence of values.
     List(Vec<ReportValue>),
+    /// A nested report.
     Map(Report),
 }
 
@@ -57,19 +70,23 @@ pub enum ReportValue {
 pub struct Report(pub Vec<(String, ReportValue)>);
 
 impl Report {
+    /// Appends `key = value`, a number.
     pub fn number(&mut self, key: &str, value: f64) -> &mut Self {
         self.push(key, ReportValue::Number(value))
     }
 
+    /// Appends `key = value`, a text.
     pub fn text(&mut self, key: &str, value: impl Into<String>) -> &mut Self {
         self.push(key, ReportValue::Text(value.into()))
     }
 
+    /// Appends `key = value`.
     pub fn push(&mut self, key: &str, value: ReportValue) -> &mut Self {
         self.0.push((key.to_string(), value));
         self
     }
 
+    /// The first value under `key`, if any.
     pub fn get(&self, key: &str) -> Option<&ReportValue> {
         self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
     }
@@ -79,7 +96,9 @@ impl Report {
 /// runner measures `arrival` on the true state against it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aim {
+    /// Joint 1's target, rad.
     pub phi: f64,
+    /// Joint 2's target, rad.
     pub psi: f64,
     /// Half-widths of the arrival band, rad: `[phi, psi]`.
     pub band: [f64; 2],

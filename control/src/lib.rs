@@ -5,7 +5,7 @@ pub mod arai;
 pub mod filter;
 pub mod hong;
 pub mod integrate;
-pub mod interface;
+mod interface;
 pub mod model;
 pub mod open_loop;
 pub mod pd;

@@ -8,16 +8,22 @@ use nalgebra::{Matrix2, Vector2};
 /// the centre of mass.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Link {
+    /// Length, joint to joint, m.
     pub length: f64,
+    /// Mass, kg.
     pub mass: f64,
+    /// Centre of mass from the proximal joint, m.
     pub com: f64,
+    /// Inertia about the centre of mass, kg m^2.
     pub inertia: f64,
 }
 
 /// Viscous and Coulomb friction at a joint: `viscous * q' + coulomb * sgn(q')`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Friction {
+    /// Viscous coefficient, N m s/rad.
     pub viscous: f64,
+    /// Coulomb (dry) friction, N m.
     pub coulomb: f64,
 }
 
@@ -38,7 +44,7 @@ pub fn solve2(m: &Matrix2<f64>, r: &Vector2<f64>) -> Vector2<f64> {
 }
 
 /// `sgn` with `sgn(0) = 0`, as the papers' friction terms use it.
-pub fn sign(x: f64) -> f64 {
+pub(crate) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -51,7 +57,9 @@ pub fn sign(x: f64) -> f64 {
 /// The physical arm: two links, reflected motor inertia at joint 1, friction at both joints.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmParams {
+    /// Link 1, from joint 1 (driven) to joint 2.
     pub link1: Link,
+    /// Link 2, from joint 2 (free or braked).
     pub link2: Link,
     /// Motor rotor inertia reflected through the gear to joint 1 (`J_M`).
     pub rotor_inertia: f64,
@@ -87,6 +95,7 @@ impl ArmParams {
         }
     }
 
+    /// The model of this arm ([`ArmModel::new`]).
     pub fn model(&self) -> ArmModel {
         ArmModel::new(self)
     }
@@ -95,9 +104,13 @@ impl ArmParams {
 /// Joint angles and rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ArmState {
+    /// Joint 1's angle, rad.
     pub phi: f64,
+    /// Joint 2's angle relative to link 1, rad.
     pub psi: f64,
+    /// Joint 1's rate, rad/s.
     pub phi_dot: f64,
+    /// Joint 2's rate, rad/s.
     pub psi_dot: f64,
 }
 
@@ -129,11 +142,14 @@ pub struct ArmModel {
     pub coupling: f64,
     /// `J2 + m2 l2^2`: `M22`, link 2's inertia about joint 2.
     pub m22: f64,
+    /// Joint 1's friction.
     pub joint1: Friction,
+    /// Joint 2's friction.
     pub joint2: Friction,
 }
 
 impl ArmModel {
+    /// The coefficients of `p`'s equations of motion (Arai eq. 2).
     pub fn new(p: &ArmParams) -> Self {
         let (l1, l2) = (&p.link1, &p.link2);
         let m22 = l2.inertia + l2.mass * l2.com * l2.com;
@@ -161,6 +177,7 @@ impl ArmModel {
         self.m22 + self.coupling * psi.cos()
     }
 
+    /// `M21`, equal to [`M12`](Self::m12) (Arai eq. 2); named for where the equations use it.
     pub fn m21(&self, psi: f64) -> f64 {
         self.m12(psi)
     }
@@ -198,6 +215,7 @@ impl ArmModel {
         (c.abs() <= 1.0).then(|| c.acos())
     }
 
+    /// `M(psi) = [[M11, M12], [M21, M22]]` (Arai eq. 1).
     pub fn mass_matrix(&self, psi: f64) -> Matrix2<f64> {
         let m12 = self.m12(psi);
         Matrix2::new(self.m11(psi), m12, m12, self.m22)

@@ -8,30 +8,51 @@ use std::f64::consts::TAU;
 pub enum Signal {
     /// `amplitude sin(2 pi f t + phase)`.
     Sine {
+        /// N m.
         amplitude: f64,
+        /// `f`, Hz.
         frequency_hz: f64,
+        /// rad.
         phase: f64,
     },
     /// `amplitude` from `start` on (until `end`, if given), zero otherwise.
     Step {
+        /// N m.
         amplitude: f64,
+        /// s.
         start: f64,
+        /// s; `None`: on to the end of the run.
         end: Option<f64>,
     },
     /// `amplitude sgn(sin(2 pi f t))`: a bang-bang drive.
-    Square { amplitude: f64, frequency_hz: f64 },
+    Square {
+        /// N m.
+        amplitude: f64,
+        /// `f`, Hz.
+        frequency_hz: f64,
+    },
     /// A linear chirp from `f0` to `f1` over `duration`: `amplitude sin(2 pi (f0 t + k t^2 / 2))`.
     Chirp {
+        /// N m.
         amplitude: f64,
+        /// The frequency at `t = 0`, Hz.
         f0: f64,
+        /// The frequency at `duration` and after, Hz.
         f1: f64,
+        /// The sweep's length, s.
         duration: f64,
     },
     /// Piecewise linear through `(t, tau)` points (times increasing); held outside them.
-    Table { t: Vec<f64>, tau: Vec<f64> },
+    Table {
+        /// The points' times, s.
+        t: Vec<f64>,
+        /// The torque at each time, N m.
+        tau: Vec<f64>,
+    },
 }
 
 impl Signal {
+    /// `tau(t)`, N m.
     pub fn at(&self, t: f64) -> f64 {
         match self {
             Signal::Sine {
@@ -84,7 +105,9 @@ fn interpolate(ts: &[f64], ys: &[f64], t: f64) -> f64 {
 /// A brake command that takes effect at time `t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BrakeEvent {
+    /// When, s.
     pub t: f64,
+    /// What the brake does from then on.
     pub command: BrakeCommand,
 }
 
@@ -98,6 +121,7 @@ pub struct OpenLoop {
 }
 
 impl OpenLoop {
+    /// `signal` on joint 1; the brake starts as `initial` and follows `schedule` (any order).
     pub fn new(signal: Signal, mut schedule: Vec<BrakeEvent>, initial: BrakeCommand) -> Self {
         schedule.sort_by(|a, b| a.t.total_cmp(&b.t));
         OpenLoop {

@@ -2,10 +2,15 @@
 
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, TruthRead};
 
+/// PD on joint 1 (`kind = "pd"`), the brake held as set.
 pub struct Pd {
+    /// The set point `phi_d`, rad.
     pub phi_d: f64,
+    /// Position gain, N m/rad.
     pub kp: f64,
+    /// Rate gain, N m s/rad.
     pub kd: f64,
+    /// The brake's command throughout.
     pub brake: BrakeCommand,
 }
 

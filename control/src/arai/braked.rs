@@ -9,8 +9,11 @@ use super::search::root;
 /// Joint 1 with joint 2 held: inertia `M11(psi)` and its friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Braked {
+    /// `M11(psi)` at the held `psi` (Arai eq. 2), kg m^2.
     pub m11: f64,
+    /// Joint 1's viscous friction, N m s/rad.
     pub viscous: f64,
+    /// Joint 1's Coulomb friction, N m.
     pub coulomb: f64,
 }
 
@@ -20,7 +23,9 @@ pub type State1 = (f64, f64);
 /// A constant-torque arc: `torque` for `duration`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arc {
+    /// N m.
     pub torque: f64,
+    /// s.
     pub duration: f64,
 }
 
@@ -97,7 +102,7 @@ impl Braked {
     }
 
     /// The time for `phi'` to go from `v` to `target` under `u`, through rest if need be.
-    pub fn time_to_rate(&self, v: f64, target: f64, u: f64) -> Option<f64> {
+    pub(crate) fn time_to_rate(&self, v: f64, target: f64, u: f64) -> Option<f64> {
         if v == target {
             return Some(0.0);
         }
@@ -124,7 +129,7 @@ impl Braked {
     /// The fastest transfer from `a` to `b` under `|u| <= bound`: `+-bound` then `-+bound`,
     /// the switch found by bisection on where the second arc ends; `None` where neither order
     /// reaches `b`.
-    pub fn fastest(&self, a: State1, b: State1, bound: f64) -> Option<[Arc; 2]> {
+    pub(crate) fn fastest(&self, a: State1, b: State1, bound: f64) -> Option<[Arc; 2]> {
         let mut best: Option<[Arc; 2]> = None;
         for sigma in [1.0, -1.0] {
             let (u1, u2) = (sigma * bound, -sigma * bound);
@@ -187,12 +192,16 @@ const MAX_ARC: f64 = 10.0;
 /// A braked transfer: two arcs from `start`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BangBang {
+    /// The joint the arcs drive.
     pub joint: Braked,
+    /// The state the first arc starts from.
     pub start: State1,
+    /// The arcs before and after the switch.
     pub arcs: [Arc; 2],
 }
 
 impl BangBang {
+    /// Both arcs' length, s.
     pub fn duration(&self) -> f64 {
         self.arcs[0].duration + self.arcs[1].duration
     }
@@ -231,6 +240,7 @@ impl BangBang {
         }
     }
 
+    /// The state after the second arc.
     pub fn end(&self) -> State1 {
         let b = self.arcs[1];
         self.joint.advance(self.middle(), b.torque, b.duration)

@@ -4,25 +4,20 @@ use crate::model::{ArmModel, ArmState};
 
 /// The joint-1 acceleration that gives joint 2 the acceleration `psi_dd` (Arai eq. 3):
 /// `phi'' = -(M22 psi''_d + D211 phi'^2) / M21`.
-pub fn phi_dd(model: &ArmModel, psi: f64, phi_dot: f64, psi_dd: f64) -> f64 {
+pub(super) fn phi_dd(model: &ArmModel, psi: f64, phi_dot: f64, psi_dd: f64) -> f64 {
     -(model.m22 * psi_dd + model.d211(psi) * phi_dot * phi_dot) / model.m21(psi)
 }
 
 /// The joint-1 torque that gives joint 2 the acceleration `psi_dd` (Arai eq. 4), with the
 /// paper's viscous and Coulomb terms:
 /// `tau = A psi''_d - (M11 D211 / M21) phi'^2 + D112 phi' psi' + D122 psi'^2 + c_phi phi' + C_phis sgn(phi')`.
-pub fn torque(model: &ArmModel, s: &ArmState, psi_dd: f64) -> f64 {
+pub(super) fn torque(model: &ArmModel, s: &ArmState, psi_dd: f64) -> f64 {
     let psi = s.psi;
     model.a(psi) * psi_dd
         - model.m11(psi) * model.d211(psi) * s.phi_dot * s.phi_dot / model.m21(psi)
         + model.d112(psi) * s.phi_dot * s.psi_dot
         + model.d122(psi) * s.psi_dot * s.psi_dot
         + model.joint1.torque(s.phi_dot)
-}
-
-/// The inertial part of Arai eq. 4, `A psi''_d`: what the torque bound A(15) limits.
-pub fn inertial_torque(model: &ArmModel, psi: f64, psi_dd: f64) -> f64 {
-    model.a(psi) * psi_dd
 }
 
 #[cfg(test)]

@@ -14,12 +14,15 @@ pub enum Law {
     /// Arai eq. 8: `-(M21/M22) Kv (phi'_d - phi')` replaces `Kv (psi'_d - psi')`.
     A8,
     /// Arai eq. 5 with `psi'` from the observer of eq. 12 (pole `-h2`).
-    Observer { h2: f64 },
+    Observer {
+        /// The observer's pole, rad/s.
+        h2: f64,
+    },
 }
 
 /// The desired values for one control period.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Desired {
+pub(super) struct Desired {
     pub psi: f64,
     pub psi_dot: f64,
     /// `phi'_d`, the integral of Arai eq. 3 along the plan (used by A(8)).
@@ -30,7 +33,7 @@ pub struct Desired {
 
 /// Arai eq. 5 / 8 with its integral state and, for `Law::Observer`, the observer.
 #[derive(Clone, Debug)]
-pub struct PassiveFeedback {
+pub(super) struct PassiveFeedback {
     model: ArmModel,
     schedule: GainSchedule,
     /// Multiplies `Kp` (the paper's "ten times the position gain" test).
@@ -51,7 +54,13 @@ enum Velocity {
 }
 
 impl PassiveFeedback {
-    pub fn new(model: ArmModel, law: Law, schedule: GainSchedule, kp_factor: f64, dt: f64) -> Self {
+    pub(super) fn new(
+        model: ArmModel,
+        law: Law,
+        schedule: GainSchedule,
+        kp_factor: f64,
+        dt: f64,
+    ) -> Self {
         let velocity = match law {
             Law::A5 => Velocity::Psi,
             Law::A8 => Velocity::Phi,
@@ -70,12 +79,12 @@ impl PassiveFeedback {
 
     /// From now on, treat a `psi` error within `deadband` as none: once joint 2 reads its
     /// target count the position and integral terms stop pushing it out of it.
-    pub fn hold_within(&mut self, deadband: f64) {
+    pub(super) fn hold_within(&mut self, deadband: f64) {
         self.deadband = deadband;
     }
 
     /// The torque for this period: feedforward plus feedback.
-    pub fn torque(&mut self, d: &Desired, m: &Measurement) -> f64 {
+    pub(super) fn torque(&mut self, d: &Desired, m: &Measurement) -> f64 {
         let g = self.schedule.at(&self.model, m.psi);
         let e = d.psi - m.psi;
         let e = if e.abs() <= self.deadband { 0.0 } else { e };

@@ -5,8 +5,11 @@ use crate::model::ArmModel;
 /// Gains of Arai eq. 5 / 8.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
+    /// `Kv`, on the rate error, N m s/rad.
     pub kv: f64,
+    /// `Kp`, on the angle error, N m/rad.
     pub kp: f64,
+    /// `Ki`, on the angle error's integral, N m/(rad s).
     pub ki: f64,
 }
 
@@ -26,7 +29,10 @@ impl Gains {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GainSchedule {
     /// Recomputed each period from `A(psi)` at the measured `psi`, which keeps the poles put.
-    Scheduled { pole: f64 },
+    Scheduled {
+        /// The triple pole, rad/s.
+        pole: f64,
+    },
     /// Fixed gains (for example set from `A` at the start).
     Fixed(Gains),
 }
@@ -37,6 +43,7 @@ impl GainSchedule {
         GainSchedule::Fixed(Gains::triple_pole(model.a(psi), pole))
     }
 
+    /// The gains at joint 2's angle `psi`.
     pub fn at(&self, model: &ArmModel, psi: f64) -> Gains {
         match *self {
             GainSchedule::Scheduled { pole } => Gains::triple_pole(model.a(psi), pole),

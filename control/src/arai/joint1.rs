@@ -7,7 +7,7 @@ use crate::interface::Measurement;
 use crate::model::ArmModel;
 
 #[derive(Clone, Debug)]
-pub struct Joint1Feedback {
+pub(super) struct Joint1Feedback {
     model: ArmModel,
     pole: f64,
     dt: f64,
@@ -15,7 +15,7 @@ pub struct Joint1Feedback {
 }
 
 impl Joint1Feedback {
-    pub fn new(model: ArmModel, pole: f64, dt: f64) -> Self {
+    pub(super) fn new(model: ArmModel, pole: f64, dt: f64) -> Self {
         Joint1Feedback {
             model,
             pole,
@@ -28,7 +28,7 @@ impl Joint1Feedback {
     /// `Kv = 3 p M11, Kp = 3 p^2 M11, Ki = p^3 M11`. `e'` compares the measured rate with
     /// `rate_seen`, the desired rate as the backward difference sees it (half a period behind
     /// when joint 1 accelerates).
-    pub fn torque(&mut self, d: &PhiPoint, rate_seen: f64, m: &Measurement) -> f64 {
+    pub(super) fn torque(&mut self, d: &PhiPoint, rate_seen: f64, m: &Measurement) -> f64 {
         self.model.m11(m.psi) * d.phi_dd
             + self.model.joint1.torque(d.phi_dot)
             + self.pid(d.phi - m.phi, rate_seen - m.phi_dot, m.psi)

@@ -11,7 +11,7 @@
 //! - (iii), brake holding: one switch from the window's end to rest at `phi_end`.
 //!
 //! Joint 2's motion and the windows depend only on `v1` (`phi` does not enter the dynamics),
-//! and the braked periods are exact one-joint problems ([`braked`](super::braked)), so the
+//! and the braked periods are exact one-joint problems ([`Braked`]), so the
 //! search is two nested one-dimensional ones: for each `v1` the split of joint 1's travel
 //! between (i) and (iii), then `v1` itself, each a scan refined by golden section. Each phase
 //! is then fitted to whole control periods by lowering its torque level until it ends on a

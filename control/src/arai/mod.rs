@@ -7,33 +7,39 @@
 //! two (Sec. III-D); [`min_time`] plans the same move for the shortest time under a bound on
 //! the whole joint-1 torque.
 
-pub mod braked;
-pub mod computed_torque;
+mod braked;
+mod computed_torque;
+// The typed plan errors (issue 21, Deliver 5) document their fields; until then they are the
+// one undocumented part of the public surface.
+#[allow(missing_docs)]
 pub mod error;
-pub mod feedback;
-pub mod gains;
-pub mod joint1;
+mod feedback;
+mod gains;
+mod joint1;
 pub mod min_time;
-pub mod observer;
-pub mod plan;
-pub mod profile;
-pub mod ptp;
-pub mod report;
-pub mod search;
-pub mod settle;
-pub mod step;
-pub mod table;
-pub mod track;
+mod observer;
+mod plan;
+mod profile;
+mod ptp;
+mod report;
+mod search;
+mod settle;
+mod step;
+mod table;
+mod track;
 pub mod trajectory;
 
+pub use braked::{Arc, BangBang, Braked, State1};
 pub use error::PlanError;
-pub use feedback::{Desired, Law, PassiveFeedback};
+pub use feedback::Law;
 pub use gains::{GainSchedule, Gains};
 pub use plan::{Joint1Path, PtpPlan, PtpRequest, plan};
+pub use profile::{PhiPoint, Transfer};
 pub use ptp::PtpController;
 pub use step::{StepConfig, StepController};
+pub use table::PassiveTable;
 pub use track::TrackController;
-pub use trajectory::PsiTrajectory;
+pub use trajectory::{PsiPoint, PsiTrajectory};
 
 #[cfg(test)]
 mod sim_tests;

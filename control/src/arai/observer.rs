@@ -12,20 +12,20 @@ use crate::model::ArmModel;
 /// the estimate by `h2 psi' dt / 2`. Its pole is `-h2`; `h2 = 0` gives the velocity that law
 /// A(8) feeds back.
 #[derive(Clone, Debug)]
-pub struct Observer {
+pub(super) struct Observer {
     pub h2: f64,
     /// The low-passed `s psi + (M21/M22) phi'`.
     filtered: Option<f64>,
 }
 
 impl Observer {
-    pub fn new(h2: f64) -> Self {
+    pub(super) fn new(h2: f64) -> Self {
         Observer { h2, filtered: None }
     }
 
     /// The estimate for this period's measurements. The filter starts at its input, so the
     /// first estimate is the measured `psi'`.
-    pub fn estimate(
+    pub(super) fn estimate(
         &mut self,
         model: &ArmModel,
         psi: f64,

@@ -19,12 +19,17 @@ use std::f64::consts::PI;
 /// What a PTP move asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PtpRequest {
+    /// Joint 1's angle at the start (at rest), rad.
     pub phi0: f64,
+    /// Joint 2's angle at the start (at rest, held), rad.
     pub psi0: f64,
+    /// Joint 1's target, rad.
     pub phi_end: f64,
+    /// Joint 2's target, rad.
     pub psi_end: f64,
     /// Bound on the inertial part of the joint-1 torque (Arai eq. 15), N m.
     pub tau_max: f64,
+    /// The control period, s.
     pub dt: f64,
     /// The actuator's limit on the whole torque, if any.
     pub torque_limit: Option<f64>,
@@ -35,6 +40,7 @@ pub struct PtpRequest {
 /// The chosen plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PtpPlan {
+    /// What the plan was made for.
     pub request: PtpRequest,
     /// Period (i), from `T0 = 0` to `T1`.
     pub period_i: Joint1Path,
@@ -53,11 +59,14 @@ pub struct PtpPlan {
 /// minimum-time plan's bang-bang arcs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Joint1Path {
+    /// The paper's pattern (Arai Sec. III-D).
     Sinusoid(Transfer),
+    /// The minimum-time plan's two constant-torque arcs.
     BangBang(BangBang),
 }
 
 impl Joint1Path {
+    /// `phi_d, phi'_d, phi''_d` at `t` from the path's start.
     pub fn at(&self, t: f64) -> PhiPoint {
         match self {
             Joint1Path::Sinusoid(p) => p.at(t),
@@ -65,6 +74,7 @@ impl Joint1Path {
         }
     }
 
+    /// The path's length, s.
     pub fn duration(&self) -> f64 {
         match self {
             Joint1Path::Sinusoid(p) => p.duration,
@@ -74,10 +84,12 @@ impl Joint1Path {
 }
 
 impl PtpPlan {
+    /// `T1`, the end of period (i) and release of the brake, s from `T0 = 0`.
     pub fn t1(&self) -> f64 {
         self.steps[0] as f64 * self.request.dt
     }
 
+    /// `T2`, the end of period (ii) (the brake holding again), s from `T0 = 0`.
     pub fn t2(&self) -> f64 {
         (self.steps[0] + self.steps[1]) as f64 * self.request.dt
     }

@@ -6,26 +6,35 @@
 use std::f64::consts::PI;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+/// `phi'' = c1 sin(pi t / T) + c2 sin(2 pi t / T)` from `(x0, v0)` for `T = duration`.
 pub struct Transfer {
+    /// `phi` at the start, rad.
     pub x0: f64,
+    /// `phi'` at the start, rad/s.
     pub v0: f64,
+    /// rad/s^2.
     pub c1: f64,
+    /// rad/s^2.
     pub c2: f64,
+    /// `T`, s.
     pub duration: f64,
 }
 
 /// `phi_d`, `phi'_d`, `phi''_d` at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PhiPoint {
+    /// rad.
     pub phi: f64,
+    /// rad/s.
     pub phi_dot: f64,
+    /// rad/s^2.
     pub phi_dd: f64,
 }
 
 impl Transfer {
     /// The pattern that meets `(x0, v0) -> (x1, v1)` in `duration`:
     /// `v1 - v0 = 2 T c1 / pi`, `x1 - x0 - v0 T = T^2 (c1 / pi + c2 / (2 pi))`.
-    pub fn between(x0: f64, v0: f64, x1: f64, v1: f64, duration: f64) -> Self {
+    pub(crate) fn between(x0: f64, v0: f64, x1: f64, v1: f64, duration: f64) -> Self {
         let t = duration;
         let c1 = PI * (v1 - v0) / (2.0 * t);
         let c2 = 2.0 * PI * (x1 - x0 - v0 * t) / (t * t) - 2.0 * c1;
@@ -38,6 +47,7 @@ impl Transfer {
         }
     }
 
+    /// The pattern at `t` from its start (clamped to `[0, T]`).
     pub fn at(&self, t: f64) -> PhiPoint {
         let tt = self.duration;
         let t = t.clamp(0.0, tt);
@@ -54,6 +64,7 @@ impl Transfer {
         }
     }
 
+    /// The largest `|phi''|` on the way, rad/s^2.
     pub fn peak_acceleration(&self) -> f64 {
         peak(self.c1, self.c2)
     }
@@ -61,7 +72,7 @@ impl Transfer {
 
 /// `max over s in [0, 1] of |c1 sin(pi s) + c2 sin(2 pi s)|`, in closed form: with
 /// `c = cos(pi s)` the stationary points solve `4 c2 c^2 + c1 c - 2 c2 = 0`.
-pub fn peak(c1: f64, c2: f64) -> f64 {
+pub(super) fn peak(c1: f64, c2: f64) -> f64 {
     let f = |c: f64| (1.0 - c * c).max(0.0).sqrt() * (c1 + 2.0 * c2 * c);
     if c2 == 0.0 {
         return c1.abs();
@@ -76,6 +87,7 @@ pub fn peak(c1: f64, c2: f64) -> f64 {
 
 /// The largest `|c2|` with `peak(c1, c2) <= a_max` (the set is an interval symmetric about 0,
 /// since `s -> 1 - s` flips the sign of `c2`); `None` when `|c1| > a_max`.
+#[cfg(test)]
 pub fn c2_bound(c1: f64, a_max: f64) -> Option<f64> {
     if c1.abs() > a_max {
         return None;
@@ -85,7 +97,7 @@ pub fn c2_bound(c1: f64, a_max: f64) -> Option<f64> {
 
 /// [`c2_bound`] from a table of the unit case over `|c1| / a_max` in `[0, 1]`, taking the
 /// smaller neighbour, so that it never exceeds the exact bound: for the planner's search.
-pub fn c2_bound_fast(c1: f64, a_max: f64) -> Option<f64> {
+pub(super) fn c2_bound_fast(c1: f64, a_max: f64) -> Option<f64> {
     const N: usize = 4096;
     static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
     let u = c1.abs() / a_max;

@@ -18,6 +18,7 @@ use crate::interface::{
 };
 use crate::model::{ArmModel, ArmState};
 
+/// Arai's PTP move (Sec. III-D, Fig. 8) along a [`PtpPlan`]; `kind = "arai_ptp"`.
 pub struct PtpController {
     plan: PtpPlan,
     model: ArmModel,
@@ -53,11 +54,11 @@ pub struct PtpController {
 /// that bias left joint 2 up to a count past its target after short moves. Carried over, the
 /// clipped part keeps the feedback's impulse (the arm integrates torque over far more than a
 /// period); capped at two swings, so a demand that stays over the bound owes no more than that.
-pub const CARRY: f64 = 3.0;
+pub(super) const CARRY: f64 = 3.0;
 
 /// Periods joint 2 must read its target count before the engage is commanded: the brake bites
 /// 20-50 ms later, and joint 2 must not be on its way out of the count by then.
-pub const SETTLED_PERIODS: usize = 2;
+pub(super) const SETTLED_PERIODS: usize = 2;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Period {
@@ -110,6 +111,7 @@ impl PtpController {
         }
     }
 
+    /// The plan it follows.
     pub fn plan(&self) -> &PtpPlan {
         &self.plan
     }

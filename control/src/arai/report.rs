@@ -4,11 +4,11 @@ use crate::interface::{Report, ReportValue};
 use crate::model::ArmState;
 
 /// The window at the end of a run over which oscillation is measured, s.
-pub const TAIL: f64 = 1.0;
+pub(super) const TAIL: f64 = 1.0;
 
 /// `final_error = { phi, psi }`: true minus target at the last recorded period (rad); `phi`
 /// is left out where the controller has no joint-1 target.
-pub fn final_error(truth: &[ArmState], phi_end: Option<f64>, psi_end: f64) -> ReportValue {
+pub(super) fn final_error(truth: &[ArmState], phi_end: Option<f64>, psi_end: f64) -> ReportValue {
     let last = truth.last().copied().unwrap_or_default();
     let mut e = Report::default();
     if let Some(phi_end) = phi_end {
@@ -35,13 +35,13 @@ fn peak_to_peak(values: impl Iterator<Item = f64>) -> f64 {
 /// Peak-to-peak of the true `psi` over a [`TAIL`]-second window, `back` windows before the end
 /// of the run: a sustained oscillation keeps it large in consecutive windows, a settled joint
 /// brings it to zero.
-pub fn tail_peak_to_peak(truth: &[ArmState], control_period: f64, back: usize) -> f64 {
+pub(super) fn tail_peak_to_peak(truth: &[ArmState], control_period: f64, back: usize) -> f64 {
     peak_to_peak(window(truth, control_period, back).iter().map(|s| s.psi))
 }
 
 /// Peak-to-peak of the true `psi` about its least-squares straight line over the same window:
 /// the oscillation without a slow monotone convergence (a creep is no oscillation).
-pub fn tail_ringing(truth: &[ArmState], control_period: f64, back: usize) -> f64 {
+pub(super) fn tail_ringing(truth: &[ArmState], control_period: f64, back: usize) -> f64 {
     let w = window(truth, control_period, back);
     let n = w.len() as f64;
     if w.len() < 2 {

@@ -3,7 +3,7 @@
 
 /// A root of an increasing `f` in `[a, b]`, `f(a) < 0 <= f(b)`, to within `tol` in `x`; `f`
 /// returning `None` counts as past the root.
-pub fn root(f: impl Fn(f64) -> Option<f64>, mut a: f64, mut b: f64, tol: f64) -> f64 {
+pub(super) fn root(f: impl Fn(f64) -> Option<f64>, mut a: f64, mut b: f64, tol: f64) -> f64 {
     const PAST: f64 = 1e150;
     let eval = |x: f64| f(x).unwrap_or(PAST);
     let (mut fa, mut fb) = (eval(a), eval(b));
@@ -41,7 +41,7 @@ pub fn root(f: impl Fn(f64) -> Option<f64>, mut a: f64, mut b: f64, tol: f64) ->
 /// The minimum of a unimodal `f` on `[a, b]` by golden section, to within `tol`: the best
 /// point evaluated, so that a jump in `f` next to its minimum (where a faster plan stops
 /// existing) leaves the result on the minimum's side.
-pub fn golden(mut a: f64, mut b: f64, tol: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
+pub(super) fn golden(mut a: f64, mut b: f64, tol: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
     const R: f64 = 0.618_033_988_749_894_8;
     let (mut c, mut d) = (b - R * (b - a), a + R * (b - a));
     let (mut fc, mut fd) = (f(c), f(d));

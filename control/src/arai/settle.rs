@@ -12,7 +12,7 @@ use crate::interface::Measurement;
 
 /// The braking torque as a share of the Coulomb level: under it, friction holds the joint once
 /// it has stopped.
-pub const BRAKING: f64 = 0.9;
+pub(super) const BRAKING: f64 = 0.9;
 /// Readings at rest averaged before the joint's error is judged (encoder noise averages out
 /// while friction holds the joint).
 const AVERAGE: usize = 3;
@@ -20,7 +20,7 @@ const AVERAGE: usize = 3;
 const MAX_PULSE: usize = 100;
 
 #[derive(Clone, Debug)]
-pub struct Settle {
+pub(super) struct Settle {
     joint: Braked,
     /// The largest pulse torque, N m.
     level: f64,
@@ -46,7 +46,7 @@ struct Pulse {
 
 impl Settle {
     /// `None` without Coulomb friction: nothing would hold the joint where a pulse stops it.
-    pub fn new(joint: Braked, level: f64, dt: f64, deadband: f64) -> Option<Self> {
+    pub(super) fn new(joint: Braked, level: f64, dt: f64, deadband: f64) -> Option<Self> {
         (joint.coulomb > 0.0).then(|| Settle {
             joint,
             level,
@@ -59,7 +59,7 @@ impl Settle {
     }
 
     /// This period's torque toward `target`.
-    pub fn torque(&mut self, target: f64, m: &Measurement) -> f64 {
+    pub(super) fn torque(&mut self, target: f64, m: &Measurement) -> f64 {
         if !self.started {
             // Period (iii) ends near rest: brake whatever motion is left.
             self.started = true;

@@ -8,16 +8,21 @@ use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report};
 use crate::model::{ArmModel, ArmState};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+/// The step test's settings.
 pub struct StepConfig {
+    /// The passive-joint law.
     pub law: Law,
+    /// How its gains follow `psi`.
     pub schedule: GainSchedule,
     /// Multiplies `Kp` (the paper's "ten times the position gain").
     pub kp_factor: f64,
+    /// The step in `psi_d`, rad.
     pub psi_step: f64,
     /// When the step is applied, s.
     pub t_step: f64,
 }
 
+/// The step response of Fig. 6 under a feedback law; `kind = "arai_step"`.
 pub struct StepController {
     config: StepConfig,
     feedback: PassiveFeedback,
@@ -26,6 +31,7 @@ pub struct StepController {
 }
 
 impl StepController {
+    /// From rest at `start`, control period `dt` (s).
     pub fn new(model: ArmModel, config: StepConfig, dt: f64, start: &ArmState) -> Self {
         StepController {
             config,

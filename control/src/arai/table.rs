@@ -8,13 +8,18 @@ use crate::model::{ArmModel, ArmState};
 /// One row per control period from `T1` (row 0) to `T2` (the last row).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassiveTable {
+    /// The control period (the rows' spacing), s.
     pub dt: f64,
     /// The trajectory of eq. 14 the rows follow; for the minimum-time plan, whose rows follow
     /// its own bang-bang motion, only its brake windows and motion time hold.
     pub trajectory: PsiTrajectory,
+    /// `psi_d`, rad.
     pub psi_d: Vec<f64>,
+    /// `psi'_d`, rad/s.
     pub psi_dot_d: Vec<f64>,
+    /// `phi_d`, rad (Arai eq. 3 integrated).
     pub phi_d: Vec<f64>,
+    /// `phi'_d`, rad/s.
     pub phi_dot_d: Vec<f64>,
     /// The feedforward torque of Arai eq. 4 along the plan.
     pub tau: Vec<f64>,
@@ -23,7 +28,7 @@ pub struct PassiveTable {
 impl PassiveTable {
     /// Steps 1-5 of Sec. III-C from `phi(T1), phi'(T1)`: eq. 3 integrated by RK4 over each
     /// control period with `psi_d` taken from eq. 14 inside the step.
-    pub fn build(
+    pub(crate) fn build(
         model: &ArmModel,
         trajectory: PsiTrajectory,
         phi_t1: f64,
@@ -70,10 +75,12 @@ impl PassiveTable {
         t
     }
 
+    /// The number of rows.
     pub fn len(&self) -> usize {
         self.tau.len()
     }
 
+    /// Whether there is no row.
     pub fn is_empty(&self) -> bool {
         self.tau.is_empty()
     }

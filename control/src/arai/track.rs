@@ -9,6 +9,7 @@ use super::trajectory::PsiTrajectory;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report};
 use crate::model::{ArmModel, ArmState};
 
+/// Joint 2 along Arai eq. 14 with the brake released (Fig. 7); `kind = "arai_track"`.
 pub struct TrackController {
     table: PassiveTable,
     feedback: PassiveFeedback,
@@ -32,6 +33,7 @@ impl TrackController {
         }
     }
 
+    /// The feedforward table it follows.
     pub fn table(&self) -> &PassiveTable {
         &self.table
     }

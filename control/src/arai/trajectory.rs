@@ -15,7 +15,9 @@ pub const ENGAGE_WINDOW: f64 = 0.060;
 /// `psi_end` on `[T2', T2]`. Times are relative to `T1 = 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PsiTrajectory {
+    /// `psi_d(T1)`, rad.
     pub psi0: f64,
+    /// `psi_d(T2)`, rad.
     pub psi_end: f64,
     /// `T2' - T1'`.
     pub motion: f64,
@@ -24,8 +26,11 @@ pub struct PsiTrajectory {
 /// `psi_d`, `psi'_d`, `psi''_d` at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PsiPoint {
+    /// rad.
     pub psi: f64,
+    /// rad/s.
     pub psi_dot: f64,
+    /// rad/s^2.
     pub psi_dd: f64,
 }
 
@@ -69,7 +74,7 @@ impl PsiTrajectory {
 
 /// The largest `|A(psi)|` on the way from `psi0` to `psi_end` (the worst case the torque
 /// bound must cover; SPEC §6).
-pub fn max_abs_a(model: &ArmModel, psi0: f64, psi_end: f64) -> f64 {
+pub(crate) fn max_abs_a(model: &ArmModel, psi0: f64, psi_end: f64) -> f64 {
     const SAMPLES: usize = 256;
     (0..=SAMPLES)
         .map(|i| {
@@ -82,7 +87,7 @@ pub fn max_abs_a(model: &ArmModel, psi0: f64, psi_end: f64) -> f64 {
 
 /// `T2' - T1'` from the torque bound (Arai eq. 15, 16): `psi''_max = tau_max / max |A|`,
 /// `T2' - T1' = sqrt(2 pi |psi_end - psi0| / psi''_max)`.
-pub fn motion_duration(model: &ArmModel, psi0: f64, psi_end: f64, tau_max: f64) -> f64 {
+pub(crate) fn motion_duration(model: &ArmModel, psi0: f64, psi_end: f64, tau_max: f64) -> f64 {
     let psi_dd_max = tau_max / max_abs_a(model, psi0, psi_end);
     (TAU * (psi_end - psi0).abs() / psi_dd_max).sqrt()
 }
@@ -90,7 +95,7 @@ pub fn motion_duration(model: &ArmModel, psi0: f64, psi_end: f64, tau_max: f64) 
 /// The smallest `|M21|` a plan may pass through, as a fraction of `M22`: below a tenth, joint 1
 /// must swing ten times as fast as joint 2 moves (`phi'' = -(M22/M21) psi''`, Arai eq. 3) and
 /// the gains of eq. 6 grow without bound.
-pub const M21_MARGIN: f64 = 0.1;
+pub(crate) const M21_MARGIN: f64 = 0.1;
 
 /// Refuses a path of joint 2 that comes near the uncontrollable configuration `M21 = 0`.
 pub fn check_controllable(model: &ArmModel, psi0: f64, psi_end: f64) -> Result<(), PlanError> {

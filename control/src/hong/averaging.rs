@@ -6,7 +6,7 @@ use crate::model::sign;
 use std::f64::consts::FRAC_2_PI;
 
 /// `K0` of the frequency bound `omega_0 >> K0 d alpha` ("bigger than ten from experience").
-pub const K0: f64 = 10.0;
+pub(super) const K0: f64 = 10.0;
 
 /// The averaged system in real time (Hong eq. 32; eq. 38 with friction):
 /// `y1' = y2`, `y2' = (d^2 alpha^2 / 4) sin 2 y1 - f_v y2 - f_c <sgn(theta2')>`.
@@ -15,7 +15,7 @@ pub const K0: f64 = 10.0;
 /// rate is `y2 - alpha (1 + d cos y1) sin(omega t)` (Hong eq. 29), so while the ripple is the
 /// larger the mean sign is `(2/pi) asin(y2 / ripple)`, not Hong's constant `f_c`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Averaged {
+pub(super) struct Averaged {
     pub d: f64,
     pub alpha: f64,
     /// `b_v / (m2 l2c^2 + I2)`, 1/s.
@@ -25,7 +25,7 @@ pub struct Averaged {
 }
 
 impl Averaged {
-    pub fn derivative(&self, y: [f64; 2]) -> [f64; 2] {
+    pub(super) fn derivative(&self, y: [f64; 2]) -> [f64; 2] {
         let ripple = (self.alpha * (1.0 + self.d * y[0].cos())).abs();
         let mean_sign = if ripple <= y[1].abs() {
             sign(y[1])
@@ -37,19 +37,19 @@ impl Averaged {
     }
 
     /// One RK4 step of length `h`.
-    pub fn step(&self, y: [f64; 2], h: f64) -> [f64; 2] {
+    pub(super) fn step(&self, y: [f64; 2], h: f64) -> [f64; 2] {
         crate::integrate::rk4(0.0, y, h, |_, y| self.derivative(*y))
     }
 }
 
 /// `(d^2 alpha^2 / 2) cos^2 y1 + y2^2`, constant along the free averaged motion (Hong eq. 33).
-pub fn invariant(d: f64, alpha: f64, y: [f64; 2]) -> f64 {
+pub(super) fn invariant(d: f64, alpha: f64, y: [f64; 2]) -> f64 {
     0.5 * (d * alpha * y[0].cos()).powi(2) + y[1] * y[1]
 }
 
 /// The amplitude whose averaged orbit joins `y` to `yd` (Hong eq. 34):
 /// `alpha = sqrt(2 (y2^2 - y2d^2) / (d^2 (cos^2 y1d - cos^2 y1)))`; `None` where no orbit does.
-pub fn amplitude(d: f64, y: [f64; 2], yd: [f64; 2]) -> Option<f64> {
+pub(super) fn amplitude(d: f64, y: [f64; 2], yd: [f64; 2]) -> Option<f64> {
     let num = 2.0 * (y[1] * y[1] - yd[1] * yd[1]);
     let den = d * d * (yd[0].cos().powi(2) - y[0].cos().powi(2));
     let a2 = num / den;
@@ -58,7 +58,7 @@ pub fn amplitude(d: f64, y: [f64; 2], yd: [f64; 2]) -> Option<f64> {
 
 /// A warning when `omega` is under the bound `K0 d alpha` below which the averaged system
 /// stops describing the motion (Hong Sec. III-B; Fig. 4).
-pub fn frequency_warning(d: f64, alpha: f64, omega: f64) -> Option<String> {
+pub(super) fn frequency_warning(d: f64, alpha: f64, omega: f64) -> Option<String> {
     let bound = K0 * d * alpha;
     (omega < bound).then(|| {
         format!(
@@ -71,7 +71,7 @@ pub fn frequency_warning(d: f64, alpha: f64, omega: f64) -> Option<String> {
 /// The vibration a change of variables is taken for: amplitude, frequency and the phase
 /// `omega t` (mod 2 pi) at the instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Phase {
+pub(super) struct Phase {
     pub d: f64,
     pub alpha: f64,
     pub omega: f64,
@@ -93,7 +93,7 @@ impl Phase {
     /// The averaged state for a full state `x = (theta2, theta2')`: Hong eq. 29 gives
     /// `p2 = theta2' + alpha (1 + d cos theta2) sin(omega t)` (the initial-condition correction),
     /// then `y = p - w(p) / omega`.
-    pub fn to_averaged(&self, x: [f64; 2]) -> [f64; 2] {
+    pub(super) fn to_averaged(self, x: [f64; 2]) -> [f64; 2] {
         let p = [
             x[0],
             x[1] + self.alpha * (1.0 + self.d * x[0].cos()) * self.tau.sin(),
@@ -104,7 +104,7 @@ impl Phase {
 
     /// The full state the averaged state `y` stands for at this phase (inverse of
     /// [`Phase::to_averaged`] to first order).
-    pub fn to_full(&self, y: [f64; 2]) -> [f64; 2] {
+    pub(super) fn to_full(self, y: [f64; 2]) -> [f64; 2] {
         let w = self.w(y);
         let p = [y[0] + w[0] / self.omega, y[1] + w[1] / self.omega];
         [

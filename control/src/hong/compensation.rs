@@ -6,7 +6,7 @@ use super::averaging::{amplitude, invariant};
 /// The target orbit: the frictionless averaged orbit of the amplitude `alpha0` the cruise was
 /// set on (Hong eq. 34 from the departure point `A` to `B`), so it runs through `A` and `B`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TargetOrbit {
+pub(super) struct TargetOrbit {
     pub d: f64,
     pub alpha0: f64,
 }
@@ -18,7 +18,7 @@ impl TargetOrbit {
     /// current boundary: the averaged image of the target moves with `alpha` and `omega`, so an
     /// orbit anchored where `A` was seen no longer ends at `B`. Negative once a modulated
     /// amplitude has put the joint above the orbit: no deficit then, 0 (SPEC §6's guard).
-    pub fn deficit(&self, y: [f64; 2], target: [f64; 2]) -> f64 {
+    pub(super) fn deficit(&self, y: [f64; 2], target: [f64; 2]) -> f64 {
         (invariant(self.d, self.alpha0, target) - invariant(self.d, self.alpha0, y)).max(0.0)
     }
 
@@ -27,14 +27,14 @@ impl TargetOrbit {
     /// (`y2f = 0`) this is eq. 39 as printed; for a moving one it is the "error along the
     /// vertical direction" of the text, carried along the orbits to `B` (at `y1r -> y1f` the
     /// two agree).
-    pub fn e_prime(&self, y: [f64; 2], target: [f64; 2]) -> f64 {
+    pub(super) fn e_prime(&self, y: [f64; 2], target: [f64; 2]) -> f64 {
         (target[1] * target[1] + self.deficit(y, target)).sqrt() - target[1].abs()
     }
 
     /// `alpha_n` (Hong eq. 40): the amplitude law (Hong eq. 34) aimed at
     /// `C = (y1f, y2f + e')`, `e'` taken in the direction of motion at `B`. `C`'s orbit lies
     /// the deficit above `B`'s, which is what friction will take on the way.
-    pub fn amplitude(&self, y: [f64; 2], target: [f64; 2]) -> Option<f64> {
+    pub(super) fn amplitude(&self, y: [f64; 2], target: [f64; 2]) -> Option<f64> {
         let e = self.e_prime(y, target);
         let c2 = if target[1] < 0.0 {
             target[1] - e

@@ -16,21 +16,28 @@ use std::f64::consts::{PI, TAU};
 /// (Hong Sec. III-A).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
+    /// `kp`, 1/s^2.
     pub kp: f64,
+    /// `kv`, 1/s.
     pub kv: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// What [`HongVibration`] does: where it holds joint 1, where it lands joint 2, and how.
 pub struct Plan {
     /// The controller's model (it may differ from the plant).
     pub model: ArmModel,
+    /// Joint 1's tracking gains.
     pub gains: Gains,
+    /// Joint 1's set point `theta1d`, rad.
     pub phi_d: f64,
+    /// Joint 2's target angle, rad.
     pub target_psi: f64,
     /// Joint 2's rate at the target: 0 for a landing, else a phase-plane point (Hong Fig. 10).
     pub target_psi_dot: f64,
     /// When the vibration starts (joint 1 is held at `phi_d` before).
     pub t_start: f64,
+    /// The pattern machine's settings.
     pub settings: Settings,
     /// Joint 2 has friction in the plant: final errors are read once it has come to rest.
     pub passive: bool,
@@ -61,6 +68,8 @@ const FIT_SPAN: f64 = 3.0;
 /// 8.7e-4 rad/s, which the slip ring's Coulomb friction (0.05 rad/s^2) stops within 8e-6 rad.
 const REST_WAIT: f64 = 0.3;
 
+/// Hong's vibrational control of a free or passive joint 2 (Hong Sec. III); `kind =
+/// "hong_vibration"`.
 pub struct HongVibration {
     plan: Plan,
     unfilter: Option<Unfilter>,
@@ -93,6 +102,7 @@ pub struct HongVibration {
 }
 
 impl HongVibration {
+    /// Follows `plan` at `control_period`, s.
     pub fn new(plan: Plan, control_period: f64) -> Self {
         let k_start = (plan.t_start / control_period).round() as usize;
         HongVibration {

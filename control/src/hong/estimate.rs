@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 
 /// One control period's reading and reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub(super) struct Sample {
     pub psi: f64,
     /// Joint 1's tracking error `theta1 - theta1_ref`, measured.
     pub e1: f64,
@@ -33,7 +33,7 @@ pub struct Sample {
 
 /// The fit at a boundary.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Fit {
+pub(super) struct Fit {
     /// `(theta2, theta2')` at the boundary (joint 1 at rest there).
     pub x: [f64; 2],
     /// The coupling and friction scale fitted (or the model's).
@@ -48,7 +48,7 @@ pub struct Fit {
 /// Joint 1's tracking error at a boundary and the disturbance that drives it
 /// (`BoundaryFit::tracked_joint1`), for the landing to predict it by.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tracking {
+pub(super) struct Tracking {
     /// `(e1, e1')` of the loop's part of the error.
     pub state: [f64; 2],
     /// `(kp, kv)`.
@@ -60,7 +60,7 @@ pub struct Tracking {
 impl Tracking {
     /// The error the landing at `omega` starts from (no disturbance where it was not seen), with
     /// joint 1 held `stick` short of its set point.
-    pub fn at(&self, omega: f64, stick: f64) -> Joint1Error {
+    pub(super) fn at(&self, omega: f64, stick: f64) -> Joint1Error {
         let seen = self
             .disturbance
             .iter()
@@ -186,13 +186,13 @@ impl Normal {
 /// right model the fit keeps `d` within 4e-4 of it (Fig. 7, Fig. 11, feedback `per_period`),
 /// while refitting it there costs the boundary rate 1.3e-4 rad/s, over the landing's band. A
 /// coupling off by more is a wrong model: 3.7-24 % at the corners of `model_error_grid.toml`.
-pub const D_BAND: f64 = 0.01;
+pub(super) const D_BAND: f64 = 0.01;
 
 /// The same for the friction scale (a passive joint): on the right model the fit keeps it within
 /// 1.1 % of 1 (Fig. 11), five times that stands.
-pub const FRICTION_BAND: f64 = 0.05;
+pub(super) const FRICTION_BAND: f64 = 0.05;
 
-pub struct BoundaryFit {
+pub(super) struct BoundaryFit {
     samples: VecDeque<Sample>,
     /// The state at the window's first reading, from the last fit.
     start: Option<[f64; 2]>,
@@ -211,7 +211,7 @@ pub struct BoundaryFit {
 impl BoundaryFit {
     /// Keeps the whole periods of at most `span` seconds of readings; joint 1 tracks its
     /// reference with the gains `(kp, kv)`.
-    pub fn new(dt: f64, span: f64, d: f64, loop_gains: [f64; 2]) -> Self {
+    pub(super) fn new(dt: f64, span: f64, d: f64, loop_gains: [f64; 2]) -> Self {
         BoundaryFit {
             samples: VecDeque::new(),
             start: None,
@@ -225,7 +225,7 @@ impl BoundaryFit {
     }
 
     /// Starts a window at the last reading (a boundary whose state is `x`).
-    pub fn restart(&mut self, x: [f64; 2]) {
+    pub(super) fn restart(&mut self, x: [f64; 2]) {
         let last = self.samples.back().copied();
         self.samples.clear();
         self.samples.extend(last);
@@ -233,12 +233,8 @@ impl BoundaryFit {
         self.boundaries.clear();
     }
 
-    pub fn push(&mut self, s: Sample) {
+    pub(super) fn push(&mut self, s: Sample) {
         self.samples.push_back(s);
-    }
-
-    pub fn span(&self) -> f64 {
-        self.samples.len().saturating_sub(1) as f64 * self.dt
     }
 
     /// The model `j2` shot from `x0` through the window's first `rates.len()` readings, joint 1
@@ -430,7 +426,7 @@ impl BoundaryFit {
     /// response. Where the free fit finds the model right to within what the fit tells on the
     /// right model ([`D_BAND`], [`FRICTION_BAND`]), the model stands and the boundary is
     /// fitted as without feedback (the open loop's estimate, from the same readings).
-    pub fn fit(&mut self, j2: &Joint2, free: bool) -> Option<Fit> {
+    pub(super) fn fit(&mut self, j2: &Joint2, free: bool) -> Option<Fit> {
         let n = self.samples.len();
         if n < 8 {
             return None;

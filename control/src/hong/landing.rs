@@ -116,6 +116,7 @@ impl Joint2 {
     /// from `x` at its start, joint 1 following the held accelerations of
     /// [`super::vibration::Vibration`] (one step per control period, see
     /// `estimate::STEPS`).
+    #[cfg(test)]
     pub fn period(&self, x: [f64; 2], alpha: f64, n: usize, dt: f64) -> [f64; 2] {
         self.tracked_period(x, alpha, n, dt, None).0
     }

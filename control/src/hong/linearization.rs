@@ -7,7 +7,7 @@ use crate::model::{ArmModel, ArmState};
 /// joint 1's Coriolis terms and friction and `C2` joint 2's centrifugal term and friction, all
 /// from the controller's model. `phi_dot_friction` is the joint-1 rate the friction
 /// compensation is evaluated at (the reference rate, so that a held joint does not chatter).
-pub fn torque(model: &ArmModel, s: &ArmState, u: f64, phi_dot_friction: f64) -> f64 {
+pub(super) fn torque(model: &ArmModel, s: &ArmState, u: f64, phi_dot_friction: f64) -> f64 {
     let (m12, m22) = (model.m12(s.psi), model.m22);
     let c1 = model.d112(s.psi) * s.phi_dot * s.psi_dot
         + model.d122(s.psi) * s.psi_dot * s.psi_dot
@@ -18,6 +18,7 @@ pub fn torque(model: &ArmModel, s: &ArmState, u: f64, phi_dot_friction: f64) -> 
 
 /// Joint 2's acceleration under `theta1'' = u` (Hong eq. 21b; eq. 35b with the model's joint-2
 /// friction): `theta2'' = -(1 + d cos theta2) u - d theta1'^2 sin theta2 - f_v theta2' - f_c`.
+#[cfg(test)]
 pub fn psi_acceleration(model: &ArmModel, s: &ArmState, u: f64) -> f64 {
     let d = model.d();
     -(1.0 + d * s.psi.cos()) * u

@@ -55,28 +55,42 @@ pub enum Compensation {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+/// The pattern machine's settings (Hong Sec. III-B, Table I); amplitudes `alpha` are of joint
+/// 1's rate `theta1' = alpha sin(omega t)` (Hong eq. 23), rad/s.
 pub struct Settings {
+    /// The first step's amplitude, until the first centre crossing.
     pub alpha1: f64,
+    /// The amplitude after a centre crossing, until the joint turns; the cruise's ceiling.
     pub alpha_max: f64,
     /// `alpha2 / alpha(pi, 0)` for the escape over a saddle (under 1).
     pub alpha2_ratio: f64,
+    /// Pattern #1's amplitude after the turn.
     pub alpha3: f64,
+    /// Pattern #3's amplitude after the turn.
     pub alpha4: f64,
+    /// The frequency far from the target, rad/s.
     pub omega1: f64,
+    /// The frequency within `delta` of the target, rad/s.
     pub omega2: f64,
+    /// The distance from the target where `omega2` takes over, rad.
     pub delta: f64,
     /// The largest miss a landing accepts (measured, at the stopping boundary), rad.
     pub tolerance: f64,
+    /// The cruise's amplitude law.
     pub compensation: Compensation,
     /// The controller's model: `d`, `f_v`, `f_c`.
     pub d: f64,
+    /// Joint 2's viscous friction over `M22`, 1/s.
     pub f_v: f64,
+    /// Joint 2's Coulomb friction over `M22`, rad/s^2.
     pub f_c: f64,
+    /// s.
     pub control_period: f64,
     /// Attempts after an overshoot or a short turn before giving up.
     pub max_rounds: usize,
     /// The largest averaged rate a landing at rest accepts, rad/s.
     pub rest_rate: f64,
+    /// What the machine learns while it runs.
     pub feedback: Feedback,
     /// How far from its set point joint 1 stays once held: the hold's PD torque `kp M11 e1`
     /// falls to joint 1's Coulomb friction at `f_c1 / (kp M11)` (3.5e-4 rad on Hong's arm), rad.
@@ -299,10 +313,6 @@ impl Machine {
             self.scales = [drive, friction.max(0.0), friction.max(0.0)];
             self.tracking = tracking;
         }
-    }
-
-    pub fn scales(&self) -> [f64; 3] {
-        self.scales
     }
 
     /// Whether the period under way is a nudge from rest (no boundary fit: it starts at rest).

@@ -1,16 +1,16 @@
 //! Hong 2002: open-loop vibrational control of a free or passive joint.
 
-pub mod averaging;
-pub mod compensation;
-pub mod controller;
-pub mod estimate;
-pub mod landing;
-pub mod linearization;
-pub mod machine;
-pub mod patterns;
-pub mod side_by_side;
-pub mod unfilter;
-pub mod vibration;
+mod averaging;
+mod compensation;
+mod controller;
+mod estimate;
+mod landing;
+mod linearization;
+mod machine;
+mod patterns;
+mod side_by_side;
+mod unfilter;
+mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};
 pub use machine::{Compensation, Feedback, Settings};

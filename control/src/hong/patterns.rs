@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// The four patterns (Hong Sec. III-B, Fig. 6). Each is a sequence of amplitude switches at
 /// crossings of a centre `(k pi + pi/2, 0)` of the averaged system, ending in the cruising quarter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Base {
+pub(super) enum Base {
     /// Over the centre, turn on the far side, back over it, cruise.
     One,
     /// Over the centre, cruise.
@@ -19,20 +19,20 @@ pub enum Base {
 
 /// A pattern; `reversed` is Hong's prime: the mirror image, starting and landing the other way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Pattern {
+pub(super) struct Pattern {
     pub base: Base,
     pub reversed: bool,
 }
 
 /// The quadrant `0..4` of an angle: `[0, pi/2)`, `[pi/2, pi)`, `[pi, 3pi/2)`, `[3pi/2, 2pi)`.
-pub fn quadrant(theta: f64) -> usize {
+pub(super) fn quadrant(theta: f64) -> usize {
     ((theta.rem_euclid(TAU) / FRAC_PI_2) as usize).min(3)
 }
 
 impl Pattern {
     /// Hong's Table I: rows by the quadrant of `theta2d`, columns by that of `theta2(0)`
     /// (both at rest).
-    pub fn table1(theta2_0: f64, theta2d: f64) -> Pattern {
+    pub(super) fn table1(theta2_0: f64, theta2d: f64) -> Pattern {
         use Base::*;
         const P: [[(Base, bool); 4]; 4] = [
             [(One, false), (Two, false), (Three, false), (Four, false)],
@@ -44,7 +44,7 @@ impl Pattern {
         Pattern { base, reversed }
     }
 
-    pub fn name(&self) -> &'static str {
+    pub(super) fn name(&self) -> &'static str {
         match (self.base, self.reversed) {
             (Base::One, false) => "#1",
             (Base::Two, false) => "#2",
@@ -59,19 +59,19 @@ impl Pattern {
 
     /// The way joint 2 first moves from rest: towards the centre of its well, which is to the
     /// right from a left quarter (#1, #3, #2', #4').
-    pub fn first_direction(&self) -> f64 {
+    pub(super) fn first_direction(&self) -> f64 {
         let rightwards = matches!(self.base, Base::One | Base::Three) != self.reversed;
         if rightwards { 1.0 } else { -1.0 }
     }
 
     /// Whether the target lies in the neighbouring well (over a saddle).
-    pub fn crosses_saddle(&self) -> bool {
+    pub(super) fn crosses_saddle(&self) -> bool {
         matches!(self.base, Base::Three | Base::Four)
     }
 
     /// The target as the angle joint 2 will actually reach from `theta2_0` (unwrapped): in the
     /// start's well, or in the next one the way the joint first moves.
-    pub fn landing_angle(&self, theta2_0: f64, theta2d: f64) -> f64 {
+    pub(super) fn landing_angle(&self, theta2_0: f64, theta2d: f64) -> f64 {
         let mut well = (theta2_0 / PI).floor();
         if self.crosses_saddle() {
             well += self.first_direction();
@@ -84,7 +84,7 @@ impl Pattern {
 
 /// The way a rest target is approached: it is a turning point of its averaged orbit, reached
 /// moving right in a right quarter of its well and moving left in a left quarter.
-pub fn approach_direction(theta2d: f64) -> f64 {
+pub(super) fn approach_direction(theta2d: f64) -> f64 {
     if theta2d.rem_euclid(PI) >= FRAC_PI_2 {
         1.0
     } else {

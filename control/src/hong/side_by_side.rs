@@ -9,6 +9,8 @@ use super::vibration::Vibration;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
 
+/// A fixed vibration of joint 1 beside the averaged system (Hong eq. 32, 38); `kind =
+/// "hong_averaging"`.
 pub struct HongAveraging {
     model: ArmModel,
     gains: Gains,
@@ -29,6 +31,10 @@ pub struct HongAveraging {
 }
 
 impl HongAveraging {
+    /// Holds joint 1 at `phi_d` (rad) under `gains` and vibrates it at `alpha` (rad/s) and `omega`
+    /// (rad/s) from the first step; `dt` is the control period (s), `bound` the deviation of the
+    /// once-per-period samples from the averaged prediction over which the averaged model fails
+    /// (rad).
     pub fn new(
         model: ArmModel,
         gains: Gains,

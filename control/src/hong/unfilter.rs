@@ -6,7 +6,7 @@ use crate::filter::lowpass_gain;
 use crate::interface::Measurement;
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Unfilter {
+pub(super) struct Unfilter {
     a: f64,
     dt: f64,
     /// The last filtered and reconstructed angles.
@@ -14,7 +14,7 @@ pub struct Unfilter {
 }
 
 impl Unfilter {
-    pub fn new(cutoff_hz: f64, dt: f64) -> Self {
+    pub(super) fn new(cutoff_hz: f64, dt: f64) -> Self {
         Unfilter {
             a: lowpass_gain(cutoff_hz, dt),
             dt,
@@ -23,7 +23,7 @@ impl Unfilter {
     }
 
     /// The measurement the unfiltered sensors would have given (rates by backward difference).
-    pub fn apply(&mut self, m: &Measurement) -> Measurement {
+    pub(super) fn apply(&mut self, m: &Measurement) -> Measurement {
         let y = [m.phi, m.psi];
         let (x, prev) = match self.last {
             // the filter starts at its first reading

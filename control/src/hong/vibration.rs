@@ -5,7 +5,7 @@
 use std::f64::consts::TAU;
 
 /// The period as a whole number of control periods, and the frequency that makes it exact.
-pub fn whole_period(omega: f64, dt: f64) -> (usize, f64) {
+pub(super) fn whole_period(omega: f64, dt: f64) -> (usize, f64) {
     let n = ((TAU / (omega * dt)).round() as usize).max(4);
     (n, TAU / (n as f64 * dt))
 }
@@ -15,7 +15,7 @@ pub fn whole_period(omega: f64, dt: f64) -> (usize, f64) {
 /// rate is exact at every control instant and the angle returns to the set point after every
 /// whole period (Hong eq. 24 up to the hold's `O(dt^2)`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Vibration {
+pub(super) struct Vibration {
     pub alpha: f64,
     /// The frequency of a whole period (see [`whole_period`]), rad/s.
     pub omega: f64,
@@ -31,7 +31,7 @@ pub struct Vibration {
 
 impl Vibration {
     /// At rest (amplitude zero) until [`Vibration::set`].
-    pub fn new(dt: f64) -> Self {
+    pub(super) fn new(dt: f64) -> Self {
         Vibration {
             alpha: 0.0,
             omega: 0.0,
@@ -44,7 +44,7 @@ impl Vibration {
     }
 
     /// Sets amplitude and frequency; only at a period boundary.
-    pub fn set(&mut self, alpha: f64, omega: f64) {
+    pub(super) fn set(&mut self, alpha: f64, omega: f64) {
         debug_assert_eq!(self.j, 0, "the vibration changes only at whole periods");
         let (n, omega) = whole_period(omega, self.dt);
         self.alpha = alpha;
@@ -52,46 +52,42 @@ impl Vibration {
         self.n = n;
     }
 
-    pub fn stop(&mut self) {
+    pub(super) fn stop(&mut self) {
         debug_assert_eq!(self.j, 0, "the vibration stops only at whole periods");
         self.alpha = 0.0;
         // at rest from here: no backward difference either
         self.previous_offset = self.offset;
     }
 
-    pub fn period(&self) -> f64 {
-        self.n as f64 * self.dt
-    }
-
     /// `omega t` of the current control instant, in [0, 2 pi).
-    pub fn phase(&self) -> f64 {
+    pub(super) fn phase(&self) -> f64 {
         TAU * self.j as f64 / self.n as f64
     }
 
     /// `theta1 - theta1d` now.
-    pub fn offset(&self) -> f64 {
+    pub(super) fn offset(&self) -> f64 {
         self.offset
     }
 
     /// `theta1'` of the reference now: `alpha sin(omega t)` (Hong eq. 23).
-    pub fn rate(&self) -> f64 {
+    pub(super) fn rate(&self) -> f64 {
         self.alpha * self.phase().sin()
     }
 
     /// The reference's backward difference, to compare with a backward-difference rate.
-    pub fn rate_backward(&self) -> f64 {
+    pub(super) fn rate_backward(&self) -> f64 {
         (self.offset - self.previous_offset) / self.dt
     }
 
     /// The acceleration held over this control period, the hold's `alpha omega cos(omega t)`
     /// (Hong eq. 25).
-    pub fn acceleration(&self) -> f64 {
+    pub(super) fn acceleration(&self) -> f64 {
         let next = TAU * (self.j + 1) as f64 / self.n as f64;
         self.alpha * (next.sin() - self.phase().sin()) / self.dt
     }
 
     /// Moves to the next control instant; true when a whole period has just ended.
-    pub fn advance(&mut self) -> bool {
+    pub(super) fn advance(&mut self) -> bool {
         let (rate, acc) = (self.rate(), self.acceleration());
         self.previous_offset = self.offset;
         self.offset += rate * self.dt + 0.5 * acc * self.dt * self.dt;
