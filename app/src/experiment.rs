@@ -33,7 +33,15 @@ pub(crate) const PROGRESS_EVERY: usize = 1024;
 pub enum ExperimentError {
     /// The scene's controller refused its plan (file, line and key where the plan is wrong).
     #[error("{0}")]
-    Refused(SceneError),
+    Refused(#[source] SceneError),
+}
+
+impl ExperimentError {
+    /// The reason's machine-readable code (e.g. `torque_limit`, `near_saddle`).
+    pub fn code(&self) -> &str {
+        let ExperimentError::Refused(e) = self;
+        e.code().unwrap_or("refused")
+    }
 }
 
 /// Samples reserved up front (a longer run grows its record as it goes, so that building an
@@ -85,6 +93,18 @@ impl std::fmt::Display for Divergence {
     }
 }
 
+impl Divergence {
+    /// A machine-readable name of what diverged: `runaway` (the plant's state), `bad_reading`
+    /// or `bad_torque` (non-finite).
+    pub fn code(&self) -> &'static str {
+        match self.cause {
+            Cause::State => "runaway",
+            Cause::Reading(_) => "bad_reading",
+            Cause::Torque(_) => "bad_torque",
+        }
+    }
+}
+
 fn finite(m: &Measurement) -> bool {
     [m.phi, m.psi, m.phi_dot, m.psi_dot]
         .iter()
@@ -106,6 +126,17 @@ pub enum StepError {
         got: usize,
         channels: Vec<String>,
     },
+}
+
+impl StepError {
+    /// A machine-readable name of why the step failed: the divergence's code, or
+    /// `record_mismatch`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            StepError::Diverged(d) => d.code(),
+            StepError::Record { .. } => "record_mismatch",
+        }
+    }
 }
 
 /// Where the controller comes from.

@@ -35,9 +35,26 @@ pub enum Status {
     #[default]
     Ok,
     /// The controller refused the point's plan (the run did not start).
-    Refused(String),
+    Refused(Why),
     /// The plant diverged (the numbers are those up to the divergence).
-    Diverged(String),
+    Diverged(Why),
+}
+
+/// Why a run did not end `ok`: a machine-readable code (e.g. `torque_limit`, `runaway`) and the
+/// sentence.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Why {
+    pub code: String,
+    pub reason: String,
+}
+
+impl Why {
+    fn new(code: &str, reason: impl std::fmt::Display) -> Why {
+        Why {
+            code: code.to_string(),
+            reason: reason.to_string(),
+        }
+    }
 }
 
 impl Status {
@@ -50,18 +67,29 @@ impl Status {
     }
 
     pub fn reason(&self) -> &str {
+        self.why().map_or("", |w| &w.reason)
+    }
+
+    /// The reason's code (`summary.csv`'s `reason_code`); empty for an `ok` run.
+    pub fn code(&self) -> &str {
+        self.why().map_or("", |w| &w.code)
+    }
+
+    fn why(&self) -> Option<&Why> {
         match self {
-            Status::Ok => "",
-            Status::Refused(r) | Status::Diverged(r) => r,
+            Status::Ok => None,
+            Status::Refused(w) | Status::Diverged(w) => Some(w),
         }
     }
 
-    /// The status that [`Status::as_str`] names, with its reason; None for another name.
-    pub fn from_parts(status: &str, reason: String) -> Option<Status> {
+    /// The status that [`Status::as_str`] names, with its reason and code; None for another
+    /// name.
+    pub fn from_parts(status: &str, code: String, reason: String) -> Option<Status> {
+        let why = Why { code, reason };
         match status {
             "ok" => Some(Status::Ok),
-            "refused" => Some(Status::Refused(reason)),
-            "diverged" => Some(Status::Diverged(reason)),
+            "refused" => Some(Status::Refused(why)),
+            "diverged" => Some(Status::Diverged(why)),
             _ => None,
         }
     }
@@ -87,7 +115,22 @@ pub struct SweepResult {
     pub aggregates: Vec<(String, Aggregate)>,
 }
 
+/// `summary.csv`'s leading columns; a sweep with a refused or diverged run has `reason_code`
+/// after `reason` (a sweep whose runs all ended `ok` has no such column).
+const HEAD: [&str; 4] = ["run", "seed", "status", "reason"];
+const HEAD_WITH_CODE: [&str; 5] = ["run", "seed", "status", "reason", "reason_code"];
+
 impl SweepResult {
+    /// `summary.csv`'s columns before the grid keys: `run`, `seed`, `status`, `reason`, and
+    /// `reason_code` where some run was refused or diverged.
+    pub fn lead_columns(&self) -> &'static [&'static str] {
+        if self.rows.iter().any(|r| r.status != Status::Ok) {
+            &HEAD_WITH_CODE
+        } else {
+            &HEAD
+        }
+    }
+
     pub fn aggregate(&self, column: &str) -> Option<&Aggregate> {
         self.aggregates
             .iter()
@@ -387,14 +430,14 @@ pub fn run_point(scene: &Scene, row: Row) -> Row {
 fn row_of(row: Row, result: Result<RunResult, ExperimentError>) -> Row {
     match result {
         Err(why) => Row {
-            status: Status::Refused(why.to_string()),
+            status: Status::Refused(Why::new(why.code(), &why)),
             ..row
         },
         Ok(r) => Row {
             status: r
                 .stopped
                 .as_ref()
-                .map_or(Status::Ok, |e| Status::Diverged(e.to_string())),
+                .map_or(Status::Ok, |e| Status::Diverged(Why::new(e.code(), e))),
             values: numbers(&r),
             ..row
         },
@@ -485,9 +528,13 @@ pub(crate) fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepRe
         let at = |line: usize, what: String| format!("{}:{line}: {what}", file.display());
         let mut lines = text.lines();
         let header = csv_fields(lines.next().unwrap_or_default());
-        if header.get(..4) != Some(&["run", "seed", "status", "reason"].map(String::from)[..]) {
+        let lead = if header.get(..5).is_some_and(|h| h == HEAD_WITH_CODE) {
+            HEAD_WITH_CODE.len()
+        } else if header.get(..4).is_some_and(|h| h == HEAD) {
+            HEAD.len()
+        } else {
             return Err(at(1, "expected the header of a sweep's summary.csv".into()));
-        }
+        };
         for (i, line) in lines.enumerate() {
             let f = csv_fields(line);
             let run: usize = f[0]
@@ -500,8 +547,9 @@ pub(crate) fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepRe
                 return Err(at(i + 2, format!("run {run} is in two shards")));
             }
             let reason = f.get(3).cloned().unwrap_or_default();
+            let code = f.get(4).filter(|_| lead > HEAD.len()).cloned();
             let name = f.get(2).map(String::as_str).unwrap_or_default();
-            let status = Status::from_parts(name, reason)
+            let status = Status::from_parts(name, code.unwrap_or_default(), reason)
                 .ok_or_else(|| at(i + 2, format!("bad status `{name}`")))?;
             let known: Vec<&String> = base
                 .point
@@ -510,7 +558,7 @@ pub(crate) fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepRe
                 .map(|(k, _)| k)
                 .collect();
             let mut values = Vec::new();
-            for (key, cell) in header.iter().zip(&f).skip(4) {
+            for (key, cell) in header.iter().zip(&f).skip(lead) {
                 if cell.is_empty() || known.contains(&key) {
                     continue;
                 }
@@ -569,9 +617,8 @@ fn csv_text(s: &str) -> String {
 
 /// `summary.csv`: a header, then one row per run (an empty field where a run lacks a column).
 pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
-    let mut header = ["run", "seed", "status", "reason"]
-        .map(String::from)
-        .to_vec();
+    let lead = r.lead_columns();
+    let mut header: Vec<String> = lead.iter().map(|c| c.to_string()).collect();
     header.extend(r.columns.iter().cloned());
     writeln!(w, "{}", header.join(","))?;
     let mut num = ryu::Buffer::new();
@@ -583,6 +630,10 @@ pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
             row.status.as_str(),
             csv_text(row.status.reason())
         );
+        if lead.len() > HEAD.len() {
+            line.push(',');
+            line.push_str(&csv_text(row.status.code()));
+        }
         for c in &r.columns {
             line.push(',');
             if let Some(v) = value(row, c) {
@@ -651,8 +702,38 @@ mod tests {
         let status: Vec<&str> = r.rows.iter().map(|x| x.status.as_str()).collect();
         assert_eq!(status, ["ok", "diverged"]);
         assert!(r.rows[1].status.reason().contains("diverged"));
+        assert_eq!(
+            (r.rows[0].status.code(), r.rows[1].status.code()),
+            ("", "runaway")
+        );
         let peak = r.aggregate("peak_torque").unwrap();
         assert_eq!((peak.min, peak.max), (0.1, 0.1));
+    }
+
+    #[test]
+    fn the_reason_code_is_a_column_beside_the_reason_only_where_a_run_did_not_end_ok() {
+        let csv = |r: &SweepResult| {
+            let mut out = Vec::new();
+            write_csv(&mut out, r).unwrap();
+            String::from_utf8(out).unwrap()
+        };
+        let r = sweep(
+            "coded",
+            "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1, 1e9] }\n",
+        );
+        let text = csv(&r);
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(
+            lines[0].starts_with("run,seed,status,reason,reason_code,controller.torque"),
+            "{text}"
+        );
+        assert!(lines[1].starts_with("0,0,ok,,,0.1,"), "{text}");
+        assert!(lines[2].contains(",runaway,1000000000.0,"), "{text}");
+        let ok = sweep(
+            "uncoded",
+            "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1, 0.2] }\n",
+        );
+        assert!(csv(&ok).starts_with("run,seed,status,reason,controller.torque"));
     }
 
     #[test]

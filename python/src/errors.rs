@@ -40,10 +40,30 @@ pub fn scene_error(py: Python<'_>, e: &underarm::scene::SceneError) -> PyErr {
 }
 
 /// A controller refused the plan its scene asks for: `underarm.PlanRefused`, located as a
-/// `SceneError` is.
+/// `SceneError` is, its `reason` an `underarm.errors.RefusalReason` (the text, with the code).
 pub fn plan_refused(py: Python<'_>, e: &underarm::experiment::ExperimentError) -> PyErr {
     let underarm::experiment::ExperimentError::Refused(e) = e;
-    raise(py, "PlanRefused", e.to_string(), &located(py, e))
+    let mut attrs = located(py, e);
+    attrs[3].1 = refusal_reason(py, e).unwrap_or_else(|_| object(py, e.message.as_str()));
+    raise(py, "PlanRefused", e.to_string(), &attrs)
+}
+
+/// `underarm.errors.RefusalReason(text, code, key, message, causes)`: the located error's
+/// message, the reason's code, the key, the reason's own message and the messages of its
+/// `source()` chain (the reason's first).
+fn refusal_reason(py: Python<'_>, e: &underarm::scene::SceneError) -> PyResult<Py<PyAny>> {
+    let causes: Vec<String> = std::iter::successors(std::error::Error::source(e), |c| c.source())
+        .map(|c| c.to_string())
+        .collect();
+    let class = py.import("underarm.errors")?.getattr("RefusalReason")?;
+    let args = (
+        e.message.as_str(),
+        e.code(),
+        e.key.as_deref(),
+        causes.first(),
+        causes.clone(),
+    );
+    Ok(class.call1(args)?.unbind())
 }
 
 /// The plant ran away (`underarm.Diverged`).

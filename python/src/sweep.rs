@@ -10,26 +10,27 @@ use std::path::PathBuf;
 use underarm::sweep::{self, Row, Status, SweepError, SweepResult};
 
 /// One run's row as Python values: `(run, [(key, value)], seed, [(draw.key, value)], status,
-/// reason, [(column, value)])`.
+/// (reason, reason_code), [(column, value)])`.
 type PyRow = (
     usize,
     Vec<(String, f64)>,
     u64,
     Vec<(String, f64)>,
     String,
-    String,
+    (String, String),
     Vec<(String, f64)>,
 );
 
 fn to_py(row: Row) -> PyRow {
-    let (status, reason) = (row.status.as_str().to_string(), row.status.reason().into());
+    let status = row.status.as_str().to_string();
+    let why = (row.status.reason().into(), row.status.code().into());
     (
-        row.run, row.point, row.seed, row.drawn, status, reason, row.values,
+        row.run, row.point, row.seed, row.drawn, status, why, row.values,
     )
 }
 
-fn from_py((run, point, seed, drawn, status, reason, values): PyRow) -> PyResult<Row> {
-    let status = Status::from_parts(&status, reason).ok_or_else(|| {
+fn from_py((run, point, seed, drawn, status, (reason, code), values): PyRow) -> PyResult<Row> {
+    let status = Status::from_parts(&status, code, reason).ok_or_else(|| {
         PyValueError::new_err(format!(
             "run {run}: expected status ok, refused or diverged, got {status:?}"
         ))
@@ -59,6 +60,7 @@ fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
                 line: None,
                 key: Some("sweep".into()),
                 message: "no [sweep] table (expected `grid = {...}` or `seeds = N`)".into(),
+                reason: None,
             },
         ),
     }
@@ -138,17 +140,24 @@ impl Sweep {
         self.result.scene.clone()
     }
 
-    /// The columns after `run`, `seed`, `status` and `reason`: the grid's keys, the draws, then
-    /// the runs' numbers.
+    /// `summary.csv`'s first columns: `run`, `seed`, `status`, `reason`, and `reason_code` where
+    /// a run was refused or diverged.
+    #[getter]
+    fn lead_columns(&self) -> Vec<&'static str> {
+        self.result.lead_columns().to_vec()
+    }
+
+    /// The columns after the lead columns: the grid's keys, the draws, then the runs' numbers.
     #[getter]
     fn columns(&self) -> Vec<String> {
         self.result.columns.clone()
     }
 
-    /// `summary.csv`'s rows: one dict per run (`run`, `seed`, `status`, `reason`, then the
-    /// columns; None where a run lacks one).
+    /// `summary.csv`'s rows: one dict per run (`run`, `seed`, `status`, `reason`, `reason_code`
+    /// where the table has it, then the columns; None where a run lacks one).
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let r = &self.result;
+        let coded = r.lead_columns().contains(&"reason_code");
         r.rows
             .iter()
             .map(|row| {
@@ -157,6 +166,9 @@ impl Sweep {
                 d.set_item("seed", row.seed)?;
                 d.set_item("status", row.status.as_str())?;
                 d.set_item("reason", row.status.reason())?;
+                if coded {
+                    d.set_item("reason_code", row.status.code())?;
+                }
                 for c in &r.columns {
                     d.set_item(c, value(row, c))?;
                 }

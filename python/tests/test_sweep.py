@@ -52,14 +52,18 @@ def test_a_local_sweep_gives_the_clis_summary_csv(grid):
     assert [r["status"] for r in result.table] == ["ok", "ok", "refused"] * 2
     assert [r["run"] for r in result.table] == list(range(6))
     assert [r["controller.target.psi"] for r in result.table[:3]] == [pi / 12, pi / 2, 2.25]
+    # the refusals' codes are a column beside their reasons
+    assert result.columns[:5] == ["run", "seed", "status", "reason", "reason_code"]
     for row, line in zip(result.table, rows(expected)[1:], strict=True):
-        assert [str(row[c]) for c in result.columns[:4]] == line[:4]
-        for c, cell in zip(result.columns[4:], line[4:], strict=True):
+        assert [str(row[c]) for c in result.columns[:5]] == line[:5]
+        for c, cell in zip(result.columns[5:], line[5:], strict=True):
             assert (row[c] is None) == (cell == ""), c
             if cell:
                 assert row[c] == float(cell), c
     refused = result.table[2]
     assert "below the controllability margin" in refused["reason"]
+    assert refused["reason_code"] == "near_uncontrollable"
+    assert result.table[0]["reason_code"] == ""
     assert refused["peak_torque"] is None
     ok_peaks = [r["peak_torque"] for r in result.table if r["status"] == "ok"]
     assert result.aggregates["peak_torque"]["max"] == max(ok_peaks)

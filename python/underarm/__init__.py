@@ -8,13 +8,21 @@ import os
 
 from . import _underarm
 from ._underarm import Measurement, Run, Scene, Sim, VecSim
-from .errors import Diverged, OutputError, PlanRefused, SceneError, UnderarmError
+from .errors import (
+    Diverged,
+    OutputError,
+    PlanRefused,
+    RefusalReason,
+    SceneError,
+    UnderarmError,
+)
 
 __all__ = [
     "Diverged",
     "Measurement",
     "OutputError",
     "PlanRefused",
+    "RefusalReason",
     "Run",
     "Scene",
     "SceneError",

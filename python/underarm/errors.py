@@ -18,9 +18,32 @@ class SceneError(UnderarmError, ValueError):
         self.reason = reason
 
 
+class RefusalReason(str):
+    """Why a plan was refused, typed. It is the text a `SceneError`'s `reason` is ("plan
+    refused: ...") and compares and prints as that text; beside it, `code` is a stable,
+    machine-readable name of the reason (e.g. "torque_limit", "near_saddle", or a kind's own),
+    `key` the scene key the plan founders on (or None), `message` the reason's own sentence and
+    `causes` the messages of the Rust error's `source()` chain, the reason's first."""
+
+    def __new__(cls, text, code, key=None, message=None, causes=()):
+        self = super().__new__(cls, text)
+        self.code = code
+        self.key = key
+        self.message = message
+        self.causes = tuple(causes)
+        return self
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.code, self.key, self.message, self.causes))
+
+    def __repr__(self):
+        return f"RefusalReason(code={self.code!r}, key={self.key!r}, message={self.message!r})"
+
+
 class PlanRefused(SceneError):
     """A controller refused the plan its scene asks for (before any step), located at the key
-    the plan is wrong in."""
+    the plan is wrong in. Its `reason` is a `RefusalReason`: the text, with the refusal's `code`,
+    `key`, `message` and `causes`."""
 
 
 class Diverged(UnderarmError):

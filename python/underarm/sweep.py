@@ -11,13 +11,13 @@ __all__ = ["Sweep", "sweep"]
 
 class Sweep:
     """A sweep's results. `table` is `summary.csv`: one dict per run, keys in its column order
-    (`run`, `seed`, `status`, `reason`, the grid keys, the draws, the runs' numbers; None where a
-    run lacks a number, as a refused run does). `aggregates` is `summary.json`'s, over the `ok`
-    runs."""
+    (`run`, `seed`, `status`, `reason`, `reason_code` where a run was refused or diverged, the
+    grid keys, the draws, the runs' numbers; None where a run lacks a number, as a refused run
+    does). `aggregates` is `summary.json`'s, over the `ok` runs."""
 
     def __init__(self, result):
         self._result = result
-        self.columns = ["run", "seed", "status", "reason", *result.columns]
+        self.columns = [*result.lead_columns, *result.columns]
         self.table = result.table()
 
     @property

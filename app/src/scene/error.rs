@@ -1,17 +1,43 @@
 //! Scene errors that say where: file, line, key and what was expected.
 
+use std::error::Error;
 use std::fmt;
 use std::ops::Range;
+use std::sync::Arc;
 use toml::de::{DeTable, DeValue};
+use underarm_control::{arai, hong};
 
 /// A problem with a scene file.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct SceneError {
     pub file: String,
     pub line: Option<usize>,
     /// Dotted key path, e.g. `arm.link1.mass`.
     pub key: Option<String>,
     pub message: String,
+    /// A refused plan's typed reason (the error's `source()`); None for other problems.
+    pub reason: Option<Arc<dyn Reason>>,
+}
+
+impl SceneError {
+    /// The refused plan's reason code (e.g. `torque_limit`); None for other problems.
+    pub fn code(&self) -> Option<&str> {
+        self.reason.as_deref().map(Reason::code)
+    }
+}
+
+/// Equal where file, line, key, message and the reason's code are.
+impl PartialEq for SceneError {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.file, self.line, &self.key, &self.message, self.code())
+            == (
+                &other.file,
+                other.line,
+                &other.key,
+                &other.message,
+                other.code(),
+            )
+    }
 }
 
 impl fmt::Display for SceneError {
@@ -27,7 +53,11 @@ impl fmt::Display for SceneError {
     }
 }
 
-impl std::error::Error for SceneError {}
+impl Error for SceneError {
+    fn source(&self) -> Option<&(dyn Error + 'static)> {
+        self.reason.as_deref().map(|r| r as &(dyn Error + 'static))
+    }
+}
 
 /// An error about one key, before it is placed in the file.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,33 +75,81 @@ impl FieldError {
     }
 }
 
-/// Why a controller refuses its plan for a scene: the scene key the plan founders on (dotted
-/// from the scene's root, for example `controller.target.psi` or `initial.psi`) and why.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Refusal {
-    pub key: Option<String>,
+/// Why a plan is refused, typed: an error with a stable, machine-readable code. The built-in
+/// kinds refuse with the control crate's errors ([`arai::PlanError`], [`hong::PlanError`]) or a
+/// [`Refused`]; a kind of one's own may refuse with an error type of its own (its `source()`
+/// chain kept) by implementing this.
+pub trait Reason: Error + Send + Sync + 'static {
+    /// A stable snake_case name of the reason, e.g. `torque_limit`, for programs to match on.
+    fn code(&self) -> &str;
+}
+
+impl Reason for arai::PlanError {
+    fn code(&self) -> &str {
+        arai::PlanError::code(self)
+    }
+}
+
+impl Reason for hong::PlanError {
+    fn code(&self) -> &str {
+        hong::PlanError::code(self)
+    }
+}
+
+/// A reason given in words, with its code: a refusal that has no error type of its own.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct Refused {
+    pub code: &'static str,
     pub message: String,
 }
 
+impl Reason for Refused {
+    fn code(&self) -> &str {
+        self.code
+    }
+}
+
+/// Why a controller refuses its plan for a scene: the scene key the plan founders on (dotted
+/// from the scene's root, for example `controller.target.psi` or `initial.psi`) and the typed
+/// reason, whose text is the refusal's message.
+#[derive(Clone, Debug)]
+pub struct Refusal {
+    pub key: Option<String>,
+    reason: Arc<dyn Reason>,
+}
+
 impl Refusal {
-    /// A refusal about one key of the scene.
-    pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
+    /// A refusal for `reason`, about one key of the scene or (None) the scene as a whole.
+    pub fn new(key: Option<String>, reason: impl Reason) -> Self {
         Refusal {
-            key: Some(key.into()),
-            message: message.into(),
+            key,
+            reason: Arc::new(reason),
         }
     }
-}
 
-impl From<String> for Refusal {
-    fn from(message: String) -> Self {
-        Refusal { key: None, message }
+    /// A refusal about one key of the scene, in words, with its code.
+    pub fn at(key: impl Into<String>, code: &'static str, message: impl Into<String>) -> Self {
+        let message = message.into();
+        Refusal::new(Some(key.into()), Refused { code, message })
+    }
+
+    /// The typed reason (downcast it to the kind's error type: `reason().downcast_ref()` on
+    /// `dyn Error`).
+    pub fn reason(&self) -> &dyn Reason {
+        &*self.reason
+    }
+
+    /// The reason, shared (a [`SceneError`]'s `reason`).
+    pub(crate) fn shared_reason(&self) -> Arc<dyn Reason> {
+        Arc::clone(&self.reason)
     }
 }
 
-impl From<&str> for Refusal {
-    fn from(message: &str) -> Self {
-        message.to_string().into()
+/// A refusal about the scene as a whole (no key), so that `?` refuses with a typed error.
+impl<R: Reason> From<R> for Refusal {
+    fn from(reason: R) -> Self {
+        Refusal::new(None, reason)
     }
 }
 
@@ -112,6 +190,7 @@ impl Source<'_> {
             line,
             key: Some(e.key),
             message: e.message,
+            reason: None,
         }
     }
 
@@ -137,6 +216,7 @@ impl Source<'_> {
             line,
             key: (!key.is_empty()).then_some(key),
             message: inner.message().to_string(),
+            reason: None,
         }
     }
 }

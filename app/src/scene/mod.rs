@@ -10,7 +10,7 @@ mod overrides;
 pub mod sweep;
 
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
-pub use error::{FieldError, Refusal, SceneError, Source};
+pub use error::{FieldError, Reason, Refusal, Refused, SceneError, Source};
 pub use file::{Engine, Joint2Mode};
 pub use overrides::Override;
 
@@ -89,6 +89,7 @@ impl Scene {
             line: None,
             key: None,
             message: format!("cannot read the scene: {e}"),
+            reason: None,
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Scene::parse_with(&file, &text, &dir, registry)
@@ -118,6 +119,7 @@ impl Scene {
             line: e.span().map(|s| src.line_of(s.start)),
             key: None,
             message: e.message().to_string(),
+            reason: None,
         })?;
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
@@ -133,6 +135,7 @@ impl Scene {
                     line: Some(src.line_of(root_span.end)),
                     key: Some("controller".into()),
                     message: "missing the [controller] table (with a `kind`)".into(),
+                    reason: None,
                 });
             }
         };
@@ -235,14 +238,19 @@ impl Scene {
 
     /// A controller's refusal of its plan, placed at the key it names.
     pub(crate) fn refusal(&self, r: Refusal) -> SceneError {
-        let message = format!("plan refused: {}", r.message);
+        let message = format!("plan refused: {}", r.reason());
+        let reason = Some(r.shared_reason());
         match r.key {
-            Some(key) => self.error_at(FieldError { key, message }),
+            Some(key) => SceneError {
+                reason,
+                ..self.error_at(FieldError { key, message })
+            },
             None => SceneError {
                 file: self.file.clone(),
                 line: None,
                 key: None,
                 message,
+                reason,
             },
         }
     }

@@ -2,6 +2,7 @@
 //! lands (Hong Sec. III), everything through the partial feedback linearization.
 
 use super::averaging::{Phase, frequency_warning};
+use super::error::PlanError;
 use super::estimate::{BoundaryFit, Sample, Tracking};
 use super::landing::Joint2;
 use super::linearization::torque;
@@ -85,7 +86,8 @@ pub struct HongVibration {
     started: Option<f64>,
     schedule: Vec<Switch>,
     warnings: Vec<String>,
-    failure: Option<String>,
+    /// Why the machine could not start (the report's `failure`).
+    failure: Option<PlanError>,
     // the last step's values, for the trace
     phi_ref: f64,
     u: f64,
@@ -462,7 +464,7 @@ impl Controller for HongVibration {
         }
         r.push("landed", ReportValue::Bool(landed));
         if let Some(f) = &self.failure {
-            r.text("failure", f.clone());
+            r.text("failure", f.to_string());
         }
         r.0.extend(fields.0);
         r.number("time_to_target", t_stop - self.started.unwrap_or(f64::NAN));

@@ -4,6 +4,7 @@
 
 use super::averaging::{Averaged, Phase, amplitude, invariant};
 use super::compensation::TargetOrbit;
+use super::error::PlanError;
 use super::estimate::Tracking;
 use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
@@ -187,7 +188,7 @@ impl Machine {
         x0: [f64; 2],
         target_psi: f64,
         target_rate: f64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, PlanError> {
         let mut m = Machine {
             s,
             target: [target_psi, target_rate],
@@ -450,13 +451,13 @@ impl Machine {
         cap
     }
 
-    fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), String> {
-        let alpha0 = self.aim(x, self.omega, Compensation::Eq34).ok_or_else(|| {
-            format!(
-                "no averaged orbit joins (theta2, theta2') = ({:.4}, {:.4}) to the target ({:.4}, {:.4})",
-                x[0], x[1], self.target[0], self.target[1]
-            )
-        })?;
+    fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), PlanError> {
+        let alpha0 = self
+            .aim(x, self.omega, Compensation::Eq34)
+            .ok_or(PlanError::NoOrbit {
+                from: x,
+                to: self.target,
+            })?;
         self.alpha = alpha0;
         self.orbit = Some(TargetOrbit {
             d: self.d(),

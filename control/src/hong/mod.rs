@@ -3,6 +3,7 @@
 pub mod averaging;
 pub mod compensation;
 pub mod controller;
+pub mod error;
 pub mod estimate;
 pub mod landing;
 pub mod linearization;
@@ -13,6 +14,7 @@ pub mod unfilter;
 pub mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};
+pub use error::PlanError;
 pub use machine::{Compensation, Feedback, Settings};
 pub use side_by_side::HongAveraging;
 

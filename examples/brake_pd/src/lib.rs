@@ -54,6 +54,7 @@ impl ControllerSettings for BrakePdSettings {
         if self.release.is_some() && scene.brake.is_none() {
             return Err(Refusal::at(
                 "controller.release",
+                "needs_brake",
                 "a brake schedule needs a [brake] table",
             ));
         }

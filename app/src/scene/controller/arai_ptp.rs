@@ -165,6 +165,7 @@ impl ControllerSettings for AraiPtpSpec {
             _ => {
                 return Err(Refusal::at(
                     "brake",
+                    "needs_brake",
                     "arai_ptp starts with joint 2 held: the scene needs a [brake] with \
                      initially = \"holding\"",
                 ));
@@ -174,6 +175,7 @@ impl ControllerSettings for AraiPtpSpec {
         if s.phi_dot != 0.0 || s.psi_dot != 0.0 {
             return Err(Refusal::at(
                 "initial",
+                "not_at_rest",
                 format!(
                     "arai_ptp starts from rest: [initial] has phi_dot = {}, psi_dot = {}",
                     s.phi_dot, s.psi_dot
@@ -199,10 +201,11 @@ impl ControllerSettings for AraiPtpSpec {
                 self.torque_bound.unwrap_or(scene.torque_limit),
             ),
         }
-        .map_err(|e| Refusal::at(plan_error_key(&e), e.to_string()))?;
+        .map_err(|e| Refusal::new(Some(plan_error_key(&e).into()), e))?;
         if plan.positioning_time() > scene.duration {
             return Err(Refusal::at(
                 "duration",
+                "too_long",
                 format!(
                     "the move takes {:.3} s, longer than the run's duration of {} s",
                     plan.positioning_time(),

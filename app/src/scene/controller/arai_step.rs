@@ -60,8 +60,7 @@ impl ControllerSettings for AraiStepSpec {
             &model,
             psi0,
             psi0 + self.psi_step.0,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let config = StepConfig {
             law: law(self.law, self.h2),
             schedule: schedule(self.gains, &model, psi0, self.pole),

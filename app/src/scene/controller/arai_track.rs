@@ -66,10 +66,9 @@ impl ControllerSettings for AraiTrackSpec {
                 duration: self.duration,
                 windows,
             }
-            .to_string()
             .into());
         }
-        check_controllable(&model, start.psi, self.psi_end.0).map_err(|e| e.to_string())?;
+        check_controllable(&model, start.psi, self.psi_end.0)?;
         let trajectory = PsiTrajectory {
             psi0: start.psi,
             psi_end: self.psi_end.0,
@@ -91,7 +90,6 @@ impl ControllerSettings for AraiTrackSpec {
                 t: row as f64 * scene.control_period,
                 period: "the feedforward of eq. 4",
             }
-            .to_string()
             .into());
         }
         Ok(Box::new(controller))

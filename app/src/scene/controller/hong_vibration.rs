@@ -8,7 +8,10 @@ use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative,
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
-use underarm_control::hong::{Compensation, Feedback, Gains, HongVibration, Plan, Settings};
+use underarm_control::hong::error::REST_MARGIN;
+use underarm_control::hong::{
+    Compensation, Feedback, Gains, HongVibration, Plan, PlanError, Settings,
+};
 
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
@@ -170,25 +173,15 @@ impl ControllerSettings for HongVibrationSpec {
                 ("initial.psi", psi0),
                 ("controller.target.psi", self.target.psi.0),
             ] {
-                if distance_to_grid(x, 0.0, PI) < 0.05 {
-                    return Err(Refusal::at(
-                        what,
-                        format!(
-                            "{x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
-                             system, where joint 2 cannot be started or landed"
-                        ),
-                    ));
+                if distance_to_grid(x, 0.0, PI) < REST_MARGIN {
+                    let e = PlanError::NearSaddle { psi: x };
+                    return Err(Refusal::new(Some(what.into()), e));
                 }
             }
-            if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
-                return Err(Refusal::at(
-                    "controller.target.psi",
-                    format!(
-                        "{:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no vibration \
-                         amplitude brings joint 2 to rest there",
-                        self.target.psi.0
-                    ),
-                ));
+            let psi = self.target.psi.0;
+            if distance_to_grid(psi, FRAC_PI_2, PI) < REST_MARGIN {
+                let e = PlanError::NearCentre { psi };
+                return Err(Refusal::new(Some("controller.target.psi".into()), e));
             }
         }
         let dt = scene.control_period;
@@ -237,6 +230,7 @@ impl ControllerSettings for HongVibrationSpec {
                 (true, _) => {
                     return Err(Refusal::at(
                         "controller.unfilter",
+                        "no_lowpass",
                         "true, but the sensors have no low-pass (set [sensors] lowpass_hz)",
                     ));
                 }

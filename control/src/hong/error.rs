@@ -1,0 +1,41 @@
+//! Why Hong's vibrational steering refuses a plan, or cannot start the one it has.
+
+use thiserror::Error;
+
+/// How near (rad) a rest end of joint 2 may come to a saddle `k pi` or, for a target, a centre
+/// `pi/2 + k pi` of the averaged system (default: 0.05).
+pub const REST_MARGIN: f64 = 0.05;
+
+/// Why a plan of Hong's is refused; [`PlanError::code`] names the reason for programs.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum PlanError {
+    /// Joint 2 would start or land at rest within [`REST_MARGIN`] of a saddle.
+    #[error(
+        "{psi:.4} rad is within {REST_MARGIN} rad of a saddle (k pi) of the averaged system, \
+         where joint 2 cannot be started or landed"
+    )]
+    NearSaddle { psi: f64 },
+    /// A rest target within [`REST_MARGIN`] of a centre, where no amplitude holds joint 2.
+    #[error(
+        "{psi:.4} rad is within {REST_MARGIN} rad of a centre (pi/2 + k pi): no vibration \
+         amplitude brings joint 2 to rest there"
+    )]
+    NearCentre { psi: f64 },
+    /// No averaged orbit joins the state where the vibration starts to a moving target.
+    #[error(
+        "no averaged orbit joins (theta2, theta2') = ({:.4}, {:.4}) to the target ({:.4}, {:.4})",
+        from[0], from[1], to[0], to[1]
+    )]
+    NoOrbit { from: [f64; 2], to: [f64; 2] },
+}
+
+impl PlanError {
+    /// A stable, machine-readable name of the reason (snake_case), e.g. `near_saddle`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            PlanError::NearSaddle { .. } => "near_saddle",
+            PlanError::NearCentre { .. } => "near_centre",
+            PlanError::NoOrbit { .. } => "no_orbit",
+        }
+    }
+}
