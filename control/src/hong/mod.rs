@@ -3,6 +3,7 @@
 mod averaging;
 mod compensation;
 mod controller;
+pub mod error;
 mod estimate;
 mod landing;
 mod linearization;
@@ -13,6 +14,7 @@ mod unfilter;
 mod vibration;
 
 pub use controller::{Gains, HongVibration, Plan};
+pub use error::PlanError;
 pub use machine::{Compensation, Feedback, Settings};
 pub use side_by_side::HongAveraging;
 
