@@ -49,7 +49,7 @@ fn sweep_error(py: Python<'_>, e: &SweepError) -> PyErr {
     match e {
         SweepError::Scene(s) => errors::scene_error(py, s),
         SweepError::Point { point, error } => {
-            let mut s = error.clone();
+            let mut s = (**error).clone();
             s.message = format!("{} (at sweep point [{point}])", s.message);
             errors::scene_error(py, &s)
         }

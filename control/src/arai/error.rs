@@ -12,9 +12,13 @@ pub enum PlanError {
         short = margin - m21.abs()
     )]
     NearUncontrollable {
+        /// Where joint 2 would pass, rad.
         psi: f64,
+        /// `M21` there, kg m^2 (Arai eq. 2).
         m21: f64,
+        /// The controllability margin on `|M21|`, kg m^2.
         margin: f64,
+        /// The `|psi|` where `M21 = 0`, rad.
         singular: f64,
     },
     /// The plan needs more joint-1 torque than the actuator gives.
@@ -24,9 +28,13 @@ pub enum PlanError {
         excess = needed.abs() - limit
     )]
     TorqueLimit {
+        /// The torque the plan needs, N m.
         needed: f64,
+        /// The actuator's limit, N m.
         limit: f64,
+        /// When, s from the start.
         t: f64,
+        /// The PTP period it falls in.
         period: &'static str,
     },
     /// The plan loads the brake over its holding torque.
@@ -36,9 +44,13 @@ pub enum PlanError {
         excess = needed.abs() - limit
     )]
     BrakeSlip {
+        /// The torque the plan loads the brake with, N m.
         needed: f64,
+        /// The brake's holding torque, N m.
         limit: f64,
+        /// When, s from the start.
         t: f64,
+        /// The PTP period it falls in.
         period: &'static str,
     },
     /// The run is too short for joint 2's motion and the brake windows.
@@ -46,10 +58,15 @@ pub enum PlanError {
         "the motion of joint 2 from {psi0:.4} to {psi_end:.4} rad would take {motion:.3} s, leaving no time for it within {duration:.3} s (the brake windows take {windows:.3} s)"
     )]
     TooShort {
+        /// Joint 2's start, rad.
         psi0: f64,
+        /// Joint 2's target, rad.
         psi_end: f64,
+        /// How long joint 2's motion takes, s.
         motion: f64,
+        /// The run's length, s.
         duration: f64,
+        /// How long the brake windows take, s.
         windows: f64,
     },
     /// No plan reaches the joint-1 target within the periods allowed.
@@ -57,25 +74,43 @@ pub enum PlanError {
         "no plan reaches phi = {phi_end:.4} rad with periods (i) and (iii) of at most \
          {max_period} s each under tau_max"
     )]
-    Unreachable { phi_end: f64, max_period: f64 },
+    Unreachable {
+        /// Joint 1's target, rad.
+        phi_end: f64,
+        /// The longest period (i) or (iii) allowed, s.
+        max_period: f64,
+    },
     /// `tau_max` is too small for joint 2 to move in the time the planner considers.
     #[error(
         "tau_max = {tau_max} N m would move joint 2 in {motion:.3e} s, longer than the {max} s \
          the planner considers: raise tau_max"
     )]
-    TooSlow { tau_max: f64, motion: f64, max: f64 },
+    TooSlow {
+        /// The torque the trajectory may use, N m.
+        tau_max: f64,
+        /// How long joint 2 would take, s.
+        motion: f64,
+        /// The longest motion the planner considers, s.
+        max: f64,
+    },
     /// No minimum-time plan keeps the brake windows' torque under the bound.
     #[error(
         "no minimum-time plan under torque_bound = {bound} N m: at no joint-1 rate at T1 up to \
          8 rad/s can joint 2 be brought from rest to rest at its target within 5 s with the \
          brake windows' torque under the bound"
     )]
-    NoMinTimePlan { bound: f64 },
+    NoMinTimePlan {
+        /// The bound on the whole joint-1 torque, N m.
+        bound: f64,
+    },
     /// A parameter of the request is out of its range.
     #[error("{what} must be {expected}, got {got}")]
     BadParameter {
+        /// Which parameter.
         what: &'static str,
+        /// Its range, in words.
         expected: &'static str,
+        /// The value given.
         got: f64,
     },
 }

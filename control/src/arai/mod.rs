@@ -9,9 +9,6 @@
 
 mod braked;
 mod computed_torque;
-// The typed plan errors (issue 21, Deliver 5) document their fields; until then they are the
-// one undocumented part of the public surface.
-#[allow(missing_docs)]
 pub mod error;
 mod feedback;
 mod gains;

@@ -14,19 +14,30 @@ pub enum PlanError {
         "{psi:.4} rad is within {REST_MARGIN} rad of a saddle (k pi) of the averaged system, \
          where joint 2 cannot be started or landed"
     )]
-    NearSaddle { psi: f64 },
+    NearSaddle {
+        /// Joint 2's rest end, rad.
+        psi: f64,
+    },
     /// A rest target within [`REST_MARGIN`] of a centre, where no amplitude holds joint 2.
     #[error(
         "{psi:.4} rad is within {REST_MARGIN} rad of a centre (pi/2 + k pi): no vibration \
          amplitude brings joint 2 to rest there"
     )]
-    NearCentre { psi: f64 },
+    NearCentre {
+        /// The rest target, rad.
+        psi: f64,
+    },
     /// No averaged orbit joins the state where the vibration starts to a moving target.
     #[error(
         "no averaged orbit joins (theta2, theta2') = ({:.4}, {:.4}) to the target ({:.4}, {:.4})",
         from[0], from[1], to[0], to[1]
     )]
-    NoOrbit { from: [f64; 2], to: [f64; 2] },
+    NoOrbit {
+        /// `(theta2, theta2')` where the vibration starts, rad and rad/s.
+        from: [f64; 2],
+        /// The target `(theta2, theta2')`, rad and rad/s.
+        to: [f64; 2],
+    },
 }
 
 impl PlanError {
