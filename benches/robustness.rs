@@ -1,7 +1,7 @@
-//! `cargo bench --bench robustness [SCENE...]`: the default benchmark of each scene (the
-//! README's six by default) timed once: wall time, the process's CPU time over it and the machine's
-//! load average, so that a measurement on a shared machine can be read (CPU time / cores is
-//! the wall time an idle machine would take).
+//! `cargo bench --bench robustness [SCENE...]`: the default benchmark of each scene (the six
+//! of docs/robustness.md by default) timed once: wall time, the process's CPU time over it and
+//! the machine's load average, so that a measurement on a shared machine can be read (CPU time
+//! / cores is the wall time an idle machine would take).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

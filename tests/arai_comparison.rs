@@ -1,6 +1,6 @@
 //! Issue 11's comparison for Fig. 8's move: the published scheme and the minimum-time plan in
 //! one figure (torque, both joints, the brake), drawn as `target/tmp/figures/
-//! arai_fig8_min_time.png` (the README's), and each run's arrival, measured on the arm within
+//! arai_fig8_min_time.png` (docs/arai.md's), and each run's arrival, measured on the arm within
 //! one count, against the minimum-time limits.
 
 mod arai_support;

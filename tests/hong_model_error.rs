@@ -68,7 +68,7 @@ fn per_period_feedback_lands_where_the_open_loop_misses() {
 /// Corners of `model_error_grid.toml` the closed loop once missed: the first three lost in whole
 /// rounds before joint 1's tracking error entered the landing (0.02-1.8 rad off), the other six
 /// at rest 1.1e-3-0.92 rad off while the landing took joint 1 back to its set point rather than
-/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of the README's table);
+/// to where its Coulomb friction holds it (corners 1, 5, 10, 15, 17, 25 of docs/hong.md's table);
 /// corner 19 (link-2 inertia and mass +20 %, COM -20 %, `d` +9.6 %) 0.85 rad off after the
 /// boundary fit diverged (`d` fitted 1e2-1e10) once its window first shortened; corners 8 and 16
 /// at rest 2.5e-3 and 1.1e-3 rad past the target where the viscous and Coulomb friction are off

@@ -6,7 +6,7 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 
 /// Runs per level unless `[robustness] runs` or `--runs` says otherwise: the Hong scenes'
-/// 15-20 s runs then finish within a minute on two cores (README, Robustness).
+/// 15-20 s runs then finish within a minute on two cores (docs/robustness.md#speed).
 pub(crate) const DEFAULT_RUNS: usize = 20;
 
 /// `[robustness]`, every key optional.

@@ -1,6 +1,6 @@
 //! The bounds a scene's values must keep. Beyond them a value is a typo or a unit slip, and a run
-//! would never end, exhaust memory, or overflow the arithmetic; `check` refuses it. The README
-//! lists them.
+//! would never end, exhaust memory, or overflow the arithmetic; `check` refuses it.
+//! docs/scenes.md#limits lists them.
 
 use super::FieldError;
 

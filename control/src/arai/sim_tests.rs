@@ -90,7 +90,7 @@ fn with_a_compliant_gear_a5_oscillates_and_a8_settles() {
     // A compliant gear (stiffness 1e4 N m/rad, damping 3 N m s/rad, rotor 0.025 kg m^2) with
     // the joint-1 encoder on link 1, torque limit lifted: A(5)'s differentiated psi counts ring
     // the gear, A(8) does not. The tail's ringing (peak-to-peak about its trend line) of psi,
-    // in encoder counts. (The Fig. 6 scenes read joint 1 on the motor instead: README.)
+    // in encoder counts. (The Fig. 6 scenes read joint 1 on the motor instead: docs/arai.md.)
     let mut sim = Sim::table1();
     sim.gear = Some(Gear {
         stiffness: 1e4,
