@@ -4,7 +4,7 @@
 //! Each [`Family`] perturbs the plant only: the controller is built from the scene as written,
 //! so it keeps its model and plan. Every run is scored by its kind's [`Criterion`]; refused
 //! plans, divergences and panics are failures with their reason, never an abort. Runs go to the
-//! rayon pool in chunks (Rapier runs in lockstep worlds, [`runs`]) and their rows are written in
+//! rayon pool in chunks (Rapier runs in lockstep worlds, `runs`) and their rows are written in
 //! order as each chunk finishes: memory stays flat in the number of runs, and `robustness.csv`
 //! does not depend on the thread count.
 

@@ -182,14 +182,14 @@ impl Normal {
 }
 
 /// How far the fitted coupling may be from the model's, relatively, for the model to stand:
-/// the Rapier plant's drive follows its own model to 1 % (the landing's `MARGIN`), and on the
-/// right model the fit keeps `d` within 4e-4 of it (Fig. 7, Fig. 11, feedback `per_period`),
-/// while refitting it there costs the boundary rate 1.3e-4 rad/s, over the landing's band. A
-/// coupling off by more is a wrong model: 3.7-24 % at the corners of `model_error_grid.toml`.
+/// the Rapier plant's drive follows its own model to 1 % (the landing's `MARGIN`), the fit on
+/// the right model stays well within that, and refitting `d` there would cost the boundary rate
+/// more than the landing's band; a coupling off by more is a wrong model (measured:
+/// docs/hong.md#the-closed-loops-constants-measured).
 pub const D_BAND: f64 = 0.01;
 
-/// The same for the friction scale (a passive joint): on the right model the fit keeps it within
-/// 1.1 % of 1 (Fig. 11), five times that stands.
+/// The same for the friction scale (a passive joint): about five times what the fit keeps on
+/// the right model.
 pub const FRICTION_BAND: f64 = 0.05;
 
 pub struct BoundaryFit {
@@ -303,8 +303,8 @@ impl BoundaryFit {
     /// acceleration), and the loop's own transient from the window's first reading (`w = 0`
     /// from the states (1, 0) and (0, 1)). A harmonic with fixed coefficients is the steady
     /// state of the same response, but the landing changes the amplitude every period at
-    /// `omega2`, one loop time constant `2 / kv`: on Fig. 11 with link-2 mass, inertia and
-    /// friction 20-40 % off it left 2.6e-4 rad of `e1`, the filtered responses 2e-5.
+    /// `omega2`, one loop time constant `2 / kv`, so the harmonic leaves far more of `e1` than
+    /// the filtered responses do (measured: docs/hong.md#the-closed-loops-constants-measured).
     fn tracked_joint1(&self) -> Option<(Vec<f64>, Vec<f64>, Tracking)> {
         let mut omegas: Vec<f64> = Vec::new();
         for s in &self.samples {

@@ -229,12 +229,10 @@ const MARGIN: f64 = 0.03;
 /// `left` is what the previous boundary's plan had left after its first period: the plan keeps
 /// that end where it can, while it is two periods or more out (one period fixes only one end
 /// condition, see `solve`, and is planned afresh). Planned afresh at every boundary, the
-/// uniform deceleration's count `2 s / (v T)` hardly falls (17-19 periods all through
-/// 0.5 -> 1.9 on a passive joint): the front-loaded braking of each plan shrinks `s` and `v`
-/// alike, and the joint closes in geometrically. On a passive joint beyond the centre that is a
-/// stall: the drive there only brakes, the friction (dithered by the ripple, at best 0.010
-/// rad/s^2 at (1.888, 0.019), measured on the model) outgrows the ever smaller deceleration
-/// wanted, and the joint stops 5-7 mrad short.
+/// uniform deceleration's count `2 s / (v T)` hardly falls: the front-loaded braking of each
+/// plan shrinks `s` and `v` alike, and the joint closes in geometrically. On a passive joint
+/// beyond the centre that is a stall: the drive there only brakes, and the friction outgrows the
+/// ever smaller deceleration wanted (measured: docs/hong.md#landing-at-rest).
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -312,11 +310,9 @@ pub fn nudge(
 }
 
 /// How far from the friction it was planned on a nudge's move may set the Coulomb friction
-/// ([`Nudged::coulomb_for`]): plant and model 50 % off either way (the range) are up to
-/// 3x apart. A move that only a friction beyond that explains is not friction's: on
-/// `model_error_grid.toml`'s corners 3 and 27, joint 1 stays 7e-4 rad off its set point where
-/// the model has it return to 3.5e-4, and that return alone moves joint 2 further than the
-/// nudge did (100 times the friction fitted them).
+/// ([`Nudged::coulomb_for`]): plant and model 50 % off either way are up to 3x apart. A move
+/// that only a friction beyond that explains is not friction's, but joint 1's return from where
+/// it rests (measured: docs/hong.md#the-closed-loops-constants-measured).
 const NUDGE_FRICTION: f64 = 4.0;
 
 /// A nudge as it was planned: from rest at `psi` (the reading), one period at `alpha` and
@@ -345,7 +341,7 @@ impl Nudged {
     }
 
     /// The Coulomb friction under which this nudge, on `j2`'s drive and viscous friction, moved
-    /// joint 2 to rest at `psi`, within a factor [`NUDGE_FRICTION`] of `j2`'s (bisection: the
+    /// joint 2 to rest at `psi`, within a factor `NUDGE_FRICTION` (4) of `j2`'s (bisection: the
     /// move falls as `f_c` grows); `None` where none there gives that move.
     pub fn coulomb_for(&self, j2: &Joint2, psi: f64, dt: f64) -> Option<f64> {
         let moved = psi - self.psi;

@@ -97,24 +97,21 @@ pub enum Feedback {
 const LANDING_PERIODS: usize = 20;
 
 /// The share of the miss a nudge from rest aims to take ([`Machine::nudge`]): the plant's
-/// Coulomb friction may be half the model's (the issue's -50 %), and a slide on it goes as
-/// `1 / f_c`, so a nudge aimed at the whole miss may slide twice as far, past the target to
-/// where the drive cannot push back (corner 14 of `model_error_grid.toml`: 2.2e-3 rad slid for
-/// 1.0e-3 planned, on 0.054 rad/s^2 where the plant has 0.021); aimed at half, it lands short at
-/// worst, and the next one goes on from there.
+/// Coulomb friction may be half the model's, and a slide on it goes as `1 / f_c`, so a nudge
+/// aimed at the whole miss may slide past the target to where the drive cannot push back; aimed
+/// at half, it lands short at worst, and the next one goes on from there (measured:
+/// docs/hong.md#the-closed-loops-constants-measured).
 const NUDGE_AIM: f64 = 0.5;
 
 /// The most nudges from rest after a landing ([`Machine::nudge`]): each aims at half the miss
-/// ([`NUDGE_AIM`]), so six take the largest miss at rest on `model_error_grid.toml`, 4.7e-3 rad
-/// (corner 11), to under `tolerance` (1e-4 rad; 4.7e-3 / 2^6 = 7e-5) if each does as planned;
-/// the grid's corners take up to 5.
+/// ([`NUDGE_AIM`]), so six take a miss of up to 64 `tolerance`s to under `tolerance` if each
+/// does as planned (measured: docs/hong.md#the-closed-loops-constants-measured).
 const NUDGES: usize = 6;
 
 /// The shortest slide after a landing, in tolerances, that the Coulomb friction is learned from
-/// ([`Machine::nudge`]): the fit's angle at the last boundary is up to 5e-4 rad off under a wrong
-/// model (corners 8 and 16 of `model_error_grid.toml`) and the reading at rest a count (2.6e-4
-/// rad), so a slide of the band (1e-3 rad) gives `f_c` to a few tens of percent; a shorter one
-/// is mostly those errors (corner 0: 0.0067 rad/s^2 for the plant's 0.043, from 2.8e-4 rad).
+/// ([`Machine::nudge`]): a shorter one is mostly the fit's error on the angle at the last
+/// boundary and the reading's count, not friction (measured:
+/// docs/hong.md#the-closed-loops-constants-measured).
 const LEARN_SLIDE: f64 = 10.0;
 
 /// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
@@ -312,18 +309,16 @@ impl Machine {
 
     /// After a landing on a passive joint, joint 2 at rest at `psi` and joint 1 held `e1` off
     /// its set point (feedback `per_period`): at rest past the target by more than `tolerance`,
-    /// one period at `omega2` pushes it back, aimed at [`NUDGE_AIM`] of the miss
-    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to [`NUDGES`] times.
-    /// The first time, a slide since the landing's last boundary longer than [`LEARN_SLIDE`]
-    /// tolerances sets the Coulomb friction the nudges are planned with ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`,
-    /// 10-50 times the slow rate) hides it, Coulomb friction there averages to a damping
-    /// `2 f_c / (pi R)` as viscous friction is one, and the fit finds one scale for the two, while
-    /// the slide at rest is mostly Coulomb friction's (corner 8 of `model_error_grid.toml`: the
-    /// fit's 0.099 rad/s^2 slid 0.6e-3 rad where the plant, at 0.043, slid 2.0e-3). After a
-    /// nudge, the Coulomb friction is the one under which that nudge moved joint 2 as far as it
-    /// did ([`landing::Nudged::coulomb_for`]; corner 11, at rest 4.7e-3 rad past: on 0.016
-    /// rad/s^2 from the slide the first moved 1.0e-3 of the 2.4e-3 aimed at, then on 0.049,
-    /// 0.031 and 0.016 learned from each last one to 1.1e-3, 3.7e-4 and 2.8e-5 rad).
+    /// one period at `omega2` pushes it back, aimed at half the miss (`NUDGE_AIM`)
+    /// ([`landing::nudge`], joint 1's tracking error as last fitted), up to six times
+    /// (`NUDGES`). The first time, a slide since the landing's last boundary longer than ten
+    /// tolerances (`LEARN_SLIDE`) sets the Coulomb friction the nudges are planned with
+    /// ([`Joint2::coulomb_for`]): at `omega2` the ripple's rate (amplitude `R`, 10-50 times the
+    /// slow rate) hides it, Coulomb friction there averages to a damping `2 f_c / (pi R)` as
+    /// viscous friction is one, and the fit finds one scale for the two, while the slide at rest
+    /// is mostly Coulomb friction's. After a nudge, the Coulomb friction is the one under which
+    /// that nudge moved joint 2 as far as it did ([`landing::Nudged::coulomb_for`]). Measured on
+    /// the model-error grid: docs/hong.md#the-closed-loops-constants-measured.
     pub fn nudge(&mut self, psi: f64, e1: f64) -> Decision {
         let [f_v, f_c] = self.friction();
         let mut j2 = Joint2 {
