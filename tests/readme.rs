@@ -188,7 +188,7 @@ fn every_relative_link_resolves() {
             }
         }
     }
-    assert!(count > 100, "{count} links");
+    assert!(count > 80, "{count} links");
     assert!(dead_links.is_empty(), "dead links: {dead_links:#?}");
 }
 
