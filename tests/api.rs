@@ -114,7 +114,7 @@ fn overrides_keep_types_lines_and_checks() {
         s.get("controller.setpoint"),
         Some(toml::Value::String("pi/4".into()))
     );
-    assert_eq!(s.seed, 7);
+    assert_eq!(s.timing.seed, 7);
     assert!(
         s.to_toml().contains("# Joint 1 to 1 rad by PD"),
         "comments kept"

@@ -13,10 +13,10 @@ use underarm::scene::controller::AraiPtpSpec;
 #[test]
 fn the_published_scheme_and_the_minimum_time_run_in_one_figure() {
     let mut paper = scene("ptp.toml");
-    paper.duration = 1.1;
+    paper.timing.duration = 1.1;
     let published = run(&paper);
     let mut fast = scene("ptp_min_time.toml");
-    fast.duration = 1.1;
+    fast.timing.duration = 1.1;
     let minimum = run(&fast);
     for (what, r) in [("published", &published), ("min_time", &minimum)] {
         let arrival = r.arrival.unwrap_or_else(|| panic!("{what}: never arrives"));

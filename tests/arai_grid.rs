@@ -54,8 +54,8 @@ fn min_time_arrives_everywhere_within_1_15_x_of_each_limit() {
                 phi_end,
                 psi_end,
                 tau_max: 12.0,
-                dt: base.control_period,
-                torque_limit: Some(base.torque_limit),
+                dt: base.timing.control_period,
+                torque_limit: Some(base.actuator.torque_limit),
                 holding_torque: Some(12.0),
             };
             min_time::limit(&model, &request, 19.3).expect("a limit")

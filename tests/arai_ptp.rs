@@ -39,7 +39,7 @@ fn ptp_positions_within_1_06_s_and_two_counts_without_slip() {
             .map(|s| s.tau_cmd.abs())
             .fold(0.0, f64::max);
         assert!(
-            peak_cmd <= r.scene.torque_limit,
+            peak_cmd <= r.scene.actuator.torque_limit,
             "{engine:?}: {peak_cmd} N m commanded"
         );
     }
@@ -64,7 +64,7 @@ fn plans_near_the_singular_configuration_are_refused() {
         "{why}"
     );
     let mut s = scene("ptp.toml");
-    s.torque_limit = 15.0;
+    s.actuator.torque_limit = 15.0;
     let why = underarm::experiment::Experiment::new(&s)
         .err()
         .expect("refused")
@@ -83,7 +83,7 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
         for release_lag in [0.010, 0.020] {
             for engage_lag in [0.020, 0.050] {
                 let mut s = scene("ptp_min_time.toml");
-                s.duration = 1.3;
+                s.timing.duration = 1.3;
                 let b = s.brake.as_mut().expect("a brake");
                 b.params.release_lag = release_lag;
                 b.params.engage_lag = engage_lag;
@@ -126,7 +126,7 @@ fn a_minimal_scene_plans_under_the_default_limits() {
             std::path::Path::new("."),
         )
         .unwrap_or_else(|e| panic!("{e}"));
-        let limit = s.torque_limit;
+        let limit = s.actuator.torque_limit;
         let r = run(&s);
         assert!(r.arrival.is_some(), "{plan}: never arrives");
         assert!(

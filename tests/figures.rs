@@ -31,7 +31,7 @@ fn every_run_figure_is_print_ready() {
     for (file, paper) in SCENES {
         let scene = Scene::load(&root.join(file)).unwrap();
         assert_eq!(
-            scene.figure.map(|f| f.name()),
+            scene.output.figure.map(|f| f.name()),
             Some(*paper),
             "{file} names its figure"
         );

@@ -41,7 +41,7 @@ fn a_streamed_run_writes_the_whole_runs_trace_and_summary() {
     .map(scene)
     .collect();
     let mut analytic = scene("scenes/pd_setpoint.toml");
-    analytic.engine = underarm::scene::Engine::Analytic;
+    analytic.plant.engine = underarm::scene::Engine::Analytic;
     scenes.push(analytic);
     for (i, s) in scenes.iter().enumerate() {
         let whole = Experiment::new(s).unwrap().run();
@@ -67,7 +67,7 @@ fn the_default_scene_run_long_gives_the_whole_runs_summary() {
     // period II's boundaries and the last one of the true history, the whole run every one.
     let dir = scratch("default");
     let mut s = scene("scenes/default.toml");
-    s.duration = 20.0;
+    s.timing.duration = 20.0;
     let whole = Experiment::new(&s).unwrap().run();
     let mut e = Experiment::new(&s).unwrap();
     e.stream_trace(&dir.join("trace.csv"), 1, Kept::ForPlots)
@@ -83,10 +83,10 @@ fn a_long_streamed_run_holds_a_bounded_copy_that_keeps_the_peaks() {
     // 3 x the copy of PD on the analytic plant, released: the arm swings on joint 2 all along.
     let dir = scratch("long");
     let mut s = scene("scenes/pd_setpoint.toml");
-    s.engine = underarm::scene::Engine::Analytic;
+    s.plant.engine = underarm::scene::Engine::Analytic;
     s.brake = None;
     let steps = 3 * MAX_SAMPLES + 7;
-    s.duration = steps as f64 * s.control_period;
+    s.timing.duration = steps as f64 * s.timing.control_period;
     let path = dir.join("trace.csv");
     let mut e = Experiment::new(&s).unwrap();
     e.stream_trace(&path, 1, Kept::ForPlots).unwrap();

@@ -16,7 +16,7 @@ use underarm_control::ReportValue;
 fn scene(path: &str) -> Scene {
     let mut s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
         .unwrap_or_else(|e| panic!("{e}"));
-    s.engine = Engine::Analytic;
+    s.plant.engine = Engine::Analytic;
     s
 }
 
@@ -27,7 +27,7 @@ fn ptp() -> Scene {
     let text = std::fs::read_to_string(&path).unwrap();
     let text = format!("{text}arrival_band = {{ phi = 3.1416e-5, psi = 5.236e-4 }}\n");
     let mut s = Scene::parse("ptp.toml", &text, Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
-    s.engine = Engine::Analytic;
+    s.plant.engine = Engine::Analytic;
     s
 }
 
@@ -159,7 +159,7 @@ fn the_csv_is_the_same_for_any_thread_count() {
 #[test]
 fn refused_plans_and_divergences_are_failures_with_their_reason() {
     let mut s = ptp();
-    s.duration = 0.5;
+    s.timing.duration = 0.5;
     let (b, csv) = bench(s, &[(Family::ControlDelay, &[0.0, 1.0])], 2, 2);
     assert_eq!(b.score(), 0.0);
     assert!(
@@ -220,7 +220,7 @@ fn rows_alike_share_one_run_and_read_as_their_own_run() {
     let last = rows.last().unwrap();
     assert!(rows[..7].iter().any(|r| start(r) == start(last)), "{csv}");
     let mut plant = s.clone();
-    plant.seed = s.seed + 7;
+    plant.timing.seed = s.timing.seed + 7;
     [plant.initial.phi, plant.initial.psi] = start(last);
     let own = Experiment::builder(&plant)
         .controller(s.controller.build(&s).unwrap())

@@ -68,7 +68,7 @@ fn a_weak_brake_slips_and_the_run_says_so() {
         underarm::scene::Engine::Rapier,
         underarm::scene::Engine::Analytic,
     ] {
-        s.engine = engine;
+        s.plant.engine = engine;
         let result = Experiment::new(&s).unwrap().run();
         let slip = result.first_slip.expect("the brake slips");
         assert!(slip < 0.5, "{engine:?}: first slip at {slip}");
@@ -85,7 +85,7 @@ fn a_weak_brake_slips_and_the_run_says_so() {
 #[test]
 fn a_runaway_plant_stops_the_run_and_keeps_the_trace() {
     let mut s = scene("scenes/brake_bang_bang.toml");
-    s.torque_limit = 1e9;
+    s.actuator.torque_limit = 1e9;
     s.brake = None;
     s.controller = scene("scenes/open_loop_sine.toml").controller;
     if let Some(o) = s

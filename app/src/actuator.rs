@@ -3,11 +3,83 @@
 //! noise are the `[actuator]` keys `delay`, `torque_lag` and `torque_noise`, all off by default
 //! (an ideal torque source behind the limit).
 
+use crate::limits::{self, FieldError, at_most, non_negative, positive};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::collections::VecDeque;
 use underarm_control::Command;
+
+/// The `[actuator]` table: the amplifier's limit and how the torque departs from the command.
+#[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(from = "Table")]
+pub struct Settings {
+    /// `torque_limit`, N m; default: 25.0, a 35 W motor's short-time peak (about 0.5 N m)
+    /// through Arai's 1/50 gear, enough for the planned torque of Fig. 8 and the friction on top
+    /// of it.
+    pub torque_limit: f64,
+    /// Delay, torque lag and torque noise; default: all off.
+    pub response: Response,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            torque_limit: 25.0,
+            response: Response::default(),
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the values for a run of `steps` control periods.
+    pub fn check(&self, steps: f64) -> Result<(), FieldError> {
+        at_most(
+            "actuator.torque_limit",
+            positive("actuator.torque_limit", self.torque_limit)?,
+            limits::MAX_TORQUE,
+        )?;
+        let r = &self.response;
+        if r.delay as f64 >= steps {
+            return Err(FieldError::new(
+                "actuator.delay",
+                format!(
+                    "expected fewer control periods than the run has ({steps}), got {}",
+                    r.delay
+                ),
+            ));
+        }
+        non_negative("actuator.torque_lag", r.torque_lag)?;
+        non_negative("actuator.torque_noise", r.torque_noise)?;
+        Ok(())
+    }
+}
+
+/// `[actuator]` as written: every key optional.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    torque_limit: Option<f64>,
+    delay: Option<u64>,
+    torque_lag: Option<f64>,
+    torque_noise: Option<f64>,
+}
+
+impl From<Table> for Settings {
+    fn from(t: Table) -> Self {
+        let d = Settings::default();
+        Settings {
+            torque_limit: t.torque_limit.unwrap_or(d.torque_limit),
+            response: Response {
+                delay: t.delay.map_or(d.response.delay, |n| {
+                    usize::try_from(n).unwrap_or(usize::MAX)
+                }),
+                torque_lag: t.torque_lag.unwrap_or(d.response.torque_lag),
+                torque_noise: t.torque_noise.unwrap_or(d.response.torque_noise),
+            },
+        }
+    }
+}
 
 /// How the actuator departs from an ideal torque source; every field 0 (off) by default.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -1,13 +1,77 @@
 //! The joint-2 holding brake: a state machine with release and engage lags and a finite
 //! holding torque.
 
+use crate::limits::{self, FieldError, at_most, non_negative, positive};
 use underarm_control::BrakeCommand;
 
-/// The `[brake]` table: the brake's parameters and how it starts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BrakeSpec {
+/// The `[brake]` table: the brake's parameters and how it starts (a scene without the table has
+/// no brake).
+#[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(from = "Table")]
+pub struct Settings {
     pub params: BrakeParams,
+    /// `initially`; default: released.
     pub initially: BrakeInitially,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            params: BrakeParams {
+                holding_torque: 12.0,
+                release_lag: 0.015,
+                engage_lag: 0.035,
+            },
+            initially: BrakeInitially::Released,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the values against a run of `duration` s (a lag at least as long never ends).
+    pub fn check(&self, duration: f64) -> Result<(), FieldError> {
+        let p = &self.params;
+        at_most(
+            "brake.holding_torque",
+            positive("brake.holding_torque", p.holding_torque)?,
+            limits::MAX_TORQUE,
+        )?;
+        for (k, v) in [("release_lag", p.release_lag), ("engage_lag", p.engage_lag)] {
+            let v = non_negative(&format!("brake.{k}"), v)?;
+            if v >= duration {
+                return Err(FieldError::new(
+                    format!("brake.{k}"),
+                    format!("expected a lag shorter than the run ({duration} s), got {v} s"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `[brake]` as written: every key optional.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    holding_torque: Option<f64>,
+    release_lag: Option<f64>,
+    engage_lag: Option<f64>,
+    #[serde(default)]
+    initially: BrakeInitially,
+}
+
+impl From<Table> for Settings {
+    fn from(t: Table) -> Self {
+        let d = Settings::default().params;
+        Settings {
+            params: BrakeParams {
+                holding_torque: t.holding_torque.unwrap_or(d.holding_torque),
+                release_lag: t.release_lag.unwrap_or(d.release_lag),
+                engage_lag: t.engage_lag.unwrap_or(d.engage_lag),
+            },
+            initially: t.initially,
+        }
+    }
 }
 
 /// How the brake starts (`[brake] initially`).
@@ -58,8 +122,11 @@ impl BrakeState {
 /// Brake parameters (Arai Table I: 12 N m, release 10-20 ms, engage 20-50 ms).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BrakeParams {
+    /// `holding_torque`, N m; default: 12.0.
     pub holding_torque: f64,
+    /// `release_lag`, s; default: 0.015.
     pub release_lag: f64,
+    /// `engage_lag`, s; default: 0.035.
     pub engage_lag: f64,
 }
 

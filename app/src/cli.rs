@@ -324,7 +324,7 @@ fn run(
         Ok(s) => s,
         Err(code) => return code,
     };
-    let animation = if scene.animation {
+    let animation = if scene.output.animation {
         animate(&scene, staged.staging.path(), &staged.result)
     } else {
         None
@@ -372,7 +372,7 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
 pub(crate) fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
-    out.or_else(|| scene.output_dir.clone())
+    out.or_else(|| scene.output.dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
@@ -406,7 +406,7 @@ pub(crate) fn run_staged(
     };
     let trace = staging.path().join("trace.csv");
     experiment
-        .stream_trace(&trace, scene.trace_every, kept)
+        .stream_trace(&trace, scene.output.trace_every, kept)
         .map_err(|e| cannot_write(&e))?;
     let result = experiment.run_with(&Bar::new("control periods"));
     if let Some(Err(e)) = &result.streamed {
@@ -435,7 +435,7 @@ pub(crate) fn run_staged(
     for w in &verdict.warnings {
         eprintln!("warning: {}: {w}", scene.file);
     }
-    let plots = if scene.plots {
+    let plots = if scene.output.plots {
         plot::write_run_plots(staging.path(), &result, window).map_err(|e| {
             eprintln!("error: {e}");
             ExitCode::FAILURE

@@ -10,6 +10,7 @@
 use crate::actuator::Actuator;
 use crate::brake::BrakeInitially;
 use crate::brake::{Brake, BrakeState};
+use crate::plant::RUNAWAY_SPEED;
 use crate::plant::analytic::AnalyticPlant;
 use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
@@ -21,9 +22,6 @@ use crate::sensors::Sensors;
 use std::io;
 use std::path::Path;
 use underarm_control::{Aim, ArmState, BrakeCommand, Command, Controller, Measurement, Report};
-
-/// Joint rates beyond this, rad/s, mean the plant has run away.
-pub(crate) const RUNAWAY_SPEED: f64 = 1e4;
 
 /// Control periods between two reports of [`Experiment::run_with`]'s progress.
 pub(crate) const PROGRESS_EVERY: usize = 1024;
@@ -203,13 +201,17 @@ fn assemble(
         let plant = plant.unwrap_or_else(|| scene_plant_of(&scene));
         let steps = scene.steps();
         let recorder = Recorder::new(
-            scene.control_period,
+            scene.timing.control_period,
             controller.channels(),
             plant.state(),
             steps,
         );
         Experiment {
-            sensors: Sensors::new(scene.sensors, scene.control_period, scene.seed),
+            sensors: Sensors::new(
+                scene.sensors,
+                scene.timing.control_period,
+                scene.timing.seed,
+            ),
             actuator: scene_actuator(&scene),
             brake: scene_brake(&scene),
             scene,
@@ -248,10 +250,10 @@ fn scene_actuator(scene: &Scene) -> Actuator {
         },
     };
     Actuator::new(
-        scene.torque_limit,
-        scene.actuator,
-        scene.control_period,
-        scene.seed,
+        scene.actuator.torque_limit,
+        scene.actuator.response,
+        scene.timing.control_period,
+        scene.timing.seed,
         before,
     )
 }
@@ -265,7 +267,7 @@ fn scene_controller(scene: &Scene) -> Result<Box<dyn Controller>, ExperimentErro
 
 fn scene_plant_of(scene: &Scene) -> Box<dyn Plant> {
     let cfg = scene.plant_config();
-    match scene.engine {
+    match scene.plant.engine {
         Engine::Rapier => Box::new(RapierPlant::new(&cfg)),
         Engine::Analytic => Box::new(AnalyticPlant::new(&cfg)),
     }
@@ -308,7 +310,7 @@ impl Experiment {
 
     /// Simulated time, s: the start of the next control period.
     pub fn t(&self) -> f64 {
-        self.recorder.len() as f64 * self.scene.control_period
+        self.recorder.len() as f64 * self.scene.timing.control_period
     }
 
     /// Whether the scene's duration has been run (stepping on is allowed).
@@ -364,11 +366,11 @@ impl Experiment {
             self.plant.set_state(self.scene.initial);
         }
         let s = &self.scene;
-        self.sensors = Sensors::new(s.sensors, s.control_period, s.seed);
+        self.sensors = Sensors::new(s.sensors, s.timing.control_period, s.timing.seed);
         self.actuator = scene_actuator(s);
         self.brake = scene_brake(s);
         self.recorder = Recorder::new(
-            s.control_period,
+            s.timing.control_period,
             self.controller.channels(),
             self.plant.state(),
             self.steps,
@@ -484,7 +486,7 @@ impl Experiment {
             cmd.brake = brake;
         }
         let applied = self.actuator.apply(cmd);
-        let dt = self.scene.control_period;
+        let dt = self.scene.timing.control_period;
         let brake_engaged = self
             .brake
             .as_mut()
@@ -518,7 +520,7 @@ impl Experiment {
         } = period;
         let t = pending.measured.t;
         let tau = input.torque;
-        let dt = self.scene.control_period;
+        let dt = self.scene.timing.control_period;
         let next = self.plant.state();
         let brake = self.brake.as_ref().map_or(BrakeState::Released, |b| {
             b.state(self.plant.joint2_sliding())
@@ -598,7 +600,7 @@ impl Experiment {
     pub fn finish(mut self, wall_time: f64, stopped: Option<StepError>) -> RunResult {
         let report = self
             .controller
-            .report(self.recorder.truth(), self.scene.control_period);
+            .report(self.recorder.truth(), self.scene.timing.control_period);
         let final_state = self.recorder.current();
         let (first_slip, aim, arrival) = (self.first_slip, self.aim, self.at_aim_since);
         RunResult {
@@ -629,7 +631,7 @@ impl Experiment {
             trace: self.recorder.trace().clone(),
             report: self
                 .controller
-                .report(self.recorder.truth(), self.scene.control_period),
+                .report(self.recorder.truth(), self.scene.timing.control_period),
             first_slip: self.first_slip,
             aim: self.aim,
             arrival: self.at_aim_since,

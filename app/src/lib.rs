@@ -52,6 +52,7 @@ pub mod decimation;
 pub mod experiment;
 mod headline;
 pub mod kinematics;
+pub mod limits;
 mod lockstep;
 pub mod output;
 pub mod plant;

@@ -32,7 +32,7 @@ pub(crate) fn world_sizes(n: usize, steps: usize, threads: usize) -> impl Iterat
 /// Whether `scene` can run on a batch, and with which others: the step settings its plant
 /// shares with them. `None` for a plant that is not Rapier's.
 pub(crate) fn settings(scene: &Scene) -> Option<StepSettings> {
-    (scene.engine == Engine::Rapier).then(|| StepSettings::of(&scene.plant_config()))
+    (scene.plant.engine == Engine::Rapier).then(|| StepSettings::of(&scene.plant_config()))
 }
 
 /// A panic's payload.

@@ -178,18 +178,18 @@ pub fn summary(result: &RunResult) -> Value {
     m.insert("file".into(), json!(scene.file));
     m.insert(
         "engine".into(),
-        json!(format!("{:?}", scene.engine).to_lowercase()),
+        json!(format!("{:?}", scene.plant.engine).to_lowercase()),
     );
     m.insert("controller".into(), json!(scene.controller.kind()));
     m.insert("steps".into(), json!(result.steps));
-    m.insert("control_period".into(), json!(scene.control_period));
+    m.insert("control_period".into(), json!(scene.timing.control_period));
     m.insert(
         "duration".into(),
-        json!(result.steps as f64 * scene.control_period),
+        json!(result.steps as f64 * scene.timing.control_period),
     );
     m.insert("final_state".into(), state_json(&result.final_state));
     m.insert("peak_torque".into(), number(result.peak_torque));
-    m.insert("torque_limit".into(), json!(scene.torque_limit));
+    m.insert("torque_limit".into(), json!(scene.actuator.torque_limit));
     m.insert("brake_slipped".into(), json!(result.first_slip.is_some()));
     m.insert("brake_first_slip".into(), json!(result.first_slip));
     if let Some(aim) = &result.aim {
@@ -222,7 +222,7 @@ pub fn write_run(dir: &Path, result: &RunResult) -> io::Result<()> {
     }
     std::fs::create_dir_all(dir)?;
     write_new(&dir.join("trace.csv"), |w| {
-        write_trace(w, &result.trace, result.scene.trace_every)
+        write_trace(w, &result.trace, result.scene.output.trace_every)
     })?;
     write_summary(dir, result)
 }

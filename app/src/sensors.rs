@@ -2,6 +2,7 @@
 //! low-pass (Hong's 10 Hz potentiometer filter), encoder quantization, and velocities by
 //! backward difference.
 
+use crate::limits::{self, FieldError, at_most, finite, within};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -9,18 +10,105 @@ use std::f64::consts::TAU;
 use underarm_control::filter::lowpass_gain;
 use underarm_control::{ArmState, Measurement};
 
-/// Joint sensors: encoder resolution (0 = ideal), count phase, low-pass filter, noise.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorSpec {
+/// The `[sensors]` table: encoder resolution (0 = ideal), count phase, low-pass filter, noise;
+/// `[phi, psi]` pairs of the `phi_*` and `psi_*` keys.
+#[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(from = "Table")]
+pub struct Settings {
+    /// Counts per revolution; default: `[200_000, 24_000]` (Arai's encoders).
     pub counts_per_rev: [u64; 2],
-    /// Where, within one count, the encoder's edges fall (0.5: rounds to the nearest count).
+    /// Where, within one count, the encoder's edges fall (0.5: rounds to the nearest count);
+    /// default: `[0.5, 0.5]`.
     pub count_phase: [f64; 2],
-    /// First-order low-pass cut-off, Hz (0 = none).
+    /// First-order low-pass cut-off, Hz (0 = none); default: 0.
     pub lowpass_hz: f64,
-    /// Gaussian noise standard deviation on each angle, rad.
+    /// Gaussian noise standard deviation on each angle, rad; default: `[0, 0]`.
     pub noise: [f64; 2],
-    /// Which side of the gear the joint-1 encoder reads.
+    /// Which side of the gear the joint-1 encoder reads; default: link.
     pub phi_encoder: PhiEncoder,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            counts_per_rev: [200_000, 24_000],
+            count_phase: [0.5; 2],
+            lowpass_hz: 0.0,
+            noise: [0.0; 2],
+            phi_encoder: PhiEncoder::Link,
+        }
+    }
+}
+
+/// The joints' key prefixes, in the order of the pairs.
+const JOINTS: [&str; 2] = ["phi", "psi"];
+
+impl Settings {
+    /// Checks the values for a run sampled every `control_period` s.
+    pub fn check(&self, control_period: f64) -> Result<(), FieldError> {
+        for (j, n) in JOINTS.iter().zip(self.counts_per_rev) {
+            if n > limits::MAX_COUNTS {
+                return Err(FieldError::new(
+                    format!("sensors.{j}_counts_per_rev"),
+                    format!(
+                        "expected at most {} counts per revolution, got {n}",
+                        limits::MAX_COUNTS
+                    ),
+                ));
+            }
+        }
+        for (j, v) in JOINTS.iter().zip(self.count_phase) {
+            let key = format!("sensors.{j}_count_phase");
+            if !(0.0..1.0).contains(&finite(&key, v)?) {
+                return Err(FieldError::new(
+                    key,
+                    format!("expected 0 <= phase < 1, got {v}"),
+                ));
+            }
+        }
+        within(
+            "sensors.lowpass_hz",
+            self.lowpass_hz,
+            [0.0, 0.5 / control_period],
+            " Hz (at most the Nyquist frequency 1 / (2 control_period))",
+        )?;
+        for (j, v) in JOINTS.iter().zip(self.noise) {
+            at_most(&format!("sensors.{j}_noise"), v, limits::MAX_NOISE)?;
+        }
+        Ok(())
+    }
+}
+
+/// `[sensors]` as written: every key optional.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    phi_counts_per_rev: Option<u64>,
+    psi_counts_per_rev: Option<u64>,
+    phi_count_phase: Option<f64>,
+    psi_count_phase: Option<f64>,
+    lowpass_hz: Option<f64>,
+    phi_noise: Option<f64>,
+    psi_noise: Option<f64>,
+    phi_encoder: Option<PhiEncoder>,
+}
+
+/// A pair from its two keys, each left out taking its default.
+fn pair<T: Copy>(a: Option<T>, b: Option<T>, d: [T; 2]) -> [T; 2] {
+    [a.unwrap_or(d[0]), b.unwrap_or(d[1])]
+}
+
+impl From<Table> for Settings {
+    fn from(t: Table) -> Self {
+        let d = Settings::default();
+        Settings {
+            counts_per_rev: pair(t.phi_counts_per_rev, t.psi_counts_per_rev, d.counts_per_rev),
+            count_phase: pair(t.phi_count_phase, t.psi_count_phase, d.count_phase),
+            lowpass_hz: t.lowpass_hz.unwrap_or(d.lowpass_hz),
+            noise: pair(t.phi_noise, t.psi_noise, d.noise),
+            phi_encoder: t.phi_encoder.unwrap_or(d.phi_encoder),
+        }
+    }
 }
 
 /// Where the joint-1 encoder sits: on link 1 (the output, behind the gear) or on the motor
@@ -34,7 +122,7 @@ pub enum PhiEncoder {
 }
 
 pub struct Sensors {
-    spec: SensorSpec,
+    spec: Settings,
     period: f64,
     /// Low-pass coefficient per period: `y += a (x - y)`, `a = 1 - exp(-2 pi fc T)`.
     lowpass: Option<f64>,
@@ -44,7 +132,7 @@ pub struct Sensors {
 }
 
 impl Sensors {
-    pub fn new(spec: SensorSpec, period: f64, seed: u64) -> Self {
+    pub fn new(spec: Settings, period: f64, seed: u64) -> Self {
         let lowpass = (spec.lowpass_hz > 0.0).then(|| lowpass_gain(spec.lowpass_hz, period));
         Sensors {
             spec,
@@ -100,8 +188,8 @@ impl Sensors {
 mod tests {
     use super::*;
 
-    fn spec(counts: u64) -> SensorSpec {
-        SensorSpec {
+    fn spec(counts: u64) -> Settings {
+        Settings {
             counts_per_rev: [counts, counts],
             count_phase: [0.5; 2],
             lowpass_hz: 0.0,

@@ -166,7 +166,7 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
         }
         scene.sweep = None;
         for i in 0..seeds {
-            let seed = base.seed.wrapping_add(i);
+            let seed = base.timing.seed.wrapping_add(i);
             let mut s = scene.clone();
             let drawn = if spec.seeds.is_some() {
                 draw(&mut s, &spec.draw, seed)
@@ -192,7 +192,7 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
 /// the plant's parameters (the controller keeps its own model where the scene says so).
 /// Returns what was drawn, as `draw.<name>` columns.
 fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
-    s.seed = seed;
+    s.timing.seed = seed;
     let mut drawn = Vec::new();
     let mut note = |key: &str, v: f64| drawn.push((format!("draw.{key}"), v));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);

@@ -31,7 +31,7 @@ pub fn write(py: Python<'_>, dir: &Path, result: &RunResult) -> PyResult<()> {
         // As the command line does: into a staging folder, put in place as one set.
         let staging = underarm::staging::Staging::new(dir).map_err(|e| e.to_string())?;
         underarm::output::write_run(staging.path(), result).map_err(|e| e.to_string())?;
-        if result.scene.plots {
+        if result.scene.output.plots {
             underarm::plot::write_run_plots(
                 staging.path(),
                 result,
@@ -119,7 +119,7 @@ fn run_python(
         if let Some((err, k)) = failure.lock().expect("never poisoned").take() {
             let value = err.value(py);
             value.setattr("step", k)?;
-            let t = k as f64 * scene.control_period;
+            let t = k as f64 * scene.timing.control_period;
             value.call_method1(
                 "add_note",
                 (format!(

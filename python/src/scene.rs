@@ -134,13 +134,13 @@ impl Scene {
     /// s.
     #[getter]
     fn duration(&self) -> f64 {
-        self.scene.duration
+        self.scene.timing.duration
     }
 
     /// s between controller calls.
     #[getter]
     fn control_period(&self) -> f64 {
-        self.scene.control_period
+        self.scene.timing.control_period
     }
 
     /// Control periods in a full run.
@@ -152,7 +152,7 @@ impl Scene {
     /// N m: the actuator clips the commanded torque here.
     #[getter]
     fn torque_limit(&self) -> f64 {
-        self.scene.torque_limit
+        self.scene.actuator.torque_limit
     }
 
     /// The `kind` of the scene's `[controller]`.

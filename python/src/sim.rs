@@ -31,7 +31,7 @@ pub fn experiment(
         s.initial = state;
     }
     if let Some(seed) = seed {
-        s.seed = seed;
+        s.timing.seed = seed;
     }
     Experiment::builder(&s)
         .controller(Box::new(External))

@@ -29,7 +29,7 @@ pub fn run(scene: &Scene) -> RunResult {
 }
 
 pub fn on(mut scene: Scene, engine: Engine) -> Scene {
-    scene.engine = engine;
+    scene.plant.engine = engine;
     scene
 }
 

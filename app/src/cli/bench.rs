@@ -58,18 +58,18 @@ pub(crate) fn run(quick: bool) {
         three
     );
     let mut long = scene.clone();
-    long.duration = if quick { 30.0 } else { 300.0 };
+    long.timing.duration = if quick { 30.0 } else { 300.0 };
     let mut rows = Vec::new();
     for engine in [Engine::Rapier, Engine::Analytic] {
-        long.engine = engine;
+        long.plant.engine = engine;
         rows.push((engine, end_to_end(&long, &out)));
     }
     println!(
         "end to end, a {} s free-elbow run at 1 ms, every step written:",
-        long.duration
+        long.timing.duration
     );
     for (engine, secs) in &rows {
-        let per_300 = secs * 300.0 / long.duration;
+        let per_300 = secs * 300.0 / long.timing.duration;
         println!(
             "  {:<8} {:.3} s  ({:.2} of MuJoCo's {MUJOCO_300S_RUN} s for 300 s; aim: under 0.5)",
             format!("{engine:?}").to_lowercase(),
@@ -92,7 +92,7 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
     let threads = rayon::current_num_threads();
     println!(
         "the sweep work: {runs} open-loop runs x {} s at 1 ms, free elbow, {threads} threads:",
-        scene.duration
+        scene.timing.duration
     );
     let reference = trajectory(
         &mut AnalyticPlant::new(&scene.plant_config()),
@@ -105,9 +105,13 @@ fn sweep_against_mujoco(scene: &Scene, runs: usize) {
             .fold(0.0, f64::max)
     };
     let mut rapier = Vec::new();
-    for (iterations, alone) in [(scene.solver_iterations, false), (1, false), (1, true)] {
+    for (iterations, alone) in [
+        (scene.plant.solver_iterations, false),
+        (1, false),
+        (1, true),
+    ] {
         let mut s = scene.clone();
-        s.solver_iterations = iterations;
+        s.plant.solver_iterations = iterations;
         // The best of three, as MuJoCo's rollout is timed.
         let secs = (0..3)
             .map(|_| sweep_seconds(&s, runs, alone))
@@ -156,10 +160,10 @@ fn sweep_seconds(scene: &Scene, runs: usize, alone: bool) -> f64 {
     let scenes: Vec<(Scene, Row)> = (0..runs)
         .map(|run| {
             let mut s = scene.clone();
-            s.seed = run as u64;
+            s.timing.seed = run as u64;
             let row = Row {
                 run,
-                seed: s.seed,
+                seed: s.timing.seed,
                 ..Row::default()
             };
             (s, row)

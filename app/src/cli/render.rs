@@ -125,7 +125,7 @@ pub(crate) fn render(args: RenderArgs) -> ExitCode {
     let rendered = render_run(
         staged.staging.path(),
         lengths,
-        scene.torque_limit,
+        scene.actuator.torque_limit,
         trace,
         &opts,
         &Bar::new("frames"),

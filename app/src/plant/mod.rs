@@ -3,10 +3,96 @@
 //! yardstick the first is checked against.
 
 pub mod analytic;
+pub mod arm;
 pub mod batch;
 pub mod rapier;
 
+use crate::limits::{self, FieldError};
 use underarm_control::{ArmParams, ArmState};
+
+/// A joint rate past which the plant has run away (rad/s): the experiment stops there, and a
+/// scene's initial rates must stay under it.
+pub(crate) const RUNAWAY_SPEED: f64 = 1e4;
+
+/// Which engine integrates the arm (`[plant] engine`).
+#[derive(serde::Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Engine {
+    /// default
+    #[default]
+    Rapier,
+    Analytic,
+}
+
+/// The `[plant]` table: the engine and its step.
+#[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(from = "Table")]
+pub struct Settings {
+    /// `engine`; default: rapier.
+    pub engine: Engine,
+    /// `substeps`: physics steps per control period; default: 1.
+    pub substeps: usize,
+    /// `solver_iterations`: Rapier's per physics step (the analytic plant ignores it);
+    /// default: 4.
+    pub solver_iterations: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            engine: Engine::Rapier,
+            substeps: 1,
+            solver_iterations: 4,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the values for a run of `steps` control periods.
+    pub fn check(&self, steps: f64) -> Result<(), FieldError> {
+        let substeps = limits::count("plant.substeps", self.substeps as u64, limits::MAX_SUBSTEPS)?;
+        if steps * substeps as f64 > limits::MAX_PHYSICS_STEPS {
+            return Err(FieldError::new(
+                "plant.substeps",
+                format!(
+                    "expected at most {:e} physics steps in the run ({steps} control periods \
+                     times substeps), got {:e}",
+                    limits::MAX_PHYSICS_STEPS,
+                    steps * substeps as f64
+                ),
+            ));
+        }
+        limits::count(
+            "plant.solver_iterations",
+            self.solver_iterations as u64,
+            limits::MAX_SOLVER_ITERATIONS,
+        )?;
+        Ok(())
+    }
+}
+
+/// `[plant]` as written: every key optional.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    #[serde(default)]
+    engine: Engine,
+    substeps: Option<u64>,
+    solver_iterations: Option<u64>,
+}
+
+impl From<Table> for Settings {
+    fn from(t: Table) -> Self {
+        let d = Settings::default();
+        let count =
+            |n: Option<u64>, d: usize| n.map_or(d, |n| usize::try_from(n).unwrap_or(usize::MAX));
+        Settings {
+            engine: t.engine,
+            substeps: count(t.substeps, d.substeps),
+            solver_iterations: count(t.solver_iterations, d.solver_iterations),
+        }
+    }
+}
 
 /// Everything a plant is built from.
 #[derive(Clone, Copy, Debug, PartialEq)]

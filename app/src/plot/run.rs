@@ -58,12 +58,12 @@ impl RunInfo {
             d: scene.arm.model().d(),
             marks: Marks {
                 target,
-                torque_limit: Some(scene.torque_limit),
+                torque_limit: Some(scene.actuator.torque_limit),
                 arrival: None,
             },
             phase_target,
             window,
-            figure: scene.figure,
+            figure: scene.output.figure,
         }
     }
 }

@@ -7,7 +7,7 @@ use super::pose::ArmPose;
 use crate::experiment::Experiment;
 use crate::kinematics::{self, LinkPoint};
 use crate::record::Trace;
-use crate::scene::{Joint2Mode, Override, Scene};
+use crate::scene::{JointMode, Override, Scene};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 use toml::Value;
@@ -148,7 +148,7 @@ impl Live {
             ("arm.joint1.viscous", arm.joint1.viscous),
             ("arm.joint1.coulomb", arm.joint1.coulomb),
         ];
-        if self.scene.joint2_mode == Joint2Mode::Passive {
+        if self.scene.joints[1] == JointMode::Passive {
             friction.extend([
                 ("arm.joint2.viscous", arm.joint2.viscous),
                 ("arm.joint2.coulomb", arm.joint2.coulomb),
@@ -271,7 +271,7 @@ impl Live {
         let text = self.scene.to_toml();
         write(scene, &|w| w.write_all(text.as_bytes()))?;
         write(trace, &|w| {
-            crate::output::write_trace(w, self.trace(), self.scene.trace_every)
+            crate::output::write_trace(w, self.trace(), self.scene.output.trace_every)
         })?;
         self.message = Some(format!("saved {} and {}", scene.display(), trace.display()));
         Ok(())
@@ -370,7 +370,7 @@ impl Live {
         let lengths = self.lengths();
         let trace = self.experiment.trace();
         if let Some(k) = self.replay.filter(|&k| k < trace.samples.len()) {
-            return ArmPose::from_trace(trace, k, lengths, self.scene.torque_limit);
+            return ArmPose::from_trace(trace, k, lengths, self.scene.actuator.torque_limit);
         }
         match trace.samples.len() {
             0 => {
@@ -381,13 +381,13 @@ impl Live {
                     psi: s.psi,
                     brake: crate::brake::BrakeState::Released,
                     torque: 0.0,
-                    torque_limit: self.scene.torque_limit,
+                    torque_limit: self.scene.actuator.torque_limit,
                     desired: None,
                     t: 0.0,
                     phase: "start".into(),
                 }
             }
-            n => ArmPose::from_trace(trace, n - 1, lengths, self.scene.torque_limit),
+            n => ArmPose::from_trace(trace, n - 1, lengths, self.scene.actuator.torque_limit),
         }
     }
 }

@@ -83,7 +83,7 @@ pub(crate) fn render_animation(
         (opts.width, opts.height),
     )?;
     for k in times {
-        let pose = ArmPose::from_trace(trace, k, lengths, scene.torque_limit);
+        let pose = ArmPose::from_trace(trace, k, lengths, scene.actuator.torque_limit);
         animation.push(&gpu.render(&pose, &trail(trace, k, lengths))?)?;
     }
     animation.finish()?;

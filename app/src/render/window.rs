@@ -423,7 +423,8 @@ impl App {
 
 /// One frame's worth of the run at the chosen speed, or of its replay once it has ended.
 fn advance(live: &mut Live, controls: &mut Controls) {
-    let steps = ((controls.speed * FRAME_TIME / live.scene.control_period).round() as usize).max(1);
+    let steps =
+        ((controls.speed * FRAME_TIME / live.scene.timing.control_period).round() as usize).max(1);
     if let Some(k) = live.replay {
         let n = live.trace().samples.len();
         let next = k + steps;
@@ -492,7 +493,7 @@ fn panel_ui(ui: &mut Ui, live: &mut Live, controls: &mut Controls) -> bool {
         if pressed(key) && n > 0 {
             controls.playing = false;
             let at = live.replay.unwrap_or(n - 1) as i64;
-            let step = (0.05 / live.scene.control_period).round().max(1.0) as i64;
+            let step = (0.05 / live.scene.timing.control_period).round().max(1.0) as i64;
             live.replay = Some((at + by * step).clamp(0, n as i64 - 1) as usize);
         }
     }

@@ -185,10 +185,10 @@ impl Family {
             }
             Family::TorqueNoise => {
                 let a = &mut scene.actuator;
-                a.torque_noise = a.torque_noise.hypot(level);
+                a.response.torque_noise = a.response.torque_noise.hypot(level);
             }
-            Family::TorqueLag => scene.actuator.torque_lag += level,
-            Family::ControlDelay => scene.actuator.delay += level as usize,
+            Family::TorqueLag => scene.actuator.response.torque_lag += level,
+            Family::ControlDelay => scene.actuator.response.delay += level as usize,
             Family::InitialState => {
                 for q in [&mut scene.initial.phi, &mut scene.initial.psi] {
                     *q += sign() * level;

@@ -156,7 +156,7 @@ pub fn run(
         .iter()
         .flat_map(|(f, levels)| levels.iter().map(move |&l| (*f, l)))
         .collect();
-    let seed = |i: usize| nominal.seed.wrapping_add(i as u64);
+    let seed = |i: usize| nominal.timing.seed.wrapping_add(i as u64);
     let total = cells.len() * runs;
     // Row `j` is run `j % runs` of cell `j / runs`; its key, if perturbed (level 0 is the base).
     let perturbation = |j: usize| {

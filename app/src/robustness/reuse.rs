@@ -22,7 +22,7 @@ impl RunKey {
     pub(super) fn of(plant: &Scene) -> RunKey {
         RunKey {
             plant: plant_values(plant).map(|v| v.map(f64::to_bits)),
-            seed: draws_noise(plant).then_some(plant.seed),
+            seed: draws_noise(plant).then_some(plant.timing.seed),
         }
     }
 
@@ -33,13 +33,13 @@ impl RunKey {
 }
 
 fn draws_noise(s: &Scene) -> bool {
-    s.sensors.noise.iter().any(|&n| n > 0.0) || s.actuator.torque_noise > 0.0
+    s.sensors.noise.iter().any(|&n| n > 0.0) || s.actuator.response.torque_noise > 0.0
 }
 
 /// The plant of a run with seed `seed`: `nominal` perturbed (`None`: as written).
 pub(super) fn plant(nominal: &Scene, perturbation: Option<(Family, f64)>, seed: u64) -> Scene {
     let mut plant = nominal.clone();
-    plant.seed = seed;
+    plant.timing.seed = seed;
     if let Some((family, level)) = perturbation {
         family.apply(&mut plant, level, seed);
     }
@@ -72,7 +72,7 @@ mod tests {
                     let mut p = plant(&nominal, Some((family, level)), seed);
                     let key = RunKey::of(&p);
                     if !key.is_noisy() {
-                        p.seed = 0;
+                        p.timing.seed = 0;
                     }
                     let seen = plants.entry(key).or_insert_with(|| format!("{p:?}"));
                     assert_eq!(*seen, format!("{p:?}"), "{family:?} {level} {seed}");

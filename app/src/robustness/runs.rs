@@ -116,7 +116,7 @@ fn together(
 /// The controller of the run with seed `seed`: `nominal`'s, which may refuse its plan.
 fn controller(nominal: &Scene, seed: u64) -> Result<Box<dyn Controller>, String> {
     let mut model = nominal.clone();
-    model.seed = seed;
+    model.timing.seed = seed;
     model.controller.build(&model).map_err(|r| r.message)
 }
 

@@ -50,9 +50,9 @@ pub(super) fn plant_values(s: &Scene) -> [Option<f64>; PLANT_COLUMNS.len()] {
         b.map(|b| b.holding_torque),
         Some(s.sensors.noise[0]),
         Some(s.sensors.noise[1]),
-        Some(s.actuator.torque_noise),
-        Some(s.actuator.torque_lag),
-        Some(s.actuator.delay as f64),
+        Some(s.actuator.response.torque_noise),
+        Some(s.actuator.response.torque_lag),
+        Some(s.actuator.response.delay as f64),
         Some(s.initial.phi),
         Some(s.initial.psi),
     ]

@@ -29,21 +29,7 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// An error about one key, before it is placed in the file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FieldError {
-    pub key: String,
-    pub message: String,
-}
-
-impl FieldError {
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        FieldError {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
+pub use crate::limits::FieldError;
 
 /// Why a controller refuses its plan for a scene: the scene key the plan founders on (dotted
 /// from the scene's root, for example `controller.target.psi` or `initial.psi`) and why.

@@ -1,6 +1,8 @@
-//! The scene file's TOML layout, as read (before defaults are resolved and values checked).
+//! The scene file's TOML layout, as read: the root keys, each table read by the settings type
+//! of the component it configures (defaults filled, values not yet checked).
 
 use super::angle::Angle;
+use crate::plant::arm::Chain;
 use serde::Deserialize;
 
 #[derive(Deserialize, Debug)]
@@ -12,107 +14,18 @@ pub struct SceneFile {
     #[serde(default)]
     pub seed: u64,
     #[serde(default)]
-    pub arm: ArmFile,
-    pub brake: Option<BrakeFile>,
+    pub arm: Chain,
+    pub brake: Option<crate::brake::Settings>,
     #[serde(default)]
-    pub actuator: ActuatorFile,
+    pub actuator: crate::actuator::Settings,
     #[serde(default)]
-    pub sensors: SensorsFile,
+    pub sensors: crate::sensors::Settings,
     #[serde(default)]
     pub initial: InitialFile,
     #[serde(default)]
-    pub plant: PlantFile,
+    pub plant: crate::plant::Settings,
     #[serde(default)]
-    pub output: OutputFile,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ArmFile {
-    #[serde(default)]
-    pub link1: LinkFile,
-    #[serde(default)]
-    pub link2: LinkFile,
-    #[serde(default)]
-    pub joint1: Joint1File,
-    #[serde(default)]
-    pub joint2: Joint2File,
-    pub gear: Option<GearFile>,
-}
-
-/// `[arm.gear]`: a compliant gear between the motor and link 1.
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub struct GearFile {
-    pub stiffness: f64,
-    pub damping: f64,
-    pub rotor_inertia: f64,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct LinkFile {
-    pub length: Option<f64>,
-    pub mass: Option<f64>,
-    pub com: Option<f64>,
-    pub inertia: Option<f64>,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct Joint1File {
-    pub viscous: Option<f64>,
-    pub coulomb: Option<f64>,
-    pub rotor_inertia: Option<f64>,
-}
-
-#[derive(Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Joint2Mode {
-    #[default]
-    Free,
-    Passive,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct Joint2File {
-    #[serde(default)]
-    pub mode: Joint2Mode,
-    pub viscous: Option<f64>,
-    pub coulomb: Option<f64>,
-}
-
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub struct BrakeFile {
-    pub holding_torque: Option<f64>,
-    pub release_lag: Option<f64>,
-    pub engage_lag: Option<f64>,
-    #[serde(default)]
-    pub initially: crate::brake::BrakeInitially,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorFile {
-    pub torque_limit: Option<f64>,
-    pub delay: Option<u64>,
-    pub torque_lag: Option<f64>,
-    pub torque_noise: Option<f64>,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct SensorsFile {
-    pub phi_counts_per_rev: Option<u64>,
-    pub psi_counts_per_rev: Option<u64>,
-    pub phi_count_phase: Option<f64>,
-    pub psi_count_phase: Option<f64>,
-    pub lowpass_hz: Option<f64>,
-    pub phi_noise: Option<f64>,
-    pub psi_noise: Option<f64>,
-    pub phi_encoder: Option<crate::sensors::PhiEncoder>,
+    pub output: super::output::Table,
 }
 
 #[derive(Deserialize, Debug, Default)]
@@ -122,34 +35,4 @@ pub struct InitialFile {
     pub psi: Option<Angle>,
     pub phi_dot: Option<f64>,
     pub psi_dot: Option<f64>,
-}
-
-#[derive(Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Engine {
-    #[default]
-    Rapier,
-    Analytic,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct PlantFile {
-    #[serde(default)]
-    pub engine: Engine,
-    pub substeps: Option<u64>,
-    pub solver_iterations: Option<u64>,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub struct OutputFile {
-    pub dir: Option<String>,
-    pub plots: Option<bool>,
-    /// The paper figure the scene reproduces (`arai_fig8`, ...), drawn as the paper lays it out.
-    pub figure: Option<String>,
-    /// Also draw `animation.gif` (needs the `render` feature and a graphics adapter).
-    pub animation: Option<bool>,
-    /// Write every N-th row of `trace.csv` (from `t = 0`), N >= 1; default 1.
-    pub trace_every: Option<u64>,
 }

@@ -1,69 +1,60 @@
-//! Scene files: one experiment per TOML file. Loading resolves defaults (the Arai Table I arm),
-//! checks every value, and reports problems with file, line and key.
+//! Scene files: one experiment per TOML file. Each table is read by the settings type of the
+//! component it configures ([`crate::plant::arm::Chain`], [`crate::brake::Settings`],
+//! [`crate::sensors::Settings`], ...: their defaults are the Arai Table I arm), checked by that
+//! type, and a problem is reported with file, line and key.
 
 pub mod angle;
 pub mod controller;
 mod error;
 mod file;
-pub mod limits;
+pub mod output;
 mod overrides;
 pub mod sweep;
+pub mod timing;
 
+pub use crate::limits;
+pub use crate::limits::{at_most, finite, non_negative, positive};
+pub use crate::plant::Engine;
+pub use crate::plant::arm::JointMode;
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
 pub use error::{FieldError, Refusal, SceneError, Source};
-pub use file::{Engine, Joint2Mode};
 pub use overrides::Override;
 
-use crate::brake::{BrakeParams, BrakeSpec};
-use crate::experiment::RUNAWAY_SPEED;
-use crate::sensors::SensorSpec;
+use crate::plant::RUNAWAY_SPEED;
 use file::SceneFile;
 use limits::within;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
-use underarm_control::{ArmParams, ArmState, Friction, Link};
+use underarm_control::{ArmParams, ArmState};
 
 /// The embedded default experiment (`underarm run` with no scene).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.toml");
 
-/// The actuator's default limit, N m: a 35 W motor's short-time peak (about 0.5 N m) through
-/// Arai's 1/50 gear, enough for the planned torque of Fig. 8 and the friction on top of it.
-pub const DEFAULT_TORQUE_LIMIT: f64 = 25.0;
-
-/// A checked experiment, every default resolved.
+/// A checked experiment: the components' settings, every default filled.
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub name: String,
     /// Where it came from (for messages and relative paths).
     pub file: String,
     pub dir: PathBuf,
-    pub duration: f64,
-    pub control_period: f64,
-    pub seed: u64,
+    /// `duration`, `control_period` and `seed`.
+    pub timing: timing::Settings,
+    /// `[arm]`: the arm the plant and the controller's model are built from.
     pub arm: ArmParams,
     /// `[arm.gear]`: the rotor (inertia `arm.rotor_inertia`) joined to link 1 by a spring.
     pub gear: Option<crate::plant::Gear>,
-    pub joint2_mode: Joint2Mode,
-    pub brake: Option<BrakeSpec>,
-    pub torque_limit: f64,
-    /// `[actuator]` delay, torque lag and torque noise (all off by default).
-    pub actuator: crate::actuator::Response,
-    pub sensors: SensorSpec,
+    /// Each joint's mode, from the base out (`[arm.joint1]`, `[arm.joint2]`).
+    pub joints: [JointMode; 2],
+    /// `[plant]`: engine, substeps, solver iterations.
+    pub plant: crate::plant::Settings,
+    pub brake: Option<crate::brake::Settings>,
+    /// `[actuator]`: the torque limit, delay, torque lag and torque noise.
+    pub actuator: crate::actuator::Settings,
+    pub sensors: crate::sensors::Settings,
     pub initial: ArmState,
-    pub engine: Engine,
-    pub substeps: usize,
-    pub solver_iterations: usize,
-    /// `[output] dir`, as `out/<dir>`.
-    pub output_dir: Option<PathBuf>,
-    pub plots: bool,
-    /// `[output] figure`: the paper figure the run is drawn as, besides the usual plots.
-    pub figure: Option<crate::plot::PaperFigure>,
-    /// `[output] animation`: `underarm run` also draws `animation.gif`.
-    pub animation: bool,
-    /// `[output] trace_every`: `trace.csv` keeps every N-th row (`t = 0, N T, 2 N T, ...`).
-    pub trace_every: usize,
+    pub output: output::Settings,
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<sweep::SweepSpec>,
@@ -137,15 +128,22 @@ impl Scene {
             }
         };
         let (kind, table) = controller;
-        let (_, control_period) = timing(&raw).map_err(|e| src.error(e))?;
+        let defaults = timing::Settings::new(raw.duration);
+        let timing = timing::Settings {
+            control_period: raw.control_period.unwrap_or(defaults.control_period),
+            seed: raw.seed,
+            ..defaults
+        };
+        timing.check().map_err(|e| src.error(e))?;
         let ctx = controller::Context {
             dir,
-            control_period,
+            control_period: timing.control_period,
         };
         let controller = registry.parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
         let robustness = robustness.map(|t| robustness_table(t, &src)).transpose()?;
-        let mut scene = resolve(raw, controller, registry, &src, dir).map_err(|e| src.error(e))?;
+        let mut scene =
+            compose(raw, timing, controller, &src, dir, registry).map_err(|e| src.error(e))?;
         scene.sweep = sweep;
         if let Some(r) = &robustness {
             r.applies_to(&scene).map_err(|e| src.error(e))?;
@@ -161,15 +159,15 @@ impl Scene {
             arm: self.arm,
             holding_torque: self.brake.map_or(0.0, |b| b.params.holding_torque),
             initial: self.initial,
-            control_period: self.control_period,
-            substeps: self.substeps,
-            solver_iterations: self.solver_iterations,
+            control_period: self.timing.control_period,
+            substeps: self.plant.substeps,
+            solver_iterations: self.plant.solver_iterations,
             gear: self.gear,
         }
     }
 
     pub fn steps(&self) -> usize {
-        (self.duration / self.control_period).round() as usize
+        self.timing.steps()
     }
 
     /// The controller kinds the scene was read with (and is read again with after an override).
@@ -324,285 +322,39 @@ fn controller_table<'a>(
     Ok((kind, Spanned::new(span, table)))
 }
 
-fn resolve(
+/// The scene the file's settings make, each component's checked in turn.
+fn compose(
     raw: SceneFile,
+    timing: timing::Settings,
     controller: ControllerSpec,
-    registry: &Registry,
     src: &Source,
     dir: &Path,
+    registry: &Registry,
 ) -> Result<Scene, FieldError> {
-    let (duration, control_period) = timing(&raw)?;
-    let defaults = ArmParams::arai_table1();
-    let link = |name: &str, f: &file::LinkFile, d: &Link| -> Result<Link, FieldError> {
-        let key = |k: &str| format!("arm.{name}.{k}");
-        let length = positive(&key("length"), f.length.unwrap_or(d.length))?;
-        let length = within(&key("length"), length, limits::LENGTH, " m")?;
-        Ok(Link {
-            length,
-            mass: within(
-                &key("mass"),
-                positive(&key("mass"), f.mass.unwrap_or(d.mass))?,
-                limits::MASS,
-                " kg",
-            )?,
-            com: within(
-                &key("com"),
-                f.com.unwrap_or(d.com),
-                [0.0, length],
-                " m from the joint (on the link)",
-            )?,
-            inertia: at_most(
-                &key("inertia"),
-                f.inertia.unwrap_or(d.inertia),
-                limits::MAX_INERTIA,
-            )?,
-        })
-    };
-    let j1 = &raw.arm.joint1;
-    let j2 = &raw.arm.joint2;
-    let joint2 = match j2.mode {
-        Joint2Mode::Free => {
-            for (k, v) in [("viscous", j2.viscous), ("coulomb", j2.coulomb)] {
-                if v.is_some_and(|v| v != 0.0) {
-                    return Err(FieldError::new(
-                        format!("arm.joint2.{k}"),
-                        "a free joint has no friction: set `mode = \"passive\"` to use it",
-                    ));
-                }
-            }
-            Friction::default()
-        }
-        Joint2Mode::Passive => Friction {
-            viscous: at_most(
-                "arm.joint2.viscous",
-                j2.viscous.unwrap_or(0.0),
-                limits::MAX_FRICTION,
-            )?,
-            coulomb: at_most(
-                "arm.joint2.coulomb",
-                j2.coulomb.unwrap_or(0.0),
-                limits::MAX_FRICTION,
-            )?,
-        },
-    };
-    let arm = ArmParams {
-        link1: link("link1", &raw.arm.link1, &defaults.link1)?,
-        link2: link("link2", &raw.arm.link2, &defaults.link2)?,
-        rotor_inertia: match (&raw.arm.gear, j1.rotor_inertia) {
-            (Some(_), Some(_)) => {
-                return Err(FieldError::new(
-                    "arm.joint1.rotor_inertia",
-                    "with [arm.gear] the rotor inertia is `arm.gear.rotor_inertia`: give it once",
-                ));
-            }
-            (Some(g), None) => at_most(
-                "arm.gear.rotor_inertia",
-                positive("arm.gear.rotor_inertia", g.rotor_inertia)?,
-                limits::MAX_INERTIA,
-            )?,
-            (None, r) => at_most(
-                "arm.joint1.rotor_inertia",
-                r.unwrap_or(0.0),
-                limits::MAX_INERTIA,
-            )?,
-        },
-        // An ideal drive unless the scene gives friction: Table I's 4.3 N m of Coulomb friction
-        // would freeze any drive under it (the Arai scenes write Table I's values).
-        joint1: Friction {
-            viscous: at_most(
-                "arm.joint1.viscous",
-                j1.viscous.unwrap_or(0.0),
-                limits::MAX_FRICTION,
-            )?,
-            coulomb: at_most(
-                "arm.joint1.coulomb",
-                j1.coulomb.unwrap_or(0.0),
-                limits::MAX_FRICTION,
-            )?,
-        },
-        joint2,
-    };
-    let gear = raw
-        .arm
-        .gear
-        .as_ref()
-        .map(|g| -> Result<crate::plant::Gear, FieldError> {
-            Ok(crate::plant::Gear {
-                stiffness: at_most(
-                    "arm.gear.stiffness",
-                    positive("arm.gear.stiffness", g.stiffness)?,
-                    limits::MAX_STIFFNESS,
-                )?,
-                damping: at_most("arm.gear.damping", g.damping, limits::MAX_FRICTION)?,
-            })
-        })
-        .transpose()?;
-    let brake = raw
-        .brake
-        .map(|b| -> Result<BrakeSpec, FieldError> {
-            let lag = |k: &str, v: f64| -> Result<f64, FieldError> {
-                let v = non_negative(&format!("brake.{k}"), v)?;
-                if v >= duration {
-                    return Err(FieldError::new(
-                        format!("brake.{k}"),
-                        format!("expected a lag shorter than the run ({duration} s), got {v} s"),
-                    ));
-                }
-                Ok(v)
-            };
-            Ok(BrakeSpec {
-                params: BrakeParams {
-                    holding_torque: at_most(
-                        "brake.holding_torque",
-                        positive("brake.holding_torque", b.holding_torque.unwrap_or(12.0))?,
-                        limits::MAX_TORQUE,
-                    )?,
-                    release_lag: lag("release_lag", b.release_lag.unwrap_or(0.015))?,
-                    engage_lag: lag("engage_lag", b.engage_lag.unwrap_or(0.035))?,
-                },
-                initially: b.initially,
-            })
-        })
-        .transpose()?;
-    let s = &raw.sensors;
-    let phase = |k: &str, v: Option<f64>| -> Result<f64, FieldError> {
-        let v = finite(&format!("sensors.{k}"), v.unwrap_or(0.5))?;
-        if !(0.0..1.0).contains(&v) {
-            return Err(FieldError::new(
-                format!("sensors.{k}"),
-                format!("expected 0 <= phase < 1, got {v}"),
-            ));
-        }
-        Ok(v)
-    };
-    let counts = |k: &str, v: Option<u64>, default: u64| -> Result<u64, FieldError> {
-        match v.unwrap_or(default) {
-            n if n <= limits::MAX_COUNTS => Ok(n),
-            n => Err(FieldError::new(
-                format!("sensors.{k}"),
-                format!(
-                    "expected at most {} counts per revolution, got {n}",
-                    limits::MAX_COUNTS
-                ),
-            )),
-        }
-    };
-    let nyquist = 0.5 / control_period;
-    let sensors = SensorSpec {
-        counts_per_rev: [
-            counts("phi_counts_per_rev", s.phi_counts_per_rev, 200_000)?,
-            counts("psi_counts_per_rev", s.psi_counts_per_rev, 24_000)?,
-        ],
-        count_phase: [
-            phase("phi_count_phase", s.phi_count_phase)?,
-            phase("psi_count_phase", s.psi_count_phase)?,
-        ],
-        lowpass_hz: within(
-            "sensors.lowpass_hz",
-            s.lowpass_hz.unwrap_or(0.0),
-            [0.0, nyquist],
-            " Hz (at most the Nyquist frequency 1 / (2 control_period))",
-        )?,
-        noise: [
-            at_most(
-                "sensors.phi_noise",
-                s.phi_noise.unwrap_or(0.0),
-                limits::MAX_NOISE,
-            )?,
-            at_most(
-                "sensors.psi_noise",
-                s.psi_noise.unwrap_or(0.0),
-                limits::MAX_NOISE,
-            )?,
-        ],
-        phi_encoder: s.phi_encoder.unwrap_or_default(),
-    };
-    let i = &raw.initial;
-    let angle = [-limits::MAX_ANGLE, limits::MAX_ANGLE];
-    let rate = [-RUNAWAY_SPEED, RUNAWAY_SPEED];
-    let initial = ArmState {
-        phi: within("initial.phi", i.phi.unwrap_or_default().0, angle, " rad")?,
-        psi: within("initial.psi", i.psi.unwrap_or_default().0, angle, " rad")?,
-        phi_dot: within("initial.phi_dot", i.phi_dot.unwrap_or(0.0), rate, " rad/s")?,
-        psi_dot: within("initial.psi_dot", i.psi_dot.unwrap_or(0.0), rate, " rad/s")?,
-    };
-    let count = |k: &str, v: Option<u64>, default: u64, max: u64| -> Result<usize, FieldError> {
-        match v.unwrap_or(default) {
-            n if (1..=max).contains(&n) => Ok(n as usize),
-            n => Err(FieldError::new(
-                format!("plant.{k}"),
-                format!("expected 1 to {max}, got {n}"),
-            )),
-        }
-    };
-    let substeps = count("substeps", raw.plant.substeps, 1, limits::MAX_SUBSTEPS)?;
-    let steps = duration / control_period;
-    if steps * substeps as f64 > limits::MAX_PHYSICS_STEPS {
-        return Err(FieldError::new(
-            "plant.substeps",
-            format!(
-                "expected at most {:e} physics steps in the run ({steps} control periods times \
-                 substeps), got {:e}",
-                limits::MAX_PHYSICS_STEPS,
-                steps * substeps as f64
-            ),
-        ));
+    let arm = raw.arm.check()?;
+    if let Some(b) = &raw.brake {
+        b.check(timing.duration)?;
     }
+    raw.sensors.check(timing.control_period)?;
+    let initial = initial_state(&raw.initial)?;
+    let steps = timing.duration / timing.control_period;
+    raw.plant.check(steps)?;
+    let name = folder_name(raw.name)?;
+    raw.actuator.check(steps)?;
     Ok(Scene {
-        name: folder_name(raw.name)?,
+        name,
         file: src.file.to_string(),
         dir: dir.to_path_buf(),
-        duration,
-        control_period,
-        seed: raw.seed,
-        arm,
-        gear,
-        joint2_mode: j2.mode,
-        brake,
-        torque_limit: at_most(
-            "actuator.torque_limit",
-            positive(
-                "actuator.torque_limit",
-                raw.actuator.torque_limit.unwrap_or(DEFAULT_TORQUE_LIMIT),
-            )?,
-            limits::MAX_TORQUE,
-        )?,
-        actuator: actuator_response(&raw.actuator, duration / control_period)?,
-        sensors,
+        timing,
+        arm: arm.params,
+        gear: arm.gear,
+        joints: arm.modes,
+        plant: raw.plant,
+        brake: raw.brake,
+        actuator: raw.actuator,
+        sensors: raw.sensors,
         initial,
-        engine: raw.plant.engine,
-        substeps,
-        solver_iterations: count(
-            "solver_iterations",
-            raw.plant.solver_iterations,
-            4,
-            limits::MAX_SOLVER_ITERATIONS,
-        )?,
-        output_dir: raw.output.dir.map(|d| inside_out(&d)).transpose()?,
-        plots: raw.output.plots.unwrap_or(true),
-        figure: match raw.output.figure.as_deref() {
-            None => None,
-            Some(name) => Some(crate::plot::PaperFigure::parse(name).ok_or_else(|| {
-                let names: Vec<&str> = crate::plot::PAPER_FIGURES.iter().map(|f| f.0).collect();
-                FieldError::new(
-                    "output.figure",
-                    format!(
-                        "unknown figure `{name}`: expected one of {}",
-                        names.join(", ")
-                    ),
-                )
-            })?),
-        },
-        animation: raw.output.animation.unwrap_or(false),
-        trace_every: match raw.output.trace_every.unwrap_or(1) {
-            0 => {
-                return Err(FieldError::new(
-                    "output.trace_every",
-                    "expected an integer >= 1 (every N-th row is written), got 0",
-                ));
-            }
-            n => usize::try_from(n).unwrap_or(usize::MAX),
-        },
+        output: raw.output.check()?,
         controller,
         sweep: None,
         robustness: None,
@@ -611,57 +363,16 @@ fn resolve(
     })
 }
 
-/// `[actuator]`'s delay, torque lag and torque noise; `steps` is the run's length in periods.
-fn actuator_response(
-    a: &file::ActuatorFile,
-    steps: f64,
-) -> Result<crate::actuator::Response, FieldError> {
-    let delay = a.delay.unwrap_or(0);
-    if delay as f64 >= steps {
-        return Err(FieldError::new(
-            "actuator.delay",
-            format!("expected fewer control periods than the run has ({steps}), got {delay}"),
-        ));
-    }
-    Ok(crate::actuator::Response {
-        delay: delay as usize,
-        torque_lag: non_negative("actuator.torque_lag", a.torque_lag.unwrap_or(0.0))?,
-        torque_noise: non_negative("actuator.torque_noise", a.torque_noise.unwrap_or(0.0))?,
+/// `[initial]`: the arm's state at `t = 0` (at rest at zero unless given).
+fn initial_state(i: &file::InitialFile) -> Result<ArmState, FieldError> {
+    let angle = [-limits::MAX_ANGLE, limits::MAX_ANGLE];
+    let rate = [-RUNAWAY_SPEED, RUNAWAY_SPEED];
+    Ok(ArmState {
+        phi: within("initial.phi", i.phi.unwrap_or_default().0, angle, " rad")?,
+        psi: within("initial.psi", i.psi.unwrap_or_default().0, angle, " rad")?,
+        phi_dot: within("initial.phi_dot", i.phi_dot.unwrap_or(0.0), rate, " rad/s")?,
+        psi_dot: within("initial.psi_dot", i.psi_dot.unwrap_or(0.0), rate, " rad/s")?,
     })
-}
-
-/// `duration` and `control_period`: positive, a whole number of periods in the run (to
-/// [`limits::PERIOD_TOLERANCE`]), and at most [`limits::MAX_STEPS`] of them.
-fn timing(raw: &SceneFile) -> Result<(f64, f64), FieldError> {
-    let duration = positive("duration", raw.duration)?;
-    let control_period = positive("control_period", raw.control_period.unwrap_or(1e-3))?;
-    if control_period > duration {
-        return Err(FieldError::new(
-            "control_period",
-            format!("expected at most the duration ({duration} s), got {control_period} s"),
-        ));
-    }
-    let steps = duration / control_period;
-    if steps > limits::MAX_STEPS {
-        return Err(FieldError::new(
-            "duration",
-            format!(
-                "expected at most {:e} control periods in the run, got {steps:e} \
-                 ({duration} s / {control_period} s)",
-                limits::MAX_STEPS
-            ),
-        ));
-    }
-    if (steps - steps.round()).abs() > limits::PERIOD_TOLERANCE * steps {
-        return Err(FieldError::new(
-            "control_period",
-            format!(
-                "expected a period that divides the duration ({duration} s) a whole number of \
-                 times, got {control_period} s ({steps} periods)"
-            ),
-        ));
-    }
-    Ok((duration, control_period))
 }
 
 /// A scene's `name`, which names its output folder `out/<name>`: one plain folder name.
@@ -677,63 +388,6 @@ fn folder_name(name: String) -> Result<String, FieldError> {
                 "expected a plain name (it names the output folder out/<name>): not empty, \
                  `.` or `..`, no `/` or `\\`; got {name:?}"
             ),
-        ))
-    }
-}
-
-/// `[output] dir`: a relative path inside `out/` (a scene names no folder elsewhere; `--out`
-/// does).
-fn inside_out(dir: &str) -> Result<PathBuf, FieldError> {
-    let path = Path::new(dir);
-    let normal = path
-        .components()
-        .all(|c| matches!(c, std::path::Component::Normal(_)));
-    if dir.is_empty() || !normal || dir.contains('\0') {
-        return Err(FieldError::new(
-            "output.dir",
-            format!(
-                "expected a folder inside out/ (relative, without `..`; give --out to write \
-                 elsewhere), got {dir:?}"
-            ),
-        ));
-    }
-    Ok(Path::new("out").join(path))
-}
-
-/// Zero to `max`.
-pub fn at_most(key: &str, v: f64, max: f64) -> Result<f64, FieldError> {
-    within(key, non_negative(key, v)?, [0.0, max], "")
-}
-
-pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(FieldError::new(
-            key,
-            format!("expected a finite number, got {v}"),
-        ))
-    }
-}
-
-pub fn positive(key: &str, v: f64) -> Result<f64, FieldError> {
-    if finite(key, v)? > 0.0 {
-        Ok(v)
-    } else {
-        Err(FieldError::new(
-            key,
-            format!("expected a positive number, got {v}"),
-        ))
-    }
-}
-
-pub fn non_negative(key: &str, v: f64) -> Result<f64, FieldError> {
-    if finite(key, v)? >= 0.0 {
-        Ok(v)
-    } else {
-        Err(FieldError::new(
-            key,
-            format!("expected zero or a positive number, got {v}"),
         ))
     }
 }

@@ -32,7 +32,7 @@ fn the_scene_runs_its_schedule() {
     let psi0 = scene.initial.psi;
     let caught = trace.samples[1000].truth.psi;
     assert!(caught - psi0 < -1.0, "psi {psi0} -> {caught}");
-    let from = (0.4 / scene.control_period) as usize;
+    let from = (0.4 / scene.timing.control_period) as usize;
     assert!(
         trace.samples[from..]
             .iter()

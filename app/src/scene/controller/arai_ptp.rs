@@ -187,8 +187,8 @@ impl ControllerSettings for AraiPtpSpec {
             phi_end: self.target.phi.0,
             psi_end: self.target.psi.0,
             tau_max: self.tau_max.unwrap_or(PAPER_TAU_MAX),
-            dt: scene.control_period,
-            torque_limit: Some(scene.torque_limit),
+            dt: scene.timing.control_period,
+            torque_limit: Some(scene.actuator.torque_limit),
             holding_torque: Some(brake.params.holding_torque),
         };
         let plan = match self.plan {
@@ -196,17 +196,17 @@ impl ControllerSettings for AraiPtpSpec {
             PlanSpec::MinTime => min_time::plan(
                 &model,
                 &request,
-                self.torque_bound.unwrap_or(scene.torque_limit),
+                self.torque_bound.unwrap_or(scene.actuator.torque_limit),
             ),
         }
         .map_err(|e| Refusal::at(plan_error_key(&e), e.to_string()))?;
-        if plan.positioning_time() > scene.duration {
+        if plan.positioning_time() > scene.timing.duration {
             return Err(Refusal::at(
                 "duration",
                 format!(
                     "the move takes {:.3} s, longer than the run's duration of {} s",
                     plan.positioning_time(),
-                    scene.duration
+                    scene.timing.duration
                 ),
             ));
         }

@@ -72,7 +72,7 @@ impl ControllerSettings for AraiStepSpec {
         Ok(Box::new(StepController::new(
             model,
             config,
-            scene.control_period,
+            scene.timing.control_period,
             &scene.initial,
         )))
     }

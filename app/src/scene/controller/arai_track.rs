@@ -79,16 +79,16 @@ impl ControllerSettings for AraiTrackSpec {
             model,
             law(self.law, self.h2),
             schedule(self.gains, &model, start.psi, self.pole),
-            scene.control_period,
+            scene.timing.control_period,
             &start,
             trajectory,
         );
         let (row, needed) = controller.table().peak_torque();
-        if needed > scene.torque_limit {
+        if needed > scene.actuator.torque_limit {
             return Err(PlanError::TorqueLimit {
                 needed,
-                limit: scene.torque_limit,
-                t: row as f64 * scene.control_period,
+                limit: scene.actuator.torque_limit,
+                t: row as f64 * scene.timing.control_period,
                 period: "the feedforward of eq. 4",
             }
             .to_string()

@@ -48,7 +48,7 @@ impl ControllerSettings for HongAveragingSpec {
             kp: self.kp,
             kv: self.kv,
         };
-        let (phi_d, dt) = (scene.initial.phi, scene.control_period);
+        let (phi_d, dt) = (scene.initial.phi, scene.timing.control_period);
         Ok(Box::new(HongAveraging::new(
             model,
             gains,

@@ -4,7 +4,7 @@
 use super::hong_model::ModelSpec;
 use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
-use crate::scene::{FieldError, Joint2Mode, Refusal, Scene, finite, non_negative, positive};
+use crate::scene::{FieldError, JointMode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
@@ -122,6 +122,38 @@ fn distance_to_grid(x: f64, offset: f64, step: f64) -> f64 {
     r.min(step - r)
 }
 
+impl HongVibrationSpec {
+    /// Joint 2 at rest on a saddle of the averaged system stays there, and no amplitude holds
+    /// it at rest on a centre: a rest start `psi0` or target near either is refused.
+    fn check_rest(&self, psi0: f64) -> Result<(), Refusal> {
+        for (what, x) in [
+            ("initial.psi", psi0),
+            ("controller.target.psi", self.target.psi.0),
+        ] {
+            if distance_to_grid(x, 0.0, PI) < 0.05 {
+                return Err(Refusal::at(
+                    what,
+                    format!(
+                        "{x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
+                         system, where joint 2 cannot be started or landed"
+                    ),
+                ));
+            }
+        }
+        if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
+            return Err(Refusal::at(
+                "controller.target.psi",
+                format!(
+                    "{:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no vibration \
+                     amplitude brings joint 2 to rest there",
+                    self.target.psi.0
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl ControllerSettings for HongVibrationSpec {
     fn check(&mut self, _: &Context) -> Result<(), FieldError> {
         for (k, v) in [
@@ -161,37 +193,10 @@ impl ControllerSettings for HongVibrationSpec {
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
         let model = self.model.model(scene);
-        let psi0 = scene.initial.psi;
-        let rest = self.target.psi_dot == 0.0;
-        // joint 2 at rest on a saddle of the averaged system stays there; no amplitude holds it
-        // at rest on a centre
-        if rest {
-            for (what, x) in [
-                ("initial.psi", psi0),
-                ("controller.target.psi", self.target.psi.0),
-            ] {
-                if distance_to_grid(x, 0.0, PI) < 0.05 {
-                    return Err(Refusal::at(
-                        what,
-                        format!(
-                            "{x:.4} rad is within 0.05 rad of a saddle (k pi) of the averaged \
-                             system, where joint 2 cannot be started or landed"
-                        ),
-                    ));
-                }
-            }
-            if distance_to_grid(self.target.psi.0, FRAC_PI_2, PI) < 0.05 {
-                return Err(Refusal::at(
-                    "controller.target.psi",
-                    format!(
-                        "{:.4} rad is within 0.05 rad of a centre (pi/2 + k pi): no vibration \
-                         amplitude brings joint 2 to rest there",
-                        self.target.psi.0
-                    ),
-                ));
-            }
+        if self.target.psi_dot == 0.0 {
+            self.check_rest(scene.initial.psi)?;
         }
-        let dt = scene.control_period;
+        let dt = scene.timing.control_period;
         let settings = Settings {
             alpha1: self.alpha1,
             alpha_max: self.alpha_max,
@@ -230,7 +235,7 @@ impl ControllerSettings for HongVibrationSpec {
             target_psi_dot: self.target.psi_dot,
             t_start: self.t_start,
             settings,
-            passive: scene.joint2_mode == Joint2Mode::Passive,
+            passive: scene.joints[1] == JointMode::Passive,
             unfilter_hz: match (self.unfilter, scene.sensors.lowpass_hz) {
                 (false, _) => None,
                 (true, fc) if fc > 0.0 => Some(fc),

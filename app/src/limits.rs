@@ -1,8 +1,23 @@
-//! The bounds a scene's values must keep. Beyond them a value is a typo or a unit slip, and a run
-//! would never end, exhaust memory, or overflow the arithmetic; `check` refuses it. The README
-//! lists them.
+//! The bounds a scene's values must keep, and the checks the components' settings share. Beyond
+//! the bounds a value is a typo or a unit slip, and a run would never end, exhaust memory, or
+//! overflow the arithmetic; `check` refuses it. The README lists them.
 
-use super::FieldError;
+/// An error about one key (dotted from the scene's root, e.g. `brake.release_lag`), before the
+/// scene places it at a line of its file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldError {
+    pub key: String,
+    pub message: String,
+}
+
+impl FieldError {
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        FieldError {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
 
 /// Control periods in one run: 1e8 is 27.8 h at 1 ms, far past any experiment in the papers
 /// (seconds) and about an hour of wall time on the analytic plant.
@@ -93,4 +108,54 @@ pub fn read_text(path: &std::path::Path, max: u64) -> Result<String, String> {
         return Err(format!("{} grew over the {max}-byte limit", path.display()));
     }
     Ok(text)
+}
+
+/// Zero to `max`.
+pub fn at_most(key: &str, v: f64, max: f64) -> Result<f64, FieldError> {
+    within(key, non_negative(key, v)?, [0.0, max], "")
+}
+
+pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected a finite number, got {v}"),
+        ))
+    }
+}
+
+pub fn positive(key: &str, v: f64) -> Result<f64, FieldError> {
+    if finite(key, v)? > 0.0 {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected a positive number, got {v}"),
+        ))
+    }
+}
+
+pub fn non_negative(key: &str, v: f64) -> Result<f64, FieldError> {
+    if finite(key, v)? >= 0.0 {
+        Ok(v)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected zero or a positive number, got {v}"),
+        ))
+    }
+}
+
+/// An integer count from 1 to `max`.
+pub fn count(key: &str, n: u64, max: u64) -> Result<usize, FieldError> {
+    if (1..=max).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(FieldError::new(
+            key,
+            format!("expected 1 to {max}, got {n}"),
+        ))
+    }
 }
