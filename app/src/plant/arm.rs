@@ -20,7 +20,7 @@ pub enum JointMode {
 
 /// One joint as the scene gives it (a key left out takes its default: no friction, no rotor).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Joint {
+pub(crate) struct Joint {
     pub mode: JointMode,
     /// `viscous`, N m s/rad; default: 0.
     pub viscous: Option<f64>,
@@ -35,11 +35,11 @@ pub struct Joint {
 /// values ([`ArmParams::arai_table1`]).
 #[derive(Deserialize, Clone, Debug, PartialEq)]
 #[serde(from = "ArmTable")]
-pub struct Chain {
-    pub links: Vec<LinkTable>,
-    pub joints: Vec<Joint>,
+pub(crate) struct Chain {
+    pub(crate) links: Vec<LinkTable>,
+    pub(crate) joints: Vec<Joint>,
     /// `[arm.gear]`: a compliant gear between the motor and link 1.
-    pub gear: Option<GearTable>,
+    pub(crate) gear: Option<GearTable>,
 }
 
 impl Default for Chain {
@@ -50,7 +50,7 @@ impl Default for Chain {
 
 /// The checked arm: the two-link model, its gear and each joint's mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Arm {
+pub(crate) struct Arm {
     pub params: ArmParams,
     pub gear: Option<Gear>,
     pub modes: [JointMode; 2],
@@ -59,7 +59,7 @@ pub struct Arm {
 impl Chain {
     /// Checks every value, in the chain's order (links, then joints, then the gear), and gives
     /// the arm they describe.
-    pub fn check(&self) -> Result<Arm, FieldError> {
+    pub(crate) fn check(&self) -> Result<Arm, FieldError> {
         let table1 = ArmParams::arai_table1();
         let defaults = [table1.link1, table1.link2];
         let mut links = defaults;
@@ -142,7 +142,7 @@ fn joint_friction(joint: &str, j: &Joint) -> Result<Friction, FieldError> {
 /// `[arm.linkN]`: every key optional.
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
 #[serde(deny_unknown_fields)]
-pub struct LinkTable {
+pub(crate) struct LinkTable {
     pub length: Option<f64>,
     pub mass: Option<f64>,
     pub com: Option<f64>,
@@ -177,7 +177,7 @@ impl LinkTable {
 /// `[arm.gear]`: a compliant gear between the motor and link 1.
 #[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
-pub struct GearTable {
+pub(crate) struct GearTable {
     pub stiffness: f64,
     pub damping: f64,
     pub rotor_inertia: f64,

@@ -1,5 +1,5 @@
 //! Scene files: one experiment per TOML file. Each table is read by the settings type of the
-//! component it configures ([`crate::plant::arm::Chain`], [`crate::brake::Settings`],
+//! component it configures (the arm's chain in [`crate::plant::arm`], [`crate::brake::Settings`],
 //! [`crate::sensors::Settings`], ...: their defaults are the Arai Table I arm), checked by that
 //! type, and a problem is reported with file, line and key.
 
