@@ -51,6 +51,7 @@ pub mod brake;
 pub mod decimation;
 pub mod experiment;
 pub mod kinematics;
+pub mod limits;
 mod lockstep;
 pub mod output;
 pub mod plant;

@@ -322,7 +322,7 @@ fn run(
     }
     let dir = output_dir(&scene, out);
     let staged = run_staged(&scene, &dir, window.window(), Kept::ForPlots)?;
-    let animation = if scene.animation {
+    let animation = if scene.output.animation {
         animate(&scene, staged.staging.path(), &staged.result)
     } else {
         None
@@ -365,8 +365,8 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
 }
 
 /// The folder a run writes to: `--out`, else the scene's `[output] dir`, else out/<name>.
-fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
-    out.or_else(|| scene.output_dir.clone())
+pub(crate) fn output_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+    out.or_else(|| scene.output.dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
@@ -394,7 +394,7 @@ fn run_staged(
     };
     let trace = staging.path().join("trace.csv");
     experiment
-        .stream_trace(&trace, scene.trace_every, kept)
+        .stream_trace(&trace, scene.output.trace_every, kept)
         .map_err(cannot_write)?;
     let mut result = experiment.run_with(&Bar::new("control periods"));
     if let Some(Err(e)) = result.streamed.take() {
@@ -423,7 +423,7 @@ fn run_staged(
     for w in &verdict.warnings {
         eprintln!("warning: {}: {w}", scene.file);
     }
-    let plots = if scene.plots {
+    let plots = if scene.output.plots {
         plot::write_run_plots(staging.path(), &result, window)?
     } else {
         Vec::new()

@@ -106,7 +106,7 @@ pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error>
     let rendered = render_run(
         staged.staging.path(),
         lengths,
-        scene.torque_limit,
+        scene.actuator.torque_limit,
         trace,
         &opts,
         &Bar::new("frames"),

@@ -116,11 +116,8 @@ fn together(
 /// The controller of the run with seed `seed`: `nominal`'s, which may refuse its plan.
 fn controller(nominal: &Scene, seed: u64) -> Result<Box<dyn Controller>, String> {
     let mut model = nominal.clone();
-    model.seed = seed;
-    model
-        .controller
-        .build(&model)
-        .map_err(|r| r.reason().to_string())
+    model.timing.seed = seed;
+    model.controller.build(&model).map_err(|r| r.reason().to_string())
 }
 
 /// The run of `job` on a plant of its own, `plant`.

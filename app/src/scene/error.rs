@@ -59,21 +59,7 @@ impl Error for SceneError {
     }
 }
 
-/// An error about one key, before it is placed in the file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FieldError {
-    pub key: String,
-    pub message: String,
-}
-
-impl FieldError {
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        FieldError {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
+pub use crate::limits::FieldError;
 
 /// Why a plan is refused, typed: an error with a stable, machine-readable code. The built-in
 /// kinds refuse with the control crate's errors ([`arai::PlanError`], [`hong::PlanError`]) or a
