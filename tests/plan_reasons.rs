@@ -15,8 +15,8 @@ fn refused(scene: &Scene) -> ExperimentError {
 }
 
 /// The chain under `e`: each error's `source()`, in turn.
-fn chain(e: &(dyn Error + 'static)) -> Vec<&(dyn Error + 'static)> {
-    std::iter::successors(e.source(), |c| c.source()).collect()
+fn chain<'a>(e: &'a (dyn Error + 'static)) -> Vec<&'a (dyn Error + 'static)> {
+    std::iter::successors(e.source(), |&c| c.source()).collect()
 }
 
 #[test]
@@ -34,9 +34,9 @@ fn an_arai_refusal_is_the_control_crates_plan_error_under_the_scene_error() {
     assert_eq!(causes.len(), 2, "{causes:?}");
     assert!(causes[0].downcast_ref::<SceneError>().is_some());
     match causes[1].downcast_ref::<arai::PlanError>() {
-        Some(arai::PlanError::TorqueLimit { limit, needed, .. }) => {
-            assert_eq!(*limit, 5.0);
-            assert!(*needed > 5.0);
+        Some(&arai::PlanError::TorqueLimit { limit, needed, .. }) => {
+            assert_eq!(limit, 5.0);
+            assert!(needed > 5.0);
         }
         other => panic!("expected a torque limit, got {other:?}"),
     }
