@@ -147,7 +147,10 @@ pub enum SweepError {
     Scene(#[from] SceneError),
     /// A grid point's scene does not load.
     #[error("{error} (at sweep point [{point}])")]
-    Point { point: String, error: SceneError },
+    Point {
+        point: String,
+        error: Box<SceneError>,
+    },
     /// The scene has no `[sweep]` table.
     #[error("{0}: no [sweep] table (expected `grid = {{...}}` or `seeds = N`)")]
     NoSweep(String),
@@ -204,7 +207,7 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
                 point.iter().map(|(k, v)| Override::new(k, *v)).collect();
             scene.apply(&overrides).map_err(|error| SweepError::Point {
                 point: label(&point),
-                error,
+                error: Box::new(error),
             })?;
         }
         scene.sweep = None;
