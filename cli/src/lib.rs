@@ -397,7 +397,7 @@ fn run_staged(
         .stream_trace(&trace, scene.trace_every, kept)
         .map_err(cannot_write)?;
     let mut result = experiment.run_with(&Bar::new("control periods"));
-    if let Some(Err(e)) = result.streamed.take() {
+    if let Some(Err(e)) = result.streamed.take_if(|s| s.is_err()) {
         return Err(cannot_write(e));
     }
     output::write_summary(staging.path(), &result).map_err(cannot_write)?;
