@@ -234,7 +234,7 @@ fn exercise(file: &str, text: &str, dir: &Path) -> Reached {
     let result = experiment.finish(0.0, divergence);
     let summary = underarm::output::summary(&result);
     serde_json::to_string(&summary).expect("the summary serializes");
-    underarm::output::write_trace(&mut std::io::sink(), &result.trace, 1)
+    underarm::record::write_trace(&mut std::io::sink(), &result.trace, 1)
         .expect("a sink takes all");
     Reached::Ran
 }

@@ -2,10 +2,9 @@
 //! a long streamed run holds at most the plots' copy, however long it is.
 
 use std::path::{Path, PathBuf};
-use underarm::decimation::MAX_SAMPLES;
 use underarm::experiment::{Experiment, RunResult};
-use underarm::output::{summary, write_trace};
-use underarm::record::Kept;
+use underarm::output::summary;
+use underarm::record::{Kept, MAX_SAMPLES, write_trace};
 use underarm::scene::Scene;
 
 fn scene(path: &str) -> Scene {

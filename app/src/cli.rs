@@ -349,7 +349,7 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
             "note: no animation: the run's {} periods are more than the {} kept whole in memory \
              (`underarm render` draws long runs)",
             result.steps,
-            crate::decimation::MAX_SAMPLES
+            crate::record::MAX_SAMPLES
         );
         return None;
     }

@@ -36,10 +36,6 @@ pub enum ExperimentError {
     Refused(SceneError),
 }
 
-/// Samples reserved up front (a longer run grows its record as it goes, so that building an
-/// experiment, as `check` does, never claims a long run's memory).
-pub(crate) const PREALLOCATED: usize = 1 << 16;
-
 /// The run went non-finite or ran away: a NaN or an infinity in the state, a reading or the
 /// torque, or a joint rate over `RUNAWAY_SPEED`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -48,7 +48,6 @@
 pub mod actuator;
 pub mod brake;
 pub mod cli;
-pub mod decimation;
 pub mod experiment;
 mod headline;
 pub mod kinematics;
@@ -61,9 +60,9 @@ pub mod record;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod robustness;
+mod safe_write;
 pub mod scene;
 pub mod sensors;
 pub mod staging;
 pub mod style;
 pub mod sweep;
-mod trace_stream;

@@ -18,7 +18,7 @@ pub(crate) const BATCH: usize = 32;
 
 /// Samples the runs of one world keep at most between them (each keeps its whole trace): the
 /// plots' copy of one long run, so that a world of long runs holds no more than one run did.
-pub(crate) const WORLD_SAMPLES: usize = crate::decimation::MAX_SAMPLES;
+pub(crate) const WORLD_SAMPLES: usize = crate::record::MAX_SAMPLES;
 
 /// The sizes of the worlds that `n` runs of at most `steps` control periods each go to: even,
 /// of at most [`BATCH`] runs and [`WORLD_SAMPLES`] samples, a multiple of `threads` of them

@@ -4,8 +4,9 @@
 
 use crate::experiment::{Experiment, ExperimentError, RunResult};
 use crate::lockstep;
-use crate::output::{report_json, write_new};
+use crate::output::report_json;
 use crate::progress::Progress;
+use crate::safe_write::write_new;
 use crate::scene::sweep::DrawSpec;
 use crate::scene::{FieldError, Override, Scene, SceneError};
 use rand::{Rng, SeedableRng};

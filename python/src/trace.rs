@@ -4,8 +4,7 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use underarm::output::TRACE_COLUMNS;
-use underarm::record::{Sample, Trace};
+use underarm::record::{Sample, TRACE_COLUMNS, Trace};
 
 type Number = fn(&Sample) -> f64;
 type Word = fn(&Sample) -> &'static str;

@@ -3,7 +3,7 @@
 //! Arai's Fig. 8 move by the published scheme and by the minimum-time plan
 //! (`arai_fig8_min_time.png`).
 
-use super::run::RunInfo;
+use super::run_info::RunInfo;
 use super::{DrawError, FONT, Figure, Layers, Range, TimeSeries, Window};
 use crate::experiment::RunResult;
 use plotters::coord::Shift;

@@ -12,8 +12,10 @@ mod histogram;
 mod legend;
 mod lint;
 mod paper;
+mod paper_plot;
 pub(crate) mod phase;
 mod run;
+mod run_info;
 mod schedule;
 pub(crate) mod series;
 pub(crate) mod stick;
@@ -27,10 +29,12 @@ pub use corners::CornerErrors;
 pub use histogram::Histogram;
 pub use lint::lint;
 pub(crate) use paper::PAPER_FIGURES;
-pub use paper::{PaperFigure, PaperPlot};
+pub use paper::PaperFigure;
+pub use paper_plot::PaperPlot;
 pub use phase::PhasePortrait;
 pub(crate) use phase::once_per_period;
-pub use run::{AnyFigure, RunInfo, run_figures, write_plots, write_run_plots};
+pub use run::{AnyFigure, run_figures, write_plots, write_run_plots};
+pub use run_info::RunInfo;
 pub use schedule::AmplitudeSchedule;
 pub use series::{Marks, TimeSeries, Window};
 pub use stick::{StickDiagram, sample_every};
@@ -178,10 +182,11 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
     };
     let png_path = dir.join(format!("{stem}.png"));
     let png = encode_png(&rgb, w, h);
-    crate::output::write_new(&png_path, |f| f.write_all(&png)).map_err(io(&png_path))?;
+    crate::safe_write::write_new(&png_path, |f| f.write_all(&png)).map_err(io(&png_path))?;
     let svg_path = dir.join(format!("{stem}.svg"));
     let svg = svg(figure).map_err(draw_err)?;
-    crate::output::write_new(&svg_path, |f| f.write_all(svg.as_bytes())).map_err(io(&svg_path))?;
+    crate::safe_write::write_new(&svg_path, |f| f.write_all(svg.as_bytes()))
+        .map_err(io(&svg_path))?;
     Ok(vec![png_path, svg_path])
 }
 

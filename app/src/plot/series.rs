@@ -603,7 +603,7 @@ mod tests {
     fn a_long_runs_flicking_brake_is_shaded_per_pixel_column() {
         // The plots' copy of a 3 h run (2^18 samples), its brake slipping every other sample:
         // 131 072 spans of each state, drawn as at most one rectangle a pixel column.
-        let n = crate::decimation::MAX_SAMPLES;
+        let n = crate::record::MAX_SAMPLES;
         let trace = held_trace(n, 10_800.0 / n as f64, 2);
         let series = TimeSeries::from_trace("3 h", &trace, &Marks::default(), Window::default());
         assert_eq!(series.brake.len(), n);

@@ -25,7 +25,8 @@ impl AnimationFormat {
 
 pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
     let bytes = crate::plot::encode_png(&frame.rgb(), frame.width, frame.height);
-    crate::output::write_new(path, |w| w.write_all(&bytes)).map_err(|e| RenderError::write(path, e))
+    crate::safe_write::write_new(path, |w| w.write_all(&bytes))
+        .map_err(|e| RenderError::write(path, e))
 }
 
 /// An endlessly repeating animation, written frame by frame as the frames are drawn (each shown

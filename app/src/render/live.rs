@@ -265,13 +265,13 @@ impl Live {
     /// trace).
     pub(crate) fn save(&mut self, scene: &Path, trace: &Path) -> Result<(), String> {
         let write = |path: &Path, f: &dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()>| {
-            crate::output::write_atomically(path, f)
+            crate::safe_write::write_atomically(path, f)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))
         };
         let text = self.scene.to_toml();
         write(scene, &|w| w.write_all(text.as_bytes()))?;
         write(trace, &|w| {
-            crate::output::write_trace(w, self.trace(), self.scene.trace_every)
+            crate::record::write_trace(w, self.trace(), self.scene.trace_every)
         })?;
         self.message = Some(format!("saved {} and {}", scene.display(), trace.display()));
         Ok(())
@@ -518,7 +518,7 @@ mod tests {
             .unwrap()
             .run();
         let mut csv = Vec::new();
-        crate::output::write_trace(&mut csv, &again.trace, 1).unwrap();
+        crate::record::write_trace(&mut csv, &again.trace, 1).unwrap();
         assert_eq!(std::fs::read(&trace).unwrap(), csv);
         assert!(
             std::fs::read_to_string(&scene)
@@ -556,7 +556,7 @@ mod tests {
         let psi = |l: &Live| l.experiment.state().psi;
         assert!((psi(&pulled) - psi(&quiet)).abs() > 0.01);
         let mut csv = Vec::new();
-        crate::output::write_trace(&mut csv, pulled.trace(), 1).unwrap();
+        crate::record::write_trace(&mut csv, pulled.trace(), 1).unwrap();
         let header = String::from_utf8(csv).unwrap();
         assert!(
             header

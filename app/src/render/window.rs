@@ -444,7 +444,7 @@ fn advance(live: &mut Live, controls: &mut Controls) {
 /// The widgets' rectangles as JSON, written whole under a temporary name then renamed.
 fn write_layout(path: &std::path::Path, layout: &BTreeMap<String, [f32; 4]>) {
     let json = serde_json::to_string(layout).expect("rectangles serialize");
-    let _ = crate::output::write_atomically(path, |w| w.write_all(json.as_bytes()));
+    let _ = crate::safe_write::write_atomically(path, |w| w.write_all(json.as_bytes()));
 }
 
 /// The whole window's interface; returns whether the user asked to quit.

@@ -23,9 +23,9 @@ pub use success::Criterion;
 pub(crate) use success::Verdict;
 pub(crate) use tables::{PLANT_COLUMNS, write_json, write_markdown};
 
-use crate::output::write_new;
 use crate::plot::PlotError;
 use crate::progress::Progress;
+use crate::safe_write::write_new;
 use crate::scene::Scene;
 use reuse::RunKey;
 use runs::Job;

@@ -8,7 +8,7 @@
 //! its halves (an extreme of the whole is an extreme of a half), so the copy does not depend on
 //! when it was thinned.
 
-use crate::record::Trace;
+use super::trace::Trace;
 
 /// Samples the copy holds at most (it halves its resolution when it would hold more).
 pub const MAX_SAMPLES: usize = 1 << 18;

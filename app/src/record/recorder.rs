@@ -1,58 +1,16 @@
-//! The run's record: one sample per control period, kept in memory and written as
-//! `trace.csv`, or streamed to it as the run goes. The experiment writes through one
-//! `Recorder`.
+//! What an experiment records as it runs, through one [`Recorder`]: the trace in memory, or
+//! streamed to `trace.csv` with a decimated copy kept for the plots.
 
-use crate::brake::BrakeState;
-use crate::decimation::Decimation;
-use crate::trace_stream::TraceStream;
+use super::decimation::Decimation;
+use super::stream::TraceStream;
+use super::trace::{Sample, Trace};
 use std::io;
 use std::path::Path;
-use underarm_control::{ArmState, BrakeCommand, Measurement, TruthRead};
+use underarm_control::{ArmState, TruthRead};
 
-/// One control period: the true state at its start, what the sensors gave, and what was done.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sample {
-    pub truth: ArmState,
-    pub measured: Measurement,
-    /// The controller's torque, and the torque the actuator applied (after its limit).
-    pub tau_cmd: f64,
-    pub tau: f64,
-    pub brake_cmd: BrakeCommand,
-    pub brake: BrakeState,
-    pub phase: &'static str,
-}
-
-/// A whole run: the samples and the controller's named values (`channels`, stored flat with
-/// `channels.len()` values per sample).
-#[derive(Clone, Debug, Default)]
-pub struct Trace {
-    pub control_period: f64,
-    pub channels: Vec<String>,
-    pub samples: Vec<Sample>,
-    pub values: Vec<f64>,
-    /// Joint torques from outside the arm for each sample (`Experiment::perturb`): empty while
-    /// nothing has pulled on the arm, one pair per sample from the first pull on.
-    pub disturbance: Vec<[f64; 2]>,
-}
-
-impl Trace {
-    /// The controller's values for sample `k`.
-    pub(crate) fn values_at(&self, k: usize) -> &[f64] {
-        let n = self.channels.len();
-        &self.values[k * n..(k + 1) * n]
-    }
-
-    /// A controller channel as a column, if it exists.
-    pub fn channel(&self, name: &str) -> Option<Vec<f64>> {
-        let i = self.channels.iter().position(|c| c == name)?;
-        let n = self.channels.len();
-        Some(self.values.iter().skip(i).step_by(n).copied().collect())
-    }
-
-    pub fn time(&self, k: usize) -> f64 {
-        self.samples[k].measured.t
-    }
-}
+/// Samples reserved up front (a longer run grows its record as it goes, so that building an
+/// experiment, as `check` does, never claims a long run's memory).
+const PREALLOCATED: usize = 1 << 16;
 
 /// What stays in memory of a streamed trace ([`crate::experiment::Experiment::stream_trace`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +18,7 @@ pub enum Kept {
     /// Every sample (a render draws its frames from them).
     Whole,
     /// The plots' copy: every sample of a short run, the extremes of each bucket of a long one
-    /// (at most [`crate::decimation::MAX_SAMPLES`]).
+    /// (at most [`MAX_SAMPLES`](super::MAX_SAMPLES)).
     ForPlots,
 }
 
@@ -82,14 +40,14 @@ pub(crate) struct Recorder {
 
 impl Recorder {
     /// An empty record of a run starting at `initial`, sized for `steps` samples (at most
-    /// [`crate::experiment::PREALLOCATED`] up front).
+    /// [`PREALLOCATED`] up front).
     pub(crate) fn new(
         control_period: f64,
         channels: Vec<String>,
         initial: ArmState,
         steps: usize,
     ) -> Self {
-        let reserved = steps.min(crate::experiment::PREALLOCATED);
+        let reserved = steps.min(PREALLOCATED);
         let mut truth = Vec::with_capacity(reserved + 1);
         truth.push(initial);
         Recorder {

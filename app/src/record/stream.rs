@@ -3,8 +3,8 @@
 //! `(BLOCKS_QUEUED + 2) * BLOCK_ROWS` rows however long it is; formatting runs beside the
 //! physics. `[output] trace_every = N` keeps every N-th row (`t = 0, N T, 2 N T, ...`).
 
-use crate::output::{TRACE_COLUMNS, push_row};
-use crate::record::Sample;
+use super::csv::{TRACE_COLUMNS, push_row};
+use super::trace::Sample;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
@@ -139,8 +139,8 @@ fn write_blocks(mut w: BufWriter<File>, rx: Receiver<Block>, channels: usize) ->
 mod tests {
     use super::*;
     use crate::brake::BrakeState;
-    use crate::output::write_trace;
     use crate::record::Trace;
+    use crate::record::write_trace;
     use underarm_control::{ArmState, BrakeCommand, Measurement};
 
     fn trace(n: usize) -> Trace {
