@@ -694,18 +694,25 @@ fn report(root: &Path, shown: &str, allowed: &[(&str, &str)]) -> String {
     out
 }
 
+/// Checks the crate under `crate_dir` (nothing when it does not exist): its library, and its
+/// binary's own modules (`main.rs`, with the allowances only where there is no library).
 fn check(crate_dir: &str) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join(crate_dir)
-        .join("src/lib.rs");
-    if !root.is_file() {
-        return;
+        .join("src");
+    let lib = src.join("lib.rs").is_file();
+    for (root, allowed) in [
+        ("lib.rs", ALLOWED),
+        ("main.rs", if lib { &[] } else { ALLOWED }),
+    ] {
+        if src.join(root).is_file() {
+            let found = report(&src.join(root), &format!("{crate_dir}/src/{root}"), allowed);
+            assert!(
+                found.is_empty(),
+                "import cycles between the files of {crate_dir}/src:\n{found}"
+            );
+        }
     }
-    let found = report(&root, &format!("{crate_dir}/src/lib.rs"), ALLOWED);
-    assert!(
-        found.is_empty(),
-        "import cycles between the files of {crate_dir}/src:\n{found}"
-    );
 }
 
 #[test]

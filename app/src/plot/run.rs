@@ -144,7 +144,7 @@ pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<Path
 mod tests {
     use super::*;
     use crate::brake::BrakeState;
-    use crate::plot::{Figure, axis::PAD, lint, paper::PaperFigure};
+    use crate::plot::{Figure, Marks, axis::PAD, lint, once_per_period, paper::PaperFigure};
     use crate::record::Sample;
     use underarm_control::{ArmState, BrakeCommand, Measurement};
 

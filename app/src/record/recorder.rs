@@ -177,6 +177,8 @@ impl Recorder {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brake::BrakeState;
+    use underarm_control::{BrakeCommand, Measurement};
 
     /// A recorder streamed with `read`, after `n` periods whose boundary `k` has `phi = k`.
     fn held(read: TruthRead, n: usize) -> Vec<f64> {
