@@ -47,6 +47,9 @@ const ALLOWED: &[(&str, &str)] = &[
     ("app/src/scene/mod.rs", "app/src/robustness/spec.rs"),
 ];
 
+/// A leaf of a `use` tree: its path and the name it binds (`None` for globs and `_`).
+type Leaf = (Vec<String>, Option<String>);
+
 /// One token of stripped source: an identifier or one punctuation character (`::` is two `:`).
 #[derive(Clone, Debug, PartialEq)]
 struct Token {
@@ -250,7 +253,7 @@ impl Crate {
 }
 
 /// Each `use` declaration (its line) with the leaves of its tree.
-fn uses(tokens: &[Token]) -> Vec<(usize, Vec<(Vec<String>, Option<String>)>)> {
+fn uses(tokens: &[Token]) -> Vec<(usize, Vec<Leaf>)> {
     let mut found = Vec::new();
     let mut i = 0;
     while i < tokens.len() {
@@ -259,7 +262,7 @@ fn uses(tokens: &[Token]) -> Vec<(usize, Vec<(Vec<String>, Option<String>)>)> {
                 .find(|&j| tokens[j].text == ";")
                 .unwrap_or(tokens.len());
             let mut leaves = Vec::new();
-            use_tree(&tokens[i + 1..end], &mut Vec::new(), &mut leaves);
+            use_tree(&tokens[i + 1..end], &[], &mut leaves);
             found.push((tokens[i].line, leaves));
             i = end;
         }
@@ -328,11 +331,7 @@ fn is_ident(text: &str) -> bool {
 
 /// The leaves of a `use` tree (the tokens between `use` and `;`), each with the name it binds
 /// (`None` for `_` and globs).
-fn use_tree(
-    tokens: &[Token],
-    prefix: &mut Vec<String>,
-    leaves: &mut Vec<(Vec<String>, Option<String>)>,
-) {
+fn use_tree(tokens: &[Token], prefix: &[String], leaves: &mut Vec<Leaf>) {
     // Split at top-level commas (a group's members), then read each member.
     let mut start = 0;
     let mut depth = 0;
@@ -352,12 +351,8 @@ fn use_tree(
     }
 }
 
-fn use_member(
-    tokens: &[Token],
-    prefix: &mut Vec<String>,
-    leaves: &mut Vec<(Vec<String>, Option<String>)>,
-) {
-    let mut path = prefix.clone();
+fn use_member(tokens: &[Token], prefix: &[String], leaves: &mut Vec<Leaf>) {
+    let mut path = prefix.to_vec();
     let mut k = 0;
     while k < tokens.len() {
         let t = tokens[k].text.as_str();
@@ -366,7 +361,7 @@ fn use_member(
             "{" => {
                 let close =
                     tokens.len() - 1 - tokens.iter().rev().position(|t| t.text == "}").unwrap_or(0);
-                use_tree(&tokens[k + 1..close], &mut path, leaves);
+                use_tree(&tokens[k + 1..close], &path, leaves);
                 return;
             }
             "*" => {
