@@ -343,7 +343,7 @@ fn animate(scene: &Scene, dir: &Path, result: &RunResult) -> Option<PathBuf> {
             "note: no animation: the run's {} periods are more than the {} kept whole in memory \
              (`underarm render` draws long runs)",
             result.steps,
-            underarm::decimation::MAX_SAMPLES
+            underarm::record::MAX_SAMPLES
         );
         return None;
     }
