@@ -38,11 +38,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Edges the check tolerates for now, as (from, to) files relative to the repository. The
-/// scene loader still imports `experiment::RUNAWAY_SPEED`, `plot::PaperFigure` (and
+/// scene loader still imports `plot::PaperFigure` (and
 /// `PAPER_FIGURES`) and `robustness::RobustnessSpec` (issue 21, deliver 2); the branch that
 /// moves those out of the loader empties this list. An entry whose edge is gone fails the check.
 const ALLOWED: &[(&str, &str)] = &[
-    ("app/src/scene/mod.rs", "app/src/plot/paper.rs"),
+    ("app/src/scene/output.rs", "app/src/plot/paper.rs"),
     ("app/src/scene/mod.rs", "app/src/robustness/spec.rs"),
 ];
 
