@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use underarm::robustness::RobustnessSpec;
 use underarm::scene::Scene;
 
 const SCENES: &[&str] = &[
@@ -49,12 +50,13 @@ fn main() {
     println!("default robustness benchmarks on {cores} threads:");
     for path in scenes {
         let scene = Scene::load(&root.join(&path)).unwrap_or_else(|e| panic!("{e}"));
+        let spec = RobustnessSpec::of(&scene).unwrap_or_else(|e| panic!("{e}"));
         let out =
             std::env::temp_dir().join(format!("underarm-robustness-bench-{}", std::process::id()));
         let before = load_average();
         let (cpu0, start) = (cpu_time(), Instant::now());
         let (bench, _) =
-            underarm::robustness::write(&scene, None, &out, &underarm::progress::Silent)
+            underarm::robustness::write(&scene, &spec, None, &out, &underarm::progress::Silent)
                 .unwrap_or_else(|e| panic!("{e}"));
         let wall = start.elapsed().as_secs_f64();
         let cpu = cpu_time() - cpu0;

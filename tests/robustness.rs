@@ -34,12 +34,12 @@ fn ptp() -> Scene {
 /// `scene` benchmarked over `families` at their levels, `runs` per level, on `threads`
 /// workers: the benchmark and its CSV.
 fn bench(
-    mut s: Scene,
+    s: Scene,
     families: &[(Family, &[f64])],
     runs: usize,
     threads: usize,
 ) -> (Benchmark, String) {
-    s.robustness = Some(RobustnessSpec {
+    let spec = RobustnessSpec {
         runs: Some(runs),
         families: Some(families.iter().map(|(f, _)| *f).collect()),
         levels: families
@@ -47,14 +47,16 @@ fn bench(
             .map(|(f, l)| (*f, l.to_vec()))
             .collect::<BTreeMap<_, _>>(),
         band: None,
-    });
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     let mut csv = Vec::new();
     let b = pool
-        .install(|| underarm::robustness::run(&s, None, &mut csv, &underarm::progress::Silent))
+        .install(|| {
+            underarm::robustness::run(&s, &spec, None, &mut csv, &underarm::progress::Silent)
+        })
         .unwrap();
     (b, String::from_utf8(csv).unwrap())
 }
@@ -326,4 +328,84 @@ fn the_command_writes_the_table_the_plot_and_the_rows() {
         "{md}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A user's kind: a constant joint-1 torque, the brake holding joint 2; its `torque` a typed
+/// slider, its runs scored by its own criterion (joint 1 turned at least `reach`).
+mod user_kind {
+    use super::*;
+    use std::sync::Arc;
+    use underarm::scene::controller::{Finished, Quantity, Score, Scoring, Slider};
+    use underarm::scene::{ControllerSettings, Refusal, Registry};
+    use underarm_control::{BrakeCommand, Command, Controller, Measurement};
+
+    #[derive(serde::Deserialize, Clone, Debug)]
+    struct Push {
+        torque: f64,
+        reach: f64,
+    }
+
+    impl Controller for Push {
+        fn step(&mut self, _: &Measurement) -> Command {
+            Command {
+                torque: self.torque,
+                brake: BrakeCommand::Engage,
+            }
+        }
+    }
+
+    #[derive(Debug)]
+    struct Reached(f64);
+
+    impl Score for Reached {
+        fn description(&self) -> String {
+            format!("phi >= {} rad at the end", self.0)
+        }
+        fn judge(&self, run: &Finished) -> Option<(&'static str, String)> {
+            (run.end.phi < self.0).then(|| ("short", format!("phi {:.3} rad", run.end.phi)))
+        }
+    }
+
+    impl ControllerSettings for Push {
+        fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+            Ok(Box::new(self.clone()))
+        }
+        fn scoring(&self) -> Scoring {
+            Scoring::Custom(Arc::new(Reached(self.reach)))
+        }
+        fn slider(&self, key: &str) -> Slider {
+            match key {
+                "torque" => Slider::new(Quantity::Torque).within(-5.0, 5.0),
+                _ => Slider::new(Quantity::Angle),
+            }
+        }
+    }
+
+    fn push(reach: f64) -> Scene {
+        let mut kinds = Registry::builtin();
+        kinds.register::<Push>("push");
+        let text = format!(
+            "name = \"push\"\nduration = 0.3\n[brake]\n[controller]\nkind = \"push\"\n\
+             torque = 2.0\nreach = {reach}\n"
+        );
+        let mut s = Scene::parse_with("push.toml", &text, Path::new("."), &kinds).unwrap();
+        s.plant.engine = Engine::Analytic;
+        s
+    }
+
+    #[test]
+    fn a_users_kind_types_its_sliders_and_scores_its_runs() {
+        let s = push(0.0);
+        let torque = s.controller.slider("torque");
+        assert_eq!(torque.quantity, Quantity::Torque);
+        assert_eq!(torque.range_at(2.0), (-5.0, 5.0));
+        assert_eq!(s.controller.slider("reach").quantity, Quantity::Angle);
+        let zero: &[(Family, &[f64])] = &[(Family::ControlDelay, &[0.0])];
+        let (b, _) = bench(s, zero, 2, 1);
+        assert_eq!(b.score(), 1.0, "{:?}", b.cells);
+        let (b, csv) = bench(push(100.0), zero, 2, 1);
+        assert_eq!(b.score(), 0.0);
+        assert_eq!(b.cells[0].failures.get("short"), Some(&2), "{:?}", b.cells);
+        assert!(csv.contains("short"), "{csv}");
+    }
 }

@@ -48,6 +48,7 @@
 
 pub mod actuator;
 pub mod brake;
+mod builtin;
 pub mod decimation;
 pub mod experiment;
 pub mod kinematics;

@@ -581,13 +581,16 @@ fn robustness(
     threads: Option<usize>,
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
+    let spec = underarm::robustness::RobustnessSpec::of(&scene)?;
     let pool = worker_pool(threads)?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-robustness", scene.name)));
     let start = std::time::Instant::now();
     let staging = Staging::new(&dir)?;
     let (bench, files) = pool
-        .install(|| underarm::robustness::write(&scene, runs, staging.path(), &Bar::new("runs")))
+        .install(|| {
+            underarm::robustness::write(&scene, &spec, runs, staging.path(), &Bar::new("runs"))
+        })
         .map_err(|source| Error::WriteBenchmark {
             dir: dir.clone(),
             source,

@@ -2,7 +2,7 @@
 //! figure the scene names.
 
 use super::ErrorMap;
-use super::paper::{PaperFigure, PaperPlot};
+use super::paper::PaperPlot;
 use super::series::Window;
 use super::{
     AmplitudeSchedule, DrawError, Figure, Histogram, Layers, PhasePortrait, PlotError, Range,
@@ -10,6 +10,7 @@ use super::{
 };
 use crate::experiment::RunResult;
 use crate::record::Trace;
+use crate::scene::PaperFigure;
 use crate::scene::Scene;
 use crate::scene::controller::Goal;
 use plotters::coord::Shift;
@@ -259,8 +260,9 @@ pub(super) fn vibration_portrait(info: &RunInfo, trace: &Trace) -> PhasePortrait
 mod tests {
     use super::*;
     use crate::brake::BrakeState;
-    use crate::plot::{Figure, axis::PAD, lint, paper::PaperFigure};
+    use crate::plot::{Figure, axis::PAD, lint};
     use crate::record::Sample;
+    use crate::scene::PaperFigure;
     use underarm_control::{ArmState, BrakeCommand, Measurement};
 
     /// Hong's free joint under `phi' = alpha sin(omega t)` (H(21b) with `u = phi''`), RK4 at

@@ -130,7 +130,7 @@ impl Live {
         let (mut out, mut choices) = (Vec::new(), Vec::new());
         for root in EDITABLE {
             if let Some(Value::Table(t)) = self.scene.get(root) {
-                params::collect(&t, root, &mut out, &mut choices);
+                params::collect(&t, root, &self.scene.controller, &mut out, &mut choices);
             }
         }
         for (key, default) in ALWAYS_CHOSEN {

@@ -1,95 +1,15 @@
-//! The scene's settings the window offers, typed by their key: a slider with the unit and range
-//! of its quantity (angle, frequency, gain, length, mass, ...), or a combo box for a setting
-//! that is one of a few words.
+//! The scene's settings the window offers: a slider with the unit and range of its quantity
+//! (angle, frequency, gain, length, mass, ...), or a combo box for a setting that is one of a
+//! few words. The controller's kind types its own keys ([`ControllerSettings::slider`],
+//! [`ControllerSettings::choices`]); the components' keys are typed here.
+//!
+//! [`ControllerSettings::slider`]: crate::scene::ControllerSettings::slider
+//! [`ControllerSettings::choices`]: crate::scene::ControllerSettings::choices
 
+use crate::scene::ControllerSpec;
 use crate::scene::angle;
-use std::f64::consts::PI;
+use crate::scene::controller::{Quantity, Slider};
 use toml::{Table, Value};
-
-/// What a number is, read from its key's last part.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Quantity {
-    /// A joint angle or target, rad: a slider over a full turn about zero.
-    Angle,
-    /// An amplitude, step or noise of an angle, rad: from zero up.
-    AngleSize,
-    /// rad/s (`omega*`), or Hz (`*_hz`).
-    Frequency,
-    FrequencyHz,
-    /// A feedback gain or pole: a logarithmic slider over two decades.
-    Gain,
-    Length,
-    Mass,
-    Inertia,
-    /// N m s/rad.
-    Viscous,
-    /// N m.
-    Torque,
-    /// N m/rad.
-    Stiffness,
-    Time,
-    Number,
-}
-
-impl Quantity {
-    pub(crate) fn of(key: &str) -> Quantity {
-        let k = key.rsplit('.').next().unwrap_or(key);
-        match k {
-            "phi" | "psi" | "setpoint" | "phi_end" | "psi_end" => Quantity::Angle,
-            _ if k.starts_with("alpha") || k == "delta" || k.ends_with("_noise") => {
-                Quantity::AngleSize
-            }
-            "psi_step" | "phi_step" => Quantity::AngleSize,
-            _ if k.starts_with("omega") => Quantity::Frequency,
-            _ if k.ends_with("_hz") => Quantity::FrequencyHz,
-            "kp" | "kd" | "ki" | "pole" | "gain" => Quantity::Gain,
-            "length" | "com" => Quantity::Length,
-            "mass" => Quantity::Mass,
-            "inertia" | "rotor_inertia" => Quantity::Inertia,
-            "viscous" | "damping" => Quantity::Viscous,
-            "coulomb" | "holding_torque" | "torque_limit" | "tau_max" | "torque_bound"
-            | "amplitude" => Quantity::Torque,
-            "stiffness" => Quantity::Stiffness,
-            "duration" | "control_period" | "t_start" => Quantity::Time,
-            _ if k.ends_with("_lag") => Quantity::Time,
-            _ => Quantity::Number,
-        }
-    }
-
-    pub(crate) fn unit(self) -> &'static str {
-        match self {
-            Quantity::Angle | Quantity::AngleSize => "rad",
-            Quantity::Frequency => "rad/s",
-            Quantity::FrequencyHz => "Hz",
-            Quantity::Gain | Quantity::Number => "",
-            Quantity::Length => "m",
-            Quantity::Mass => "kg",
-            Quantity::Inertia => "kg m²",
-            Quantity::Viscous => "N m s/rad",
-            Quantity::Torque => "N m",
-            Quantity::Stiffness => "N m/rad",
-            Quantity::Time => "s",
-        }
-    }
-
-    pub(crate) fn logarithmic(self) -> bool {
-        self == Quantity::Gain
-    }
-
-    /// The slider's range for a setting now at `value`.
-    pub(crate) fn range(self, value: f64) -> (f64, f64) {
-        match self {
-            Quantity::Angle => {
-                let r = PI.max(1.5 * value.abs());
-                (-r, r)
-            }
-            Quantity::Gain if value > 0.0 => (value / 10.0, value * 10.0),
-            _ if value > 0.0 => (0.0, 2.0 * value),
-            _ if value < 0.0 => (2.0 * value, 0.0),
-            _ => (0.0, 1.0),
-        }
-    }
-}
 
 /// A number of the scene offered as a slider.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,15 +23,20 @@ pub(crate) struct Param {
 }
 
 impl Param {
+    /// A component's number, typed by its key's last part ([`Quantity::of`]).
     pub(crate) fn new(key: &str, value: f64) -> Param {
-        let quantity = Quantity::of(key);
-        let (min, max) = quantity.range(value);
+        Param::with(key, value, Slider::new(Quantity::of(key)))
+    }
+
+    /// A number offered as `slider` says.
+    pub(crate) fn with(key: &str, value: f64, slider: Slider) -> Param {
+        let (min, max) = slider.range_at(value);
         Param {
             key: key.into(),
             value,
             min,
             max,
-            quantity,
+            quantity: slider.quantity,
         }
     }
 }
@@ -124,15 +49,9 @@ pub(crate) struct Choice {
     pub(crate) options: &'static [&'static str],
 }
 
-/// The settings that take one of a few words, and their words (as the scene loader spells
-/// them).
+/// The components' settings that take one of a few words, and their words (as the scene loader
+/// spells them).
 pub(crate) const CHOICES: &[(&str, &[&str])] = &[
-    ("controller.law", &["5", "8", "observer"]),
-    ("controller.gains", &["scheduled", "fixed"]),
-    ("controller.model", &["plant", "arai_table1"]),
-    ("controller.plan", &["paper", "min_time"]),
-    ("controller.compensation", &["none", "eq34", "eq40"]),
-    ("controller.feedback", &["none", "per_period"]),
     ("arm.joint2.mode", &["free", "passive"]),
     ("plant.engine", &["rapier", "analytic"]),
     ("brake.initially", &["released", "holding"]),
@@ -143,11 +62,22 @@ pub(crate) fn choices_of(key: &str) -> Option<&'static [&'static str]> {
 }
 
 /// Every number (or number written as text, such as `"6pi"` or `"60 deg"`) under `t` as a
-/// slider, and every word setting of [`CHOICES`] as a choice.
-pub(crate) fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices: &mut Vec<Choice>) {
+/// slider, and every word setting of [`CHOICES`] or of `controller`'s kind as a choice.
+pub(crate) fn collect(
+    t: &Table,
+    prefix: &str,
+    controller: &ControllerSpec,
+    params: &mut Vec<Param>,
+    choices: &mut Vec<Choice>,
+) {
     for (k, v) in t {
         let key = format!("{prefix}.{k}");
-        if let (Some(options), Value::String(s)) = (choices_of(&key), v) {
+        let own = key.strip_prefix("controller.");
+        let options = match own {
+            Some(k) => controller.choices(k),
+            None => choices_of(&key),
+        };
+        if let (Some(options), Value::String(s)) = (options, v) {
             choices.push(Choice {
                 key,
                 value: s.clone(),
@@ -157,7 +87,7 @@ pub(crate) fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices:
         }
         let value = match v {
             Value::Table(inner) => {
-                collect(inner, &key, params, choices);
+                collect(inner, &key, controller, params, choices);
                 continue;
             }
             Value::Float(x) => *x,
@@ -168,7 +98,10 @@ pub(crate) fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices:
             },
             _ => continue,
         };
-        params.push(Param::new(&key, value));
+        params.push(match own {
+            Some(k) => Param::with(&key, value, controller.slider(k)),
+            None => Param::new(&key, value),
+        });
     }
 }
 
@@ -176,12 +109,24 @@ pub(crate) fn collect(t: &Table, prefix: &str, params: &mut Vec<Param>, choices:
 mod tests {
     use super::*;
     use crate::scene::Scene;
+    use std::f64::consts::PI;
+
+    /// An Arai PTP move that leaves its plan's bound to the defaults.
+    fn arai() -> Scene {
+        Scene::parse(
+            "ptp.toml",
+            "name = \"ptp\"\nduration = 2.0\n[brake]\ninitially = \"holding\"\n[controller]\n\
+             kind = \"arai_ptp\"\ntarget = { phi = \"pi/2\", psi = \"pi/3\" }\n",
+            std::path::Path::new("."),
+        )
+        .unwrap()
+    }
 
     #[test]
     fn a_frequency_written_as_text_is_a_frequency() {
         let t: Table = toml::from_str("omega1 = \"6pi\"\nlaw = \"8\"\nkp = 400.0\n").unwrap();
         let (mut p, mut c) = (Vec::new(), Vec::new());
-        collect(&t, "controller", &mut p, &mut c);
+        collect(&t, "controller", &arai().controller, &mut p, &mut c);
         let omega = p.iter().find(|p| p.key == "controller.omega1").unwrap();
         assert_eq!(omega.quantity, Quantity::Frequency);
         assert!((omega.value - 6.0 * PI).abs() < 1e-12);
@@ -222,24 +167,67 @@ mod tests {
     fn every_choice_loads() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
         let hong = Scene::load(&root.join("hong/passive_20_30.toml")).unwrap();
-        // An Arai PTP move that leaves its plan's bound to the defaults.
-        let arai = Scene::parse(
-            "ptp.toml",
-            "name = \"ptp\"\nduration = 2.0\n[brake]\ninitially = \"holding\"\n[controller]\n\
-             kind = \"arai_ptp\"\ntarget = { phi = \"pi/2\", psi = \"pi/3\" }\n",
-            std::path::Path::new("."),
-        )
-        .unwrap();
-        for (key, options) in CHOICES {
-            let scene = match *key {
-                "controller.compensation" | "controller.feedback" => &hong,
-                _ => &arai,
-            };
-            for option in *options {
+        let arai = arai();
+        let mut offered: Vec<(&Scene, String, &[&str])> = CHOICES
+            .iter()
+            .map(|(key, options)| (&arai, key.to_string(), *options))
+            .collect();
+        for (scene, keys) in [
+            (&arai, &["law", "gains", "model", "plan"][..]),
+            (&hong, &["compensation", "feedback"][..]),
+        ] {
+            for key in keys {
+                let options = scene.controller.choices(key).expect("a word setting");
+                offered.push((scene, format!("controller.{key}"), options));
+            }
+        }
+        for (scene, key, options) in offered {
+            for option in options {
                 let mut s = scene.clone();
-                s.set(key, *option)
+                s.set(&key, *option)
                     .unwrap_or_else(|e| panic!("{key} = {option} on {}: {e}", scene.name));
             }
         }
+    }
+
+    /// A user's kind types its own keys: a torque its name does not say, a word setting.
+    #[test]
+    fn a_users_kind_types_its_keys() {
+        use crate::scene::{ControllerSettings, Refusal, Registry};
+        use underarm_control::Controller;
+
+        #[derive(serde::Deserialize, Clone, Debug)]
+        #[allow(dead_code)] // read by serde only: the window reads the scene's text
+        struct Own {
+            push: f64,
+            style: String,
+        }
+        impl ControllerSettings for Own {
+            fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+                unreachable!("not run")
+            }
+            fn slider(&self, key: &str) -> Slider {
+                match key {
+                    "push" => Slider::new(Quantity::Torque).within(0.0, 3.0),
+                    _ => Slider::new(Quantity::Number),
+                }
+            }
+            fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+                (key == "style").then_some(&["soft", "hard"][..])
+            }
+        }
+        let mut kinds = Registry::builtin();
+        kinds.register::<Own>("own");
+        let text = "name = \"own\"\nduration = 1.0\n[controller]\nkind = \"own\"\npush = 1.0\n\
+                    style = \"soft\"\n";
+        let scene = Scene::parse_with("own.toml", text, std::path::Path::new("."), &kinds).unwrap();
+        let t: Table = toml::from_str("push = 1.0\nstyle = \"soft\"\n").unwrap();
+        let (mut p, mut c) = (Vec::new(), Vec::new());
+        collect(&t, "controller", &scene.controller, &mut p, &mut c);
+        assert_eq!(p.len(), 1);
+        assert_eq!(p[0].quantity, Quantity::Torque);
+        assert_eq!((p[0].min, p[0].max), (0.0, 3.0));
+        assert_eq!(c[0].key, "controller.style");
+        assert_eq!(c[0].options, &["soft", "hard"]);
     }
 }

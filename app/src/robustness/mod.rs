@@ -87,11 +87,12 @@ pub enum WriteError {
     Plot(#[from] PlotError),
 }
 
-/// Runs the benchmark of `scene` and writes `robustness.csv` (streamed), `robustness.json`,
-/// `robustness.md` and the plot `robustness.png` (and `.svg`) into `dir`; returns the benchmark
-/// and the files written.
+/// Runs the benchmark `spec` of `scene` (its [`RobustnessSpec::of`]) and writes `robustness.csv`
+/// (streamed), `robustness.json`, `robustness.md` and the plot `robustness.png` (and `.svg`)
+/// into `dir`; returns the benchmark and the files written.
 pub fn write(
     scene: &Scene,
+    spec: &RobustnessSpec,
     runs: Option<usize>,
     dir: &Path,
     progress: &dyn Progress,
@@ -101,7 +102,7 @@ pub fn write(
     let csv = dir.join("robustness.csv");
     let mut bench = None;
     write_new(&csv, |w| {
-        bench = Some(run(scene, runs, w, progress)?);
+        bench = Some(run(scene, spec, runs, w, progress)?);
         Ok(())
     })?;
     let bench = bench.expect("the benchmark ran when its file was written");
@@ -138,18 +139,19 @@ enum Source {
     Shared(usize),
 }
 
-/// Runs the benchmark of `scene` (its `[robustness]` table, `runs` overriding its run count) on
-/// the current rayon pool, writing `robustness.csv`'s rows to `csv` as they are decided.
+/// Runs the benchmark `spec` of `scene` (its [`RobustnessSpec::of`], `runs` overriding its run
+/// count) on the current rayon pool, writing `robustness.csv`'s rows to `csv` as they are
+/// decided.
 pub fn run(
     scene: &Scene,
+    spec: &RobustnessSpec,
     runs: Option<usize>,
     csv: &mut dyn Write,
     progress: &dyn Progress,
 ) -> io::Result<Benchmark> {
-    let mut nominal = scene.clone();
-    let spec = nominal.robustness.take().unwrap_or_default();
-    let plan = spec.plan(&nominal, runs);
-    let criterion = Criterion::of(&nominal, plan.band);
+    let nominal = scene;
+    let plan = spec.plan(nominal, runs);
+    let criterion = Criterion::of(nominal, plan.band);
     let runs = plan.runs;
     let cells: Vec<(Family, f64)> = plan
         .families
@@ -164,9 +166,9 @@ pub fn run(
         (level != 0.0).then_some((family, level))
     };
     let key = |j: usize| {
-        perturbation(j).map(|p| RunKey::of(&reuse::plant(&nominal, Some(p), seed(j % runs))))
+        perturbation(j).map(|p| RunKey::of(&reuse::plant(nominal, Some(p), seed(j % runs))))
     };
-    let nominal_key = RunKey::of(&reuse::plant(&nominal, None, seed(0)));
+    let nominal_key = RunKey::of(&reuse::plant(nominal, None, seed(0)));
     let base_runs = if nominal_key.is_noisy() { runs } else { 1 };
     // The runs to make, decided before any is made: the base, then every noisy row and the
     // first row of every other key.
@@ -191,7 +193,7 @@ pub fn run(
         seed: seed(i),
         reference: None,
     });
-    let base = runs::make(&nominal, base_jobs.collect(), criterion, progress);
+    let base = runs::make(nominal, base_jobs.collect(), &criterion, progress);
     let base_run = |i: usize| with_seed(&base[i.min(base_runs - 1)], i);
     // The runs of noise-free keys, each made once into its slot (as many as there are
     // distinct plants, not runs).
@@ -242,7 +244,7 @@ pub fn run(
             seed: seed(j % runs),
             reference: base_run(j % runs).end,
         });
-        let made = runs::make(&nominal, to_make.collect(), criterion, progress);
+        let made = runs::make(nominal, to_make.collect(), &criterion, progress);
         let mut done: Vec<Option<Run>> = made.into_iter().map(Some).collect();
         for ((_, slot), r) in jobs.into_iter().zip(&mut done) {
             if let Some(slot) = slot {

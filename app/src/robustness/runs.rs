@@ -34,7 +34,7 @@ type Outcome = Result<Result<RunResult, String>, Panic>;
 pub(super) fn make(
     nominal: &Scene,
     jobs: Vec<Job>,
-    criterion: Criterion,
+    criterion: &Criterion,
     progress: &dyn Progress,
 ) -> Vec<Run> {
     let n = jobs.len();
@@ -58,7 +58,7 @@ pub(super) fn make(
 fn together(
     nominal: &Scene,
     jobs: Vec<Job>,
-    criterion: Criterion,
+    criterion: &Criterion,
     progress: &dyn Progress,
 ) -> Vec<Run> {
     let plants: Vec<Scene> = jobs
@@ -117,7 +117,10 @@ fn together(
 fn controller(nominal: &Scene, seed: u64) -> Result<Box<dyn Controller>, String> {
     let mut model = nominal.clone();
     model.timing.seed = seed;
-    model.controller.build(&model).map_err(|r| r.reason().to_string())
+    model
+        .controller
+        .build(&model)
+        .map_err(|r| r.reason().to_string())
 }
 
 /// The run of `job` on a plant of its own, `plant`.
@@ -125,7 +128,7 @@ fn alone(
     nominal: &Scene,
     job: &Job,
     plant: &Scene,
-    criterion: Criterion,
+    criterion: &Criterion,
 ) -> (Verdict, Option<ArmState>) {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let controller = controller(nominal, job.seed)?;
@@ -135,7 +138,7 @@ fn alone(
 }
 
 /// The verdict on a run and its final state.
-fn judge(outcome: Outcome, job: &Job, criterion: Criterion) -> (Verdict, Option<ArmState>) {
+fn judge(outcome: Outcome, job: &Job, criterion: &Criterion) -> (Verdict, Option<ArmState>) {
     match outcome {
         Ok(Ok(result)) => {
             // the run's own final state is its reference when it is the unperturbed run
@@ -191,7 +194,7 @@ mod tests {
             seed: 7,
             reference: None,
         };
-        let (_, reference) = alone(&nominal, &base, &nominal, criterion);
+        let (_, reference) = alone(&nominal, &base, &nominal, &criterion);
         let jobs = || {
             perturbations
                 .iter()
@@ -202,14 +205,14 @@ mod tests {
                     reference,
                 })
         };
-        let world = together(&nominal, jobs().collect(), criterion, &Silent);
+        let world = together(&nominal, jobs().collect(), &criterion, &Silent);
         assert_eq!(world.len(), perturbations.len());
         let bits = |s: &Option<ArmState>| {
             s.map(|s| [s.phi, s.psi, s.phi_dot, s.psi_dot].map(f64::to_bits))
         };
         for (run, job) in world.iter().zip(jobs()) {
             let plant = reuse::plant(&nominal, job.perturbation, job.seed);
-            let (verdict, end) = alone(&nominal, &job, &plant, criterion);
+            let (verdict, end) = alone(&nominal, &job, &plant, &criterion);
             assert_eq!(run.verdict, verdict, "{:?}", job.perturbation);
             assert_eq!(bits(&run.end), bits(&end), "{:?}", job.perturbation);
         }

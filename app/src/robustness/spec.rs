@@ -1,7 +1,7 @@
 //! The scene's `[robustness]` table: which families, at which levels, how many runs.
 
 use super::family::Family;
-use crate::scene::{FieldError, Scene};
+use crate::scene::{FieldError, Scene, SceneError, Section};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -42,8 +42,43 @@ pub struct Plan {
 }
 
 impl RobustnessSpec {
-    /// Checks values; keys are relative to `[robustness]`.
-    pub(crate) fn check(&self) -> Result<(), FieldError> {
+    /// The scene's `[robustness]` table (every key at its default where the scene has none).
+    pub fn of(scene: &Scene) -> Result<RobustnessSpec, SceneError> {
+        Ok(scene.section()?.unwrap_or_default())
+    }
+
+    /// The families and levels to run on `scene` (those that apply), `runs` overriding the
+    /// table's run count.
+    pub(crate) fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
+        let mut families = Vec::new();
+        let mut skipped = Vec::new();
+        for &family in self.families.as_deref().unwrap_or(&Family::ALL) {
+            if let Some(why) = family.inapplicable(scene) {
+                skipped.push((family, why));
+                continue;
+            }
+            let levels = self
+                .levels
+                .get(&family)
+                .cloned()
+                .unwrap_or_else(|| family.default_levels());
+            families.push((family, levels));
+        }
+        Plan {
+            runs: runs.or(self.runs).unwrap_or(DEFAULT_RUNS),
+            families,
+            skipped,
+            band: self.band,
+        }
+    }
+}
+
+/// `[robustness]`, read by the loader through the registry ([`crate::scene::Registry::section`]).
+impl Section for RobustnessSpec {
+    const NAME: &'static str = "robustness";
+    const EXPECTED: &'static str = "[robustness] with `runs`, `families` or `levels`";
+
+    fn check(&self) -> Result<(), FieldError> {
         if self.runs == Some(0) {
             return Err(FieldError::new("runs", "expected at least 1, got 0"));
         }
@@ -86,7 +121,7 @@ impl RobustnessSpec {
     }
 
     /// A family named in `families` that does not apply to `scene` is an error.
-    pub(crate) fn applies_to(&self, scene: &Scene) -> Result<(), FieldError> {
+    fn applies_to(&self, scene: &Scene) -> Result<(), FieldError> {
         for family in self.families.iter().flatten() {
             if let Some(why) = family.inapplicable(scene) {
                 return Err(FieldError::new(
@@ -96,30 +131,5 @@ impl RobustnessSpec {
             }
         }
         Ok(())
-    }
-
-    /// The families and levels to run on `scene` (those that apply), `runs` overriding the
-    /// table's run count.
-    pub(crate) fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
-        let mut families = Vec::new();
-        let mut skipped = Vec::new();
-        for &family in self.families.as_deref().unwrap_or(&Family::ALL) {
-            if let Some(why) = family.inapplicable(scene) {
-                skipped.push((family, why));
-                continue;
-            }
-            let levels = self
-                .levels
-                .get(&family)
-                .cloned()
-                .unwrap_or_else(|| family.default_levels());
-            families.push((family, levels));
-        }
-        Plan {
-            runs: runs.or(self.runs).unwrap_or(DEFAULT_RUNS),
-            families,
-            skipped,
-            band: self.band,
-        }
     }
 }

@@ -4,12 +4,13 @@
 use super::spec::Band;
 use crate::experiment::RunResult;
 use crate::scene::Scene;
-use crate::scene::controller::Scoring;
+use crate::scene::controller::{Finished, Score, Scoring};
 use std::f64::consts::TAU;
+use std::sync::Arc;
 use underarm_control::{ArmState, ReportValue};
 
 /// How a kind's runs are scored.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum Criterion {
     /// `arai_ptp`: the run's `arrival` (both joints within the controller's arrival band, the
     /// brake holding, from some instant to the end of the run) and no brake slip.
@@ -25,6 +26,8 @@ pub enum Criterion {
     /// Any other kind (`open_loop`, `pd`): the final angles within `band` of the unperturbed
     /// run with the same seed.
     Reference { band: Band },
+    /// A kind's own ([`Scoring::Custom`]).
+    Custom(Arc<dyn Score>),
 }
 
 /// One run's score.
@@ -82,6 +85,7 @@ impl Criterion {
                     psi: count(scene, 1),
                 }),
             },
+            Scoring::Custom(score) => Criterion::Custom(score),
         }
     }
 
@@ -107,6 +111,7 @@ impl Criterion {
                 "final angles within |phi| <= {:.3e} rad, |psi| <= {:.3e} rad of the unperturbed run",
                 band.phi, band.psi
             ),
+            Criterion::Custom(score) => score.description(),
         }
     }
 
@@ -117,6 +122,7 @@ impl Criterion {
             return Verdict::failed("diverged", d.to_string());
         }
         match *self {
+            Criterion::Custom(ref score) => custom(r, &**score),
             Criterion::Arrival => arrival(r),
             Criterion::Arai { band } => arai(r, band),
             Criterion::Hong { psi } => hong(r, psi),
@@ -155,6 +161,19 @@ fn outside(error: [Option<f64>; 2], band: Band) -> Option<String> {
             .filter(|e| e.is_nan() || e.abs() > limit)
             .map(|e| format!("|{} error| {:.3e} rad > {limit:.3e}", names[i], e.abs()))
     })
+}
+
+fn custom(r: &RunResult, score: &dyn Score) -> Verdict {
+    let run = Finished {
+        end: &r.final_state,
+        report: &r.report,
+        first_slip: r.first_slip,
+        arrival: r.arrival,
+    };
+    Verdict {
+        failure: score.judge(&run),
+        error: [final_error(r, "phi"), final_error(r, "psi")],
+    }
 }
 
 fn arrival(r: &RunResult) -> Verdict {

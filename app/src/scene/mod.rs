@@ -2,13 +2,23 @@
 //! component it configures (the arm's chain in [`crate::plant::arm`], [`crate::brake::Settings`],
 //! [`crate::sensors::Settings`], ...: their defaults are the Arai Table I arm), checked by that
 //! type, and a problem is reported with file, line and key.
+//!
+//! The loader imports no module above it (no runner, plot or robustness code). What it reads
+//! for them comes through the [`Registry`] it is given: the controller kinds, and the top-level
+//! tables other modules own ([`Section`]: `[robustness]`), which it checks at load through the
+//! owner's type and keeps in the scene's text for the owner to read ([`Scene::section`]). The
+//! built-in registry, and the readers that use it ([`Scene::load`], [`Scene::parse`]), are
+//! assembled above both. `[output] figure` names a [`PaperFigure`]: a list of names, data of
+//! the scene file, that `plot` draws.
 
 pub mod angle;
 pub mod controller;
 mod error;
+mod figure;
 mod file;
 pub mod output;
 mod overrides;
+mod section;
 pub mod sweep;
 pub mod timing;
 
@@ -18,7 +28,9 @@ pub use crate::plant::Engine;
 pub use crate::plant::arm::JointMode;
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
 pub use error::{FieldError, Reason, Refusal, Refused, SceneError, Source};
+pub use figure::PaperFigure;
 pub use overrides::Override;
+pub use section::Section;
 
 use crate::plant::RUNAWAY_SPEED;
 use file::SceneFile;
@@ -58,8 +70,6 @@ pub struct Scene {
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<sweep::SweepSpec>,
-    /// The `[robustness]` table, read by `underarm robustness`.
-    pub robustness: Option<crate::robustness::RobustnessSpec>,
     /// The TOML text the scene was read from (overrides edit it and read it again).
     pub(crate) source: Arc<str>,
     /// The controller kinds it was read with (and is read again with after an override).
@@ -67,11 +77,6 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Loads a scene file, its controller one of the built-in kinds ([`Registry::builtin`]).
-    pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        Scene::load_with(path, &Registry::builtin())
-    }
-
     /// Loads a scene file, its controller one of `registry`'s kinds.
     pub fn load_with(path: &Path, registry: &Registry) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
@@ -86,21 +91,10 @@ impl Scene {
         Scene::parse_with(&file, &text, &dir, registry)
     }
 
-    /// The embedded default scene ([`DEFAULT_SCENE`]), with the built-in kinds.
-    pub fn default_scene() -> Scene {
-        Scene::default_scene_with(&Registry::builtin())
-    }
-
     /// The embedded default scene, read with `registry`'s kinds (which its edits may name).
     pub fn default_scene_with(registry: &Registry) -> Scene {
         Scene::parse_with("<default scene>", DEFAULT_SCENE, Path::new("."), registry)
             .expect("the embedded default scene is valid")
-    }
-
-    /// Parses and checks a scene's text (`file` names it in messages, `dir` resolves relative
-    /// paths inside it), its controller one of the built-in kinds ([`Registry::builtin`]).
-    pub fn parse(file: &str, text: &str, dir: &Path) -> Result<Scene, SceneError> {
-        Scene::parse_with(file, text, dir, &Registry::builtin())
     }
 
     /// As [`Scene::parse`], the controller one of `registry`'s kinds.
@@ -121,7 +115,10 @@ impl Scene {
         let root_span = root.span();
         let controller = root.get_mut().remove("controller");
         let sweep = root.get_mut().remove("sweep");
-        let robustness = root.get_mut().remove("robustness");
+        let sections: Vec<_> = registry
+            .sections()
+            .filter_map(|(name, read)| Some((read, root.get_mut().remove(name)?)))
+            .collect();
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
             .map_err(|e| src.serde_error("", e))?;
         let controller = match controller {
@@ -150,14 +147,16 @@ impl Scene {
         };
         let controller = registry.parse(&kind, table, &ctx, &src)?;
         let sweep = sweep.map(|t| sweep_table(t, &src)).transpose()?;
-        let robustness = robustness.map(|t| robustness_table(t, &src)).transpose()?;
+        let sections = sections
+            .into_iter()
+            .map(|(read, table)| read(table, &src))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut scene =
             compose(raw, timing, controller, &src, dir, registry).map_err(|e| src.error(e))?;
         scene.sweep = sweep;
-        if let Some(r) = &robustness {
-            r.applies_to(&scene).map_err(|e| src.error(e))?;
+        for s in &sections {
+            s.applies_to(&scene).map_err(|e| src.error(e))?;
         }
-        scene.robustness = robustness;
         Ok(scene)
     }
 
@@ -281,30 +280,6 @@ fn sweep_table(value: Spanned<DeValue<'_>>, src: &Source) -> Result<sweep::Sweep
     Ok(spec)
 }
 
-/// Reads and checks `[robustness]`.
-fn robustness_table(
-    value: Spanned<DeValue<'_>>,
-    src: &Source,
-) -> Result<crate::robustness::RobustnessSpec, SceneError> {
-    let span = value.span();
-    let DeValue::Table(table) = value.into_inner() else {
-        return Err(src.error(FieldError::new(
-            "robustness",
-            "expected a table: [robustness] with `runs`, `families` or `levels`",
-        )));
-    };
-    let spec: crate::robustness::RobustnessSpec =
-        serde_path_to_error::deserialize(toml::Deserializer::from(Spanned::new(span, table)))
-            .map_err(|e| src.serde_error("robustness", e))?;
-    spec.check().map_err(|e| {
-        src.error(FieldError {
-            key: format!("robustness.{}", e.key),
-            message: e.message,
-        })
-    })?;
-    Ok(spec)
-}
-
 /// Splits `[controller]` into its `kind` and the rest.
 fn controller_table<'a>(
     value: Spanned<DeValue<'a>>,
@@ -371,7 +346,6 @@ fn compose(
         output: raw.output.check()?,
         controller,
         sweep: None,
-        robustness: None,
         source: src.text.into(),
         registry: registry.clone(),
     })

@@ -1,7 +1,7 @@
 //! The `[output]` table: where a run's files go and which are drawn.
 
+use super::figure::{PAPER_FIGURES, PaperFigure};
 use crate::limits::FieldError;
-use crate::plot::{PAPER_FIGURES, PaperFigure};
 use serde::Deserialize;
 use std::path::{Component, Path, PathBuf};
 

@@ -75,3 +75,14 @@ pub fn check_h2(h2: f64) -> Result<(), FieldError> {
 pub fn default_h2() -> f64 {
     100.0
 }
+
+/// The words of the keys the Arai kinds share (`law`, `gains`, `model`), as the loader spells
+/// them.
+pub(super) fn choices(key: &str) -> Option<&'static [&'static str]> {
+    match key {
+        "law" => Some(&["5", "8", "observer"]),
+        "gains" => Some(&["scheduled", "fixed"]),
+        "model" => Some(&["plant", "arai_table1"]),
+        _ => None,
+    }
+}

@@ -227,6 +227,13 @@ impl ControllerSettings for AraiPtpSpec {
         Scoring::Arrival
     }
 
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        match key {
+            "plan" => Some(&["paper", "min_time"]),
+            _ => super::arai_common::choices(key),
+        }
+    }
+
     fn targets(&self) -> Targets {
         Targets {
             phi: Some("target.phi"),

@@ -80,6 +80,10 @@ impl ControllerSettings for AraiStepSpec {
         Scoring::AraiFinal
     }
 
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        super::arai_common::choices(key)
+    }
+
     fn goal(&self) -> Goal {
         Goal {
             joints: [None, Some(self.psi_step.0)],

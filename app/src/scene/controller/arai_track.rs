@@ -99,6 +99,10 @@ impl ControllerSettings for AraiTrackSpec {
         Scoring::AraiFinal
     }
 
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        super::arai_common::choices(key)
+    }
+
     fn goal(&self) -> Goal {
         Goal {
             joints: [None, Some(self.psi_end.0)],

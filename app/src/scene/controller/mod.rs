@@ -12,18 +12,20 @@ mod hong_model;
 mod hong_vibration;
 mod open_loop;
 mod pd;
+mod slider;
 
 use super::Scene;
 use super::error::{FieldError, Refusal, SceneError, Source};
+use super::section::{self, Section};
 use serde::de::DeserializeOwned;
 use std::any::Any;
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 use toml::Spanned;
 use toml::de::DeTable;
-use underarm_control::Controller;
+use underarm_control::{ArmState, Controller, Report};
 
 pub use arai_common::{GainsSpec, LawSpec, ModelSpec};
 pub use arai_ptp::AraiPtpSpec;
@@ -33,6 +35,7 @@ pub use hong_averaging::HongAveragingSpec;
 pub use hong_vibration::{CompensationSpec, FeedbackSpec, HongVibrationSpec};
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
+pub use slider::{Quantity, Slider};
 
 /// What a controller's settings may need while they are checked.
 pub struct Context<'a> {
@@ -42,8 +45,9 @@ pub struct Context<'a> {
     pub control_period: f64,
 }
 
-/// How `underarm robustness` scores a kind's runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// How `underarm robustness` scores a kind's runs: one of the project's criteria, or the kind's
+/// own ([`Scoring::Custom`]).
+#[derive(Clone, Debug, Default)]
 pub enum Scoring {
     /// The run's `arrival` at the controller's [`Aim`](underarm_control::Aim), and no brake
     /// slip.
@@ -57,6 +61,32 @@ pub enum Scoring {
     /// The final angles within a band of the unperturbed run with the same seed.
     #[default]
     Reference,
+    /// The kind's own criterion.
+    Custom(Arc<dyn Score>),
+}
+
+/// A kind's own robustness criterion ([`Scoring::Custom`]), judged on what a finished run
+/// leaves (a run that diverged, or whose plan was refused, has failed already).
+pub trait Score: fmt::Debug + Send + Sync {
+    /// What counts as a success: a sentence for `robustness.md` and `robustness.json`.
+    fn description(&self) -> String;
+
+    /// None for a success, else the failure's kind (a snake_case word, the CSV's `failure`)
+    /// and a sentence.
+    fn judge(&self, run: &Finished) -> Option<(&'static str, String)>;
+}
+
+/// What a finished run leaves for a [`Score`] to judge.
+#[derive(Clone, Copy, Debug)]
+pub struct Finished<'a> {
+    /// The arm's true state at the end.
+    pub end: &'a ArmState,
+    /// The controller's report.
+    pub report: &'a Report,
+    /// When the brake first slipped, s (None: it never did).
+    pub first_slip: Option<f64>,
+    /// When the arm arrived at the controller's aim for good, s (None: it did not).
+    pub arrival: Option<f64>,
 }
 
 /// The `[controller]` keys the viewer's drag sets to the joint angles under the pointer
@@ -99,6 +129,18 @@ pub trait ControllerSettings:
         Targets::default()
     }
 
+    /// How the window offers the number at `key` (relative to `[controller]`, for example
+    /// `target.psi`). Default: the quantity its last part names ([`Quantity::of`]).
+    fn slider(&self, key: &str) -> Slider {
+        Slider::new(Quantity::of(key))
+    }
+
+    /// The words the setting at `key` (relative to `[controller]`) takes, offered as a combo
+    /// box. Default: none (a word setting is not offered).
+    fn choices(&self, _key: &str) -> Option<&'static [&'static str]> {
+        None
+    }
+
     /// What the plots mark. Default: nothing.
     fn goal(&self) -> Goal {
         Goal::default()
@@ -110,6 +152,8 @@ trait Settings: fmt::Debug + Send + Sync {
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal>;
     fn scoring(&self) -> Scoring;
     fn targets(&self) -> Targets;
+    fn slider(&self, key: &str) -> Slider;
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]>;
     fn goal(&self) -> Goal;
     fn clone_box(&self) -> Box<dyn Settings>;
     fn as_any(&self) -> &dyn Any;
@@ -125,6 +169,12 @@ impl<T: ControllerSettings> Settings for T {
     }
     fn targets(&self) -> Targets {
         ControllerSettings::targets(self)
+    }
+    fn slider(&self, key: &str) -> Slider {
+        ControllerSettings::slider(self, key)
+    }
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        ControllerSettings::choices(self, key)
     }
     fn goal(&self) -> Goal {
         ControllerSettings::goal(self)
@@ -142,10 +192,12 @@ impl<T: ControllerSettings> Settings for T {
 
 type Parse = fn(Spanned<DeTable<'_>>, &Context, &Source) -> Result<Box<dyn Settings>, SceneError>;
 
-/// The controller kinds a scene may name, by name (cheap to clone).
+/// The controller kinds a scene may name, by name, and the tables other modules own
+/// ([`Section`]s), by name (cheap to clone).
 #[derive(Clone)]
 pub struct Registry {
     kinds: Arc<BTreeMap<&'static str, Parse>>,
+    sections: Arc<BTreeMap<&'static str, section::Read>>,
 }
 
 impl fmt::Debug for Registry {
@@ -154,37 +206,13 @@ impl fmt::Debug for Registry {
     }
 }
 
-impl Default for Registry {
-    fn default() -> Self {
-        Registry::builtin()
-    }
-}
-
-fn builtin() -> Registry {
-    let mut r = Registry::empty();
-    r.register::<OpenLoopSpec>("open_loop")
-        .register::<PdSpec>("pd")
-        .register::<AraiPtpSpec>("arai_ptp")
-        .register::<AraiTrackSpec>("arai_track")
-        .register::<AraiStepSpec>("arai_step")
-        .register::<HongVibrationSpec>("hong_vibration")
-        .register::<HongAveragingSpec>("hong_averaging");
-    r
-}
-
 impl Registry {
-    /// No kinds at all.
+    /// No kinds and no sections at all.
     pub fn empty() -> Self {
         Registry {
             kinds: Arc::new(BTreeMap::new()),
+            sections: Arc::new(BTreeMap::new()),
         }
-    }
-
-    /// The project's own kinds: `arai_ptp`, `arai_step`, `arai_track`, `hong_averaging`,
-    /// `hong_vibration`, `open_loop` and `pd`.
-    pub fn builtin() -> Self {
-        static BUILTIN: OnceLock<Registry> = OnceLock::new();
-        BUILTIN.get_or_init(builtin).clone()
     }
 
     /// Adds the kind `name` with settings `S`: a scene names it with `kind = "name"`. A kind of
@@ -192,6 +220,18 @@ impl Registry {
     pub fn register<S: ControllerSettings>(&mut self, name: &'static str) -> &mut Self {
         Arc::make_mut(&mut self.kinds).insert(name, parse::<S>);
         self
+    }
+
+    /// Adds the table `[S::NAME]`, read and checked by `S`. A section of the same name is
+    /// replaced.
+    pub fn section<S: Section>(&mut self) -> &mut Self {
+        Arc::make_mut(&mut self.sections).insert(S::NAME, section::read_checked::<S>);
+        self
+    }
+
+    /// The sections' names with their readers, sorted.
+    pub(crate) fn sections(&self) -> impl Iterator<Item = (&'static str, section::Read)> + '_ {
+        self.sections.iter().map(|(&n, &r)| (n, r))
     }
 
     /// The kinds' names, sorted.
@@ -286,6 +326,16 @@ impl ControllerSpec {
     /// See [`ControllerSettings::targets`].
     pub fn targets(&self) -> Targets {
         self.settings.targets()
+    }
+
+    /// See [`ControllerSettings::slider`].
+    pub fn slider(&self, key: &str) -> Slider {
+        self.settings.slider(key)
+    }
+
+    /// See [`ControllerSettings::choices`].
+    pub fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        self.settings.choices(key)
     }
 
     /// See [`ControllerSettings::goal`].
