@@ -17,7 +17,7 @@ pub trait Section: DeserializeOwned + 'static {
     /// The table's name in the scene file (`robustness`).
     const NAME: &'static str;
     /// What the table holds, for the error where `NAME` is not a table ("expected a table:
-    /// ..."), e.g. "[robustness] with `runs`, `families` or `levels`".
+    /// ..."), e.g. "`[robustness]` with `runs`, `families` or `levels`".
     const EXPECTED: &'static str;
 
     /// Checks values; keys are relative to the table. Default: nothing beyond the types.
