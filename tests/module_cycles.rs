@@ -37,15 +37,6 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Edges the check tolerates for now, as (from, to) files relative to the repository. The
-/// scene loader still imports `plot::PaperFigure` (and
-/// `PAPER_FIGURES`) and `robustness::RobustnessSpec` (issue 21, deliver 2); the branch that
-/// moves those out of the loader empties this list. An entry whose edge is gone fails the check.
-const ALLOWED: &[(&str, &str)] = &[
-    ("app/src/scene/output.rs", "app/src/plot/paper.rs"),
-    ("app/src/scene/mod.rs", "app/src/robustness/spec.rs"),
-];
-
 /// A leaf of a `use` tree: its path and the name it binds (`None` for globs and `_`).
 type Leaf = (Vec<String>, Option<String>);
 
@@ -629,37 +620,19 @@ fn cycles(
     s.found
 }
 
-/// The report of every cycle in the crate rooted at `root` (empty when there is none), with
-/// `allowed` edges left out; also each allowed edge that no longer exists.
-fn report(root: &Path, shown: &str, allowed: &[(&str, &str)]) -> String {
+/// The report of every cycle in the crate rooted at `root` (empty when there is none).
+fn report(root: &Path, shown: &str) -> String {
     let krate = Crate::load(root, shown);
     let shown_of = |m: &Vec<String>| krate.files[m].shown.clone();
     let all = krate.edges();
     let mut out = String::new();
     let mut graph: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
-    let mut used = BTreeSet::new();
     for (from, edges) in &all {
         for edge in edges {
-            let pair = (shown_of(from), shown_of(&edge.to));
-            if let Some(k) = allowed
-                .iter()
-                .position(|&(a, b)| a == pair.0 && b == pair.1)
-            {
-                used.insert(k);
-                continue;
-            }
             graph
                 .entry(from.clone())
                 .or_default()
                 .insert(edge.to.clone());
-        }
-    }
-    for (k, (a, b)) in allowed.iter().enumerate() {
-        if !used.contains(&k) && a.starts_with(&parent_shown(shown)) {
-            let _ = writeln!(
-                out,
-                "allowed edge {a} -> {b} no longer exists: remove it from ALLOWED"
-            );
         }
     }
     let nodes: Vec<_> = krate.files.keys().cloned().collect();
@@ -689,18 +662,14 @@ fn report(root: &Path, shown: &str, allowed: &[(&str, &str)]) -> String {
 }
 
 /// Checks the crate under `crate_dir` (nothing when it does not exist): its library, and its
-/// binary's own modules (`main.rs`, with the allowances only where there is no library).
+/// binary's own modules (`main.rs`).
 fn check(crate_dir: &str) {
     let src = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join(crate_dir)
         .join("src");
-    let lib = src.join("lib.rs").is_file();
-    for (root, allowed) in [
-        ("lib.rs", ALLOWED),
-        ("main.rs", if lib { &[] } else { ALLOWED }),
-    ] {
+    for root in ["lib.rs", "main.rs"] {
         if src.join(root).is_file() {
-            let found = report(&src.join(root), &format!("{crate_dir}/src/{root}"), allowed);
+            let found = report(&src.join(root), &format!("{crate_dir}/src/{root}"));
             assert!(
                 found.is_empty(),
                 "import cycles between the files of {crate_dir}/src:\n{found}"
@@ -763,7 +732,7 @@ fn a_synthetic_cycle_is_found() {
     );
     write("e.rs", "use crate::c;\npub struct E(c::Shared);\n");
     write("t.rs", "use crate::a;\n");
-    let found = report(&dir.join("lib.rs"), "src/lib.rs", &[]);
+    let found = report(&dir.join("lib.rs"), "src/lib.rs");
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(
         found,
@@ -771,24 +740,5 @@ fn a_synthetic_cycle_is_found() {
          src/b.rs:4 -> src/a.rs (crate::a::g)\n\
          cycle of 2 files: src/c/d.rs, src/c/f.rs\n  src/c/d.rs:2 -> src/c/f.rs (super::F)\n  \
          src/c/f.rs:1 -> src/c/d.rs (super::D)\n"
-    );
-}
-
-/// A stale allowance is reported, so the list cannot outlive the edges it excuses.
-#[test]
-fn a_stale_allowance_is_reported() {
-    let dir = std::env::temp_dir().join(format!("module_cycles_stale_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("lib.rs"), "mod a;\n").unwrap();
-    std::fs::write(dir.join("a.rs"), "\n").unwrap();
-    let found = report(
-        &dir.join("lib.rs"),
-        "src/lib.rs",
-        &[("src/a.rs", "src/lib.rs")],
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
-    assert_eq!(
-        found,
-        "allowed edge src/a.rs -> src/lib.rs no longer exists: remove it from ALLOWED\n"
     );
 }

@@ -28,8 +28,6 @@ pub use comparison::Comparison;
 pub use corners::CornerErrors;
 pub use histogram::Histogram;
 pub use lint::lint;
-pub(crate) use paper::PAPER_FIGURES;
-pub use paper::PaperFigure;
 pub use paper_plot::PaperPlot;
 pub use phase::PhasePortrait;
 pub(crate) use phase::once_per_period;

@@ -1,7 +1,6 @@
 //! The papers' figures laid out as published (the same panels and axes), each from the run of
 //! the scene that reproduces it (`[output] figure`), and named after it (`arai_fig8.png`).
 
-use super::paper::PaperFigure;
 use super::run_info::{RunInfo, vibration_portrait};
 use super::series::Line;
 use super::{
@@ -9,6 +8,7 @@ use super::{
     TimeSeries,
 };
 use crate::record::Trace;
+use crate::scene::PaperFigure;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

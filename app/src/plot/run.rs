@@ -144,8 +144,9 @@ pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<Path
 mod tests {
     use super::*;
     use crate::brake::BrakeState;
-    use crate::plot::{Figure, Marks, axis::PAD, lint, once_per_period, paper::PaperFigure};
+    use crate::plot::{Figure, Marks, axis::PAD, lint, once_per_period};
     use crate::record::Sample;
+    use crate::scene::PaperFigure;
     use underarm_control::{ArmState, BrakeCommand, Measurement};
 
     /// Hong's free joint under `phi' = alpha sin(omega t)` (H(21b) with `u = phi''`), RK4 at

@@ -1,11 +1,11 @@
 //! What the plots know of the scene and the run ([`RunInfo`]), and joint 2's phase portrait
 //! with the averaged orbits that the run's plots and the paper figures both draw.
 
-use super::paper::PaperFigure;
 use super::series::{Marks, Window};
 use super::{PhasePortrait, Range, once_per_period, phase::averaged_orbit};
 use crate::experiment::RunResult;
 use crate::record::Trace;
+use crate::scene::PaperFigure;
 use crate::scene::Scene;
 use crate::scene::controller::Goal;
 

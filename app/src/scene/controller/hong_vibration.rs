@@ -250,6 +250,14 @@ impl ControllerSettings for HongVibrationSpec {
         Scoring::HongLanded
     }
 
+    fn choices(&self, key: &str) -> Option<&'static [&'static str]> {
+        match key {
+            "compensation" => Some(&["none", "eq34", "eq40"]),
+            "feedback" => Some(&["none", "per_period"]),
+            _ => None,
+        }
+    }
+
     fn targets(&self) -> Targets {
         Targets {
             phi: Some("target.phi"),
