@@ -33,7 +33,7 @@ impl Default for Settings {
 
 impl Settings {
     /// Checks the values for a run of `steps` control periods.
-    pub fn check(&self, steps: f64) -> Result<(), FieldError> {
+    pub(crate) fn check(&self, steps: f64) -> Result<(), FieldError> {
         at_most(
             "actuator.torque_limit",
             positive("actuator.torque_limit", self.torque_limit)?,
@@ -96,7 +96,7 @@ pub struct Response {
     pub torque_noise: f64,
 }
 
-pub struct Actuator {
+pub(crate) struct Actuator {
     torque_limit: f64,
     response: Response,
     period: f64,
@@ -109,7 +109,7 @@ pub struct Actuator {
 
 impl Actuator {
     /// An actuator whose commands before the first one arrives are `initial`.
-    pub fn new(
+    pub(crate) fn new(
         torque_limit: f64,
         response: Response,
         period: f64,
@@ -130,7 +130,7 @@ impl Actuator {
     }
 
     /// The command applied over this control period, given the controller's.
-    pub fn apply(&mut self, command: Command) -> Command {
+    pub(crate) fn apply(&mut self, command: Command) -> Command {
         let mut c = if self.response.delay > 0 {
             self.pending.push_back(command);
             self.pending.pop_front().unwrap_or(command)

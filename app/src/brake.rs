@@ -29,7 +29,7 @@ impl Default for Settings {
 
 impl Settings {
     /// Checks the values against a run of `duration` s (a lag at least as long never ends).
-    pub fn check(&self, duration: f64) -> Result<(), FieldError> {
+    pub(crate) fn check(&self, duration: f64) -> Result<(), FieldError> {
         let p = &self.params;
         at_most(
             "brake.holding_torque",
@@ -111,7 +111,7 @@ impl BrakeState {
     }
 
     /// Whether the disk is pressed (the brake transmits up to its holding torque).
-    pub fn is_engaged(self) -> bool {
+    pub(crate) fn is_engaged(self) -> bool {
         matches!(
             self,
             BrakeState::Holding | BrakeState::Slipping | BrakeState::Releasing
@@ -132,7 +132,7 @@ pub struct BrakeParams {
 
 /// The brake's state machine. Lags are counted in control periods from the command's change.
 #[derive(Clone, Debug)]
-pub struct Brake {
+pub(crate) struct Brake {
     pub params: BrakeParams,
     command: BrakeCommand,
     /// Time since the command last changed.
@@ -141,7 +141,7 @@ pub struct Brake {
 }
 
 impl Brake {
-    pub fn new(params: BrakeParams, initially_engaged: bool) -> Self {
+    pub(crate) fn new(params: BrakeParams, initially_engaged: bool) -> Self {
         let command = if initially_engaged {
             BrakeCommand::Engage
         } else {
@@ -157,7 +157,7 @@ impl Brake {
 
     /// Takes the command for the next period of length `dt`; returns whether the disk is
     /// pressed during it.
-    pub fn update(&mut self, command: BrakeCommand, dt: f64) -> bool {
+    pub(crate) fn update(&mut self, command: BrakeCommand, dt: f64) -> bool {
         if command != self.command {
             self.command = command;
             self.since = 0.0;
@@ -175,7 +175,7 @@ impl Brake {
     }
 
     /// The state for the period just updated, given whether joint 2 is sliding.
-    pub fn state(&self, sliding: bool) -> BrakeState {
+    pub(crate) fn state(&self, sliding: bool) -> BrakeState {
         match (self.command, self.engaged) {
             (BrakeCommand::Engage, false) => BrakeState::Engaging,
             (BrakeCommand::Release, false) => BrakeState::Released,

@@ -94,7 +94,7 @@ impl std::fmt::Display for Divergence {
 impl Divergence {
     /// A machine-readable name of what diverged: `runaway` (the plant's state), `bad_reading`
     /// or `bad_torque` (non-finite).
-    pub fn code(&self) -> &'static str {
+    pub(crate) fn code(&self) -> &'static str {
         match self.cause {
             Cause::State => "runaway",
             Cause::Reading(_) => "bad_reading",
@@ -129,7 +129,7 @@ pub enum StepError {
 impl StepError {
     /// A machine-readable name of why the step failed: the divergence's code, or
     /// `record_mismatch`.
-    pub fn code(&self) -> &'static str {
+    pub(crate) fn code(&self) -> &'static str {
         match self {
             StepError::Diverged(d) => d.code(),
             StepError::Record { .. } => "record_mismatch",
@@ -206,7 +206,7 @@ impl ExperimentBuilder {
 
     /// Moves this plant instead of the scene's `[plant]` engine. It should start in the scene's
     /// `[initial]` state.
-    pub fn plant(mut self, plant: Box<dyn Plant>) -> Self {
+    pub(crate) fn plant(mut self, plant: Box<dyn Plant>) -> Self {
         self.plant = Some(plant);
         self
     }

@@ -22,49 +22,49 @@ impl FieldError {
 
 /// Control periods in one run: 1e8 is 27.8 h at 1 ms, far past any experiment in the papers
 /// (seconds) and about an hour of wall time on the analytic plant.
-pub const MAX_STEPS: f64 = 1e8;
+pub(crate) const MAX_STEPS: f64 = 1e8;
 /// Physics steps in one run (control periods times `substeps`): 1e9 is hours on either plant.
-pub const MAX_PHYSICS_STEPS: f64 = 1e9;
+pub(crate) const MAX_PHYSICS_STEPS: f64 = 1e9;
 /// `plant.substeps` and `plant.solver_iterations`: 1000 gives a 1 us physics step at 1 ms.
-pub const MAX_SUBSTEPS: u64 = 1000;
-pub const MAX_SOLVER_ITERATIONS: u64 = 1000;
+pub(crate) const MAX_SUBSTEPS: u64 = 1000;
+pub(crate) const MAX_SOLVER_ITERATIONS: u64 = 1000;
 /// `duration / control_period` must be a whole number to this relative tolerance: decimal
 /// inputs carry about 1e-16 of rounding, a real mismatch (a period that does not divide the
 /// run) at least 1 / steps.
-pub const PERIOD_TOLERANCE: f64 = 1e-9;
+pub(crate) const PERIOD_TOLERANCE: f64 = 1e-9;
 /// Link lengths, m: a millimetre to a hundred metres.
-pub const LENGTH: [f64; 2] = [1e-3, 1e2];
+pub(crate) const LENGTH: [f64; 2] = [1e-3, 1e2];
 /// Link masses, kg.
-pub const MASS: [f64; 2] = [1e-6, 1e6];
+pub(crate) const MASS: [f64; 2] = [1e-6, 1e6];
 /// Inertias (links, rotor), kg m^2; friction coefficients (N m s/rad, N m) and the gear's
 /// damping: 1e6 is a thousand times a tonne-scale arm's.
-pub const MAX_INERTIA: f64 = 1e6;
-pub const MAX_FRICTION: f64 = 1e6;
+pub(crate) const MAX_INERTIA: f64 = 1e6;
+pub(crate) const MAX_FRICTION: f64 = 1e6;
 /// Torque bounds (`actuator.torque_limit`, `brake.holding_torque`), N m: a limit far over any
 /// drive is how a scene asks for an unlimited one (a runaway then diverges at 1e4 rad/s, as the
 /// tests drive it with 1e9); 1e12 keeps the torque's square and its sums finite.
-pub const MAX_TORQUE: f64 = 1e12;
+pub(crate) const MAX_TORQUE: f64 = 1e12;
 /// Gear stiffness, N m/rad (a harmonic drive: about 1e4).
-pub const MAX_STIFFNESS: f64 = 1e9;
+pub(crate) const MAX_STIFFNESS: f64 = 1e9;
 /// Initial angles, rad: at 1e6 rad a double still resolves 1e-10 rad, five orders below the
 /// finest encoder count (2 pi / 200 000).
-pub const MAX_ANGLE: f64 = 1e6;
+pub(crate) const MAX_ANGLE: f64 = 1e6;
 /// Encoder counts per revolution (a 32-bit encoder).
-pub const MAX_COUNTS: u64 = 1 << 32;
+pub(crate) const MAX_COUNTS: u64 = 1 << 32;
 /// Sensor noise standard deviation, rad.
-pub const MAX_NOISE: f64 = 1.0;
+pub(crate) const MAX_NOISE: f64 = 1.0;
 /// A scene file, bytes.
-pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+pub(crate) const MAX_SCENE_BYTES: u64 = 16 << 20;
 /// A table file a scene names (`torque = { kind = "table", file = ... }`), bytes.
-pub const MAX_TABLE_BYTES: u64 = 64 << 20;
+pub(crate) const MAX_TABLE_BYTES: u64 = 64 << 20;
 /// Rows of a plan's precomputed table (Arai's tracking tables: five numbers a row, 400 MB).
-pub const MAX_PLAN_ROWS: f64 = 1e7;
+pub(crate) const MAX_PLAN_ROWS: f64 = 1e7;
 /// Runs in one sweep (grid points times seeds): ten times the largest sweep in the papers'
 /// reproductions (a 10 000-point grid).
-pub const MAX_SWEEP_RUNS: f64 = 1e5;
+pub(crate) const MAX_SWEEP_RUNS: f64 = 1e5;
 
 /// `v` within `[lo, hi]` (and finite), or an error saying so in `unit`.
-pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, FieldError> {
+pub(crate) fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, FieldError> {
     if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(v)
     } else {
@@ -77,7 +77,7 @@ pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, 
 
 /// A file's size, refused when it is not a regular file (a device, a FIFO, a folder) or larger
 /// than `max` bytes.
-pub fn regular_file(path: &std::path::Path, max: u64) -> Result<u64, String> {
+pub(crate) fn regular_file(path: &std::path::Path, max: u64) -> Result<u64, String> {
     let meta =
         std::fs::metadata(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     if !meta.is_file() {
@@ -98,7 +98,7 @@ pub fn regular_file(path: &std::path::Path, max: u64) -> Result<u64, String> {
 
 /// Reads a text file of at most `max` bytes that [`regular_file`] accepts (reading no more than
 /// `max + 1` bytes, whatever the file became since).
-pub fn read_text(path: &std::path::Path, max: u64) -> Result<String, String> {
+pub(crate) fn read_text(path: &std::path::Path, max: u64) -> Result<String, String> {
     use std::io::Read;
     regular_file(path, max)?;
     let mut text = String::new();
@@ -150,7 +150,7 @@ pub fn non_negative(key: &str, v: f64) -> Result<f64, FieldError> {
 }
 
 /// An integer count from 1 to `max`.
-pub fn count(key: &str, n: u64, max: u64) -> Result<usize, FieldError> {
+pub(crate) fn count(key: &str, n: u64, max: u64) -> Result<usize, FieldError> {
     if (1..=max).contains(&n) {
         Ok(n as usize)
     } else {

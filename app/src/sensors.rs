@@ -45,7 +45,7 @@ const JOINTS: [&str; 2] = ["phi", "psi"];
 
 impl Settings {
     /// Checks the values for a run sampled every `control_period` s.
-    pub fn check(&self, control_period: f64) -> Result<(), FieldError> {
+    pub(crate) fn check(&self, control_period: f64) -> Result<(), FieldError> {
         for (j, n) in JOINTS.iter().zip(self.counts_per_rev) {
             if n > limits::MAX_COUNTS {
                 return Err(FieldError::new(
@@ -121,7 +121,7 @@ pub enum PhiEncoder {
     Motor,
 }
 
-pub struct Sensors {
+pub(crate) struct Sensors {
     spec: Settings,
     period: f64,
     /// Low-pass coefficient per period: `y += a (x - y)`, `a = 1 - exp(-2 pi fc T)`.
@@ -132,7 +132,7 @@ pub struct Sensors {
 }
 
 impl Sensors {
-    pub fn new(spec: Settings, period: f64, seed: u64) -> Self {
+    pub(crate) fn new(spec: Settings, period: f64, seed: u64) -> Self {
         let lowpass = (spec.lowpass_hz > 0.0).then(|| lowpass_gain(spec.lowpass_hz, period));
         Sensors {
             spec,
@@ -145,12 +145,12 @@ impl Sensors {
     }
 
     /// Encoder resolution of joint `i`, rad per count (`None`: ideal).
-    pub fn resolution(&self, i: usize) -> Option<f64> {
+    pub(crate) fn resolution(&self, i: usize) -> Option<f64> {
         (self.spec.counts_per_rev[i] > 0).then(|| TAU / self.spec.counts_per_rev[i] as f64)
     }
 
     /// The readings at the start of control period `step` (time `step` periods).
-    pub fn measure(&mut self, step: usize, s: &ArmState) -> Measurement {
+    pub(crate) fn measure(&mut self, step: usize, s: &ArmState) -> Measurement {
         let mut angles = [s.phi, s.psi];
         for (i, a) in angles.iter_mut().enumerate() {
             let std = self.spec.noise[i];

@@ -29,7 +29,7 @@ pub struct StepSettings {
 }
 
 impl StepSettings {
-    pub fn of(cfg: &PlantConfig) -> StepSettings {
+    pub(crate) fn of(cfg: &PlantConfig) -> StepSettings {
         StepSettings {
             control_period: cfg.control_period.to_bits(),
             substeps: cfg.substeps,
@@ -62,10 +62,6 @@ impl RapierBatch {
             arms: Vec::new(),
             steps: StepSettings::of(cfg),
         }
-    }
-
-    pub fn settings(&self) -> StepSettings {
-        self.steps
     }
 
     /// Adds `cfg`'s arm in its initial state.
@@ -110,7 +106,7 @@ impl RapierBatch {
     }
 
     /// Puts the arm in `state` (the gear's spring relaxed), its brake as it was.
-    pub fn set_state(&mut self, id: ArmId, state: ArmState) -> Result<(), BatchError> {
+    pub(crate) fn set_state(&mut self, id: ArmId, state: ArmState) -> Result<(), BatchError> {
         let slot = self.arms.get_mut(id.0).ok_or(BatchError::NoArm(id.0))?;
         let arm = slot.take().ok_or(BatchError::NoArm(id.0))?;
         *slot = Some(arm.rebuilt(&mut self.world, state));

@@ -49,7 +49,7 @@ impl Default for Settings {
 
 impl Settings {
     /// Checks the values for a run of `steps` control periods.
-    pub fn check(&self, steps: f64) -> Result<(), FieldError> {
+    pub(crate) fn check(&self, steps: f64) -> Result<(), FieldError> {
         let substeps = limits::count("plant.substeps", self.substeps as u64, limits::MAX_SUBSTEPS)?;
         if steps * substeps as f64 > limits::MAX_PHYSICS_STEPS {
             return Err(FieldError::new(

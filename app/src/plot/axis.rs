@@ -19,7 +19,7 @@ impl Range {
     /// The smallest interval holding every finite value, padded by `PAD`; a flat or empty set
     /// gets a unit-wide interval around its value (or zero). Values are clamped to
     /// `±LARGEST` so that the span and its padding stay finite.
-    pub fn of(values: impl IntoIterator<Item = f64>) -> Range {
+    pub(crate) fn of(values: impl IntoIterator<Item = f64>) -> Range {
         let (lo, hi) = values
             .into_iter()
             .filter(|v| v.is_finite())
@@ -44,7 +44,7 @@ impl Range {
     }
 
     /// An interval exactly as given (for time axes and fixed scales).
-    pub fn exact(lo: f64, hi: f64) -> Range {
+    pub(crate) fn exact(lo: f64, hi: f64) -> Range {
         if hi > lo {
             Range { lo, hi }
         } else {
@@ -66,7 +66,7 @@ const PLOTTERS_DECIMALS: i32 = 5;
 /// Such an axis labels each tick by its offset from a round value inside the range
 /// (`+2e-8`), and shows that value once ([`Ticks::offset`], `+0.5235988`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ticks {
+pub(crate) struct Ticks {
     /// The offset's value, and the exponent of the ticks' unit `10^e`; `None`: plotters'
     /// labels.
     offset: Option<(f64, i32)>,
@@ -75,7 +75,7 @@ pub struct Ticks {
 }
 
 impl Ticks {
-    pub fn new(range: Range, labels: usize) -> Ticks {
+    pub(crate) fn new(range: Range, labels: usize) -> Ticks {
         let span = range.hi - range.lo;
         let unit = (span / labels.max(1) as f64).log10().floor() as i32;
         if !(span > 0.0 && span.is_finite()) || -unit <= PLOTTERS_DECIMALS {
@@ -95,7 +95,7 @@ impl Ticks {
     }
 
     /// The text shown once beside the axis: what every tick label is added to.
-    pub fn offset(&self) -> Option<String> {
+    pub(crate) fn offset(&self) -> Option<String> {
         match self.offset {
             Some((base, _)) if base != 0.0 => {
                 Some(format!("{base:+.*}", self.offset_decimals as usize))
@@ -105,7 +105,7 @@ impl Ticks {
     }
 
     /// The label of the tick at `v`; `None`: plotters' own.
-    pub fn label(&self, v: f64) -> Option<String> {
+    pub(crate) fn label(&self, v: f64) -> Option<String> {
         let (base, unit) = self.offset?;
         let count = ((v - base) / 10f64.powi(unit)).round() as i64;
         Some(if count == 0 {

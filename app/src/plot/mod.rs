@@ -5,22 +5,22 @@
 //! `STEM.png` and `STEM.svg`. [`run_figures`] picks the figures a run's trace supports, and
 //! [`lint`] checks that a figure is fit for print (text size, legends off the data).
 
-pub(crate) mod axis;
+pub mod axis;
 mod comparison;
 mod corners;
 mod histogram;
 mod legend;
 mod lint;
 mod paper;
-pub(crate) mod phase;
+pub mod phase;
 mod run;
 mod schedule;
-pub(crate) mod series;
-pub(crate) mod stick;
+pub mod series;
+pub mod stick;
 mod sweep_map;
 mod sweep_plots;
 
-pub use axis::Range;
+pub(crate) use axis::Range;
 pub(crate) use axis::decimate;
 pub use comparison::Comparison;
 pub use corners::CornerErrors;
@@ -28,12 +28,12 @@ pub use histogram::Histogram;
 pub use lint::lint;
 pub(crate) use paper::PAPER_FIGURES;
 pub use paper::{PaperFigure, PaperPlot};
-pub use phase::PhasePortrait;
+pub(crate) use phase::PhasePortrait;
 pub(crate) use phase::once_per_period;
 pub use run::{AnyFigure, RunInfo, run_figures, write_plots, write_run_plots};
 pub use schedule::AmplitudeSchedule;
 pub use series::{Marks, TimeSeries, Window};
-pub use stick::{StickDiagram, sample_every};
+pub(crate) use stick::{StickDiagram, sample_every};
 pub use sweep_map::ErrorMap;
 pub use sweep_plots::write_sweep_plots;
 

@@ -128,7 +128,12 @@ impl TimeSeries {
     /// The run's `psi` (with the `psi_d` channel when the controller records one), `phi` (with
     /// `phi_d`), applied torque (with the commanded one when the limit cut it) and, with desired
     /// angles, the error; over the samples in `window`.
-    pub fn from_trace(title: &str, trace: &Trace, marks: &Marks, window: Window) -> TimeSeries {
+    pub(crate) fn from_trace(
+        title: &str,
+        trace: &Trace,
+        marks: &Marks,
+        window: Window,
+    ) -> TimeSeries {
         let ks = window.samples(trace);
         let t: Vec<f64> = ks.clone().map(|k| trace.time(k)).collect();
         let column = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
@@ -502,7 +507,7 @@ pub(crate) fn brake_spans(trace: &Trace) -> Vec<Span> {
 /// state that covers most of it (none when the brake is engaged for less than half of it), and
 /// neighbouring columns of one state make one span. A long run whose brake flicks between
 /// holding and slipping many times a pixel is drawn with at most one rectangle a column.
-pub fn shading(spans: &[Span], t: Range, columns: usize) -> Vec<Span> {
+pub(crate) fn shading(spans: &[Span], t: Range, columns: usize) -> Vec<Span> {
     let columns = columns.max(1);
     let width = (t.hi - t.lo) / columns as f64;
     // Per column: the time held and the time slipping.

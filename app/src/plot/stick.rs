@@ -34,7 +34,7 @@ pub struct StickDiagram {
 }
 
 /// Indices of the samples every `interval` seconds from the first, and the last one.
-pub fn sample_every(trace: &Trace, interval: f64) -> Vec<usize> {
+pub(crate) fn sample_every(trace: &Trace, interval: f64) -> Vec<usize> {
     let n = trace.samples.len();
     if n == 0 {
         return Vec::new();
@@ -102,7 +102,7 @@ fn fit_aspect(x: Range, y: Range, w: f64, h: f64) -> (Range, Range) {
 
 impl StickDiagram {
     /// The true poses `adaptive_poses` picks in `window`.
-    pub fn from_trace(
+    pub(crate) fn from_trace(
         title: &str,
         lengths: [f64; 2],
         trace: &Trace,

@@ -117,7 +117,10 @@ fn together(
 fn controller(nominal: &Scene, seed: u64) -> Result<Box<dyn Controller>, String> {
     let mut model = nominal.clone();
     model.timing.seed = seed;
-    model.controller.build(&model).map_err(|r| r.reason().to_string())
+    model
+        .controller
+        .build(&model)
+        .map_err(|r| r.reason().to_string())
 }
 
 /// The run of `job` on a plant of its own, `plant`.

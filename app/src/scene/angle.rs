@@ -46,7 +46,7 @@ impl Visitor<'_> for AngleVisitor {
 }
 
 /// Parses `[-][a][*]pi[/b]`, `x deg`, `x rad` or `x`.
-pub fn parse(text: &str) -> Option<f64> {
+pub(crate) fn parse(text: &str) -> Option<f64> {
     let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
     if let Some(deg) = s.strip_suffix("deg").or_else(|| s.strip_suffix('°')) {
         return number(deg).map(f64::to_radians);

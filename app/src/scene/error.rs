@@ -122,7 +122,7 @@ impl Refusal {
 
     /// The typed reason (downcast it to the kind's error type: `reason().downcast_ref()` on
     /// `dyn Error`).
-    pub fn reason(&self) -> &dyn Reason {
+    pub(crate) fn reason(&self) -> &dyn Reason {
         &*self.reason
     }
 
@@ -146,7 +146,7 @@ pub struct Source<'a> {
 }
 
 impl Source<'_> {
-    pub fn line_of(&self, offset: usize) -> usize {
+    pub(crate) fn line_of(&self, offset: usize) -> usize {
         self.text[..offset.min(self.text.len())]
             .matches('\n')
             .count()
@@ -154,7 +154,7 @@ impl Source<'_> {
     }
 
     /// The span of a dotted key (the deepest part of it that exists in the file).
-    pub fn span_of(&self, key: &str) -> Option<Range<usize>> {
+    pub(crate) fn span_of(&self, key: &str) -> Option<Range<usize>> {
         let root = DeTable::parse(self.text).ok()?;
         let mut table = root.get_ref();
         let mut span = None;
@@ -169,7 +169,7 @@ impl Source<'_> {
         span
     }
 
-    pub fn error(&self, e: FieldError) -> SceneError {
+    pub(crate) fn error(&self, e: FieldError) -> SceneError {
         let line = self.span_of(&e.key).map(|s| self.line_of(s.start));
         SceneError {
             file: self.file.to_string(),
@@ -181,7 +181,7 @@ impl Source<'_> {
     }
 
     /// A deserialization error, with the key path serde tracked.
-    pub fn serde_error(
+    pub(crate) fn serde_error(
         &self,
         prefix: &str,
         e: serde_path_to_error::Error<toml::de::Error>,

@@ -7,7 +7,7 @@ use serde::Deserialize;
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
-pub struct SceneFile {
+pub(crate) struct SceneFile {
     pub name: String,
     pub duration: f64,
     pub control_period: Option<f64>,
@@ -30,7 +30,7 @@ pub struct SceneFile {
 
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
-pub struct InitialFile {
+pub(crate) struct InitialFile {
     pub phi: Option<Angle>,
     pub psi: Option<Angle>,
     pub phi_dot: Option<f64>,

@@ -12,10 +12,10 @@ mod overrides;
 pub mod sweep;
 pub mod timing;
 
-pub use crate::limits;
+pub(crate) use crate::limits;
 pub use crate::limits::{at_most, finite, non_negative, positive};
 pub use crate::plant::Engine;
-pub use crate::plant::arm::JointMode;
+pub(crate) use crate::plant::arm::JointMode;
 pub use controller::{ControllerSettings, ControllerSpec, Registry};
 pub use error::{FieldError, Reason, Refusal, Refused, SceneError, Source};
 pub use overrides::Override;
@@ -180,7 +180,7 @@ impl Scene {
     }
 
     /// The controller kinds the scene was read with (and is read again with after an override).
-    pub fn registry(&self) -> &Registry {
+    pub(crate) fn registry(&self) -> &Registry {
         &self.registry
     }
 

@@ -51,7 +51,7 @@ impl Default for Settings {
 
 impl Table {
     /// Checks the table and gives its settings.
-    pub fn check(&self) -> Result<Settings, FieldError> {
+    pub(crate) fn check(&self) -> Result<Settings, FieldError> {
         let d = Settings::default();
         Ok(Settings {
             dir: self.dir.as_deref().map(inside_out).transpose()?,

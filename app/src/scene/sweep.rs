@@ -49,14 +49,14 @@ pub struct DrawSpec {
 
 impl Axis {
     /// How many values the axis takes (checked by [`SweepSpec::check`] first for a range).
-    pub fn count(&self) -> usize {
+    pub(crate) fn count(&self) -> usize {
         match self {
             Axis::Values(v) => v.len(),
             Axis::Range { from, to, step } => ((to.0 - from.0) / step.0).round() as usize + 1,
         }
     }
 
-    pub fn values(&self) -> Vec<f64> {
+    pub(crate) fn values(&self) -> Vec<f64> {
         match self {
             Axis::Values(v) => v.iter().map(|a| a.0).collect(),
             Axis::Range { from, to, step } => {
@@ -68,7 +68,7 @@ impl Axis {
 }
 
 impl SweepSpec {
-    pub fn check(&self) -> Result<(), FieldError> {
+    pub(crate) fn check(&self) -> Result<(), FieldError> {
         for (key, axis) in &self.grid {
             let k = format!("grid.{key}");
             match axis {

@@ -15,7 +15,7 @@ pub struct Settings {
 
 impl Settings {
     /// A run of `duration` s, the other keys at their defaults.
-    pub fn new(duration: f64) -> Self {
+    pub(crate) fn new(duration: f64) -> Self {
         Settings {
             duration,
             control_period: 1e-3,
@@ -24,13 +24,13 @@ impl Settings {
     }
 
     /// Control periods in the run.
-    pub fn steps(&self) -> usize {
+    pub(crate) fn steps(&self) -> usize {
         (self.duration / self.control_period).round() as usize
     }
 
     /// `duration` and `control_period`: positive, a whole number of periods in the run (to
     /// [`limits::PERIOD_TOLERANCE`]), and at most [`limits::MAX_STEPS`] of them.
-    pub fn check(&self) -> Result<(), FieldError> {
+    pub(crate) fn check(&self) -> Result<(), FieldError> {
         let duration = positive("duration", self.duration)?;
         let control_period = positive("control_period", self.control_period)?;
         if control_period > duration {

@@ -39,7 +39,7 @@ pub enum ModelSpec {
 }
 
 impl ModelSpec {
-    pub fn model(self, scene: &Scene) -> ArmModel {
+    pub(crate) fn model(self, scene: &Scene) -> ArmModel {
         match self {
             ModelSpec::Plant => scene.arm.model(),
             ModelSpec::AraiTable1 => ArmParams::arai_table1().model(),
@@ -47,7 +47,7 @@ impl ModelSpec {
     }
 }
 
-pub fn law(spec: LawSpec, h2: f64) -> Law {
+pub(crate) fn law(spec: LawSpec, h2: f64) -> Law {
     match spec {
         LawSpec::A5 => Law::A5,
         LawSpec::A8 => Law::A8,
@@ -55,23 +55,23 @@ pub fn law(spec: LawSpec, h2: f64) -> Law {
     }
 }
 
-pub fn schedule(spec: GainsSpec, model: &ArmModel, psi0: f64, pole: f64) -> GainSchedule {
+pub(crate) fn schedule(spec: GainsSpec, model: &ArmModel, psi0: f64, pole: f64) -> GainSchedule {
     match spec {
         GainsSpec::Scheduled => GainSchedule::Scheduled { pole },
         GainsSpec::Fixed => GainSchedule::fixed_at(model, psi0, pole),
     }
 }
 
-pub fn check_pole(pole: f64) -> Result<(), FieldError> {
+pub(crate) fn check_pole(pole: f64) -> Result<(), FieldError> {
     positive("pole", pole).map(|_| ())
 }
 
-pub fn check_h2(h2: f64) -> Result<(), FieldError> {
+pub(crate) fn check_h2(h2: f64) -> Result<(), FieldError> {
     non_negative("h2", h2).map(|_| ())
 }
 
 /// The paper's observer pole when none is given, rad/s: a 100 rad/s (16 Hz) cut-off sits above
 /// the closed loop's -34.2 and below the 1 kHz sampling.
-pub fn default_h2() -> f64 {
+pub(crate) fn default_h2() -> f64 {
     100.0
 }

@@ -14,7 +14,7 @@ use underarm_control::arai::{PlanError, PsiTrajectory, TrackController};
 
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
-pub struct AraiTrackSpec {
+pub(crate) struct AraiTrackSpec {
     pub psi_end: Angle,
     /// `T2 - T1`, s, brake windows included.
     pub duration: f64,

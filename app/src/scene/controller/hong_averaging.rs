@@ -12,7 +12,7 @@ use underarm_control::hong::{Gains, HongAveraging};
 
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
-pub struct HongAveragingSpec {
+pub(crate) struct HongAveragingSpec {
     pub alpha: f64,
     /// rad/s; a number or a multiple of pi (`"4pi"`).
     pub omega: Angle,

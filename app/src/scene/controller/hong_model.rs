@@ -35,7 +35,7 @@ pub struct FrictionOverride {
 }
 
 impl ModelSpec {
-    pub fn check(&self) -> Result<(), FieldError> {
+    pub(crate) fn check(&self) -> Result<(), FieldError> {
         for (name, l) in [("link1", &self.link1), ("link2", &self.link2)] {
             let key = |k: &str| format!("model.{name}.{k}");
             for (k, v) in [("length", l.length), ("mass", l.mass)] {
@@ -58,7 +58,7 @@ impl ModelSpec {
     }
 
     /// The plant's arm with these overrides.
-    pub fn model(&self, scene: &Scene) -> ArmModel {
+    pub(crate) fn model(&self, scene: &Scene) -> ArmModel {
         let mut arm = scene.arm;
         let link = |l: &mut Link, o: &LinkOverride| {
             l.length = o.length.unwrap_or(l.length);

@@ -134,7 +134,10 @@ impl HongVibrationSpec {
             ("controller.target.psi", self.target.psi.0),
         ] {
             if distance_to_grid(x, 0.0, PI) < REST_MARGIN {
-                return Err(Refusal::new(Some(what.into()), PlanError::NearSaddle { psi: x }));
+                return Err(Refusal::new(
+                    Some(what.into()),
+                    PlanError::NearSaddle { psi: x },
+                ));
             }
         }
         let psi = self.target.psi.0;

@@ -4,13 +4,13 @@
 //! all read the registry. The project's own kinds, each in its own file, go through it too.
 
 mod arai_common;
-mod arai_ptp;
+pub mod arai_ptp;
 mod arai_step;
 mod arai_track;
 mod hong_averaging;
-mod hong_model;
-mod hong_vibration;
-mod open_loop;
+pub mod hong_model;
+pub mod hong_vibration;
+pub mod open_loop;
 mod pd;
 
 use super::Scene;
@@ -28,8 +28,8 @@ use underarm_control::Controller;
 pub use arai_common::{GainsSpec, LawSpec, ModelSpec};
 pub use arai_ptp::AraiPtpSpec;
 pub use arai_step::AraiStepSpec;
-pub use arai_track::AraiTrackSpec;
-pub use hong_averaging::HongAveragingSpec;
+pub(crate) use arai_track::AraiTrackSpec;
+pub(crate) use hong_averaging::HongAveragingSpec;
 pub use hong_vibration::{CompensationSpec, FeedbackSpec, HongVibrationSpec};
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
@@ -174,7 +174,7 @@ fn builtin() -> Registry {
 
 impl Registry {
     /// No kinds at all.
-    pub fn empty() -> Self {
+    pub(crate) fn empty() -> Self {
         Registry {
             kinds: Arc::new(BTreeMap::new()),
         }
@@ -195,7 +195,7 @@ impl Registry {
     }
 
     /// The kinds' names, sorted.
-    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+    pub(crate) fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
         self.kinds.keys().copied()
     }
 
@@ -279,17 +279,17 @@ impl ControllerSpec {
     }
 
     /// See [`ControllerSettings::scoring`].
-    pub fn scoring(&self) -> Scoring {
+    pub(crate) fn scoring(&self) -> Scoring {
         self.settings.scoring()
     }
 
     /// See [`ControllerSettings::targets`].
-    pub fn targets(&self) -> Targets {
+    pub(crate) fn targets(&self) -> Targets {
         self.settings.targets()
     }
 
     /// See [`ControllerSettings::goal`].
-    pub fn goal(&self) -> Goal {
+    pub(crate) fn goal(&self) -> Goal {
         self.settings.goal()
     }
 }
