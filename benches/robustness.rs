@@ -17,6 +17,7 @@ const SCENES: &[&str] = &[
 ];
 
 /// User plus system CPU time of this process so far, s.
+#[allow(unsafe_code)] // getrusage: std has no safe form.
 fn cpu_time() -> f64 {
     // SAFETY: getrusage writes into the zeroed struct it is given.
     let usage = unsafe {

@@ -1,6 +1,8 @@
 //! The library API: split steps, a caller's controller, state set and reset, typed overrides,
 //! located refusals, and the check of a controller's recorded values against its channels.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::Path;
 use underarm::experiment::{Experiment, StepError};
 use underarm::scene::{Override, Scene};

@@ -3,6 +3,8 @@
 //! arai_fig8_min_time.png` (docs/arai.md's), and each run's arrival, measured on the arm within
 //! one count, against the minimum-time limits.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::{number, run, scene};

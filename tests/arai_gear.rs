@@ -2,6 +2,8 @@
 //! joint-1 friction (and a motor-side encoder reads it), link 1 follows through the spring and
 //! damper.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use underarm::plant::analytic::AnalyticPlant;
 use underarm::plant::rapier::RapierPlant;
 use underarm::plant::{Gear, Plant, PlantConfig, PlantInput};

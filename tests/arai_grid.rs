@@ -1,6 +1,8 @@
 //! Arai & Tachi, accuracy text: PTP from (0, 0) to 42 targets, `phi_end` 0..pi/2 and `psi_end`
 //! pi/12..pi/2 in steps of pi/12. The paper's hardware: psi error under 1.3e-3 rad.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use rayon::prelude::*;

@@ -1,6 +1,8 @@
 //! Model mismatch (ours): the PTP move on a plant with the text's m2 = 1.1 kg, the controller on
 //! Table I. The feedforward of eq. 4 is off by the mass ratio; the feedback must absorb it.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::{PSI_COUNT, final_error, number, run, scene};

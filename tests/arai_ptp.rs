@@ -1,5 +1,7 @@
 //! Arai & Tachi Fig. 8: the PTP move (0, 0) -> (pi/2, pi/3) on both plants.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::{PHI_COUNT, PSI_COUNT, final_error, number, on, run, scene};

@@ -2,6 +2,8 @@
 //! lags, count phases and plant parameters. The paper: psi error mean 4.5e-4 rad, standard
 //! deviation 1.7e-4 rad, with an encoder of 2.6e-4 rad.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::PSI_COUNT;

@@ -8,6 +8,8 @@
 //! peak-to-peak (the joint rests between two encoder edges). Lost stability: over 100 counts,
 //! an oscillation grown out of the quantizer's scale into the (lifted) torque limit.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::{PSI_COUNT, number, on, run, scene};

@@ -1,5 +1,7 @@
 //! `underarm sweep` as a user meets it: files, aggregates, and bad input (exit status 2).
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod cli_support;
 use cli_support::{scratch, underarm};
 

@@ -1,5 +1,7 @@
 //! Arai & Tachi Fig. 7: tracking of eq. 14, 0 -> 1 rad in T2 - T1 = 0.5 s, law A(8), pole -41.5.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod arai_support;
 
 use arai_support::{number, on, run, scene};

@@ -1,5 +1,7 @@
 //! The command line as a user meets it: the default run, determinism, and bad input.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::Path;
 mod cli_support;
 use cli_support::{scratch, underarm};

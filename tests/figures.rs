@@ -3,6 +3,8 @@
 //! PNG and SVG under the paper's name. The figures are kept in the test's target folder
 //! (`target/tmp/figures/`) to be looked at.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::Path;
 use underarm::experiment::Experiment;
 use underarm::plot::{self, RunInfo, Window};

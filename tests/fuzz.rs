@@ -4,6 +4,8 @@
 //! The cases are seeded (the same every run); `UNDERARM_FUZZ_CASES` sets how many (default 300),
 //! `UNDERARM_FUZZ_SEED` another seed.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,8 @@
 //! Hong Figs. 2-4: the averaged system beside the full one (analytic plant: this is about the
 //! model, not the engine).
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod hong_support;
 use hong_support::*;
 

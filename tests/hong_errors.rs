@@ -1,5 +1,7 @@
 //! Bad Hong scenes: located errors for bad keys and values, refused plans, exit status 2.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::Path;
 use std::process::Command;
 use underarm::experiment::Experiment;

@@ -2,6 +2,8 @@
 //! plant (this is about the plant's response to the vibration), and its landing at rest: the
 //! arm must stay put for the 10 s after the vibration stops.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod hong_support;
 use hong_support::*;
 
@@ -9,6 +11,7 @@ use hong_support::*;
 /// `rest_rate` (9e-5 rad/s) after it, and so 1e-3 rad over the 10 s watched after the stop.
 const HOLD: f64 = 1e-3;
 
+/// Runs the scene at `path` and checks that its free joint landed and stayed at rest ([`HOLD`]).
 pub fn landed_at_rest(path: &str) -> RunResult {
     let r = run(path);
     let (psi, v, hold) = (

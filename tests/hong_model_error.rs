@@ -2,6 +2,8 @@
 //! joint: Fig. 11's move). The controller keeps Hong's arm in `[controller.model]`; only the
 //! plant is wrong.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod hong_support;
 use hong_support::*;
 use underarm::scene::Override;

@@ -1,6 +1,8 @@
 //! Hong Figs. 9-11: a passive joint (slip-ring friction) on the Rapier plant (this is about the
 //! plant's friction).
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod hong_support;
 use hong_support::*;
 use underarm::scene::Scene;

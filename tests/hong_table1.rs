@@ -2,6 +2,8 @@
 //! the pattern logic), each landed at rest: the arm stays within 1e-3 rad of the target for the
 //! 10 s after the vibration stops.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod hong_support;
 use hong_support::*;
 

@@ -1,6 +1,8 @@
 //! Bounded memory: a streamed trace is the file a whole run writes, with the same summary, and
 //! a long streamed run holds at most the plots' copy, however long it is.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::{Path, PathBuf};
 use underarm::decimation::MAX_SAMPLES;
 use underarm::experiment::{Experiment, RunResult};

@@ -1,6 +1,8 @@
 //! Output folders: a run's files appear as one set, two runs into one folder never splice, and
 //! nothing is written through a planted link.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::process::{Command, Stdio};
 mod cli_support;
 use cli_support::{scratch, underarm};
@@ -90,6 +92,7 @@ fn a_planted_link_is_never_written_through() {
 }
 
 #[test]
+#[allow(unsafe_code)] // pre_exec (after fork): std has no safe form.
 fn a_write_that_fails_leaves_the_old_set_whole() {
     // 18: a full disk used to leave a truncated PNG in place. Here a file-size limit (as
     // `ulimit -f`) lets the trace and the summary through and stops a larger plot.

@@ -1,6 +1,8 @@
 //! A refused plan keeps its typed reason: a program matches on it and walks its `source()` chain
 //! from the experiment's error down to the control crate's (or a user's kind's) own error.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::error::Error;
 use std::path::Path;
 use underarm::experiment::{Experiment, ExperimentError};

@@ -1,6 +1,8 @@
 //! The Rapier multibody against the analytic reference: same arm, same zero-order-hold torque,
 //! 1 ms control period.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::f64::consts::TAU;
 use underarm::plant::analytic::AnalyticPlant;
 use underarm::plant::rapier::RapierPlant;

@@ -1,5 +1,7 @@
 //! The plants' physics against SPEC §2: energy conservation and the mass matrix.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use underarm::plant::analytic::AnalyticPlant;
 use underarm::plant::rapier::RapierPlant;
 use underarm::plant::{Plant, PlantConfig, PlantInput};

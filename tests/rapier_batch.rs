@@ -2,6 +2,8 @@
 //! such worlds: every arm, and every sweep row, bit for bit as on a plant of its own, whichever
 //! arms leave (ended, refused, diverged) and whatever the thread count.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use underarm::plant::batch::RapierBatch;
 use underarm::plant::rapier::RapierPlant;
 use underarm::plant::{Gear, Plant, PlantConfig, PlantInput};

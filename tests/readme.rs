@@ -4,6 +4,8 @@
 //! every file a command-line example names exists; and every `docs/` path a scene or a source
 //! comment cites exists, headings included.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::{Component, Path, PathBuf};
 
 /// The repository's root.

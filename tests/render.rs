@@ -3,6 +3,8 @@
 //!
 //! Without a graphics adapter these tests say so and pass, unless `UNDERARM_REQUIRE_GPU` is set
 //! (CI sets it), which makes a missing adapter a failure.
+
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 #![cfg(feature = "render")]
 
 use underarm::brake::BrakeState;

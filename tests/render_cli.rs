@@ -2,6 +2,8 @@
 //! (or, with no adapter, a clear message, exit status 2 and still the plots), and `underarm
 //! view` opens a window under Xvfb, draws and saves a screenshot (and without a display says
 //! how to get one).
+
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 #![cfg(feature = "render")]
 
 use std::path::Path;

@@ -1,6 +1,8 @@
 //! The reliability reproducers (tests/repro/, from the attack on underarm in issue 10): each
 //! gives a clean error (exit 2 naming file, line and key, nothing written) or a correct result.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::path::{Path, PathBuf};
 mod cli_support;
 use cli_support::{scratch, underarm};
@@ -83,6 +85,7 @@ fn bad_values_are_refused_at_check_with_file_line_and_key() {
 }
 
 #[test]
+#[allow(unsafe_code)] // libc::mkfifo: std has no safe form.
 fn a_fifo_as_table_file_is_refused_without_blocking() {
     let dir = scratch("repro-fifo");
     let fifo = dir.join("table.csv");

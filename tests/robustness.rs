@@ -3,6 +3,8 @@
 //! The benchmark's logic is what is tested: Arai's Fig. 8 and Hong's Fig. 7 on the analytic
 //! plant, a few runs.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod cli_support;
 
 use cli_support::{scratch, underarm};

@@ -1,5 +1,7 @@
 //! The runner end to end: brake lags and slips as the trace shows them, divergence, PD.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use underarm::brake::BrakeState;
 use underarm::experiment::Experiment;
 use underarm::scene::Scene;

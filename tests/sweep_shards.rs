@@ -1,6 +1,8 @@
 //! `underarm sweep --shard K/N` and `underarm merge`: shards merged are the whole sweep's files,
 //! byte for byte, a diverged run's row included.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 mod cli_support;
 use cli_support::{scratch, underarm};
 

@@ -2,6 +2,8 @@
 //! slider, pulls on the arm with Ctrl+drag, presses Ctrl+S, F12 and Esc, and the scene file is
 //! changed on disk. Each step is checked on what the window wrote: the saved scene (run again,
 //! the same trace as the window's run), the recorded pull, the reloaded file, the screenshots.
+
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 #![cfg(feature = "render")]
 
 mod cli_support;

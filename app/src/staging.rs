@@ -260,6 +260,8 @@ fn swap_in(from: &Path, to: &Path) -> io::Result<()> {
 }
 
 #[cfg(target_os = "linux")]
+// The one `unsafe` of the library: renameat2(RENAME_EXCHANGE), which std has no safe form of.
+#[allow(unsafe_code)]
 fn exchange(a: &Path, b: &Path) -> io::Result<()> {
     use std::os::unix::ffi::OsStrExt;
     let c = |p: &Path| {

@@ -217,6 +217,9 @@ impl PlotWindow {
 ///     underarm_cli::start(kinds)
 /// }
 /// ```
+// `unsafe`: libc::signal and env::set_var (unsafe in edition 2024), each with its SAFETY below;
+// std has no safe form of either.
+#[allow(unsafe_code)]
 pub fn start(registry: Registry) -> ExitCode {
     // Die quietly on a closed pipe (`underarm run ... | head`), as command-line tools do,
     // instead of panicking in `println!`.

@@ -1,6 +1,10 @@
 //! underarm's control crate: the arm model and the controllers. It knows nothing of the physics
 //! engine, of files or of the time of day.
 
+// The workspace denies `unsafe_code` (the library and the CLI allow it on their few libc calls);
+// this crate has none and forbids it.
+#![forbid(unsafe_code)]
+
 pub mod arai;
 pub mod filter;
 pub mod hong;

@@ -27,6 +27,7 @@ pub struct BrakePdSettings {
     pub setpoint: Angle,
     /// Gains of `tau = kp (setpoint - phi) - kd phi'`.
     pub kp: f64,
+    /// The damping gain of the same law, N m s/rad.
     pub kd: f64,
     /// `[from, to]`, s: the brake is released from `from` until `to` (none: held throughout).
     #[serde(default)]

@@ -1,6 +1,8 @@
 //! The example's own `underarm` binary: `check`, `run`, `sweep` and `render` know `brake_pd`,
 //! write the files a built-in kind writes, and place a bad key as for a built-in kind.
 
+#![allow(clippy::unwrap_used)] // a test crate (with its helpers in support/) may unwrap
+
 mod support;
 use std::path::Path;
 use std::process::{Command, Output};

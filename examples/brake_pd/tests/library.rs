@@ -1,6 +1,8 @@
 //! `brake_pd` through the library: its scene loads with the registry, runs, writes the same
 //! files as a built-in kind, and the same law as `pd` gives the same trace.
 
+#![allow(clippy::unwrap_used)] // a test crate (with its helpers in support/) may unwrap
+
 mod support;
 use std::path::Path;
 use support::*;
