@@ -4,13 +4,13 @@
 //! all read the registry. The project's own kinds, each in its own file, go through it too.
 
 mod arai_common;
-mod arai_ptp;
+pub mod arai_ptp;
 mod arai_step;
 mod arai_track;
 mod hong_averaging;
-mod hong_model;
-mod hong_vibration;
-mod open_loop;
+pub mod hong_model;
+pub mod hong_vibration;
+pub mod open_loop;
 mod pd;
 mod slider;
 
@@ -30,8 +30,8 @@ use underarm_control::{ArmState, Controller, Report};
 pub use arai_common::{GainsSpec, LawSpec, ModelSpec};
 pub use arai_ptp::AraiPtpSpec;
 pub use arai_step::AraiStepSpec;
-pub use arai_track::AraiTrackSpec;
-pub use hong_averaging::HongAveragingSpec;
+pub(crate) use arai_track::AraiTrackSpec;
+pub(crate) use hong_averaging::HongAveragingSpec;
 pub use hong_vibration::{CompensationSpec, FeedbackSpec, HongVibrationSpec};
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
@@ -235,7 +235,7 @@ impl Registry {
     }
 
     /// The kinds' names, sorted.
-    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+    pub(crate) fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
         self.kinds.keys().copied()
     }
 
@@ -319,12 +319,12 @@ impl ControllerSpec {
     }
 
     /// See [`ControllerSettings::scoring`].
-    pub fn scoring(&self) -> Scoring {
+    pub(crate) fn scoring(&self) -> Scoring {
         self.settings.scoring()
     }
 
     /// See [`ControllerSettings::targets`].
-    pub fn targets(&self) -> Targets {
+    pub(crate) fn targets(&self) -> Targets {
         self.settings.targets()
     }
 
@@ -339,7 +339,7 @@ impl ControllerSpec {
     }
 
     /// See [`ControllerSettings::goal`].
-    pub fn goal(&self) -> Goal {
+    pub(crate) fn goal(&self) -> Goal {
         self.settings.goal()
     }
 }
