@@ -10,10 +10,13 @@ use underarm_control::{arai, hong};
 /// A problem with a scene file.
 #[derive(Clone, Debug)]
 pub struct SceneError {
+    /// The scene file's name, as given to the loader.
     pub file: String,
+    /// The 1-based line the problem is on, where known.
     pub line: Option<usize>,
     /// Dotted key path, e.g. `arm.link1.mass`.
     pub key: Option<String>,
+    /// What is wrong, in words.
     pub message: String,
     /// A refused plan's typed reason (the error's `source()`); None for other problems.
     pub reason: Option<Arc<dyn Reason>>,
@@ -86,7 +89,9 @@ impl Reason for hong::PlanError {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct Refused {
+    /// The refusal's code, a short machine-readable name.
     pub code: &'static str,
+    /// The refusal's message.
     pub message: String,
 }
 
@@ -101,6 +106,7 @@ impl Reason for Refused {
 /// reason, whose text is the refusal's message.
 #[derive(Clone, Debug)]
 pub struct Refusal {
+    /// The scene key the plan founders on, dotted from the root (None: the scene as a whole).
     pub key: Option<String>,
     reason: Arc<dyn Reason>,
 }
@@ -141,7 +147,9 @@ impl<R: Reason> From<R> for Refusal {
 
 /// The scene's text, for turning byte offsets and key paths into line numbers.
 pub struct Source<'a> {
+    /// The scene file's name.
     pub file: &'a str,
+    /// The scene file's text.
     pub text: &'a str,
 }
 

@@ -14,11 +14,15 @@ pub enum PaperFigure {
     AraiFig8,
     /// Hong Figs. 2, 4 and 9: (a) the full system's motion, (b) the averaged system's.
     HongFig2,
+    /// Hong Fig. 4: as [`PaperFigure::HongFig2`].
     HongFig4,
+    /// Hong Fig. 9: as [`PaperFigure::HongFig2`].
     HongFig9,
     /// Hong Figs. 7, 8 and 11: (a) joint 2's position, (b) joint 1's motion (the input).
     HongFig7,
+    /// Hong Fig. 8: as [`PaperFigure::HongFig7`].
     HongFig8,
+    /// Hong Fig. 11: as [`PaperFigure::HongFig7`].
     HongFig11,
     /// Hong Fig. 10: (b) the trajectory to a phase-plane target, (c) the amplitudes.
     HongFig10,

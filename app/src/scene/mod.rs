@@ -47,9 +47,11 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.toml");
 /// A checked experiment: the components' settings, every default filled.
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// `name`: the scene's name, which names its output folder `out/<name>`.
     pub name: String,
     /// Where it came from (for messages and relative paths).
     pub file: String,
+    /// The folder the scene file is in; the scene's relative paths start here.
     pub dir: PathBuf,
     /// `duration`, `control_period` and `seed`.
     pub timing: timing::Settings,
@@ -61,12 +63,17 @@ pub struct Scene {
     pub joints: [JointMode; 2],
     /// `[plant]`: engine, substeps, solver iterations.
     pub plant: crate::plant::Settings,
+    /// `[brake]`: the holding brake on joint 2 (None: the scene has no `[brake]`).
     pub brake: Option<crate::brake::Settings>,
     /// `[actuator]`: the torque limit, delay, torque lag and torque noise.
     pub actuator: crate::actuator::Settings,
+    /// `[sensors]`: the encoders, their noise and the readings' low-pass.
     pub sensors: crate::sensors::Settings,
+    /// `[initial]`: the arm's state at `t = 0` (default: at rest at zero).
     pub initial: ArmState,
+    /// `[output]`: what a run writes besides `trace.csv` and `summary.json`.
     pub output: output::Settings,
+    /// `[controller]`: the controller's kind and its checked settings.
     pub controller: ControllerSpec,
     /// The `[sweep]` table, read by `underarm sweep`.
     pub sweep: Option<sweep::SweepSpec>,
@@ -174,6 +181,7 @@ impl Scene {
         }
     }
 
+    /// Control periods in the run: `duration / control_period`.
     pub fn steps(&self) -> usize {
         self.timing.steps()
     }

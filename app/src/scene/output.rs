@@ -28,6 +28,7 @@ pub struct Table {
 pub struct Settings {
     /// `[output] dir`, as `out/<dir>`.
     pub dir: Option<PathBuf>,
+    /// `[output] plots`: draw the run's plots.
     pub plots: bool,
     /// The paper figure the run is drawn as, besides the usual plots.
     pub figure: Option<PaperFigure>,

@@ -16,6 +16,7 @@ pub struct SweepSpec {
     pub grid: BTreeMap<String, Axis>,
     /// Runs per grid point, each with its own seed and draws.
     pub seeds: Option<u64>,
+    /// `[sweep.draw]`: what each seed draws (default: nothing).
     #[serde(default)]
     pub draw: DrawSpec,
 }
@@ -24,8 +25,17 @@ pub struct SweepSpec {
 #[derive(Deserialize, Clone, Debug, PartialEq)]
 #[serde(untagged)]
 pub enum Axis {
+    /// A list of values, each a number or an angle read as radians (`[0.1, "pi/4"]`).
     Values(Vec<Angle>),
-    Range { from: Angle, to: Angle, step: Angle },
+    /// `{ from, to, step }`: `from` to `to` by `step`, both ends included.
+    Range {
+        /// The first value.
+        from: Angle,
+        /// The last value.
+        to: Angle,
+        /// The spacing between values.
+        step: Angle,
+    },
 }
 
 /// What each seed draws (nothing unless named).

@@ -10,11 +10,14 @@ use underarm_control::model::ArmModel;
 /// `law = "5" | "8" | "observer"` (Arai eq. 5, eq. 8, eq. 5 with the observer of eq. 12).
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
 pub enum LawSpec {
+    /// `"5"`: Arai eq. 5, with the measured `psi'`.
     #[serde(rename = "5")]
     A5,
+    /// `"8"` (the default): Arai eq. 8, `-(M21/M22) Kv (phi'_d - phi')` for `Kv (psi'_d - psi')`.
     #[default]
     #[serde(rename = "8")]
     A8,
+    /// `"observer"`: Arai eq. 5 with `psi'` from the observer of Arai eq. 12 (pole `-h2`).
     #[serde(rename = "observer")]
     Observer,
 }
@@ -23,8 +26,10 @@ pub enum LawSpec {
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum GainsSpec {
+    /// `"scheduled"`: recomputed each period from `A(psi)` at the measured `psi` (the default).
     #[default]
     Scheduled,
+    /// `"fixed"`: taken from `A` at the start's `psi`.
     Fixed,
 }
 
@@ -33,8 +38,10 @@ pub enum GainsSpec {
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum ModelSpec {
+    /// `"plant"`: the scene's arm (the default).
     #[default]
     Plant,
+    /// `"arai_table1"`: Arai's Table I arm, whatever the plant is.
     AraiTable1,
 }
 

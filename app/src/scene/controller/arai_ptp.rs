@@ -14,10 +14,13 @@ use underarm_control::Controller;
 use underarm_control::arai::{PlanError, PtpController, PtpPlan, PtpRequest, min_time, plan};
 use underarm_control::model::ArmModel;
 
+/// `[controller.target]`: where the PTP move ends.
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
+    /// Joint 1's target angle, rad.
     pub phi: Angle,
+    /// Joint 2's target angle, rad.
     pub psi: Angle,
 }
 
@@ -25,7 +28,9 @@ pub struct Target {
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct Band {
+    /// Joint 1's half-width, rad.
     pub phi: Angle,
+    /// Joint 2's half-width, rad.
     pub psi: Angle,
 }
 
@@ -40,10 +45,13 @@ pub enum PlanSpec {
     MinTime,
 }
 
+/// `[controller]` for `kind = "arai_ptp"`: Arai's three-period PTP move (Arai Sec. III-D, Fig. 8).
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct AraiPtpSpec {
+    /// `[controller.target]`: the move's end point.
     pub target: Target,
+    /// `[controller] plan`: how the move is planned (default: `"paper"`).
     #[serde(default)]
     pub plan: PlanSpec,
     /// `plan = "min_time"`: the bound on the whole joint-1 torque, friction included, N m
@@ -55,12 +63,16 @@ pub struct AraiPtpSpec {
     /// Triple pole of the passive-joint law and of joint-1 feedback, rad/s.
     #[serde(default = "default_pole")]
     pub pole: f64,
+    /// `[controller] law`: the passive-joint feedback law (default: `"8"`, Arai eq. 8).
     #[serde(default)]
     pub law: LawSpec,
+    /// `[controller] gains`: scheduled or fixed gains (default: `"scheduled"`).
     #[serde(default)]
     pub gains: GainsSpec,
+    /// The observer's pole (`law = "observer"`, Arai eq. 12), rad/s (default: 100).
     #[serde(default = "default_h2")]
     pub h2: f64,
+    /// `[controller] model`: the arm the controller's model is built from (default: `"plant"`).
     #[serde(default)]
     pub model: ModelSpec,
     /// Default: one count of each joint's encoder.

@@ -11,15 +11,19 @@ use serde::Deserialize;
 use underarm_control::Controller;
 use underarm_control::arai::{StepConfig, StepController};
 
+/// `[controller]` for `kind = "arai_step"`: joint 2's step response from rest (Arai Fig. 6).
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct AraiStepSpec {
+    /// The step of joint 2's set point, rad.
     pub psi_step: Angle,
+    /// `[controller] law`: the passive-joint feedback law (default: `"8"`, Arai eq. 8).
     #[serde(default)]
     pub law: LawSpec,
     /// Closed-loop triple pole, rad/s (the paper: 34.2).
     #[serde(default = "default_pole")]
     pub pole: f64,
+    /// `[controller] gains`: scheduled or fixed gains (default: `"scheduled"`).
     #[serde(default)]
     pub gains: GainsSpec,
     /// Multiplies the position gain `Kp` (the paper's "ten times").
@@ -31,6 +35,7 @@ pub struct AraiStepSpec {
     /// When the step is applied, s.
     #[serde(default)]
     pub t_step: f64,
+    /// `[controller] model`: the arm the controller's model is built from (default: `"plant"`).
     #[serde(default)]
     pub model: ModelSpec,
 }

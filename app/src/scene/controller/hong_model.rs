@@ -5,32 +5,45 @@ use crate::scene::{FieldError, Scene, non_negative, positive};
 use serde::Deserialize;
 use underarm_control::{ArmModel, Friction, Link};
 
+/// `[controller.model]`: overrides of the plant's arm for the controller's model (default: none).
 #[derive(Deserialize, Clone, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
+    /// `[controller.model.link1]` overrides.
     #[serde(default)]
     pub link1: LinkOverride,
+    /// `[controller.model.link2]` overrides.
     #[serde(default)]
     pub link2: LinkOverride,
+    /// `[controller.model.joint1]` friction overrides.
     #[serde(default)]
     pub joint1: FrictionOverride,
+    /// `[controller.model.joint2]` friction overrides.
     #[serde(default)]
     pub joint2: FrictionOverride,
 }
 
+/// A link's parameters for the model; each absent one is the plant's.
 #[derive(Deserialize, Clone, Copy, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct LinkOverride {
+    /// Length, joint to joint, m (positive).
     pub length: Option<f64>,
+    /// Mass, kg (positive).
     pub mass: Option<f64>,
+    /// Centre of mass from the proximal joint, m.
     pub com: Option<f64>,
+    /// Inertia about the centre of mass, kg m^2 (not negative).
     pub inertia: Option<f64>,
 }
 
+/// A joint's friction for the model, `viscous * q' + coulomb * sgn(q')`; absent: the plant's.
 #[derive(Deserialize, Clone, Copy, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionOverride {
+    /// Viscous friction, N m s/rad (not negative).
     pub viscous: Option<f64>,
+    /// Coulomb friction, N m (not negative).
     pub coulomb: Option<f64>,
 }
 

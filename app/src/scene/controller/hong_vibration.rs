@@ -13,12 +13,19 @@ use underarm_control::hong::{
     Compensation, Feedback, Gains, HongVibration, Plan, PlanError, Settings,
 };
 
+/// `[controller]` for `kind = "hong_vibration"`: Hong's vibrational steering of joint 2
+/// (Hong Sec. III-B, Table I).
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct HongVibrationSpec {
+    /// `[controller.target]`: where joint 2 lands and joint 1 is held.
     pub target: TargetSpec,
+    /// The first step's amplitude of joint 1's rate (Hong eq. 23), until the first centre
+    /// crossing, rad/s.
     pub alpha1: f64,
+    /// The amplitude after a centre crossing, until the joint turns; the cruise's ceiling, rad/s.
     pub alpha_max: f64,
+    /// Pattern #1's amplitude after the turn, rad/s.
     pub alpha3: f64,
     /// Pattern #3's amplitude after the turn (default `alpha3`).
     pub alpha4: Option<f64>,
@@ -27,6 +34,7 @@ pub struct HongVibrationSpec {
     pub alpha2_ratio: f64,
     /// rad/s; a number or a multiple of pi (`"6pi"`).
     pub omega1: Angle,
+    /// The frequency within `delta` of the target, rad/s; a number or a multiple of pi.
     pub omega2: Angle,
     /// The distance from the target where `omega2` takes over, rad.
     #[serde(default = "default_delta")]
@@ -37,6 +45,8 @@ pub struct HongVibrationSpec {
     /// The largest averaged rate of joint 2 a landing at rest accepts, rad/s.
     #[serde(default = "default_rest_rate")]
     pub rest_rate: f64,
+    /// The cruise's amplitude law: `"none"`, `"eq34"` (Hong eq. 34, the default) or `"eq40"`
+    /// (Hong eq. 40).
     #[serde(default)]
     pub compensation: CompensationSpec,
     /// `"none"` (Hong's open loop) or `"per_period"` (the model corrected once per period).
@@ -45,12 +55,17 @@ pub struct HongVibrationSpec {
     /// When the vibration starts; joint 1 is held at its set point before, s.
     #[serde(default)]
     pub t_start: f64,
+    /// Joint 1's hold gain `kp`, 1/s^2 (default: 400).
     #[serde(default = "default_kp")]
     pub kp: f64,
+    /// Joint 1's hold gain `kv`, 1/s (default: 40).
     #[serde(default = "default_kv")]
     pub kv: f64,
+    /// Attempts after an overshoot or a short turn before giving up (default: 3).
     #[serde(default = "default_max_rounds")]
     pub max_rounds: usize,
+    /// `[controller.model]`: the controller's model where it differs from the plant's (default:
+    /// the plant's).
     #[serde(default)]
     pub model: ModelSpec,
     /// Undo the sensors' first-order low-pass (`[sensors] lowpass_hz`) before using readings.
@@ -58,9 +73,11 @@ pub struct HongVibrationSpec {
     pub unfilter: bool,
 }
 
+/// `[controller.target]`: joint 2's target, and joint 1's set point.
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct TargetSpec {
+    /// Joint 2's target angle, rad.
     pub psi: Angle,
     /// Joint 1's set point (default: where it starts).
     pub phi: Option<Angle>,
@@ -69,20 +86,28 @@ pub struct TargetSpec {
     pub psi_dot: f64,
 }
 
+/// `[controller] compensation`: the cruise's amplitude law.
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CompensationSpec {
+    /// `"none"`: the amplitude of Hong eq. 34 at the start of the cruise, held.
     None,
+    /// `"eq34"`: Hong eq. 34 every period (the default).
     #[default]
     Eq34,
+    /// `"eq40"`: Hong eq. 40 every period (aim above the target by `e'`, Hong eq. 39).
     Eq40,
 }
 
+/// `[controller] feedback`: what the vibration learns from the arm while it runs.
 #[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum FeedbackSpec {
+    /// `"none"`: Hong's open loop, the model as given (the default).
     #[default]
     None,
+    /// `"per_period"`: once per period, the drive and friction scales fitted to the readings
+    /// correct the model.
     PerPeriod,
 }
 

@@ -93,7 +93,9 @@ pub struct Finished<'a> {
 /// (relative to `[controller]`, for example `target.phi`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Targets {
+    /// The key for joint 1's angle `phi` (None: the drag does not set it).
     pub phi: Option<&'static str>,
+    /// The key for joint 2's angle `psi` (None: the drag does not set it).
     pub psi: Option<&'static str>,
 }
 
@@ -101,7 +103,9 @@ pub struct Targets {
 /// target `(psi, psi')` where it has a non-zero rate there.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Goal {
+    /// The joint targets `[phi, psi]`, rad (None: no target on that joint).
     pub joints: [Option<f64>; 2],
+    /// The phase-plane target `(psi, psi')`, rad and rad/s (None: none).
     pub phase: Option<(f64, f64)>,
 }
 
@@ -239,6 +243,7 @@ impl Registry {
         self.kinds.keys().copied()
     }
 
+    /// Whether a kind named `name` is registered.
     pub fn contains(&self, name: &str) -> bool {
         self.kinds.contains_key(name)
     }

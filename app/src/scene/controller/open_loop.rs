@@ -8,60 +8,89 @@ use std::path::Path;
 use underarm_control::open_loop::{BrakeEvent, OpenLoop, Signal};
 use underarm_control::{BrakeCommand, Controller};
 
+/// `[controller]` for `kind = "open_loop"`: a joint-1 torque signal and a brake schedule.
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct OpenLoopSpec {
+    /// `[controller.torque]`: the joint-1 torque signal, N m.
     pub torque: SignalSpec,
+    /// `[[controller.brake_schedule]]`: timed brake commands (default: none).
     #[serde(default)]
     pub brake_schedule: Vec<BrakeEventSpec>,
 }
 
+/// A torque signal `tau(t)`, N m, chosen by `[controller.torque] kind`.
 #[derive(Deserialize, Clone, Debug)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SignalSpec {
+    /// `kind = "sine"`: `amplitude sin(2 pi f t + phase)`.
     Sine {
+        /// N m.
         amplitude: f64,
+        /// `f`, Hz (not negative).
         frequency_hz: f64,
+        /// rad or `{ deg = .. }` (default: 0).
         #[serde(default)]
         phase: Angle,
     },
+    /// `kind = "step"`: `amplitude` from `start` on, until `end` if given.
     Step {
+        /// N m.
         amplitude: f64,
+        /// s (default: 0).
         #[serde(default)]
         start: f64,
+        /// s; absent: on to the end of the run.
         end: Option<f64>,
     },
+    /// `kind = "square"`: `amplitude sgn(sin(2 pi f t))`, a bang-bang drive.
     Square {
+        /// N m.
         amplitude: f64,
+        /// `f`, Hz (positive).
         frequency_hz: f64,
     },
+    /// `kind = "chirp"`: a linear chirp from `f0` to `f1` over `duration`.
     Chirp {
+        /// N m.
         amplitude: f64,
+        /// The frequency at `t = 0`, Hz.
         f0: f64,
+        /// The frequency at `duration` and after, Hz.
         f1: f64,
+        /// The sweep's length, s (positive).
         duration: f64,
     },
     /// `t`, `tau` arrays, or a CSV `file` (relative to the scene) with a `t,tau` header.
     Table {
+        /// A CSV file with a `t,tau` header, relative to the scene's folder.
         file: Option<String>,
+        /// Sample times, s (default: empty; filled from `file` when given).
         #[serde(default)]
         t: Vec<f64>,
+        /// Torques at `t`, N m (default: empty; filled from `file` when given).
         #[serde(default)]
         tau: Vec<f64>,
     },
 }
 
+/// One `[[controller.brake_schedule]]` entry: a brake command at a time.
 #[derive(Deserialize, Clone, Copy, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct BrakeEventSpec {
+    /// When it takes effect, s (not negative).
     pub t: f64,
+    /// What the brake does from then on.
     pub command: CommandSpec,
 }
 
+/// `[[controller.brake_schedule]] command`: what the brake does.
 #[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CommandSpec {
+    /// `"release"`: the brake lets joint 2 move.
     Release,
+    /// `"engage"`: the brake holds joint 2.
     Engage,
 }
 

@@ -7,11 +7,15 @@ use serde::Deserialize;
 use underarm_control::pd::Pd;
 use underarm_control::{BrakeCommand, Controller};
 
+/// `[controller]` for `kind = "pd"`: joint-1 PD to a set point.
 #[derive(Deserialize, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct PdSpec {
+    /// Joint 1's set point `phi_d`, rad.
     pub setpoint: Angle,
+    /// Position gain, N m/rad (not negative).
     pub kp: f64,
+    /// Rate gain, N m s/rad (not negative).
     pub kd: f64,
     /// Hold joint 2 with the brake throughout (default: released).
     #[serde(default)]
