@@ -46,8 +46,11 @@ impl ExperimentError {
 /// torque, or a joint rate over `RUNAWAY_SPEED`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub struct Divergence {
+    /// When it diverged (s).
     pub t: f64,
+    /// The plant's true state at the divergence.
     pub state: ArmState,
+    /// What went non-finite or ran away first.
     pub cause: Cause,
 }
 
@@ -108,6 +111,7 @@ fn finite(m: &Measurement) -> bool {
 /// Why a step failed; the record keeps every step before it.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepError {
+    /// The run diverged (see [`Divergence`]).
     #[error(transparent)]
     Diverged(#[from] Divergence),
     /// The controller's `record` wrote another number of values than it has `channels`.
@@ -116,8 +120,11 @@ pub enum StepError {
         channels.len(), channels.join(", ")
     )]
     Record {
+        /// The step at which the count was wrong.
         step: usize,
+        /// How many values the controller recorded.
         got: usize,
+        /// The controller's channel names.
         channels: Vec<String>,
     },
 }
@@ -207,6 +214,7 @@ impl ExperimentBuilder {
         self
     }
 
+    /// The experiment: the plant, the controller (the one given, or the scene's) and the recorder.
     pub fn build(self) -> Result<Experiment, ExperimentError> {
         let (controller, source) = match self.controller {
             Some(c) => (c, ControllerSource::Given),
@@ -326,6 +334,7 @@ impl Experiment {
         }
     }
 
+    /// The scene the experiment runs.
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
@@ -670,6 +679,7 @@ impl Experiment {
 
 /// What a run produced.
 pub struct RunResult {
+    /// The scene that was run.
     pub scene: Scene,
     /// The samples, or on a run streamed for plots the copy kept of them.
     pub trace: Trace,
@@ -678,9 +688,11 @@ pub struct RunResult {
     /// Whether the streamed trace ([`Experiment::stream_trace`]) was written whole; `None` when
     /// it was not streamed.
     pub streamed: Option<io::Result<()>>,
+    /// The plant's true state at the end of the run.
     pub final_state: ArmState,
     /// The controller's own results.
     pub report: Report,
+    /// The largest applied torque's magnitude over the samples (N m); `peak_torque`.
     pub peak_torque: f64,
     /// When the brake first slipped, if it did.
     pub first_slip: Option<f64>,

@@ -22,17 +22,22 @@ use std::path::Path;
 pub struct Row {
     /// The run's index in the whole sweep (a shard runs some of them).
     pub run: usize,
+    /// The run's grid values, key by key.
     pub point: Vec<(String, f64)>,
+    /// The run's seed.
     pub seed: u64,
     /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
     pub drawn: Vec<(String, f64)>,
+    /// How the run ended.
     pub status: Status,
+    /// The run's numbers by column (`peak_torque`, `brake_slipped`, `diverged`, ...).
     pub values: Vec<(String, f64)>,
 }
 
 /// How a sweep's run ended. Only `Ok` runs enter the statistics; the others are counted.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum Status {
+    /// The run ended normally.
     #[default]
     Ok,
     /// The controller refused the point's plan (the run did not start).
@@ -45,7 +50,9 @@ pub enum Status {
 /// sentence.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Why {
+    /// The machine-readable code (`reason_code`).
     pub code: String,
+    /// The sentence (`reason`).
     pub reason: String,
 }
 
@@ -59,6 +66,7 @@ impl Why {
 }
 
 impl Status {
+    /// The status's name: `ok`, `refused` or `diverged` (`summary.csv`'s `status`).
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Ok => "ok",
@@ -67,6 +75,7 @@ impl Status {
         }
     }
 
+    /// The reason's sentence (`summary.csv`'s `reason`); empty for an `ok` run.
     pub fn reason(&self) -> &str {
         self.why().map_or("", |w| &w.reason)
     }
@@ -99,20 +108,30 @@ impl Status {
 /// Statistics of one column over the runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aggregate {
+    /// The smallest value.
     pub min: f64,
+    /// The largest value.
     pub max: f64,
+    /// The mean.
     pub mean: f64,
     /// Sample standard deviation (n - 1).
     pub std: f64,
+    /// The largest magnitude.
     pub abs_max: f64,
+    /// The mean magnitude.
     pub abs_mean: f64,
 }
 
+/// A finished sweep: its rows, its columns and their statistics.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepResult {
+    /// The scene's name.
     pub scene: String,
+    /// One row per run, in run order.
     pub rows: Vec<Row>,
+    /// The numeric columns, in `summary.csv`'s order.
     pub columns: Vec<String>,
+    /// Each column's statistics over the `ok` runs.
     pub aggregates: Vec<(String, Aggregate)>,
 }
 
@@ -132,6 +151,7 @@ impl SweepResult {
         }
     }
 
+    /// The statistics of `column`, if it is one.
     pub fn aggregate(&self, column: &str) -> Option<&Aggregate> {
         self.aggregates
             .iter()

@@ -37,16 +37,20 @@ use underarm_control::ArmState;
 /// The success of one family at one level.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
+    /// The perturbation family.
     pub family: Family,
     /// In the family's SI unit (fraction, s, counts, N m, periods, rad).
     pub level: f64,
+    /// Runs made at this level.
     pub runs: usize,
+    /// Runs that met the success criterion.
     pub successes: usize,
     /// Failures by kind.
     pub failures: BTreeMap<&'static str, usize>,
 }
 
 impl Cell {
+    /// The success rate, `successes / runs` (0 when no run was made).
     pub fn rate(&self) -> f64 {
         self.successes as f64 / self.runs.max(1) as f64
     }
@@ -55,10 +59,15 @@ impl Cell {
 /// A finished benchmark.
 #[derive(Clone, Debug)]
 pub struct Benchmark {
+    /// The scene's name.
     pub scene: String,
+    /// The scene's file.
     pub file: String,
+    /// The controller's name.
     pub controller: &'static str,
+    /// What counts as a success.
     pub criterion: Criterion,
+    /// The families and their levels.
     pub plan: Plan,
     /// Family by family, level by level, in the plan's order.
     pub cells: Vec<Cell>,
@@ -81,8 +90,10 @@ impl Benchmark {
 /// Why the benchmark's files could not be written (a run's failure is never an error).
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
+    /// A file could not be written.
     #[error("{0}")]
     Io(#[from] io::Error),
+    /// A plot could not be drawn.
     #[error("{0}")]
     Plot(#[from] PlotError),
 }
