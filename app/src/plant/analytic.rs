@@ -27,6 +27,7 @@ struct Loads {
     viscous: [f64; 2],
 }
 
+/// The arm's equations of motion integrated directly, with the joints' dry friction as events.
 pub struct AnalyticPlant {
     model: ArmModel,
     cfg: PlantConfig,
@@ -90,6 +91,7 @@ const EVENT_TOLERANCE: f64 = 1e-10;
 const MAX_EVENTS_PER_STEP: usize = 16;
 
 impl AnalyticPlant {
+    /// A plant built from `cfg`, in its initial state.
     pub fn new(cfg: &PlantConfig) -> Self {
         let mut arm = cfg.arm;
         let rotor = cfg.gear.map(|gear| Rotor {

@@ -45,11 +45,15 @@ pub struct ArmId(usize);
 /// Why an arm does not join a batch, or a call names no arm of it.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum BatchError {
+    /// The arm's step settings differ from the batch's.
     #[error("the arm's plant steps as {got:?}, the batch's as {batch:?}")]
     Settings {
+        /// The arm's step settings.
         got: StepSettings,
+        /// The batch's step settings.
         batch: StepSettings,
     },
+    /// No arm of the batch has this index.
     #[error("arm {0} is not in the batch")]
     NoArm(usize),
 }

@@ -21,6 +21,7 @@ pub enum Engine {
     /// default
     #[default]
     Rapier,
+    /// The analytic plant ([`AnalyticPlant`](analytic::AnalyticPlant)).
     Analytic,
 }
 
@@ -97,9 +98,11 @@ impl From<Table> for Settings {
 /// Everything a plant is built from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantConfig {
+    /// The arm: its links, the rotor's inertia and the joints' friction.
     pub arm: ArmParams,
     /// The brake's holding torque (the dry friction it adds to joint 2 while engaged).
     pub holding_torque: f64,
+    /// The state the plant starts in.
     pub initial: ArmState,
     /// Control period, s: one `Plant::step` advances by this much.
     pub control_period: f64,
@@ -134,7 +137,9 @@ pub struct PlantInput {
     pub disturbance: [f64; 2],
 }
 
+/// A simulated arm: it steps one control period at a time under a [`PlantInput`].
 pub trait Plant: Send {
+    /// The arm's true state now.
     fn state(&self) -> ArmState;
 
     /// Joint 1 as the motor's side of the gear sees it: the rotor's angle referred to the

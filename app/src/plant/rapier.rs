@@ -9,6 +9,7 @@ use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
 use rapier2d_f64::prelude::*;
 use underarm_control::ArmState;
 
+/// The arm simulated by the Rapier physics engine.
 pub struct RapierPlant {
     world: PhysicsWorld,
     arm: Arm,
@@ -46,6 +47,7 @@ pub(crate) fn world_for(cfg: &PlantConfig) -> PhysicsWorld {
 }
 
 impl RapierPlant {
+    /// A plant built from `cfg`, in its initial state.
     pub fn new(cfg: &PlantConfig) -> Self {
         let mut world = world_for(cfg);
         let arm = Arm::insert(&mut world, cfg);
