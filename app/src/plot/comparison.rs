@@ -12,6 +12,7 @@ use plotters::prelude::*;
 /// The panels each column shows, by y label, top to bottom.
 const PANELS: [&str; 3] = ["torque [N m]", "phi [rad]", "psi [rad]"];
 
+/// Runs of the same move side by side, one column per run: torque, phi and psi over time.
 #[derive(Clone, Debug)]
 pub struct Comparison {
     pub(crate) title: String,

@@ -11,9 +11,12 @@ use plotters::prelude::*;
 /// The smallest error drawn, rad: the log scale's floor (a smaller error is drawn on it).
 const FLOOR: f64 = 1e-6;
 
+/// The errors at the corner points of a grid, controller by controller, on a log scale.
 #[derive(Clone, Debug, Default)]
 pub struct CornerErrors {
+    /// The figure's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
     /// Each controller's caption and, per grid point, `|error|` (rad) and whether the joint came
     /// to rest; a point not at rest is drawn hollow.

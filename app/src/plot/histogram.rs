@@ -7,11 +7,16 @@ use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// A histogram of values.
 #[derive(Clone, Debug, Default)]
 pub struct Histogram {
+    /// The figure's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
+    /// The values counted.
     pub values: Vec<f64>,
+    /// The number of bins.
     pub bins: usize,
     /// Vertical lines: `(x, label)`.
     pub marks: Vec<(f64, String)>,

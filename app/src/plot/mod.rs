@@ -48,13 +48,22 @@ use std::sync::Once;
 /// Why a plot could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
+    /// The file could not be written.
     #[error("cannot write {path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The error.
         source: std::io::Error,
     },
+    /// The figure could not be drawn.
     #[error("cannot draw {stem}: {message}")]
-    Draw { stem: String, message: String },
+    Draw {
+        /// The figure's file stem.
+        stem: String,
+        /// The drawing backend's error.
+        message: String,
+    },
 }
 
 /// A drawing failure inside a figure (the backend's error, as text).
@@ -118,8 +127,11 @@ impl Layers {
 /// A figure: its size in pixels, the axes it chose (one per panel, for checking) and how to
 /// draw it.
 pub trait Figure {
+    /// The figure's size in pixels.
     fn size(&self) -> (u32, u32);
+    /// The axes' ranges, one `(x, y)` pair per panel.
     fn panels(&self) -> Vec<(Range, Range)>;
+    /// Draws the figure on `root`.
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,

@@ -10,10 +10,14 @@ use plotters::prelude::*;
 
 const MAX_POINTS: usize = 4000;
 
+/// A phase portrait: the full system's motion, its periodic samples and the averaged trajectories.
 #[derive(Clone, Debug, Default)]
 pub struct PhasePortrait {
+    /// The figure's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
+    /// The y axis's label.
     pub y_label: String,
     /// The full system's continuous motion.
     pub full: Vec<(f64, f64)>,
@@ -21,6 +25,7 @@ pub struct PhasePortrait {
     pub samples: Vec<(f64, f64)>,
     /// Averaged trajectories or orbits, each a polyline.
     pub averaged: Vec<Vec<(f64, f64)>>,
+    /// The target point, if any.
     pub target: Option<(f64, f64)>,
     /// Axes to use instead of the data's (to compare two portraits on the same axes).
     pub axes: Option<(Range, Range)>,

@@ -18,12 +18,19 @@ use std::path::{Path, PathBuf};
 /// Any figure a run or a sweep writes.
 #[derive(Clone, Debug)]
 pub enum AnyFigure {
+    /// Quantities over time.
     Series(TimeSeries),
+    /// The arm drawn at instants.
     Stick(StickDiagram),
+    /// A phase portrait.
     Phase(PhasePortrait),
+    /// The vibration amplitude's schedule.
     Schedule(AmplitudeSchedule),
+    /// A figure of a paper.
     Paper(Box<PaperPlot>),
+    /// A histogram.
     Histogram(Histogram),
+    /// An error map over a grid.
     Map(ErrorMap),
 }
 

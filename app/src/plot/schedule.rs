@@ -6,8 +6,10 @@ use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// The vibration amplitude alpha over time.
 #[derive(Clone, Debug, Default)]
 pub struct AmplitudeSchedule {
+    /// The figure's title.
     pub title: String,
     /// `(t, alpha)` in rad/s.
     pub alpha: Vec<(f64, f64)>,

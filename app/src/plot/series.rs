@@ -93,7 +93,9 @@ pub struct Marks {
 /// A time window `[from, to]`, s (either end open).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Window {
+    /// The window's start (s); `None`: from the first sample.
     pub from: Option<f64>,
+    /// The window's end (s); `None`: to the last sample.
     pub to: Option<f64>,
 }
 
@@ -113,6 +115,7 @@ impl Window {
     }
 }
 
+/// Quantities of a trace over time, in panels.
 #[derive(Clone, Debug)]
 pub struct TimeSeries {
     pub(crate) title: String,

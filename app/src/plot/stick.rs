@@ -23,6 +23,7 @@ pub(crate) struct StickPose {
     pub(crate) brake: BrakeState,
 }
 
+/// The arm drawn at instants of a run.
 #[derive(Clone, Debug)]
 pub struct StickDiagram {
     pub(crate) title: String,

@@ -5,13 +5,18 @@ use super::{DrawError, FONT, Figure, Layers, Range, chart};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// A map of errors over a two-key grid.
 #[derive(Clone, Debug, Default)]
 pub struct ErrorMap {
+    /// The figure's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
+    /// The y axis's label.
     pub y_label: String,
     /// Cell centres along x (columns) and y (rows), each ascending and evenly spaced.
     pub x: Vec<f64>,
+    /// See `x`.
     pub y: Vec<f64>,
     /// `|error|` per cell, row-major (`error[row * x.len() + col]`); NaN marks a failed run.
     pub error: Vec<f64>,

@@ -25,6 +25,7 @@ impl AnimationFormat {
     }
 }
 
+/// Writes `frame` to `path` as a PNG.
 pub fn write_png(frame: &Frame, path: &Path) -> Result<(), RenderError> {
     let bytes = crate::plot::encode_png(&frame.rgb(), frame.width, frame.height);
     crate::safe_write::write_new(path, |w| w.write_all(&bytes))

@@ -4,6 +4,7 @@
 /// it, so a green run always rendered).
 pub(crate) const REQUIRE_GPU_VAR: &str = "UNDERARM_REQUIRE_GPU";
 
+/// Why a frame could not be rendered or written.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error(
@@ -11,17 +12,23 @@ pub enum RenderError {
          provides the lavapipe CPU renderer) or an EGL/GL one (libegl1 libegl-mesa0 \
          libgl1-mesa-dri); WGPU_BACKEND=vulkan|gl picks the backend"
     )]
+    /// No graphics adapter was found.
     NoAdapter(String),
     /// A frame size beyond the adapter's limits (bad input).
     #[error("{0}")]
     Size(String),
+    /// The graphics device failed.
     #[error("the graphics device failed: {0}")]
     Device(String),
+    /// A window could not be opened.
     #[error("cannot open a window: {0}")]
     Window(String),
+    /// The frame could not be written.
     #[error("cannot write {path}: {message}")]
     Write {
+        /// The file.
         path: std::path::PathBuf,
+        /// The error.
         message: String,
     },
 }

@@ -17,6 +17,7 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// The RGBA value of the pixel at `(x, y)`.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = 4 * (y * self.width + x) as usize;
         [
@@ -207,6 +208,7 @@ impl Target {
     }
 }
 
+/// A renderer drawing frames on the graphics adapter without a window.
 pub struct Offscreen {
     adapter_name: String,
     device: wgpu::Device,

@@ -12,15 +12,21 @@ use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke, pos2};
 pub struct ArmPose {
     /// `[L, link 2 length]`, m.
     pub lengths: [f64; 2],
+    /// Joint 1's angle, rad.
     pub phi: f64,
+    /// Joint 2's angle, rad.
     pub psi: f64,
+    /// The brake's state.
     pub brake: BrakeState,
     /// Applied joint-1 torque and the actuator's limit, N m.
     pub torque: f64,
+    /// See `torque`.
     pub torque_limit: f64,
     /// The desired `(phi_d, psi_d)`, drawn as a ghost arm.
     pub desired: Option<(f64, f64)>,
+    /// The time shown, s.
     pub t: f64,
+    /// The controller's phase name.
     pub phase: String,
 }
 
@@ -71,6 +77,7 @@ pub struct View {
 }
 
 impl View {
+    /// The view that fits an arm of `lengths` (m) in `rect`, its base at the centre.
     pub fn fit(rect: Rect, lengths: [f64; 2]) -> View {
         let reach = (lengths[0] + lengths[1]).max(1e-6) as f32;
         View {
@@ -79,6 +86,7 @@ impl View {
         }
     }
 
+    /// The screen position of the point `p` (m, the arm's plane).
     pub fn to_screen(&self, p: (f64, f64)) -> Pos2 {
         pos2(
             self.centre.x + self.scale * p.0 as f32,
