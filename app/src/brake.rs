@@ -9,6 +9,7 @@ use underarm_control::BrakeCommand;
 #[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(from = "Table")]
 pub struct Settings {
+    /// The brake's parameters (holding torque, release and engage lags).
     pub params: BrakeParams,
     /// `initially`; default: released.
     pub initially: BrakeInitially,
@@ -78,8 +79,10 @@ impl From<Table> for Settings {
 #[derive(serde::Deserialize, Debug, Default, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum BrakeInitially {
+    /// Released at the start (default).
     #[default]
     Released,
+    /// Holding at the start.
     Holding,
 }
 
@@ -100,6 +103,7 @@ pub enum BrakeState {
 }
 
 impl BrakeState {
+    /// The state's name in the trace's `brake` column.
     pub fn as_str(self) -> &'static str {
         match self {
             BrakeState::Released => "released",

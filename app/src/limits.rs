@@ -7,11 +7,14 @@
 /// scene places it at a line of its file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FieldError {
+    /// The dotted key (e.g. `brake.release_lag`).
     pub key: String,
+    /// What is wrong with the key's value.
     pub message: String,
 }
 
 impl FieldError {
+    /// An error about `key`.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
         FieldError {
             key: key.into(),
@@ -116,6 +119,7 @@ pub fn at_most(key: &str, v: f64, max: f64) -> Result<f64, FieldError> {
     within(key, non_negative(key, v)?, [0.0, max], "")
 }
 
+/// `v` if it is finite, else an error about `key`.
 pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {
     if v.is_finite() {
         Ok(v)
@@ -127,6 +131,7 @@ pub fn finite(key: &str, v: f64) -> Result<f64, FieldError> {
     }
 }
 
+/// `v` if it is finite and over zero, else an error about `key`.
 pub fn positive(key: &str, v: f64) -> Result<f64, FieldError> {
     if finite(key, v)? > 0.0 {
         Ok(v)
@@ -138,6 +143,7 @@ pub fn positive(key: &str, v: f64) -> Result<f64, FieldError> {
     }
 }
 
+/// `v` if it is finite and zero or more, else an error about `key`.
 pub fn non_negative(key: &str, v: f64) -> Result<f64, FieldError> {
     if finite(key, v)? >= 0.0 {
         Ok(v)

@@ -116,8 +116,10 @@ impl From<Table> for Settings {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PhiEncoder {
+    /// On link 1 (default).
     #[default]
     Link,
+    /// On the motor.
     Motor,
 }
 

@@ -17,14 +17,28 @@ pub(crate) const MARKER: &str = ".underarm";
 pub enum OutputError {
     /// The target is not a folder underarm may replace (bad input: exit 2).
     #[error("{path}: {why}")]
-    Refused { path: PathBuf, why: String },
+    Refused {
+        /// The target folder.
+        path: PathBuf,
+        /// Why it may not be replaced.
+        why: String,
+    },
     /// Another run holds the target's lock.
     #[error(
         "{path}: another underarm run is writing this folder; wait for it or give another --out"
     )]
-    Busy { path: PathBuf },
+    Busy {
+        /// The target folder.
+        path: PathBuf,
+    },
+    /// The target could not be read or written.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: io::Error },
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The error.
+        source: io::Error,
+    },
 }
 
 fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {

@@ -7,11 +7,13 @@ use crate::brake::BrakeState;
 /// An sRGB colour.
 pub type Rgb = [u8; 3];
 
+/// The figures' background.
 pub const BACKGROUND: Rgb = [250, 250, 247];
 /// Link 1 and everything of joint 1 (`phi`, its rate, its error).
 pub const LINK1: Rgb = [31, 90, 180];
 /// Link 2 and everything of joint 2 (`psi`, its rate, its error).
 pub const LINK2: Rgb = [220, 110, 20];
+/// The joints and the text.
 pub const JOINT: Rgb = [30, 30, 30];
 /// The controller's desired arm (the ghost) and desired curves.
 pub(crate) const DESIRED: Rgb = [150, 150, 150];

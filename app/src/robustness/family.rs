@@ -38,6 +38,7 @@ pub enum Family {
 }
 
 impl Family {
+    /// Every family, in the benchmark's order.
     pub const ALL: [Family; 9] = [
         Family::Masses,
         Family::Friction,

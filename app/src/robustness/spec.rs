@@ -24,6 +24,7 @@ pub struct RobustnessSpec {
     pub band: Option<Band>,
 }
 
+/// A band on the final joint errors, rad.
 #[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Band {
@@ -34,10 +35,13 @@ pub struct Band {
 /// The benchmark a scene asks for, resolved: families and their levels, in order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
+    /// Runs per level.
     pub runs: usize,
+    /// The families and their levels, in order.
     pub families: Vec<(Family, Vec<f64>)>,
     /// Families left out because they do not apply to the scene, with why.
     pub skipped: Vec<(Family, &'static str)>,
+    /// The band on the final errors, if the scene gives one.
     pub band: Option<Band>,
 }
 

@@ -17,15 +17,24 @@ pub enum Criterion {
     Arrival,
     /// `arai_step`, `arai_track` (no arrival of their own): the final errors within `band`
     /// (joint 1 only where the controller has a joint-1 target) and no brake slip.
-    Arai { band: Band },
+    Arai {
+        /// The band on the final errors, rad.
+        band: Band,
+    },
     /// `hong_vibration`: the controller's `landed`, and the true final joint-2 error within
     /// `psi` rad.
-    Hong { psi: f64 },
+    Hong {
+        /// The band on the final joint-2 error, rad.
+        psi: f64,
+    },
     /// `hong_averaging`: the controller's `averaged_model_holds`.
     Averaging,
     /// Any other kind (`open_loop`, `pd`): the final angles within `band` of the unperturbed
     /// run with the same seed.
-    Reference { band: Band },
+    Reference {
+        /// The band on the final angles' difference from the reference run, rad.
+        band: Band,
+    },
     /// A kind's own ([`Scoring::Custom`]).
     Custom(Arc<dyn Score>),
 }
