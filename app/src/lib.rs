@@ -46,10 +46,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-// `missing_docs` (the workspace lints) is allowed here until the remaining public fields,
-// variants and methods are documented (issue 21 Deliver 6, unfinished).
-#![allow(missing_docs)]
-
 pub mod actuator;
 pub mod brake;
 mod builtin;
