@@ -33,6 +33,8 @@
 //! understood. Other crates' paths (`underarm_control::..`) are no edge: Cargo refuses cycles
 //! between crates.
 
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
