@@ -88,6 +88,7 @@ impl Controller for Hold {
     fn step(&mut self, _: &Measurement) -> Command {
         Command {
             torque: 0.0,
+            torque2: 0.0,
             brake: BrakeCommand::Engage,
         }
     }

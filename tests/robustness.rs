@@ -351,6 +351,7 @@ mod user_kind {
         fn step(&mut self, _: &Measurement) -> Command {
             Command {
                 torque: self.torque,
+                torque2: 0.0,
                 brake: BrakeCommand::Engage,
             }
         }

@@ -166,6 +166,7 @@ mod tests {
     fn torque(t: f64) -> Command {
         Command {
             torque: t,
+            torque2: 0.0,
             brake: BrakeCommand::Release,
         }
     }
@@ -181,6 +182,7 @@ mod tests {
     fn a_delay_holds_the_initial_command_then_replays_in_order() {
         let initial = Command {
             torque: 0.0,
+            torque2: 0.0,
             brake: BrakeCommand::Engage,
         };
         let response = Response {

@@ -278,6 +278,7 @@ fn holding_at_start(scene: &Scene) -> bool {
 fn scene_actuator(scene: &Scene) -> Actuator {
     let before = Command {
         torque: 0.0,
+        torque2: 0.0,
         brake: if holding_at_start(scene) {
             BrakeCommand::Engage
         } else {
@@ -461,6 +462,7 @@ impl Experiment {
         if !finite(&m) {
             return Command {
                 torque: f64::NAN,
+                torque2: 0.0,
                 brake: BrakeCommand::Release,
             };
         }

@@ -24,7 +24,7 @@
 //!
 //! impl Controller for Push {
 //!     fn step(&mut self, _: &Measurement) -> Command {
-//!         Command { torque: self.torque, brake: BrakeCommand::Engage }
+//!         Command { torque: self.torque, torque2: 0.0, brake: BrakeCommand::Engage }
 //!     }
 //! }
 //!

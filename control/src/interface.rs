@@ -46,6 +46,9 @@ impl BrakeCommand {
 pub struct Command {
     /// Joint-1 torque, N m (before the actuator's limit).
     pub torque: f64,
+    /// Joint-2 torque, N m (before the actuator's limit), for an arm with a motor at joint 2;
+    /// an undriven joint 2 ignores it.
+    pub torque2: f64,
     /// The brake on joint 2.
     pub brake: BrakeCommand,
 }

@@ -17,4 +17,4 @@ pub mod pd;
 pub use interface::{
     Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
 };
-pub use model::{ArmModel, ArmParams, ArmState, Friction, Link};
+pub use model::{ArmModel, ArmParams, ArmState, Friction, Gravity, Link};

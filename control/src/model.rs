@@ -54,7 +54,27 @@ pub(crate) fn sign(x: f64) -> f64 {
     }
 }
 
-/// The physical arm: two links, reflected motor inertia at joint 1, friction at both joints.
+/// Gravity in the arm's plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gravity {
+    /// Its magnitude, m/s^2; default: 0 (the horizontal plane of both papers).
+    pub g: f64,
+    /// The direction it pulls in, an angle measured as `phi` is, rad; default: `-pi/2` (the
+    /// screen's down). With `down = 0` angles are measured from the hanging arm.
+    pub down: f64,
+}
+
+impl Default for Gravity {
+    fn default() -> Self {
+        Gravity {
+            g: 0.0,
+            down: -std::f64::consts::FRAC_PI_2,
+        }
+    }
+}
+
+/// The physical arm: two links, reflected motor inertia at joint 1, friction at both joints,
+/// gravity in its plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmParams {
     /// Link 1, from joint 1 (driven) to joint 2.
@@ -67,6 +87,8 @@ pub struct ArmParams {
     pub joint1: Friction,
     /// Joint 2 friction (`b_v`, `b_C`: the slip ring; zero for a free joint).
     pub joint2: Friction,
+    /// Gravity in the arm's plane.
+    pub gravity: Gravity,
 }
 
 impl ArmParams {
@@ -92,6 +114,7 @@ impl ArmParams {
                 coulomb: 4.3,
             },
             joint2: Friction::default(),
+            gravity: Gravity::default(),
         }
     }
 
@@ -146,6 +169,12 @@ pub struct ArmModel {
     pub joint1: Friction,
     /// Joint 2's friction.
     pub joint2: Friction,
+    /// `(m1 l1 + m2 L) g`: link 1's and link 2's weight acting about joint 1 through link 1.
+    pub g1: f64,
+    /// `m2 l2 g`: link 2's weight about joint 2.
+    pub g2: f64,
+    /// The direction gravity pulls in, rad (as `phi`).
+    pub down: f64,
 }
 
 impl ArmModel {
@@ -158,12 +187,16 @@ impl ArmModel {
             + p.rotor_inertia
             + m22
             + l2.mass * l1.length * l1.length;
+        let g = p.gravity.g;
         ArmModel {
             m11_0,
             coupling: l2.mass * l1.length * l2.com,
             m22,
             joint1: p.joint1,
             joint2: p.joint2,
+            g1: (l1.mass * l1.com + l2.mass * l1.length) * g,
+            g2: l2.mass * l2.com * g,
+            down: p.gravity.down,
         }
     }
 
@@ -229,17 +262,43 @@ impl ArmModel {
         )
     }
 
+    /// Whether gravity acts in the arm's plane.
+    pub fn has_gravity(&self) -> bool {
+        self.g1 != 0.0 || self.g2 != 0.0
+    }
+
+    /// Gravity's torques `dV/dq` (what the joints must supply to hold the arm still), with
+    /// `V` the [`potential_energy`](Self::potential_energy); exactly zero without gravity.
+    pub fn gravity(&self, phi: f64, psi: f64) -> Vector2<f64> {
+        if !self.has_gravity() {
+            return Vector2::zeros();
+        }
+        let g2 = self.g2 * (phi + psi - self.down).sin();
+        Vector2::new(self.g1 * (phi - self.down).sin() + g2, g2)
+    }
+
+    /// Potential energy `V = -(m1 l1 + m2 L) g cos(phi - down) - m2 l2 g cos(phi + psi - down)`,
+    /// J: zero with both centres of mass on the line through joint 1 across `down`.
+    pub fn potential_energy(&self, phi: f64, psi: f64) -> f64 {
+        -self.g1 * (phi - self.down).cos() - self.g2 * (phi + psi - self.down).cos()
+    }
+
     /// Joint accelerations for joint torques `tau` (everything that acts at each joint: motor,
-    /// friction, brake), from `M q'' + bias = tau`.
+    /// friction, brake), from `M q'' + bias + gravity = tau`.
     pub fn accelerations(&self, s: &ArmState, tau: Vector2<f64>) -> Vector2<f64> {
         let m = self.mass_matrix(s.psi);
-        solve2(&m, &(tau - self.bias(s)))
+        solve2(&m, &(tau - self.bias(s) - self.gravity(s.phi, s.psi)))
     }
 
     /// Kinetic energy `q'^T M q' / 2`.
     pub fn kinetic_energy(&self, s: &ArmState) -> f64 {
         let v = Vector2::new(s.phi_dot, s.psi_dot);
         0.5 * v.dot(&(self.mass_matrix(s.psi) * v))
+    }
+
+    /// Total mechanical energy: kinetic plus potential, J.
+    pub fn energy(&self, s: &ArmState) -> f64 {
+        self.kinetic_energy(s) + self.potential_energy(s.phi, s.psi)
     }
 }
 
@@ -273,5 +332,26 @@ mod tests {
         let acc = m.accelerations(&s, tau);
         let back = m.mass_matrix(s.psi) * acc + m.bias(&s);
         assert!((back - tau).norm() < 1e-12);
+    }
+
+    #[test]
+    fn gravity_is_the_gradient_of_the_potential() {
+        let mut p = ArmParams::arai_table1();
+        p.gravity = Gravity { g: 9.81, down: 0.3 };
+        let m = p.model();
+        let h = 1e-6;
+        for (phi, psi) in [(0.0, 0.0), (0.4, -1.2), (2.0, 2.5)] {
+            let g = m.gravity(phi, psi);
+            let d_phi =
+                (m.potential_energy(phi + h, psi) - m.potential_energy(phi - h, psi)) / (2.0 * h);
+            let d_psi =
+                (m.potential_energy(phi, psi + h) - m.potential_energy(phi, psi - h)) / (2.0 * h);
+            assert!((g.x - d_phi).abs() < 1e-8 && (g.y - d_psi).abs() < 1e-8);
+        }
+        // Hanging straight down is the potential's minimum.
+        let rest = m.potential_energy(0.3, 0.0);
+        assert!(m.gravity(0.3, 0.0).norm() < 1e-12);
+        assert!(m.potential_energy(0.4, 0.1) > rest && m.potential_energy(0.2, -0.1) > rest);
+        assert!(ArmParams::arai_table1().model().gravity(0.4, 1.0) == Vector2::zeros());
     }
 }

@@ -146,6 +146,7 @@ impl Controller for OpenLoop {
         }
         Command {
             torque: self.signal.at(m.t),
+            torque2: 0.0,
             brake: self.brake,
         }
     }

@@ -22,6 +22,7 @@ impl Controller for Pd {
     fn step(&mut self, m: &Measurement) -> Command {
         Command {
             torque: self.kp * (self.phi_d - m.phi) - self.kd * m.phi_dot,
+            torque2: 0.0,
             brake: self.brake,
         }
     }

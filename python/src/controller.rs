@@ -73,6 +73,7 @@ fn command(out: &Bound<'_, PyAny>) -> PyResult<Command> {
         }
         return Ok(Command {
             torque: t.get_item(0)?.extract()?,
+            torque2: 0.0,
             brake: brake(&t.get_item(1)?)?,
         });
     }
@@ -86,6 +87,7 @@ fn command(out: &Bound<'_, PyAny>) -> PyResult<Command> {
                     .unwrap_or_default()
             ))
         })?,
+        torque2: 0.0,
         brake: BrakeCommand::Release,
     })
 }

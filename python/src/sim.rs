@@ -108,7 +108,11 @@ impl Sim {
             .transpose()?
             .unwrap_or_default();
         let start = std::time::Instant::now();
-        let applied = self.exp.apply(Command { torque, brake });
+        let applied = self.exp.apply(Command {
+            torque,
+            torque2: 0.0,
+            brake,
+        });
         self.wall_time += start.elapsed().as_secs_f64();
         applied.map_err(|e| {
             let err = errors::diverged(py, e.to_string());

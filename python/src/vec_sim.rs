@@ -141,6 +141,7 @@ impl VecSim {
                 };
                 match arm.exp.apply(Command {
                     torque: torques[i],
+                    torque2: 0.0,
                     brake,
                 }) {
                     Ok(()) => arm.measured = arm.exp.sense(),

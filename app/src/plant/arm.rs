@@ -5,7 +5,7 @@
 use super::Gear;
 use crate::limits::{self, FieldError, at_most, positive, within};
 use serde::Deserialize;
-use underarm_control::{ArmParams, Friction, Link};
+use underarm_control::{ArmParams, Friction, Gravity, Link};
 
 /// How a joint is driven.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,6 +84,7 @@ impl Chain {
                 rotor_inertia,
                 joint1: friction[0],
                 joint2: friction[1],
+                gravity: Gravity::default(),
             },
             gear,
             modes: [mode1, mode2],

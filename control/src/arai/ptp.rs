@@ -256,6 +256,7 @@ impl PtpController {
                 let path = self.plan.period_i;
                 Command {
                     torque: self.joint1_torque(path, k as f64 * dt, m),
+                    torque2: 0.0,
                     brake: BrakeCommand::Engage,
                 }
             }
@@ -298,6 +299,7 @@ impl PtpController {
                 }
                 Command {
                     torque,
+                    torque2: 0.0,
                     brake: if self.engaged.is_some() {
                         BrakeCommand::Engage
                     } else {
@@ -312,6 +314,7 @@ impl PtpController {
                 };
                 Command {
                     torque: self.joint1_torque(path, (k - start) as f64 * dt, m),
+                    torque2: 0.0,
                     brake: BrakeCommand::Engage,
                 }
             }
@@ -330,6 +333,7 @@ impl PtpController {
                             self.joint1.torque(&hold, 0.0, m)
                         }
                     },
+                    torque2: 0.0,
                     brake: BrakeCommand::Engage,
                 }
             }

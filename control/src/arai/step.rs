@@ -66,6 +66,7 @@ impl Controller for StepController {
         };
         Command {
             torque: self.feedback.torque(&d, m),
+            torque2: 0.0,
             brake: BrakeCommand::Release,
         }
     }

@@ -59,6 +59,7 @@ impl Controller for TrackController {
         };
         Command {
             torque: self.feedback.torque(&d, m),
+            torque2: 0.0,
             brake: BrakeCommand::Release,
         }
     }

@@ -346,6 +346,7 @@ impl Controller for HongVibration {
         self.k += 1;
         Command {
             torque: tau,
+            torque2: 0.0,
             brake: BrakeCommand::Release,
         }
     }

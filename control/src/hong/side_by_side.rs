@@ -125,6 +125,7 @@ impl Controller for HongAveraging {
         self.k += 1;
         Command {
             torque: tau,
+            torque2: 0.0,
             brake: BrakeCommand::Release,
         }
     }

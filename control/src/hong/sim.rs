@@ -2,7 +2,7 @@
 //! torque per control period, ideal angle sensors and backward-difference rates.
 
 use crate::interface::{Controller, Measurement};
-use crate::model::{ArmModel, ArmParams, ArmState, Friction, Link};
+use crate::model::{ArmModel, ArmParams, ArmState, Friction, Gravity, Link};
 use nalgebra::Vector2;
 
 /// Hong's arm as the scenes build it: a uniform 0.3 m, 1 kg link 2 on a 0.2 m link 1 (`d = 1`).
@@ -26,6 +26,7 @@ pub fn hong_arm() -> ArmParams {
             coulomb: 0.0,
         },
         joint2: Friction::default(),
+        gravity: Gravity::default(),
     }
 }
 

@@ -109,6 +109,7 @@ impl Controller for BrakePd {
         };
         Command {
             torque: self.kp * (self.phi_d - m.phi) - self.kd * m.phi_dot,
+            torque2: 0.0,
             brake: self.brake,
         }
     }
