@@ -25,6 +25,7 @@ fn geared(substeps: usize) -> PlantConfig {
             stiffness: 1e4,
             damping: 3.0,
         }),
+        joint2_rotor_inertia: 0.0,
     }
 }
 

@@ -26,6 +26,7 @@ fn config(joint2: Friction, substeps: usize) -> PlantConfig {
         substeps,
         solver_iterations: 4,
         gear: None,
+        joint2_rotor_inertia: 0.0,
     }
 }
 

@@ -18,6 +18,7 @@ fn frictionless(initial: ArmState, substeps: usize) -> PlantConfig {
         substeps,
         solver_iterations: 4,
         gear: None,
+        joint2_rotor_inertia: 0.0,
     }
 }
 

@@ -1,7 +1,8 @@
-//! The joint-1 actuator: the controller's command, delayed by whole control periods, clipped at
-//! the amplifier's limit, lagged by the torque response, with torque noise on top. Delay, lag and
-//! noise are the `[actuator]` keys `delay`, `torque_lag` and `torque_noise`, all off by default
-//! (an ideal torque source behind the limit).
+//! The actuators: the controller's command, delayed by whole control periods, each motor's
+//! torque clipped at the amplifier's limit, lagged by the torque response, with torque noise on
+//! top; an undriven joint gets none. Delay, lag and noise are the `[actuator]` keys `delay`,
+//! `torque_lag` and `torque_noise`, all off by default (an ideal torque source behind the
+//! limit), the same for each motor.
 
 use crate::limits::{self, FieldError, at_most, non_negative, positive};
 use rand::SeedableRng;
@@ -14,7 +15,7 @@ use underarm_control::Command;
 #[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(from = "Table")]
 pub struct Settings {
-    /// `torque_limit`, N m; default: 25.0, a 35 W motor's short-time peak (about 0.5 N m)
+    /// `torque_limit`, N m, each motor's; default: 25.0, a 35 W motor's short-time peak (about 0.5 N m)
     /// through Arai's 1/50 gear, enough for the planned torque of Fig. 8 and the friction on top
     /// of it.
     pub torque_limit: f64,
@@ -100,21 +101,25 @@ pub(crate) struct Actuator {
     torque_limit: f64,
     response: Response,
     period: f64,
-    /// The lagged torque at the start of the period, N m.
-    lagged: f64,
+    /// Which joints have a motor (`[arm.jointN] mode = "motor"`).
+    driven: [bool; 2],
+    /// Each motor's lagged torque at the start of the period, N m.
+    lagged: [f64; 2],
     /// Commands on their way, oldest first (`delay` of them).
     pending: VecDeque<Command>,
     rng: ChaCha8Rng,
 }
 
 impl Actuator {
-    /// An actuator whose commands before the first one arrives are `initial`.
+    /// The actuators of the `driven` joints, whose commands before the first one arrives are
+    /// `initial`.
     pub(crate) fn new(
         torque_limit: f64,
         response: Response,
         period: f64,
         seed: u64,
         initial: Command,
+        driven: [bool; 2],
     ) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         // stream 0 is the sensors', 1 a sweep's draws
@@ -123,13 +128,15 @@ impl Actuator {
             torque_limit,
             response,
             period,
-            lagged: 0.0,
+            driven,
+            lagged: [0.0; 2],
             pending: std::iter::repeat_n(initial, response.delay).collect(),
             rng,
         }
     }
 
-    /// The command applied over this control period, given the controller's.
+    /// The command applied over this control period, given the controller's: each motor's
+    /// torque shaped, 0 on an undriven joint.
     pub(crate) fn apply(&mut self, command: Command) -> Command {
         let mut c = if self.response.delay > 0 {
             self.pending.push_back(command);
@@ -137,14 +144,25 @@ impl Actuator {
         } else {
             command
         };
-        let u = c.torque.clamp(-self.torque_limit, self.torque_limit);
-        c.torque = if self.response.torque_lag > 0.0 {
+        c.torque = self.motor(0, c.torque);
+        c.torque2 = self.motor(1, c.torque2);
+        c
+    }
+
+    /// What joint `i`'s motor applies for the commanded `torque`.
+    fn motor(&mut self, i: usize, torque: f64) -> f64 {
+        if !self.driven[i] {
+            return 0.0;
+        }
+        let u = torque.clamp(-self.torque_limit, self.torque_limit);
+        let mut applied = if self.response.torque_lag > 0.0 {
             // The exact response of `tau' = (u - tau) / torque_lag` to `u` held over the
             // period: the plant gets its mean, which carries the same impulse.
             let r = self.period / self.response.torque_lag;
             let decay = (-r).exp();
-            let mean = u + (self.lagged - u) * (1.0 - decay) / r;
-            self.lagged = u + (self.lagged - u) * decay;
+            let lagged = &mut self.lagged[i];
+            let mean = u + (*lagged - u) * (1.0 - decay) / r;
+            *lagged = u + (*lagged - u) * decay;
             mean
         } else {
             u
@@ -152,9 +170,9 @@ impl Actuator {
         if self.response.torque_noise > 0.0 {
             let noise = Normal::new(0.0, self.response.torque_noise)
                 .expect("the noise's std is checked finite");
-            c.torque += noise.sample(&mut self.rng);
+            applied += noise.sample(&mut self.rng);
         }
-        c
+        applied
     }
 }
 
@@ -162,6 +180,9 @@ impl Actuator {
 mod tests {
     use super::*;
     use underarm_control::BrakeCommand;
+
+    /// The papers' arm: a motor at joint 1 only.
+    const JOINT1: [bool; 2] = [true, false];
 
     fn torque(t: f64) -> Command {
         Command {
@@ -173,7 +194,14 @@ mod tests {
 
     #[test]
     fn an_ideal_actuator_only_clips() {
-        let mut a = Actuator::new(2.0, Response::default(), 1e-3, 0, Command::default());
+        let mut a = Actuator::new(
+            2.0,
+            Response::default(),
+            1e-3,
+            0,
+            Command::default(),
+            JOINT1,
+        );
         assert_eq!(a.apply(torque(3.0)).torque, 2.0);
         assert_eq!(a.apply(torque(-1.5)).torque, -1.5);
     }
@@ -189,7 +217,7 @@ mod tests {
             delay: 2,
             ..Default::default()
         };
-        let mut a = Actuator::new(10.0, response, 1e-3, 0, initial);
+        let mut a = Actuator::new(10.0, response, 1e-3, 0, initial, JOINT1);
         let applied: Vec<Command> = [1.0, 2.0, 3.0, 4.0].map(|t| a.apply(torque(t))).to_vec();
         assert_eq!(applied[..2], [initial, initial]);
         assert_eq!(applied[2..], [torque(1.0), torque(2.0)]);
@@ -204,7 +232,7 @@ mod tests {
             torque_lag: tau,
             ..Default::default()
         };
-        let mut a = Actuator::new(10.0, response, dt, 0, Command::default());
+        let mut a = Actuator::new(10.0, response, dt, 0, Command::default(), JOINT1);
         let impulse: f64 = (0..20).map(|_| a.apply(torque(1.0)).torque * dt).sum();
         let t = 20.0 * dt;
         let exact = t - tau * (1.0 - (-t / tau).exp());
@@ -218,7 +246,7 @@ mod tests {
             ..Default::default()
         };
         let draw = |seed| {
-            let mut a = Actuator::new(10.0, response, 1e-3, seed, Command::default());
+            let mut a = Actuator::new(10.0, response, 1e-3, seed, Command::default(), JOINT1);
             (0..20_000)
                 .map(|_| a.apply(torque(1.0)).torque)
                 .collect::<Vec<_>>()

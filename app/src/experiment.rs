@@ -16,7 +16,7 @@ use crate::plant::rapier::RapierPlant;
 use crate::plant::{Plant, PlantInput};
 use crate::progress::{Progress, Silent};
 use crate::record::{Kept, Recorder, Sample, Trace};
-use crate::scene::{Engine, Scene, SceneError};
+use crate::scene::{Engine, JointMode, Scene, SceneError};
 use crate::sensors::PhiEncoder;
 use crate::sensors::Sensors;
 use std::io;
@@ -291,6 +291,7 @@ fn scene_actuator(scene: &Scene) -> Actuator {
         scene.timing.control_period,
         scene.timing.seed,
         before,
+        scene.joints.map(JointMode::is_driven),
     )
 }
 
@@ -502,6 +503,9 @@ impl Experiment {
         if !cmd.torque.is_finite() {
             return Err(stop(Cause::Torque(cmd.torque)).into());
         }
+        if self.scene.joints[1].is_driven() && !cmd.torque2.is_finite() {
+            return Err(stop(Cause::Torque(cmd.torque2)).into());
+        }
         let k = self.recorder.len();
         let channels = self.recorder.trace().channels.len();
         self.values.clear();
@@ -535,6 +539,7 @@ impl Experiment {
             phase,
             input: PlantInput {
                 torque: applied.torque,
+                torque2: applied.torque2,
                 brake_engaged,
                 disturbance: self.disturbance,
             },
@@ -580,6 +585,7 @@ impl Experiment {
             measured: pending.measured,
             tau_cmd: cmd.torque,
             tau,
+            tau2: input.torque2,
             brake_cmd: if self.brake.is_some() {
                 cmd.brake
             } else {

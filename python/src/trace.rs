@@ -32,7 +32,11 @@ pub fn columns<'py>(py: Python<'py>, trace: &Trace) -> PyResult<Bound<'py, PyDic
         ("brake_state", |s| s.brake.as_str()),
         ("phase", |s| s.phase),
     ];
-    debug_assert_eq!(numbers.len() + words.len(), TRACE_COLUMNS.len());
+    let motors: [(&str, Number); 2] = [("tau1", |s| s.tau), ("tau2", |s| s.tau2)];
+    debug_assert_eq!(
+        numbers.len() + words.len() + motors.len(),
+        TRACE_COLUMNS.len()
+    );
     for (name, f) in numbers {
         out.set_item(name, number(f))?;
     }
@@ -54,6 +58,9 @@ pub fn columns<'py>(py: Python<'py>, trace: &Trace) -> PyResult<Bound<'py, PyDic
             list.append(item)?;
         }
         out.set_item(name, array.call1((list, "U"))?)?;
+    }
+    for (name, f) in motors {
+        out.set_item(name, number(f))?;
     }
     for (i, name) in trace.channels.iter().enumerate() {
         let n = trace.channels.len();

@@ -1,8 +1,9 @@
-//! The reference plant: Arai eq. 1-2 integrated by RK4, with exact Coulomb stick/slip on both
-//! joints (stick and breakaway instants located by bisection, velocities zeroed exactly).
+//! The reference plant: Arai eq. 1-2 (with gravity's `dV/dq`, [`ArmModel::gravity`]) integrated
+//! by RK4, with exact Coulomb stick/slip on both joints (stick and breakaway instants located by
+//! bisection, velocities zeroed exactly).
 
 use super::{Gear, Plant, PlantConfig, PlantInput, joint2_dry_friction};
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 use underarm_control::integrate;
 use underarm_control::model::solve2;
 use underarm_control::{ArmModel, ArmState, Friction};
@@ -19,7 +20,10 @@ enum JointMode {
 /// Joint torques and dry-friction levels for one control period.
 #[derive(Clone, Copy, Debug)]
 struct Loads {
+    /// Joint 1's motor torque (or the gear's, behind a compliant gear).
     motor: f64,
+    /// Joint 2's motor torque (`PlantInput::torque2`).
+    motor2: f64,
     /// `PlantInput::disturbance`.
     disturbance: [f64; 2],
     /// Dry friction level at each joint (static = sliding).
@@ -29,7 +33,7 @@ struct Loads {
 
 /// The arm's equations of motion integrated directly, with the joints' dry friction as events.
 pub struct AnalyticPlant {
-    model: ArmModel,
+    model: Dynamics,
     cfg: PlantConfig,
     s: ArmState,
     modes: [JointMode; 2],
@@ -85,6 +89,22 @@ impl Rotor {
     }
 }
 
+/// The arm's model and what the plant adds to it.
+#[derive(Clone, Copy, Debug)]
+struct Dynamics {
+    arm: ArmModel,
+    /// A joint-2 motor's rotor inertia, on `M22` only (`PlantConfig::joint2_rotor_inertia`).
+    armature2: f64,
+}
+
+impl Dynamics {
+    fn mass_matrix(&self, psi: f64) -> Matrix2<f64> {
+        let mut m = self.arm.mass_matrix(psi);
+        m[(1, 1)] += self.armature2;
+        m
+    }
+}
+
 /// Bisection stops when the event is bracketed to this fraction of a physics step.
 const EVENT_TOLERANCE: f64 = 1e-10;
 /// A pathological stretch (chattering between modes) is cut after this many events per step.
@@ -107,7 +127,10 @@ impl AnalyticPlant {
             arm.joint1 = Friction::default();
         }
         AnalyticPlant {
-            model: arm.model(),
+            model: Dynamics {
+                arm: arm.model(),
+                armature2: cfg.joint2_rotor_inertia,
+            },
             cfg: PlantConfig { arm, ..*cfg },
             s: cfg.initial,
             modes: [JointMode::Sliding(0.0); 2],
@@ -122,6 +145,7 @@ impl AnalyticPlant {
             motor: self
                 .rotor
                 .map_or(input.torque, |r| r.gear_torque(&self.s, h / 2.0)),
+            motor2: input.torque2,
             disturbance: input.disturbance,
             dry: [
                 arm.joint1.coulomb,
@@ -218,7 +242,7 @@ fn set_velocity(s: &mut ArmState, i: usize, v: f64) {
 
 /// Accelerations in the given modes, and the friction reaction each stuck joint needs.
 fn solve(
-    model: &ArmModel,
+    model: &Dynamics,
     s: &ArmState,
     modes: [JointMode; 2],
     loads: &Loads,
@@ -226,7 +250,16 @@ fn solve(
     let m = model.mass_matrix(s.psi);
     let v = [s.phi_dot, s.psi_dot];
     let [d1, d2] = loads.disturbance;
-    let mut r = Vector2::new(loads.motor + d1, d2) - model.bias(s);
+    // Joint 2's torque only where there is one, so that an arm without it keeps its last bit.
+    let j2 = if loads.motor2 != 0.0 {
+        d2 + loads.motor2
+    } else {
+        d2
+    };
+    let mut r = Vector2::new(loads.motor + d1, j2) - model.arm.bias(s);
+    if model.arm.has_gravity() {
+        r -= model.arm.gravity(s.phi, s.psi);
+    }
     for i in 0..2 {
         r[i] -= loads.viscous[i] * v[i];
         if let JointMode::Sliding(d) = modes[i] {
@@ -255,7 +288,7 @@ fn solve(
 /// friction sticks if the reaction it needs is within its friction level, else it breaks away in
 /// the direction it accelerates. The most-stuck consistent combination wins (for a positive
 /// definite mass matrix the consistent accelerations are unique).
-fn select_modes(model: &ArmModel, s: &ArmState, loads: &Loads) -> [JointMode; 2] {
+fn select_modes(model: &Dynamics, s: &ArmState, loads: &Loads) -> [JointMode; 2] {
     let v = [s.phi_dot, s.psi_dot];
     let at_rest = [0, 1].map(|i| v[i] == 0.0 && loads.dry[i] > 0.0);
     let moving = |i: usize| {
@@ -294,7 +327,7 @@ fn select_modes(model: &ArmModel, s: &ArmState, loads: &Loads) -> [JointMode; 2]
 }
 
 fn consistent(
-    model: &ArmModel,
+    model: &Dynamics,
     s: &ArmState,
     modes: [JointMode; 2],
     loads: &Loads,
@@ -311,7 +344,7 @@ fn consistent(
 /// Whether the stretch from `start` to `end` crossed a mode boundary: a sliding joint's velocity
 /// reached zero, or a stuck joint needs more than its friction level.
 fn has_event(
-    model: &ArmModel,
+    model: &Dynamics,
     start: &ArmState,
     end: &ArmState,
     modes: [JointMode; 2],
@@ -330,12 +363,12 @@ fn has_event(
         })
 }
 
-fn derivative(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loads) -> [f64; 4] {
+fn derivative(model: &Dynamics, s: &ArmState, modes: [JointMode; 2], loads: &Loads) -> [f64; 4] {
     let (acc, _) = solve(model, s, modes, loads);
     [s.phi_dot, s.psi_dot, acc.x, acc.y]
 }
 
-fn rk4(model: &ArmModel, s: &ArmState, modes: [JointMode; 2], loads: &Loads, h: f64) -> ArmState {
+fn rk4(model: &Dynamics, s: &ArmState, modes: [JointMode; 2], loads: &Loads, h: f64) -> ArmState {
     integrate::rk4_mean(0.0, (*s).into(), h, |_, x| {
         derivative(model, &(*x).into(), modes, loads)
     })

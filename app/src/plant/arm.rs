@@ -7,15 +7,23 @@ use crate::limits::{self, FieldError, at_most, positive, within};
 use serde::Deserialize;
 use underarm_control::{ArmParams, Friction, Gravity, Link};
 
-/// How a joint is driven.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a joint is driven (`[arm.jointN] mode`).
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
 pub enum JointMode {
-    /// Driven by the actuator's torque (joint 1), with its friction and rotor inertia.
+    /// Driven by the actuator's torque, with its friction and rotor inertia.
     Motor,
     /// No friction and no torque.
     Free,
     /// No torque, its friction acting.
     Passive,
+}
+
+impl JointMode {
+    /// Whether a motor drives the joint.
+    pub fn is_driven(self) -> bool {
+        self == JointMode::Motor
+    }
 }
 
 /// One joint as the scene gives it (a key left out takes its default: no friction, no rotor).
@@ -27,7 +35,7 @@ pub(crate) struct Joint {
     /// `coulomb`, N m; default: 0 (an ideal drive: Table I's 4.3 N m of Coulomb friction would
     /// freeze any drive under it, so the Arai scenes write Table I's values).
     pub coulomb: Option<f64>,
-    /// `rotor_inertia` (a motor joint), kg m^2; default: 0.
+    /// `rotor_inertia` (a motor joint only), kg m^2; default: 0.
     pub rotor_inertia: Option<f64>,
 }
 
@@ -54,6 +62,8 @@ pub(crate) struct Arm {
     pub params: ArmParams,
     pub gear: Option<Gear>,
     pub modes: [JointMode; 2],
+    /// A joint-2 motor's rotor inertia, kg m^2 (0 without one).
+    pub joint2_rotor_inertia: f64,
 }
 
 impl Chain {
@@ -67,13 +77,32 @@ impl Chain {
             links[i] = f.check(&format!("arm.link{}", i + 1), &d)?;
         }
         let mut friction = [Friction::default(); 2];
-        let mut rotor_inertia = 0.0;
+        let mut rotor_inertia = [0.0; 2];
         for (i, j) in self.joints.iter().enumerate() {
             let name = format!("arm.joint{}", i + 1);
             if j.mode == JointMode::Motor {
-                rotor_inertia = self.rotor_inertia(&name, j.rotor_inertia)?;
+                rotor_inertia[i] = self.rotor_inertia(i, &name, j.rotor_inertia)?;
+            } else if j.rotor_inertia.is_some() {
+                return Err(FieldError::new(
+                    format!("{name}.rotor_inertia"),
+                    "only a motor joint has a rotor: set `mode = \"motor\"` to use it",
+                ));
             }
             friction[i] = joint_friction(&name, j)?;
+        }
+        if !self.joints.iter().any(|j| j.mode == JointMode::Motor) {
+            return Err(FieldError::new(
+                "arm.joint1.mode",
+                "expected at least one driven joint: `mode = \"motor\"` on `[arm.joint1]` \
+                 (the default) or `[arm.joint2]`",
+            ));
+        }
+        if self.gear.is_some() && self.joints[0].mode != JointMode::Motor {
+            return Err(FieldError::new(
+                "arm.gear",
+                "the gear sits between joint 1's motor and link 1: `[arm.joint1] mode` must be \
+                 \"motor\"",
+            ));
         }
         let gear = self.gear.as_ref().map(GearTable::check).transpose()?;
         let [mode1, mode2] = [self.joints[0].mode, self.joints[1].mode];
@@ -81,19 +110,21 @@ impl Chain {
             params: ArmParams {
                 link1: links[0],
                 link2: links[1],
-                rotor_inertia,
+                rotor_inertia: rotor_inertia[0],
                 joint1: friction[0],
                 joint2: friction[1],
                 gravity: Gravity::default(),
             },
             gear,
             modes: [mode1, mode2],
+            joint2_rotor_inertia: rotor_inertia[1],
         })
     }
 
-    /// A motor joint's rotor inertia: its own key, or `[arm.gear]`'s (given once).
-    fn rotor_inertia(&self, joint: &str, own: Option<f64>) -> Result<f64, FieldError> {
-        match (&self.gear, own) {
+    /// Joint `i`'s motor's rotor inertia: its own key, or for joint 1 `[arm.gear]`'s (given
+    /// once).
+    fn rotor_inertia(&self, i: usize, joint: &str, own: Option<f64>) -> Result<f64, FieldError> {
+        match (self.gear.as_ref().filter(|_| i == 0), own) {
             (Some(_), Some(_)) => Err(FieldError::new(
                 format!("{joint}.rotor_inertia"),
                 "with [arm.gear] the rotor inertia is `arm.gear.rotor_inertia`: give it once",
@@ -212,51 +243,71 @@ struct ArmTable {
     gear: Option<GearTable>,
 }
 
-/// `[arm.joint1]`: the motor joint.
-#[derive(Deserialize, Default)]
+/// `[arm.joint1]`: `mode` default: `"motor"`.
+#[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Joint1Table {
+    #[serde(default = "motor")]
+    mode: JointMode,
     viscous: Option<f64>,
     coulomb: Option<f64>,
     rotor_inertia: Option<f64>,
 }
 
-/// `[arm.joint2] mode`: the modes joint 2 may take.
-#[derive(Deserialize, Default, Clone, Copy)]
-#[serde(rename_all = "snake_case")]
-enum Joint2Mode {
-    /// default
-    #[default]
-    Free,
-    Passive,
+impl Default for Joint1Table {
+    fn default() -> Self {
+        Joint1Table {
+            mode: JointMode::Motor,
+            viscous: None,
+            coulomb: None,
+            rotor_inertia: None,
+        }
+    }
 }
 
-/// `[arm.joint2]`: the unactuated joint.
-#[derive(Deserialize, Default)]
+fn motor() -> JointMode {
+    JointMode::Motor
+}
+
+fn free() -> JointMode {
+    JointMode::Free
+}
+
+/// `[arm.joint2]`: `mode` default: `"free"`.
+#[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Joint2Table {
-    #[serde(default)]
-    mode: Joint2Mode,
+    #[serde(default = "free")]
+    mode: JointMode,
     viscous: Option<f64>,
     coulomb: Option<f64>,
+    rotor_inertia: Option<f64>,
+}
+
+impl Default for Joint2Table {
+    fn default() -> Self {
+        Joint2Table {
+            mode: JointMode::Free,
+            viscous: None,
+            coulomb: None,
+            rotor_inertia: None,
+        }
+    }
 }
 
 impl From<ArmTable> for Chain {
     fn from(t: ArmTable) -> Self {
         let joint1 = Joint {
-            mode: JointMode::Motor,
+            mode: t.joint1.mode,
             viscous: t.joint1.viscous,
             coulomb: t.joint1.coulomb,
             rotor_inertia: t.joint1.rotor_inertia,
         };
         let joint2 = Joint {
-            mode: match t.joint2.mode {
-                Joint2Mode::Free => JointMode::Free,
-                Joint2Mode::Passive => JointMode::Passive,
-            },
+            mode: t.joint2.mode,
             viscous: t.joint2.viscous,
             coulomb: t.joint2.coulomb,
-            rotor_inertia: None,
+            rotor_inertia: t.joint2.rotor_inertia,
         };
         Chain {
             links: vec![t.link1, t.link2],

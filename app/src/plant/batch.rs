@@ -3,14 +3,14 @@
 //! pipeline's fixed cost per step (user changes, broad and narrow phase, islands, the solver's
 //! staging) is paid once for all of them.
 
-use super::rapier::{Arm, world_for};
+use super::rapier::{Arm, gravity_vector, world_for};
 use super::{Plant, PlantConfig, PlantInput};
 use rapier2d_f64::prelude::PhysicsWorld;
 use std::sync::{Arc, Mutex, MutexGuard};
 use underarm_control::ArmState;
 
 /// Arms sharing one Rapier world: one [`RapierBatch::step`] advances all of them one control
-/// period. Every arm has the batch's control period, substeps and solver iterations; its
+/// period. Every arm has the batch's control period, substeps, solver iterations and gravity; its
 /// arm, friction, gear, brake and state are its own.
 pub struct RapierBatch {
     world: PhysicsWorld,
@@ -26,14 +26,18 @@ pub struct StepSettings {
     control_period: u64,
     substeps: usize,
     solver_iterations: usize,
+    /// The world's gravity vector's bits.
+    gravity: [u64; 2],
 }
 
 impl StepSettings {
     pub(crate) fn of(cfg: &PlantConfig) -> StepSettings {
+        let g = gravity_vector(cfg);
         StepSettings {
             control_period: cfg.control_period.to_bits(),
             substeps: cfg.substeps,
             solver_iterations: cfg.solver_iterations,
+            gravity: [g.x.to_bits(), g.y.to_bits()],
         }
     }
 }

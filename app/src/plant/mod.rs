@@ -8,7 +8,8 @@ pub mod batch;
 pub mod rapier;
 
 use crate::limits::{self, FieldError};
-use underarm_control::{ArmParams, ArmState};
+use crate::scene::angle::Angle;
+use underarm_control::{ArmParams, ArmState, Gravity};
 
 /// A joint rate past which the plant has run away (rad/s): the experiment stops there, and a
 /// scene's initial rates must stay under it.
@@ -25,7 +26,10 @@ pub enum Engine {
     Analytic,
 }
 
-/// The `[plant]` table: the engine and its step.
+/// Gravity's magnitude past which a scene is refused, m/s^2 (a hundred times the Earth's).
+const MAX_GRAVITY: f64 = 1e3;
+
+/// The `[plant]` table: the engine, its step and gravity in the arm's plane.
 #[derive(serde::Deserialize, Clone, Copy, Debug, PartialEq)]
 #[serde(from = "Table")]
 pub struct Settings {
@@ -36,6 +40,9 @@ pub struct Settings {
     /// `solver_iterations`: Rapier's per physics step (the analytic plant ignores it);
     /// default: 4.
     pub solver_iterations: usize,
+    /// `gravity` (m/s^2) and `down` (the direction it pulls in, an angle measured as `phi` is);
+    /// default: 0 (the horizontal plane of both papers) and `"-pi/2"` (the screen's down).
+    pub gravity: Gravity,
 }
 
 impl Default for Settings {
@@ -44,6 +51,7 @@ impl Default for Settings {
             engine: Engine::Rapier,
             substeps: 1,
             solver_iterations: 4,
+            gravity: Gravity::default(),
         }
     }
 }
@@ -68,6 +76,18 @@ impl Settings {
             self.solver_iterations as u64,
             limits::MAX_SOLVER_ITERATIONS,
         )?;
+        limits::within(
+            "plant.gravity",
+            self.gravity.g,
+            [0.0, MAX_GRAVITY],
+            " m/s^2 (its direction is `down`)",
+        )?;
+        limits::within(
+            "plant.down",
+            self.gravity.down,
+            [-limits::MAX_ANGLE, limits::MAX_ANGLE],
+            " rad",
+        )?;
         Ok(())
     }
 }
@@ -80,6 +100,8 @@ struct Table {
     engine: Engine,
     substeps: Option<u64>,
     solver_iterations: Option<u64>,
+    gravity: Option<f64>,
+    down: Option<Angle>,
 }
 
 impl From<Table> for Settings {
@@ -91,6 +113,10 @@ impl From<Table> for Settings {
             engine: t.engine,
             substeps: count(t.substeps, d.substeps),
             solver_iterations: count(t.solver_iterations, d.solver_iterations),
+            gravity: Gravity {
+                g: t.gravity.unwrap_or(d.gravity.g),
+                down: t.down.map_or(d.gravity.down, |a| a.0),
+            },
         }
     }
 }
@@ -112,6 +138,9 @@ pub struct PlantConfig {
     pub solver_iterations: usize,
     /// A compliant gear between the motor and link 1, if modelled.
     pub gear: Option<Gear>,
+    /// A joint-2 motor's rotor inertia reflected to joint 2, kg m^2 (the DoF's armature: it adds
+    /// to `M22` only); 0 without one.
+    pub joint2_rotor_inertia: f64,
 }
 
 /// The harmonic drive as a torsional spring and damper between the motor's rotor (where the
@@ -128,8 +157,10 @@ pub struct Gear {
 /// What acts on the arm during one control period (held constant over it).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantInput {
-    /// Joint-1 motor torque, N m (after the actuator's limit).
+    /// Joint-1 motor torque, N m (after the actuator's limit); 0 where joint 1 has no motor.
     pub torque: f64,
+    /// Joint-2 motor torque, N m (after the actuator's limit); 0 where joint 2 has no motor.
+    pub torque2: f64,
     /// Whether the brake disk is pressed.
     pub brake_engaged: bool,
     /// Torques from outside the arm on joints 1 and 2, N m (generalized forces, for example the

@@ -1,7 +1,8 @@
 //! The arm as a Rapier 2D multibody: fixed base, link 1 on joint 1, link 2 on joint 2, no
-//! colliders, no gravity in the plane. Friction is Rapier's per-DoF implicit damping (viscous)
+//! colliders, the world's gravity along the arm's `down` (Rapier puts `mass * gravity` on each
+//! link's centre of mass, and the multibody takes it through the link's Jacobian). Friction is Rapier's per-DoF implicit damping (viscous)
 //! and dry friction (Coulomb, the brake's holding torque); reflected motor inertia is the DoF's
-//! armature. With a compliant gear a rotor link sits between the base and link 1: the motor
+//! armature (joint 1's, and a joint-2 motor's). Joint 2's motor is a couple on links 1 and 2. With a compliant gear a rotor link sits between the base and link 1: the motor
 //! torque, joint-1 friction and the rotor inertia act on its DoF, and link 1 turns relative to
 //! it on a joint spring and damper.
 
@@ -37,13 +38,22 @@ pub(crate) struct Arm {
     couples: [f64; 3],
 }
 
-/// A world without gravity stepping `cfg`'s physics steps.
+/// A world with `cfg`'s gravity stepping `cfg`'s physics steps.
 pub(crate) fn world_for(cfg: &PlantConfig) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
-    world.gravity = Vector::ZERO;
+    world.gravity = gravity_vector(cfg);
     world.integration_parameters.dt = cfg.control_period / cfg.substeps as f64;
     world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
     world
+}
+
+/// The world's gravity for `cfg`'s arm: `g` along `down`, exactly zero without gravity.
+pub(crate) fn gravity_vector(cfg: &PlantConfig) -> Vector {
+    let g = cfg.arm.gravity;
+    if g.g == 0.0 {
+        return Vector::ZERO;
+    }
+    Vector::new(g.g * g.down.cos(), g.g * g.down.sin())
 }
 
 impl RapierPlant {
@@ -138,6 +148,7 @@ impl Arm {
         mb.damping_mut()[dof[1]] = arm.joint2.viscous;
         mb.armature_mut().fill(0.0);
         mb.armature_mut()[motor_dof] = arm.rotor_inertia;
+        mb.armature_mut()[dof[1]] = cfg.joint2_rotor_inertia;
         mb.frictions_mut().fill(0.0);
         mb.frictions_mut()[motor_dof] = arm.joint1.coulomb;
         if let Some(gear) = cfg.gear {
@@ -228,10 +239,17 @@ impl Arm {
         // d2 on link 2 (link 2 turns by phi + psi); the motor's torque acts on the rotor, or on
         // link 1 without a gear.
         let [d1, d2] = input.disturbance;
-        let couples = match self.rotor {
+        let mut couples = match self.rotor {
             Some(_) => [input.torque, d1 - d2, d2],
             None => [0.0, input.torque + (d1 - d2), d2],
         };
+        // Joint 2's motor turns link 2 against link 1 (only where it acts, so that an arm
+        // without it keeps its last bit).
+        let tau2 = input.torque2;
+        if tau2 != 0.0 {
+            couples[1] -= tau2;
+            couples[2] += tau2;
+        }
         for ((h, couple), last) in self.bodies.into_iter().zip(couples).zip(&mut self.couples) {
             // Bitwise, so that a NaN couple is applied (and diverges) like any other.
             let Some(h) = h.filter(|_| couple.to_bits() != last.to_bits()) else {

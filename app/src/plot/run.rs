@@ -203,6 +203,7 @@ mod tests {
                 },
                 tau_cmd: 2.0 * (omega * t).cos(),
                 tau: (2.0 * (omega * t).cos()).clamp(-1.5, 1.5),
+                tau2: 0.0,
                 brake_cmd: if t < 0.08 {
                     BrakeCommand::Engage
                 } else {

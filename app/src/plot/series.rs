@@ -591,6 +591,7 @@ mod tests {
                 },
                 tau_cmd: 0.1,
                 tau: 0.1,
+                tau2: 0.0,
                 brake_cmd: BrakeCommand::Engage,
                 brake: if k % slip_every == 0 {
                     BrakeState::Slipping

@@ -5,7 +5,8 @@ use super::trace::{Sample, Trace};
 use rayon::prelude::*;
 use std::io::{self, Write};
 
-/// The fixed trace columns; the controller's channels follow.
+/// The fixed trace columns (`tau1`, `tau2`: what each motor applies, `tau1` equal to `tau`);
+/// the controller's channels follow.
 pub const TRACE_COLUMNS: &[&str] = &[
     "t",
     "phi",
@@ -21,6 +22,8 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "brake_cmd",
     "brake_state",
     "phase",
+    "tau1",
+    "tau2",
 ];
 
 /// Last columns of a trace whose arm was pulled from outside (`Experiment::perturb`): the
@@ -94,6 +97,10 @@ pub(crate) fn push_row(line: &mut String, s: &Sample, values: &[f64]) {
     line.push_str(s.brake.as_str());
     line.push(',');
     line.push_str(s.phase);
+    for x in [s.tau, s.tau2] {
+        line.push(',');
+        line.push_str(num.format(x));
+    }
     for x in values {
         line.push(',');
         line.push_str(num.format(*x));

@@ -228,6 +228,7 @@ mod tests {
             },
             tau_cmd: 0.0,
             tau: (k % 1000) as f64,
+            tau2: 0.0,
             brake_cmd: BrakeCommand::Release,
             brake: if k % 100_000 < 10 {
                 BrakeState::Holding

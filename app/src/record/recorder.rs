@@ -198,6 +198,7 @@ mod tests {
                 measured: Measurement::default(),
                 tau_cmd: 0.0,
                 tau: 0.0,
+                tau2: 0.0,
                 brake_cmd: BrakeCommand::Release,
                 brake: BrakeState::Released,
                 phase: "run",

@@ -160,6 +160,7 @@ mod tests {
                     },
                     tau_cmd: 2.0 * x,
                     tau: x,
+                    tau2: 0.0,
                     brake_cmd: BrakeCommand::Release,
                     brake: BrakeState::Released,
                     phase: "run",

@@ -12,8 +12,11 @@ pub struct Sample {
     pub measured: Measurement,
     /// The controller's torque, and the torque the actuator applied (after its limit).
     pub tau_cmd: f64,
-    /// The torque the actuator applied, after its limit (N m).
+    /// The torque the actuator applied, after its limit (N m): joint 1's motor's (`tau1`), 0
+    /// where joint 1 has no motor.
     pub tau: f64,
+    /// Joint 2's motor's applied torque (N m), 0 where joint 2 has no motor.
+    pub tau2: f64,
     /// The brake command the controller gave.
     pub brake_cmd: BrakeCommand,
     /// The brake's state over the period.

@@ -55,12 +55,16 @@ pub struct Scene {
     pub dir: PathBuf,
     /// `duration`, `control_period` and `seed`.
     pub timing: timing::Settings,
-    /// `[arm]`: the arm the plant and the controller's model are built from.
+    /// `[arm]`: the arm the plant and the controller's model are built from, with `[plant]`'s
+    /// gravity.
     pub arm: ArmParams,
     /// `[arm.gear]`: the rotor (inertia `arm.rotor_inertia`) joined to link 1 by a spring.
     pub gear: Option<crate::plant::Gear>,
     /// Each joint's mode, from the base out (`[arm.joint1]`, `[arm.joint2]`).
     pub joints: [JointMode; 2],
+    /// `[arm.joint2] rotor_inertia`: a joint-2 motor's rotor, kg m^2 (0 without one; the
+    /// controller's model, [`ArmParams`], has joint 1's only).
+    pub joint2_rotor_inertia: f64,
     /// `[plant]`: engine, substeps, solver iterations.
     pub plant: crate::plant::Settings,
     /// `[brake]`: the holding brake on joint 2 (None: the scene has no `[brake]`).
@@ -178,6 +182,7 @@ impl Scene {
             substeps: self.plant.substeps,
             solver_iterations: self.plant.solver_iterations,
             gear: self.gear,
+            joint2_rotor_inertia: self.joint2_rotor_inertia,
         }
     }
 
@@ -336,6 +341,10 @@ fn compose(
     let initial = initial_state(&raw.initial)?;
     let steps = timing.duration / timing.control_period;
     raw.plant.check(steps)?;
+    let arm_params = ArmParams {
+        gravity: raw.plant.gravity,
+        ..arm.params
+    };
     let name = folder_name(raw.name)?;
     raw.actuator.check(steps)?;
     Ok(Scene {
@@ -343,9 +352,10 @@ fn compose(
         file: src.file.to_string(),
         dir: dir.to_path_buf(),
         timing,
-        arm: arm.params,
+        arm: arm_params,
         gear: arm.gear,
         joints: arm.modes,
+        joint2_rotor_inertia: arm.joint2_rotor_inertia,
         plant: raw.plant,
         brake: raw.brake,
         actuator: raw.actuator,
