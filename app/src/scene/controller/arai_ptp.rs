@@ -172,6 +172,7 @@ impl ControllerSettings for AraiPtpSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::papers_arm(scene, "arai_ptp")?;
         let brake = match scene.brake {
             Some(b) if b.initially == BrakeInitially::Holding => b,
             _ => {

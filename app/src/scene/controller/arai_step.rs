@@ -59,6 +59,7 @@ impl ControllerSettings for AraiStepSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::papers_arm(scene, "arai_step")?;
         let model = self.model.model(scene);
         let psi0 = scene.initial.psi;
         underarm_control::arai::trajectory::check_controllable(

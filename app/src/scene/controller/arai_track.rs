@@ -54,6 +54,7 @@ impl ControllerSettings for AraiTrackSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::papers_arm(scene, "arai_track")?;
         let model = self.model.model(scene);
         let start = scene.initial;
         let windows = RELEASE_WINDOW + ENGAGE_WINDOW;

@@ -43,6 +43,7 @@ impl ControllerSettings for HongAveragingSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::papers_arm(scene, "hong_averaging")?;
         let model = self.model.model(scene);
         let gains = Gains {
             kp: self.kp,

@@ -212,6 +212,7 @@ impl ControllerSettings for HongVibrationSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::papers_arm(scene, "hong_vibration")?;
         let model = self.model.model(scene);
         if self.target.psi_dot == 0.0 {
             self.check_rest(scene.initial.psi)?;

@@ -7,6 +7,7 @@ mod arai_common;
 pub mod arai_ptp;
 mod arai_step;
 mod arai_track;
+mod arm_needs;
 mod hong_averaging;
 pub mod hong_model;
 pub mod hong_vibration;

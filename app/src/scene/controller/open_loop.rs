@@ -156,6 +156,7 @@ impl ControllerSettings for OpenLoopSpec {
     }
 
     fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::joint1_driven(scene, "open_loop")?;
         let signal = match &self.torque {
             SignalSpec::Sine {
                 amplitude,

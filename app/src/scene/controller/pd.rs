@@ -30,7 +30,8 @@ impl ControllerSettings for PdSpec {
         Ok(())
     }
 
-    fn build(&self, _: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        super::arm_needs::joint1_driven(scene, "pd")?;
         let brake = if self.hold {
             BrakeCommand::Engage
         } else {
