@@ -17,6 +17,7 @@ fn geared(substeps: usize) -> PlantConfig {
     PlantConfig {
         arm,
         holding_torque: 0.0,
+        brake_joint: 1,
         initial: ArmState::default(),
         control_period: 1e-3,
         substeps,

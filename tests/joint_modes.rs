@@ -105,12 +105,13 @@ fn the_kinds_refuse_an_arm_they_were_not_written_for() {
     let e = Experiment::new(&s).err().unwrap();
     assert_eq!(e.code(), "gravity");
     assert!(e.to_string().contains("`plant.gravity`"), "{e}");
-    let ptp = include_str!("../scenes/arai/ptp.toml").replace(
-        "[controller]",
-        "[arm.joint2]\nmode = \"motor\"\n\n[controller]",
-    );
-    let s = Scene::parse("ptp.toml", &ptp, Path::new(".")).unwrap();
+    let hong = include_str!("../scenes/hong/pattern1.toml")
+        .replace("[initial]", "[arm.joint2]\nmode = \"motor\"\n\n[initial]");
+    let s = Scene::parse("pattern1.toml", &hong, Path::new(".")).unwrap();
     assert_eq!(Experiment::new(&s).err().unwrap().code(), "joint_modes");
+    let ptp = include_str!("../scenes/arai/ptp.toml").to_string() + "\n[plant]\ngravity = 1.0\n";
+    let s = Scene::parse("ptp.toml", &ptp, Path::new(".")).unwrap();
+    assert_eq!(Experiment::new(&s).err().unwrap().code(), "gravity");
 }
 
 /// Commands the same torque to both joints.
@@ -187,4 +188,44 @@ fn a_joint2_motor_moves_both_plants_alike() {
         "{:?}",
         analytic.final_state
     );
+}
+
+/// Commands `torque2` at joint 2 with the brake engaged.
+struct Braked(f64);
+
+impl Controller for Braked {
+    fn step(&mut self, _: &Measurement) -> Command {
+        Command {
+            torque: 0.0,
+            torque2: self.0,
+            brake: BrakeCommand::Engage,
+        }
+    }
+}
+
+#[test]
+fn the_brake_sits_on_an_undriven_joint() {
+    let e = error("[brake]\njoint = 1");
+    assert_eq!((e.line, e.key.as_deref()), (Some(4), Some("brake.joint")));
+    assert!(e.message.contains("joint 1 is a motor"), "{}", e.message);
+    let e = error("[brake]\njoint = 3");
+    assert_eq!(e.key.as_deref(), Some("brake.joint"));
+    // An acrobot whose joint 1 is braked: joint 2's motor swings link 2 while link 1 is held
+    // (the reaction, under 0.3 N m, is far within the 12 N m holding torque), on both plants.
+    let acrobot = "[arm.joint1]\nmode = \"passive\"\n[arm.joint2]\nmode = \"motor\"\n\
+                   [brake]\njoint = 1\ninitially = \"holding\"\n";
+    for engine in ["rapier", "analytic"] {
+        let s = scene(&format!("{acrobot}[plant]\nengine = \"{engine}\"\n")).unwrap();
+        let r = Experiment::builder(&s)
+            .controller(Box::new(Braked(0.3)))
+            .build()
+            .unwrap()
+            .run();
+        let f = r.final_state;
+        assert!(f.phi.abs() < 1e-8 && f.psi > 0.5, "{engine}: {f:?}");
+        assert!(r.first_slip.is_none(), "{engine}");
+        let summary = underarm::output::summary(&r);
+        assert_eq!(summary["joints"], serde_json::json!(["passive", "motor"]));
+        assert_eq!(summary["gravity"]["g"], 0.0);
+    }
 }

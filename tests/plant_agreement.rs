@@ -18,6 +18,7 @@ fn config(joint2: Friction, substeps: usize) -> PlantConfig {
     PlantConfig {
         arm,
         holding_torque: 12.0,
+        brake_joint: 1,
         initial: ArmState {
             psi: 0.3,
             ..Default::default()

@@ -22,6 +22,7 @@ fn swing(substeps: usize, solver_iterations: usize) -> PlantConfig {
     PlantConfig {
         arm,
         holding_torque: 0.0,
+        brake_joint: 1,
         initial: ArmState {
             psi: 0.3,
             ..Default::default()

@@ -13,6 +13,7 @@ fn frictionless(initial: ArmState, substeps: usize) -> PlantConfig {
     PlantConfig {
         arm,
         holding_torque: 0.0,
+        brake_joint: 1,
         initial,
         control_period: 1e-3,
         substeps,

@@ -207,6 +207,36 @@ mod tests {
     }
 
     #[test]
+    fn each_motor_is_clipped_and_lagged_on_its_own_and_an_undriven_joint_gets_none() {
+        let both = |t1, t2| Command {
+            torque: t1,
+            torque2: t2,
+            brake: BrakeCommand::Release,
+        };
+        let mut a = Actuator::new(
+            2.0,
+            Response::default(),
+            1e-3,
+            0,
+            Command::default(),
+            [false, true],
+        );
+        assert_eq!(a.apply(both(1.0, -3.0)), both(0.0, -2.0));
+        let lagged = Response {
+            torque_lag: 5e-3,
+            ..Default::default()
+        };
+        let mut a = Actuator::new(10.0, lagged, 1e-3, 0, Command::default(), [true, true]);
+        let mut one = Actuator::new(10.0, lagged, 1e-3, 0, Command::default(), JOINT1);
+        for k in 0..5 {
+            let c = a.apply(both(1.0, if k < 2 { 0.0 } else { -4.0 }));
+            // Joint 1's lag is the same as alone; joint 2's starts from rest at its own step.
+            assert_eq!(c.torque, one.apply(torque(1.0)).torque);
+            assert_eq!(c.torque2 == 0.0, k < 2);
+        }
+    }
+
+    #[test]
     fn a_delay_holds_the_initial_command_then_replays_in_order() {
         let initial = Command {
             torque: 0.0,

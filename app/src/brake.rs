@@ -1,5 +1,5 @@
-//! The joint-2 holding brake: a state machine with release and engage lags and a finite
-//! holding torque.
+//! The holding brake (on joint 2 unless `[brake] joint` says otherwise): a state machine with
+//! release and engage lags and a finite holding torque.
 
 use crate::limits::{self, FieldError, at_most, non_negative, positive};
 use underarm_control::BrakeCommand;
@@ -13,6 +13,8 @@ pub struct Settings {
     pub params: BrakeParams,
     /// `initially`; default: released.
     pub initially: BrakeInitially,
+    /// `joint`: the undriven joint it sits on, 1 or 2; default: 2.
+    pub joint: usize,
 }
 
 impl Default for Settings {
@@ -24,6 +26,7 @@ impl Default for Settings {
                 engage_lag: 0.035,
             },
             initially: BrakeInitially::Released,
+            joint: 2,
         }
     }
 }
@@ -31,6 +34,12 @@ impl Default for Settings {
 impl Settings {
     /// Checks the values against a run of `duration` s (a lag at least as long never ends).
     pub(crate) fn check(&self, duration: f64) -> Result<(), FieldError> {
+        if !(1..=2).contains(&self.joint) {
+            return Err(FieldError::new(
+                "brake.joint",
+                format!("expected 1 or 2, got {}", self.joint),
+            ));
+        }
         let p = &self.params;
         at_most(
             "brake.holding_torque",
@@ -59,6 +68,7 @@ struct Table {
     engage_lag: Option<f64>,
     #[serde(default)]
     initially: BrakeInitially,
+    joint: Option<u64>,
 }
 
 impl From<Table> for Settings {
@@ -71,6 +81,9 @@ impl From<Table> for Settings {
                 engage_lag: t.engage_lag.unwrap_or(d.engage_lag),
             },
             initially: t.initially,
+            joint: t.joint.map_or(Settings::default().joint, |j| {
+                usize::try_from(j).unwrap_or(usize::MAX)
+            }),
         }
     }
 }
@@ -94,9 +107,9 @@ pub enum BrakeState {
     Released,
     /// Engage commanded, the lag still running: no torque yet.
     Engaging,
-    /// Engaged and joint 2 at rest relative to link 1.
+    /// Engaged and its joint at rest.
     Holding,
-    /// Engaged but the torque it must transmit exceeds its holding torque: joint 2 slides.
+    /// Engaged but the torque it must transmit exceeds its holding torque: its joint slides.
     Slipping,
     /// Release commanded, the lag still running: still holding.
     Releasing,
@@ -178,7 +191,7 @@ impl Brake {
         self.engaged
     }
 
-    /// The state for the period just updated, given whether joint 2 is sliding.
+    /// The state for the period just updated, given whether its joint is sliding.
     pub(crate) fn state(&self, sliding: bool) -> BrakeState {
         match (self.command, self.engaged) {
             (BrakeCommand::Engage, false) => BrakeState::Engaging,

@@ -566,7 +566,8 @@ impl Experiment {
         let dt = self.scene.timing.control_period;
         let next = self.plant.state();
         let brake = self.brake.as_ref().map_or(BrakeState::Released, |b| {
-            b.state(self.plant.joint2_sliding())
+            let joint = self.scene.brake.map_or(1, |s| s.joint - 1);
+            b.state(self.plant.joint_sliding(joint))
         });
         if brake == BrakeState::Slipping && self.first_slip.is_none() {
             self.first_slip = Some(t);

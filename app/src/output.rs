@@ -50,6 +50,11 @@ pub fn summary(result: &RunResult) -> Value {
         "engine".into(),
         json!(format!("{:?}", scene.plant.engine).to_lowercase()),
     );
+    m.insert("joints".into(), json!(scene.joints.map(|j| j.as_str())));
+    m.insert(
+        "gravity".into(),
+        json!({ "g": scene.arm.gravity.g, "down": scene.arm.gravity.down }),
+    );
     m.insert("controller".into(), json!(scene.controller.kind()));
     m.insert("steps".into(), json!(result.steps));
     m.insert("control_period".into(), json!(scene.timing.control_period));

@@ -91,14 +91,16 @@ impl Sim {
         PyMeasurement::from(&self.exp.sense())
     }
 
-    /// Holds `torque` (N m, before the actuator's limit) and the brake command for one control
-    /// period. Raises `underarm.Diverged` when the plant runs away.
-    #[pyo3(signature = (torque, brake = None))]
+    /// Holds `torque` (joint 1's, N m, before the actuator's limit), `torque2` (joint 2's motor,
+    /// default 0) and the brake command for one control period; a torque for an undriven joint
+    /// is not applied. Raises `underarm.Diverged` when the plant runs away.
+    #[pyo3(signature = (torque, brake = None, torque2 = 0.0))]
     fn apply(
         &mut self,
         py: Python<'_>,
         torque: f64,
         brake: Option<&Bound<'_, PyAny>>,
+        torque2: f64,
     ) -> PyResult<()> {
         if let Some(e) = &self.diverged {
             return Err(errors::diverged(py, e.to_string()));
@@ -110,7 +112,7 @@ impl Sim {
         let start = std::time::Instant::now();
         let applied = self.exp.apply(Command {
             torque,
-            torque2: 0.0,
+            torque2,
             brake,
         });
         self.wall_time += start.elapsed().as_secs_f64();
@@ -122,14 +124,15 @@ impl Sim {
     }
 
     /// `apply` then `sense`: the measurement at the start of the next period.
-    #[pyo3(signature = (torque, brake = None))]
+    #[pyo3(signature = (torque, brake = None, torque2 = 0.0))]
     fn step(
         &mut self,
         py: Python<'_>,
         torque: f64,
         brake: Option<&Bound<'_, PyAny>>,
+        torque2: f64,
     ) -> PyResult<PyMeasurement> {
-        self.apply(py, torque, brake)?;
+        self.apply(py, torque, brake, torque2)?;
         Ok(self.sense())
     }
 

@@ -2,7 +2,7 @@
 //! by RK4, with exact Coulomb stick/slip on both joints (stick and breakaway instants located by
 //! bisection, velocities zeroed exactly).
 
-use super::{Gear, Plant, PlantConfig, PlantInput, joint2_dry_friction};
+use super::{Gear, Plant, PlantConfig, PlantInput, dry_friction};
 use nalgebra::{Matrix2, Vector2};
 use underarm_control::integrate;
 use underarm_control::model::solve2;
@@ -147,10 +147,7 @@ impl AnalyticPlant {
                 .map_or(input.torque, |r| r.gear_torque(&self.s, h / 2.0)),
             motor2: input.torque2,
             disturbance: input.disturbance,
-            dry: [
-                arm.joint1.coulomb,
-                joint2_dry_friction(&self.cfg, input.brake_engaged),
-            ],
+            dry: [0, 1].map(|i| dry_friction(&self.cfg, i, input.brake_engaged)),
             viscous: [arm.joint1.viscous, arm.joint2.viscous],
         }
     }
@@ -223,8 +220,8 @@ impl Plant for AnalyticPlant {
         }
     }
 
-    fn joint2_sliding(&self) -> bool {
-        self.modes[1] != JointMode::Stuck && self.s.psi_dot != 0.0
+    fn joint_sliding(&self, i: usize) -> bool {
+        self.modes[i] != JointMode::Stuck && velocity(&self.s, i) != 0.0
     }
 }
 

@@ -24,6 +24,15 @@ impl JointMode {
     pub fn is_driven(self) -> bool {
         self == JointMode::Motor
     }
+
+    /// The mode as the scene writes it (`"motor"`, `"free"`, `"passive"`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointMode::Motor => "motor",
+            JointMode::Free => "free",
+            JointMode::Passive => "passive",
+        }
+    }
 }
 
 /// One joint as the scene gives it (a key left out takes its default: no friction, no rotor).

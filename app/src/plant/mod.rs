@@ -126,8 +126,10 @@ impl From<Table> for Settings {
 pub struct PlantConfig {
     /// The arm: its links, the rotor's inertia and the joints' friction.
     pub arm: ArmParams,
-    /// The brake's holding torque (the dry friction it adds to joint 2 while engaged).
+    /// The brake's holding torque (the dry friction it adds to its joint while engaged).
     pub holding_torque: f64,
+    /// The joint the brake sits on: 0 (joint 1) or 1 (joint 2, the papers').
+    pub brake_joint: usize,
     /// The state the plant starts in.
     pub initial: ArmState,
     /// Control period, s: one `Plant::step` advances by this much.
@@ -186,19 +188,26 @@ pub trait Plant: Send {
     /// relaxed, as at the start of a run).
     fn set_state(&mut self, state: ArmState);
 
-    /// Whether joint 2 slides relative to link 1 (for telling a holding brake from a slipping one).
-    fn joint2_sliding(&self) -> bool {
-        self.state().psi_dot.abs() > SLIDING_SPEED
+    /// Whether joint `i` (0: joint 1, 1: joint 2) slides (for telling a holding brake from a
+    /// slipping one).
+    fn joint_sliding(&self, i: usize) -> bool {
+        let s = self.state();
+        [s.phi_dot, s.psi_dot][i].abs() > SLIDING_SPEED
     }
 }
 
-/// Joint 2 counts as sliding above this rate, rad/s: below it the 24 000 P/R encoder would
+/// A joint counts as sliding above this rate, rad/s: below it the 24 000 P/R encoder would
 /// need over 2 s to see one count.
 pub const SLIDING_SPEED: f64 = 1e-4;
 
-/// Joint-2 dry friction: the slip ring's Coulomb level plus the brake's holding torque.
-pub(crate) fn joint2_dry_friction(cfg: &PlantConfig, brake_engaged: bool) -> f64 {
-    cfg.arm.joint2.coulomb
+/// Joint `i`'s dry friction: its Coulomb level (joint 2's: the slip ring), plus the brake's
+/// holding torque on the braked joint.
+pub(crate) fn dry_friction(cfg: &PlantConfig, i: usize, brake_engaged: bool) -> f64 {
+    let coulomb = [cfg.arm.joint1.coulomb, cfg.arm.joint2.coulomb][i];
+    if i != cfg.brake_joint {
+        return coulomb;
+    }
+    coulomb
         + if brake_engaged {
             cfg.holding_torque
         } else {

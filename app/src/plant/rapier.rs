@@ -6,7 +6,7 @@
 //! torque, joint-1 friction and the rotor inertia act on its DoF, and link 1 turns relative to
 //! it on a joint spring and damper.
 
-use super::{Plant, PlantConfig, PlantInput, joint2_dry_friction};
+use super::{Plant, PlantConfig, PlantInput, dry_friction};
 use rapier2d_f64::prelude::*;
 use underarm_control::ArmState;
 
@@ -151,6 +151,7 @@ impl Arm {
         mb.armature_mut()[dof[1]] = cfg.joint2_rotor_inertia;
         mb.frictions_mut().fill(0.0);
         mb.frictions_mut()[motor_dof] = arm.joint1.coulomb;
+        mb.frictions_mut()[dof[1]] = arm.joint2.coulomb;
         if let Some(gear) = cfg.gear {
             mb.damping_mut()[dof[0]] = gear.damping;
             // Axis 2 of the 2D spatial layout is the rotation.
@@ -176,17 +177,19 @@ impl Arm {
             brake_engaged: false,
             couples: [0.0; 3],
         };
-        plant.set_joint2_friction(world, false);
+        plant.set_brake_friction(world, false);
         plant
     }
 
-    fn set_joint2_friction(&mut self, world: &mut PhysicsWorld, brake_engaged: bool) {
-        let level = joint2_dry_friction(&self.cfg, brake_engaged);
+    /// The braked joint's dry friction (a brake on joint 1 needs joint 1 undriven: no gear).
+    fn set_brake_friction(&mut self, world: &mut PhysicsWorld, brake_engaged: bool) {
+        let i = self.cfg.brake_joint;
+        let level = dry_friction(&self.cfg, i, brake_engaged);
         let (mb, _) = world
             .multibody_joints
             .get_mut(self.joint)
             .expect("joint 2 exists");
-        mb.frictions_mut()[self.dof[1]] = level;
+        mb.frictions_mut()[self.dof[i]] = level;
         self.brake_engaged = brake_engaged;
     }
 
@@ -233,7 +236,7 @@ impl Arm {
     /// Puts `input` on the arm for the world's next steps.
     pub(crate) fn set_input(&mut self, world: &mut PhysicsWorld, input: &PlantInput) {
         if input.brake_engaged != self.brake_engaged {
-            self.set_joint2_friction(world, input.brake_engaged);
+            self.set_brake_friction(world, input.brake_engaged);
         }
         // Joint torques (d1, d2) on the relative angles are the couples d1 - d2 on link 1 and
         // d2 on link 2 (link 2 turns by phi + psi); the motor's torque acts on the rotor, or on
@@ -281,7 +284,7 @@ impl Arm {
                 ..cfg
             },
         );
-        arm.set_joint2_friction(world, brake_engaged);
+        arm.set_brake_friction(world, brake_engaged);
         arm
     }
 }
@@ -301,7 +304,7 @@ impl Plant for RapierPlant {
             initial: state,
             ..self.arm.cfg
         });
-        self.arm.set_joint2_friction(&mut self.world, brake_engaged);
+        self.arm.set_brake_friction(&mut self.world, brake_engaged);
     }
 
     fn step(&mut self, input: &PlantInput) {

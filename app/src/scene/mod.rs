@@ -67,7 +67,8 @@ pub struct Scene {
     pub joint2_rotor_inertia: f64,
     /// `[plant]`: engine, substeps, solver iterations.
     pub plant: crate::plant::Settings,
-    /// `[brake]`: the holding brake on joint 2 (None: the scene has no `[brake]`).
+    /// `[brake]`: the holding brake on an undriven joint, joint 2 by default (None: the scene has
+    /// no `[brake]`).
     pub brake: Option<crate::brake::Settings>,
     /// `[actuator]`: the torque limit, delay, torque lag and torque noise.
     pub actuator: crate::actuator::Settings,
@@ -177,6 +178,7 @@ impl Scene {
         crate::plant::PlantConfig {
             arm: self.arm,
             holding_torque: self.brake.map_or(0.0, |b| b.params.holding_torque),
+            brake_joint: self.brake.map_or(1, |b| b.joint - 1),
             initial: self.initial,
             control_period: self.timing.control_period,
             substeps: self.plant.substeps,
@@ -336,6 +338,16 @@ fn compose(
     let arm = raw.arm.check()?;
     if let Some(b) = &raw.brake {
         b.check(timing.duration)?;
+        if arm.modes[b.joint - 1].is_driven() {
+            return Err(FieldError::new(
+                "brake.joint",
+                format!(
+                    "the brake sits on an undriven joint: joint {} is a motor \
+                     (`[arm.joint{}] mode`)",
+                    b.joint, b.joint
+                ),
+            ));
+        }
     }
     raw.sensors.check(timing.control_period)?;
     let initial = initial_state(&raw.initial)?;
