@@ -23,6 +23,8 @@ fn frame(c: &mut Criterion) {
         desired: Some((0.7, 0.6)),
         t: 0.0,
         phase: "ii".into(),
+        down: -std::f64::consts::FRAC_PI_2,
+        energy: None,
     };
     let trail: Vec<(f64, f64)> = (0..100)
         .map(|i| underarm::kinematics::joints(pose.lengths, 0.005 * i as f64, 0.9)[2])

@@ -65,7 +65,7 @@ fn max_difference(a: &[ArmState], b: &[ArmState]) -> f64 {
 fn a_frictionless_free_swing_keeps_its_energy_on_both_plants() {
     // 10 s of swinging with 0.435 J above the hanging rest. RK4 at 1 ms: measured 6.5e-10 J
     // (its error is fifth order per step); Rapier's semi-implicit Euler at 1 ms with 4 solver
-    // iterations loses energy to first order: measured 9.3e-3 J (2 % of it) per 10 s.
+    // iterations strays to first order: measured up to 9.3e-3 J (2 % of it) in 10 s.
     let cfg = swing(1, 4);
     let model = cfg.arm.model();
     assert!((model.energy(&cfg.initial) - 0.43486).abs() < 1e-5);

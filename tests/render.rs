@@ -36,6 +36,8 @@ fn pose(brake: BrakeState) -> ArmPose {
         desired: None,
         t: 1.25,
         phase: "ii".into(),
+        down: -std::f64::consts::FRAC_PI_2,
+        energy: None,
     }
 }
 
@@ -179,4 +181,19 @@ fn the_frame_matches_the_golden_image() {
         mean < 1.0 && far_share < 0.002,
         "mean |d| {mean:.3}, share over 64: {far_share:.5}"
     );
+}
+
+#[test]
+fn the_view_turns_the_plane_so_that_gravity_points_down() {
+    let v = view();
+    assert_eq!(
+        v.turned(-std::f64::consts::FRAC_PI_2),
+        v,
+        "the default down turns nothing"
+    );
+    // With `down = 0` angles are measured from the hanging arm: phi = 0 points down the screen.
+    let hanging = v.turned(0.0);
+    let (base, end) = (hanging.to_screen((0.0, 0.0)), hanging.to_screen((0.6, 0.0)));
+    assert!((end.x - base.x).abs() < 1e-3, "{base:?} {end:?}");
+    assert!(end.y > base.y + 100.0, "{base:?} {end:?}");
 }

@@ -101,11 +101,10 @@ pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error>
         frames: !args.no_frames,
         stick_interval: args.stick_interval,
     };
-    let lengths = [scene.arm.link1.length, scene.arm.link2.length];
     let trace = &staged.result.trace;
     let rendered = render_run(
         staged.staging.path(),
-        lengths,
+        &scene.arm,
         scene.actuator.torque_limit,
         trace,
         &opts,

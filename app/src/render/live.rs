@@ -372,7 +372,12 @@ impl Live {
         let lengths = self.lengths();
         let trace = self.experiment.trace();
         if let Some(k) = self.replay.filter(|&k| k < trace.samples.len()) {
-            return ArmPose::from_trace(trace, k, lengths, self.scene.actuator.torque_limit);
+            return ArmPose::from_trace(
+                trace,
+                k,
+                &self.scene.arm,
+                self.scene.actuator.torque_limit,
+            );
         }
         match trace.samples.len() {
             0 => {
@@ -387,9 +392,16 @@ impl Live {
                     desired: None,
                     t: 0.0,
                     phase: "start".into(),
+                    down: self.scene.arm.gravity.down,
+                    energy: super::pose::energy(&self.scene.arm, &s),
                 }
             }
-            n => ArmPose::from_trace(trace, n - 1, lengths, self.scene.actuator.torque_limit),
+            n => ArmPose::from_trace(
+                trace,
+                n - 1,
+                &self.scene.arm,
+                self.scene.actuator.torque_limit,
+            ),
         }
     }
 }

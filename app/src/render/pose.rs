@@ -6,6 +6,7 @@ use crate::kinematics::joints;
 use crate::record::Trace;
 use crate::style::{self, Rgb};
 use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke, pos2};
+use underarm_control::ArmParams;
 
 /// The arm as drawn: angles, geometry, brake state, torque, and the controller's desired arm.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,17 +29,23 @@ pub struct ArmPose {
     pub t: f64,
     /// The controller's phase name.
     pub phase: String,
+    /// The direction gravity pulls in, rad (as `phi`, `[plant] down`): the picture turns it to
+    /// the bottom of the screen.
+    pub down: f64,
+    /// The arm's total energy, J, shown where gravity acts (`None` in the horizontal plane).
+    pub energy: Option<f64>,
 }
 
 impl ArmPose {
-    /// Sample `k` of a run. The ghost uses the `phi_d` / `psi_d` channels when recorded (a
-    /// missing one takes the true angle).
+    /// Sample `k` of a run of `arm`. The ghost uses the `phi_d` / `psi_d` channels when
+    /// recorded (a missing one takes the true angle).
     pub(crate) fn from_trace(
         trace: &Trace,
         k: usize,
-        lengths: [f64; 2],
+        arm: &ArmParams,
         torque_limit: f64,
     ) -> ArmPose {
+        let lengths = [arm.link1.length, arm.link2.length];
         let s = &trace.samples[k];
         let channel = |name: &str| {
             let i = trace.channels.iter().position(|c| c == name)?;
@@ -58,6 +65,8 @@ impl ArmPose {
             desired,
             t: trace.time(k),
             phase: s.phase.to_string(),
+            down: arm.gravity.down,
+            energy: energy(arm, &s.truth),
         }
     }
 
@@ -67,13 +76,21 @@ impl ArmPose {
     }
 }
 
+/// `arm`'s total energy at `s` where gravity acts.
+pub(crate) fn energy(arm: &ArmParams, s: &underarm_control::ArmState) -> Option<f64> {
+    let model = arm.model();
+    model.has_gravity().then(|| model.energy(s))
+}
+
 /// World (metres, y up) to screen (pixels, y down): the base at the rect's centre, the full
-/// reach filling 45 % of the shorter side.
+/// reach filling 45 % of the shorter side, the plane turned so that gravity points down.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
     pub(crate) centre: Pos2,
     /// Pixels per metre.
     pub(crate) scale: f32,
+    /// How far the plane turns on screen, rad: `-pi/2 - down` (0 for the default `down`).
+    pub(crate) turn: f64,
 }
 
 impl View {
@@ -83,11 +100,21 @@ impl View {
         View {
             centre: rect.center(),
             scale: 0.45 * rect.width().min(rect.height()) / reach,
+            turn: 0.0,
+        }
+    }
+
+    /// The same view, turned so that `down` (rad, as `phi`) points to the screen's bottom.
+    pub fn turned(self, down: f64) -> View {
+        View {
+            turn: -std::f64::consts::FRAC_PI_2 - down,
+            ..self
         }
     }
 
     /// The screen position of the point `p` (m, the arm's plane).
     pub fn to_screen(&self, p: (f64, f64)) -> Pos2 {
+        let p = rotate(p, self.turn);
         pos2(
             self.centre.x + self.scale * p.0 as f32,
             self.centre.y - self.scale * p.1 as f32,
@@ -95,16 +122,26 @@ impl View {
     }
 
     pub(crate) fn to_world(self, p: Pos2) -> (f64, f64) {
-        (
+        let p = (
             ((p.x - self.centre.x) / self.scale) as f64,
             ((self.centre.y - p.y) / self.scale) as f64,
-        )
+        );
+        rotate(p, -self.turn)
     }
 
     /// Link width in pixels (28 mm drawn, at least 4 px).
     pub(crate) fn link_width(&self) -> f32 {
         (0.028 * self.scale).max(4.0)
     }
+}
+
+/// `p` turned by `a` about the origin (`p` itself, untouched, for `a = 0`).
+fn rotate(p: (f64, f64), a: f64) -> (f64, f64) {
+    if a == 0.0 {
+        return p;
+    }
+    let (s, c) = a.sin_cos();
+    (c * p.0 - s * p.1, s * p.0 + c * p.1)
 }
 
 pub(crate) fn color(c: Rgb) -> Color32 {
@@ -119,7 +156,7 @@ fn faded(c: Rgb, alpha: f32) -> Color32 {
 /// and text overlay into `rect`, over a background of `style::BACKGROUND` (the caller's: a
 /// full-size fill costs a CPU renderer far more than clearing to that colour).
 pub(crate) fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64, f64)]) {
-    let view = View::fit(rect, pose.lengths);
+    let view = View::fit(rect, pose.lengths).turned(pose.down);
     let w = view.link_width();
     let reach = (pose.lengths[0] + pose.lengths[1]) as f32 * view.scale;
     ring(
@@ -163,7 +200,7 @@ pub(crate) fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64
     painter.circle_filled(elbow, 0.95 * w, color(style::JOINT));
     painter.circle_filled(elbow, 0.75 * w, color(style::brake(pose.brake)));
 
-    let text = format!(
+    let mut text = format!(
         "t = {:.3} s   phase: {}\nphi = {:+.4} rad   psi = {:+.4} rad\ntau = {:+.2} N m   brake: {}",
         pose.t,
         pose.phase,
@@ -172,6 +209,9 @@ pub(crate) fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64
         pose.torque,
         pose.brake.as_str()
     );
+    if let Some(e) = pose.energy {
+        text.push_str(&format!("\nenergy = {e:+.4} J   (gravity down)"));
+    }
     painter.text(
         rect.left_top() + egui::vec2(8.0, 6.0),
         Align2::LEFT_TOP,
@@ -212,6 +252,7 @@ fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
     }
     let n = ((sweep.abs() * 24.0).ceil() as usize).max(2);
     let at = |a: f64, rr: f32| {
+        let a = if view.turn == 0.0 { a } else { a + view.turn };
         pos2(
             view.centre.x + rr * a.cos() as f32,
             view.centre.y - rr * a.sin() as f32,
@@ -234,7 +275,7 @@ fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
 /// brake's colour (over the background, as for [`paint`]).
 pub(crate) fn paint_stick(painter: &Painter, rect: Rect, poses: &[ArmPose], interval: f64) {
     let Some(first) = poses.first() else { return };
-    let view = View::fit(rect, first.lengths);
+    let view = View::fit(rect, first.lengths).turned(first.down);
     let w = view.link_width();
     let last = poses.len() - 1;
     for (i, pose) in poses.iter().enumerate() {

@@ -8,6 +8,7 @@ use crate::plot::sample_every;
 use crate::progress::Progress;
 use crate::record::Trace;
 use std::path::{Path, PathBuf};
+use underarm_control::ArmParams;
 
 /// How [`render_run`] draws a run (default: 640x480 at 25 frames per second, a GIF, every
 /// frame written, a stick pose every 0.05 s).
@@ -88,7 +89,7 @@ pub fn render_animation(
         (opts.width, opts.height),
     )?;
     for k in times {
-        let pose = ArmPose::from_trace(trace, k, lengths, scene.actuator.torque_limit);
+        let pose = ArmPose::from_trace(trace, k, &scene.arm, scene.actuator.torque_limit);
         animation.push(&gpu.render(&pose, &trail(trace, k, lengths))?)?;
     }
     animation.finish()?;
@@ -99,12 +100,13 @@ pub fn render_animation(
 /// (APNG) and `stick.png`, telling `progress` of each frame. Returns the files written.
 pub fn render_run(
     dir: &Path,
-    lengths: [f64; 2],
+    arm: &ArmParams,
     torque_limit: f64,
     trace: &Trace,
     opts: &RenderOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<PathBuf>, RenderError> {
+    let lengths = [arm.link1.length, arm.link2.length];
     let mut gpu = Offscreen::new(opts.width, opts.height)?;
     let mut written = Vec::new();
     let frames_dir = dir.join("frames");
@@ -123,7 +125,7 @@ pub fn render_run(
     // Each frame goes to the encoder as it is drawn: memory does not grow with the run.
     progress.start(times.len() as u64);
     for (i, k) in times.into_iter().enumerate() {
-        let pose = ArmPose::from_trace(trace, k, lengths, torque_limit);
+        let pose = ArmPose::from_trace(trace, k, arm, torque_limit);
         let frame = gpu.render(&pose, &trail(trace, k, lengths))?;
         if opts.frames {
             let path = frames_dir.join(format!("frame_{i:05}.png"));
@@ -139,7 +141,7 @@ pub fn render_run(
 
     let poses: Vec<ArmPose> = sample_every(trace, opts.stick_interval)
         .into_iter()
-        .map(|k| ArmPose::from_trace(trace, k, lengths, torque_limit))
+        .map(|k| ArmPose::from_trace(trace, k, arm, torque_limit))
         .collect();
     let stick =
         gpu.render_with(|painter, rect| paint_stick(painter, rect, &poses, opts.stick_interval))?;

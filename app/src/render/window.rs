@@ -562,7 +562,7 @@ fn arm_view(ui: &mut Ui, live: &mut Live, controls: &mut Controls) {
         _ => Vec::new(),
     };
     paint(&painter, response.rect, &pose, &trail);
-    let view = View::fit(response.rect, lengths);
+    let view = View::fit(response.rect, lengths).turned(pose.down);
     if let Some(layout) = controls.layout.as_mut() {
         for (name, p) in ["base", "elbow", "end"].iter().zip(pose.joints()) {
             let at = view.to_screen(p);
