@@ -6,10 +6,12 @@
 #![forbid(unsafe_code)]
 
 pub mod arai;
+pub mod dynamics;
 pub mod filter;
 pub mod hong;
 pub mod integrate;
 mod interface;
+pub mod lqr;
 pub mod model;
 pub mod open_loop;
 pub mod pd;

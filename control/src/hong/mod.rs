@@ -19,4 +19,4 @@ pub use machine::{Compensation, Feedback, Settings};
 pub use side_by_side::HongAveraging;
 
 #[cfg(test)]
-mod sim;
+pub(crate) mod sim;
