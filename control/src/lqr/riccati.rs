@@ -2,7 +2,7 @@
 //! stabilizability check, and the Riccati differential equation integrated backwards (TVLQR).
 
 use super::LqrError;
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, Matrix4};
 
 /// Relative size under which a direction counts as reached by none of `B, AB, A^2 B, ...`.
 const RANK_TOLERANCE: f64 = 1e-9;
@@ -138,42 +138,48 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
     e
 }
 
-/// `-dP/dt = A^T P + P A - P B R^-1 B^T P + Q` integrated backwards by RK4 from `P(T) = qf` at
-/// the last of the times `t`, `A(t), B(t)` linear between the samples' linearizations `lin`,
-/// `substeps` steps per sample interval. `P` at every sample.
+/// `-dP/dt = A^T P + P A - P G P + Q` (`G = B R^-1 B^T`) integrated backwards by RK4 from
+/// `P(T) = qf` at the last of the times `t`, `A(t), G(t)` linear between the samples' `lin`.
+/// The steps are at most `max_step` and at most `1 / |A - G P|` (Frobenius norm; the
+/// equation's rates are sums of two of `A - G P`'s eigenvalues, and RK4 is stable to 2.78 on
+/// the real axis): a large `qf` makes the first steps short. `P` at every sample.
 pub fn riccati_backward(
     t: &[f64],
-    lin: &[(DMatrix<f64>, DMatrix<f64>)],
-    q: &DMatrix<f64>,
-    r_inv: &DMatrix<f64>,
-    qf: &DMatrix<f64>,
-    substeps: usize,
-) -> Vec<DMatrix<f64>> {
-    let n = q.nrows();
-    let mut p = vec![qf.clone(); t.len()];
+    lin: &[(Matrix4<f64>, Matrix4<f64>)],
+    q: &Matrix4<f64>,
+    qf: &Matrix4<f64>,
+    max_step: f64,
+) -> Vec<Matrix4<f64>> {
+    let mut p = vec![*qf; t.len()];
     for k in (0..t.len().saturating_sub(1)).rev() {
-        let h = (t[k + 1] - t[k]) / substeps as f64;
-        let (a0, b0) = &lin[k];
-        let (a1, b1) = &lin[k + 1];
-        let mut x = p[k + 1].clone();
-        for i in 0..substeps {
-            // s runs from 1 (at t[k+1]) down to 0 (at t[k]): the weight of sample k+1.
-            let s0 = 1.0 - i as f64 / substeps as f64;
-            let rhs = |s: f64, p: &DMatrix<f64>| {
-                let a = a0 * (1.0 - s) + a1 * s;
-                let b = b0 * (1.0 - s) + b1 * s;
-                let pb = p * &b;
-                a.transpose() * p + p * &a - &pb * r_inv * pb.transpose() + q
-            };
-            let ds = 1.0 / substeps as f64;
-            let k1 = rhs(s0, &x);
-            let k2 = rhs(s0 - ds / 2.0, &(&x + &k1 * (h / 2.0)));
-            let k3 = rhs(s0 - ds / 2.0, &(&x + &k2 * (h / 2.0)));
-            let k4 = rhs(s0 - ds, &(&x + &k3 * h));
+        let span = t[k + 1] - t[k];
+        let ((a0, g0), (a1, g1)) = (lin[k], lin[k + 1]);
+        // The system at `tau` before t[k+1].
+        let at = |tau: f64| {
+            let s = 1.0 - tau / span;
+            (a0 + (a1 - a0) * s, g0 + (g1 - g0) * s)
+        };
+        let rhs = |tau: f64, p: &Matrix4<f64>| {
+            let (a, g) = at(tau);
+            a.transpose() * p + p * a - p * g * p + q
+        };
+        let mut x = p[k + 1];
+        let mut tau = 0.0;
+        while tau < span {
+            let (a, g) = at(tau);
+            let h = max_step.min(span - tau).min(1.0 / (a - g * x).norm());
+            let k1 = rhs(tau, &x);
+            let k2 = rhs(tau + h / 2.0, &(x + k1 * (h / 2.0)));
+            let k3 = rhs(tau + h / 2.0, &(x + k2 * (h / 2.0)));
+            let k4 = rhs(tau + h, &(x + k3 * h));
             x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-            x = (&x + x.transpose()) * 0.5;
+            x = (x + x.transpose()) * 0.5;
+            tau = if span - tau - h <= 1e-12 * span {
+                span
+            } else {
+                tau + h
+            };
         }
-        debug_assert_eq!(x.nrows(), n);
         p[k] = x;
     }
     p
@@ -237,17 +243,31 @@ mod tests {
 
     #[test]
     fn the_riccati_equation_backwards_tends_to_the_care() {
-        // A constant, stabilizable system: P(t) from P(T) = 0 approaches the CARE's solution
-        // as T - t grows (at the closed loop's slowest rate, here about 1 /s: 10 s suffice).
-        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
-        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
-        let q = DMatrix::<f64>::identity(2, 2);
-        let r = DMatrix::from_element(1, 1, 1.0);
+        // Two double integrators, one driven: P(t) from P(T) = 0 approaches the CARE's
+        // solution as T - t grows (at the closed loop's slowest rate, here 0.7 /s: 20 s leave
+        // e^-14 of the way). The undriven pair is unweighted: its block stays zero.
+        let mut a = Matrix4::zeros();
+        a[(0, 2)] = 1.0;
+        a[(1, 3)] = 1.0;
+        let mut g = Matrix4::zeros();
+        g[(2, 2)] = 1.0;
+        let q = Matrix4::from_diagonal(&nalgebra::Vector4::new(1.0, 0.0, 1.0, 0.0));
         let t: Vec<f64> = (0..=200).map(|k| k as f64 * 0.1).collect();
-        let lin = vec![(a.clone(), b.clone()); t.len()];
-        let p = riccati_backward(&t, &lin, &q, &r, &DMatrix::zeros(2, 2), 10);
-        let care = care(&a, &b, &q, &r).unwrap();
-        assert!((&p[0] - &care).norm() < 1e-6, "{} vs {care}", p[0]);
-        assert_eq!(p[200], DMatrix::zeros(2, 2));
+        let p = riccati_backward(&t, &vec![(a, g); t.len()], &q, &Matrix4::zeros(), 0.01);
+        let a2 = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let b2 = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let one = DMatrix::from_element(1, 1, 1.0);
+        let care = care(&a2, &b2, &DMatrix::identity(2, 2), &one).unwrap();
+        for i in 0..4 {
+            for j in 0..4 {
+                let want = if i % 2 == 0 && j % 2 == 0 {
+                    care[(i / 2, j / 2)]
+                } else {
+                    0.0
+                };
+                assert!((p[0][(i, j)] - want).abs() < 1e-6, "{} vs {care}", p[0]);
+            }
+        }
+        assert_eq!(p[200], Matrix4::zeros());
     }
 }

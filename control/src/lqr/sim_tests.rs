@@ -191,3 +191,96 @@ fn feedforward_alone_replays_a_file_the_model_wrote() {
         assert!(r.x.last().unwrap()[0].abs() > 0.1, "the reference moves");
     }
 }
+
+/// A reference the model ran itself: the pendubot's LQR bringing it to the top from `offset`
+/// off, the applied torques the feedforward.
+fn balanced(m: &ArmModel, offset: f64, seconds: f64) -> Reference {
+    let act = Actuation::PENDUBOT;
+    let top = ArmState::from([PI, 0.0, 0.0, 0.0]);
+    let mut lqr = Lqr::new(m, act, top, &weights(act), 1e-3).unwrap();
+    let mut r = Reference::default();
+    let mut s = ArmState::from([PI + offset, -offset, 0.0, 0.0]);
+    for k in 0..=(seconds / DT).round() as usize {
+        let t = k as f64 * DT;
+        let meas = Measurement {
+            step: k,
+            t,
+            phi: s.phi,
+            psi: s.psi,
+            phi_dot: s.phi_dot,
+            psi_dot: s.psi_dot,
+        };
+        let u = lqr.step(&meas).torque.clamp(-LIMIT, LIMIT);
+        r.t.push(t);
+        r.x.push(s.into());
+        r.tau.push([u, 0.0]);
+        for _ in 0..4 {
+            s = m.step(&s, Vector2::new(u, 0.0), DT / 4.0);
+        }
+    }
+    r
+}
+
+#[test]
+fn tvlqr_holds_an_unstable_reference_the_feedforward_loses() {
+    // Near the top the feedforward alone diverges from the reference (the upright arm's
+    // unstable modes, +4.7 and +9.3 /s, grow 0.02 rad to order 1 within the 3 s); the
+    // time-varying LQR brings the same start onto the reference. Its error first grows to
+    // 0.08 rad while the torque saturates, then decays at about the closed loop's slowest
+    // rate (3.3 /s at the top): to about 1e-5 rad after 3 s. 1e-4 is a factor of ten over.
+    let m = dfki_c1();
+    let act = Actuation::PENDUBOT;
+    let r = balanced(&m, 0.1, 3.0);
+    let s0 = ArmState::from([PI + 0.12, -0.1, 0.0, 0.0]);
+    let error = |feedback: Feedback| {
+        let mut c = Tracking::new(&m, act, r.clone(), feedback, None, 1e-3).unwrap();
+        let truth = run(&m, &mut c, s0, 3.0);
+        let e = truth.last().unwrap();
+        let x = r.x[truth.len() - 1];
+        wrap(e.phi - x[0]).abs().max(wrap(e.psi - x[1]).abs())
+    };
+    let open = error(Feedback::None);
+    let tvlqr = error(Feedback::Tvlqr {
+        weights: weights(act),
+        qf: [100.0, 100.0, 10.0, 10.0],
+    });
+    assert!(
+        open > 0.1,
+        "the feedforward alone stays within {open:.2e} rad"
+    );
+    assert!(tvlqr < 1e-4, "tvlqr ends {tvlqr:.2e} rad off the reference");
+}
+
+#[test]
+fn tvlqr_on_an_equilibrium_tends_to_the_lqr_gains() {
+    // Held at the top for 5 s: far from the end (at the start) the Riccati equation has
+    // settled on the CARE (at the slowest closed-loop rate, 3.3 /s: e^-16 of the way), and the
+    // file-convention gain is minus the LQR's.
+    let m = dfki_c1();
+    let act = Actuation::PENDUBOT;
+    let top = ArmState::from([PI, 0.0, 0.0, 0.0]);
+    let lqr = Lqr::new(&m, act, top, &weights(act), 1e-3).unwrap();
+    let n = 501;
+    let r = Reference {
+        t: (0..n).map(|k| k as f64 * 0.01).collect(),
+        x: vec![top.into(); n],
+        tau: vec![[0.0; 2]; n],
+        gains: None,
+    };
+    let feedback = Feedback::Tvlqr {
+        weights: weights(act),
+        qf: [0.0; 4],
+    };
+    let c = Tracking::new(&m, act, r, feedback, None, 1e-3).unwrap();
+    let (_, k, k0) = c.at(0.0);
+    for j in 0..4 {
+        let want = -lqr.design().k[(0, j)];
+        assert!(
+            (k[(0, j)] - want).abs() < 1e-6 * want.abs(),
+            "{k} vs {}",
+            lqr.design().k
+        );
+        assert_eq!(k[(1, j)], 0.0);
+    }
+    assert_eq!(k0, Vector2::zeros());
+}

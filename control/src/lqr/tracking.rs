@@ -16,7 +16,7 @@ use super::{LqrError, state_error};
 use crate::dynamics::Actuation;
 use crate::interface::{Aim, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
-use nalgebra::{DMatrix, Matrix2x4, Vector2, Vector4};
+use nalgebra::{DMatrix, Matrix2x4, Matrix4, Vector2, Vector4};
 
 /// One sample's file gains: `u = tau + K (x - x_ref) + k`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -79,8 +79,8 @@ pub enum Feedback {
     },
 }
 
-/// Steps per sample interval of the backward Riccati integration: at most 0.5 ms each (the
-/// closed loop's fastest modes of the dfki arm sit near 100 /s; RK4 at 0.5 ms resolves them).
+/// The longest step of the backward Riccati integration, s: 0.5 ms resolves closed-loop modes
+/// of some 100 /s (the dfki arm's fastest at its LQR weights) to RK4's accuracy.
 const RICCATI_STEP: f64 = 5e-4;
 
 /// One sample's `K` (rows per joint) and `k`, the file's convention.
@@ -150,7 +150,7 @@ impl Tracking {
     }
 
     /// The reference `[x_ref, tau_ref]` and the gains at time `t`, linear between samples.
-    fn at(&self, t: f64) -> ([f64; 6], Matrix2x4<f64>, Vector2<f64>) {
+    pub(crate) fn at(&self, t: f64) -> ([f64; 6], Matrix2x4<f64>, Vector2<f64>) {
         let r = &self.reference;
         let (k, w) = r.locate(t);
         let j = (k + 1).min(r.t.len() - 1);
@@ -175,27 +175,32 @@ fn tvlqr(
     w: &Weights,
     qf: &[f64; 4],
 ) -> Result<Vec<Gain>, LqrError> {
+    let r_inv = w.r().try_inverse().ok_or(LqrError::NoSolution)?;
     let lin: Vec<_> =
         r.x.iter()
             .zip(&r.tau)
             .map(|(x, tau)| {
                 let tau = act.torques(&act.inputs(&Vector2::from(*tau)));
-                let l = model.linearize(&(*x).into(), tau, act);
-                (DMatrix::from_column_slice(4, 4, l.a.as_slice()), l.b)
+                model.linearize(&(*x).into(), tau, act)
             })
             .collect();
-    let widest = r.t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
-    let substeps = ((widest / RICCATI_STEP).ceil() as usize).max(1);
-    let r_inv = w.r().try_inverse().ok_or(LqrError::NoSolution)?;
-    let qf = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(qf));
-    let p = riccati_backward(&r.t, &lin, &w.q(), &r_inv, &qf, substeps);
+    let ag: Vec<_> = lin
+        .iter()
+        .map(|l| {
+            let g = &l.b * &r_inv * l.b.transpose();
+            (l.a, Matrix4::from_fn(|i, j| g[(i, j)]))
+        })
+        .collect();
+    let q = Matrix4::from_diagonal(&Vector4::from(w.q));
+    let qf = Matrix4::from_diagonal(&Vector4::from(*qf));
+    let p = riccati_backward(&r.t, &ag, &q, &qf, RICCATI_STEP);
     if p.iter().any(|p| p.iter().any(|v| !v.is_finite())) {
         return Err(LqrError::NoSolution);
     }
     Ok(p.iter()
         .zip(&lin)
-        .map(|(p, (_, b))| {
-            let k = &r_inv * b.transpose() * p;
+        .map(|(p, l)| {
+            let k = &r_inv * l.b.transpose() * DMatrix::from_column_slice(4, 4, p.as_slice());
             let mut kj = Matrix2x4::zeros();
             for (i, &j) in act.driven().iter().enumerate() {
                 for c in 0..4 {
