@@ -5,8 +5,8 @@
 
 use crate::robustness::RobustnessSpec;
 use crate::scene::controller::{
-    AraiPtpSpec, AraiStepSpec, AraiTrackSpec, HongAveragingSpec, HongVibrationSpec, OpenLoopSpec,
-    PdSpec,
+    AraiPtpSpec, AraiStepSpec, AraiTrackSpec, HongAveragingSpec, HongVibrationSpec, LqrSpec,
+    OpenLoopSpec, PdSpec, TrajectorySpec,
 };
 use crate::scene::{Registry, Scene, SceneError};
 use std::path::Path;
@@ -21,13 +21,16 @@ fn builtin() -> Registry {
         .register::<AraiStepSpec>("arai_step")
         .register::<HongVibrationSpec>("hong_vibration")
         .register::<HongAveragingSpec>("hong_averaging")
+        .register::<LqrSpec>("lqr")
+        .register::<TrajectorySpec>("trajectory")
         .section::<RobustnessSpec>();
     r
 }
 
 impl Registry {
     /// The project's own kinds: `arai_ptp`, `arai_step`, `arai_track`, `hong_averaging`,
-    /// `hong_vibration`, `open_loop` and `pd`; and its one section, `[robustness]`.
+    /// `hong_vibration`, `lqr`, `open_loop`, `pd` and `trajectory`; and its one section,
+    /// `[robustness]`.
     pub fn builtin() -> Self {
         static BUILTIN: OnceLock<Registry> = OnceLock::new();
         BUILTIN.get_or_init(builtin).clone()

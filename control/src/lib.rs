@@ -20,3 +20,5 @@ pub use interface::{
     Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
 };
 pub use model::{ArmModel, ArmParams, ArmState, Friction, Gravity, Link};
+/// The linear algebra the model's API speaks (`Vector2`, `Matrix4`, ...), at its version.
+pub use nalgebra;

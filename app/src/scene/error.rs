@@ -5,7 +5,7 @@ use std::fmt;
 use std::ops::Range;
 use std::sync::Arc;
 use toml::de::{DeTable, DeValue};
-use underarm_control::{arai, hong};
+use underarm_control::{arai, hong, lqr};
 
 /// A problem with a scene file.
 #[derive(Clone, Debug)]
@@ -82,6 +82,12 @@ impl Reason for arai::PlanError {
 impl Reason for hong::PlanError {
     fn code(&self) -> &str {
         hong::PlanError::code(self)
+    }
+}
+
+impl Reason for lqr::LqrError {
+    fn code(&self) -> &str {
+        lqr::LqrError::code(self)
     }
 }
 

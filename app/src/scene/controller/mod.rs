@@ -10,9 +10,12 @@ mod arai_track;
 mod hong_averaging;
 pub mod hong_model;
 pub mod hong_vibration;
+pub mod lqr;
 pub mod open_loop;
 mod pd;
 mod slider;
+pub mod trajectory;
+mod trajectory_file;
 
 use super::Scene;
 use super::error::{FieldError, Refusal, SceneError, Source};
@@ -33,9 +36,11 @@ pub use arai_step::AraiStepSpec;
 pub(crate) use arai_track::AraiTrackSpec;
 pub(crate) use hong_averaging::HongAveragingSpec;
 pub use hong_vibration::{CompensationSpec, FeedbackSpec, HongVibrationSpec};
+pub use lqr::LqrSpec;
 pub use open_loop::{OpenLoopSpec, SignalSpec};
 pub use pd::PdSpec;
 pub use slider::{Quantity, Slider};
+pub use trajectory::TrajectorySpec;
 
 /// What a controller's settings may need while they are checked.
 pub struct Context<'a> {
