@@ -91,15 +91,16 @@ pub fn design(
 }
 
 /// The torques at both joints that hold `goal` (inverse dynamics at zero acceleration), or
-/// why it is no equilibrium: an undriven joint that would need more than a rounding error's
-/// torque (`1e-9` of the arm's largest gravity torque, or `1e-12` N m).
+/// why it is no equilibrium: an undriven joint that would need more than `1e-6` of the arm's
+/// gravity torques `|g1| + |g2|` (a goal about a microradian off an equilibrium), or `1e-12`
+/// N m without gravity.
 pub(crate) fn holding_torques(
     model: &ArmModel,
     act: Actuation,
     goal: &ArmState,
 ) -> Result<Vector2<f64>, LqrError> {
     let tau = model.inverse(goal, Vector2::zeros());
-    let tol = 1e-9 * (model.g1.abs() + model.g2.abs()) + 1e-12;
+    let tol = 1e-6 * (model.g1.abs() + model.g2.abs()) + 1e-12;
     for j in 0..2 {
         if !act.0[j] && tau[j].abs() > tol {
             return Err(LqrError::NotEquilibrium {
