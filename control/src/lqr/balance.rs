@@ -9,6 +9,7 @@ use crate::interface::{
 };
 use crate::model::{ArmModel, ArmState};
 use nalgebra::{Complex, DMatrix, DVector, Matrix2x4, Vector2, Vector4};
+use std::f64::consts::PI;
 
 /// The quadratic cost's weights: `Q = diag(q)`, `R = diag(r)`.
 #[derive(Clone, Debug, PartialEq)]
@@ -112,6 +113,36 @@ pub(crate) fn holding_torques(
     Ok(act.torques(&act.inputs(&tau)))
 }
 
+/// The equilibrium at rest nearest `s` along the undriven joint's angle: the angle at which
+/// gravity's torque on that joint vanishes (`phi + psi - down` a multiple of `pi` for an
+/// undriven joint 2; `tan(phi - down) = -g2 sin psi / (g1 + g2 cos psi)` for an undriven
+/// joint 1), the driven joints' angles kept. Without gravity, or with both joints driven, `s`
+/// at rest.
+pub fn nearest_equilibrium(model: &ArmModel, act: Actuation, s: &ArmState) -> ArmState {
+    let mut e = ArmState {
+        phi_dot: 0.0,
+        psi_dot: 0.0,
+        ..*s
+    };
+    if !model.has_gravity() {
+        return e;
+    }
+    let nearest = |target: f64, x: f64| target + PI * ((x - target) / PI).round();
+    match act.0 {
+        [true, false] => {
+            // phi + psi - down = k pi.
+            let a = nearest(0.0, s.phi + s.psi - model.down);
+            e.psi = a - s.phi + model.down;
+        }
+        [false, true] => {
+            let a0 = (-model.g2 * s.psi.sin()).atan2(model.g1 + model.g2 * s.psi.cos());
+            e.phi = nearest(a0, s.phi - model.down) + model.down;
+        }
+        _ => {}
+    }
+    e
+}
+
 /// LQR to a goal state (`kind = "lqr"`): `u = u_goal - K (x - x_goal)` with the angle errors
 /// wrapped into `[-pi, pi]`, `u_goal` the torques that hold the goal.
 #[derive(Clone, Debug)]
@@ -151,6 +182,11 @@ impl Lqr {
     /// The design (gains and closed-loop eigenvalues).
     pub fn design(&self) -> &Design {
         &self.design
+    }
+
+    /// The goal state.
+    pub fn goal(&self) -> ArmState {
+        self.goal
     }
 
     /// The torques at both joints that hold the goal.

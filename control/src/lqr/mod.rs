@@ -9,7 +9,7 @@ mod tracking;
 #[cfg(test)]
 mod sim_tests;
 
-pub use balance::{Design, Lqr, Weights, design};
+pub use balance::{Design, Lqr, Weights, design, nearest_equilibrium};
 pub use tracking::{Feedback, FileGains, Reference, Tracking};
 
 use std::f64::consts::TAU;

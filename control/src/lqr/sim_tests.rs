@@ -284,3 +284,53 @@ fn tvlqr_on_an_equilibrium_tends_to_the_lqr_gains() {
     }
     assert_eq!(k0, Vector2::zeros());
 }
+
+#[test]
+fn the_nearest_equilibrium_zeroes_the_undriven_joints_gravity_torque() {
+    let m = dfki_c1();
+    let s = ArmState::from([PI + 0.01, -0.03, 0.2, -0.1]);
+    for act in [Actuation::PENDUBOT, Actuation::ACROBOT] {
+        let e = super::nearest_equilibrium(&m, act, &s);
+        let tau = m.inverse(&e, Vector2::zeros());
+        let j = if act == Actuation::PENDUBOT { 1 } else { 0 };
+        assert!(tau[j].abs() < 1e-12, "{act:?}: {tau}");
+        assert_eq!((e.phi_dot, e.psi_dot), (0.0, 0.0));
+        // The driven joint's angle kept, the undriven one moved by about the offset.
+        let (kept, moved) = if j == 1 {
+            (e.phi - s.phi, e.psi - s.psi)
+        } else {
+            (e.psi - s.psi, e.phi - s.phi)
+        };
+        assert_eq!(kept, 0.0);
+        assert!(moved.abs() < 0.05, "{act:?} moved {moved}");
+    }
+}
+
+#[test]
+fn file_gains_minus_the_lqr_gain_balance_like_the_lqr() {
+    // The file convention u = tau + K (x - x_ref) + k: a file holding the top with
+    // K = -K_lqr and the holding torque (0 at the top) runs as the LQR does, step for step.
+    let m = dfki_c1();
+    let act = Actuation::PENDUBOT;
+    let top = ArmState::from([PI, 0.0, 0.0, 0.0]);
+    let mut lqr = Lqr::new(&m, act, top, &weights(act), 1e-3).unwrap();
+    let k = &lqr.design().k;
+    let gains = super::FileGains {
+        k_matrix: [[-k[(0, 0)], -k[(0, 1)], -k[(0, 2)], -k[(0, 3)]], [0.0; 4]],
+        k: [0.0; 2],
+    };
+    let r = Reference {
+        t: vec![0.0, 3.0],
+        x: vec![top.into(); 2],
+        tau: vec![[0.0; 2]; 2],
+        gains: Some(vec![gains; 2]),
+    };
+    let mut file = Tracking::new(&m, act, r, Feedback::File, None, 1e-3).unwrap();
+    let s0 = ArmState::from([PI + 0.05, -0.05, 0.0, 0.0]);
+    let a = run(&m, &mut file, s0, 3.0);
+    let b = run(&m, &mut lqr, s0, 3.0);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x.phi - y.phi).abs() < 1e-12 && (x.psi - y.psi).abs() < 1e-12);
+    }
+    assert!(wrap(a[2999].phi - PI).abs() < 1e-3);
+}

@@ -10,7 +10,7 @@
 //! in comments; this reads the file's `k` as given). A stabilizing `K` is thus minus the usual
 //! LQR gain.
 
-use super::balance::{Lqr, Weights, command, measured};
+use super::balance::{Lqr, Weights, command, measured, nearest_equilibrium};
 use super::riccati::riccati_backward;
 use super::{LqrError, state_error};
 use crate::dynamics::Actuation;
@@ -102,8 +102,8 @@ pub struct Tracking {
 
 impl Tracking {
     /// Tracks `reference` with `feedback` for `model` driven at `act`; with `then`, an LQR
-    /// holds the last sample's state after the end (refused where that state is no
-    /// equilibrium or its linearization is not stabilizable). `gains = File` needs the file's
+    /// holds the equilibrium nearest the last sample ([`nearest_equilibrium`]) after the end
+    /// (refused where its linearization is not stabilizable). `gains = File` needs the file's
     /// gains (the caller checks).
     pub fn new(
         model: &ArmModel,
@@ -133,8 +133,8 @@ impl Tracking {
         };
         let then = match then {
             Some(w) => {
-                let x = reference.x[n - 1];
-                Some(Lqr::new(model, act, x.into(), &w, band)?)
+                let goal = nearest_equilibrium(model, act, &reference.x[n - 1].into());
+                Some(Lqr::new(model, act, goal, &w, band)?)
             }
             None => None,
         };
@@ -235,7 +235,7 @@ impl Controller for Tracking {
         self.holding = self.then.is_some() && m.t > self.reference.end();
         if let (true, Some(lqr)) = (self.holding, &self.then) {
             let (u, e) = lqr.law(&x);
-            let g = self.reference.x[self.reference.t.len() - 1];
+            let g: [f64; 4] = lqr.goal().into();
             let u_goal = lqr.goal_torques();
             self.last = ([g[0], g[1], g[2], g[3], u_goal.x, u_goal.y], e);
             return command(self.act, u);
