@@ -6,10 +6,12 @@
 #![forbid(unsafe_code)]
 
 pub mod arai;
+pub mod dynamics;
 pub mod filter;
 pub mod hong;
 pub mod integrate;
 mod interface;
+pub mod lqr;
 pub mod model;
 pub mod open_loop;
 pub mod pd;
@@ -18,3 +20,5 @@ pub use interface::{
     Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
 };
 pub use model::{ArmModel, ArmParams, ArmState, Friction, Gravity, Link};
+/// The linear algebra the model's API speaks (`Vector2`, `Matrix4`, ...), at its version.
+pub use nalgebra;
