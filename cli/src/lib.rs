@@ -504,7 +504,7 @@ fn sweep(
     let pool = worker_pool(threads)?;
     let bar = Bar::new("runs");
     let result = pool.install(|| underarm::sweep::run_shard(&scene, shard, &bar))?;
-    write_sweep(path, out, &result)
+    write_sweep(path, out, &result, &plot::Sizing::of(&scene.output))
 }
 
 fn merge(
@@ -516,11 +516,16 @@ fn merge(
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
     let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
-    write_sweep(path, out, &result)
+    write_sweep(path, out, &result, &plot::Sizing::of(&scene.output))
 }
 
 /// Writes a sweep's files and plots and says what they hold.
-fn write_sweep(path: &Path, out: Option<PathBuf>, result: &SweepResult) -> Result<(), Error> {
+fn write_sweep(
+    path: &Path,
+    out: Option<PathBuf>,
+    result: &SweepResult,
+    sizing: &plot::Sizing,
+) -> Result<(), Error> {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
     let staging = Staging::new(&dir)?;
     underarm::sweep::write(staging.path(), result).map_err(|source| Error::Write {
@@ -553,7 +558,7 @@ fn write_sweep(path: &Path, out: Option<PathBuf>, result: &SweepResult) -> Resul
             );
         }
     }
-    let plots = plot::write_sweep_plots(staging.path(), result)?;
+    let plots = plot::write_sweep_plots_sized(staging.path(), result, sizing)?;
     staging.commit()?;
     println!(
         "results: {}, {}",

@@ -116,6 +116,14 @@ impl Ticks {
     }
 }
 
+/// A tick label without the sign of a zero: `-0.0` as `0.0`.
+pub(crate) fn no_negative_zero(label: String) -> String {
+    match label.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => label,
+    }
+}
+
 /// `count * 10^exp` as `+1.5e-7`: the shortest mantissa, signed.
 fn scientific(count: i64, exp: i32) -> String {
     let digits = count.unsigned_abs().to_string();

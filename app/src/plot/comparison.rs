@@ -63,14 +63,26 @@ impl Figure for Comparison {
         self.runs.iter().flat_map(|(_, s)| s.panels()).collect()
     }
 
+    fn print_ems(&self, wide: f64) -> f64 {
+        let columns = super::columns_for(self.runs.len(), wide);
+        let cells: Vec<f64> = self
+            .runs
+            .iter()
+            .map(|(_, s)| super::CAPTION_EMS + s.panels_ems(wide / columns as f64))
+            .collect();
+        super::PRINT_TITLE_EMS + super::rows_ems(&cells, columns)
+    }
+
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
-        let columns = root.split_evenly((1, self.runs.len().max(1)));
-        for ((caption, s), area) in self.runs.iter().zip(&columns) {
+        let wide = f64::from(root.dim_in_pixel().0) / super::Text::em(layers.text.small);
+        let columns = super::columns_for(self.runs.len(), wide);
+        let cells = root.split_evenly((self.runs.len().div_ceil(columns).max(1), columns));
+        for ((caption, s), area) in self.runs.iter().zip(&cells) {
             s.draw_panels(&area.titled(caption, (FONT, layers.text.label))?, layers)?;
         }
         Ok(())

@@ -98,7 +98,7 @@ impl Figure for CornerErrors {
         };
         let axes = ((&x, self.x_label.as_str()), (&y, "|error| [rad]"));
         let mut c = chart_with(&plot, "", axes.0, axes.1, &layers.text, labels)?;
-        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        legend::draw_placed(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
         if !layers.data {
             return Ok(());
         }

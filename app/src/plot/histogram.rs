@@ -94,7 +94,7 @@ impl Figure for Histogram {
         let (x, y) = self.ranges();
         let (edges, counts) = self.counts();
         let mut c = chart(&plot, "", (&x, &self.x_label), (&y, "count"), &layers.text)?;
-        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        legend::draw_placed(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
         if !layers.data {
             return Ok(());
         }

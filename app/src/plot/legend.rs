@@ -38,23 +38,91 @@ impl Entry {
 /// about 0.6 em per character).
 pub(crate) fn width(entries: &[Entry], layers: &Layers) -> u32 {
     let em = super::Text::em(layers.text.small);
+    (em * width_ems(entries)).ceil() as u32
+}
+
+/// [`width`] in ems of the smallest text.
+pub(crate) fn width_ems(entries: &[Entry]) -> f64 {
     let chars = entries
         .iter()
         .map(|e| e.label.chars().count())
         .max()
         .unwrap_or(0);
-    (em * (3.4 + 0.62 * chars as f64)).ceil() as u32
+    3.4 + 0.62 * chars as f64
 }
 
-/// `area` split into the plots and, on the right, a legend column wide enough for `entries` (at
-/// most half the width).
+/// The ems a legend of `entries` adds to a figure's height, laid out `wide` ems wide: none
+/// beside the plots, its rows below them ([`split`]).
+pub(crate) fn below_ems(entries: &[Entry], wide: f64) -> f64 {
+    let entry = width_ems(entries);
+    if entry <= BESIDE * wide {
+        return 0.0;
+    }
+    let columns = ((wide / entry).floor() as usize).max(1);
+    1.5 * entries.len().div_ceil(columns) as f64 + 1.5
+}
+
+/// The most of a figure's width a legend column beside the plots may take; a wider one goes
+/// below them, in columns (a figure laid out for a printed column).
+const BESIDE: f64 = 0.3;
+
+/// Where a legend goes: its area and how many columns its entries fill.
+pub(crate) struct Placed<DB: DrawingBackend> {
+    pub(crate) area: DrawingArea<DB, Shift>,
+    pub(crate) columns: usize,
+}
+
+/// Whether `entries` go beside plots `w` pixels wide ([`BESIDE`]).
+pub(crate) fn fits_beside(entries: &[Entry], layers: &Layers, w: u32) -> bool {
+    f64::from(width(entries, layers)) <= BESIDE * f64::from(w)
+}
+
+/// The height, px, of `entries` below plots `w` pixels wide: their rows and a margin.
+pub(crate) fn height_below(entries: &[Entry], layers: &Layers, w: u32) -> u32 {
+    let columns = (w / width(entries, layers).max(1)).max(1) as usize;
+    let rows = entries.len().div_ceil(columns);
+    let em = super::Text::em(layers.text.small);
+    ((1.5 * em).round() * rows as f64 + 1.2 * layers.text.small).ceil() as u32
+}
+
+/// `area` split into the plots and a legend for `entries`: a column on the right (at most half
+/// the width) where it fits ([`fits_beside`]), else rows below the plots.
 pub(crate) fn split<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[Entry],
     layers: &Layers,
-) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
-    let (w, _) = area.dim_in_pixel();
-    area.split_horizontally(w - width(entries, layers).min(w / 2))
+) -> (DrawingArea<DB, Shift>, Placed<DB>) {
+    let (w, h) = area.dim_in_pixel();
+    if fits_beside(entries, layers, w) {
+        let (plots, side) = area.split_horizontally(w - width(entries, layers).min(w / 2));
+        return (
+            plots,
+            Placed {
+                area: side,
+                columns: 1,
+            },
+        );
+    }
+    let below = height_below(entries, layers, w).min(h / 2);
+    let (plots, legend) = area.split_vertically(h - below);
+    let columns = (w / width(entries, layers).max(1)).max(1) as usize;
+    (
+        plots,
+        Placed {
+            area: legend,
+            columns,
+        },
+    )
+}
+
+/// Draws `entries` in `placed`'s columns, from `top` px.
+pub(crate) fn draw_placed<DB: DrawingBackend>(
+    placed: &Placed<DB>,
+    entries: &[Entry],
+    top: i32,
+    layers: &Layers,
+) -> Result<(), DrawError> {
+    draw_columns(&placed.area, entries, top, placed.columns, layers)
 }
 
 /// Draws `entries` top-down in `area` (a strip beside the plots), from `top` px.
@@ -62,6 +130,17 @@ pub(crate) fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[Entry],
     top: i32,
+    layers: &Layers,
+) -> Result<(), DrawError> {
+    draw_columns(area, entries, top, 1, layers)
+}
+
+/// Draws `entries` in `columns` columns of `area`, down each column, from `top` px.
+pub(crate) fn draw_columns<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+    top: i32,
+    columns: usize,
     layers: &Layers,
 ) -> Result<(), DrawError> {
     if !layers.legend {
@@ -73,8 +152,13 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let sw = (2.2 * em).round() as i32;
     let x0 = (0.4 * em).round() as i32;
     let style = (FONT, size).into_font().color(&BLACK);
+    let columns = columns.max(1);
+    let rows = entries.len().div_ceil(columns).max(1);
+    let column_w = (area.dim_in_pixel().0 / columns as u32) as i32;
     for (i, e) in entries.iter().enumerate() {
-        let y = top + i as i32 * line + line / 2;
+        let (row, column) = ((i % rows) as i32, (i / rows) as i32);
+        let y = top + row * line + line / 2;
+        let x0 = x0 + column * column_w;
         let (a, b) = ((x0, y), (x0 + sw, y));
         match e.swatch {
             Swatch::Line(c) => {

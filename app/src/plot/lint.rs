@@ -1,7 +1,7 @@
-//! Print checks on a drawn figure: every text at least 1/50 of the figure's height, and no
-//! legend over the data.
+//! Print checks on a drawn figure: every text at least 1/50 of the figure's height (at least
+//! [`PRINT_MIN_PT`] times the font scale when laid out for print), and no legend over the data.
 
-use super::{Figure, Layers, raster, svg};
+use super::{Figure, Layers, PRINT_DPI, PRINT_MIN_PT, Sizing, raster, svg};
 
 /// Pixels of clearance a legend keeps from the data.
 const CLEARANCE: usize = 3;
@@ -11,10 +11,19 @@ const CLEARANCE: usize = 3;
 /// out, the data's those that change when it is left out; no data pixel may lie within
 /// `CLEARANCE` of a legend pixel. Empty when the figure passes.
 pub fn lint(figure: &impl Figure) -> Vec<String> {
-    let (w, h) = figure.size();
+    lint_sized(figure, &Sizing::default())
+}
+
+/// [`lint`] of the figure as `sizing` draws it; laid out for print, its text must be at least
+/// [`PRINT_MIN_PT`] times the font scale at the printed width.
+pub fn lint_sized(figure: &impl Figure, sizing: &Sizing) -> Vec<String> {
+    let ((w, h), text) = sizing.canvas(figure);
     let mut problems = Vec::new();
-    let min_em = f64::from(h) / 50.0;
-    match svg(figure) {
+    let min_em = match sizing.width_in {
+        None => f64::from(h) / 50.0,
+        Some(_) => PRINT_MIN_PT * sizing.font_scale * PRINT_DPI / 72.0,
+    };
+    match svg(figure, sizing) {
         Ok(text) => {
             let sizes = font_sizes(&text);
             if sizes.is_empty() {
@@ -30,7 +39,7 @@ pub fn lint(figure: &impl Figure) -> Vec<String> {
         }
         Err(e) => problems.push(format!("cannot draw the SVG: {}", e.0)),
     }
-    let all = Layers::all(h);
+    let all = Layers::all(text, sizing.width_in.is_some());
     let drawn = [
         all,
         Layers {
@@ -39,7 +48,7 @@ pub fn lint(figure: &impl Figure) -> Vec<String> {
         },
         Layers { data: false, ..all },
     ]
-    .map(|l| raster(figure, &l));
+    .map(|l| raster(figure, (w, h), &l));
     let [Ok(full), Ok(no_legend), Ok(no_data)] = drawn else {
         problems.push("cannot draw the PNG".to_string());
         return problems;

@@ -27,7 +27,7 @@ pub(crate) use axis::decimate;
 pub use comparison::Comparison;
 pub use corners::CornerErrors;
 pub use histogram::Histogram;
-pub use lint::lint;
+pub use lint::{lint, lint_sized};
 pub use paper_plot::PaperPlot;
 pub(crate) use phase::PhasePortrait;
 pub(crate) use phase::once_per_period;
@@ -37,7 +37,7 @@ pub use schedule::AmplitudeSchedule;
 pub use series::{Marks, TimeSeries, Window};
 pub(crate) use stick::{StickDiagram, sample_every};
 pub use sweep_map::ErrorMap;
-pub use sweep_plots::write_sweep_plots;
+pub use sweep_plots::{write_sweep_plots, write_sweep_plots_sized};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -87,6 +87,26 @@ pub(crate) struct Text {
 }
 
 impl Text {
+    /// Text whose smallest em is `em` pixels, rounded up to a whole plotters size (the SVG
+    /// backend writes some texts at their size's integer part).
+    pub(crate) fn for_em(em: f64) -> Text {
+        let small = (1.24 * em).ceil();
+        Text {
+            small,
+            label: 1.1 * small,
+            title: 1.25 * small,
+        }
+    }
+
+    /// Every size times `k`.
+    pub(crate) fn scaled(self, k: f64) -> Text {
+        Text {
+            small: k * self.small,
+            label: k * self.label,
+            title: k * self.title,
+        }
+    }
+
     /// For a figure `height` pixels tall: the smallest text's em is 1/47 of it (at least 13 px),
     /// readable when the figure is printed a column wide.
     pub(crate) fn for_height(height: u32) -> Text {
@@ -112,15 +132,67 @@ pub struct Layers {
     pub(crate) data: bool,
     pub(crate) legend: bool,
     pub(crate) text: Text,
+    /// Laid out for print (`[output] figure_width`): titles wrap, panels over time share one
+    /// time axis description.
+    pub(crate) print: bool,
 }
 
 impl Layers {
-    pub(crate) fn all(height: u32) -> Layers {
+    pub(crate) fn all(text: Text, print: bool) -> Layers {
         Layers {
             data: true,
             legend: true,
-            text: Text::for_height(height),
+            text,
+            print,
         }
+    }
+}
+
+/// Pixels per inch of a figure laid out for print: the PNG's stated resolution.
+pub const PRINT_DPI: f64 = 300.0;
+/// The smallest text of a figure laid out for print at `font_scale = 1`, pt.
+pub const PRINT_MIN_PT: f64 = 8.0;
+
+/// How large a figure is drawn: `[output] figure_width` and `font_scale`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sizing {
+    /// The printed width, inches; `None`: the figure's own size in pixels, for the screen.
+    pub width_in: Option<f64>,
+    /// Every text this many times its size.
+    pub font_scale: f64,
+}
+
+impl Default for Sizing {
+    fn default() -> Self {
+        Sizing {
+            width_in: None,
+            font_scale: 1.0,
+        }
+    }
+}
+
+impl Sizing {
+    /// The sizing a scene's `[output]` table asks for.
+    pub fn of(output: &crate::scene::output::Settings) -> Sizing {
+        Sizing {
+            width_in: output.figure_width,
+            font_scale: output.font_scale,
+        }
+    }
+
+    /// The pixel size and the text of `figure`. For print the figure is `width_in` at
+    /// [`PRINT_DPI`], its smallest text [`PRINT_MIN_PT`] times the font scale, and as tall as
+    /// its [`Figure::print_ems`].
+    pub(crate) fn canvas(&self, figure: &impl Figure) -> ((u32, u32), Text) {
+        let (w, h) = figure.size();
+        let Some(width_in) = self.width_in else {
+            return ((w, h), Text::for_height(h).scaled(self.font_scale));
+        };
+        let text = Text::for_em(PRINT_MIN_PT * self.font_scale * PRINT_DPI / 72.0);
+        let em = Text::em(text.small);
+        let width = (width_in * PRINT_DPI).round().max(1.0);
+        let height = (figure.print_ems(width / em) * em).round().max(1.0);
+        ((width as u32, height as u32), text)
     }
 }
 
@@ -137,6 +209,54 @@ pub trait Figure {
         root: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError>;
+    /// Laid out for print `wide` ems wide (ems of the smallest text), how many ems tall the
+    /// figure is; default: [`narrowed_ems`] of its screen size.
+    fn print_ems(&self, wide: f64) -> f64 {
+        narrowed_ems(self.size(), wide)
+    }
+}
+
+/// Ems a figure's title takes, laid out for print.
+pub(crate) const PRINT_TITLE_EMS: f64 = 3.0;
+/// Ems a panel over time takes, laid out for print: its plot and the time axis below it.
+pub(crate) const PRINT_PANEL_EMS: f64 = 10.0;
+/// Ems a chart's axes take across: the y labels and the margins ([`chart`]).
+pub(crate) const AXES_WIDE_EMS: f64 = 1.24 * (4.2 + 1.2);
+/// Ems a chart's axes take down: the x labels and the margins ([`chart`]).
+pub(crate) const AXES_TALL_EMS: f64 = 1.24 * (2.6 + 1.2);
+/// A cell of a figure laid out for print narrower than this many ems stacks with the others
+/// in one column.
+pub(crate) const PRINT_CELL_EMS: f64 = 25.0;
+
+/// Ems a cell's caption takes.
+pub(crate) const CAPTION_EMS: f64 = 2.0;
+
+/// How many columns `cells` side by side take `wide` ems wide: `columns`, or one where a cell
+/// would be narrower than [`PRINT_CELL_EMS`] (a figure laid out for a printed column).
+pub(crate) fn columns_for(columns: usize, wide: f64) -> usize {
+    let columns = columns.max(1);
+    if wide / columns as f64 >= PRINT_CELL_EMS {
+        columns
+    } else {
+        1
+    }
+}
+
+/// The ems of cells laid out in `columns` columns: each row as tall as its tallest cell.
+pub(crate) fn rows_ems(cells: &[f64], columns: usize) -> f64 {
+    cells
+        .chunks(columns.max(1))
+        .map(|row| row.iter().copied().fold(0.0, f64::max))
+        .sum()
+}
+
+/// The height in ems of a figure `(w, h)` pixels on the screen when it is drawn `wide` ems
+/// wide: its screen height in ems, less by the square root of how much narrower it is (a
+/// column-wide figure keeps room for its panels).
+pub(crate) fn narrowed_ems((w, h): (u32, u32), wide: f64) -> f64 {
+    let em = Text::em(Text::for_height(h).small);
+    let narrower = (wide / (f64::from(w) / em)).min(1.0);
+    f64::from(h) / em * narrower.sqrt()
 }
 
 /// The family name under which the bundled font is registered.
@@ -152,10 +272,13 @@ fn register_font() {
     });
 }
 
-/// The figure drawn into an RGB buffer with the given layers.
-pub(crate) fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, DrawError> {
+/// The figure drawn `(w, h)` pixels into an RGB buffer with the given layers.
+pub(crate) fn raster(
+    figure: &impl Figure,
+    (w, h): (u32, u32),
+    layers: &Layers,
+) -> Result<Vec<u8>, DrawError> {
     register_font();
-    let (w, h) = figure.size();
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
@@ -165,36 +288,66 @@ pub(crate) fn raster(figure: &impl Figure, layers: &Layers) -> Result<Vec<u8>, D
     Ok(rgb)
 }
 
-/// The figure as SVG text.
-pub(crate) fn svg(figure: &impl Figure) -> Result<String, DrawError> {
+/// The figure as SVG text, sized as `sizing` asks; for print its `width` and `height` are
+/// given in inches (the drawing keeps its pixel `viewBox`).
+pub(crate) fn svg(figure: &impl Figure, sizing: &Sizing) -> Result<String, DrawError> {
     register_font();
-    let (w, h) = figure.size();
+    let ((w, h), text) = sizing.canvas(figure);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        figure.draw(&root, &Layers::all(h))?;
+        figure.draw(&root, &Layers::all(text, sizing.width_in.is_some()))?;
         root.present()?;
+    }
+    if sizing.width_in.is_some() {
+        let inches = |px: u32| f64::from(px) / PRINT_DPI;
+        svg = svg.replacen(
+            &format!("<svg width=\"{w}\" height=\"{h}\""),
+            &format!(
+                "<svg width=\"{:.3}in\" height=\"{:.3}in\"",
+                inches(w),
+                inches(h)
+            ),
+            1,
+        );
     }
     Ok(svg)
 }
 
-/// Renders `figure` to `DIR/STEM.png` and `DIR/STEM.svg`; returns both paths.
+/// Renders `figure` to `DIR/STEM.png` and `DIR/STEM.svg` at its screen size; returns both
+/// paths.
 pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
-    let (w, h) = figure.size();
+    write_sized(figure, dir, stem, &Sizing::default())
+}
+
+/// [`write`] sized as `sizing` asks (for print: the PNG states [`PRINT_DPI`]).
+pub fn write_sized(
+    figure: &impl Figure,
+    dir: &Path,
+    stem: &str,
+    sizing: &Sizing,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let ((w, h), text) = sizing.canvas(figure);
     let draw_err = |e: DrawError| PlotError::Draw {
         stem: stem.to_string(),
         message: e.0,
     };
-    let rgb = raster(figure, &Layers::all(h)).map_err(draw_err)?;
+    let rgb = raster(
+        figure,
+        (w, h),
+        &Layers::all(text, sizing.width_in.is_some()),
+    )
+    .map_err(draw_err)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }
     };
     let png_path = dir.join(format!("{stem}.png"));
-    let png = encode_png(&rgb, w, h);
+    let dpi = sizing.width_in.map(|_| PRINT_DPI);
+    let png = encode_png_at(&rgb, w, h, dpi);
     crate::safe_write::write_new(&png_path, |f| f.write_all(&png)).map_err(io(&png_path))?;
     let svg_path = dir.join(format!("{stem}.svg"));
-    let svg = svg(figure).map_err(draw_err)?;
+    let svg = svg(figure, sizing).map_err(draw_err)?;
     crate::safe_write::write_new(&svg_path, |f| f.write_all(svg.as_bytes()))
         .map_err(io(&svg_path))?;
     Ok(vec![png_path, svg_path])
@@ -202,10 +355,23 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
 
 /// An 8-bit RGB PNG in memory.
 pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
+    encode_png_at(rgb, w, h, None)
+}
+
+/// [`encode_png`] stating `dpi` pixels per inch when given.
+fn encode_png_at(rgb: &[u8], w: u32, h: u32, dpi: Option<f64>) -> Vec<u8> {
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    if let Some(dpi) = dpi {
+        let per_metre = (dpi / 0.0254).round() as u32;
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: per_metre,
+            yppu: per_metre,
+            unit: png::Unit::Meter,
+        }));
+    }
     // Writing to a Vec cannot fail, and the buffer has the size the header states.
     let mut writer = enc.write_header().expect("PNG header to memory");
     writer.write_image_data(rgb).expect("PNG data to memory");
@@ -214,7 +380,8 @@ pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
 }
 
 /// A figure's page: `root` filled with the background, `title` above what is left for the panels,
-/// its font made smaller where it would run wider than the page (a long scene name).
+/// its font made smaller where it would run wider than the page (a long scene name), but never
+/// smaller than the smallest text: past that, and always for print, it is broken into lines.
 pub(crate) fn page<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -222,14 +389,53 @@ pub(crate) fn page<DB: DrawingBackend>(
 ) -> Result<DrawingArea<DB, Shift>, DrawError> {
     root.fill(&rgb(crate::style::BACKGROUND))?;
     let size = layers.text.title;
-    let (wide, _) = root.estimate_text_size(title, &(FONT, size).into_text_style(root))?;
+    let width = |text: &str, size: f64| -> Result<f64, DrawError> {
+        let (w, _) = root.estimate_text_size(text, &(FONT, size).into_text_style(root))?;
+        Ok(f64::from(w))
+    };
     let room = 0.96 * f64::from(root.dim_in_pixel().0);
-    let size = if f64::from(wide) > room {
-        size * room / f64::from(wide)
+    let wide = width(title, size)?;
+    let shrunk = if wide > room {
+        size * room / wide
     } else {
         size
     };
-    Ok(root.titled(title, (FONT, size))?)
+    if shrunk >= layers.text.small && !layers.print {
+        return Ok(root.titled(title, (FONT, shrunk))?);
+    }
+    let size = if layers.print {
+        size
+    } else {
+        layers.text.small
+    };
+    let mut lines: Vec<String> = Vec::new();
+    for word in title.split(' ') {
+        match lines.last_mut() {
+            Some(line) if width(&format!("{line} {word}"), size)? <= room => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    let style = TextStyle::from((FONT, size).into_font())
+        .color(&BLACK)
+        .pos(text_anchor::Pos::new(
+            text_anchor::HPos::Center,
+            text_anchor::VPos::Top,
+        ));
+    let line = (1.2 * Text::em(size)).round() as i32;
+    let pad = (0.4 * Text::em(size)).round() as i32;
+    let centre = (root.dim_in_pixel().0 / 2) as i32;
+    for (i, text) in lines.iter().enumerate() {
+        root.draw(&plotters::element::Text::new(
+            text.clone(),
+            (centre, pad + i as i32 * line),
+            style.clone(),
+        ))?;
+    }
+    let top = 2 * pad + lines.len() as i32 * line;
+    Ok(root.split_vertically(top).1)
 }
 
 pub(crate) fn rgb(c: crate::style::Rgb) -> RGBColor {
@@ -242,13 +448,17 @@ pub(crate) type Chart<'a, DB> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// The chart builder with margins and label areas sized for the text; an x axis without a
+/// description (a panel over the shared time axis of the panels below it) keeps room for its
+/// tick labels only.
 fn builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     text: &Text,
+    x_desc: bool,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut b = ChartBuilder::on(area);
     b.margin(0.6 * text.small)
-        .x_label_area_size(2.6 * text.small)
+        .x_label_area_size(if x_desc { 2.6 } else { 1.5 } * text.small)
         .y_label_area_size(4.2 * text.small);
     b
 }
@@ -258,7 +468,7 @@ pub(crate) fn plot_dims<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &Text,
 ) -> Result<(u32, u32), DrawError> {
-    let c = builder(area, text).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    let c = builder(area, text, true).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
     Ok(c.plotting_area().dim_in_pixel())
 }
 
@@ -297,7 +507,7 @@ pub(crate) fn chart_with<'a, DB: DrawingBackend>(
 ) -> Result<Chart<'a, DB>, DrawError> {
     let ticks = axis::Ticks::new(*y, Y_LABELS);
     let offset = ticks.offset();
-    let mut b = builder(area, text);
+    let mut b = builder(area, text, !x_desc.is_empty());
     if !caption.is_empty() {
         b.caption(caption, (FONT, text.label));
     }
@@ -307,10 +517,12 @@ pub(crate) fn chart_with<'a, DB: DrawingBackend>(
     let mut c = b.build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)?;
     use plotters::coord::ranged1d::ValueFormatter;
     let plain = |v: &f64| plotters::coord::types::RangedCoordf64::format(v);
-    let x_label = |v: &f64| labels.x.map_or_else(|| plain(v), |f| f(v));
-    let y_label = |v: &f64| match labels.y {
-        Some(f) => f(v),
-        None => ticks.label(*v).unwrap_or_else(|| plain(v)),
+    let x_label = |v: &f64| axis::no_negative_zero(labels.x.map_or_else(|| plain(v), |f| f(v)));
+    let y_label = |v: &f64| {
+        axis::no_negative_zero(match labels.y {
+            Some(f) => f(v),
+            None => ticks.label(*v).unwrap_or_else(|| plain(v)),
+        })
     };
     c.configure_mesh()
         .x_desc(x_desc)

@@ -162,6 +162,31 @@ impl Figure for PaperPlot {
         self.size
     }
 
+    fn print_ems(&self, wide: f64) -> f64 {
+        let columns = super::columns_for(self.columns, wide);
+        let cell = wide / columns as f64;
+        let caption = |c: &str| {
+            if c.is_empty() {
+                0.0
+            } else {
+                super::CAPTION_EMS
+            }
+        };
+        let cells: Vec<f64> = self
+            .cells
+            .iter()
+            .map(|c| match c {
+                Cell::Series(c, s) => caption(c) + s.panels_ems(cell),
+                Cell::Stick(s) => s.panel_ems(cell),
+                Cell::Phase(c, p) => caption(c) + p.panel_ems(cell),
+                Cell::Schedule(c, s) => {
+                    caption(c) + s.panels().len() as f64 * super::PRINT_PANEL_EMS
+                }
+            })
+            .collect();
+        super::PRINT_TITLE_EMS + super::rows_ems(&cells, columns)
+    }
+
     fn panels(&self) -> Vec<(Range, Range)> {
         self.cells
             .iter()
@@ -180,8 +205,10 @@ impl Figure for PaperPlot {
         layers: &Layers,
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
-        let rows = self.cells.len().div_ceil(self.columns.max(1));
-        let areas = root.split_evenly((rows, self.columns.max(1)));
+        let wide = f64::from(root.dim_in_pixel().0) / super::Text::em(layers.text.small);
+        let columns = super::columns_for(self.columns, wide);
+        let rows = self.cells.len().div_ceil(columns);
+        let areas = root.split_evenly((rows, columns));
         for (cell, area) in self.cells.iter().zip(&areas) {
             let sub = |caption: &str| -> Result<DrawingArea<DB, Shift>, DrawError> {
                 if caption.is_empty() {

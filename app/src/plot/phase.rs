@@ -151,7 +151,7 @@ impl PhasePortrait {
             (&y, &self.y_label),
             &layers.text,
         )?;
-        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        legend::draw_placed(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
         if !layers.data {
             return Ok(());
         }
@@ -205,6 +205,25 @@ impl Figure for PhasePortrait {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         self.draw_panel(&root, layers)
+    }
+
+    fn print_ems(&self, wide: f64) -> f64 {
+        super::PRINT_TITLE_EMS + self.panel_ems(wide)
+    }
+}
+
+impl PhasePortrait {
+    /// Laid out for print `wide` ems wide, the ems of [`PhasePortrait::draw_panel`]: a plot
+    /// of the screen's aspect (7 tall to 10 wide) and its legend.
+    pub(crate) fn panel_ems(&self, wide: f64) -> f64 {
+        let entries = self.entries();
+        let below = legend::below_ems(&entries, wide);
+        let side = if below == 0.0 {
+            legend::width_ems(&entries).min(0.5 * wide)
+        } else {
+            0.0
+        };
+        0.7 * (wide - side - super::AXES_WIDE_EMS) + super::AXES_TALL_EMS + below
     }
 }
 

@@ -7,7 +7,7 @@ use super::run_info::{RunInfo, vibration_portrait};
 use super::series::Window;
 use super::{
     AmplitudeSchedule, DrawError, Figure, Histogram, Layers, PhasePortrait, PlotError, Range,
-    StickDiagram, TimeSeries, write,
+    StickDiagram, TimeSeries, write_sized,
 };
 use crate::experiment::RunResult;
 use crate::record::Trace;
@@ -56,6 +56,18 @@ impl Figure for AnyFigure {
             AnyFigure::Paper(f) => f.panels(),
             AnyFigure::Histogram(f) => f.panels(),
             AnyFigure::Map(f) => f.panels(),
+        }
+    }
+
+    fn print_ems(&self, wide: f64) -> f64 {
+        match self {
+            AnyFigure::Series(f) => f.print_ems(wide),
+            AnyFigure::Stick(f) => f.print_ems(wide),
+            AnyFigure::Phase(f) => f.print_ems(wide),
+            AnyFigure::Schedule(f) => f.print_ems(wide),
+            AnyFigure::Paper(f) => f.print_ems(wide),
+            AnyFigure::Histogram(f) => f.print_ems(wide),
+            AnyFigure::Map(f) => f.print_ems(wide),
         }
     }
 
@@ -142,7 +154,7 @@ pub fn write_run_plots(
 pub fn write_plots(dir: &Path, info: &RunInfo, trace: &Trace) -> Result<Vec<PathBuf>, PlotError> {
     let mut out = Vec::new();
     for (stem, figure) in run_figures(info, trace) {
-        out.extend(write(&figure, dir, &stem)?);
+        out.extend(write_sized(&figure, dir, &stem, &info.sizing)?);
     }
     Ok(out)
 }
@@ -233,6 +245,7 @@ mod tests {
             phase_target: None,
             window: Window::default(),
             figure: Some(PaperFigure::HongFig2),
+            sizing: crate::plot::Sizing::default(),
         }
     }
 

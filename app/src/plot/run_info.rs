@@ -2,7 +2,7 @@
 //! with the averaged orbits that the run's plots and the paper figures both draw.
 
 use super::series::{Marks, Window};
-use super::{PhasePortrait, Range, once_per_period, phase::averaged_orbit};
+use super::{PhasePortrait, Range, Sizing, once_per_period, phase::averaged_orbit};
 use crate::experiment::RunResult;
 use crate::record::Trace;
 use crate::scene::PaperFigure;
@@ -24,6 +24,8 @@ pub struct RunInfo {
     pub(crate) window: Window,
     /// The paper figure the scene reproduces.
     pub(crate) figure: Option<PaperFigure>,
+    /// How large the figures are drawn (`[output] figure_width`, `font_scale`).
+    pub(crate) sizing: Sizing,
 }
 
 impl RunInfo {
@@ -55,6 +57,7 @@ impl RunInfo {
             phase_target,
             window,
             figure: scene.output.figure,
+            sizing: Sizing::of(&scene.output),
         }
     }
 }

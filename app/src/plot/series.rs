@@ -19,8 +19,10 @@ const MAX_POINTS: usize = 2000;
 const PX_PER_REVERSAL: f64 = 3.0;
 /// The opacity of a dense curve's envelope.
 const BAND: f64 = 0.8;
-/// The opacity of the brake's shading.
+/// The opacity of the brake's shading while it holds.
 const SHADE: f64 = 0.12;
+/// The opacity of the shading while it slips: darker than holding's, and of another hue.
+const SLIP_SHADE: f64 = 0.35;
 /// A limit further than this multiple of the data's reach from zero is noted, not drawn.
 const LIMIT_SCALE: f64 = 2.5;
 
@@ -313,7 +315,7 @@ impl TimeSeries {
         if self.brake.iter().any(|s| s.slipping) {
             e.push(Entry::new(
                 "brake slipping",
-                Swatch::Band(style::brake(BrakeState::Slipping), SHADE),
+                Swatch::Band(style::brake(BrakeState::Slipping), SLIP_SHADE),
             ));
         }
         if self.switches.iter().any(|s| s.1 == BrakeCommand::Release) {
@@ -359,53 +361,69 @@ impl TimeSeries {
         e
     }
 
-    fn legend_width(&self, layers: &Layers) -> u32 {
-        let all: Vec<Entry> = (0..self.panels.len())
-            .flat_map(|i| self.entries(i))
-            .collect();
-        legend::width(&all, layers)
+    /// Every panel's entries, each once (a legend for all the panels).
+    pub(crate) fn all_entries(&self) -> Vec<Entry> {
+        let mut all: Vec<Entry> = Vec::new();
+        for e in (0..self.panels.len()).flat_map(|i| self.entries(i)) {
+            if !all.contains(&e) {
+                all.push(e);
+            }
+        }
+        all
     }
 
-    /// Draws the panels into `area` (no title, no background).
+    /// Draws the panels into `area` (no title, no background): each panel's legend beside it
+    /// where the legends fit beside ([`legend::fits_beside`]), else one legend for all below.
     pub(crate) fn draw_panels<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         layers: &Layers,
     ) -> Result<(), DrawError> {
-        let (w, _) = area.dim_in_pixel();
-        let legend_w = self.legend_width(layers).min(w / 2);
-        let (plots, legends) = area.split_horizontally(w - legend_w);
+        let (w, h) = area.dim_in_pixel();
+        let all = self.all_entries();
         let n = self.panels.len();
+        let top = (0.6 * layers.text.small) as i32;
+        let beside = legend::fits_beside(&all, layers, w);
+        let (plots, legends) = if beside {
+            let everything: Vec<Entry> = (0..n).flat_map(|i| self.entries(i)).collect();
+            let legend_w = legend::width(&everything, layers).min(w / 2);
+            area.split_horizontally(w - legend_w)
+        } else {
+            let below = legend::height_below(&all, layers, w).min(h / 2);
+            area.split_vertically(h - below)
+        };
+        if !beside {
+            let columns = (w / legend::width(&all, layers).max(1)).max(1) as usize;
+            legend::draw_columns(&legends, &all, top, columns, layers)?;
+        }
         let plot_areas = plots.split_evenly((n, 1));
         let legend_areas = legends.split_evenly((n, 1));
         for (i, panel) in self.panels.iter().enumerate() {
             let y = Self::y_range(panel);
+            let shared = layers.print && i + 1 < n;
             let mut c = chart(
                 &plot_areas[i],
                 "",
-                (&self.t, "t [s]"),
+                (&self.t, if shared { "" } else { "t [s]" }),
                 (&y, &panel.y_label),
                 &layers.text,
             )?;
-            legend::draw(
-                &legend_areas[i],
-                &self.entries(i),
-                (0.6 * layers.text.small) as i32,
-                layers,
-            )?;
+            if beside {
+                legend::draw(&legend_areas[i], &self.entries(i), top, layers)?;
+            }
             if !layers.data {
                 continue;
             }
             let px = c.plotting_area().dim_in_pixel().0 as usize;
             c.draw_series(shading(&self.brake, self.t, px).into_iter().map(|s| {
-                let state = if s.slipping {
-                    BrakeState::Slipping
+                let (state, shade) = if s.slipping {
+                    (BrakeState::Slipping, SLIP_SHADE)
                 } else {
-                    BrakeState::Holding
+                    (BrakeState::Holding, SHADE)
                 };
                 Rectangle::new(
                     [(s.t0.max(self.t.lo), y.lo), (s.t1.min(self.t.hi), y.hi)],
-                    rgb(style::brake(state)).mix(SHADE).filled(),
+                    rgb(style::brake(state)).mix(shade).filled(),
                 )
             }))?;
             for &(t, cmd) in &self.switches {
@@ -567,6 +585,19 @@ impl Figure for TimeSeries {
         let root = super::page(root, &self.title, layers)?;
         self.draw_panels(&root, layers)
     }
+
+    fn print_ems(&self, wide: f64) -> f64 {
+        super::PRINT_TITLE_EMS + self.panels_ems(wide)
+    }
+}
+
+impl TimeSeries {
+    /// Laid out for print `wide` ems wide, the ems of [`TimeSeries::draw_panels`]: the panels
+    /// and a legend below them when it does not fit beside.
+    pub(crate) fn panels_ems(&self, wide: f64) -> f64 {
+        self.panels.len() as f64 * super::PRINT_PANEL_EMS
+            + legend::below_ems(&self.all_entries(), wide)
+    }
 }
 
 #[cfg(test)]
@@ -615,7 +646,7 @@ mod tests {
         let trace = held_trace(n, 10_800.0 / n as f64, 2);
         let series = TimeSeries::from_trace("3 h", &trace, &Marks::default(), Window::default());
         assert_eq!(series.brake.len(), n);
-        let svg = super::super::svg(&series).unwrap();
+        let svg = super::super::svg(&series, &super::super::Sizing::default()).unwrap();
         let rects = svg.matches("<rect").count();
         let columns = 1200 * series.panels.len();
         assert!(rects < columns, "{rects} rectangles");

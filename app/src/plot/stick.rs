@@ -14,6 +14,9 @@ use plotters::prelude::*;
 /// The most poses a diagram shows (Arai's Fig. 8 has about twenty).
 pub(crate) const MAX_POSES: usize = 30;
 
+/// The reach circle's colour: light, behind the arm.
+const REACH: style::Rgb = [170, 170, 170];
+
 /// One drawn pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct StickPose {
@@ -130,24 +133,23 @@ impl StickDiagram {
         }
     }
 
-    fn data_ranges(&self) -> (Range, Range) {
-        let target = self.target.map(|(phi, psi)| joints(self.lengths, phi, psi));
-        let pts: Vec<(f64, f64)> = self
-            .poses
-            .iter()
-            .flat_map(|p| joints(self.lengths, p.phi, p.psi))
-            .chain(target.into_iter().flatten())
-            .collect();
-        (
-            Range::of(pts.iter().map(|p| p.0)),
-            Range::of(pts.iter().map(|p| p.1)),
-        )
+    /// The arm's reach, `L + l2`, m.
+    fn reach(&self) -> f64 {
+        self.lengths[0] + self.lengths[1]
+    }
+
+    /// The axes: the disc the arm can reach, about the base (padded), the same for every run
+    /// of an arm.
+    fn frame(&self) -> (Range, Range) {
+        let r = self.reach();
+        (Range::of([-r, r]), Range::of([-r, r]))
     }
 
     fn entries(&self) -> Vec<Entry> {
         let mut e = vec![
             Entry::new("link 1", Swatch::Line(style::LINK1)),
             Entry::new("link 2", Swatch::Line(style::LINK2)),
+            Entry::new("reach", Swatch::Dotted(REACH)),
         ];
         for (states, label) in [
             (&[BrakeState::Released][..], "elbow: released"),
@@ -188,13 +190,23 @@ impl StickDiagram {
         let (plot, side) = legend::split(area, &entries, layers);
         // Equal scales: the ranges are widened to the plotting area's aspect.
         let (px, py) = plot_dims(&plot, &layers.text)?;
-        let (x, y) = self.data_ranges();
+        let (x, y) = self.frame();
         let (x, y) = fit_aspect(x, y, f64::from(px), f64::from(py));
         let mut c = chart(&plot, "", (&x, "x [m]"), (&y, "y [m]"), &layers.text)?;
-        legend::draw(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
+        legend::draw_placed(&side, &entries, (0.6 * layers.text.small) as i32, layers)?;
         if !layers.data {
             return Ok(());
         }
+        let n = 360;
+        c.draw_series(DottedLineSeries::new(
+            (0..=n).map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+                (self.reach() * a.cos(), self.reach() * a.sin())
+            }),
+            0,
+            4,
+            |p| Circle::new(p, 1, rgb(REACH).filled()),
+        ))?;
         if let Some((phi, psi)) = self.target {
             let [b, e, p] = joints(self.lengths, phi, psi);
             c.draw_series(DashedLineSeries::new(
@@ -238,7 +250,7 @@ impl Figure for StickDiagram {
     }
 
     fn panels(&self) -> Vec<(Range, Range)> {
-        vec![self.data_ranges()]
+        vec![self.frame()]
     }
 
     fn draw<DB: DrawingBackend>(
@@ -248,5 +260,26 @@ impl Figure for StickDiagram {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         self.draw_panel(&root, layers)
+    }
+
+    fn print_ems(&self, wide: f64) -> f64 {
+        super::PRINT_TITLE_EMS + self.panel_ems(wide)
+    }
+}
+
+impl StickDiagram {
+    /// Laid out for print `wide` ems wide, the ems of [`StickDiagram::draw_panel`]: a square
+    /// plot (no taller than the screen's figure) and its legend.
+    pub(crate) fn panel_ems(&self, wide: f64) -> f64 {
+        let entries = self.entries();
+        let below = legend::below_ems(&entries, wide);
+        let side = if below == 0.0 {
+            legend::width_ems(&entries).min(0.5 * wide)
+        } else {
+            0.0
+        };
+        let square = wide - side - super::AXES_WIDE_EMS + super::AXES_TALL_EMS + below;
+        let screen = super::narrowed_ems(self.size(), f64::INFINITY) - super::PRINT_TITLE_EMS;
+        square.min(screen)
     }
 }

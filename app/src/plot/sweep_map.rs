@@ -1,9 +1,25 @@
 //! A sweep's error map: one cell per target of the grid (Arai's `phi_end` x `psi_end` grid),
 //! coloured by the error on a log scale.
 
-use super::{DrawError, FONT, Figure, Layers, Range, chart};
+use super::{DrawError, FONT, Figure, Layers, Range, Text, chart};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Black or white, whichever contrasts more with `fill` (by its relative luminance, WCAG 2:
+/// black from 0.179 up).
+pub(crate) fn readable_on(fill: RGBColor) -> RGBColor {
+    let linear = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let l = 0.2126 * linear(fill.0) + 0.7152 * linear(fill.1) + 0.0722 * linear(fill.2);
+    if l > 0.179 { BLACK } else { WHITE }
+}
 
 /// A map of errors over a two-key grid.
 #[derive(Clone, Debug, Default)]
@@ -91,6 +107,25 @@ impl Figure for ErrorMap {
             RGBColor(c.0, c.1, c.2)
         };
         let (hx, hy) = (half_step(&self.x), half_step(&self.y));
+        let (pw, ph) = c.plotting_area().dim_in_pixel();
+        let cell = (
+            f64::from(pw) / self.x.len().max(1) as f64,
+            f64::from(ph) / self.y.len().max(1) as f64,
+        );
+        let font = TextStyle::from((FONT, layers.text.small).into_font());
+        let fits = |text: &str, lines: f64| -> Result<bool, DrawError> {
+            let (w, h) = root.estimate_text_size(text, &font)?;
+            Ok(f64::from(w) <= 0.92 * cell.0 && lines * 1.15 * f64::from(h) <= 0.92 * cell.1)
+        };
+        // A label on one line ("1.3e-4"), on two ("1.3" over "e-4") where one is too wide, or
+        // none where neither fits the cells (the colour bar still reads the value).
+        let lines = if fits("8.8e-88", 1.0)? {
+            1
+        } else if fits("e-88", 2.0)? {
+            2
+        } else {
+            0
+        };
         let rows: &[f64] = if layers.data { &self.y } else { &[] };
         for (row, yc) in rows.iter().enumerate() {
             for (col, xc) in self.x.iter().enumerate() {
@@ -99,36 +134,53 @@ impl Figure for ErrorMap {
                     .get(row * self.x.len() + col)
                     .copied()
                     .unwrap_or(f64::NAN);
+                let fill = colour(e);
                 c.draw_series(std::iter::once(Rectangle::new(
                     [(xc - hx, yc - hy), (xc + hx, yc + hy)],
-                    colour(e).filled(),
+                    fill.filled(),
                 )))?;
                 let label = if e.is_finite() {
                     format!("{e:.1e}")
                 } else {
                     "fail".into()
                 };
-                c.draw_series(std::iter::once(Text::new(
-                    label,
-                    (xc - 0.8 * hx, *yc),
-                    (FONT, layers.text.small).into_font().color(&WHITE),
-                )))?;
+                let parts: Vec<String> = match (lines, label.split_once('e')) {
+                    (0, _) => Vec::new(),
+                    (2, Some((mantissa, exp))) => vec![mantissa.to_string(), format!("e{exp}")],
+                    _ => vec![label],
+                };
+                let ink = readable_on(fill);
+                let style = font.color(&ink).pos(Pos::new(HPos::Center, VPos::Center));
+                let (x_px, y_px) = c.backend_coord(&(*xc, *yc));
+                let (x0, y0) = root.get_base_pixel();
+                let line_px = 1.15 * Text::em(layers.text.small);
+                for (i, part) in parts.iter().enumerate() {
+                    let dy = (i as f64 - 0.5 * (parts.len() as f64 - 1.0)) * line_px;
+                    root.draw(&plotters::element::Text::new(
+                        part.clone(),
+                        (x_px - x0, y_px - y0 + dy.round() as i32),
+                        style.clone(),
+                    ))?;
+                }
             }
         }
         if !layers.legend {
             return Ok(());
         }
-        // The colour bar (the map's legend): log10 of the error.
+        // The colour bar (the map's legend): log10 of the error, its labels right of it.
         let mut b = ChartBuilder::on(&bar)
             .margin_top(0.6 * layers.text.small)
             .margin_bottom(3.2 * layers.text.small)
             .margin_left(0.6 * layers.text.small)
-            .y_label_area_size(5.0 * layers.text.small)
+            .set_label_area_size(LabelAreaPosition::Right, 5.0 * layers.text.small)
             .build_cartesian_2d(0.0..1.0, lo..hi)?;
+        let tick = |v: &f64| super::axis::no_negative_zero(format!("{v:.1}"));
         b.configure_mesh()
             .disable_x_axis()
             .disable_mesh()
             .y_desc("log10 |error|")
+            .y_label_formatter(&tick)
+            .set_tick_mark_size(LabelAreaPosition::Right, 0.25 * layers.text.small)
             .y_label_style((FONT, layers.text.small))
             .axis_desc_style((FONT, layers.text.label))
             .draw()?;

@@ -1,7 +1,7 @@
 //! The plots `underarm sweep` writes: for a two-key grid the error map of each final error, and
 //! for several runs the histogram of each (Arai's grid and 100 repetitions).
 
-use super::{ErrorMap, Histogram, PlotError, write};
+use super::{ErrorMap, Histogram, PlotError, Sizing, write_sized};
 use crate::sweep::SweepResult;
 use std::path::{Path, PathBuf};
 
@@ -11,6 +11,15 @@ const ERRORS: &[(&str, &str)] = &[("final_error.psi", "psi"), ("final_error.phi"
 /// Writes `error_map_<joint>` (two-key grids) and `histogram_<joint>` (five runs or more), PNG
 /// and SVG, for each final error the runs report; returns the paths written.
 pub fn write_sweep_plots(dir: &Path, r: &SweepResult) -> Result<Vec<PathBuf>, PlotError> {
+    write_sweep_plots_sized(dir, r, &Sizing::default())
+}
+
+/// [`write_sweep_plots`] sized as `sizing` asks (the scene's `[output] figure_width`).
+pub fn write_sweep_plots_sized(
+    dir: &Path,
+    r: &SweepResult,
+    sizing: &Sizing,
+) -> Result<Vec<PathBuf>, PlotError> {
     let mut out = Vec::new();
     for (column, joint) in ERRORS {
         if !r.columns.iter().any(|c| c == column) {
@@ -27,7 +36,12 @@ pub fn write_sweep_plots(dir: &Path, r: &SweepResult) -> Result<Vec<PathBuf>, Pl
             })
             .collect();
         if let Some(map) = error_map(r, &errors, column) {
-            out.extend(write(&map, dir, &format!("error_map_{joint}"))?);
+            out.extend(write_sized(
+                &map,
+                dir,
+                &format!("error_map_{joint}"),
+                sizing,
+            )?);
         }
         if errors.len() >= 5 {
             let finite: Vec<f64> = errors.iter().copied().filter(|e| e.is_finite()).collect();
@@ -39,7 +53,12 @@ pub fn write_sweep_plots(dir: &Path, r: &SweepResult) -> Result<Vec<PathBuf>, Pl
                 bins: 20,
                 marks: vec![(mean, format!("mean {mean:.2e}"))],
             };
-            out.extend(write(&hist, dir, &format!("histogram_{joint}"))?);
+            out.extend(write_sized(
+                &hist,
+                dir,
+                &format!("histogram_{joint}"),
+                sizing,
+            )?);
         }
     }
     Ok(out)

@@ -123,10 +123,11 @@ pub fn write(
     let md = dir.join("robustness.md");
     write_new(&md, |w| write_markdown(w, &bench))?;
     let mut files = vec![csv, json, md];
-    files.extend(crate::plot::write(
+    files.extend(crate::plot::write_sized(
         &SuccessCurves::of(&bench),
         dir,
         "robustness",
+        &crate::plot::Sizing::of(&scene.output),
     )?);
     Ok((bench, files))
 }

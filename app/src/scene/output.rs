@@ -21,6 +21,13 @@ pub struct Table {
     pub animation: Option<bool>,
     /// `trace_every`: write every N-th row of `trace.csv` (from `t = 0`), N >= 1; default: 1.
     pub trace_every: Option<u64>,
+    /// `figure_width`: the width the figures are printed at, a number and its unit (`"3.4in"`
+    /// for one IEEE column, `"7in"` for two; `in`, `cm`, `mm` or `pt`), 1 to 20 in; each
+    /// figure is laid out for it, its smallest text 8 pt times `font_scale`; default: none
+    /// (sized in pixels for the screen).
+    pub figure_width: Option<String>,
+    /// `font_scale`: the figures' text this many times its size, 1 to 3; default: 1.
+    pub font_scale: Option<f64>,
 }
 
 /// The checked `[output]` table (see [`Table`] for each key's default).
@@ -36,6 +43,10 @@ pub struct Settings {
     pub animation: bool,
     /// `trace.csv` keeps every N-th row (`t = 0, N T, 2 N T, ...`).
     pub trace_every: usize,
+    /// `[output] figure_width`, inches.
+    pub figure_width: Option<f64>,
+    /// `[output] font_scale`.
+    pub font_scale: f64,
 }
 
 impl Default for Settings {
@@ -46,6 +57,8 @@ impl Default for Settings {
             figure: None,
             animation: false,
             trace_every: 1,
+            figure_width: None,
+            font_scale: 1.0,
         }
     }
 }
@@ -69,8 +82,49 @@ impl Table {
                 }
                 Some(n) => usize::try_from(n).unwrap_or(usize::MAX),
             },
+            figure_width: self.figure_width.as_deref().map(inches).transpose()?,
+            font_scale: match self.font_scale {
+                None => d.font_scale,
+                Some(s) if (1.0..=3.0).contains(&s) => s,
+                Some(s) => {
+                    return Err(FieldError::new(
+                        "output.font_scale",
+                        format!("expected a number from 1 to 3 (times the text's size), got {s}"),
+                    ));
+                }
+            },
         })
     }
+}
+
+/// `[output] figure_width`: a length with its unit, in inches.
+fn inches(width: &str) -> Result<f64, FieldError> {
+    const UNITS: [(&str, f64); 4] = [
+        ("in", 1.0),
+        ("cm", 1.0 / 2.54),
+        ("mm", 1.0 / 25.4),
+        ("pt", 1.0 / 72.0),
+    ];
+    let bad = |why: &str| {
+        FieldError::new(
+            "output.figure_width",
+            format!(
+                "expected a width with its unit (in, cm, mm or pt), from 1 to 20 in, such as \
+                 \"3.4in\" (one IEEE column) or \"7in\" (two): {why}, got {width:?}"
+            ),
+        )
+    };
+    let trimmed = width.trim();
+    let (number, per_unit) = UNITS
+        .iter()
+        .find_map(|(unit, k)| trimmed.strip_suffix(unit).map(|n| (n.trim_end(), *k)))
+        .ok_or_else(|| bad("no unit"))?;
+    let value: f64 = number.parse().map_err(|_| bad("not a number"))?;
+    let inches = value * per_unit;
+    if !(1.0..=20.0).contains(&inches) {
+        return Err(bad("out of range"));
+    }
+    Ok(inches)
 }
 
 fn figure(name: &str) -> Result<PaperFigure, FieldError> {
