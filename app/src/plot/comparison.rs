@@ -80,7 +80,11 @@ impl Figure for Comparison {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         let wide = f64::from(root.dim_in_pixel().0) / super::Text::em(layers.text.small);
-        let columns = super::columns_for(self.runs.len(), wide);
+        let columns = if layers.print {
+            super::columns_for(self.runs.len(), wide)
+        } else {
+            self.runs.len().max(1)
+        };
         let cells = root.split_evenly((self.runs.len().div_ceil(columns).max(1), columns));
         for ((caption, s), area) in self.runs.iter().zip(&cells) {
             s.draw_panels(&area.titled(caption, (FONT, layers.text.label))?, layers)?;

@@ -231,8 +231,8 @@ pub(crate) const PRINT_CELL_EMS: f64 = 25.0;
 /// Ems a cell's caption takes.
 pub(crate) const CAPTION_EMS: f64 = 2.0;
 
-/// How many columns `cells` side by side take `wide` ems wide: `columns`, or one where a cell
-/// would be narrower than [`PRINT_CELL_EMS`] (a figure laid out for a printed column).
+/// Laid out for print, how many columns cells side by side take `wide` ems wide: `columns`, or
+/// one where a cell would be narrower than [`PRINT_CELL_EMS`] (a printed column).
 pub(crate) fn columns_for(columns: usize, wide: f64) -> usize {
     let columns = columns.max(1);
     if wide / columns as f64 >= PRINT_CELL_EMS {

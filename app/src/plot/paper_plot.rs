@@ -206,7 +206,11 @@ impl Figure for PaperPlot {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         let wide = f64::from(root.dim_in_pixel().0) / super::Text::em(layers.text.small);
-        let columns = super::columns_for(self.columns, wide);
+        let columns = if layers.print {
+            super::columns_for(self.columns, wide)
+        } else {
+            self.columns.max(1)
+        };
         let rows = self.cells.len().div_ceil(columns);
         let areas = root.split_evenly((rows, columns));
         for (cell, area) in self.cells.iter().zip(&areas) {

@@ -72,6 +72,23 @@ impl ErrorMap {
     }
 }
 
+/// A cell's label: the error to two digits, or `fail` for a failed run.
+fn label(e: f64) -> String {
+    if e.is_finite() {
+        format!("{e:.1e}")
+    } else {
+        "fail".into()
+    }
+}
+
+/// `label` on `lines` lines: on two, the mantissa over the exponent (`1.3`, `e-4`).
+fn split(label: &str, lines: usize) -> Vec<String> {
+    match (lines, label.split_once('e')) {
+        (2, Some((mantissa, exp))) => vec![mantissa.to_string(), format!("e{exp}")],
+        _ => vec![label.to_string()],
+    }
+}
+
 impl Figure for ErrorMap {
     fn size(&self) -> (u32, u32) {
         (1000, 720)
@@ -88,7 +105,7 @@ impl Figure for ErrorMap {
     ) -> Result<(), DrawError> {
         let root = super::page(root, &self.title, layers)?;
         let (w, _) = root.dim_in_pixel();
-        let (map, bar) = root.split_horizontally(w - (8.0 * layers.text.small) as u32);
+        let (map, bar) = root.split_horizontally(w - (7.0 * layers.text.small) as u32);
         let (xr, yr) = (cells(&self.x), cells(&self.y));
         let mut c = chart(
             &map,
@@ -119,9 +136,20 @@ impl Figure for ErrorMap {
         };
         // A label on one line ("1.3e-4"), on two ("1.3" over "e-4") where one is too wide, or
         // none where neither fits the cells (the colour bar still reads the value).
-        let lines = if fits("8.8e-88", 1.0)? {
+        let labels: Vec<String> = self.error.iter().map(|&e| label(e)).collect();
+        let all_fit = |lines: usize| -> Result<bool, DrawError> {
+            for l in &labels {
+                for part in split(l, lines) {
+                    if !fits(&part, lines as f64)? {
+                        return Ok(false);
+                    }
+                }
+            }
+            Ok(true)
+        };
+        let lines = if all_fit(1)? {
             1
-        } else if fits("e-88", 2.0)? {
+        } else if all_fit(2)? {
             2
         } else {
             0
@@ -139,15 +167,10 @@ impl Figure for ErrorMap {
                     [(xc - hx, yc - hy), (xc + hx, yc + hy)],
                     fill.filled(),
                 )))?;
-                let label = if e.is_finite() {
-                    format!("{e:.1e}")
+                let parts = if lines == 0 {
+                    Vec::new()
                 } else {
-                    "fail".into()
-                };
-                let parts: Vec<String> = match (lines, label.split_once('e')) {
-                    (0, _) => Vec::new(),
-                    (2, Some((mantissa, exp))) => vec![mantissa.to_string(), format!("e{exp}")],
-                    _ => vec![label],
+                    split(&label(e), lines)
                 };
                 let ink = readable_on(fill);
                 let style = font.color(&ink).pos(Pos::new(HPos::Center, VPos::Center));
@@ -167,22 +190,22 @@ impl Figure for ErrorMap {
         if !layers.legend {
             return Ok(());
         }
-        // The colour bar (the map's legend): log10 of the error, its labels right of it.
+        // The colour bar (the map's legend): the error on its log scale, labelled right of it.
         let mut b = ChartBuilder::on(&bar)
+            .caption("|error|", (FONT, layers.text.small))
             .margin_top(0.6 * layers.text.small)
             .margin_bottom(3.2 * layers.text.small)
             .margin_left(0.6 * layers.text.small)
-            .set_label_area_size(LabelAreaPosition::Right, 5.0 * layers.text.small)
+            .set_label_area_size(LabelAreaPosition::Right, 4.6 * layers.text.small)
             .build_cartesian_2d(0.0..1.0, lo..hi)?;
-        let tick = |v: &f64| super::axis::no_negative_zero(format!("{v:.1}"));
+        let tick = |v: &f64| format!("{:.1e}", 10f64.powf(*v));
         b.configure_mesh()
             .disable_x_axis()
             .disable_mesh()
-            .y_desc("log10 |error|")
+            .y_labels(6)
             .y_label_formatter(&tick)
             .set_tick_mark_size(LabelAreaPosition::Right, 0.25 * layers.text.small)
             .y_label_style((FONT, layers.text.small))
-            .axis_desc_style((FONT, layers.text.label))
             .draw()?;
         let n = 64;
         b.draw_series((0..n).map(|i| {

@@ -6,7 +6,8 @@ use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// Panels side by side in rows of [`COLUMNS`].
+/// Panels side by side in rows of [`COLUMNS`] (one a row in a figure laid out for a printed
+/// column).
 const COLUMNS: usize = 3;
 
 /// One panel's data: its title, the x label and the points (level shown in its unit, success %).
@@ -67,6 +68,13 @@ impl Figure for SuccessCurves {
         (1200, 40 + 300 * self.rows() as u32)
     }
 
+    fn print_ems(&self, wide: f64) -> f64 {
+        let columns = crate::plot::columns_for(COLUMNS, wide);
+        let rows = self.panels.len().div_ceil(columns).max(1);
+        crate::plot::PRINT_TITLE_EMS
+            + rows as f64 * (crate::plot::CAPTION_EMS + crate::plot::PRINT_PANEL_EMS)
+    }
+
     fn panels(&self) -> Vec<(Range, Range)> {
         self.panels
             .iter()
@@ -85,7 +93,14 @@ impl Figure for SuccessCurves {
         layers: &Layers,
     ) -> Result<(), DrawError> {
         let body = crate::plot::page(root, &self.title, layers)?;
-        let areas = body.split_evenly((self.rows(), COLUMNS));
+        let wide = f64::from(body.dim_in_pixel().0) / crate::plot::Text::em(layers.text.small);
+        let columns = if layers.print {
+            crate::plot::columns_for(COLUMNS, wide)
+        } else {
+            COLUMNS
+        };
+        let rows = self.panels.len().div_ceil(columns).max(1);
+        let areas = body.split_evenly((rows, columns));
         for ((p, (x, y)), area) in self.panels.iter().zip(self.panels()).zip(&areas) {
             let labels = TickLabels {
                 x: Some(&short),

@@ -156,3 +156,60 @@ fn inside_out(dir: &str) -> Result<PathBuf, FieldError> {
     }
     Ok(Path::new("out").join(path))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure_widths_are_read_in_their_units() {
+        for (width, expected) in [
+            ("3.4in", 3.4),
+            ("7 in", 7.0),
+            ("8.636cm", 3.4),
+            ("86.36mm", 3.4),
+            ("244.8pt", 3.4),
+        ] {
+            let got = inches(width).unwrap();
+            assert!((got - expected).abs() < 1e-12, "{width}: {got}");
+        }
+    }
+
+    #[test]
+    fn bad_figure_widths_and_font_scales_say_what_is_expected() {
+        for (width, why) in [
+            ("3.4", "no unit"),
+            ("3.4 inches", "no unit"),
+            ("in", "not a number"),
+            ("three in", "not a number"),
+            ("NaNin", "out of range"),
+            ("0.5in", "out of range"),
+            ("30in", "out of range"),
+            ("-3.4in", "out of range"),
+        ] {
+            let e = inches(width).unwrap_err();
+            assert_eq!(e.key, "output.figure_width");
+            assert!(
+                e.message.contains(why) && e.message.contains("in, cm, mm or pt"),
+                "{width}: {}",
+                e.message
+            );
+        }
+        for scale in [0.5, 3.5, f64::NAN] {
+            let t = Table {
+                font_scale: Some(scale),
+                ..Table::default()
+            };
+            let e = t.check().unwrap_err();
+            assert_eq!(e.key, "output.font_scale");
+            assert!(e.message.contains("from 1 to 3"), "{}", e.message);
+        }
+        let t = Table {
+            figure_width: Some("7in".into()),
+            font_scale: Some(1.5),
+            ..Table::default()
+        };
+        let s = t.check().unwrap();
+        assert_eq!((s.figure_width, s.font_scale), (Some(7.0), 1.5));
+    }
+}
