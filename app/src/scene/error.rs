@@ -161,14 +161,23 @@ impl Source<'_> {
             + 1
     }
 
-    /// The span of a dotted key (the deepest part of it that exists in the file).
+    /// The span of a dotted key (the deepest part of it that exists in the file; a quoted key
+    /// may hold dots, as a sweep's `"controller.target.phi"`).
     pub(crate) fn span_of(&self, key: &str) -> Option<Range<usize>> {
         let root = DeTable::parse(self.text).ok()?;
         let mut table = root.get_ref();
         let mut span = None;
-        for part in key.split('.') {
-            let (k, v) = table.get_key_value(part)?;
-            span = Some(k.span());
+        let parts: Vec<&str> = key.split('.').collect();
+        let mut i = 0;
+        while i < parts.len() {
+            // The longest run of the parts that names a key of this table.
+            let found = (i + 1..=parts.len()).rev().find_map(|j| {
+                let (k, v) = table.get_key_value(parts[i..j].join(".").as_str())?;
+                Some((j, k.span(), v))
+            });
+            let Some((next, k, v)) = found else { break };
+            span = Some(k);
+            i = next;
             match v.get_ref() {
                 DeValue::Table(t) => table = t,
                 _ => break,

@@ -127,7 +127,7 @@ impl Scene {
             .filter_map(|(name, read)| Some((read, root.get_mut().remove(name)?)))
             .collect();
         let raw: SceneFile = serde_path_to_error::deserialize(toml::Deserializer::from(root))
-            .map_err(|e| src.serde_error("", e))?;
+            .map_err(|e| every_table(src.serde_error("", e), registry))?;
         let controller = match controller {
             Some(c) => controller_table(c, &src, registry)?,
             None => {
@@ -268,6 +268,20 @@ impl Scene {
 }
 
 /// Reads and checks `[sweep]`.
+/// An unknown top-level key's "expected one of" list, completed with the tables read apart
+/// from the rest: `controller`, `sweep` and the registry's sections (`robustness`).
+fn every_table(mut e: SceneError, registry: &Registry) -> SceneError {
+    let top = e.key.as_deref().is_some_and(|k| !k.contains('.'));
+    if top && e.message.starts_with("unknown field") && e.message.contains("expected one of") {
+        let mut sections: Vec<&str> = registry.sections().map(|(name, _)| name).collect();
+        sections.sort_unstable();
+        for name in ["controller", "sweep"].into_iter().chain(sections) {
+            e.message.push_str(&format!(", `{name}`"));
+        }
+    }
+    e
+}
+
 fn sweep_table(value: Spanned<DeValue<'_>>, src: &Source) -> Result<sweep::SweepSpec, SceneError> {
     let span = value.span();
     let DeValue::Table(table) = value.into_inner() else {

@@ -85,6 +85,17 @@ impl SweepSpec {
                 Axis::Values(v) if v.is_empty() => {
                     return Err(FieldError::new(k, "expected at least one value"));
                 }
+                Axis::Range { from, to, step }
+                    if ![from.0, to.0, step.0].iter().all(|v| v.is_finite()) =>
+                {
+                    return Err(FieldError::new(
+                        k,
+                        format!(
+                            "expected finite `from`, `to` and `step`, got from = {}, to = {}, step = {}",
+                            from.0, to.0, step.0
+                        ),
+                    ));
+                }
                 Axis::Range { from, to, step } => {
                     let n = (to.0 - from.0) / step.0;
                     if !(0.0..1e6).contains(&n) {
