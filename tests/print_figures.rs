@@ -215,4 +215,47 @@ fn every_figure_in_a_column_has_text_of_8_pt_or_more() {
     for (name, pt) in &sizes {
         assert!(*pt >= 8.0, "{name}: text of {pt:.2} pt");
     }
+    // The README states the smallest text measured here, and where.
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let figure = smallest.rsplit(": ").next().unwrap();
+    let stated = format!("{pt:.2} pt measured, in `{figure}`");
+    assert!(
+        readme.contains(&stated),
+        "the README does not say `{stated}`"
+    );
+}
+
+#[test]
+fn two_columns_with_larger_text_keep_to_the_scale() {
+    // "178mm" (two IEEE columns, 7 in) at font_scale 1.25: every text at least 10 pt, no legend
+    // on the data.
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("print_figures_7in");
+    for file in [
+        "scenes/default.toml",
+        "scenes/hong/passive_compensated.toml",
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let text = std::fs::read_to_string(&path).unwrap().replacen(
+            "[output]\n",
+            "[output]\nfigure_width = \"178mm\"\nfont_scale = 1.25\n",
+            1,
+        );
+        let scene =
+            Scene::parse(file, &text, path.parent().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+        let sizing = Sizing::of(&scene.output);
+        assert_eq!(sizing.font_scale, 1.25);
+        assert!((sizing.width_in.unwrap() - 178.0 / 25.4).abs() < 1e-12);
+        let result = Experiment::new(&scene).unwrap().run();
+        let info = RunInfo::of_run(&result, Window::default());
+        for (stem, figure) in plot::run_figures(&info, &result.trace) {
+            let problems = plot::lint_sized(&figure, &sizing);
+            assert!(problems.is_empty(), "{file}: {stem}: {problems:?}");
+        }
+        let dir = fresh(&out.join(file.replace('/', "_")));
+        let files = plot::write_plots(&dir, &info, &result.trace).unwrap();
+        for (name, pt) in measured(&files) {
+            assert!(pt >= 10.0, "{file}: {name}: text of {pt:.2} pt");
+        }
+    }
 }
