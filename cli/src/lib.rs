@@ -217,10 +217,21 @@ impl PlotWindow {
 ///     underarm_cli::start(kinds)
 /// }
 /// ```
+pub fn start(registry: Registry) -> ExitCode {
+    start_from(std::env::args_os(), registry)
+}
+
+/// As [`start`], the command line given as `args` (the program's name first) rather than read
+/// from the process: the entry point of a front end that is itself a program's (the Python
+/// package's `python -m underarm`).
 // `unsafe`: libc::signal and env::set_var (unsafe in edition 2024), each with its SAFETY below;
 // std has no safe form of either.
 #[allow(unsafe_code)]
-pub fn start(registry: Registry) -> ExitCode {
+pub fn start_from<I, T>(args: I, registry: Registry) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
     // Die quietly on a closed pipe (`underarm run ... | head`), as command-line tools do,
     // instead of panicking in `println!`.
     #[cfg(unix)]
@@ -236,7 +247,15 @@ pub fn start(registry: Registry) -> ExitCode {
         // SAFETY: no other thread exists yet to read the environment.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
-    match main_with(Cli::parse(), &registry) {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // As `Cli::parse` does, without leaving the process: help and usage errors.
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
+    match main_with(cli, &registry) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => e.report(),
     }

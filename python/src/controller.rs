@@ -1,7 +1,8 @@
 //! A controller written in Python, called inside the Rust control loop once per control period.
 
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyString, PyTuple};
 use std::sync::{Arc, Mutex};
 use underarm_control::{BrakeCommand, Command, Controller, Measurement};
 
@@ -44,70 +45,108 @@ impl PyMeasurement {
     }
 }
 
-/// `"engage"` or `"release"` (also `True`/`False` for engage/release).
+/// `"engage"` or `"release"` (also `True`/`False` for engage/release); anything else (None
+/// included) is an error.
 pub fn brake(v: &Bound<'_, PyAny>) -> PyResult<BrakeCommand> {
     if let Ok(s) = v.cast::<PyString>() {
         return match s.to_str()? {
             "engage" => Ok(BrakeCommand::Engage),
             "release" => Ok(BrakeCommand::Release),
-            other => Err(pyo3::exceptions::PyValueError::new_err(format!(
+            other => Err(PyValueError::new_err(format!(
                 "expected the brake command \"engage\" or \"release\", got {other:?}"
             ))),
         };
     }
-    Ok(if v.is_truthy()? {
-        BrakeCommand::Engage
-    } else {
-        BrakeCommand::Release
-    })
-}
-
-/// A controller's answer: `(torque, brake)`, or a bare torque (brake released).
-fn command(out: &Bound<'_, PyAny>) -> PyResult<Command> {
-    if let Ok(t) = out.cast::<PyTuple>() {
-        if t.len() != 2 {
-            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-                "a controller returns (torque, brake), got a tuple of {}",
-                t.len()
-            )));
-        }
-        return Ok(Command {
-            torque: t.get_item(0)?.extract()?,
-            torque2: 0.0,
-            brake: brake(&t.get_item(1)?)?,
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(if b.is_true() {
+            BrakeCommand::Engage
+        } else {
+            BrakeCommand::Release
         });
     }
+    Err(PyTypeError::new_err(format!(
+        "expected the brake command \"engage\" or \"release\" (or True/False), got {}",
+        shown(v)
+    )))
+}
+
+/// A value as a message shows it: its repr and its type.
+fn shown(v: &Bound<'_, PyAny>) -> String {
+    let repr = v.repr().map(|r| r.to_string()).unwrap_or_default();
+    let kind = v
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    format!("{repr} ({kind})")
+}
+
+/// A torque: a real number (an int, a float or a numpy number), never a bool.
+fn torque(v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let number = !v.is_instance_of::<PyBool>() && !v.is_instance_of::<PyString>();
+    match v.extract::<f64>() {
+        Ok(t) if number => Ok(t),
+        _ => Err(PyTypeError::new_err(format!(
+            "expected the torque to be a number (N m), got {}",
+            shown(v)
+        ))),
+    }
+}
+
+/// A controller's answer at step `k`: exactly `(torque, brake)`; anything else is an error
+/// naming the step.
+fn command(out: &Bound<'_, PyAny>, k: usize) -> PyResult<Command> {
+    let at = |e: PyErr| {
+        let v = e.value(out.py());
+        let message = format!(
+            "at step {k} the controller returned {}: {}",
+            shown(out),
+            v.str().map(|s| s.to_string()).unwrap_or_default()
+        );
+        if e.is_instance_of::<PyValueError>(out.py()) {
+            PyValueError::new_err(message)
+        } else {
+            PyTypeError::new_err(message)
+        }
+    };
+    let Ok(t) = out.cast::<PyTuple>() else {
+        return Err(at(PyTypeError::new_err("expected a tuple (torque, brake)")));
+    };
+    if t.len() != 2 {
+        return Err(at(PyTypeError::new_err(format!(
+            "expected a tuple (torque, brake), got {} items",
+            t.len()
+        ))));
+    }
     Ok(Command {
-        torque: out.extract().map_err(|_| {
-            pyo3::exceptions::PyTypeError::new_err(format!(
-                "a controller returns (torque, brake) or a torque, got {}",
-                out.get_type()
-                    .name()
-                    .map(|n| n.to_string())
-                    .unwrap_or_default()
-            ))
-        })?,
+        torque: torque(&t.get_item(0)?).map_err(at)?,
         torque2: 0.0,
-        brake: BrakeCommand::Release,
+        brake: brake(&t.get_item(1)?).map_err(at)?,
     })
 }
 
 /// The first error the Python controller raised, and at which step.
 pub type Failure = Arc<Mutex<Option<(PyErr, usize)>>>;
 
-/// A Python callable `step(m) -> (torque, brake)` as a [`Controller`]. After an exception it
-/// answers nothing but zero torque; the loop that runs it stops at the step the failure names.
+/// A Python callable `step(m, **keys) -> (torque, brake)` as a [`Controller`]. After an
+/// exception it answers a NaN torque, which stops the run as a divergence (`bad_torque`) where
+/// no caller watches its [`Failure`]; a caller that does (`underarm.run`) raises the exception
+/// itself.
 pub struct PyController {
     step: Py<PyAny>,
+    /// The scene's keys for it (`[controller]` less `kind` and `callable`), as keywords.
+    keys: Option<Py<PyDict>>,
     failure: Failure,
 }
 
 impl PyController {
-    pub fn new(step: Py<PyAny>) -> (PyController, Failure) {
+    /// The controller calling `step(m, **keys)`, and the slot its first error goes to.
+    pub fn new(step: Py<PyAny>, keys: Option<Py<PyDict>>) -> (PyController, Failure) {
         let failure = Failure::default();
         (
             PyController {
                 step,
+                keys,
                 failure: failure.clone(),
             },
             failure,
@@ -121,16 +160,21 @@ impl Controller for PyController {
             .failure
             .lock()
             .expect("the failure slot is never poisoned");
+        let nan = Command {
+            torque: f64::NAN,
+            ..Command::default()
+        };
         if failure.is_some() {
-            return Command::default();
+            return nan;
         }
         Python::attach(|py| {
+            let keys = self.keys.as_ref().map(|k| k.bind(py));
             let called = Bound::new(py, PyMeasurement::from(m))
-                .and_then(|m| self.step.bind(py).call1((m,)))
-                .and_then(|out| command(&out));
+                .and_then(|m| self.step.bind(py).call((m,), keys))
+                .and_then(|out| command(&out, m.step));
             called.unwrap_or_else(|e| {
                 *failure = Some((e, m.step));
-                Command::default()
+                nan
             })
         })
     }

@@ -71,6 +71,39 @@ pub fn diverged(py: Python<'_>, why: String) -> PyErr {
     raise(py, "Diverged", why, &[])
 }
 
+/// A run that stopped before its end: `underarm.Diverged` (or, for a controller's record of the
+/// wrong length, `underarm.UnderarmError`) with the partial `Run` as `run`, and `t` and `code`.
+pub fn run_stopped(
+    py: Python<'_>,
+    message: String,
+    why: &underarm::experiment::StepError,
+    run: Py<PyAny>,
+) -> PyErr {
+    use underarm::experiment::{Cause, StepError};
+    let (class, t, code) = match why {
+        StepError::Diverged(d) => (
+            "Diverged",
+            Some(d.t),
+            match d.cause {
+                Cause::State => "runaway",
+                Cause::Reading(_) => "bad_reading",
+                Cause::Torque(_) => "bad_torque",
+            },
+        ),
+        StepError::Record { .. } => ("UnderarmError", None, "record_mismatch"),
+    };
+    let err = raise(py, class, message, &[]);
+    let value = err.value(py);
+    for (k, v) in [
+        ("t", object(py, t)),
+        ("code", object(py, code)),
+        ("run", run),
+    ] {
+        let _ = value.setattr(k, v);
+    }
+    err
+}
+
 /// A run's files could not be written.
 pub fn output_error(py: Python<'_>, dir: &std::path::Path, e: impl std::fmt::Display) -> PyErr {
     let message = format!("cannot write the results to {}: {e}", dir.display());

@@ -1,7 +1,8 @@
 //! `underarm.run`: one scene run to its end, and the `Run` it gives back.
 
-use crate::controller::PyController;
+use crate::controller::{Failure, PyController};
 use crate::errors;
+use crate::kind::PythonSpec;
 use crate::scene::Scene;
 use crate::trace;
 use pyo3::prelude::*;
@@ -77,37 +78,82 @@ impl Run {
     }
 }
 
+/// Control periods a built-in controller runs between two looks for a signal (Ctrl-C): about
+/// a millisecond of wall time on a Rapier arm.
+const SIGNAL_EVERY: usize = 64;
+
 /// Runs `scene` with `controller` (a Python callable `step(m) -> (torque, brake)`) or, without
-/// one, the scene's own; writes into `out` when given. An exception the controller raises stops
-/// the run and is raised again, with the step it was raised at; nothing is written then.
+/// one, the scene's own (a `kind = "python"` one as if given here); writes into `out` when given.
+/// An exception the controller raises (Ctrl-C's `KeyboardInterrupt` included) stops the run and
+/// is raised again, with the step it was raised at; nothing is written then. A run that
+/// diverged is written, then raised as `Diverged` with the `Run` as its `run`, unless
+/// `raise_on_diverge` is false.
 #[pyfunction]
-#[pyo3(signature = (scene, controller = None, out = None))]
+#[pyo3(signature = (scene, controller = None, out = None, raise_on_diverge = true))]
 pub fn run(
     py: Python<'_>,
     scene: &Scene,
     controller: Option<Py<PyAny>>,
     out: Option<PathBuf>,
-) -> PyResult<Run> {
+    raise_on_diverge: bool,
+) -> PyResult<Py<Run>> {
+    let s = &scene.scene;
     let result = match controller {
-        None => {
-            let e = Experiment::new(&scene.scene).map_err(|e| errors::plan_refused(py, &e))?;
-            py.detach(|| e.run())
-        }
-        Some(step) => run_python(py, &scene.scene, step)?,
+        Some(step) => run_python(py, s, PyController::new(step, None))?,
+        None => match s.controller.settings::<PythonSpec>() {
+            Some(spec) => run_python(py, s, spec.controller(py)?)?,
+            None => {
+                let e = Experiment::new(s).map_err(|e| errors::plan_refused(py, &e))?;
+                run_builtin(py, e)?
+            }
+        },
     };
     if let Some(dir) = out {
         write(py, &dir, &result)?;
     }
-    Ok(Run::new(result))
+    let stopped = result.stopped.clone();
+    let file = result.scene.file.clone();
+    let run = Py::new(py, Run::new(result))?;
+    match stopped {
+        Some(why) if raise_on_diverge => Err(errors::run_stopped(
+            py,
+            format!("{file}: {why}"),
+            &why,
+            run.clone_ref(py).into_any(),
+        )),
+        _ => Ok(run),
+    }
 }
 
-/// The control loop with a Python controller in it, the GIL held throughout.
+/// The control loop with a built-in controller, the GIL released but for a look at the signals
+/// every [`SIGNAL_EVERY`] periods (Ctrl-C raises `KeyboardInterrupt` there).
+fn run_builtin(py: Python<'_>, mut e: Experiment) -> PyResult<RunResult> {
+    let start = std::time::Instant::now();
+    let mut stopped = None;
+    while !e.is_done() && stopped.is_none() {
+        stopped = py.detach(|| {
+            for _ in 0..SIGNAL_EVERY {
+                if e.is_done() {
+                    break;
+                }
+                if let Err(s) = e.step() {
+                    return Some(s);
+                }
+            }
+            None
+        });
+        py.check_signals()?;
+    }
+    Ok(e.finish(start.elapsed().as_secs_f64(), stopped))
+}
+
+/// The control loop with a Python controller in it, the GIL held throughout (a signal is seen
+/// by the controller's own code, and every [`SIGNAL_EVERY`] periods besides).
 fn run_python(
     py: Python<'_>,
     scene: &underarm::scene::Scene,
-    step: Py<PyAny>,
+    (controller, failure): (PyController, Failure),
 ) -> PyResult<RunResult> {
-    let (controller, failure) = PyController::new(step);
     let mut e = Experiment::builder(scene)
         .controller(Box::new(controller))
         .build()
@@ -132,6 +178,9 @@ fn run_python(
         if let Err(s) = stepped {
             stopped = Some(s);
             break;
+        }
+        if e.steps_taken().is_multiple_of(SIGNAL_EVERY) {
+            py.check_signals()?;
         }
     }
     Ok(e.finish(start.elapsed().as_secs_f64(), stopped))

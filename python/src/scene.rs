@@ -1,10 +1,11 @@
 //! `underarm.Scene`: a checked scene, its keys read and set by dotted path.
 
 use crate::errors;
+use crate::{external, resolved};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[pyclass(module = "underarm._underarm", name = "Scene")]
 #[derive(Clone)]
@@ -13,7 +14,7 @@ pub struct Scene {
 }
 
 /// A TOML value as Python's (tables as dicts, arrays as lists).
-fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
         toml::Value::String(s) => PyString::new(py, s).into_any(),
         toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
@@ -75,33 +76,80 @@ fn to_toml(v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     )))
 }
 
+impl Scene {
+    /// Reads `text` with this module's kinds; a text without `[controller]` gets
+    /// `kind = "external"` (the caller's controller).
+    fn parse(py: Python<'_>, file: &str, text: &str, dir: &Path) -> PyResult<Scene> {
+        let has_controller = text
+            .parse::<toml::Table>()
+            .map_or(true, |t| t.contains_key("controller"));
+        let text = if has_controller {
+            text.to_string()
+        } else {
+            format!("{text}{}", external::TABLE)
+        };
+        let scene = underarm::scene::Scene::parse_with(file, &text, dir, crate::kinds())
+            .map_err(|e| errors::scene_error(py, &e))?;
+        Ok(Scene { scene })
+    }
+
+    /// The scene's text as the user gave it (without the `[controller]` the bindings added).
+    fn text(&self) -> String {
+        let text = self.scene.to_toml();
+        match text.strip_suffix(external::TABLE) {
+            Some(given) if self.scene.controller.kind() == "external" => given.to_string(),
+            _ => text,
+        }
+    }
+}
+
 #[pymethods]
 impl Scene {
     /// Reads and checks a scene file.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Scene> {
-        let scene = underarm::scene::Scene::load(&path).map_err(|e| errors::scene_error(py, &e))?;
-        Ok(Scene { scene })
+        let kinds = crate::kinds();
+        match underarm::scene::Scene::load_with(&path, kinds) {
+            Ok(scene) => Ok(Scene { scene }),
+            // Read (within the loader's limits) and without `[controller]`: the caller's.
+            Err(e) if e.key.as_deref() == Some("controller") => {
+                let text =
+                    std::fs::read_to_string(&path).map_err(|_| errors::scene_error(py, &e))?;
+                let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                Scene::parse(py, &e.file, &text, &dir)
+            }
+            Err(e) => Err(errors::scene_error(py, &e)),
+        }
     }
 
     /// Parses and checks a scene's text; `base_dir` resolves the relative paths inside it.
     #[staticmethod]
     #[pyo3(signature = (text, base_dir = PathBuf::from("."), file = "<toml>".to_string()))]
     fn from_toml(py: Python<'_>, text: &str, base_dir: PathBuf, file: String) -> PyResult<Scene> {
-        let scene = underarm::scene::Scene::parse(&file, text, &base_dir)
-            .map_err(|e| errors::scene_error(py, &e))?;
-        Ok(Scene { scene })
+        Scene::parse(py, &file, text, &base_dir)
     }
 
     /// The scene as TOML text, the keys `set` so far included.
     fn to_toml(&self) -> String {
-        self.scene.to_toml()
+        self.text()
     }
 
-    /// The value the scene's text gives a dotted key (`"controller.kp"`), or None where the
-    /// text leaves it to its default.
+    /// The value in force at a dotted key (`"brake.holding_torque"`): the file's, else the
+    /// default, in SI units (angles in rad); None where the scene has none (`brake.*` without
+    /// a `[brake]`). The keys of `[controller]` (but `kind`), `[sweep]` and the runners' tables
+    /// are the text's (None where the file leaves them to their defaults). `is_set` says
+    /// whether the file sets a key.
     fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        self.scene.get(key).map(|v| to_py(py, &v)).transpose()
+        let value = match resolved::value(&self.scene, key) {
+            Some(v) => v,
+            None => self.scene.get(key),
+        };
+        value.map(|v| to_py(py, &v)).transpose()
+    }
+
+    /// Whether the scene's text sets the dotted key (`set` counts as setting it).
+    fn is_set(&self, key: &str) -> bool {
+        self.scene.get(key).is_some()
     }
 
     /// Sets a dotted key and checks the scene again as a file is checked; a number keeps the
@@ -169,11 +217,7 @@ impl Scene {
         let from_toml = py.get_type::<Scene>().getattr("from_toml")?;
         Ok((
             from_toml,
-            (
-                self.scene.to_toml(),
-                self.scene.dir.clone(),
-                self.scene.file.clone(),
-            ),
+            (self.text(), self.scene.dir.clone(), self.scene.file.clone()),
         ))
     }
 

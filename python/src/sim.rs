@@ -7,8 +7,9 @@ use crate::scene::Scene;
 use crate::trace;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use underarm::brake::BrakeInitially;
 use underarm::experiment::{Experiment, StepError};
-use underarm_control::{ArmState, Command, Controller, Measurement};
+use underarm_control::{ArmState, BrakeCommand, Command, Controller, Measurement};
 
 /// The controller slot of a stepped experiment: the caller commands every step.
 pub struct External;
@@ -37,6 +38,14 @@ pub fn experiment(
         .controller(Box::new(External))
         .build()
         .expect("a caller's controller refuses no plan")
+}
+
+/// The brake command a scene starts with: engage where its brake starts holding.
+fn scene_brake(scene: &underarm::scene::Scene) -> BrakeCommand {
+    match scene.brake {
+        Some(b) if b.initially == BrakeInitially::Holding => BrakeCommand::Engage,
+        _ => BrakeCommand::Release,
+    }
 }
 
 pub fn state_tuple(s: ArmState) -> (f64, f64, f64, f64) {
@@ -91,8 +100,9 @@ impl Sim {
         PyMeasurement::from(&self.exp.sense())
     }
 
-    /// Holds `torque` (N m, before the actuator's limit) and the brake command for one control
-    /// period. Raises `underarm.Diverged` when the plant runs away.
+    /// Holds `torque` (N m, before the actuator's limit) and the brake command (`"engage"` or
+    /// `"release"`; default: the scene's, "engage" where `brake.initially = "holding"`, else
+    /// "release") for one control period. Raises `underarm.Diverged` when the plant runs away.
     #[pyo3(signature = (torque, brake = None))]
     fn apply(
         &mut self,
@@ -106,7 +116,7 @@ impl Sim {
         let brake = brake
             .map(crate::controller::brake)
             .transpose()?
-            .unwrap_or_default();
+            .unwrap_or_else(|| scene_brake(&self.scene.scene));
         let start = std::time::Instant::now();
         let applied = self.exp.apply(Command {
             torque,
@@ -121,7 +131,8 @@ impl Sim {
         })
     }
 
-    /// `apply` then `sense`: the measurement at the start of the next period.
+    /// `apply` then `sense`: the measurement at the start of the next period (the brake's
+    /// default as `apply`'s).
     #[pyo3(signature = (torque, brake = None))]
     fn step(
         &mut self,

@@ -75,3 +75,31 @@ def test_a_controller_answering_nonsense_is_a_type_error_at_its_step(scenes):
     assert e.value.step == 0
     with pytest.raises(ValueError, match="engage"):
         underarm.run(scenes / "pd_setpoint.toml", controller=lambda m: (0.0, "hold"))
+
+
+@pytest.mark.parametrize(
+    "answer, what",
+    [
+        (1.0, "expected a tuple \\(torque, brake\\)"),
+        ((1.0, None), "brake command"),
+        ((True, "engage"), "torque to be a number"),
+        ((1.0, "engage", 0.0), "3 items"),
+        (("1.0", "engage"), "torque to be a number"),
+    ],
+)
+def test_an_answer_that_is_not_torque_and_brake_is_an_error_naming_its_step(scenes, answer, what):
+    def controller(m):
+        return answer if m.step == 250 else (0.0, "engage")
+
+    with pytest.raises(TypeError, match=what) as e:
+        underarm.run(scenes / "pd_setpoint.toml", controller=controller)
+    assert e.value.step == 250
+    assert str(e.value).startswith("at step 250 the controller returned ")
+
+
+def test_numpy_numbers_and_bools_for_the_brake_are_answers(scenes):
+    run = underarm.run(
+        scenes / "pd_setpoint.toml", controller=lambda m: (np.float32(0.5), m.step % 2 == 0)
+    )
+    assert set(run.trace["tau_cmd"]) == {0.5}
+    assert run.trace["brake_cmd"][:2].tolist() == ["engage", "release"]

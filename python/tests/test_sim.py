@@ -38,7 +38,8 @@ def test_the_true_state_can_be_read_and_set(scenes):
 def test_scene_keys_are_read_and_set_with_their_types_and_checked(scenes):
     scene = underarm.Scene.load(scenes / "pd_setpoint.toml")
     assert scene.get("controller.kp") == 60.0
-    assert scene.get("arm.link1.mass") is None  # left to its default
+    assert scene.get("arm.link1.mass") == 1.0  # left to its default
+    assert not scene.is_set("arm.link1.mass") and scene.is_set("controller.kp")
     scene.set("controller.kp", 30)  # an int where a float was: stays a float
     assert scene.get("controller.kp") == 30.0 and isinstance(scene.get("controller.kp"), float)
     assert "kp = 30.0" in scene.to_toml()
@@ -51,3 +52,16 @@ def test_scene_keys_are_read_and_set_with_their_types_and_checked(scenes):
     with pytest.raises(underarm.SceneError) as e:
         scene.set("controller.kpp", 1.0)
     assert e.value.key == "controller.kpp"
+
+
+@pytest.mark.parametrize("initially, brake", [("holding", "engage"), ("released", "release")])
+def test_apply_without_a_brake_command_commands_the_scenes_brake(scenes, initially, brake):
+    scene = underarm.Scene.load(scenes / "pd_setpoint.toml")
+    scene.set("brake.initially", initially)
+    sim = underarm.Sim(scene)
+    sim.reset()
+    for _ in range(3):
+        sim.apply(0.5)
+    assert sim.trace()["brake_cmd"].tolist() == [brake] * 3
+    sim.apply(0.5, "release" if brake == "engage" else "engage")
+    assert sim.trace()["brake_cmd"][-1] != brake

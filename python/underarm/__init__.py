@@ -43,17 +43,24 @@ def _scene(scene):
     raise TypeError(f"expected an underarm.Scene or a scene file's path, got {type(scene).__name__}")
 
 
-def run(scene, controller=None, out=None):
+def run(scene, controller=None, out=None, raise_on_diverge=True):
     """Runs `scene` to its end and returns a `Run` (`.trace`, `.summary`, `.write(dir)`).
 
-    `scene` is a `Scene` or a scene file's path. `controller` is a callable
-    `controller(m) -> (torque, brake)` or an object with `step(m)` (and, optionally, `reset()`,
-    called once before the run); without one the scene's own `[controller]` runs. `m` is a
-    `Measurement` (`t`, `step`, `phi`, `psi`, `phi_dot`, `psi_dot`: the sensors' readings),
-    `torque` is in N m (the actuator clips it) and `brake` is `"engage"` or `"release"`.
-    An exception the controller raises stops the run and comes back as itself, with a `step`
-    attribute. `out`, when given, is a folder that gets what `underarm run` writes (nothing is
-    written when the controller raised).
+    `scene` is a `Scene` or a scene file's path (a scene without a `[controller]` table needs
+    `controller`). `controller` is a callable `controller(m) -> (torque, brake)` or an object
+    with `step(m)` (and, optionally, `reset()`, called once before the run); without one the
+    scene's own `[controller]` runs (`kind = "python"` included). `m` is a `Measurement` (`t`,
+    `step`, `phi`, `psi`, `phi_dot`, `psi_dot`: the sensors' readings), `torque` is a number in
+    N m (the actuator clips it) and `brake` is `"engage"` or `"release"` (or True/False); any
+    other answer is a `TypeError` or `ValueError` naming the step.
+
+    An exception the controller raises (Ctrl-C's `KeyboardInterrupt` included, which stops a
+    built-in controller's run too, within 64 control periods) stops the run and comes back as
+    itself, with a `step` attribute; nothing is written then. `out`, when given, is a folder
+    that gets what `underarm run` writes. A run that diverges (a NaN or infinite torque, a
+    runaway plant) is written to `out` as the command writes it, then raised as `Diverged`, the
+    partial `Run` as its `run`; with `raise_on_diverge=False` the `Run` is returned, and
+    `run.summary["diverged"]` says why.
     """
     step = None
     if controller is not None:
@@ -66,7 +73,9 @@ def run(scene, controller=None, out=None):
             step = controller
         else:
             raise TypeError("expected a controller(m) callable or an object with step(m)")
-    return _underarm.run(_scene(scene), step, None if out is None else os.fspath(out))
+    return _underarm.run(
+        _scene(scene), step, None if out is None else os.fspath(out), raise_on_diverge
+    )
 
 
 from .sweep import Sweep, sweep  # noqa: E402 (needs `_scene`)

@@ -47,7 +47,14 @@ class PlanRefused(SceneError):
 
 
 class Diverged(UnderarmError):
-    """The plant ran away (a NaN, or a joint rate over 1e4 rad/s) while a `Sim` was stepped."""
+    """The run diverged: a NaN or infinite torque or reading, or the plant ran away (a joint
+    rate over 1e4 rad/s). From `underarm.run`: `run` is the partial `Run` (its trace up to the
+    divergence), `t` when it diverged (s) and `code` what diverged (`runaway`, `bad_reading`,
+    `bad_torque`); from a stepped `Sim` these are None."""
+
+    run = None
+    t = None
+    code = None
 
 
 class OutputError(UnderarmError):
