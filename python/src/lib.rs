@@ -2,9 +2,9 @@
 //! wraps it; everything here is a thin caller of the `underarm` library.
 //!
 //! A crate with controller kinds of its own gives Python those kinds by building this module
-//! itself: a `cdylib` depending on this crate without its `extension` feature, whose
-//! `#[pymodule] fn _underarm` calls [`init`] with its [`Registry`] (see docs/python.md,
-//! "Your own Rust kinds").
+//! itself: a `cdylib` depending on this crate whose `#[pymodule]` calls [`init`] with its
+//! [`Registry`], which the Python package loads in place of `underarm._underarm` (see
+//! docs/python.md, "Your own Rust kinds").
 
 mod cli;
 mod controller;
@@ -61,7 +61,6 @@ pub fn init(m: &Bound<'_, PyModule>, kinds: Registry) -> PyResult<()> {
 }
 
 /// The package's module with the built-in kinds.
-#[cfg(feature = "extension")]
 #[pymodule]
 fn _underarm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     init(m, Registry::builtin())

@@ -149,7 +149,10 @@ impl Scene {
 
     /// Whether the scene's text sets the dotted key (`set` counts as setting it).
     fn is_set(&self, key: &str) -> bool {
-        self.scene.get(key).is_some()
+        let added = self.scene.controller.kind() == "external"
+            && self.scene.to_toml().ends_with(external::TABLE)
+            && (key == "controller" || key.starts_with("controller."));
+        !added && self.scene.get(key).is_some()
     }
 
     /// Sets a dotted key and checks the scene again as a file is checked; a number keeps the

@@ -171,7 +171,7 @@ def test_a_scene_without_a_controller_runs_the_one_given(scenes, tmp_path):
     text = text[: text.index("[controller]")]
     scene = underarm.Scene.from_toml(text)
     assert "[controller]" not in scene.to_toml()
-    assert scene.controller_kind == "external"
+    assert scene.controller_kind == "external" and not scene.is_set("controller.kind")
     run = underarm.run(scene, controller=lambda m: (60.0 * (1.0 - m.phi) - 8.0 * m.phi_dot, "engage"))
     builtin = underarm.run(scenes / "pd_setpoint.toml")
     assert run.trace["phi"].tobytes() == builtin.trace["phi"].tobytes()

@@ -1,13 +1,39 @@
 """underarm from Python: scenes, runs with a controller written in Python, step-by-step
-simulation, Gymnasium environments (`import underarm.gym`) and sweeps, local or on Ray.
+simulation, Gymnasium environments (`import underarm.gym`) and sweeps, local or on Ray; and
+`python -m underarm`, the command line with controllers written in Python (`kind = "python"`).
 
 The simulation runs in Rust (the `underarm` crate); this package is a thin layer over it.
 """
 
 import os
+import sys
 
-from . import _underarm
-from ._underarm import Measurement, Run, Scene, Sim, VecSim
+
+def _rust_module():
+    """The Rust module: this package's own `underarm._underarm`, or a crate's build of it with
+    controller kinds of its own, which an installed package names by an entry point in the group
+    `underarm.module` (docs/python.md, "Your own Rust kinds"). It is then
+    `underarm._underarm` for every module of the package (and for pickles)."""
+    from importlib.metadata import entry_points
+
+    found = sorted(entry_points(group="underarm.module"), key=lambda e: e.name)
+    if not found:
+        from . import _underarm
+
+        return _underarm
+    if len(found) > 1:
+        names = ", ".join(f"{e.name} ({e.value})" for e in found)
+        raise ImportError(
+            f"several builds of underarm's module are installed ({names}): keep one "
+            "(`pip uninstall` the others)"
+        )
+    module = found[0].load()
+    sys.modules[__name__ + "._underarm"] = module
+    return module
+
+
+_underarm = _rust_module()
+from ._underarm import Measurement, Run, Scene, Sim, VecSim  # noqa: E402
 from .errors import (
     Diverged,
     OutputError,
