@@ -134,6 +134,13 @@ def test_a_sweep_of_a_python_controller_is_the_runs_it_is_made_of(study, tmp_pat
         run = underarm.run(point, controller=functools.partial(pd, kp=kp, kd=8.0, setpoint=1.0))
         assert row["status"] == "ok"
         assert float(row["peak_torque"]) == run.summary["peak_torque"], kp
+        assert float(row["brake_slipped"]) == run.summary["brake_slipped"], kp
+        assert float(row["diverged"]) == (run.summary["diverged"] is not None), kp
+    # The Python PD is the built-in one to the last bit: so is the sweep's table.
+    builtin = scene.read_text().replace('kind = "python"\ncallable = "my_controllers:pd"\n',
+                                        'kind = "pd"\nhold = true\n')
+    assert 'kind = "pd"' in builtin
+    assert underarm.sweep(underarm.Scene.from_toml(builtin)).to_csv() == text
 
 
 def test_check_reads_the_python_kind_and_names_a_bad_callable(study, tmp_path):
