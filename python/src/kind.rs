@@ -9,7 +9,7 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 use underarm::scene::{ControllerSettings, FieldError, Refusal, Scene, controller::Context};
-use underarm_control::{Command, Controller, Measurement};
+use underarm_control::{ArmState, Command, Controller, Measurement, Report};
 
 /// `[controller]` with `kind = "python"`: `callable` names a function `f(m, **keys)`, a class
 /// `C(**keys)` (one instance a run, `reset()` then `step(m)`), or an object with `step(m,
@@ -152,8 +152,9 @@ impl ControllerSettings for PythonSpec {
 }
 
 /// A scene's Python controller where no caller watches its failure (the command line's runs,
-/// sweeps, robustness): the exception's traceback goes to stderr, once, and the NaN torque the
-/// controller then answers stops the run as a divergence.
+/// sweeps, robustness): the exception's traceback goes to stderr, once, the NaN torque the
+/// controller then answers stops the run as a divergence, and the summary's `python_error`
+/// says what was raised, and at which step.
 struct Watched {
     inner: PyController,
     failure: Failure,
@@ -177,5 +178,13 @@ impl Controller for Watched {
             });
         }
         cmd
+    }
+
+    fn report(&self, _: &[ArmState], _: f64) -> Report {
+        let mut report = Report::default();
+        if let Some((e, k)) = &*self.failure.lock().expect("never poisoned") {
+            report.text("python_error", format!("at step {k}: {e}"));
+        }
+        report
     }
 }

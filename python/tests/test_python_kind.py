@@ -168,6 +168,9 @@ def test_an_exception_in_a_scene_controller_stops_the_command_with_its_traceback
     assert done.returncode != 0
     assert "RuntimeError: boom at 100" in done.stderr
     assert "step 100" in done.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["python_error"] == "at step 100: RuntimeError: boom at 100"
+    assert "commanded a torque of NaN" in summary["diverged"]
     with pytest.raises(RuntimeError, match="boom at 100") as e:
         underarm.run(scene)
     assert e.value.step == 100
