@@ -59,7 +59,8 @@ fn merged_shards_are_the_whole_sweep_byte_for_byte() {
     }
     let csv = std::fs::read_to_string(dir.join("whole/summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9);
-    assert_eq!(csv.lines().filter(|l| l.contains(",diverged,")).count(), 3);
+    let status = |l: &&str| l.split(',').nth(2) == Some("diverged");
+    assert_eq!(csv.lines().filter(status).count(), 3);
 
     // A missing shard is an error, not a smaller sweep.
     let out = underarm(&["merge", "s.toml", "part1", "part2", "--out", "m2"], &dir);

@@ -479,8 +479,11 @@ fn value(r: &Row, column: &str) -> Option<f64> {
         .map(|(_, v)| *v)
 }
 
-/// A run's numbers: the runner's, then the controller's report flattened to dotted keys.
+/// A run's numbers: the runner's (how the run ended: its final state and, where an aim is
+/// named, its error to it and its arrival), then the controller's report flattened to dotted
+/// keys.
 fn numbers(r: &RunResult) -> Vec<(String, f64)> {
+    let end = r.final_state;
     let mut out = vec![
         ("peak_torque".to_string(), r.peak_torque),
         (
@@ -491,6 +494,10 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
             "diverged".to_string(),
             if r.divergence().is_some() { 1.0 } else { 0.0 },
         ),
+        ("final_state.phi".to_string(), end.phi),
+        ("final_state.psi".to_string(), end.psi),
+        ("final_state.phi_dot".to_string(), end.phi_dot),
+        ("final_state.psi_dot".to_string(), end.psi_dot),
     ];
     if r.aim.is_some() {
         out.push((
@@ -499,6 +506,9 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
         ));
         out.extend(r.arrival.map(|t| ("arrival".to_string(), t)));
     }
+    let [phi, psi] = aim_of(r);
+    out.extend(phi.map(|a| ("aim_error.phi".to_string(), end.phi - a)));
+    out.extend(psi.map(|a| ("aim_error.psi".to_string(), end.psi - a)));
     fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, f64)>) {
         match v {
             Value::Number(n) => out.push((prefix.to_string(), n.as_f64().unwrap_or(f64::NAN))),
@@ -515,6 +525,16 @@ fn numbers(r: &RunResult) -> Vec<(String, f64)> {
         flatten(&k, &v, &mut out);
     }
     out
+}
+
+/// The joint angles a run aims at, rad: the controller's [`Aim`](underarm_control::Aim), else
+/// the targets its scene's `[controller]` names ([`Goal`](crate::scene::controller::Goal));
+/// None on a joint neither names.
+fn aim_of(r: &RunResult) -> [Option<f64>; 2] {
+    match r.aim {
+        Some(aim) => [Some(aim.phi), Some(aim.psi)],
+        None => r.scene.controller.goal().joints,
+    }
 }
 
 fn aggregate(xs: &[f64]) -> Option<Aggregate> {
@@ -760,6 +780,95 @@ mod tests {
             "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1, 0.2] }\n",
         );
         assert!(csv(&ok).starts_with("run,seed,status,reason,controller.torque"));
+    }
+
+    fn column(r: &SweepResult, row: usize, key: &str) -> Option<f64> {
+        value(&r.rows[row], key)
+    }
+
+    #[test]
+    fn a_pd_sweeps_rows_say_how_each_run_ended_its_final_state_and_error_to_the_set_point() {
+        // Joint 1 by PD to 1 rad against a drive with Coulomb friction, joint 2 held: joint 1
+        // stalls where the friction holds the PD's torque, within coulomb / kp of the set point.
+        let dir = std::env::temp_dir().join(format!("underarm-sweep-{}-pd", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.toml");
+        let text = "name = \"pd\"\nduration = 2.0\n[arm.joint1]\nviscous = 2.2\ncoulomb = 4.3\n\
+                    [brake]\ninitially = \"holding\"\n[initial]\npsi = \"pi/6\"\n\
+                    [plant]\nengine = \"analytic\"\n[controller]\nkind = \"pd\"\n\
+                    setpoint = \"1 rad\"\nkp = 60.0\nkd = 8.0\nhold = true\n\
+                    [sweep]\ngrid = { \"controller.kp\" = [40.0, 80.0] }\n";
+        std::fs::write(&path, text).unwrap();
+        let r = run(&path, &crate::progress::Silent).unwrap();
+        let mut csv = Vec::new();
+        write_csv(&mut csv, &r).unwrap();
+        let csv = String::from_utf8(csv).unwrap();
+        assert!(
+            csv.lines().next().unwrap().starts_with(
+                "run,seed,status,reason,controller.kp,peak_torque,brake_slipped,diverged,\
+                 final_state.phi,final_state.psi,final_state.phi_dot,final_state.psi_dot,\
+                 aim_error.phi"
+            ),
+            "{csv}"
+        );
+        // PD names joint 1's target only, and no arrival band.
+        for absent in ["aim_error.psi", "arrived", "arrival"] {
+            assert!(!r.columns.iter().any(|c| c == absent), "{absent}: {csv}");
+        }
+        let scenes = scenes_of(&Scene::load(&path).unwrap()).unwrap();
+        for (i, kp) in [40.0, 80.0].into_iter().enumerate() {
+            let phi = column(&r, i, "final_state.phi").unwrap();
+            let error = column(&r, i, "aim_error.phi").unwrap();
+            assert_eq!(error, phi - 1.0);
+            assert!(error.abs() <= 4.3 / kp, "kp {kp}: stalled {error} rad off");
+            assert!(column(&r, i, "final_state.phi_dot").unwrap().abs() < 1e-6);
+            // The brake held joint 2 where it started.
+            let psi = column(&r, i, "final_state.psi").unwrap();
+            assert!((psi - std::f64::consts::FRAC_PI_6).abs() < 1e-9, "{psi}");
+            // The row's state is the run's own.
+            let end = Experiment::new(&scenes[i].0).unwrap().run().final_state;
+            let row = ["phi", "psi", "phi_dot", "psi_dot"]
+                .map(|k| column(&r, i, &format!("final_state.{k}")).unwrap());
+            assert_eq!(row, [end.phi, end.psi, end.phi_dot, end.psi_dot]);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_aim_gives_the_error_on_both_joints_beside_the_arrival() {
+        // Arai's PTP move aims at (pi/2, pi/3) with a band: the runner's error on the true final
+        // state is the paper's final error, which the controller reports from the same state.
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/arai/ptp.toml");
+        let row = run_point(&Scene::load(&path).unwrap(), Row::default());
+        let keys: Vec<&str> = row.values.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(
+            keys[..10],
+            [
+                "peak_torque",
+                "brake_slipped",
+                "diverged",
+                "final_state.phi",
+                "final_state.psi",
+                "final_state.phi_dot",
+                "final_state.psi_dot",
+                "arrived",
+                "arrival",
+                "aim_error.phi",
+            ]
+        );
+        assert_eq!(keys[10], "aim_error.psi");
+        for joint in ["phi", "psi"] {
+            let ours = value(&row, &format!("aim_error.{joint}")).unwrap();
+            let paper = value(&row, &format!("final_error.{joint}")).unwrap();
+            assert_eq!(ours, paper, "{joint}");
+        }
+        // Open loop aims at nothing: the final state only.
+        let r = sweep(
+            "aimless",
+            "[sweep]\ngrid = { \"controller.torque.amplitude\" = [0.1] }\n",
+        );
+        assert!(r.columns.iter().any(|c| c == "final_state.psi_dot"));
+        assert!(!r.columns.iter().any(|c| c.starts_with("aim_error")));
     }
 
     #[test]
