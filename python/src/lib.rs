@@ -3,6 +3,7 @@
 
 mod controller;
 mod errors;
+mod render;
 mod run;
 mod scene;
 mod sim;
@@ -20,6 +21,7 @@ fn _underarm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::Sim>()?;
     m.add_class::<vec_sim::VecSim>()?;
     m.add_class::<sweep::Sweep>()?;
+    m.add_class::<render::Renderer>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_len, m)?)?;

@@ -62,6 +62,13 @@ pub struct Sim {
     wall_time: f64,
 }
 
+impl Sim {
+    /// The experiment being stepped (for the renderer).
+    pub(crate) fn experiment(&self) -> &Experiment {
+        &self.exp
+    }
+}
+
 #[pymethods]
 impl Sim {
     #[new]
@@ -148,6 +155,18 @@ impl Sim {
     #[getter]
     fn initial(&self) -> (f64, f64, f64, f64) {
         state_tuple(self.scene.scene.initial)
+    }
+
+    /// The brake command the scene starts with: `"engage"` where `[brake] initially =
+    /// "holding"`, else `"release"` (a scene without `[brake]` included).
+    #[getter]
+    fn initial_brake(&self) -> &'static str {
+        let holding = self
+            .scene
+            .scene
+            .brake
+            .is_some_and(|b| b.initially == underarm::brake::BrakeInitially::Holding);
+        if holding { "engage" } else { "release" }
     }
 
     /// s: the start of the next control period.

@@ -181,6 +181,11 @@ impl VecSim {
 }
 
 impl VecSim {
+    /// The arms' experiments, in order (for the renderer).
+    pub(crate) fn experiments(&self) -> Vec<&Experiment> {
+        self.arms.iter().map(|a| &a.exp).collect()
+    }
+
     fn measurements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let rows: Vec<Vec<f64>> = self
             .arms

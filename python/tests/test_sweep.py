@@ -95,3 +95,19 @@ def test_a_scene_without_a_sweep_or_with_a_bad_point_is_a_scene_error(scenes):
     assert e.value.key == "arm.link2.mass"
     assert str(e.value).count("<toml>") == 1, str(e.value)
     assert "expected a positive number, got -1 (at sweep point [arm.link2.mass = -1" in str(e.value)
+
+
+def test_a_pd_sweeps_rows_say_how_each_run_ended(scenes):
+    # pd_setpoint.toml: joint 1 by PD to 1 rad, joint 2 held by the brake at pi/6.
+    sweep = '\n[sweep]\ngrid = { "controller.kp" = [40.0, 80.0] }\n'
+    text = (scenes / "pd_setpoint.toml").read_text() + sweep
+    result = underarm.sweep(underarm.Scene.from_toml(text))
+    state = [f"final_state.{k}" for k in ("phi", "psi", "phi_dot", "psi_dot")]
+    assert result.columns[result.columns.index("diverged") + 1 :] == [*state, "aim_error.phi"]
+    for row, kp in zip(result.table, [40.0, 80.0], strict=True):
+        assert row["aim_error.phi"] == row["final_state.phi"] - 1.0
+        assert abs(row["final_state.psi"] - pi / 6) < 1e-6, "the brake held joint 2"
+        scene = underarm.Scene.from_toml(text)
+        scene.set("controller.kp", kp)
+        end = underarm.run(scene).summary["final_state"]
+        assert [row[c] for c in state] == [end["phi"], end["psi"], end["phi_dot"], end["psi_dot"]]
