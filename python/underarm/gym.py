@@ -117,7 +117,7 @@ class _Window:
 def _tiled(frames):
     """Frames side by side, in rows of at most four (the vector env's window)."""
     cols = min(4, len(frames))
-    blank = np.zeros_like(frames[0])
+    blank = np.full_like(frames[0], 255)
     rows = [frames[i : i + cols] for i in range(0, len(frames), cols)]
     rows[-1] = [*rows[-1], *[blank] * (cols - len(rows[-1]))]
     return np.concatenate([np.concatenate(r, axis=1) for r in rows], axis=0)
