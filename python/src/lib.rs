@@ -11,6 +11,7 @@ mod controller;
 mod errors;
 mod external;
 mod kind;
+mod render;
 mod resolved;
 mod run;
 mod scene;
@@ -51,6 +52,7 @@ pub fn init(m: &Bound<'_, PyModule>, kinds: Registry) -> PyResult<()> {
     m.add_class::<sim::Sim>()?;
     m.add_class::<vec_sim::VecSim>()?;
     m.add_class::<sweep::Sweep>()?;
+    m.add_class::<render::Renderer>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(cli::cli, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
