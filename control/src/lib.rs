@@ -8,11 +8,13 @@
 pub mod arai;
 pub mod filter;
 pub mod hong;
+pub mod ilqr;
 pub mod integrate;
 mod interface;
 pub mod model;
 pub mod open_loop;
 pub mod pd;
+pub mod swing_up;
 
 pub use interface::{
     Aim, BrakeCommand, Command, Controller, Measurement, Report, ReportValue, TruthRead,
