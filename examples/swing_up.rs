@@ -7,15 +7,15 @@
 use std::fmt::Write as _;
 use underarm_control::swing_up::{self, Driven, SwingUp, Trajectory};
 
-/// A number with 9 decimals, trailing zeros dropped (`0.25`, `-3.141592654`, `0`).
+/// A number with 12 decimals, trailing zeros dropped (`0.25`, `-3.141592654`, `0`).
 fn number(v: f64) -> String {
-    let s = format!("{v:.9}");
+    let s = format!("{v:.12}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.into() }
 }
 
 /// The trajectory as CSV: `time,pos1,pos2,vel1,vel2,tau1,tau2`, a row per
-/// control period, each number to 9 decimals.
+/// control period, each number to 12 decimals.
 fn csv(t: &Trajectory) -> String {
     let mut out = String::from("time,pos1,pos2,vel1,vel2,tau1,tau2\n");
     for i in 0..t.time.len() {

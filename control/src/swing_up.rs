@@ -64,6 +64,11 @@ pub fn design_c1() -> ArmParams {
 /// The design C.1 platform's torque limit for a swing-up, N m (dfki's trajectory files for it).
 pub const DESIGN_C1_TORQUE_LIMIT: f64 = 5.0;
 
+/// How close the last state comes to the top, rad and rad/s: close enough that the top's
+/// holding torque on the undriven joint stays a rounding error (about 1e-11 N m here), so that
+/// an LQR may hold the file's last state as an equilibrium.
+pub const FINAL_TOLERANCE: f64 = 1e-12;
+
 /// A swing-up problem: the arm, its motor, the horizon and the cost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwingUp {
@@ -166,7 +171,11 @@ pub fn swing_up(problem: &SwingUp) -> Result<Trajectory, ilqr::Error> {
         r: problem.r,
         u_limit: problem.torque_limit,
     };
-    let solution = ilqr::solve(&ilqr_problem, &vec![0.0; n], &Settings::default())?;
+    let settings = Settings {
+        final_tolerance: FINAL_TOLERANCE,
+        ..Settings::default()
+    };
+    let solution = ilqr::solve(&ilqr_problem, &vec![0.0; n], &settings)?;
     let mut torques: Vec<[f64; 2]> = solution.inputs.iter().map(|&u| driven.torques(u)).collect();
     torques.push([0.0; 2]);
     Ok(Trajectory {

@@ -16,8 +16,8 @@ const FILES: [(&str, Driven); 2] = [
     ("scenes/acrobot/swingup_trajectory.csv", Driven::Joint2),
 ];
 
-/// The file writes 9 decimals: each number is off by at most 5e-10.
-const ROUNDING: f64 = 5e-10;
+/// The file writes 12 decimals: each number is off by at most 5e-13.
+const ROUNDING: f64 = 5e-13;
 
 /// The rows `time,pos1,pos2,vel1,vel2,tau1,tau2` of a committed file.
 fn rows(path: &str) -> Vec<[f64; 7]> {
@@ -63,8 +63,10 @@ fn the_files_are_what_the_generator_writes() {
                 worst = worst.max((a - b).abs());
             }
         }
-        // The rounding, and as much again for a libm's last bits through the iterations.
-        assert!(worst <= 2.0 * ROUNDING, "{path}: {worst:e}");
+        // The rounding on this machine; 1e-9 leaves room for another libm's last bits of sin
+        // and cos, carried through some 200 iterations.
+        eprintln!("{path}: {worst:e} from the generator");
+        assert!(worst <= 1e-9, "{path}: {worst:e}");
     }
 }
 
@@ -88,12 +90,10 @@ fn the_files_swing_up_within_the_torque_limit() {
         assert_eq!(file[0][1..5], [0.0; 4], "{path}: hanging at rest");
         let last = file.last().unwrap();
         assert!((last[0] - 3.0).abs() < 1e-12, "{path}: 3 s");
-        // The optimizer's tolerance (1e-8) and the rounding.
+        // The optimizer's tolerance and the rounding.
         let miss = [last[1] - PI, last[2], last[3], last[4]].map(f64::abs);
-        assert!(
-            miss.iter().all(|&m| m <= 1e-8 + ROUNDING),
-            "{path}: {miss:?}"
-        );
+        let band = swing_up::FINAL_TOLERANCE + ROUNDING;
+        assert!(miss.iter().all(|&m| m <= band), "{path}: {miss:?}");
     }
 }
 
@@ -130,9 +130,9 @@ fn the_feedforward_reproduces_the_files_states_on_the_model() {
             }
         }
         eprintln!("{path}: replay {worst:e} rad over 1 s, {whole:e} rad over all");
-        // The file's rounding of the start and of each torque, grown by the swing: 1.1e-9 rad
-        // measured (pendubot), 7e-10 (acrobot).
-        assert!(worst < 1e-8, "{path}: {worst:e} rad");
+        // The file's rounding of the start and of each torque, grown by the swing: 6.5e-13 rad
+        // measured (pendubot), 7.2e-13 (acrobot).
+        assert!(worst < 1e-11, "{path}: {worst:e} rad");
         let gained = model.energy(&state(file.last().unwrap())) - model.energy(&state(&file[0]));
         // Rising from hanging to upright: 2 (m1 r1 + m2 l1) g + 2 m2 r2 g = 7.65 J.
         assert!(
@@ -140,8 +140,8 @@ fn the_feedforward_reproduces_the_files_states_on_the_model() {
             "{path}: {gained}"
         );
         eprintln!("{path}: work {work} J, energy gained {gained} J");
-        // The held torque's work is exact; what is left is RK4's energy error and the file's
-        // rounding of the angles: 1.5e-10 J measured (pendubot), 6e-10 J (acrobot).
+        // The held torque's work is exact; what is left is RK4's energy error (and the file's
+        // rounding of the angles): 2.6e-10 J measured (pendubot), 5.2e-10 J (acrobot).
         assert!(
             (work - gained).abs() < 1e-6,
             "{path}: work {work}, gained {gained}"
