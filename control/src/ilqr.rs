@@ -166,9 +166,19 @@ impl Problem<'_> {
     }
 }
 
-/// One backward pass: the steps, gains and the predicted cost change's two terms
-/// (`sum k Qu`, `sum k Quu k / 2`), or `None` where `Quu` is not positive.
-#[allow(clippy::type_complexity)]
+/// A backward pass's result.
+struct Pass {
+    /// The feedforward steps `k_k`.
+    steps: Vec<f64>,
+    /// The feedback gains `K_k`.
+    gains: Vec<RowVector4<f64>>,
+    /// The predicted cost change's terms linear and quadratic in the line search's step:
+    /// `sum k Qu`, `sum k Quu k / 2`.
+    linear: f64,
+    quadratic: f64,
+}
+
+/// One backward pass, or `None` where `Quu` is not positive.
 fn backward(
     problem: &Problem,
     derivatives: &[(Matrix4<f64>, Vector4<f64>)],
@@ -176,7 +186,7 @@ fn backward(
     inputs: &[f64],
     t: &Terminal,
     mu: f64,
-) -> Option<(Vec<f64>, Vec<RowVector4<f64>>, f64, f64)> {
+) -> Option<Pass> {
     let n = problem.steps;
     let mut k_ff = vec![0.0; n];
     let mut gains = vec![RowVector4::zeros(); n];
@@ -221,7 +231,12 @@ fn backward(
             qxx + gain.transpose() * quu * gain + gain.transpose() * qux + qux.transpose() * gain;
         vxx = 0.5 * (vxx_new + vxx_new.transpose());
     }
-    Some((k_ff, gains, d1, d2))
+    Some(Pass {
+        steps: k_ff,
+        gains,
+        linear: d1,
+        quadratic: d2,
+    })
 }
 
 /// Solves `problem` from the initial inputs `guess` (`N` of them, clamped into the box).
@@ -261,7 +276,15 @@ pub fn solve(problem: &Problem, guess: &[f64], settings: &Settings) -> Result<So
                     None => break None,
                 }
             };
-            let Some((kk, kg, d1, d2)) = pass else { break };
+            let Some(Pass {
+                steps: kk,
+                gains: kg,
+                linear: d1,
+                quadratic: d2,
+            }) = pass
+            else {
+                break;
+            };
             k_ff = kk;
             gains = kg;
             let mut accepted = None;
@@ -309,10 +332,9 @@ pub fn solve(problem: &Problem, guess: &[f64], settings: &Settings) -> Result<So
         if violation <= settings.final_tolerance {
             // The feedback about the final trajectory itself.
             let derivatives = linearize(problem, &states, &inputs, settings.fd_step);
-            if let Some((kk, kg, _, _)) = backward(problem, &derivatives, &states, &inputs, &t, 0.0)
-            {
-                k_ff = kk;
-                gains = kg;
+            if let Some(pass) = backward(problem, &derivatives, &states, &inputs, &t, 0.0) {
+                k_ff = pass.steps;
+                gains = pass.gains;
             }
             return Ok(Solution {
                 states,
