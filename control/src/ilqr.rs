@@ -6,7 +6,8 @@
 //! The final-state constraint `x_N = goal` is an augmented Lagrangian (multiplier `lambda`,
 //! penalty `rho`), updated between iLQR solves until it holds to
 //! [`Settings::final_tolerance`]. The dynamics' derivatives are central finite differences of the
-//! step function (an offline optimizer: accurate to about `h^2`, `h` = [`Settings::fd_step`]).
+//! step function (an offline optimizer: truncation about `h^2`, rounding about `eps / h`, `h` =
+//! [`Settings::fd_step`]; they steer the iterations, the trajectory is the exact rollout).
 //! Everything is deterministic: no randomness, a fixed order of operations.
 
 use nalgebra::{Matrix4, RowVector4, Vector4};

@@ -1,4 +1,4 @@
-//! A swing-up from hanging at rest to the top at rest, computed by [`ilqr`](crate::ilqr) on the
+//! A swing-up from hanging at rest to the top at rest, computed by [`ilqr`] on the
 //! arm's model with gravity, for the pendubot (joint 1 driven, joint 2 free) and the acrobot
 //! (joint 2 driven, joint 1 free).
 //!
