@@ -47,6 +47,11 @@ fn pose(exp: &Experiment, desired: Option<(f64, f64)>) -> ArmPose {
         desired,
         t: exp.t(),
         phase: last.map_or("", |x| x.phase).to_string(),
+        down: scene.arm.gravity.down,
+        energy: {
+            let model = scene.arm.model();
+            model.has_gravity().then(|| model.energy(&s))
+        },
     }
 }
 
