@@ -136,11 +136,14 @@ def test_a_sweep_of_a_python_controller_is_the_runs_it_is_made_of(study, tmp_pat
         assert float(row["peak_torque"]) == run.summary["peak_torque"], kp
         assert float(row["brake_slipped"]) == run.summary["brake_slipped"], kp
         assert float(row["diverged"]) == (run.summary["diverged"] is not None), kp
-    # The Python PD is the built-in one to the last bit: so is the sweep's table.
+    # The Python PD is the built-in one to the last bit: so is the sweep's table, but for the
+    # built-in's aim (its set point) and the final error from it, which the function has not.
     builtin = scene.read_text().replace('kind = "python"\ncallable = "my_controllers:pd"\n',
                                         'kind = "pd"\nhold = true\n')
     assert 'kind = "pd"' in builtin
-    assert underarm.sweep(underarm.Scene.from_toml(builtin)).to_csv() == text
+    table = list(csv.DictReader(underarm.sweep(underarm.Scene.from_toml(builtin)).to_csv().splitlines()))
+    assert all(r.pop("aim_error.phi") for r in table)
+    assert table == rows
 
 
 def test_check_reads_the_python_kind_and_names_a_bad_callable(study, tmp_path):
