@@ -99,7 +99,7 @@ fn a_bad_value_is_placed_like_a_builtin_kinds() {
     assert!(
         e.to_string().contains(
             "`controller.kind`: unknown controller `brake_pd`: expected one of arai_ptp, \
-             arai_step, arai_track, hong_averaging, hong_vibration, open_loop, pd"
+             arai_step, arai_track, hong_averaging, hong_vibration, lqr, open_loop, pd, trajectory"
         ),
         "{e}"
     );
