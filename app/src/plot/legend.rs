@@ -62,8 +62,8 @@ pub(crate) fn below_ems(entries: &[Entry], wide: f64) -> f64 {
     1.5 * entries.len().div_ceil(columns) as f64 + 1.5
 }
 
-/// The most of a figure's width a legend column beside the plots may take; a wider one goes
-/// below them, in columns (a figure laid out for a printed column).
+/// The most of a figure's width a legend column beside the plots may take when laid out for
+/// print; a wider one goes below them, in columns (a printed column).
 const BESIDE: f64 = 0.3;
 
 /// Where a legend goes: its area and how many columns its entries fill.
@@ -72,9 +72,10 @@ pub(crate) struct Placed<DB: DrawingBackend> {
     pub(crate) columns: usize,
 }
 
-/// Whether `entries` go beside plots `w` pixels wide ([`BESIDE`]).
+/// Whether `entries` go beside plots `w` pixels wide: always on the screen, within [`BESIDE`]
+/// for print.
 pub(crate) fn fits_beside(entries: &[Entry], layers: &Layers, w: u32) -> bool {
-    f64::from(width(entries, layers)) <= BESIDE * f64::from(w)
+    !layers.print || f64::from(width(entries, layers)) <= BESIDE * f64::from(w)
 }
 
 /// The height, px, of `entries` below plots `w` pixels wide: their rows and a margin.
