@@ -210,7 +210,8 @@ pub trait Figure {
         layers: &Layers,
     ) -> Result<(), DrawError>;
     /// Laid out for print `wide` ems wide (ems of the smallest text), how many ems tall the
-    /// figure is; default: [`narrowed_ems`] of its screen size.
+    /// figure is; default: its screen height in ems, less by the square root of how much
+    /// narrower it is in ems.
     fn print_ems(&self, wide: f64) -> f64 {
         narrowed_ems(self.size(), wide)
     }
@@ -320,7 +321,7 @@ pub fn write(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf
     write_sized(figure, dir, stem, &Sizing::default())
 }
 
-/// [`write`] sized as `sizing` asks (for print: the PNG states [`PRINT_DPI`]).
+/// [`write()`] sized as `sizing` asks (for print: the PNG states [`PRINT_DPI`]).
 pub fn write_sized(
     figure: &impl Figure,
     dir: &Path,
