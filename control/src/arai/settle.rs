@@ -29,8 +29,11 @@ pub(super) struct Settle {
     deadband: f64,
     /// The pulse (or braking) in progress.
     pulse: Option<Pulse>,
-    /// The readings since the joint came to rest.
-    at_rest: Vec<f64>,
+    /// The readings since the joint came to rest: their count and their sum, added in the
+    /// order they came from -0.0 (as `Iterator::sum` adds a slice of them: the same mean, bit
+    /// for bit, at O(1) a period).
+    at_rest: usize,
+    at_rest_sum: f64,
     started: bool,
 }
 
@@ -53,7 +56,8 @@ impl Settle {
             dt,
             deadband,
             pulse: None,
-            at_rest: Vec::new(),
+            at_rest: 0,
+            at_rest_sum: -0.0,
             started: false,
         })
     }
@@ -79,13 +83,15 @@ impl Settle {
                 return -BRAKING * self.joint.coulomb * p.torque.signum();
             }
             self.pulse = None;
-            self.at_rest.clear();
+            self.at_rest = 0;
+            self.at_rest_sum = -0.0;
         }
-        self.at_rest.push(m.phi);
-        if self.at_rest.len() < AVERAGE {
+        self.at_rest += 1;
+        self.at_rest_sum += m.phi;
+        if self.at_rest < AVERAGE {
             return 0.0;
         }
-        let mean = self.at_rest.iter().sum::<f64>() / self.at_rest.len() as f64;
+        let mean = self.at_rest_sum / self.at_rest as f64;
         let e = target - mean;
         // A target on a count's edge reads half a count off from either side (rounding).
         if e.abs() <= self.deadband * (1.0 + 1e-9) {
