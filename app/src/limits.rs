@@ -66,6 +66,13 @@ pub(crate) const MAX_PLAN_ROWS: f64 = 1e7;
 /// reproductions (a 10 000-point grid).
 pub(crate) const MAX_SWEEP_RUNS: f64 = 1e5;
 
+/// Runs per level of a robustness benchmark (`[robustness] runs`, `--runs`): 100 times the
+/// default 20; every family's default levels (48) then make about 1e5 runs, a sweep's cap.
+pub const MAX_ROBUSTNESS_RUNS: u64 = 2_000;
+/// Worker threads (`--threads`): a worker beyond the cores only shares them, and thousands of
+/// them exhaust the machine (issue 25: 1 579 threads hung it).
+pub const MAX_THREADS: u64 = 256;
+
 /// `v` within `[lo, hi]` (and finite), or an error saying so in `unit`.
 pub(crate) fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, FieldError> {
     if v.is_finite() && (lo..=hi).contains(&v) {

@@ -34,6 +34,9 @@ pub(crate) enum Error {
     /// A sweep that cannot be laid out (exit 2).
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// A flag's value refused (exit 2).
+    #[error("{0}")]
+    Flag(String),
     /// Shards that cannot be merged (exit 2).
     #[error("{0}")]
     Merge(String),
@@ -75,7 +78,7 @@ pub(crate) enum Error {
     Threads(#[from] rayon::ThreadPoolBuildError),
     /// `render` options out of range (exit 2).
     #[cfg(feature = "render")]
-    #[error("--fps, --width, --height and --stick-interval must be positive")]
+    #[error("--width, --height and --stick-interval must be positive")]
     RenderOptions,
     /// Frames the adapter cannot draw (exit 2) or a renderer that fails before the run (exit 1).
     #[cfg(feature = "render")]
@@ -109,6 +112,7 @@ impl Error {
         match self {
             Error::Scene(_)
             | Error::Edit(_)
+            | Error::Flag(_)
             | Error::Plan(_)
             | Error::Sweep(_)
             | Error::Merge(_)

@@ -5,6 +5,7 @@
 mod bar;
 mod bench;
 mod error;
+mod flags;
 mod headline;
 #[cfg(feature = "render")]
 mod render;
@@ -58,8 +59,9 @@ pub(crate) enum Command {
         /// Output folder (default: out/<scene name>-sweep).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores); the results do not depend on it.
-        #[arg(long)]
+        /// Worker threads, at most 256 (default, or 0: one per core); the results do not
+        /// depend on it.
+        #[arg(long, value_parser = flags::threads)]
         threads: Option<usize>,
         /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
         #[arg(long)]
@@ -86,11 +88,12 @@ pub(crate) enum Command {
         /// Output folder (default: out/<scene name>-robustness).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs per level (default: the table's `runs`, else 20).
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-        runs: Option<u64>,
-        /// Worker threads (default: all cores); the results do not depend on it.
-        #[arg(long)]
+        /// Runs per level, 1 to 2000 (default: the table's `runs`, else 20).
+        #[arg(long, value_parser = flags::runs)]
+        runs: Option<usize>,
+        /// Worker threads, at most 256 (default, or 0: one per core); the results do not
+        /// depend on it.
+        #[arg(long, value_parser = flags::threads)]
         threads: Option<usize>,
         #[command(flatten)]
         edits: SceneEdits,
@@ -120,11 +123,11 @@ pub(crate) enum Command {
 /// The time window the plots cover (the whole run by default).
 #[derive(clap::Args, Debug, Clone, Copy, Default)]
 pub(crate) struct PlotWindow {
-    /// Plot from this time on, s.
-    #[arg(long)]
+    /// Plot from this time on, s (before `--to` and the run's end).
+    #[arg(long, value_parser = flags::time)]
     pub(crate) from: Option<f64>,
-    /// Plot up to this time, s.
-    #[arg(long)]
+    /// Plot up to this time, s (after `--from`).
+    #[arg(long, value_parser = flags::time)]
     pub(crate) to: Option<f64>,
 }
 
@@ -188,11 +191,27 @@ impl SceneEdits {
 }
 
 impl PlotWindow {
-    pub(crate) fn window(self) -> plot::Window {
-        plot::Window {
+    /// The window on a run of `duration` s, refused when it is empty: `--from` at or after
+    /// `--to` or the run's end.
+    pub(crate) fn window(self, duration: f64) -> Result<plot::Window, Error> {
+        if let (Some(from), Some(to)) = (self.from, self.to)
+            && from >= to
+        {
+            return Err(Error::Flag(format!(
+                "--from {from} --to {to}: expected --from before --to"
+            )));
+        }
+        if let Some(from) = self.from
+            && from >= duration
+        {
+            return Err(Error::Flag(format!(
+                "--from {from}: expected a time before the run's end ({duration} s)"
+            )));
+        }
+        Ok(plot::Window {
             from: self.from,
             to: self.to,
-        }
+        })
     }
 }
 
@@ -278,14 +297,7 @@ fn main_with(cli: Cli, registry: &Registry) -> Result<(), Error> {
             runs,
             threads,
             edits,
-        } => robustness(
-            registry,
-            &scene,
-            &edits,
-            out,
-            runs.map(|n| n as usize),
-            threads,
-        ),
+        } => robustness(registry, &scene, &edits, out, runs, threads),
         Command::Bench { quick } => {
             bench::run(quick);
             Ok(())
@@ -323,8 +335,9 @@ fn run(
             scene.name
         );
     }
+    let window = window.window(scene.timing.duration)?;
     let dir = output_dir(&scene, out);
-    let staged = run_staged(&scene, &dir, window.window(), Kept::ForPlots)?;
+    let staged = run_staged(&scene, &dir, window, Kept::ForPlots)?;
     let animation = if scene.output.animation {
         animate(&scene, staged.staging.path(), &staged.result)
     } else {

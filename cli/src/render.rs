@@ -15,8 +15,8 @@ pub(crate) struct RenderArgs {
     /// Output folder (default as for `run`).
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,
-    /// Frames per second of simulated time.
-    #[arg(long, default_value_t = 25)]
+    /// Frames per second of simulated time, 1 to 1000 (a frame a millisecond).
+    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub(crate) fps: u32,
     /// The animation's format.
     #[arg(long, value_enum, default_value_t = Format::Gif)]
@@ -70,8 +70,7 @@ pub(crate) struct ViewArgs {
 
 pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error> {
     let scene = load(registry, args.scene.as_deref(), &args.edits)?;
-    if args.fps == 0
-        || args.width == 0
+    if args.width == 0
         || args.height == 0
         || args.stick_interval.is_nan()
         || args.stick_interval <= 0.0

@@ -83,8 +83,8 @@ impl Section for RobustnessSpec {
     const EXPECTED: &'static str = "[robustness] with `runs`, `families` or `levels`";
 
     fn check(&self) -> Result<(), FieldError> {
-        if self.runs == Some(0) {
-            return Err(FieldError::new("runs", "expected at least 1, got 0"));
+        if let Some(n) = self.runs {
+            crate::limits::count("runs", n as u64, crate::limits::MAX_ROBUSTNESS_RUNS)?;
         }
         for (family, levels) in &self.levels {
             let key = format!("levels.{}", family.name());
