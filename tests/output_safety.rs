@@ -157,3 +157,42 @@ fn a_write_that_fails_leaves_the_old_set_whole() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn a_merge_takes_its_folder_s_lock_before_it_reads_a_shard_and_leaves_no_lock_file() {
+    // Issue 25 (reproducer 09f): the lock was taken only at write time, after the whole work.
+    let dir = scratch("lock-first");
+    std::fs::write(
+        dir.join("s.toml"),
+        format!(
+            "{}[sweep]\ngrid = {{ \"controller.torque.amplitude\" = [0.5, 0.7] }}\n",
+            scene("s", 0.5)
+        ),
+    )
+    .unwrap();
+    let held = std::fs::File::create(dir.join(".m.lock")).unwrap();
+    held.try_lock().unwrap();
+    // The shard is no shard: the merge would refuse it (exit 2) if it got that far.
+    std::fs::create_dir(dir.join("nothing")).unwrap();
+    let o = underarm(&["merge", "s.toml", "nothing", "--out", "m"], &dir);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("another underarm run is writing"), "{err}");
+    drop(held);
+    std::fs::remove_file(dir.join(".m.lock")).unwrap();
+    // A finished run, sweep or merge leaves its set and no lock file beside it.
+    for args in [
+        &["run", "s.toml", "--out", "r"][..],
+        &["sweep", "s.toml", "--out", "w"],
+    ] {
+        let o = underarm(args, &dir);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["nothing", "r", "s.toml", "w"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -11,6 +11,9 @@ use std::path::{Path, PathBuf};
 
 /// The file every committed set holds: the mark that lets the next run replace the folder.
 pub(crate) const MARKER: &str = ".underarm";
+/// What [`MARKER`] holds: only a regular file with this text marks a set (a folder, a link or
+/// a user's file of that name does not).
+const MARKER_TEXT: &str = "written by underarm\n";
 
 /// Why an output folder cannot be written.
 #[derive(Debug, thiserror::Error)]
@@ -55,6 +58,8 @@ pub struct Staging {
     path: PathBuf,
     /// Held (an exclusive `flock`) until the staging is committed or dropped.
     _lock: File,
+    /// Where the lock file is, removed (while still held) when the staging ends.
+    lock_path: PathBuf,
     done: bool,
 }
 
@@ -68,10 +73,13 @@ impl Staging {
                 why: "expected a folder to create or replace (a path ending in a name)".into(),
             });
         };
-        let parent = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
+        let (parent, target) = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => (p.to_path_buf(), p.join(name)),
+            _ => (PathBuf::from("."), PathBuf::from(name)),
         };
+        // `target` has lost any trailing `/`, through which `LINK/` would be the folder it
+        // links to: the link itself is what is checked and replaced.
+        let target = target.as_path();
         std::fs::create_dir_all(&parent).map_err(io_at(&parent))?;
         let lock_path = parent.join(hidden(name, ".lock"));
         let lock = lock(&lock_path).map_err(|e| match e.kind() {
@@ -91,10 +99,10 @@ impl Staging {
             target: target.to_path_buf(),
             path,
             _lock: lock,
+            lock_path,
             done: false,
         };
-        std::fs::write(staging.path.join(MARKER), "written by underarm\n")
-            .map_err(io_at(&staging.path))?;
+        std::fs::write(staging.path.join(MARKER), MARKER_TEXT).map_err(io_at(&staging.path))?;
         Ok(staging)
     }
 
@@ -141,6 +149,9 @@ impl Drop for Staging {
         if !self.done {
             let _ = std::fs::remove_dir_all(&self.path);
         }
+        // Still held here (the file closes after this): a run that opened it meanwhile finds
+        // it gone once it locks and takes a new one ([`lock`]), so lock files do not pile up.
+        let _ = std::fs::remove_file(&self.lock_path);
     }
 }
 
@@ -187,8 +198,9 @@ fn replaceable(target: &Path) -> Result<(), OutputError> {
     }
     let mut foreign = Vec::new();
     for entry in std::fs::read_dir(target).map_err(io_at(target))? {
-        let name = entry.map_err(io_at(target))?.file_name();
-        if name == MARKER {
+        let entry = entry.map_err(io_at(target))?;
+        let name = entry.file_name();
+        if name == MARKER && is_marker(&entry.path()) {
             return Ok(());
         }
         foreign.push(name.to_string_lossy().into_owned());
@@ -206,8 +218,22 @@ fn replaceable(target: &Path) -> Result<(), OutputError> {
     )))
 }
 
+/// Whether `path` is underarm's marker: a regular file (not followed through a link) holding
+/// exactly [`MARKER_TEXT`].
+fn is_marker(path: &Path) -> bool {
+    use std::io::Read;
+    let regular = std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file());
+    let mut text = Vec::new();
+    regular
+        && File::open(path)
+            .and_then(|f| f.take(MARKER_TEXT.len() as u64 + 1).read_to_end(&mut text))
+            .is_ok()
+        && text == MARKER_TEXT.as_bytes()
+}
+
 /// Opens (creating) the lock file without following a link and takes an exclusive lock,
-/// failing with `WouldBlock` when another process holds it.
+/// failing with `WouldBlock` when another process holds it. A lock taken on a file its holder
+/// removed before letting go (the staging's end) locks nothing: it is let go and taken anew.
 fn lock(path: &Path) -> io::Result<File> {
     let mut options = OpenOptions::new();
     options.read(true).write(true).create(true);
@@ -216,12 +242,35 @@ fn lock(path: &Path) -> io::Result<File> {
         use std::os::unix::fs::OpenOptionsExt;
         options.mode(0o600).custom_flags(libc::O_NOFOLLOW);
     }
-    let file = options.open(path)?;
-    file.try_lock().map_err(|e| match e {
-        std::fs::TryLockError::WouldBlock => io::ErrorKind::WouldBlock.into(),
-        std::fs::TryLockError::Error(e) => e,
-    })?;
-    Ok(file)
+    loop {
+        let file = options.open(path)?;
+        file.try_lock().map_err(|e| match e {
+            std::fs::TryLockError::WouldBlock => io::ErrorKind::WouldBlock.into(),
+            std::fs::TryLockError::Error(e) => e,
+        })?;
+        if same_file(&file, path)? {
+            return Ok(file);
+        }
+    }
+}
+
+/// Whether the open `file` is the one at `path` now (not a removed or replaced one).
+fn same_file(file: &File, path: &Path) -> io::Result<bool> {
+    let now = match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(false),
+        r => r?,
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let held = file.metadata()?;
+        Ok(held.dev() == now.dev() && held.ino() == now.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, now);
+        Ok(true)
+    }
 }
 
 /// Removes staging folders of runs that died before committing (the lock is ours, so no live
@@ -359,7 +408,11 @@ mod tests {
             .unwrap()
             .map(|e| e.unwrap().file_name().into_string().unwrap())
             .collect();
-        assert_eq!(left.len(), 2, "the set and its lock file only: {left:?}");
+        assert_eq!(
+            left,
+            ["run"],
+            "the set only (its lock file removed): {left:?}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -373,7 +426,7 @@ mod tests {
             std::fs::read_to_string(target.join("trace.csv")).unwrap(),
             "old"
         );
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -432,6 +485,78 @@ mod tests {
                 Err(OutputError::Refused { .. })
             ));
         }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn only_underarm_s_marker_file_marks_a_set() {
+        // Issue 25 (reproducer 02): a folder `.underarm` (a run of a scene so named) made all
+        // of `out/` replaceable; so would a user's empty file of that name, or a link to one.
+        let dir = scratch("marker");
+        let target = dir.join("out");
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("NOTES.txt"), "my notes").unwrap();
+        let marker = target.join(MARKER);
+        std::fs::create_dir(&marker).unwrap();
+        std::fs::write(marker.join("trace.csv"), "a run's").unwrap();
+        let refused = |why: &str| match Staging::new(&target) {
+            Err(OutputError::Refused { why: w, .. }) => assert!(w.contains(why), "{w}"),
+            other => panic!("{other:?}"),
+        };
+        refused("(.underarm, NOTES.txt)");
+        std::fs::remove_dir_all(&marker).unwrap();
+        std::fs::write(&marker, "").unwrap();
+        refused("(.underarm, NOTES.txt)");
+        std::fs::remove_file(&marker).unwrap();
+        std::fs::write(dir.join("real"), MARKER_TEXT).unwrap();
+        std::os::unix::fs::symlink(dir.join("real"), &marker).unwrap();
+        refused("(.underarm, NOTES.txt)");
+        assert!(target.join("NOTES.txt").exists());
+        // underarm's own marker does mark it.
+        std::fs::remove_file(&marker).unwrap();
+        std::fs::write(&marker, MARKER_TEXT).unwrap();
+        stage(&target, "new").commit().unwrap();
+        assert!(!target.join("NOTES.txt").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_link_with_a_trailing_slash_is_refused_before_the_run() {
+        // Issue 25 (reproducer 08): `LINK/` was the folder it links to until the commit.
+        let dir = scratch("slash");
+        let real = dir.join("real");
+        stage(&real, "old").commit().unwrap();
+        std::os::unix::fs::symlink(&real, dir.join("link")).unwrap();
+        for given in ["link", "link/", "link//"] {
+            match Staging::new(&dir.join(given)) {
+                Err(OutputError::Refused { why, .. }) => {
+                    assert!(why.contains("symbolic link"), "{given}: {why}")
+                }
+                other => panic!("{given}: {other:?}"),
+            }
+        }
+        assert_eq!(
+            std::fs::read_to_string(real.join("trace.csv")).unwrap(),
+            "old"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_lock_file_removed_under_a_waiting_run_is_taken_anew() {
+        let dir = scratch("relock");
+        let path = dir.join(".run.lock");
+        let first = lock(&path).unwrap();
+        // A second run opened the file before the first removed it and let go.
+        let stale = OpenOptions::new().read(true).open(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        drop(first);
+        stale.try_lock().unwrap();
+        assert!(!same_file(&stale, &path).unwrap());
+        // What `lock` then takes is the file at the path, which a third run sees held.
+        let second = lock(&path).unwrap();
+        assert!(same_file(&second, &path).unwrap());
+        assert_eq!(lock(&path).unwrap_err().kind(), io::ErrorKind::WouldBlock);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -515,9 +515,16 @@ fn sweep(
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
     let pool = worker_pool(threads)?;
+    // The folder's lock is taken before the runs: a second sweep into it is refused at once.
+    let staging = Staging::new(&sweep_dir(&scene, out))?;
     let bar = Bar::new("runs");
     let result = pool.install(|| underarm::sweep::run_shard(&scene, shard, &bar))?;
-    write_sweep(path, out, &result)
+    write_sweep(path, staging, &result)
+}
+
+/// A sweep's folder: `--out`, else out/<scene name>-sweep.
+fn sweep_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+    out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", scene.name)))
 }
 
 fn merge(
@@ -528,14 +535,14 @@ fn merge(
     out: Option<PathBuf>,
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
+    let staging = Staging::new(&sweep_dir(&scene, out))?;
     let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
-    write_sweep(path, out, &result)
+    write_sweep(path, staging, &result)
 }
 
-/// Writes a sweep's files and plots and says what they hold.
-fn write_sweep(path: &Path, out: Option<PathBuf>, result: &SweepResult) -> Result<(), Error> {
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    let staging = Staging::new(&dir)?;
+/// Writes a sweep's files and plots into `staging`, puts them in place and says what they hold.
+fn write_sweep(path: &Path, staging: Staging, result: &SweepResult) -> Result<(), Error> {
+    let dir = staging.target().to_path_buf();
     underarm::sweep::write(staging.path(), result).map_err(|source| Error::Write {
         dir: dir.clone(),
         source,
