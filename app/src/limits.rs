@@ -73,6 +73,29 @@ pub const MAX_ROBUSTNESS_RUNS: u64 = 2_000;
 /// them exhaust the machine (issue 25: 1 579 threads hung it).
 pub const MAX_THREADS: u64 = 256;
 
+/// The most of a value an error echoes, bytes: enough to recognise it, never a whole file
+/// (issue 25: a 64 MiB table line came back as one error line).
+pub const SHOWN_BYTES: usize = 200;
+/// The longest message a scene error gives, bytes (a parser's message echoing a value).
+pub const MESSAGE_BYTES: usize = 1000;
+
+/// `text` as an error shows a value: whole up to [`SHOWN_BYTES`], else clipped ([`clipped`]).
+pub fn shown(text: &str) -> String {
+    clipped(text, SHOWN_BYTES)
+}
+
+/// `text` whole up to `max` bytes, else its start and a note of its length.
+pub fn clipped(text: &str, max: usize) -> String {
+    if text.len() <= max {
+        return text.to_string();
+    }
+    let mut end = max;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}... ({} bytes in all)", &text[..end], text.len())
+}
+
 /// `v` within `[lo, hi]` (and finite), or an error saying so in `unit`.
 pub(crate) fn within(key: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, FieldError> {
     if v.is_finite() && (lo..=hi).contains(&v) {

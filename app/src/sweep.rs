@@ -230,7 +230,7 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
                 point.iter().map(|(k, v)| Override::new(k, *v)).collect();
             scene.apply(&overrides).map_err(|error| SweepError::Point {
                 point: label(&point),
-                error: Box::new(error),
+                error: Box::new(base.at_sweep_point(error, &point)),
             })?;
         }
         scene.sweep = None;

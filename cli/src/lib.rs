@@ -674,7 +674,8 @@ fn check_scene(registry: &Registry, path: &Path, edits: &SceneEdits) -> Result<(
     let refused: Vec<String> = points
         .par_iter()
         .filter_map(|(s, row)| {
-            let why = Experiment::new(s).err()?;
+            let underarm::experiment::ExperimentError::Refused(why) = Experiment::new(s).err()?;
+            let why = scene.at_sweep_point(why, &row.point);
             let label: Vec<String> = row
                 .point
                 .iter()

@@ -39,7 +39,8 @@ impl Visitor<'_> for AngleVisitor {
     fn visit_str<E: de::Error>(self, v: &str) -> Result<Angle, E> {
         parse(v).map(Angle).ok_or_else(|| {
             E::custom(format!(
-                r#"cannot read `{v}` as an angle: expected radians, "pi/3", "-2pi/3", "3*pi/4", "60 deg" or "0.5 rad""#
+                r#"cannot read `{}` as an angle: expected radians, "pi/3", "-2pi/3", "3*pi/4", "60 deg" or "0.5 rad""#,
+                crate::limits::shown(v)
             ))
         })
     }

@@ -145,6 +145,14 @@ impl<R: Reason> From<R> for Refusal {
     }
 }
 
+/// A key's part split from its array index: `t[3]` is `("t", Some(3))`.
+fn indexed(part: &str) -> (&str, Option<usize>) {
+    part.strip_suffix(']')
+        .and_then(|p| p.split_once('['))
+        .and_then(|(name, i)| Some((name, Some(i.parse().ok()?))))
+        .unwrap_or((part, None))
+}
+
 /// The scene's text, for turning byte offsets and key paths into line numbers.
 pub struct Source<'a> {
     /// The scene file's name.
@@ -161,20 +169,51 @@ impl Source<'_> {
             + 1
     }
 
-    /// The span of a dotted key (the deepest part of it that exists in the file).
+    /// The span of a dotted key (the deepest part of it that exists in the file); a part may
+    /// index an array (`torque.t[3]`, `brake_schedule[1].t`).
     pub(crate) fn span_of(&self, key: &str) -> Option<Range<usize>> {
+        self.span_of_path(key.split('.'))
+    }
+
+    /// The span of the key whose parts (each a table's key, none split at dots) are `parts`:
+    /// the deepest of them that exists in the file.
+    pub(crate) fn span_of_path<'k>(
+        &self,
+        parts: impl IntoIterator<Item = &'k str>,
+    ) -> Option<Range<usize>> {
         let root = DeTable::parse(self.text).ok()?;
-        let mut table = root.get_ref();
+        let mut table = Some(root.get_ref());
         let mut span = None;
-        for part in key.split('.') {
-            let (k, v) = table.get_key_value(part)?;
+        for part in parts {
+            let (name, index) = indexed(part);
+            let Some((k, mut v)) = table.and_then(|t| t.get_key_value(name)) else {
+                break;
+            };
             span = Some(k.span());
-            match v.get_ref() {
-                DeValue::Table(t) => table = t,
-                _ => break,
+            if let Some(i) = index {
+                match v.get_ref() {
+                    DeValue::Array(a) if i < a.len() => {
+                        v = &a[i];
+                        span = Some(v.span());
+                    }
+                    _ => break,
+                }
             }
+            table = match v.get_ref() {
+                DeValue::Table(t) => Some(t),
+                _ => None,
+            };
         }
         span
+    }
+
+    /// The 1-based line of a sweep's `grid` entry for `key` (a key holding dots, quoted).
+    pub(crate) fn grid_line(&self, key: &str) -> Option<usize> {
+        let span = self.span_of_path(["sweep", "grid", key])?;
+        // Only the entry itself, not the `[sweep]` it would fall back to.
+        self.span_of("sweep.grid")
+            .is_some_and(|grid| span.start > grid.start)
+            .then(|| self.line_of(span.start))
     }
 
     pub(crate) fn error(&self, e: FieldError) -> SceneError {
@@ -209,7 +248,7 @@ impl Source<'_> {
             file: self.file.to_string(),
             line,
             key: (!key.is_empty()).then_some(key),
-            message: inner.message().to_string(),
+            message: crate::limits::clipped(inner.message(), crate::limits::MESSAGE_BYTES),
             reason: None,
         }
     }

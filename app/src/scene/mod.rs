@@ -247,6 +247,24 @@ impl Scene {
         .error(e)
     }
 
+    /// An error of one of this scene's sweep points (`point`: its grid keys and values): about
+    /// a grid key, it is placed at that key's `grid` entry, where the value came from, not at
+    /// the base scene's line for the key.
+    pub fn at_sweep_point(&self, mut error: SceneError, point: &[(String, f64)]) -> SceneError {
+        let swept = error
+            .key
+            .as_deref()
+            .and_then(|k| point.iter().find(|(p, _)| p == k));
+        if let Some((key, _)) = swept {
+            let src = Source {
+                file: &self.file,
+                text: &self.source,
+            };
+            error.line = src.grid_line(key).or(error.line);
+        }
+        error
+    }
+
     /// A controller's refusal of its plan, placed at the key it names.
     pub(crate) fn refusal(&self, r: Refusal) -> SceneError {
         let message = format!("plan refused: {}", r.reason());
@@ -371,18 +389,29 @@ fn initial_state(i: &file::InitialFile) -> Result<ArmState, FieldError> {
     })
 }
 
-/// A scene's `name`, which names its output folder `out/<name>`: one plain folder name.
+/// A scene name's longest, bytes: a file name's on the common file systems.
+const MAX_NAME_BYTES: usize = 255;
+
+/// A scene's `name`, which names its output folder `out/<name>`: one plain folder name, not
+/// hidden (a leading `.` could name underarm's own `.underarm` marker, `.NAME.lock` or staging
+/// folders), without control characters, at most [`MAX_NAME_BYTES`] (so that no plot or message
+/// grows with it).
 fn folder_name(name: String) -> Result<String, FieldError> {
-    let plain =
-        !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0']);
+    let plain = !name.is_empty()
+        && !name.starts_with('.')
+        && !name.contains(['/', '\\'])
+        && !name.chars().any(char::is_control)
+        && name.len() <= MAX_NAME_BYTES;
     if plain {
         Ok(name)
     } else {
         Err(FieldError::new(
             "name",
             format!(
-                "expected a plain name (it names the output folder out/<name>): not empty, \
-                 `.` or `..`, no `/` or `\\`; got {name:?}"
+                "expected a plain name (it names the output folder out/<name>): not empty, no \
+                 leading `.`, no `/`, `\\` or control characters, at most {MAX_NAME_BYTES} \
+                 bytes; got {}",
+                crate::limits::shown(&format!("{name:?}"))
             ),
         ))
     }

@@ -79,7 +79,8 @@ fn figure(name: &str) -> Result<PaperFigure, FieldError> {
         FieldError::new(
             "output.figure",
             format!(
-                "unknown figure `{name}`: expected one of {}",
+                "unknown figure `{}`: expected one of {}",
+                crate::limits::shown(name),
                 names.join(", ")
             ),
         )
@@ -96,7 +97,8 @@ fn inside_out(dir: &str) -> Result<PathBuf, FieldError> {
             "output.dir",
             format!(
                 "expected a folder inside out/ (relative, without `..`; give --out to write \
-                 elsewhere), got {dir:?}"
+                 elsewhere), got {}",
+                crate::limits::shown(&format!("{dir:?}"))
             ),
         ));
     }

@@ -57,7 +57,10 @@ impl std::str::FromStr for Override {
     fn from_str(s: &str) -> Result<Self, String> {
         match s.split_once('=') {
             Some((k, v)) if !k.trim().is_empty() => Ok(Override::text(k.trim(), v.trim())),
-            _ => Err(format!("expected `key=value`, got `{s}`")),
+            _ => Err(format!(
+                "expected `key=value`, got `{}`",
+                crate::limits::shown(s)
+            )),
         }
     }
 }

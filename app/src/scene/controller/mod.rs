@@ -260,7 +260,8 @@ impl Registry {
             return Err(src.error(FieldError::new(
                 "controller.kind",
                 format!(
-                    "unknown controller `{kind}`: expected one of {}",
+                    "unknown controller `{}`: expected one of {}",
+                    crate::limits::shown(kind),
                     self.one_of()
                 ),
             )));

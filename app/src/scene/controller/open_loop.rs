@@ -268,9 +268,10 @@ fn read_table(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
             }
             _ => {
                 return Err(format!(
-                    "{}:{}: expected two numbers `t,tau`, got `{line}`",
+                    "{}:{}: expected two numbers `t,tau`, got `{}`",
                     path.display(),
-                    i + 1
+                    i + 1,
+                    limits::shown(line)
                 ));
             }
         }
