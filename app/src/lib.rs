@@ -64,6 +64,7 @@ pub mod robustness;
 mod safe_write;
 pub mod scene;
 pub mod sensors;
+pub mod shard;
 pub mod staging;
 pub mod style;
 pub mod sweep;

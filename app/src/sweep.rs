@@ -547,10 +547,21 @@ pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, S
         .map(|(s, _)| s.name.clone())
         .unwrap_or_default();
     let mut rows: Vec<Option<Row>> = vec![None; scenes.len()];
+    let mut shards: Vec<Shard> = Vec::new();
     for dir in dirs {
+        let (shard, text) = crate::shard::read(dir, base)?;
+        if let Some(other) = shards.iter().find(|s| s.n != shard.n || s.k == shard.k) {
+            return Err(format!(
+                "{}: shard {}/{} does not go with shard {}/{} (one split, each shard once)",
+                dir.display(),
+                shard.k,
+                shard.n,
+                other.k,
+                other.n
+            ));
+        }
+        shards.push(shard);
         let file = dir.join("summary.csv");
-        let text =
-            std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
         let at = |line: usize, what: String| format!("{}:{line}: {what}", file.display());
         let mut lines = text.lines();
         let header = csv_fields(lines.next().unwrap_or_default());
@@ -563,9 +574,15 @@ pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, S
         };
         for (i, line) in lines.enumerate() {
             let f = csv_fields(line);
+            if f.len() != header.len() {
+                return Err(at(
+                    i + 2,
+                    format!("expected {} fields, got {}", header.len(), f.len()),
+                ));
+            }
             let run: usize = f[0]
                 .parse()
-                .map_err(|_| at(i + 2, format!("bad run `{}`", f[0])))?;
+                .map_err(|_| at(i + 2, format!("bad run `{}`", crate::limits::shown(&f[0]))))?;
             let Some((_, base)) = scenes.get(run) else {
                 return Err(at(i + 2, format!("run {run} is not in {}", base.file)));
             };
@@ -575,8 +592,13 @@ pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, S
             let reason = f.get(3).cloned().unwrap_or_default();
             let code = f.get(4).filter(|_| lead > HEAD.len()).cloned();
             let name = f.get(2).map(String::as_str).unwrap_or_default();
-            let status = Status::from_parts(name, code.unwrap_or_default(), reason)
-                .ok_or_else(|| at(i + 2, format!("bad status `{name}`")))?;
+            let status =
+                Status::from_parts(name, code.unwrap_or_default(), reason).ok_or_else(|| {
+                    at(
+                        i + 2,
+                        format!("bad status `{}`", crate::limits::shown(name)),
+                    )
+                })?;
             let known: Vec<&String> = base
                 .point
                 .iter()
@@ -588,9 +610,12 @@ pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, S
                 if cell.is_empty() || known.contains(&key) {
                     continue;
                 }
-                let v = cell
-                    .parse()
-                    .map_err(|_| at(i + 2, format!("bad number `{cell}`")))?;
+                let v = cell.parse().map_err(|_| {
+                    at(
+                        i + 2,
+                        format!("bad number `{}`", crate::limits::shown(cell)),
+                    )
+                })?;
                 values.push((key.clone(), v));
             }
             rows[run] = Some(Row {

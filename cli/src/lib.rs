@@ -519,7 +519,7 @@ fn sweep(
     let staging = Staging::new(&sweep_dir(&scene, out))?;
     let bar = Bar::new("runs");
     let result = pool.install(|| underarm::sweep::run_shard(&scene, shard, &bar))?;
-    write_sweep(path, staging, &result)
+    write_sweep(path, staging, &result, shard.map(|s| (&scene, s)))
 }
 
 /// A sweep's folder: `--out`, else out/<scene name>-sweep.
@@ -537,16 +537,26 @@ fn merge(
     let scene = load(registry, Some(path), edits)?;
     let staging = Staging::new(&sweep_dir(&scene, out))?;
     let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
-    write_sweep(path, staging, &result)
+    write_sweep(path, staging, &result, None)
 }
 
-/// Writes a sweep's files and plots into `staging`, puts them in place and says what they hold.
-fn write_sweep(path: &Path, staging: Staging, result: &SweepResult) -> Result<(), Error> {
+/// Writes a sweep's files and plots into `staging` (and a shard's identity, `shard.json`, for
+/// `shard` of the scene's sweep), puts them in place and says what they hold.
+fn write_sweep(
+    path: &Path,
+    staging: Staging,
+    result: &SweepResult,
+    shard: Option<(&Scene, Shard)>,
+) -> Result<(), Error> {
     let dir = staging.target().to_path_buf();
-    underarm::sweep::write(staging.path(), result).map_err(|source| Error::Write {
+    let cannot_write = |source| Error::Write {
         dir: dir.clone(),
         source,
-    })?;
+    };
+    underarm::sweep::write(staging.path(), result).map_err(cannot_write)?;
+    if let Some((scene, shard)) = shard {
+        underarm::shard::write(staging.path(), scene, shard).map_err(cannot_write)?;
+    }
     println!("{}: {} runs", result.scene, result.rows.len());
     let refused = result
         .rows
