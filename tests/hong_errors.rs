@@ -62,3 +62,37 @@ fn the_cli_exits_2_on_a_refused_plan() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("saddle"), "{err}");
 }
+
+#[test]
+fn a_vibration_frequency_near_zero_is_refused_at_its_line() {
+    // Issue 25, reproducer 01: `omega2 = 3e-9` passed `check`, and its run planned a period of
+    // 2e12 steps forever. A period holds at most 10 000 control periods (0.6283 rad/s at 1 ms).
+    for (key, text) in [
+        (
+            "omega2",
+            PATTERN1.replace("omega2 = \"30pi\"", "omega2 = 3e-9"),
+        ),
+        (
+            "omega1",
+            PATTERN1.replace("omega1 = \"6pi\"", "omega1 = 0.6"),
+        ),
+        (
+            "omega",
+            include_str!("../scenes/hong/averaging_2rad.toml")
+                .replace("omega = 2.0", "omega = 1e-4"),
+        ),
+    ] {
+        let line = text
+            .lines()
+            .position(|l| l.starts_with(&format!("{key} =")))
+            .unwrap()
+            + 1;
+        let e = parse(&text).unwrap_err();
+        assert!(
+            e.starts_with(&format!(
+                "bad.toml:{line}: `controller.{key}`: expected at least 0.6283 rad/s"
+            )),
+            "{e}"
+        );
+    }
+}

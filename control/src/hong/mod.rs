@@ -17,6 +17,7 @@ pub use controller::{Gains, HongVibration, Plan};
 pub use error::PlanError;
 pub use machine::{Compensation, Feedback, Settings};
 pub use side_by_side::HongAveraging;
+pub use vibration::MAX_PERIOD_STEPS;
 
 #[cfg(test)]
 mod sim;

@@ -4,9 +4,15 @@
 
 use std::f64::consts::TAU;
 
-/// The period as a whole number of control periods, and the frequency that makes it exact.
+/// The most control periods a vibration period holds (10 s at 1 ms, where Hong's run 67 and
+/// 333): every plan simulates whole periods, so a frequency near zero (issue 25: `omega2 =
+/// 3e-9`, 2e12 steps a period) would never finish planning. Scenes are refused beyond it.
+pub const MAX_PERIOD_STEPS: usize = 10_000;
+
+/// The period as a whole number of control periods (4 to [`MAX_PERIOD_STEPS`]), and the
+/// frequency that makes it exact.
 pub(super) fn whole_period(omega: f64, dt: f64) -> (usize, f64) {
-    let n = ((TAU / (omega * dt)).round() as usize).max(4);
+    let n = ((TAU / (omega * dt)).round() as usize).clamp(4, MAX_PERIOD_STEPS);
     (n, TAU / (n as f64 * dt))
 }
 
@@ -146,5 +152,8 @@ mod tests {
         let (n, w) = whole_period(30.0 * PI, 1e-3);
         assert_eq!(n, 67);
         assert!((w - 30.0 * PI).abs() / (30.0 * PI) < 6e-3);
+        // A frequency near zero plans a bounded period (its scene is refused by `check`).
+        assert_eq!(whole_period(3e-9, 1e-3).0, MAX_PERIOD_STEPS);
+        assert_eq!(whole_period(0.0, 1e-3).0, MAX_PERIOD_STEPS);
     }
 }

@@ -33,9 +33,9 @@ fn default_bound() -> f64 {
 }
 
 impl ControllerSettings for HongAveragingSpec {
-    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+    fn check(&mut self, ctx: &Context) -> Result<(), FieldError> {
         positive("alpha", self.alpha)?;
-        positive("omega", self.omega.0)?;
+        super::hong_model::vibration_frequency("omega", self.omega.0, ctx.control_period)?;
         positive("bound", self.bound)?;
         positive("kp", self.kp)?;
         positive("kv", self.kv)?;

@@ -90,3 +90,22 @@ impl ModelSpec {
         arm.model()
     }
 }
+
+/// A vibration frequency (`omega`, rad/s) at the control period `dt`: positive, and with a
+/// period of at most [`MAX_PERIOD_STEPS`](underarm_control::hong::MAX_PERIOD_STEPS) control
+/// periods (each plan simulates whole periods: near zero one would never finish).
+pub(super) fn vibration_frequency(key: &str, omega: f64, dt: f64) -> Result<f64, FieldError> {
+    let steps = underarm_control::hong::MAX_PERIOD_STEPS;
+    let min = std::f64::consts::TAU / (steps as f64 * dt);
+    if positive(key, omega)? < min {
+        return Err(FieldError::new(
+            key,
+            format!(
+                "expected at least {min:.4} rad/s (a vibration period of at most {steps} \
+                 control periods), got {}",
+                omega
+            ),
+        ));
+    }
+    Ok(omega)
+}

@@ -1,7 +1,7 @@
 //! `kind = "hong_vibration"`: Hong's vibrational steering of joint 2 (patterns of his Table I,
 //! or a phase-plane point as in his Fig. 10).
 
-use super::hong_model::ModelSpec;
+use super::hong_model::{ModelSpec, vibration_frequency};
 use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, JointMode, Refusal, Scene, finite, non_negative, positive};
@@ -175,7 +175,7 @@ impl HongVibrationSpec {
 }
 
 impl ControllerSettings for HongVibrationSpec {
-    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+    fn check(&mut self, ctx: &Context) -> Result<(), FieldError> {
         for (k, v) in [
             ("alpha1", self.alpha1),
             ("alpha_max", self.alpha_max),
@@ -195,8 +195,8 @@ impl ControllerSettings for HongVibrationSpec {
                 ),
             ));
         }
-        positive("omega1", self.omega1.0)?;
-        positive("omega2", self.omega2.0)?;
+        vibration_frequency("omega1", self.omega1.0, ctx.control_period)?;
+        vibration_frequency("omega2", self.omega2.0, ctx.control_period)?;
         positive("delta", self.delta)?;
         positive("tolerance", self.tolerance)?;
         positive("rest_rate", self.rest_rate)?;
