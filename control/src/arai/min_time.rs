@@ -54,6 +54,14 @@ pub fn plan(model: &ArmModel, r: &PtpRequest, bound: f64) -> Result<PtpPlan, Pla
             period: "torque_bound",
         });
     }
+    if !(r.dt.is_finite() && r.dt >= super::plan::MIN_DT) {
+        return Err(PlanError::BadParameter {
+            what: "the control period",
+            expected: "at least 1e-4 s (the plan is searched over whole periods, in a time \
+                       linear in their number: 2.4 s at 1e-4 s, 0.27 s at 1e-3 s)",
+            got: r.dt,
+        });
+    }
     check_controllable(model, r.psi0, r.psi_end)?;
     let level = bound * (1.0 - HEADROOM);
     let s = Search::new(model, r, level);
@@ -565,5 +573,19 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, PlanError::BrakeSlip { .. }), "{e}");
+        // Issue 25, reproducer 05: at 1e-6 s the search took 114 s; it is refused at once.
+        for dt in [1e-6, 9.9e-5, f64::NAN] {
+            let e = plan(&m, &PtpRequest { dt, ..request() }, 19.3).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    PlanError::BadParameter {
+                        what: "the control period",
+                        ..
+                    }
+                ),
+                "{dt}: {e}"
+            );
+        }
     }
 }

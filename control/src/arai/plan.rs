@@ -107,8 +107,10 @@ impl PtpPlan {
 
 /// The longest period (i) or (iii) the search considers, s.
 const MAX_PERIOD: f64 = 5.0;
-/// The finest control period the search takes, s (50 000 periods in [`MAX_PERIOD`]).
-const MIN_DT: f64 = 1e-4;
+/// The finest control period a plan search takes, s (50 000 periods in [`MAX_PERIOD`]): the
+/// paper's and the minimum-time searches both go over whole periods, so `check` stays within
+/// seconds (issue 25: the minimum-time plan took 114 s at 1e-6 s).
+pub(super) const MIN_DT: f64 = 1e-4;
 /// The grids of `phi'_d(T1)` searched in turn, each centred on the best point of the one
 /// before: (half width, step), rad/s.
 const GRIDS: [(f64, f64); 3] = [(8.0, 0.25), (0.25, 0.01), (0.01, 0.001)];
