@@ -142,3 +142,21 @@ fn a_target_near_the_centre_lands_in_one_pass() {
     println!("{path} (analytic): {worst:.2e} rad off over the {after:.1} s after");
     assert!(after >= 10.0 && worst <= HOLD, "{path}: {worst} rad off");
 }
+
+#[test]
+fn a_run_that_never_lands_writes_time_to_target_as_null() {
+    // Issue 25, reproducer 09c: docs/hong.md says null; summary.json said "NaN". Fig. 7's run
+    // cut to 3 s ends vibrating.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hong/pattern1.toml");
+    let mut scene = underarm::scene::Scene::load(&path).unwrap();
+    scene.timing.duration = 3.0;
+    scene.plant.engine = underarm::scene::Engine::Analytic;
+    let r = underarm::experiment::Experiment::new(&scene).unwrap().run();
+    let summary = underarm::output::summary(&r);
+    assert_eq!(summary["landed"], serde_json::json!(false), "{summary}");
+    assert_eq!(
+        summary["time_to_target"],
+        serde_json::Value::Null,
+        "{summary}"
+    );
+}

@@ -37,6 +37,7 @@ fn value_json(v: &ReportValue) -> Value {
         ReportValue::Bool(b) => json!(b),
         ReportValue::List(l) => Value::Array(l.iter().map(value_json).collect()),
         ReportValue::Map(m) => Value::Object(report_json(m)),
+        ReportValue::Null => Value::Null,
     }
 }
 

@@ -75,7 +75,7 @@ fn arrival(r: &Report) -> Option<String> {
                     .collect();
             Some(format!("arrival {}", parts.join(", ")))
         }
-        ReportValue::List(_) => None,
+        ReportValue::List(_) | ReportValue::Null => None,
     }
 }
 

@@ -66,6 +66,9 @@ pub enum ReportValue {
     List(Vec<ReportValue>),
     /// A nested report.
     Map(Report),
+    /// No value: what the run never came to (JSON `null`), e.g. the time to a target never
+    /// reached.
+    Null,
 }
 
 /// An ordered set of named results (ordered so that summaries are deterministic).

@@ -478,7 +478,16 @@ impl Controller for HongVibration {
             r.text("failure", f.to_string());
         }
         r.0.extend(fields.0);
-        r.number("time_to_target", t_stop - self.started.unwrap_or(f64::NAN));
+        // Null where the vibration never stopped (docs/hong.md), or never started.
+        let time_to_target = t_stop - self.started.unwrap_or(f64::NAN);
+        r.push(
+            "time_to_target",
+            if time_to_target.is_finite() {
+                ReportValue::Number(time_to_target)
+            } else {
+                ReportValue::Null
+            },
+        );
         if let Some(m) = &self.machine {
             r.number("rounds", m.rounds as f64);
             let start_overs = m
