@@ -78,7 +78,8 @@ pub fn render_animation(
     };
     let mut gpu = Offscreen::new(opts.width, opts.height)?;
     let lengths = [scene.arm.link1.length, scene.arm.link2.length];
-    let times = sample_every(trace, 1.0 / f64::from(opts.fps));
+    let every = animation_every(trace.samples.len(), trace.control_period, opts.fps);
+    let times = sample_every(trace, every as f64 * trace.control_period);
     let path = dir.join("animation.gif");
     let mut animation = AnimationWriter::create(
         &path,
@@ -93,6 +94,19 @@ pub fn render_animation(
     }
     animation.finish()?;
     Ok(path)
+}
+
+/// The most frames `[output] animation` draws: 30 s at its 20 frames a second (at 480 x 360,
+/// about 8 kB a frame: some 5 MB). A longer run's frames are spread evenly over it, and its
+/// animation plays faster than the run (`underarm render` draws every frame).
+pub const MAX_ANIMATION_FRAMES: usize = 600;
+
+/// Control periods between the frames of `[output] animation` of a run of `samples` periods
+/// of `control_period` s: one frame every `1 / fps` s, or fewer, so that at most
+/// [`MAX_ANIMATION_FRAMES`] (the last sample included) are drawn.
+fn animation_every(samples: usize, control_period: f64, fps: u32) -> usize {
+    let real_time = ((1.0 / (f64::from(fps) * control_period)).round() as usize).max(1);
+    real_time.max(samples.div_ceil(MAX_ANIMATION_FRAMES - 1))
 }
 
 /// Renders the run into `dir`: `frames/` (when asked), `animation.gif` or `animation.png`
@@ -147,4 +161,29 @@ pub fn render_run(
     write_png(&stick, &path)?;
     written.push(path);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The frames [`sample_every`] draws of `n` samples at `every` periods apart.
+    fn frames(n: usize, every: usize) -> usize {
+        n.div_ceil(every) + usize::from(!(n - 1).is_multiple_of(every))
+    }
+
+    #[test]
+    fn a_long_run_s_animation_is_capped_and_a_short_one_is_real_time() {
+        // The default scene (1.5 s at 1 ms): a frame every 50 periods, as before the cap.
+        assert_eq!(animation_every(1500, 1e-3, 20), 50);
+        assert_eq!(animation_every(599 * 50, 1e-3, 20), 50);
+        // A minute, an hour, 1e8 periods: at most the cap.
+        for n in [60_000, 3_600_000, 100_000_000, 30_001] {
+            let f = frames(n, animation_every(n, 1e-3, 20));
+            assert!(
+                f <= MAX_ANIMATION_FRAMES && f >= MAX_ANIMATION_FRAMES / 2,
+                "{n}: {f}"
+            );
+        }
+    }
 }
