@@ -196,3 +196,51 @@ fn a_merge_takes_its_folder_s_lock_before_it_reads_a_shard_and_leaves_no_lock_fi
     assert_eq!(left, ["nothing", "r", "s.toml", "w"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_run_stopped_by_a_signal_removes_its_staging_and_lock() {
+    // Issue 25: a killed run's staging folder (906 MB) stayed until the next run into it.
+    let dir = scratch("signal");
+    std::fs::write(
+        dir.join("long.toml"),
+        scene("long", 0.5).replace("duration = 20.0", "duration = 100000.0"),
+    )
+    .unwrap();
+    for signal in ["TERM", "INT"] {
+        let child = Command::new(env!("CARGO_BIN_EXE_underarm"))
+            .args(["run", "long.toml", "--out", "o"])
+            .current_dir(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait (a poll, not a timing) until its trace has rows in its staging folder.
+        let staging = || {
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| p.to_string_lossy().contains(".o.staging-"))
+        };
+        let started = std::time::Instant::now();
+        while !staging().is_some_and(|s| {
+            std::fs::metadata(s.join("trace.csv")).is_ok_and(|m| m.len() > 1 << 20)
+        }) {
+            assert!(started.elapsed().as_secs() < 120, "the run never started");
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        let killed = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let out = child.wait_with_output().unwrap();
+        assert!(!out.status.success(), "{signal}");
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["long.toml"], "SIG{signal}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -8,6 +8,24 @@ use std::ffi::OsString;
 use std::fs::{File, OpenOptions};
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// This process's stagings not yet ended: each one's private folder and lock file, for
+/// [`abandon_all`].
+static LIVE: Mutex<Vec<(PathBuf, PathBuf)>> = Mutex::new(Vec::new());
+
+/// Removes every staging folder of this process that is not yet committed, and its lock file:
+/// for a process about to die of a signal (SIGINT, SIGTERM), whose folders would otherwise stay
+/// (up to a GB of trace) until the next run into the same target. Nothing committed is touched.
+pub fn abandon_all() {
+    let live = LIVE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    for (path, lock) in live.iter() {
+        let _ = std::fs::remove_dir_all(path);
+        let _ = std::fs::remove_file(lock);
+    }
+}
 
 /// The file every committed set holds: the mark that lets the next run replace the folder.
 pub(crate) const MARKER: &str = ".underarm";
@@ -95,6 +113,9 @@ impl Staging {
         let prefix = hidden(name, ".staging-");
         remove_stale(&parent, &prefix).map_err(io_at(&parent))?;
         let path = create_private(&parent, &prefix).map_err(io_at(&parent))?;
+        LIVE.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .push((path.clone(), lock_path.clone()));
         let staging = Staging {
             target: target.to_path_buf(),
             path,
@@ -152,6 +173,9 @@ impl Drop for Staging {
         // Still held here (the file closes after this): a run that opened it meanwhile finds
         // it gone once it locks and takes a new one ([`lock`]), so lock files do not pile up.
         let _ = std::fs::remove_file(&self.lock_path);
+        LIVE.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .retain(|(p, _)| *p != self.path);
     }
 }
 

@@ -7,6 +7,8 @@ mod bench;
 mod error;
 mod flags;
 mod headline;
+#[cfg(unix)]
+mod interrupt;
 #[cfg(feature = "render")]
 mod render;
 
@@ -255,6 +257,8 @@ pub fn start(registry: Registry) -> ExitCode {
         // SAFETY: no other thread exists yet to read the environment.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
+    #[cfg(unix)]
+    interrupt::clean_up_on_signal();
     match main_with(Cli::parse(), &registry) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => e.report(),
