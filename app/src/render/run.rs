@@ -181,7 +181,7 @@ mod tests {
         for n in [60_000, 3_600_000, 100_000_000, 30_001] {
             let f = frames(n, animation_every(n, 1e-3, 20));
             assert!(
-                f <= MAX_ANIMATION_FRAMES && f >= MAX_ANIMATION_FRAMES / 2,
+                (MAX_ANIMATION_FRAMES / 2..=MAX_ANIMATION_FRAMES).contains(&f),
                 "{n}: {f}"
             );
         }
