@@ -270,7 +270,16 @@ fn bad_robustness_and_actuator_values_are_named_by_line_and_key() {
             "robustness.families[0]",
             "unknown variant",
         ),
-        ("[robustness]\nruns = 0\n", "robustness.runs", "at least 1"),
+        (
+            "[robustness]\nruns = 0\n",
+            "robustness.runs",
+            "expected 1 to 2000",
+        ),
+        (
+            "[robustness]\nruns = 1000000\n",
+            "robustness.runs",
+            "expected 1 to 2000, got 1000000",
+        ),
         (
             "[actuator]\ntorque_lag = -0.01\n",
             "actuator.torque_lag",
