@@ -157,3 +157,90 @@ fn a_write_that_fails_leaves_the_old_set_whole() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn a_merge_takes_its_folder_s_lock_before_it_reads_a_shard_and_leaves_no_lock_file() {
+    // Issue 25 (reproducer 09f): the lock was taken only at write time, after the whole work.
+    let dir = scratch("lock-first");
+    std::fs::write(
+        dir.join("s.toml"),
+        format!(
+            "{}[sweep]\ngrid = {{ \"controller.torque.amplitude\" = [0.5, 0.7] }}\n",
+            scene("s", 0.5)
+        ),
+    )
+    .unwrap();
+    let held = std::fs::File::create(dir.join(".m.lock")).unwrap();
+    held.try_lock().unwrap();
+    // The shard is no shard: the merge would refuse it (exit 2) if it got that far.
+    std::fs::create_dir(dir.join("nothing")).unwrap();
+    let o = underarm(&["merge", "s.toml", "nothing", "--out", "m"], &dir);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("another underarm run is writing"), "{err}");
+    drop(held);
+    std::fs::remove_file(dir.join(".m.lock")).unwrap();
+    // A finished run, sweep or merge leaves its set and no lock file beside it.
+    for args in [
+        &["run", "s.toml", "--out", "r"][..],
+        &["sweep", "s.toml", "--out", "w"],
+    ] {
+        let o = underarm(args, &dir);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["nothing", "r", "s.toml", "w"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_run_stopped_by_a_signal_removes_its_staging_and_lock() {
+    // Issue 25: a killed run's staging folder (906 MB) stayed until the next run into it.
+    let dir = scratch("signal");
+    std::fs::write(
+        dir.join("long.toml"),
+        scene("long", 0.5).replace("duration = 20.0", "duration = 100000.0"),
+    )
+    .unwrap();
+    for signal in ["TERM", "INT"] {
+        let child = Command::new(env!("CARGO_BIN_EXE_underarm"))
+            .args(["run", "long.toml", "--out", "o"])
+            .current_dir(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait (a poll, not a timing) until its trace has rows in its staging folder.
+        let staging = || {
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| p.to_string_lossy().contains(".o.staging-"))
+        };
+        let started = std::time::Instant::now();
+        while !staging().is_some_and(|s| {
+            std::fs::metadata(s.join("trace.csv")).is_ok_and(|m| m.len() > 1 << 20)
+        }) {
+            assert!(started.elapsed().as_secs() < 120, "the run never started");
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        let killed = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let out = child.wait_with_output().unwrap();
+        assert!(!out.status.success(), "{signal}");
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["long.toml"], "SIG{signal}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -5,7 +5,10 @@
 mod bar;
 mod bench;
 mod error;
+mod flags;
 mod headline;
+#[cfg(unix)]
+mod interrupt;
 #[cfg(feature = "render")]
 mod render;
 
@@ -58,8 +61,9 @@ pub(crate) enum Command {
         /// Output folder (default: out/<scene name>-sweep).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores); the results do not depend on it.
-        #[arg(long)]
+        /// Worker threads, at most 256 (default, or 0: one per core); the results do not
+        /// depend on it.
+        #[arg(long, value_parser = flags::threads)]
         threads: Option<usize>,
         /// Run only every N-th run, from the K-th (`--shard 2/4`); `underarm merge` joins them.
         #[arg(long)]
@@ -86,11 +90,12 @@ pub(crate) enum Command {
         /// Output folder (default: out/<scene name>-robustness).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs per level (default: the table's `runs`, else 20).
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-        runs: Option<u64>,
-        /// Worker threads (default: all cores); the results do not depend on it.
-        #[arg(long)]
+        /// Runs per level, 1 to 2000 (default: the table's `runs`, else 20).
+        #[arg(long, value_parser = flags::runs)]
+        runs: Option<usize>,
+        /// Worker threads, at most 256 (default, or 0: one per core); the results do not
+        /// depend on it.
+        #[arg(long, value_parser = flags::threads)]
         threads: Option<usize>,
         #[command(flatten)]
         edits: SceneEdits,
@@ -120,11 +125,11 @@ pub(crate) enum Command {
 /// The time window the plots cover (the whole run by default).
 #[derive(clap::Args, Debug, Clone, Copy, Default)]
 pub(crate) struct PlotWindow {
-    /// Plot from this time on, s.
-    #[arg(long)]
+    /// Plot from this time on, s (before `--to` and the run's end).
+    #[arg(long, value_parser = flags::time)]
     pub(crate) from: Option<f64>,
-    /// Plot up to this time, s.
-    #[arg(long)]
+    /// Plot up to this time, s (after `--from`).
+    #[arg(long, value_parser = flags::time)]
     pub(crate) to: Option<f64>,
 }
 
@@ -188,11 +193,27 @@ impl SceneEdits {
 }
 
 impl PlotWindow {
-    pub(crate) fn window(self) -> plot::Window {
-        plot::Window {
+    /// The window on a run of `duration` s, refused when it is empty: `--from` at or after
+    /// `--to` or the run's end.
+    pub(crate) fn window(self, duration: f64) -> Result<plot::Window, Error> {
+        if let (Some(from), Some(to)) = (self.from, self.to)
+            && from >= to
+        {
+            return Err(Error::Flag(format!(
+                "--from {from} --to {to}: expected --from before --to"
+            )));
+        }
+        if let Some(from) = self.from
+            && from >= duration
+        {
+            return Err(Error::Flag(format!(
+                "--from {from}: expected a time before the run's end ({duration} s)"
+            )));
+        }
+        Ok(plot::Window {
             from: self.from,
             to: self.to,
-        }
+        })
     }
 }
 
@@ -247,6 +268,8 @@ where
         // SAFETY: no other thread exists yet to read the environment.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
+    #[cfg(unix)]
+    interrupt::clean_up_on_signal();
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -297,14 +320,7 @@ fn main_with(cli: Cli, registry: &Registry) -> Result<(), Error> {
             runs,
             threads,
             edits,
-        } => robustness(
-            registry,
-            &scene,
-            &edits,
-            out,
-            runs.map(|n| n as usize),
-            threads,
-        ),
+        } => robustness(registry, &scene, &edits, out, runs, threads),
         Command::Bench { quick } => {
             bench::run(quick);
             Ok(())
@@ -342,8 +358,9 @@ fn run(
             scene.name
         );
     }
+    let window = window.window(scene.timing.duration)?;
     let dir = output_dir(&scene, out);
-    let staged = run_staged(&scene, &dir, window.window(), Kept::ForPlots)?;
+    let staged = run_staged(&scene, &dir, window, Kept::ForPlots)?;
     let animation = if scene.output.animation {
         animate(&scene, staged.staging.path(), &staged.result)
     } else {
@@ -521,9 +538,22 @@ fn sweep(
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
     let pool = worker_pool(threads)?;
+    // The folder's lock is taken before the runs: a second sweep into it is refused at once.
+    let staging = Staging::new(&sweep_dir(&scene, out))?;
     let bar = Bar::new("runs");
     let result = pool.install(|| underarm::sweep::run_shard(&scene, shard, &bar))?;
-    write_sweep(path, out, &result, &plot::Sizing::of(&scene.output))
+    write_sweep(
+        path,
+        staging,
+        &result,
+        shard.map(|s| (&scene, s)),
+        &plot::Sizing::of(&scene.output),
+    )
+}
+
+/// A sweep's folder: `--out`, else out/<scene name>-sweep.
+fn sweep_dir(scene: &Scene, out: Option<PathBuf>) -> PathBuf {
+    out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", scene.name)))
 }
 
 fn merge(
@@ -534,23 +564,29 @@ fn merge(
     out: Option<PathBuf>,
 ) -> Result<(), Error> {
     let scene = load(registry, Some(path), edits)?;
+    let staging = Staging::new(&sweep_dir(&scene, out))?;
     let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
-    write_sweep(path, out, &result, &plot::Sizing::of(&scene.output))
+    write_sweep(path, staging, &result, None, &plot::Sizing::of(&scene.output))
 }
 
-/// Writes a sweep's files and plots and says what they hold.
+/// Writes a sweep's files and plots into `staging` (and a shard's identity, `shard.json`, for
+/// `shard` of the scene's sweep), puts them in place and says what they hold.
 fn write_sweep(
     path: &Path,
-    out: Option<PathBuf>,
+    staging: Staging,
     result: &SweepResult,
+    shard: Option<(&Scene, Shard)>,
     sizing: &plot::Sizing,
 ) -> Result<(), Error> {
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", result.scene)));
-    let staging = Staging::new(&dir)?;
-    underarm::sweep::write(staging.path(), result).map_err(|source| Error::Write {
+    let dir = staging.target().to_path_buf();
+    let cannot_write = |source| Error::Write {
         dir: dir.clone(),
         source,
-    })?;
+    };
+    underarm::sweep::write(staging.path(), result).map_err(cannot_write)?;
+    if let Some((scene, shard)) = shard {
+        underarm::shard::write(staging.path(), scene, shard).map_err(cannot_write)?;
+    }
     println!("{}: {} runs", result.scene, result.rows.len());
     let refused = result
         .rows
@@ -678,7 +714,8 @@ fn check_scene(registry: &Registry, path: &Path, edits: &SceneEdits) -> Result<(
     let refused: Vec<String> = points
         .par_iter()
         .filter_map(|(s, row)| {
-            let why = Experiment::new(s).err()?;
+            let underarm::experiment::ExperimentError::Refused(why) = Experiment::new(s).err()?;
+            let why = scene.at_sweep_point(why, &row.point);
             let label: Vec<String> = row
                 .point
                 .iter()

@@ -151,6 +151,14 @@ impl<R: Reason> From<R> for Refusal {
     }
 }
 
+/// A key's part split from its array index: `t[3]` is `("t", Some(3))`.
+fn indexed(part: &str) -> (&str, Option<usize>) {
+    part.strip_suffix(']')
+        .and_then(|p| p.split_once('['))
+        .and_then(|(name, i)| Some((name, Some(i.parse().ok()?))))
+        .unwrap_or((part, None))
+}
+
 /// The scene's text, for turning byte offsets and key paths into line numbers.
 pub struct Source<'a> {
     /// The scene file's name.
@@ -168,28 +176,60 @@ impl Source<'_> {
     }
 
     /// The span of a dotted key (the deepest part of it that exists in the file; a quoted key
-    /// may hold dots, as a sweep's `"controller.target.phi"`).
+    /// may hold dots, as a sweep's `"controller.target.phi"`); a part may index an array
+    /// (`torque.t[3]`, `brake_schedule[1].t`).
     pub(crate) fn span_of(&self, key: &str) -> Option<Range<usize>> {
+        self.span_of_path(key.split('.'))
+    }
+
+    /// The span of the key whose parts are `parts`: the deepest of them that exists in the
+    /// file, a run of parts joined at dots where one quoted key holds them.
+    pub(crate) fn span_of_path<'k>(
+        &self,
+        parts: impl IntoIterator<Item = &'k str>,
+    ) -> Option<Range<usize>> {
         let root = DeTable::parse(self.text).ok()?;
-        let mut table = root.get_ref();
+        let parts: Vec<&str> = parts.into_iter().collect();
+        let mut table = Some(root.get_ref());
         let mut span = None;
-        let parts: Vec<&str> = key.split('.').collect();
         let mut i = 0;
-        while i < parts.len() {
+        while let Some(t) = table.filter(|_| i < parts.len()) {
             // The longest run of the parts that names a key of this table.
             let found = (i + 1..=parts.len()).rev().find_map(|j| {
-                let (k, v) = table.get_key_value(parts[i..j].join(".").as_str())?;
-                Some((j, k.span(), v))
+                let joined = parts[i..j].join(".");
+                let (name, index) = indexed(&joined);
+                let (k, v) = t.get_key_value(name)?;
+                Some((j, index, k, v))
             });
-            let Some((next, k, v)) = found else { break };
-            span = Some(k);
+            let Some((next, index, k, mut v)) = found else {
+                break;
+            };
+            span = Some(k.span());
             i = next;
-            match v.get_ref() {
-                DeValue::Table(t) => table = t,
-                _ => break,
+            if let Some(ix) = index {
+                match v.get_ref() {
+                    DeValue::Array(a) if ix < a.len() => {
+                        v = &a[ix];
+                        span = Some(v.span());
+                    }
+                    _ => break,
+                }
             }
+            table = match v.get_ref() {
+                DeValue::Table(t) => Some(t),
+                _ => None,
+            };
         }
         span
+    }
+
+    /// The 1-based line of a sweep's `grid` entry for `key` (a key holding dots, quoted).
+    pub(crate) fn grid_line(&self, key: &str) -> Option<usize> {
+        let span = self.span_of_path(["sweep", "grid", key])?;
+        // Only the entry itself, not the `[sweep]` it would fall back to.
+        self.span_of("sweep.grid")
+            .is_some_and(|grid| span.start > grid.start)
+            .then(|| self.line_of(span.start))
     }
 
     pub(crate) fn error(&self, e: FieldError) -> SceneError {
@@ -224,7 +264,7 @@ impl Source<'_> {
             file: self.file.to_string(),
             line,
             key: (!key.is_empty()).then_some(key),
-            message: inner.message().to_string(),
+            message: crate::limits::clipped(inner.message(), crate::limits::MESSAGE_BYTES),
             reason: None,
         }
     }
