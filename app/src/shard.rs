@@ -5,7 +5,6 @@
 
 use crate::limits;
 use crate::scene::Scene;
-use crate::sweep::Shard;
 use std::path::Path;
 
 /// The identity file's name in a shard's folder.
@@ -131,5 +130,29 @@ mod tests {
         assert_eq!(fnv1a(b""), "cbf29ce484222325");
         assert_eq!(fnv1a(b"a"), "af63dc4c8601ec8c");
         assert_eq!(fnv1a(b"foobar"), "85944171f73967e8");
+    }
+}
+
+/// `--shard K/N` (parsed from `"K/N"`): the runs whose index `i` has `i % N == K - 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub(crate) k: usize,
+    pub(crate) n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("expected K/N with 1 <= K <= N, got `{s}`");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k < 1 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
     }
 }

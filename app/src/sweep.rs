@@ -9,6 +9,7 @@ use crate::progress::Progress;
 use crate::safe_write::write_new;
 use crate::scene::sweep::DrawSpec;
 use crate::scene::{FieldError, Override, Scene, SceneError};
+pub use crate::shard::Shard;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -311,30 +312,6 @@ fn draw(s: &mut Scene, d: &DrawSpec, seed: u64) -> Vec<(String, f64)> {
 /// Runs every scene of the sweep in the scene file `path` on the current rayon pool.
 pub fn run(path: &Path, progress: &dyn Progress) -> Result<SweepResult, SweepError> {
     run_shard(&Scene::load(path)?, None, progress)
-}
-
-/// `--shard K/N` (parsed from `"K/N"`): the runs whose index `i` has `i % N == K - 1`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    pub(crate) k: usize,
-    pub(crate) n: usize,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Shard, String> {
-        let bad = || format!("expected K/N with 1 <= K <= N, got `{s}`");
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (k, n) = (
-            k.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
-        if k < 1 || k > n {
-            return Err(bad());
-        }
-        Ok(Shard { k, n })
-    }
 }
 
 /// Runs the scenes of `base`'s sweep (those of `shard`, if given) on the current rayon pool.

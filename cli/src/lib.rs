@@ -566,7 +566,13 @@ fn merge(
     let scene = load(registry, Some(path), edits)?;
     let staging = Staging::new(&sweep_dir(&scene, out))?;
     let result = underarm::sweep::merge(&scene, shards).map_err(Error::Merge)?;
-    write_sweep(path, staging, &result, None, &plot::Sizing::of(&scene.output))
+    write_sweep(
+        path,
+        staging,
+        &result,
+        None,
+        &plot::Sizing::of(&scene.output),
+    )
 }
 
 /// Writes a sweep's files and plots into `staging` (and a shard's identity, `shard.json`, for
