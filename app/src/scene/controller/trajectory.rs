@@ -1,5 +1,5 @@
 //! `kind = "trajectory"`: tracking a reference trajectory from a CSV file
-//! ([`trajectory_file`](super::trajectory_file)), with the file's gains, time-varying LQR or
+//! (read by `trajectory_file.rs`), with the file's gains, time-varying LQR or
 //! none, and optionally an LQR holding the last state after the end.
 
 use super::lqr::{actuation, check_weights, weights};
