@@ -77,7 +77,14 @@ impl PaperPlot {
                     [Some(phi), Some(psi)] => Some((phi, psi)),
                     _ => None,
                 };
-                let stick = StickDiagram::from_trace("", info.lengths, trace, info.window, target);
+                let stick = StickDiagram::from_trace(
+                    "",
+                    info.lengths,
+                    info.down,
+                    trace,
+                    info.window,
+                    target,
+                );
                 (vec![Cell::Stick(stick)], 1, (1060, 800))
             }
             HongFig2 | HongFig4 | HongFig9 => {

@@ -109,6 +109,7 @@ pub fn run_figures(info: &RunInfo, trace: &Trace) -> Vec<(String, AnyFigure)> {
             AnyFigure::Stick(StickDiagram::from_trace(
                 &format!("{}: stick diagram", info.title),
                 info.lengths,
+                info.down,
                 trace,
                 info.window,
                 match info.marks.target {
@@ -237,6 +238,7 @@ mod tests {
         RunInfo {
             title: title.into(),
             lengths: [0.2, 0.3],
+            down: -std::f64::consts::FRAC_PI_2,
             d: 1.0,
             marks: Marks {
                 target: [None, Some(0.6)],
@@ -347,7 +349,14 @@ mod tests {
         assert!(part.switches.is_empty() && part.brake.is_empty() && part.arrival.is_none());
 
         // The stick diagram: the first and last poses, the brake's switch, at most MAX_POSES.
-        let stick = StickDiagram::from_trace("s", info.lengths, &trace, Window::default(), None);
+        let stick = StickDiagram::from_trace(
+            "s",
+            info.lengths,
+            info.down,
+            &trace,
+            Window::default(),
+            None,
+        );
         let times: Vec<f64> = stick.poses.iter().map(|p| p.t).collect();
         assert!(times.len() <= crate::plot::stick::MAX_POSES, "{times:?}");
         assert_eq!((times[0], *times.last().unwrap()), (0.0, t_last));
@@ -360,7 +369,8 @@ mod tests {
             s.truth.phi = std::f64::consts::FRAC_PI_2 * k as f64 / 2999.0;
             s.truth.psi = 0.0;
         }
-        let stick = StickDiagram::from_trace("q", info.lengths, &turn, Window::default(), None);
+        let stick =
+            StickDiagram::from_trace("q", info.lengths, info.down, &turn, Window::default(), None);
         assert!(
             (20..=21).contains(&stick.poses.len()),
             "{}",

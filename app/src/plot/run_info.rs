@@ -16,6 +16,8 @@ pub struct RunInfo {
     pub(crate) title: String,
     /// `[L, link 2 length]`, m.
     pub(crate) lengths: [f64; 2],
+    /// `[plant] down`, rad: the stick diagram turns it to the bottom.
+    pub(crate) down: f64,
     /// Hong's `d = m2 l1 l2c / (m2 l2c^2 + I2)`, for the averaged orbits.
     pub(crate) d: f64,
     pub(crate) marks: Marks,
@@ -48,6 +50,7 @@ impl RunInfo {
         RunInfo {
             title: scene.name.clone(),
             lengths: [scene.arm.link1.length, scene.arm.link2.length],
+            down: scene.arm.gravity.down,
             d: scene.arm.model().d(),
             marks: Marks {
                 target,

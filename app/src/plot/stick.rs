@@ -35,6 +35,9 @@ pub struct StickDiagram {
     pub(crate) poses: Vec<StickPose>,
     /// The target `(phi, psi)`, drawn dashed.
     pub(crate) target: Option<(f64, f64)>,
+    /// How far the plane turns in the picture, rad: `-pi/2 - down` (`[plant] down`), so that
+    /// gravity points to the bottom; 0 for the default `down`.
+    pub(crate) turn: f64,
 }
 
 /// Indices of the samples every `interval` seconds from the first, and the last one.
@@ -89,6 +92,15 @@ pub(crate) fn adaptive_poses(
     }
 }
 
+/// `p` turned by `a` about the base (`p` itself, untouched, for `a = 0`).
+fn turned(p: (f64, f64), a: f64) -> (f64, f64) {
+    if a == 0.0 {
+        return p;
+    }
+    let (s, c) = a.sin_cos();
+    (c * p.0 - s * p.1, s * p.0 + c * p.1)
+}
+
 /// `x` and `y` widened (one of them, about its centre) so that their spans have the ratio of a
 /// plotting area `w` x `h` pixels: equal scales on both axes.
 fn fit_aspect(x: Range, y: Range, w: f64, h: f64) -> (Range, Range) {
@@ -105,10 +117,12 @@ fn fit_aspect(x: Range, y: Range, w: f64, h: f64) -> (Range, Range) {
 }
 
 impl StickDiagram {
-    /// The true poses `adaptive_poses` picks in `window`.
+    /// The true poses `adaptive_poses` picks in `window`, the plane turned so that `down`
+    /// (rad, as `phi`) points to the bottom.
     pub(crate) fn from_trace(
         title: &str,
         lengths: [f64; 2],
+        down: f64,
         trace: &Trace,
         window: Window,
         target: Option<(f64, f64)>,
@@ -130,6 +144,7 @@ impl StickDiagram {
             lengths,
             poses,
             target,
+            turn: -std::f64::consts::FRAC_PI_2 - down,
         }
     }
 
@@ -207,8 +222,9 @@ impl StickDiagram {
             4,
             |p| Circle::new(p, 1, rgb(REACH).filled()),
         ))?;
+        let at = |phi, psi| joints(self.lengths, phi, psi).map(|p| turned(p, self.turn));
         if let Some((phi, psi)) = self.target {
-            let [b, e, p] = joints(self.lengths, phi, psi);
+            let [b, e, p] = at(phi, psi);
             c.draw_series(DashedLineSeries::new(
                 [b, e, p],
                 8,
@@ -218,7 +234,7 @@ impl StickDiagram {
         }
         let last = self.poses.len().saturating_sub(1);
         for (i, p) in self.poses.iter().enumerate() {
-            let [base, elbow, end] = joints(self.lengths, p.phi, p.psi);
+            let [base, elbow, end] = at(p.phi, p.psi);
             let emphasis = i == 0 || i == last;
             let (w, alpha) = if emphasis { (4, 1.0) } else { (2, 0.6) };
             c.draw_series(std::iter::once(PathElement::new(
@@ -281,5 +297,45 @@ impl StickDiagram {
         let square = wide - side - super::AXES_WIDE_EMS + super::AXES_TALL_EMS + below;
         let screen = super::narrowed_ems(self.size(), f64::INFINITY) - super::PRINT_TITLE_EMS;
         square.min(screen)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plane_turns_so_that_down_is_at_the_bottom() {
+        let diagram = |down: f64| {
+            StickDiagram::from_trace(
+                "t",
+                [0.2, 0.3],
+                down,
+                &Trace::default(),
+                Window::default(),
+                None,
+            )
+        };
+        // The default down (the screen's): no turn, the points untouched.
+        let screen = diagram(-std::f64::consts::FRAC_PI_2);
+        assert_eq!(screen.turn, 0.0);
+        assert_eq!(turned((0.2, 0.1), screen.turn), (0.2, 0.1));
+        // down = 0: the hanging arm (phi = 0, along +x) drawn pointing down, the upright one up.
+        let hanging = diagram(0.0);
+        let [_, elbow, end] = joints([0.2, 0.3], 0.0, 0.0).map(|p| turned(p, hanging.turn));
+        assert!(
+            elbow.0.abs() < 1e-15 && (elbow.1 + 0.2).abs() < 1e-15,
+            "{elbow:?}"
+        );
+        assert!(
+            end.0.abs() < 1e-15 && (end.1 + 0.5).abs() < 1e-15,
+            "{end:?}"
+        );
+        let [_, _, top] =
+            joints([0.2, 0.3], std::f64::consts::PI, 0.0).map(|p| turned(p, hanging.turn));
+        assert!(
+            top.0.abs() < 1e-15 && (top.1 - 0.5).abs() < 1e-15,
+            "{top:?}"
+        );
     }
 }
