@@ -28,6 +28,7 @@ pub struct Renderer {
 fn pose(exp: &Experiment, desired: Option<(f64, f64)>) -> ArmPose {
     let scene = exp.scene();
     let s = exp.state();
+    let model = scene.arm.model();
     let last = exp.trace().samples.last();
     let starts_holding = scene
         .brake
@@ -47,6 +48,8 @@ fn pose(exp: &Experiment, desired: Option<(f64, f64)>) -> ArmPose {
         desired,
         t: exp.t(),
         phase: last.map_or("", |x| x.phase).to_string(),
+        down: scene.arm.gravity.down,
+        energy: model.has_gravity().then(|| model.energy(&s)),
     }
 }
 
