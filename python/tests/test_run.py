@@ -73,6 +73,9 @@ def test_ctrl_c_stops_a_builtin_controllers_run_at_once_and_writes_nothing(scene
     scene = underarm.Scene.load(scenes / "pd_setpoint.toml")
     scene.set("duration", 600.0)  # about 15 minutes of wall time
     out = tmp_path / "out"
+    # Python's own Ctrl-C handler, whatever the test runner inherited (a shell's background job
+    # starts Python with SIGINT ignored, and Python then keeps it ignored).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
@@ -81,6 +84,7 @@ def test_ctrl_c_stops_a_builtin_controllers_run_at_once_and_writes_nothing(scene
             underarm.run(scene, out=out)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     # 64 periods between looks: milliseconds; the bound allows a loaded machine.
     assert time.monotonic() - start < 5.0
     assert not out.exists() and not list(tmp_path.iterdir())
