@@ -47,6 +47,7 @@
 //! ```
 
 pub mod actuator;
+pub mod angle;
 pub mod brake;
 mod builtin;
 pub mod experiment;

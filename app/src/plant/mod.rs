@@ -7,8 +7,8 @@ pub mod arm;
 pub mod batch;
 pub mod rapier;
 
+use crate::angle::Angle;
 use crate::limits::{self, FieldError};
-use crate::scene::angle::Angle;
 use underarm_control::{ArmParams, ArmState, Gravity};
 
 /// A joint rate past which the plant has run away (rad/s): the experiment stops there, and a

@@ -11,7 +11,7 @@
 //! assembled above both. `[output] figure` names a [`PaperFigure`]: a list of names, data of
 //! the scene file, that `plot` draws.
 
-pub mod angle;
+pub use crate::angle;
 pub mod controller;
 mod error;
 mod figure;
