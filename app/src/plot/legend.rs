@@ -62,6 +62,18 @@ pub(crate) fn below_ems(entries: &[Entry], wide: f64) -> f64 {
     1.5 * entries.len().div_ceil(columns) as f64 + 1.5
 }
 
+/// A square-ish panel's legend laid out `wide` ems wide: the ems it takes beside the plot (none
+/// when it goes below) and below it ([`below_ems`]).
+pub(crate) fn side_and_below_ems(entries: &[Entry], wide: f64) -> (f64, f64) {
+    let below = below_ems(entries, wide);
+    let side = if below == 0.0 {
+        width_ems(entries).min(0.5 * wide)
+    } else {
+        0.0
+    };
+    (side, below)
+}
+
 /// The most of a figure's width a legend column beside the plots may take when laid out for
 /// print; a wider one goes below them, in columns (a printed column).
 const BESIDE: f64 = 0.3;

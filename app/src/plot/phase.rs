@@ -216,13 +216,7 @@ impl PhasePortrait {
     /// Laid out for print `wide` ems wide, the ems of [`PhasePortrait::draw_panel`]: a plot
     /// of the screen's aspect (7 tall to 10 wide) and its legend.
     pub(crate) fn panel_ems(&self, wide: f64) -> f64 {
-        let entries = self.entries();
-        let below = legend::below_ems(&entries, wide);
-        let side = if below == 0.0 {
-            legend::width_ems(&entries).min(0.5 * wide)
-        } else {
-            0.0
-        };
+        let (side, below) = legend::side_and_below_ems(&self.entries(), wide);
         0.7 * (wide - side - super::AXES_WIDE_EMS) + super::AXES_TALL_EMS + below
     }
 }

@@ -287,13 +287,7 @@ impl StickDiagram {
     /// Laid out for print `wide` ems wide, the ems of [`StickDiagram::draw_panel`]: a square
     /// plot (no taller than the screen's figure) and its legend.
     pub(crate) fn panel_ems(&self, wide: f64) -> f64 {
-        let entries = self.entries();
-        let below = legend::below_ems(&entries, wide);
-        let side = if below == 0.0 {
-            legend::width_ems(&entries).min(0.5 * wide)
-        } else {
-            0.0
-        };
+        let (side, below) = legend::side_and_below_ems(&self.entries(), wide);
         let square = wide - side - super::AXES_WIDE_EMS + super::AXES_TALL_EMS + below;
         let screen = super::narrowed_ems(self.size(), f64::INFINITY) - super::PRINT_TITLE_EMS;
         square.min(screen)
