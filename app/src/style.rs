@@ -20,6 +20,8 @@ pub(crate) const DESIRED: Rgb = [150, 150, 150];
 pub(crate) const TRAIL: Rgb = [120, 60, 160];
 /// The joint-1 torque.
 pub(crate) const TORQUE: Rgb = [200, 30, 60];
+/// The joint-2 torque (the acrobot's motor, or the second of two).
+pub(crate) const TORQUE2: Rgb = [130, 20, 90];
 pub(crate) const PHI: Rgb = LINK1;
 pub(crate) const PSI: Rgb = LINK2;
 /// Desired curves in plots (dashed), darker than the ghost arm to read on white.

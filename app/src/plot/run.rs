@@ -244,6 +244,7 @@ mod tests {
                 target: [None, Some(0.6)],
                 torque_limit: Some(1.5),
                 arrival: Some(2.5),
+                motors: [true, false],
             },
             phase_target: None,
             window: Window::default(),

@@ -56,6 +56,7 @@ impl RunInfo {
                 target,
                 torque_limit: Some(scene.actuator.torque_limit),
                 arrival: None,
+                motors: scene.joints.map(|j| j.is_driven()),
             },
             phase_target,
             window,

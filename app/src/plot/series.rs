@@ -82,7 +82,7 @@ pub(crate) struct Span {
 }
 
 /// What the time series marks besides the curves.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Marks {
     /// The target `[phi, psi]`, rad.
     pub target: [Option<f64>; 2],
@@ -90,6 +90,20 @@ pub struct Marks {
     pub torque_limit: Option<f64>,
     /// When the arm arrived (settled at the target for good), s.
     pub arrival: Option<f64>,
+    /// Which joints have a motor, `[joint 1, joint 2]`: the torque panel draws theirs
+    /// (default: joint 1's alone, the papers' arm).
+    pub motors: [bool; 2],
+}
+
+impl Default for Marks {
+    fn default() -> Marks {
+        Marks {
+            target: [None; 2],
+            torque_limit: None,
+            arrival: None,
+            motors: [true, false],
+        }
+    }
 }
 
 /// A time window `[from, to]`, s (either end open).
@@ -184,18 +198,32 @@ impl TimeSeries {
         if let Some(p) = &phi_d {
             phi.push(curve("phi_d", p.clone(), style::REFERENCE, Line::Dashed));
         }
-        let mut torque = vec![curve(
-            "tau",
-            column(&|k| s[k].tau),
-            style::TORQUE,
-            Line::Solid,
-        )];
-        if ks.clone().any(|k| s[k].tau_cmd != s[k].tau) {
+        // Joint 1's motor alone keeps the papers' label, `tau`; with a joint-2 motor each is
+        // named for its joint.
+        let mut torque = Vec::new();
+        if marks.motors[0] {
+            let label = if marks.motors[1] { "tau1" } else { "tau" };
             torque.push(curve(
-                "tau_cmd",
-                column(&|k| s[k].tau_cmd),
-                style::REFERENCE,
-                Line::Dashed,
+                label,
+                column(&|k| s[k].tau),
+                style::TORQUE,
+                Line::Solid,
+            ));
+            if ks.clone().any(|k| s[k].tau_cmd != s[k].tau) {
+                torque.push(curve(
+                    "tau_cmd",
+                    column(&|k| s[k].tau_cmd),
+                    style::REFERENCE,
+                    Line::Dashed,
+                ));
+            }
+        }
+        if marks.motors[1] {
+            torque.push(curve(
+                "tau2",
+                column(&|k| s[k].tau2),
+                style::TORQUE2,
+                Line::Solid,
             ));
         }
         let mut torque_panel = Panel {
@@ -207,7 +235,7 @@ impl TimeSeries {
         if let Some(limit) = marks.torque_limit {
             let reach = ks
                 .clone()
-                .map(|k| s[k].tau_cmd.abs().max(s[k].tau.abs()))
+                .map(|k| s[k].tau_cmd.abs().max(s[k].tau.abs()).max(s[k].tau2.abs()))
                 .fold(0.0, f64::max);
             if limit <= LIMIT_SCALE * reach {
                 torque_panel.levels.push(Level {
@@ -660,6 +688,43 @@ mod tests {
         assert!(!shade.is_empty() && shade.len() <= 900);
         assert_eq!((shade[0].t0, shade.last().unwrap().t1), (0.0, series.t.hi));
         assert!(shade.windows(2).all(|w| w[0].t1 == w[1].t0));
+    }
+
+    #[test]
+    fn the_torque_panel_draws_each_motors_torque() {
+        let mut trace = held_trace(100, 1e-3, 1000);
+        for (k, s) in trace.samples.iter_mut().enumerate() {
+            s.tau2 = -0.01 * k as f64;
+        }
+        let labels = |motors| {
+            let marks = Marks {
+                motors,
+                ..Marks::default()
+            };
+            let series = TimeSeries::from_trace("", &trace, &marks, Window::default());
+            let panel = series
+                .panels
+                .iter()
+                .find(|p| p.y_label == "torque [N m]")
+                .expect("a torque panel");
+            let last = |label: &str| {
+                let c = panel.curves.iter().find(|c| c.label == label).unwrap();
+                c.points.last().unwrap().1
+            };
+            for (label, value) in [("tau", 0.1), ("tau1", 0.1), ("tau2", -0.99)] {
+                if panel.curves.iter().any(|c| c.label == label) {
+                    assert_eq!(last(label), value, "{label}");
+                }
+            }
+            panel
+                .curves
+                .iter()
+                .map(|c| c.label.clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(labels([true, false]), ["tau"]);
+        assert_eq!(labels([false, true]), ["tau2"]);
+        assert_eq!(labels([true, true]), ["tau1", "tau2"]);
     }
 
     #[test]
