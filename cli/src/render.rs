@@ -103,8 +103,7 @@ pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error>
     let trace = &staged.result.trace;
     let rendered = render_run(
         staged.staging.path(),
-        &scene.arm,
-        scene.actuator.torque_limit,
+        &scene,
         trace,
         &opts,
         &Bar::new("frames"),

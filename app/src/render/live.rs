@@ -59,7 +59,11 @@ const EDITABLE: &[&str] = &[
     "plant",
 ];
 /// Word settings offered even where the file leaves them to their default.
-const ALWAYS_CHOSEN: &[(&str, &str)] = &[("arm.joint2.mode", "free"), ("plant.engine", "rapier")];
+const ALWAYS_CHOSEN: &[(&str, &str)] = &[
+    ("arm.joint1.mode", "motor"),
+    ("arm.joint2.mode", "free"),
+    ("plant.engine", "rapier"),
+];
 /// The spring of the mouse pull, N/m: 0.1 m of drag pulls with 10 N.
 const PULL_STIFFNESS: f64 = 100.0;
 
@@ -154,6 +158,11 @@ impl Live {
                 ("arm.joint2.coulomb", arm.joint2.coulomb),
             ]);
         }
+        // So are gravity and its direction: the horizontal arm can be stood up live.
+        friction.extend([
+            ("plant.gravity", arm.gravity.g),
+            ("plant.down", arm.gravity.down),
+        ]);
         for (key, value) in friction {
             if !out.iter().any(|p| p.key == key) {
                 out.push(Param::new(key, value));
@@ -368,16 +377,16 @@ impl Live {
 
     /// The latest sample as a pose, or the replayed one (the scene's initial state before the
     /// first step).
+    /// Which joints have a motor.
+    pub(crate) fn motors(&self) -> [bool; 2] {
+        super::pose::motors(&self.scene)
+    }
+
     pub(crate) fn pose(&self) -> ArmPose {
         let lengths = self.lengths();
         let trace = self.experiment.trace();
         if let Some(k) = self.replay.filter(|&k| k < trace.samples.len()) {
-            return ArmPose::from_trace(
-                trace,
-                k,
-                &self.scene.arm,
-                self.scene.actuator.torque_limit,
-            );
+            return ArmPose::from_trace(trace, k, &self.scene);
         }
         match trace.samples.len() {
             0 => {
@@ -389,6 +398,9 @@ impl Live {
                     brake: crate::brake::BrakeState::Released,
                     torque: 0.0,
                     torque_limit: self.scene.actuator.torque_limit,
+                    torque2: 0.0,
+                    motors: super::pose::motors(&self.scene),
+                    brake_joint: super::pose::brake_joint(&self.scene),
                     desired: None,
                     t: 0.0,
                     phase: "start".into(),
@@ -396,12 +408,7 @@ impl Live {
                     energy: super::pose::energy(&self.scene.arm, &s),
                 }
             }
-            n => ArmPose::from_trace(
-                trace,
-                n - 1,
-                &self.scene.arm,
-                self.scene.actuator.torque_limit,
-            ),
+            n => ArmPose::from_trace(trace, n - 1, &self.scene),
         }
     }
 }

@@ -52,7 +52,8 @@ pub(crate) struct Choice {
 /// The components' settings that take one of a few words, and their words (as the scene loader
 /// spells them).
 pub(crate) const CHOICES: &[(&str, &[&str])] = &[
-    ("arm.joint2.mode", &["free", "passive"]),
+    ("arm.joint1.mode", &["motor", "free", "passive"]),
+    ("arm.joint2.mode", &["free", "passive", "motor"]),
     ("plant.engine", &["rapier", "analytic"]),
     ("brake.initially", &["released", "holding"]),
 ];
@@ -151,6 +152,8 @@ mod tests {
             ("arm.link2.length", Quantity::Length),
             ("arm.link2.com", Quantity::Length),
             ("arm.link1.mass", Quantity::Mass),
+            ("plant.gravity", Quantity::Acceleration),
+            ("plant.down", Quantity::Angle),
             ("arm.link1.inertia", Quantity::Inertia),
             ("arm.joint1.viscous", Quantity::Viscous),
             ("arm.joint2.coulomb", Quantity::Torque),
@@ -168,10 +171,18 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
         let hong = Scene::load(&root.join("hong/passive_20_30.toml")).unwrap();
         let arai = arai();
-        let mut offered: Vec<(&Scene, String, &[&str])> = CHOICES
-            .iter()
-            .map(|(key, options)| (&arai, key.to_string(), *options))
-            .collect();
+        // A joint's mode is taken where the other joint's suits it: joint 1 free on the
+        // acrobot, joint 2 a motor there too.
+        let acrobot = Scene::load(&root.join("acrobot/balance.toml")).unwrap();
+        for (key, options) in CHOICES {
+            for option in *options {
+                let taken = [&arai, &acrobot]
+                    .iter()
+                    .any(|scene| (*scene).clone().set(key, *option).is_ok());
+                assert!(taken, "{key} = {option}: refused on every scene");
+            }
+        }
+        let mut offered: Vec<(&Scene, String, &[&str])> = Vec::new();
         for (scene, keys) in [
             (&arai, &["law", "gains", "model", "plan"][..]),
             (&hong, &["compensation", "feedback"][..]),

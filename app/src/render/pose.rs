@@ -4,6 +4,7 @@
 use crate::brake::BrakeState;
 use crate::kinematics::joints;
 use crate::record::Trace;
+use crate::scene::Scene;
 use crate::style::{self, Rgb};
 use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke, pos2};
 use underarm_control::ArmParams;
@@ -19,10 +20,16 @@ pub struct ArmPose {
     pub psi: f64,
     /// The brake's state.
     pub brake: BrakeState,
-    /// Applied joint-1 torque and the actuator's limit, N m.
+    /// Applied joint-1 torque (`tau1`) and the actuator's limit, N m.
     pub torque: f64,
     /// See `torque`.
     pub torque_limit: f64,
+    /// Applied joint-2 torque (`tau2`), N m.
+    pub torque2: f64,
+    /// Which joints have a motor, `[joint 1, joint 2]`: each draws its torque arc.
+    pub motors: [bool; 2],
+    /// The joint the brake disk is drawn on (`[brake] joint`: 1 or 2); none on a driven joint.
+    pub brake_joint: usize,
     /// The desired `(phi_d, psi_d)`, drawn as a ghost arm.
     pub desired: Option<(f64, f64)>,
     /// The time shown, s.
@@ -37,14 +44,10 @@ pub struct ArmPose {
 }
 
 impl ArmPose {
-    /// Sample `k` of a run of `arm`. The ghost uses the `phi_d` / `psi_d` channels when
+    /// Sample `k` of a run of `scene`. The ghost uses the `phi_d` / `psi_d` channels when
     /// recorded (a missing one takes the true angle).
-    pub(crate) fn from_trace(
-        trace: &Trace,
-        k: usize,
-        arm: &ArmParams,
-        torque_limit: f64,
-    ) -> ArmPose {
+    pub(crate) fn from_trace(trace: &Trace, k: usize, scene: &Scene) -> ArmPose {
+        let arm = &scene.arm;
         let lengths = [arm.link1.length, arm.link2.length];
         let s = &trace.samples[k];
         let channel = |name: &str| {
@@ -61,7 +64,10 @@ impl ArmPose {
             psi: s.truth.psi,
             brake: s.brake,
             torque: s.tau,
-            torque_limit,
+            torque_limit: scene.actuator.torque_limit,
+            torque2: s.tau2,
+            motors: motors(scene),
+            brake_joint: brake_joint(scene),
             desired,
             t: trace.time(k),
             phase: s.phase.to_string(),
@@ -74,6 +80,21 @@ impl ArmPose {
     pub fn joints(&self) -> [(f64, f64); 3] {
         joints(self.lengths, self.phi, self.psi)
     }
+
+    /// Whether the brake disk is drawn: the brake's joint is not driven.
+    fn shows_brake(&self) -> bool {
+        !self.motors[self.brake_joint - 1]
+    }
+}
+
+/// Which of `scene`'s joints have a motor.
+pub(crate) fn motors(scene: &Scene) -> [bool; 2] {
+    scene.joints.map(|j| j.is_driven())
+}
+
+/// The joint `scene`'s brake sits on (2 without a brake, where the papers' arm has it).
+pub(crate) fn brake_joint(scene: &Scene) -> usize {
+    scene.brake.map_or(2, |b| b.joint)
 }
 
 /// `arm`'s total energy at `s` where gravity acts.
@@ -189,25 +210,58 @@ pub(crate) fn paint(painter: &Painter, rect: Rect, pose: &ArmPose, trail: &[(f64
         painter.circle_filled(p, 0.5 * w, faded(style::DESIRED, 0.45));
     }
 
-    paint_torque_arc(painter, &view, pose);
-
     let [base, elbow, end] = pose.joints().map(|q| view.to_screen(q));
+    if pose.motors[0] {
+        paint_torque_arc(
+            painter,
+            &view,
+            view.centre,
+            pose.phi,
+            pose.torque,
+            pose.torque_limit,
+        );
+    }
+    if pose.motors[1] {
+        let along = pose.phi + pose.psi;
+        paint_torque_arc(
+            painter,
+            &view,
+            elbow,
+            along,
+            pose.torque2,
+            pose.torque_limit,
+        );
+    }
+
     painter.line_segment([base, elbow], Stroke::new(w, color(style::LINK1)));
     painter.line_segment([elbow, end], Stroke::new(w, color(style::LINK2)));
     painter.circle_filled(end, 0.5 * w, color(style::LINK2));
     painter.circle_filled(base, 0.9 * w, color(style::JOINT));
-    // The brake disk at joint 2, coloured by its state.
-    painter.circle_filled(elbow, 0.95 * w, color(style::JOINT));
-    painter.circle_filled(elbow, 0.75 * w, color(style::brake(pose.brake)));
+    if pose.shows_brake() {
+        // The brake disk, coloured by its state.
+        let at = if pose.brake_joint == 1 { base } else { elbow };
+        painter.circle_filled(at, 0.95 * w, color(style::JOINT));
+        painter.circle_filled(at, 0.75 * w, color(style::brake(pose.brake)));
+    } else {
+        painter.circle_filled(elbow, 0.75 * w, color(style::JOINT));
+    }
 
+    let torques = match pose.motors {
+        [true, false] => format!("tau = {:+.2} N m", pose.torque),
+        [false, true] => format!("tau2 = {:+.2} N m", pose.torque2),
+        _ => format!(
+            "tau1 = {:+.2} N m   tau2 = {:+.2} N m",
+            pose.torque, pose.torque2
+        ),
+    };
+    let brake = if pose.shows_brake() {
+        format!("   brake: {}", pose.brake.as_str())
+    } else {
+        String::new()
+    };
     let mut text = format!(
-        "t = {:.3} s   phase: {}\nphi = {:+.4} rad   psi = {:+.4} rad\ntau = {:+.2} N m   brake: {}",
-        pose.t,
-        pose.phase,
-        pose.phi,
-        pose.psi,
-        pose.torque,
-        pose.brake.as_str()
+        "t = {:.3} s   phase: {}\nphi = {:+.4} rad   psi = {:+.4} rad\n{torques}{brake}",
+        pose.t, pose.phase, pose.phi, pose.psi,
     );
     if let Some(e) = pose.energy {
         text.push_str(&format!("\nenergy = {e:+.4} J   (gravity down)"));
@@ -235,37 +289,30 @@ fn ring(painter: &Painter, centre: Pos2, r: f32, stroke: Stroke) {
     painter.add(Shape::closed_line(pts, stroke));
 }
 
-/// An arc about joint 1 starting along link 1, of angle `pi * tau / tau_max` (a half turn at
-/// the limit), counter-clockwise for positive torque, with an arrowhead.
-fn paint_torque_arc(painter: &Painter, view: &View, pose: &ArmPose) {
+/// An arc about a joint (`at`, on screen) starting along its outer link (at angle `along`, as
+/// `phi` is), of angle `pi * torque / limit` (a half turn at the limit), counter-clockwise for
+/// positive torque, with an arrowhead.
+fn paint_torque_arc(painter: &Painter, view: &View, at: Pos2, along: f64, torque: f64, limit: f64) {
     let r = 1.9 * view.link_width() + 6.0;
-    let limit = pose.torque_limit.abs().max(1e-9);
-    let sweep = std::f64::consts::PI * (pose.torque / limit).clamp(-1.0, 1.0);
-    ring(
-        painter,
-        view.centre,
-        r,
-        Stroke::new(1.0, faded(style::TORQUE, 0.25)),
-    );
+    let limit = limit.abs().max(1e-9);
+    let sweep = std::f64::consts::PI * (torque / limit).clamp(-1.0, 1.0);
+    ring(painter, at, r, Stroke::new(1.0, faded(style::TORQUE, 0.25)));
     if sweep.abs() < 1e-3 {
         return;
     }
     let n = ((sweep.abs() * 24.0).ceil() as usize).max(2);
-    let at = |a: f64, rr: f32| {
+    let point = |a: f64, rr: f32| {
         let a = if view.turn == 0.0 { a } else { a + view.turn };
-        pos2(
-            view.centre.x + rr * a.cos() as f32,
-            view.centre.y - rr * a.sin() as f32,
-        )
+        pos2(at.x + rr * a.cos() as f32, at.y - rr * a.sin() as f32)
     };
     let pts: Vec<Pos2> = (0..=n)
-        .map(|i| at(pose.phi + sweep * i as f64 / n as f64, r))
+        .map(|i| point(along + sweep * i as f64 / n as f64, r))
         .collect();
     painter.add(Shape::line(pts, Stroke::new(3.0, color(style::TORQUE))));
-    let tip = pose.phi + sweep;
+    let tip = along + sweep;
     let back = tip - sweep.signum() * 0.35;
     painter.add(Shape::convex_polygon(
-        vec![at(tip, r), at(back, r + 6.0), at(back, r - 6.0)],
+        vec![point(tip, r), point(back, r + 6.0), point(back, r - 6.0)],
         color(style::TORQUE),
         Stroke::NONE,
     ));

@@ -7,8 +7,8 @@ use super::pose::{ArmPose, paint_stick};
 use crate::plot::sample_every;
 use crate::progress::Progress;
 use crate::record::Trace;
+use crate::scene::Scene;
 use std::path::{Path, PathBuf};
-use underarm_control::ArmParams;
 
 /// How [`render_run`] draws a run (default: 640x480 at 25 frames per second, a GIF, every
 /// frame written, a stick pose every 0.05 s).
@@ -65,11 +65,7 @@ pub(crate) fn trail(trace: &Trace, k: usize, lengths: [f64; 2]) -> Vec<(f64, f64
 
 /// A short animation of a run for `underarm run` (`[output] animation`): `dir/animation.gif`,
 /// 480x360 at 20 frames per second of simulated time.
-pub fn render_animation(
-    dir: &Path,
-    scene: &crate::scene::Scene,
-    trace: &Trace,
-) -> Result<PathBuf, RenderError> {
+pub fn render_animation(dir: &Path, scene: &Scene, trace: &Trace) -> Result<PathBuf, RenderError> {
     let opts = RenderOptions {
         width: 480,
         height: 360,
@@ -90,7 +86,7 @@ pub fn render_animation(
         (opts.width, opts.height),
     )?;
     for k in times {
-        let pose = ArmPose::from_trace(trace, k, &scene.arm, scene.actuator.torque_limit);
+        let pose = ArmPose::from_trace(trace, k, scene);
         animation.push(&gpu.render(&pose, &trail(trace, k, lengths))?)?;
     }
     animation.finish()?;
@@ -114,13 +110,12 @@ fn animation_every(samples: usize, control_period: f64, fps: u32) -> usize {
 /// (APNG) and `stick.png`, telling `progress` of each frame. Returns the files written.
 pub fn render_run(
     dir: &Path,
-    arm: &ArmParams,
-    torque_limit: f64,
+    scene: &Scene,
     trace: &Trace,
     opts: &RenderOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<PathBuf>, RenderError> {
-    let lengths = [arm.link1.length, arm.link2.length];
+    let lengths = [scene.arm.link1.length, scene.arm.link2.length];
     let mut gpu = Offscreen::new(opts.width, opts.height)?;
     let mut written = Vec::new();
     let frames_dir = dir.join("frames");
@@ -139,7 +134,7 @@ pub fn render_run(
     // Each frame goes to the encoder as it is drawn: memory does not grow with the run.
     progress.start(times.len() as u64);
     for (i, k) in times.into_iter().enumerate() {
-        let pose = ArmPose::from_trace(trace, k, arm, torque_limit);
+        let pose = ArmPose::from_trace(trace, k, scene);
         let frame = gpu.render(&pose, &trail(trace, k, lengths))?;
         if opts.frames {
             let path = frames_dir.join(format!("frame_{i:05}.png"));
@@ -155,7 +150,7 @@ pub fn render_run(
 
     let poses: Vec<ArmPose> = sample_every(trace, opts.stick_interval)
         .into_iter()
-        .map(|k| ArmPose::from_trace(trace, k, arm, torque_limit))
+        .map(|k| ArmPose::from_trace(trace, k, scene))
         .collect();
     let stick =
         gpu.render_with(|painter, rect| paint_stick(painter, rect, &poses, opts.stick_interval))?;

@@ -798,12 +798,20 @@ fn live_plots(ui: &mut Ui, live: &Live) {
         }
     }
     mini_plot(ui, "angle [rad]", &angles, &held);
-    mini_plot(
-        ui,
-        "torque [N m]",
-        &[("tau", col(&|k| trace.samples[k].tau), color(style::TORQUE))],
-        &held,
-    );
+    let motors = live.motors();
+    let mut torques = Vec::new();
+    if motors[0] {
+        let label = if motors[1] { "tau1" } else { "tau" };
+        torques.push((label, col(&|k| trace.samples[k].tau), color(style::TORQUE)));
+    }
+    if motors[1] {
+        torques.push((
+            "tau2",
+            col(&|k| trace.samples[k].tau2),
+            color(style::TORQUE2),
+        ));
+    }
+    mini_plot(ui, "torque [N m]", &torques, &held);
     ui.label(egui::RichText::new("t [s]; shaded: brake holding").size(11.0));
 }
 

@@ -32,6 +32,8 @@ pub enum Quantity {
     Stiffness,
     /// s.
     Time,
+    /// m/s² (`gravity`): from zero to twice Earth's at least.
+    Acceleration,
     /// A plain number, no unit.
     Number,
 }
@@ -42,7 +44,7 @@ impl Quantity {
     pub fn of(key: &str) -> Quantity {
         let k = key.rsplit('.').next().unwrap_or(key);
         match k {
-            "phi" | "psi" | "setpoint" | "phi_end" | "psi_end" => Quantity::Angle,
+            "phi" | "psi" | "setpoint" | "phi_end" | "psi_end" | "down" => Quantity::Angle,
             _ if k.starts_with("alpha") || k == "delta" || k.ends_with("_noise") => {
                 Quantity::AngleSize
             }
@@ -58,6 +60,7 @@ impl Quantity {
             | "amplitude" => Quantity::Torque,
             "stiffness" => Quantity::Stiffness,
             "duration" | "control_period" | "t_start" => Quantity::Time,
+            "gravity" => Quantity::Acceleration,
             _ if k.ends_with("_lag") => Quantity::Time,
             _ => Quantity::Number,
         }
@@ -77,6 +80,7 @@ impl Quantity {
             Quantity::Torque => "N m",
             Quantity::Stiffness => "N m/rad",
             Quantity::Time => "s",
+            Quantity::Acceleration => "m/s²",
         }
     }
 
@@ -93,6 +97,7 @@ impl Quantity {
                 (-r, r)
             }
             Quantity::Gain if value > 0.0 => (value / 10.0, value * 10.0),
+            Quantity::Acceleration => (0.0, 20.0f64.max(2.0 * value)),
             _ if value > 0.0 => (0.0, 2.0 * value),
             _ if value < 0.0 => (2.0 * value, 0.0),
             _ => (0.0, 1.0),
