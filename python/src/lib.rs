@@ -11,6 +11,7 @@ mod controller;
 mod errors;
 mod external;
 mod kind;
+mod model;
 mod render;
 mod resolved;
 mod run;
@@ -49,6 +50,7 @@ pub fn init(m: &Bound<'_, PyModule>, kinds: Registry) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<run::Run>()?;
     m.add_class::<controller::PyMeasurement>()?;
+    m.add_class::<model::Model>()?;
     m.add_class::<sim::Sim>()?;
     m.add_class::<vec_sim::VecSim>()?;
     m.add_class::<sweep::Sweep>()?;

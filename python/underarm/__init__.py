@@ -1,5 +1,6 @@
 """underarm from Python: scenes, runs with a controller written in Python, step-by-step
-simulation, Gymnasium environments (`import underarm.gym`) and sweeps, local or on Ray; and
+simulation, the arm's model (`Model`: dynamics, energy, linearization), Gymnasium environments
+(`import underarm.gym`) and sweeps, local or on Ray; and
 `python -m underarm`, the command line with controllers written in Python (`kind = "python"`).
 
 The simulation runs in Rust (the `underarm` crate); this package is a thin layer over it.
@@ -33,7 +34,7 @@ def _rust_module():
 
 
 _underarm = _rust_module()
-from ._underarm import Measurement, Run, Scene, Sim, VecSim  # noqa: E402
+from ._underarm import Measurement, Model, Run, Scene, Sim, VecSim  # noqa: E402
 from .errors import (
     Diverged,
     OutputError,
@@ -46,6 +47,7 @@ from .errors import (
 __all__ = [
     "Diverged",
     "Measurement",
+    "Model",
     "OutputError",
     "PlanRefused",
     "RefusalReason",
