@@ -81,20 +81,21 @@ fn shown(v: &Bound<'_, PyAny>) -> String {
     format!("{repr} ({kind})")
 }
 
-/// A torque: a real number (an int, a float or a numpy number), never a bool.
-fn torque(v: &Bound<'_, PyAny>) -> PyResult<f64> {
+/// A torque: a real number (an int, a float or a numpy number), never a bool; `what` names it
+/// in the message.
+fn torque(v: &Bound<'_, PyAny>, what: &str) -> PyResult<f64> {
     let number = !v.is_instance_of::<PyBool>() && !v.is_instance_of::<PyString>();
     match v.extract::<f64>() {
         Ok(t) if number => Ok(t),
         _ => Err(PyTypeError::new_err(format!(
-            "expected the torque to be a number (N m), got {}",
+            "expected {what} to be a number (N m), got {}",
             shown(v)
         ))),
     }
 }
 
-/// A controller's answer at step `k`: exactly `(torque, brake)`; anything else is an error
-/// naming the step.
+/// A controller's answer at step `k`: exactly `(torque, brake)` or `(torque, brake, torque2)`
+/// (joint 2's motor torque; 0 when not given); anything else is an error naming the step.
 fn command(out: &Bound<'_, PyAny>, k: usize) -> PyResult<Command> {
     let at = |e: PyErr| {
         let v = e.value(out.py());
@@ -109,18 +110,23 @@ fn command(out: &Bound<'_, PyAny>, k: usize) -> PyResult<Command> {
             PyTypeError::new_err(message)
         }
     };
+    const EXPECTED: &str = "expected a tuple (torque, brake) or (torque, brake, torque2)";
     let Ok(t) = out.cast::<PyTuple>() else {
-        return Err(at(PyTypeError::new_err("expected a tuple (torque, brake)")));
+        return Err(at(PyTypeError::new_err(EXPECTED)));
     };
-    if t.len() != 2 {
+    if !(2..=3).contains(&t.len()) {
         return Err(at(PyTypeError::new_err(format!(
-            "expected a tuple (torque, brake), got {} items",
+            "{EXPECTED}, got {} items",
             t.len()
         ))));
     }
+    let torque2 = match t.len() {
+        3 => torque(&t.get_item(2)?, "torque2").map_err(at)?,
+        _ => 0.0,
+    };
     Ok(Command {
-        torque: torque(&t.get_item(0)?).map_err(at)?,
-        torque2: 0.0,
+        torque: torque(&t.get_item(0)?, "the torque").map_err(at)?,
+        torque2,
         brake: brake(&t.get_item(1)?).map_err(at)?,
     })
 }
@@ -128,7 +134,7 @@ fn command(out: &Bound<'_, PyAny>, k: usize) -> PyResult<Command> {
 /// The first error the Python controller raised, and at which step.
 pub type Failure = Arc<Mutex<Option<(PyErr, usize)>>>;
 
-/// A Python callable `step(m, **keys) -> (torque, brake)` as a [`Controller`]. After an
+/// A Python callable `step(m, **keys) -> (torque, brake[, torque2])` as a [`Controller`]. After an
 /// exception it answers a NaN torque, which stops the run as a divergence (`bad_torque`) where
 /// no caller watches its [`Failure`]; a caller that does (`underarm.run`) raises the exception
 /// itself.

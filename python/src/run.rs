@@ -82,11 +82,11 @@ impl Run {
 /// a millisecond of wall time on a Rapier arm.
 const SIGNAL_EVERY: usize = 64;
 
-/// Runs `scene` with `controller` (a Python callable `step(m) -> (torque, brake)`) or, without
-/// one, the scene's own (a `kind = "python"` one as if given here); writes into `out` when given.
-/// An exception the controller raises (Ctrl-C's `KeyboardInterrupt` included) stops the run and
-/// is raised again, with the step it was raised at; nothing is written then. A run that
-/// diverged is written, then raised as `Diverged` with the `Run` as its `run`, unless
+/// Runs `scene` with `controller` (a Python callable `step(m) -> (torque, brake[, torque2])`) or,
+/// without one, the scene's own (a `kind = "python"` one as if given here); writes into `out`
+/// when given. An exception the controller raises (Ctrl-C's `KeyboardInterrupt` included) stops
+/// the run and is raised again, with the step it was raised at; nothing is written then. A run
+/// that diverged is written, then raised as `Diverged` with the `Run` as its `run`, unless
 /// `raise_on_diverge` is false.
 #[pyfunction]
 #[pyo3(signature = (scene, controller = None, out = None, raise_on_diverge = true))]

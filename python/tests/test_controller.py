@@ -83,11 +83,12 @@ def test_a_controller_answering_nonsense_is_a_type_error_at_its_step(scenes):
         (1.0, "expected a tuple \\(torque, brake\\)"),
         ((1.0, None), "brake command"),
         ((True, "engage"), "torque to be a number"),
-        ((1.0, "engage", 0.0), "3 items"),
+        ((1.0, "engage", 0.0, 0.0), "4 items"),
+        ((1.0, "engage", None), "torque2 to be a number"),
         (("1.0", "engage"), "torque to be a number"),
     ],
 )
-def test_an_answer_that_is_not_torque_and_brake_is_an_error_naming_its_step(scenes, answer, what):
+def test_an_answer_that_is_not_torque_brake_and_torque2_is_an_error_naming_its_step(scenes, answer, what):
     def controller(m):
         return answer if m.step == 250 else (0.0, "engage")
 
@@ -103,3 +104,37 @@ def test_numpy_numbers_and_bools_for_the_brake_are_answers(scenes):
     )
     assert set(run.trace["tau_cmd"]) == {0.5}
     assert run.trace["brake_cmd"][:2].tolist() == ["engage", "release"]
+
+
+def test_a_python_lqr_balances_the_acrobot_with_its_joint2_torque(scenes):
+    # The acrobot (joint 1 free, joint 2 a motor) driven from Python with the kind = "lqr"
+    # run's own gains, u = -K (x - top), answered as (torque, brake, torque2).
+    # tests/pendubot_acrobot.rs holds the built-in run's balance: within 1e-3 rad of the top
+    # from 2.34 s.
+    scene = underarm.Scene.load(scenes / "acrobot" / "balance.toml")
+    builtin = underarm.run(scene)
+    (k,) = builtin.summary["gains"]
+    top = np.array([np.pi, 0.0, 0.0, 0.0])
+
+    def lqr(m):
+        e = np.array([m.phi, m.psi, m.phi_dot, m.psi_dot]) - top
+        return 1.0, "release", -float(np.dot(k, e))
+
+    trace = underarm.run(scene, controller=lqr).trace
+    # Joint 1 has no motor: its answer, 1.0, is not applied; joint 2's is, within the limit.
+    assert set(trace["tau1"].tolist()) == {0.0}
+    assert np.abs(trace["tau2"]).max() <= scene.torque_limit
+    assert np.abs(trace["tau2"]).max() > 1.0
+    last = len(trace["t"]) - 1
+    assert abs(trace["phi"][last] - np.pi) < 1e-3 and abs(trace["psi"][last]) < 1e-3
+    # While the encoders read what they read in the built-in run the torques are its own, to
+    # the rounding of K's product (nalgebra sums in another order); the rounding moves the arm
+    # by 1e-12 rad within a second, which flips a count (3.1e-5 rad) late in the run (measured:
+    # at step 2251 of 3000). From there the runs differ by a few counts.
+    same = np.ones(len(trace["t"]), dtype=bool)
+    for c in ["phi_meas", "psi_meas"]:
+        same &= np.cumprod(trace[c] == builtin.trace[c]).astype(bool)
+    assert same.sum() > 1000
+    assert np.abs(trace["tau2"] - builtin.trace["tau2"])[same].max() < 1e-12
+    for c in ["phi", "psi"]:
+        assert np.abs(trace[c] - builtin.trace[c]).max() < 1e-3, c

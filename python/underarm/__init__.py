@@ -75,12 +75,14 @@ def run(scene, controller=None, out=None, raise_on_diverge=True):
     """Runs `scene` to its end and returns a `Run` (`.trace`, `.summary`, `.write(dir)`).
 
     `scene` is a `Scene` or a scene file's path (a scene without a `[controller]` table needs
-    `controller`). `controller` is a callable `controller(m) -> (torque, brake)` or an object
-    with `step(m)` (and, optionally, `reset()`, called once before the run); without one the
-    scene's own `[controller]` runs (`kind = "python"` included). `m` is a `Measurement` (`t`,
-    `step`, `phi`, `psi`, `phi_dot`, `psi_dot`: the sensors' readings), `torque` is a number in
-    N m (the actuator clips it) and `brake` is `"engage"` or `"release"` (or True/False); any
-    other answer is a `TypeError` or `ValueError` naming the step.
+    `controller`). `controller` is a callable `controller(m) -> (torque, brake)` (or `(torque,
+    brake, torque2)`) or an object with `step(m)` (and, optionally, `reset()`, called once
+    before the run); without one the scene's own `[controller]` runs (`kind = "python"`
+    included). `m` is a `Measurement` (`t`, `step`, `phi`, `psi`, `phi_dot`, `psi_dot`: the
+    sensors' readings), `torque` is joint 1's motor torque and `torque2` joint 2's (default 0),
+    numbers in N m (the actuator clips them; an undriven joint ignores its own), and `brake` is
+    `"engage"` or `"release"` (or True/False); any other answer is a `TypeError` or
+    `ValueError` naming the step.
 
     An exception the controller raises (Ctrl-C's `KeyboardInterrupt` included, which stops a
     built-in controller's run too, within 64 control periods) stops the run and comes back as
