@@ -1,10 +1,13 @@
 """`underarm.Model`: the scene's arm model from Python, checked against its own physics (finite
 differences, energy, the inverse of the forward dynamics) and against Rust runs."""
 
+import re
+
 import numpy as np
 import pytest
 
 import underarm
+from conftest import ROOT
 
 # A fully actuated arm with every term: gravity at the screen's down (the default `down`),
 # viscous and Coulomb friction on both joints, a joint-1 rotor.
@@ -77,6 +80,17 @@ def test_the_docs_line_linearizes_the_pendubot_at_the_top(pendubot):
     # B is M^-1's first column: joint 1's torque.
     minv = np.linalg.inv(pendubot.mass_matrix(x[:2]))
     assert np.allclose(B[2:, 0], minv[:, 0], rtol=1e-12)
+
+
+def test_the_docs_example_runs_as_written(monkeypatch):
+    # docs/python.md, "The model": its first code block, run from the repository's root.
+    page = (ROOT / "docs" / "python.md").read_text()
+    section = page[page.index("## The model") :]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    monkeypatch.chdir(ROOT)
+    names = {}
+    exec(code, names)
+    assert names["A"].shape == (4, 4) and names["B"].shape == (4, 1)
 
 
 def test_every_method_takes_one_state_or_many():
