@@ -11,6 +11,12 @@ use underarm_control::dynamics::Actuation;
 use underarm_control::nalgebra::Vector2;
 use underarm_control::{ArmModel, ArmState};
 
+/// `Model(scene)`: the model of the scene's arm, its links, joint-1 rotor inertia, friction,
+/// `[plant]` gravity and `down`, and its motors (the joints with `mode = "motor"`), defaults
+/// included. Every method takes numpy arrays of one state or `N` (docs/python.md, "The
+/// model"). A ValueError for an arm the model does not describe: a compliant gear
+/// (`[arm.gear]`, a third degree of freedom) or a joint-2 rotor (`[arm.joint2]
+/// rotor_inertia`).
 #[pyclass(module = "underarm._underarm", name = "Model", frozen)]
 pub struct Model {
     model: ArmModel,
@@ -119,6 +125,7 @@ const RATES: &str = "the joint rates [phi_dot, psi_dot]";
 const ACCELERATIONS: &str = "the joint accelerations [phi_ddot, psi_ddot]";
 
 impl Model {
+    /// `u` as rows of one torque per motor.
     fn inputs(&self, v: &Bound<'_, PyAny>) -> PyResult<Rows> {
         let m = self.act.motors();
         Rows::read(
@@ -128,20 +135,11 @@ impl Model {
             &format!("one torque per motor, N m: the arm has {m}"),
         )
     }
-
-    /// The joint torques of motor inputs `u` (an undriven joint's 0).
-    fn torques(&self, u: &[f64]) -> Vector2<f64> {
-        self.act.torques(u)
-    }
 }
 
 #[pymethods]
 impl Model {
-    /// The model of `scene`'s arm: its links, joint-1 rotor inertia, friction, `[plant]`
-    /// gravity and `down`, and its motors (the joints with `mode = "motor"`), defaults
-    /// included. A ValueError for an arm the model does not describe: a compliant gear
-    /// (`[arm.gear]`, a third degree of freedom) or a joint-2 rotor (`[arm.joint2]
-    /// rotor_inertia`).
+    /// The model of `scene`'s arm (the class's doc says what it holds and refuses).
     #[new]
     fn new(scene: PyRef<'_, Scene>) -> PyResult<Model> {
         let s = &scene.scene;
@@ -236,7 +234,7 @@ impl Model {
         Ok(map(x.py(), n, &[2], |i| {
             let acc = self
                 .model
-                .forward(&state(xs.row(i)), self.torques(us.row(i)));
+                .forward(&state(xs.row(i)), self.act.torques(us.row(i)));
             vec![acc.x, acc.y]
         }))
     }
@@ -286,7 +284,7 @@ impl Model {
         let lin: Vec<_> = (0..n.unwrap_or(1))
             .map(|i| {
                 self.model
-                    .linearize(&state(xs.row(i)), self.torques(us.row(i)), self.act)
+                    .linearize(&state(xs.row(i)), self.act.torques(us.row(i)), self.act)
             })
             .collect();
         // Row-major, as numpy lays them out.
