@@ -7,6 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+use underarm::plot::Sizing;
 use underarm::sweep::{self, Row, Status, SweepError, SweepResult};
 
 /// One run's row as Python values: `(run, [(key, value)], seed, [(draw.key, value)], status,
@@ -81,7 +82,10 @@ pub fn sweep_local(py: Python<'_>, scene: &Scene, threads: Option<usize>) -> PyR
         .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
     let result =
         py.detach(|| pool.install(|| sweep::run_scenes(runs, &underarm::progress::Silent)));
-    Ok(Sweep { result })
+    Ok(Sweep {
+        result,
+        sizing: Sizing::of(&scene.scene.output),
+    })
 }
 
 /// How many runs `scene`'s sweep has.
@@ -115,6 +119,7 @@ pub fn sweep_collect(scene: &Scene, rows: Vec<PyRow>) -> PyResult<Sweep> {
     let rows = rows.into_iter().map(from_py).collect::<PyResult<_>>()?;
     Ok(Sweep {
         result: sweep::collect(scene.scene.name.clone(), rows),
+        sizing: Sizing::of(&scene.scene.output),
     })
 }
 
@@ -122,6 +127,8 @@ pub fn sweep_collect(scene: &Scene, rows: Vec<PyRow>) -> PyResult<Sweep> {
 #[pyclass(module = "underarm._underarm", name = "SweepResult", frozen)]
 pub struct Sweep {
     result: SweepResult,
+    /// How the plots are drawn (the scene's `[output] figure_width`, `font_scale`).
+    sizing: Sizing,
 }
 
 fn value(row: &Row, column: &str) -> Option<f64> {
@@ -210,7 +217,7 @@ impl Sweep {
             // As `underarm sweep` writes: into a private staging folder, committed whole.
             let staging = underarm::staging::Staging::new(&dir).map_err(|e| e.to_string())?;
             sweep::write(staging.path(), &self.result).map_err(|e| e.to_string())?;
-            underarm::plot::write_sweep_plots(staging.path(), &self.result)
+            underarm::plot::write_sweep_plots_sized(staging.path(), &self.result, &self.sizing)
                 .map_err(|e| e.to_string())?;
             staging.commit().map_err(|e| e.to_string())
         })

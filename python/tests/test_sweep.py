@@ -111,3 +111,17 @@ def test_a_pd_sweeps_rows_say_how_each_run_ended(scenes):
         scene.set("controller.kp", kp)
         end = underarm.run(scene).summary["final_state"]
         assert [row[c] for c in state] == [end["phi"], end["psi"], end["phi_dot"], end["psi_dot"]]
+
+
+def test_a_sweeps_plots_written_from_python_are_the_clis_sized_for_a_column(scenes, tmp_path):
+    path = tmp_path / "column.toml"
+    path.write_text(corner_of_the_grid(scenes) + '\n[output]\nfigure_width = "3.4in"\n')
+    cli_summary(path)
+    underarm.sweep(underarm.Scene.load(path), backend="local").write(tmp_path / "py")
+    svgs = sorted(p.name for p in (tmp_path / "cli").glob("*.svg"))
+    assert "error_map_psi.svg" in svgs
+    for name in svgs:
+        cli, py = (tmp_path / d / name for d in ("cli", "py"))
+        assert py.read_bytes() == cli.read_bytes(), name
+    # drawn 3.4 in wide, as `[output] figure_width` asks
+    assert '<svg width="3.400in"' in (tmp_path / "py" / "error_map_psi.svg").read_text()[:100]
