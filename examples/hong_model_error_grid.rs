@@ -66,7 +66,15 @@ fn nominal(scene: &Scene) -> [(&'static str, f64); 5] {
 fn corner(row: &Row, nominal: &[(&str, f64)]) -> String {
     nominal
         .iter()
-        .map(|(k, v0)| format!("{:+.0}", 100.0 * (lookup(&row.point, k) / v0 - 1.0)))
+        .map(|(k, v0)| {
+            let v = row
+                .point
+                .iter()
+                .find(|(p, _)| p == k)
+                .and_then(|(_, v)| v.as_f64())
+                .unwrap_or(f64::NAN);
+            format!("{:+.0}", 100.0 * (v / v0 - 1.0))
+        })
         .collect::<Vec<_>>()
         .join(" | ")
 }

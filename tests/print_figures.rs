@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use underarm::experiment::Experiment;
 use underarm::plot::{self, Comparison, CornerErrors, RunInfo, Sizing, Window};
 use underarm::robustness::{Family, RobustnessSpec};
+use underarm::scene::sweep::GridValue::Float;
 use underarm::scene::{Engine, Scene};
 use underarm::sweep::{Row, SweepResult};
 
@@ -144,8 +145,11 @@ fn every_figure_in_a_column_has_text_of_8_pt_or_more() {
             rows.push(Row {
                 run: rows.len(),
                 point: vec![
-                    ("controller.target.phi".into(), f64::from(i) * 0.25),
-                    ("controller.target.psi".into(), 0.25 + f64::from(j) * 0.25),
+                    ("controller.target.phi".into(), Float(f64::from(i) * 0.25)),
+                    (
+                        "controller.target.psi".into(),
+                        Float(0.25 + f64::from(j) * 0.25),
+                    ),
                 ],
                 values: vec![("final_error.psi".into(), e)],
                 ..Row::default()

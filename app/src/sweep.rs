@@ -8,6 +8,7 @@ use crate::output::report_json;
 use crate::progress::Progress;
 use crate::safe_write::write_new;
 use crate::scene::sweep::DrawSpec;
+pub use crate::scene::sweep::GridValue;
 use crate::scene::{FieldError, Override, Scene, SceneError};
 pub use crate::shard::Shard;
 use rand::{Rng, SeedableRng};
@@ -23,8 +24,9 @@ use std::path::Path;
 pub struct Row {
     /// The run's index in the whole sweep (a shard runs some of them).
     pub run: usize,
-    /// The run's grid values, key by key.
-    pub point: Vec<(String, f64)>,
+    /// The run's grid values, key by key, each as its scene was given it (an integer where the
+    /// key is one, a word, a boolean).
+    pub point: Vec<(String, GridValue)>,
     /// The run's seed.
     pub seed: u64,
     /// The values `[sweep.draw]` drew for this run (`draw.release_lag`, ...).
@@ -181,7 +183,7 @@ pub enum SweepError {
 }
 
 /// `key = value, ...` of a grid point.
-fn label(point: &[(String, f64)]) -> String {
+fn label(point: &[(String, GridValue)]) -> String {
     point
         .iter()
         .map(|(k, v)| format!("{k} = {v}"))
@@ -209,14 +211,23 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
                 .into());
         }
     }
-    let mut points: Vec<Vec<(String, f64)>> = vec![Vec::new()];
+    let mut points: Vec<Vec<(String, GridValue)>> = vec![Vec::new()];
     for (key, axis) in &spec.grid {
+        // Each value as the point's scene text holds it: typed as the value it replaces.
+        let values: Vec<GridValue> = axis
+            .values()
+            .into_iter()
+            .map(|v| {
+                let written = base.written(&Override::new(key, v.to_toml()));
+                GridValue::from_toml(&written).unwrap_or(v)
+            })
+            .collect();
         points = points
             .into_iter()
             .flat_map(|p| {
-                axis.values().into_iter().map(move |v| {
+                values.iter().map(move |v| {
                     let mut p = p.clone();
-                    p.push((key.clone(), v));
+                    p.push((key.clone(), v.clone()));
                     p
                 })
             })
@@ -227,8 +238,10 @@ pub fn scenes_of(base: &Scene) -> Result<Vec<(Scene, Row)>, SweepError> {
     for point in points {
         let mut scene = base.clone();
         if !point.is_empty() {
-            let overrides: Vec<Override> =
-                point.iter().map(|(k, v)| Override::new(k, *v)).collect();
+            let overrides: Vec<Override> = point
+                .iter()
+                .map(|(k, v)| Override::new(k, v.to_toml()))
+                .collect();
             scene.apply(&overrides).map_err(|error| SweepError::Point {
                 point: label(&point),
                 error: Box::new(base.at_sweep_point(error, &point)),
@@ -399,7 +412,8 @@ fn run_chunk(chunk: Vec<(usize, Scene, Row)>) -> Vec<(usize, Row)> {
 pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
     let mut columns: Vec<String> = Vec::new();
     for row in &rows {
-        for (k, _) in row.point.iter().chain(&row.drawn).chain(&row.values) {
+        let grid = row.point.iter().map(|(k, _)| k);
+        for k in grid.chain(row.drawn.iter().chain(&row.values).map(|(k, _)| k)) {
             if !columns.contains(k) {
                 columns.push(k.clone());
             }
@@ -407,6 +421,11 @@ pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
     }
     let aggregates = columns
         .iter()
+        .filter(|c| {
+            // A grid key of words or booleans has no statistics.
+            rows.iter()
+                .all(|r| grid_value(r, c).is_none_or(|v| v.as_f64().is_some()))
+        })
         .filter_map(|c| {
             let xs: Vec<f64> = rows
                 .iter()
@@ -447,13 +466,22 @@ fn row_of(row: Row, result: Result<RunResult, ExperimentError>) -> Row {
     }
 }
 
+/// The run's value of a grid key, if `column` is one.
+fn grid_value<'a>(r: &'a Row, column: &str) -> Option<&'a GridValue> {
+    r.point.iter().find(|(k, _)| k == column).map(|(_, v)| v)
+}
+
+/// The run's number in `column`: a grid key's (where it is a number), a draw's or a result's.
 fn value(r: &Row, column: &str) -> Option<f64> {
-    r.point
-        .iter()
-        .chain(&r.drawn)
-        .chain(&r.values)
-        .find(|(k, _)| k == column)
-        .map(|(_, v)| *v)
+    match grid_value(r, column) {
+        Some(v) => v.as_f64(),
+        None => r
+            .drawn
+            .iter()
+            .chain(&r.values)
+            .find(|(k, _)| k == column)
+            .map(|(_, v)| *v),
+    }
 }
 
 /// A run's numbers: the runner's (how the run ended: its final state and, where an aim is
@@ -599,8 +627,8 @@ pub fn merge(base: &Scene, dirs: &[std::path::PathBuf]) -> Result<SweepResult, S
             let known: Vec<&String> = base
                 .point
                 .iter()
-                .chain(&base.drawn)
                 .map(|(k, _)| k)
+                .chain(base.drawn.iter().map(|(k, _)| k))
                 .collect();
             let mut values = Vec::new();
             for (key, cell) in header.iter().zip(&f).skip(lead) {
@@ -684,8 +712,16 @@ pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
         }
         for c in &r.columns {
             line.push(',');
-            if let Some(v) = value(row, c) {
-                line.push_str(num.format(v));
+            match grid_value(row, c) {
+                Some(GridValue::Float(v)) => line.push_str(num.format(*v)),
+                Some(GridValue::Integer(i)) => line.push_str(&i.to_string()),
+                Some(GridValue::Bool(b)) => line.push_str(if *b { "true" } else { "false" }),
+                Some(GridValue::Word(w)) => line.push_str(&csv_text(w)),
+                None => {
+                    if let Some(v) = value(row, c) {
+                        line.push_str(num.format(v));
+                    }
+                }
             }
         }
         writeln!(w, "{line}")?;

@@ -7,13 +7,44 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use underarm::sweep::{self, Row, Status, SweepError, SweepResult};
+use underarm::sweep::{self, GridValue, Row, Status, SweepError, SweepResult};
+
+/// A grid value in Python: a bool, an int, a float or a str.
+#[derive(FromPyObject, IntoPyObject)]
+pub enum PyGridValue {
+    Bool(bool),
+    Integer(i64),
+    Float(f64),
+    Word(String),
+}
+
+impl From<GridValue> for PyGridValue {
+    fn from(v: GridValue) -> Self {
+        match v {
+            GridValue::Bool(b) => PyGridValue::Bool(b),
+            GridValue::Integer(i) => PyGridValue::Integer(i),
+            GridValue::Float(f) => PyGridValue::Float(f),
+            GridValue::Word(w) => PyGridValue::Word(w),
+        }
+    }
+}
+
+impl From<PyGridValue> for GridValue {
+    fn from(v: PyGridValue) -> Self {
+        match v {
+            PyGridValue::Bool(b) => GridValue::Bool(b),
+            PyGridValue::Integer(i) => GridValue::Integer(i),
+            PyGridValue::Float(f) => GridValue::Float(f),
+            PyGridValue::Word(w) => GridValue::Word(w),
+        }
+    }
+}
 
 /// One run's row as Python values: `(run, [(key, value)], seed, [(draw.key, value)], status,
 /// (reason, reason_code), [(column, value)])`.
 type PyRow = (
     usize,
-    Vec<(String, f64)>,
+    Vec<(String, PyGridValue)>,
     u64,
     Vec<(String, f64)>,
     String,
@@ -24,9 +55,8 @@ type PyRow = (
 fn to_py(row: Row) -> PyRow {
     let status = row.status.as_str().to_string();
     let why = (row.status.reason().into(), row.status.code().into());
-    (
-        row.run, row.point, row.seed, row.drawn, status, why, row.values,
-    )
+    let point = row.point.into_iter().map(|(k, v)| (k, v.into())).collect();
+    (row.run, point, row.seed, row.drawn, status, why, row.values)
 }
 
 fn from_py((run, point, seed, drawn, status, (reason, code), values): PyRow) -> PyResult<Row> {
@@ -37,7 +67,7 @@ fn from_py((run, point, seed, drawn, status, (reason, code), values): PyRow) -> 
     })?;
     Ok(Row {
         run,
-        point,
+        point: point.into_iter().map(|(k, v)| (k, v.into())).collect(),
         seed,
         drawn,
         status,
@@ -124,13 +154,16 @@ pub struct Sweep {
     result: SweepResult,
 }
 
-fn value(row: &Row, column: &str) -> Option<f64> {
-    row.point
+/// The run's value in `column`: a grid key's as its type, else a number.
+fn value(row: &Row, column: &str) -> Option<PyGridValue> {
+    if let Some((_, v)) = row.point.iter().find(|(k, _)| k == column) {
+        return Some(v.clone().into());
+    }
+    row.drawn
         .iter()
-        .chain(&row.drawn)
         .chain(&row.values)
         .find(|(k, _)| k == column)
-        .map(|(_, v)| *v)
+        .map(|(_, v)| PyGridValue::Float(*v))
 }
 
 #[pymethods]

@@ -456,25 +456,32 @@ fn builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     text: &Text,
     x_desc: bool,
+    y_area: f64,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut b = ChartBuilder::on(area);
     b.margin(0.6 * text.small)
         .x_label_area_size(if x_desc { 2.6 } else { 1.5 } * text.small)
-        .y_label_area_size(4.2 * text.small);
+        .y_label_area_size(y_area);
     b
 }
+
+/// The y axis's label area, in units of the small text: its tick labels and description.
+pub(crate) const Y_AREA_EM: f64 = 4.2;
 
 /// The plotting area's size in pixels that [`chart`] leaves inside `area`.
 pub(crate) fn plot_dims<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &Text,
 ) -> Result<(u32, u32), DrawError> {
-    let c = builder(area, text, true).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    let c =
+        builder(area, text, true, Y_AREA_EM * text.small).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
     Ok(c.plotting_area().dim_in_pixel())
 }
 
 /// Tick labels on the y axis.
-const Y_LABELS: usize = 5;
+pub(crate) const Y_LABELS: usize = 5;
+/// Ticks on a chart's x axis, at most.
+pub(crate) const X_LABELS: usize = 6;
 
 /// The common chart frame: optional caption, label areas sized for the text, and the axes
 /// (tick labels, descriptions, a light mesh) drawn. A y range too narrow for plotters' labels
@@ -501,14 +508,40 @@ pub(crate) struct TickLabels<'f> {
 pub(crate) fn chart_with<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
+    x: (&Range, &str),
+    y: (&Range, &str),
+    text: &Text,
+    labels: TickLabels,
+) -> Result<Chart<'a, DB>, DrawError> {
+    let y_area = Y_AREA_EM * text.small;
+    chart_counted(
+        area,
+        caption,
+        x,
+        y,
+        text,
+        labels,
+        (X_LABELS, Y_LABELS),
+        y_area,
+    )
+}
+
+/// [`chart_with`] with at most `counts` ticks on x and y (one per category on an axis of
+/// categories, at 0, 1, 2, ...) and a y label area `y_area` pixels wide.
+#[allow(clippy::too_many_arguments)] // a chart's frame, each part its own
+pub(crate) fn chart_counted<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
     (x, x_desc): (&Range, &str),
     (y, y_desc): (&Range, &str),
     text: &Text,
     labels: TickLabels,
+    (x_count, y_count): (usize, usize),
+    y_area: f64,
 ) -> Result<Chart<'a, DB>, DrawError> {
-    let ticks = axis::Ticks::new(*y, Y_LABELS);
+    let ticks = axis::Ticks::new(*y, y_count);
     let offset = ticks.offset();
-    let mut b = builder(area, text, !x_desc.is_empty());
+    let mut b = builder(area, text, !x_desc.is_empty(), y_area);
     if !caption.is_empty() {
         b.caption(caption, (FONT, text.label));
     }
@@ -528,8 +561,8 @@ pub(crate) fn chart_with<'a, DB: DrawingBackend>(
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
-        .x_labels(6)
-        .y_labels(Y_LABELS)
+        .x_labels(x_count)
+        .y_labels(y_count)
         .x_label_formatter(&x_label)
         .y_label_formatter(&y_label)
         .label_style((FONT, text.small))
@@ -584,6 +617,7 @@ mod tests {
             y,
             error,
             floor: 2.6e-4,
+            ..ErrorMap::default()
         };
         let (mx, my) = map.panels()[0];
         assert!((mx.lo + 0.5 * step).abs() < 1e-12 && (mx.hi - 6.5 * step).abs() < 1e-12);

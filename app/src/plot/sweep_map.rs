@@ -1,7 +1,7 @@
 //! A sweep's error map: one cell per target of the grid (Arai's `phi_end` x `psi_end` grid),
 //! coloured by the error on a log scale.
 
-use super::{DrawError, FONT, Figure, Layers, Range, Text, chart};
+use super::{DrawError, FONT, Figure, Layers, Range, Text, TickLabels, Y_LABELS, chart_counted};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -34,6 +34,11 @@ pub struct ErrorMap {
     pub x: Vec<f64>,
     /// See `x`.
     pub y: Vec<f64>,
+    /// An axis of categories (words, booleans): one label per centre, the centres `0, 1, 2,
+    /// ...`; empty for an axis of numbers.
+    pub x_categories: Vec<String>,
+    /// See `x_categories`.
+    pub y_categories: Vec<String>,
     /// `|error|` per cell, row-major (`error[row * x.len() + col]`); NaN marks a failed run.
     pub error: Vec<f64>,
     /// Errors at or below this are drawn in the coolest colour (for example the encoder step).
@@ -72,6 +77,16 @@ impl ErrorMap {
     }
 }
 
+/// The tick label at `v` on an axis of `names`: the name at a centre, nothing between.
+fn category(names: &[String], v: f64) -> String {
+    let i = v.round();
+    if (v - i).abs() < 1e-6 && i >= 0.0 {
+        names.get(i as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
 /// A cell's label: the error to two digits, or `fail` for a failed run.
 fn label(e: f64) -> String {
     if e.is_finite() {
@@ -107,12 +122,39 @@ impl Figure for ErrorMap {
         let (w, _) = root.dim_in_pixel();
         let (map, bar) = root.split_horizontally(w - (7.0 * layers.text.small) as u32);
         let (xr, yr) = (cells(&self.x), cells(&self.y));
-        let mut c = chart(
+        let x_names = |v: &f64| category(&self.x_categories, *v);
+        let y_names = |v: &f64| category(&self.y_categories, *v);
+        let labels = TickLabels {
+            x: (!self.x_categories.is_empty()).then_some(&x_names as &dyn Fn(&f64) -> String),
+            y: (!self.y_categories.is_empty()).then_some(&y_names as &dyn Fn(&f64) -> String),
+        };
+        let count = |names: &[String], numbers: usize| {
+            if names.is_empty() {
+                numbers
+            } else {
+                names.len()
+            }
+        };
+        // A label area wide enough for the longest category on y, beside the axis's name.
+        let font = TextStyle::from((FONT, layers.text.small).into_font());
+        let mut widest = 0u32;
+        for name in &self.y_categories {
+            widest = widest.max(root.estimate_text_size(name, &font)?.0);
+        }
+        let y_area =
+            (super::Y_AREA_EM * layers.text.small).max(f64::from(widest) + 2.2 * layers.text.small);
+        let mut c = chart_counted(
             &map,
             "",
             (&xr, &self.x_label),
             (&yr, &self.y_label),
             &layers.text,
+            labels,
+            (
+                count(&self.x_categories, super::X_LABELS),
+                count(&self.y_categories, Y_LABELS),
+            ),
+            y_area,
         )?;
         let (lo, hi) = self.scale();
         let colour = |e: f64| -> RGBColor {
@@ -129,7 +171,6 @@ impl Figure for ErrorMap {
             f64::from(pw) / self.x.len().max(1) as f64,
             f64::from(ph) / self.y.len().max(1) as f64,
         );
-        let font = TextStyle::from((FONT, layers.text.small).into_font());
         let fits = |text: &str, lines: f64| -> Result<bool, DrawError> {
             let (w, h) = root.estimate_text_size(text, &font)?;
             Ok(f64::from(w) <= 0.92 * cell.0 && lines * 1.15 * f64::from(h) <= 0.92 * cell.1)

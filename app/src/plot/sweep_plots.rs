@@ -2,6 +2,7 @@
 //! for several runs the histogram of each (Arai's grid and 100 repetitions).
 
 use super::{ErrorMap, Histogram, PlotError, Sizing, write_sized};
+use crate::scene::sweep::GridValue;
 use crate::sweep::SweepResult;
 use std::path::{Path, PathBuf};
 
@@ -70,21 +71,15 @@ fn error_map(r: &SweepResult, errors: &[f64], column: &str) -> Option<ErrorMap> 
     if first.point.len() != 2 {
         return None;
     }
-    let axis = |i: usize| {
-        let mut v: Vec<f64> = r.rows.iter().map(|row| row.point[i].1).collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    };
-    let (x, y) = (axis(0), axis(1));
-    if x.len() * y.len() != r.rows.len() {
+    let (x, y) = (GridAxis::of(r, 0), GridAxis::of(r, 1));
+    if x.centres.len() * y.centres.len() != r.rows.len() {
         return None;
     }
     let mut error = vec![f64::NAN; r.rows.len()];
     for (row, e) in r.rows.iter().zip(errors) {
-        let col = x.iter().position(|v| *v == row.point[0].1)?;
-        let line = y.iter().position(|v| *v == row.point[1].1)?;
-        error[line * x.len() + col] = *e;
+        let col = x.position(&row.point[0].1)?;
+        let line = y.position(&row.point[1].1)?;
+        error[line * x.centres.len() + col] = *e;
     }
     let floor = errors
         .iter()
@@ -95,11 +90,79 @@ fn error_map(r: &SweepResult, errors: &[f64], column: &str) -> Option<ErrorMap> 
         title: format!("{}: |{column}|", r.scene),
         x_label: first.point[0].0.clone(),
         y_label: first.point[1].0.clone(),
-        x,
-        y,
+        x_categories: x.labels(),
+        y_categories: y.labels(),
+        x: x.centres,
+        y: y.centres,
         error,
         floor: if floor.is_finite() { floor } else { 1e-9 },
     })
+}
+
+/// One grid key's axis in a plot: its values as numbers, ascending, where all are numbers;
+/// else its values as categories, in the grid's order, at `0, 1, 2, ...`.
+struct GridAxis {
+    /// Where each value is drawn, in the axis's order.
+    centres: Vec<f64>,
+    /// The categories, in the axis's order (empty for numbers).
+    categories: Vec<GridValue>,
+}
+
+impl GridAxis {
+    /// The axis of the `i`-th grid key of `r`'s rows.
+    fn of(r: &SweepResult, i: usize) -> GridAxis {
+        let all: Vec<&GridValue> = r
+            .rows
+            .iter()
+            .filter_map(|row| row.point.get(i))
+            .map(|(_, v)| v)
+            .collect();
+        let numbers: Option<Vec<f64>> = all.iter().map(|v| v.as_f64()).collect();
+        if let Some(mut v) = numbers {
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            return GridAxis {
+                centres: v,
+                categories: Vec::new(),
+            };
+        }
+        let mut categories: Vec<GridValue> = Vec::new();
+        for v in all {
+            if !categories.contains(v) {
+                categories.push(v.clone());
+            }
+        }
+        GridAxis {
+            centres: (0..categories.len()).map(|i| i as f64).collect(),
+            categories,
+        }
+    }
+
+    /// The categories' tick labels.
+    fn labels(&self) -> Vec<String> {
+        self.categories.iter().map(category_label).collect()
+    }
+
+    /// Where `v` falls on the axis.
+    fn position(&self, v: &GridValue) -> Option<usize> {
+        if self.categories.is_empty() {
+            let x = v.as_f64()?;
+            self.centres.iter().position(|c| *c == x)
+        } else {
+            self.categories.iter().position(|c| c == v)
+        }
+    }
+}
+
+/// A category's label: a word as it is (clipped), a boolean or a number as written.
+fn category_label(v: &GridValue) -> String {
+    match v {
+        GridValue::Word(w) if w.chars().count() > 24 => {
+            format!("{}...", w.chars().take(21).collect::<String>())
+        }
+        GridValue::Word(w) => w.clone(),
+        v => v.to_string(),
+    }
 }
 
 #[cfg(test)]
@@ -114,8 +177,8 @@ mod tests {
             for j in 0..2 {
                 rows.push(Row {
                     point: vec![
-                        ("controller.target.phi".into(), i as f64),
-                        ("controller.target.psi".into(), j as f64),
+                        ("controller.target.phi".into(), GridValue::Float(i as f64)),
+                        ("controller.target.psi".into(), GridValue::Integer(j)),
                     ],
                     values: vec![("final_error.psi".into(), -1e-4 * (1 + i + 3 * j) as f64)],
                     ..Row::default()
@@ -153,5 +216,36 @@ mod tests {
             ]
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_word_or_boolean_key_is_an_axis_of_categories_in_the_grids_order() {
+        let mut rows = Vec::new();
+        for (i, word) in ["per_period", "none"].into_iter().enumerate() {
+            for (j, held) in [true, false].into_iter().enumerate() {
+                rows.push(Row {
+                    point: vec![
+                        ("controller.feedback".into(), GridValue::Word(word.into())),
+                        ("controller.hold".into(), GridValue::Bool(held)),
+                    ],
+                    values: vec![("final_error.psi".into(), (1 + i + 2 * j) as f64)],
+                    ..Row::default()
+                });
+            }
+        }
+        let r = SweepResult {
+            scene: "words".into(),
+            rows,
+            columns: vec!["final_error.psi".into()],
+            aggregates: vec![],
+        };
+        let map = error_map(&r, &[1.0, 3.0, 2.0, 4.0], "final_error.psi").unwrap();
+        assert_eq!(
+            (map.x.clone(), map.y.clone()),
+            (vec![0.0, 1.0], vec![0.0, 1.0])
+        );
+        assert_eq!(map.x_categories, ["per_period", "none"]);
+        assert_eq!(map.y_categories, ["true", "false"]);
+        assert_eq!(map.error, vec![1.0, 2.0, 3.0, 4.0]);
     }
 }

@@ -209,6 +209,12 @@ impl Scene {
         overrides::get(&self.document(), key)
     }
 
+    /// The value `o` gives its key in this scene's text: its own, typed as the value it
+    /// replaces (see [`Override::new`]).
+    pub(crate) fn written(&self, o: &Override) -> toml::Value {
+        overrides::written(&self.document(), o)
+    }
+
     /// Sets one dotted key (see [`Override::new`]) and reads the scene again, through every
     /// check of the loader; on an error the scene is left as it was.
     pub fn set(&mut self, key: &str, value: impl Into<toml::Value>) -> Result<(), SceneError> {
@@ -257,7 +263,11 @@ impl Scene {
     /// An error of one of this scene's sweep points (`point`: its grid keys and values): about
     /// a grid key, it is placed at that key's `grid` entry, where the value came from, not at
     /// the base scene's line for the key.
-    pub fn at_sweep_point(&self, mut error: SceneError, point: &[(String, f64)]) -> SceneError {
+    pub fn at_sweep_point(
+        &self,
+        mut error: SceneError,
+        point: &[(String, sweep::GridValue)],
+    ) -> SceneError {
         let swept = error
             .key
             .as_deref()

@@ -90,6 +90,15 @@ fn to_edit(v: &toml::Value) -> Value {
         .expect("a TOML value's text reads back as one")
 }
 
+/// The value [`set`] writes for `o` in `doc`: `o`'s, typed as the value it replaces.
+pub(crate) fn written(doc: &DocumentMut, o: &Override) -> toml::Value {
+    let mut item = Some(doc.as_item());
+    for part in o.key.split('.') {
+        item = item.and_then(Item::as_table_like).and_then(|t| t.get(part));
+    }
+    typed(item.and_then(Item::as_value), &o.value)
+}
+
 /// Sets `o.key` in `doc`, creating tables on the way. Whether the document still makes a
 /// scene is for the loader to say.
 pub(crate) fn set(doc: &mut DocumentMut, o: &Override) -> Result<(), FieldError> {
