@@ -91,3 +91,33 @@ fn a_plot_window_must_hold_part_of_the_run() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_shard_count_is_bounded() {
+    for shard in ["1/1000000", "1/18446744073709551616", "0/3"] {
+        refused(
+            "bounds-shard",
+            &["sweep", "pd.toml", "--shard", shard],
+            "expected K/N with 1 <= K <= N <= 100000 (a shard a run at most)",
+        );
+    }
+}
+
+#[test]
+fn the_viewers_frames_and_the_stick_interval_are_bounded() {
+    for frames in ["0", "1000001", "18446744073709551615"] {
+        refused(
+            "bounds-view-frames",
+            &["view", "pd.toml", "--frames", frames],
+            "expected 1 to 1000000 frames",
+        );
+    }
+    for interval in ["inf", "nan", "0", "-1"] {
+        let flag = format!("--stick-interval={interval}");
+        refused(
+            "bounds-stick-interval",
+            &["render", "pd.toml", &flag],
+            "expected a finite time over 0 s",
+        );
+    }
+}

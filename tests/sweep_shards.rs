@@ -196,3 +196,42 @@ fn merge_refuses_shards_of_another_sweep_cut_or_not_files() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn merge_refuses_shards_whose_table_file_changed() {
+    // The scene names a torque table: a shard run before the table was edited is of another
+    // sweep, though the scene's text is the same.
+    let dir = scratch("sweep-table");
+    let table = "t,tau\n0.0,0.0\n0.02,0.5\n0.04,0.0\n";
+    std::fs::write(dir.join("pulse.csv"), table).unwrap();
+    let scene = SCENE.replace(
+        "torque = { kind = \"step\", amplitude = 0.1 }",
+        "torque = { kind = \"table\", file = \"pulse.csv\" }",
+    );
+    let scene = scene.replace(
+        "grid = { \"controller.torque.amplitude\" = [0.1, 1e9, 0.3] }\n",
+        "",
+    );
+    std::fs::write(dir.join("s.toml"), &scene).unwrap();
+    let run = |shard: &str, out: &str| {
+        let o = underarm(&["sweep", "s.toml", "--shard", shard, "--out", out], &dir);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run("1/2", "p1");
+    std::fs::write(dir.join("pulse.csv"), table.replace("0.5", "0.6")).unwrap();
+    run("2/2", "p2");
+    let err = merge_refused(&dir, &["p1", "p2"], &[]);
+    assert!(err.contains("p1: made with another `pulse.csv`"), "{err}");
+    // With the table back as p1 ran, p2 is the foreign one; with both of one table, they merge.
+    std::fs::write(dir.join("pulse.csv"), table).unwrap();
+    let err = merge_refused(&dir, &["p1", "p2"], &[]);
+    assert!(err.contains("p2: made with another `pulse.csv`"), "{err}");
+    run("2/2", "p2again");
+    let out = underarm(&["merge", "s.toml", "p1", "p2again", "--out", "m"], &dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

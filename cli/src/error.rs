@@ -78,7 +78,7 @@ pub(crate) enum Error {
     Threads(#[from] rayon::ThreadPoolBuildError),
     /// `render` options out of range (exit 2).
     #[cfg(feature = "render")]
-    #[error("--width, --height and --stick-interval must be positive")]
+    #[error("--width and --height must be positive")]
     RenderOptions,
     /// Frames the adapter cannot draw (exit 2) or a renderer that fails before the run (exit 1).
     #[cfg(feature = "render")]

@@ -28,8 +28,8 @@ pub(crate) struct RenderArgs {
     /// Write only the animation and stick.png, not every frame.
     #[arg(long)]
     pub(crate) no_frames: bool,
-    /// Seconds between the stick diagram's poses.
-    #[arg(long, default_value_t = 0.05)]
+    /// Seconds between the stick diagram's poses, over 0 (every sample at most).
+    #[arg(long, default_value_t = 0.05, value_parser = crate::flags::interval)]
     pub(crate) stick_interval: f64,
     /// Exit 3 when the controller's goal failed or it warned (after writing the results).
     #[arg(long)]
@@ -48,8 +48,8 @@ pub(crate) enum Format {
 pub(crate) struct ViewArgs {
     /// The scene (the embedded default if none).
     pub(crate) scene: Option<PathBuf>,
-    /// Close after this many frames (a smoke test).
-    #[arg(long)]
+    /// Close after this many frames, 1 to 1000000 (a smoke test).
+    #[arg(long, value_parser = crate::flags::frames)]
     pub(crate) frames: Option<u64>,
     /// Save the last frame as PNG (with --frames).
     #[arg(long, requires = "frames")]
@@ -70,11 +70,7 @@ pub(crate) struct ViewArgs {
 
 pub(crate) fn render(registry: &Registry, args: RenderArgs) -> Result<(), Error> {
     let scene = load(registry, args.scene.as_deref(), &args.edits)?;
-    if args.width == 0
-        || args.height == 0
-        || args.stick_interval.is_nan()
-        || args.stick_interval <= 0.0
-    {
+    if args.width == 0 || args.height == 0 {
         return Err(Error::RenderOptions);
     }
     match Offscreen::check_size(args.width, args.height) {
