@@ -100,6 +100,9 @@ pub(crate) enum Error {
     #[cfg(feature = "render")]
     #[error(transparent)]
     View(#[from] ViewError),
+    /// A physics check of `bench` failed (exit 1): its files are written.
+    #[error("bench: {0}")]
+    BenchCheck(String),
     /// Scenes that failed `check` (exit 2); each one's errors are printed as it is checked.
     #[error("{failed} scene(s) failed their checks")]
     Checks { failed: usize },
@@ -124,7 +127,8 @@ impl Error {
             | Error::Plot(_)
             | Error::Diverged { .. }
             | Error::SweepDiverged { .. }
-            | Error::Threads(_) => ExitCode::FAILURE,
+            | Error::Threads(_)
+            | Error::BenchCheck(_) => ExitCode::FAILURE,
             Error::GoalFailed { .. } | Error::Warned { .. } => ExitCode::from(EXIT_STRICT),
             #[cfg(feature = "render")]
             Error::RenderOptions => bad,

@@ -112,6 +112,9 @@ pub(crate) enum Command {
         /// Shorter runs (a smoke check of the benchmark itself).
         #[arg(long)]
         quick: bool,
+        /// Output folder for the bench's files (default: out/bench).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run a scene and render it off-screen: frames/, an animation and stick.png (plus the run's
     /// files and plots).
@@ -321,9 +324,8 @@ fn main_with(cli: Cli, registry: &Registry) -> Result<(), Error> {
             threads,
             edits,
         } => robustness(registry, &scene, &edits, out, runs, threads),
-        Command::Bench { quick } => {
-            bench::run(quick);
-            Ok(())
+        Command::Bench { quick, out } => {
+            bench::run(quick, &out.unwrap_or_else(|| PathBuf::from("out/bench")))
         }
         #[cfg(feature = "render")]
         Command::Render(args) => render::render(registry, args),

@@ -190,7 +190,7 @@ impl Lqr {
     }
 
     /// The torques at both joints that hold the goal.
-    pub(crate) fn goal_torques(&self) -> Vector2<f64> {
+    pub fn goal_torques(&self) -> Vector2<f64> {
         self.u_goal
     }
 

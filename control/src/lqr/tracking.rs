@@ -149,8 +149,9 @@ impl Tracking {
         })
     }
 
-    /// The reference `[x_ref, tau_ref]` and the gains at time `t`, linear between samples.
-    pub(crate) fn at(&self, t: f64) -> ([f64; 6], Matrix2x4<f64>, Vector2<f64>) {
+    /// The reference `[x_ref, tau_ref]` and the gains `K`, `k` at time `t`, linear between
+    /// samples.
+    pub fn at(&self, t: f64) -> ([f64; 6], Matrix2x4<f64>, Vector2<f64>) {
         let r = &self.reference;
         let (k, w) = r.locate(t);
         let j = (k + 1).min(r.t.len() - 1);

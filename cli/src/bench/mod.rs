@@ -1,5 +1,9 @@
 //! `underarm bench`: plant and end-to-end speed, measured in one run on this machine.
 
+mod mujoco;
+mod swing_up;
+
+use crate::error::Error;
 use std::f64::consts::TAU;
 use std::path::Path;
 use std::time::Instant;
@@ -10,16 +14,21 @@ use underarm::plant::rapier::RapierPlant;
 use underarm::plant::{Plant, PlantInput};
 use underarm::progress::Silent;
 use underarm::scene::{Engine, Scene};
+use underarm::staging::Staging;
 use underarm::sweep::{self, Row};
 
 /// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
 const MUJOCO_300S_RUN: f64 = 2.75;
 
-pub(crate) fn run(quick: bool) {
+/// Measures everything, with `quick` on shorter runs, and writes the bench's files (the
+/// MuJoCo model and log of the swing-up) into `out`.
+pub(crate) fn run(quick: bool, out: &Path) -> Result<(), Error> {
+    let staging = Staging::new(out)?;
+    let scratch = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
     // The free elbow under a sine: the former default scene.
     let scene = Scene::parse(
         "scenes/open_loop_sine.toml",
-        include_str!("../../scenes/open_loop_sine.toml"),
+        include_str!("../../../scenes/open_loop_sine.toml"),
         std::path::Path::new("."),
     )
     .expect("the shipped sine scene parses");
@@ -51,8 +60,7 @@ pub(crate) fn run(quick: bool) {
         );
     }
 
-    let out = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
-    let three = end_to_end(&scene, &out);
+    let three = end_to_end(&scene, &scratch.join("sine"));
     println!(
         "end to end, the 3 s sine scene with its files written: {:.4} s",
         three
@@ -62,7 +70,7 @@ pub(crate) fn run(quick: bool) {
     let mut rows = Vec::new();
     for engine in [Engine::Rapier, Engine::Analytic] {
         long.plant.engine = engine;
-        rows.push((engine, end_to_end(&long, &out)));
+        rows.push((engine, end_to_end(&long, &scratch.join("sine"))));
     }
     println!(
         "end to end, a {} s free-elbow run at 1 ms, every step written:",
@@ -77,9 +85,17 @@ pub(crate) fn run(quick: bool) {
             per_300 / MUJOCO_300S_RUN
         );
     }
-    let _ = std::fs::remove_dir_all(&out);
 
     sweep_against_mujoco(&scene, if quick { 20 } else { 200 });
+    let mut failed = Vec::new();
+    failed.extend(swing_up::run(quick, staging.path(), out, &scratch).err());
+    let _ = std::fs::remove_dir_all(&scratch);
+    staging.commit()?;
+    println!("the bench's files: {}", out.display());
+    match failed.is_empty() {
+        true => Ok(()),
+        false => Err(Error::BenchCheck(failed.join("; "))),
+    }
 }
 
 /// The sweep work of issue 10 in one run: `runs` open-loop runs of the 3 s default scene (free
@@ -203,48 +219,14 @@ struct MuJoCo {
     rk4: (f64, Vec<f64>),
 }
 
-/// The Python with MuJoCo: `UNDERARM_MUJOCO_PYTHON`, else `target/mujoco-venv` (made by
-/// `scripts/mujoco-venv`), else `python3`.
-fn mujoco_python() -> String {
-    if let Ok(p) = std::env::var("UNDERARM_MUJOCO_PYTHON") {
-        return p;
-    }
-    let venv = Path::new("target/mujoco-venv/bin/python");
-    if venv.exists() {
-        return venv.display().to_string();
-    }
-    "python3".into()
-}
-
 fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, String> {
-    let python = mujoco_python();
-    let script = std::env::temp_dir().join(format!("underarm-mujoco-{}.py", std::process::id()));
-    std::fs::write(&script, MUJOCO_SCRIPT).map_err(|e| e.to_string())?;
-    let output = std::process::Command::new(&python)
-        .arg(&script)
-        .args([runs, steps, threads, 3].map(|n| n.to_string()))
-        .output();
-    let _ = std::fs::remove_file(&script);
-    let absent = format!(
-        "`{python}` has no `mujoco` (run scripts/mujoco-venv, or set UNDERARM_MUJOCO_PYTHON)"
-    );
-    let output = output.map_err(|e| format!("{absent}: {e}"))?;
-    if !output.status.success() {
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        return Err(if stderr.contains("No module named") {
-            absent
-        } else {
-            format!("{python} failed: {}", stderr.trim())
-        });
-    }
-    let v: serde_json::Value =
-        serde_json::from_slice(&output.stdout).map_err(|e| format!("unreadable output: {e}"))?;
+    let args = [runs, steps, threads, 3].map(|n| n.to_string());
+    let v = mujoco::run("rollout", MUJOCO_SCRIPT, &args, &serde_json::Value::Null)?;
     let run = |key: &str| -> Result<(f64, Vec<f64>), String> {
-        let secs = v[format!("{key}_s")].as_f64();
-        let psi: Option<Vec<f64>> = v[format!("{key}_psi")]
-            .as_array()
-            .and_then(|a| a.iter().map(|x| x.as_f64()).collect());
-        secs.zip(psi).ok_or_else(|| format!("no {key} result"))
+        Ok((
+            mujoco::number(&v, &format!("{key}_s"))?,
+            mujoco::numbers(&v, &format!("{key}_psi"))?,
+        ))
     };
     Ok(MuJoCo {
         version: v["version"].as_str().unwrap_or("?").to_string(),
@@ -253,7 +235,7 @@ fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, S
     })
 }
 
-const MUJOCO_SCRIPT: &str = include_str!("../../scripts/mujoco_rollout.py");
+const MUJOCO_SCRIPT: &str = include_str!("../../../scripts/mujoco_rollout.py");
 
 fn steps_per_second(mut plant: impl Plant, steps: usize) -> f64 {
     let start = Instant::now();
@@ -291,10 +273,11 @@ fn sine(k: usize) -> PlantInput {
     }
 }
 
+/// Seconds to run `scene` and write its files into `out`.
 fn end_to_end(scene: &Scene, out: &std::path::Path) -> f64 {
     let start = Instant::now();
     let result = Experiment::new(scene)
-        .expect("the sine scene's plan is accepted")
+        .expect("the bench scenes' plans are accepted")
         .run();
     let staging = underarm::staging::Staging::new(out).expect("the temporary folder is writable");
     output::write_run(staging.path(), &result).expect("the temporary folder is writable");

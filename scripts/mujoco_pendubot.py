@@ -1,0 +1,139 @@
+"""The pendubot swing-up of `underarm bench` in a MuJoCo Python loop: the MJCF of the arm made
+here from the scene's values (read from the JSON file named by the first argument, so the two
+cannot drift), RK4 at the scene's control period, the same controller (the feedforward and
+time-varying LQR gains underarm computed, then its LQR at the top) applied every step from the
+exact state, every step logged (time, angles, rates, torque) and written as CSV.
+
+Input keys: link1/link2 ({length, mass, com, inertia about the COM}), rotor_inertia, friction
+([[viscous, coulomb]] per joint), gravity, down, dt, steps, torque_limit, initial ([phi, psi,
+phi', psi']), track (rows [phi_ref, psi_ref, phi'_ref, psi'_ref, tau_ref, K1..K4, k]: u = tau +
+K (x - x_ref) + k, one a step while tracking), hold ({goal, u, k}: u = u_goal - K (x - goal)),
+repeats, mjcf (where to write the model), log (where to write the CSV).
+Prints one JSON object: the version, `loop_s` (the loop alone) and `total_s` (the loop and the
+CSV written), each the best of `repeats`, and phi, psi after every step of the last repeat. Run
+by `underarm bench` (see `scripts/mujoco-venv` for a Python that has MuJoCo)."""
+import json
+import math
+import sys
+import time
+
+import mujoco
+
+ARM = """<mujoco model="pendubot">
+  <!-- Written by scripts/mujoco_pendubot.py from the scene's values. -->
+  <option timestep="{dt!r}" integrator="RK4" gravity="{gx!r} 0 {gz!r}">
+    <flag contact="disable"/>
+  </option>
+  <worldbody>
+    <body name="link1">
+      <joint name="joint1" type="hinge" axis="0 1 0" armature="{armature!r}"
+             damping="{damping1!r}" frictionloss="{frictionloss1!r}"/>
+      <inertial pos="0 0 {c1!r}" mass="{m1!r}" diaginertia="{i1!r} {i1!r} {i1!r}"/>
+      <body name="link2" pos="0 0 {l1!r}">
+        <joint name="joint2" type="hinge" axis="0 1 0"
+               damping="{damping2!r}" frictionloss="{frictionloss2!r}"/>
+        <inertial pos="0 0 {c2!r}" mass="{m2!r}" diaginertia="{i2!r} {i2!r} {i2!r}"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="tau1" joint="joint1" ctrllimited="true" ctrlrange="-{limit!r} {limit!r}"/>
+  </actuator>
+</mujoco>
+"""
+
+
+def mjcf(s):
+    """The arm hangs along -z at zero angles, the joints turn about +y; gravity pulls at the
+    angle `down` from the arm's zero direction, measured as the joints turn."""
+    l1, l2 = s["link1"], s["link2"]
+    (v1, c1), (v2, c2) = s["friction"]
+    g, down = s["gravity"], s["down"]
+    return ARM.format(
+        dt=s["dt"],
+        gx=-g * math.sin(down),
+        gz=-g * math.cos(down),
+        armature=s["rotor_inertia"],
+        damping1=v1,
+        frictionloss1=c1,
+        damping2=v2,
+        frictionloss2=c2,
+        c1=-l1["com"],
+        m1=l1["mass"],
+        i1=l1["inertia"],
+        l1=-l1["length"],
+        c2=-l2["com"],
+        m2=l2["mass"],
+        i2=l2["inertia"],
+        limit=s["torque_limit"],
+    )
+
+
+def wrap(a):
+    """As underarm wraps an angle error into [-pi, pi]."""
+    return a - 2 * math.pi * round(a / (2 * math.pi))
+
+
+def swing(model, data, s):
+    """One run of the controller from the initial state: the log's rows."""
+    mujoco.mj_resetData(model, data)
+    data.qpos[:] = s["initial"][:2]
+    data.qvel[:] = s["initial"][2:]
+    mujoco.mj_forward(model, data)
+    track, hold = s["track"], s["hold"]
+    g1, g2, g3, g4 = hold["goal"]
+    ug = hold["u"]
+    h1, h2, h3, h4 = hold["k"]
+    dt, limit = s["dt"], s["torque_limit"]
+    qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+    log = []
+    for k in range(s["steps"]):
+        p1, p2 = qpos[0], qpos[1]
+        v1, v2 = qvel[0], qvel[1]
+        if k < len(track):
+            r1, r2, r3, r4, tau, k1, k2, k3, k4, k0 = track[k]
+            u = tau + k1 * wrap(p1 - r1) + k2 * wrap(p2 - r2) + k3 * (v1 - r3) + k4 * (v2 - r4) + k0
+        else:
+            u = ug - (h1 * wrap(p1 - g1) + h2 * wrap(p2 - g2) + h3 * (v1 - g3) + h4 * (v2 - g4))
+        u = min(max(u, -limit), limit)
+        ctrl[0] = u
+        mujoco.mj_step(model, data)
+        log.append((k * dt, p1, p2, v1, v2, u))
+    return log
+
+
+def write(path, log):
+    with open(path, "w") as f:
+        f.write("time,phi,psi,phi_dot,psi_dot,tau1\n")
+        f.write("".join("%r,%r,%r,%r,%r,%r\n" % row for row in log))
+
+
+def main():
+    with open(sys.argv[1]) as f:
+        s = json.load(f)
+    xml = mjcf(s)
+    with open(s["mjcf"], "w") as f:
+        f.write(xml)
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    best_loop = best_total = float("inf")
+    for _ in range(s["repeats"]):
+        start = time.perf_counter()
+        log = swing(model, data, s)
+        loop = time.perf_counter() - start
+        write(s["log"], log)
+        best_loop = min(best_loop, loop)
+        best_total = min(best_total, time.perf_counter() - start)
+    # The state after each step: the next row's, and the final one.
+    after = log[1:] + [(0.0, data.qpos[0], data.qpos[1])]
+    out = {
+        "version": mujoco.__version__,
+        "loop_s": best_loop,
+        "total_s": best_total,
+        "phi": [r[1] for r in after],
+        "psi": [r[2] for r in after],
+    }
+    print(json.dumps(out))
+
+
+main()
