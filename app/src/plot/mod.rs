@@ -21,6 +21,7 @@ pub mod series;
 pub mod stick;
 mod sweep_map;
 mod sweep_plots;
+mod work_precision;
 
 pub(crate) use axis::Range;
 pub(crate) use axis::decimate;
@@ -38,6 +39,7 @@ pub use series::{Marks, TimeSeries, Window};
 pub(crate) use stick::{StickDiagram, sample_every};
 pub use sweep_map::ErrorMap;
 pub use sweep_plots::{write_sweep_plots, write_sweep_plots_sized};
+pub use work_precision::{WorkPanel, WorkPoint, WorkPrecision, pareto};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

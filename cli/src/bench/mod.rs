@@ -2,6 +2,7 @@
 
 mod mujoco;
 mod swing_up;
+mod work_precision;
 
 use crate::error::Error;
 use std::f64::consts::TAU;
@@ -20,18 +21,22 @@ use underarm::sweep::{self, Row};
 /// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
 const MUJOCO_300S_RUN: f64 = 2.75;
 
+/// The free elbow under a sine: the former default scene.
+fn sine_scene() -> Scene {
+    Scene::parse(
+        "scenes/open_loop_sine.toml",
+        include_str!("../../../scenes/open_loop_sine.toml"),
+        Path::new("."),
+    )
+    .expect("the shipped sine scene parses")
+}
+
 /// Measures everything, with `quick` on shorter runs, and writes the bench's files (the
 /// MuJoCo model and log of the swing-up) into `out`.
 pub(crate) fn run(quick: bool, out: &Path) -> Result<(), Error> {
     let staging = Staging::new(out)?;
     let scratch = std::env::temp_dir().join(format!("underarm-bench-{}", std::process::id()));
-    // The free elbow under a sine: the former default scene.
-    let scene = Scene::parse(
-        "scenes/open_loop_sine.toml",
-        include_str!("../../../scenes/open_loop_sine.toml"),
-        std::path::Path::new("."),
-    )
-    .expect("the shipped sine scene parses");
+    let scene = sine_scene();
     let cfg = scene.plant_config();
     let scale = if quick { 10 } else { 1 };
     let rapier = steps_per_second(RapierPlant::new(&cfg), 300_000 / scale);
@@ -89,6 +94,7 @@ pub(crate) fn run(quick: bool, out: &Path) -> Result<(), Error> {
     sweep_against_mujoco(&scene, if quick { 20 } else { 200 });
     let mut failed = Vec::new();
     failed.extend(swing_up::run(quick, staging.path(), out, &scratch).err());
+    work_precision::run(&scene, &swing_up::scene(&scratch), quick, staging.path())?;
     let _ = std::fs::remove_dir_all(&scratch);
     staging.commit()?;
     println!("the bench's files: {}", out.display());

@@ -2,6 +2,9 @@
 
 use std::path::Path;
 
+/// The script that runs MuJoCo on an arm of a scene's values (`scripts/mujoco_arm.py`).
+pub(super) const ARM: &str = include_str!("../../../scripts/mujoco_arm.py");
+
 /// The Python with MuJoCo: `UNDERARM_MUJOCO_PYTHON`, else `target/mujoco-venv` (made by
 /// `scripts/mujoco-venv`), else `python3`.
 fn python() -> String {
@@ -50,6 +53,30 @@ pub(super) fn run(
         });
     }
     serde_json::from_slice(&output.stdout).map_err(|e| format!("unreadable output of {name}: {e}"))
+}
+
+/// `rest` (an object) with the arm's keys of `scripts/mujoco_arm.py` added: `arm`'s values
+/// and the motor's `torque_limit`.
+pub(super) fn arm(
+    arm: &underarm_control::ArmParams,
+    torque_limit: f64,
+    rest: serde_json::Value,
+) -> serde_json::Value {
+    let link = |l: &underarm_control::Link| serde_json::json!({"length": l.length, "mass": l.mass, "com": l.com, "inertia": l.inertia});
+    let (j1, j2) = (&arm.joint1, &arm.joint2);
+    let mut v = serde_json::json!({
+        "link1": link(&arm.link1),
+        "link2": link(&arm.link2),
+        "rotor_inertia": arm.rotor_inertia,
+        "friction": [[j1.viscous, j1.coulomb], [j2.viscous, j2.coulomb]],
+        "gravity": arm.gravity.g,
+        "down": arm.gravity.down,
+        "torque_limit": torque_limit,
+    });
+    if let (Some(v), serde_json::Value::Object(rest)) = (v.as_object_mut(), rest) {
+        v.extend(rest);
+    }
+    v
 }
 
 /// The number array `v[key]`.

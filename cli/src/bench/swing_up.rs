@@ -1,7 +1,7 @@
 //! The pendubot swing-up against MuJoCo (issue 22, item 8): `scenes/pendubot/swingup.toml` (the
 //! iLQR trajectory tracked with time-varying LQR, then LQR at the top, gravity on) end to end
 //! with its files written, against a MuJoCo Python loop of the same arm
-//! (`scripts/mujoco_pendubot.py`: the MJCF made from the scene's values, RK4 at the control
+//! (`scripts/mujoco_arm.py`: the MJCF made from the scene's values, RK4 at the control
 //! period, the same feedforward and gains applied every step, every step logged). Both arms
 //! must reach the top: a wrong MJCF would not.
 
@@ -18,13 +18,12 @@ use underarm_control::lqr::{Feedback, Lqr, Tracking, Weights, nearest_equilibriu
 
 const SCENE: &str = include_str!("../../../scenes/pendubot/swingup.toml");
 const TRAJECTORY: &str = include_str!("../../../scenes/pendubot/swingup_trajectory.csv");
-const SCRIPT: &str = include_str!("../../../scripts/mujoco_pendubot.py");
 
 /// "At the top": both angles within this of the upright arm, rad (issue 22's swing-up band).
 const TOP: f64 = 0.01;
 
 /// The scene, read from a copy of its files in `scratch`.
-fn scene(scratch: &Path) -> Scene {
+pub(super) fn scene(scratch: &Path) -> Scene {
     let dir = scratch.join("pendubot");
     std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
     std::fs::write(dir.join("swingup_trajectory.csv"), TRAJECTORY)
@@ -319,27 +318,23 @@ struct Swing {
 
 /// The scene's arm, the law and the timing for the script, and its answer.
 fn mujoco_swing(scene: &Scene, law: &Law, repeats: usize, out: &Path) -> Result<Swing, String> {
-    let link = |l: &underarm_control::Link| serde_json::json!({"length": l.length, "mass": l.mass, "com": l.com, "inertia": l.inertia});
-    let a = &scene.arm;
     let i = scene.initial;
-    let input = serde_json::json!({
-        "link1": link(&a.link1),
-        "link2": link(&a.link2),
-        "rotor_inertia": a.rotor_inertia,
-        "friction": [[a.joint1.viscous, a.joint1.coulomb], [a.joint2.viscous, a.joint2.coulomb]],
-        "gravity": a.gravity.g,
-        "down": a.gravity.down,
-        "dt": scene.timing.control_period,
-        "steps": scene.steps(),
-        "torque_limit": law.torque_limit,
-        "initial": [i.phi, i.psi, i.phi_dot, i.psi_dot],
-        "track": law.track,
-        "hold": {"goal": law.goal, "u": law.u_goal, "k": law.k_hold},
-        "repeats": repeats,
-        "mjcf": out.join(MJCF),
-        "log": out.join(LOG),
-    });
-    let v = mujoco::run("pendubot", SCRIPT, &[], &input)?;
+    let input = mujoco::arm(
+        &scene.arm,
+        law.torque_limit,
+        serde_json::json!({
+            "job": "swing",
+            "dt": scene.timing.control_period,
+            "steps": scene.steps(),
+            "initial": [i.phi, i.psi, i.phi_dot, i.psi_dot],
+            "track": law.track,
+            "hold": {"goal": law.goal, "u": law.u_goal, "k": law.k_hold},
+            "repeats": repeats,
+            "mjcf": out.join(MJCF),
+            "log": out.join(LOG),
+        }),
+    );
+    let v = mujoco::run("pendubot", mujoco::ARM, &[], &input)?;
     Ok(Swing {
         version: v["version"].as_str().unwrap_or("?").to_string(),
         loop_s: mujoco::number(&v, "loop_s")?,
