@@ -57,6 +57,7 @@ pub fn value(s: &Scene, key: &str) -> Option<Option<Value>> {
         "arm.joint1.rotor_inertia" if s.gear.is_none() => float(arm.rotor_inertia),
         "arm.joint2.viscous" => float(arm.joint2.viscous),
         "arm.joint2.coulomb" => float(arm.joint2.coulomb),
+        "arm.joint1.mode" => word(&format!("{:?}", s.joints[0]).to_lowercase()),
         "arm.joint2.mode" => word(&format!("{:?}", s.joints[1]).to_lowercase()),
         "arm.gear.stiffness" => return gear(|g, _| float(g.stiffness)),
         "arm.gear.damping" => return gear(|g, _| float(g.damping)),
@@ -95,6 +96,8 @@ pub fn value(s: &Scene, key: &str) -> Option<Option<Value>> {
             Engine::Rapier => "rapier",
             Engine::Analytic => "analytic",
         }),
+        "plant.gravity" => float(s.plant.gravity.g),
+        "plant.down" => float(s.plant.gravity.down),
         "plant.substeps" => int(s.plant.substeps as u64),
         "plant.solver_iterations" => int(s.plant.solver_iterations as u64),
         "output.dir" => s

@@ -114,14 +114,18 @@ impl VecSim {
         Ok(self.measurements(py))
     }
 
-    /// One control period for the arms where `active` is true: `torques` (N m) and `brakes`
-    /// (true: engage). Returns every arm's measurement `(n, 4)` and whether it has diverged.
+    /// One control period for the arms where `active` is true: `torques` (joint 1's motor, N m),
+    /// `brakes` (true: engage) and `torques2` (joint 2's motor, N m; default: 0 for every arm),
+    /// as `Sim.apply` takes them. Returns every arm's measurement `(n, 4)` and whether it has
+    /// diverged.
+    #[pyo3(signature = (torques, brakes, active, torques2 = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         torques: PyReadonlyArray1<'py, f64>,
         brakes: PyReadonlyArray1<'py, bool>,
         active: PyReadonlyArray1<'py, bool>,
+        torques2: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Stepped<'py>> {
         let n = self.arms.len();
         let (torques, brakes, active) =
@@ -129,6 +133,12 @@ impl VecSim {
         check_len("torques", torques.len(), n)?;
         check_len("brakes", brakes.len(), n)?;
         check_len("active", active.len(), n)?;
+        let zeros = vec![0.0; n];
+        let torques2 = match &torques2 {
+            Some(t) => t.as_slice()?,
+            None => &zeros[..],
+        };
+        check_len("torques2", torques2.len(), n)?;
         py.detach(|| {
             self.arms.par_iter_mut().enumerate().for_each(|(i, arm)| {
                 if !active[i] || arm.diverged {
@@ -141,7 +151,7 @@ impl VecSim {
                 };
                 match arm.exp.apply(Command {
                     torque: torques[i],
-                    torque2: 0.0,
+                    torque2: torques2[i],
                     brake,
                 }) {
                     Ok(()) => arm.measured = arm.exp.sense(),

@@ -33,6 +33,42 @@ else (arm, sensors, brake, actuator, duration) is.
 "vector_entry_point")``) steps N arms per call in Rust (`underarm.VecSim`); its ``render()``
 gives one frame per arm (``render_size`` default 320x240), and its window shows them in rows of
 four.
+
+The vertical double pendulum, one motor (`DoublePendulumEnv`, `DoublePendulumVectorEnv`):
+
+- ``underarm/Pendubot-v0``: joint 1 driven, joint 2 free (or passive), as
+  ``scenes/pendubot/*.toml``;
+- ``underarm/Acrobot-v0``: joint 2 driven, joint 1 free (or passive), as
+  ``scenes/acrobot/*.toml``.
+
+``gymnasium.make("underarm/Pendubot-v0", scene="scenes/pendubot/swingup.toml",
+task="swingup")``: the scene gives the arm, ``[plant] gravity`` and ``down``, the sensors, the
+actuator and the duration; its ``[controller]`` and ``[initial]`` are not used, a ``[brake]`` is
+released throughout. A scene whose
+driven joints are not the robot's, or without gravity, is refused (``ValueError``).
+
+- ``task="swingup"`` (default): from hanging at rest (``phi = down``, ``psi = 0``), plus a
+  uniform perturbation of both angles by up to ``initial_noise`` rad (default 0);
+  ``task="balance"``: from the top (``phi = down + pi``, ``psi = 0``) with both angles off by a
+  uniform draw of up to ``initial_noise`` rad (default 0.05), at rest. Both from the env's
+  generator: a seeded reset is deterministic.
+- Action: ``[a]``, ``a`` in [-1, 1]: the motor's torque (the pendubot's joint 1, the acrobot's
+  joint 2) as a fraction of ``actuator.torque_limit``.
+- Observation: ``[phi - phi_goal, psi, phi_dot, psi_dot]`` as the sensors read them, the angles
+  wrapped to [-pi, pi) (rad, rad/s; the rates within the plant's runaway speed, 1e4 rad/s):
+  the upright goal ``(down + pi, 0)`` is the origin.
+- Reward: dfki's quadratic cost to the goal (`double_pendulum`'s
+  ``analysis/benchmark.py``, ``compute_cost`` in mode ``"free"``, with the weights of its
+  ``leaderboard/*/robustness_v1/benchmark_controller.py``, commit 1e8544e6): each step
+  ``-(e^T Q e + R u^2) / steps``, with ``e`` the true state's wrapped error from the goal,
+  ``u`` the motor's command in N m, ``Q = diag(1, 1, 0.01, 0.01)``, ``R = 1`` and ``steps`` the
+  scene's control periods; at the scene's duration ``-e^T Qf e`` more, ``Qf = diag(100, 100,
+  10, 10)``. An episode's return is minus dfki's cost: the running cost's mean plus the final
+  cost (`dfki_cost`).
+- Termination: the plant diverged. Truncation: at the scene's duration.
+- ``render_mode="rgb_array"`` as for Arm-v0, the goal drawn as the ghost arm.
+
+``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")`` steps N of them in Rust.
 """
 
 import os
@@ -45,7 +81,14 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 
 from . import Diverged, Sim, VecSim, _scene, _underarm
 
-__all__ = ["ArmEnv", "ArmVectorEnv", "default_reward"]
+__all__ = [
+    "ArmEnv",
+    "ArmVectorEnv",
+    "DoublePendulumEnv",
+    "DoublePendulumVectorEnv",
+    "default_reward",
+    "dfki_cost",
+]
 
 _LOW = np.full(6, -np.inf)
 _HIGH = np.full(6, np.inf)
@@ -321,6 +364,293 @@ class ArmVectorEnv(VectorEnv):
         return self._obs(measured), rewards, terminated, truncated, {}
 
 
+# dfki's cost weights (double_pendulum, leaderboard/*/robustness_v1/benchmark_controller.py,
+# commit 1e8544e6): the state's [pos1, pos2, vel1, vel2], the torque, the final state.
+_Q = np.array([1.0, 1.0, 0.01, 0.01])
+_R = 1.0
+_QF = np.array([100.0, 100.0, 10.0, 10.0])
+
+# The robots: which joint each drives (0: joint 1, 1: joint 2).
+_MOTOR = {"pendubot": 0, "acrobot": 1}
+_TASKS = ("swingup", "balance")
+# The default `initial_noise` of each task, rad.
+_INITIAL_NOISE = {"swingup": 0.0, "balance": 0.05}
+
+# The rates' bound, rad/s: the plant's runaway speed (`RUNAWAY_SPEED`, app/src/plant/mod.rs),
+# beyond which it has diverged.
+_MAX_RATE = 1e4
+_PENDULUM_HIGH = np.array([np.pi, np.pi, _MAX_RATE, _MAX_RATE])
+_PENDULUM_LOW = -_PENDULUM_HIGH
+
+
+def _wrap(x):
+    """Angles to [-pi, pi)."""
+    return (np.asarray(x) + np.pi) % (2 * np.pi) - np.pi
+
+
+def _quadratic(e, w):
+    """``e^T diag(w) e`` of each row of `e`, summed in the same order whatever the rows (a
+    vectorized env's rewards equal a single env's bit for bit)."""
+    return sum(w[j] * e[:, j] ** 2 for j in range(4))
+
+
+def dfki_cost(errors, torques, final_error):
+    """dfki's cost of a run (`compute_cost`, mode ``"free"``): the mean over the steps of ``e^T
+    Q e + R u^2`` plus ``e_f^T Qf e_f``; `errors` ``(steps, 4)`` the wrapped errors from the goal,
+    `torques` ``(steps,)`` N m, `final_error` ``(4,)``."""
+    errors, torques = np.asarray(errors), np.asarray(torques)
+    running = (_quadratic(errors, _Q) + _R * torques**2).mean()
+    return float(running + _quadratic(np.asarray(final_error).reshape(1, 4), _QF)[0])
+
+
+class _Pendulum:
+    """A scene checked for a robot and a task: the motor, the hanging and the goal states."""
+
+    def __init__(self, scene, robot, task, initial_noise):
+        if robot not in _MOTOR:
+            raise ValueError(f"expected robot 'pendubot' or 'acrobot', got {robot!r}")
+        if task not in _TASKS:
+            raise ValueError(f"expected task 'swingup' or 'balance', got {task!r}")
+        self.scene, self.robot, self.task = scene, robot, task
+        self.motor = _MOTOR[robot]
+        modes = [scene.get("arm.joint1.mode"), scene.get("arm.joint2.mode")]
+        driven = [m == "motor" for m in modes]
+        if driven != [i == self.motor for i in range(2)]:
+            raise ValueError(
+                f"the {robot} drives joint {self.motor + 1} only; scene {scene.file!r} has "
+                f"[arm.joint1] mode = {modes[0]!r}, [arm.joint2] mode = {modes[1]!r}"
+            )
+        if not scene.get("plant.gravity") > 0:
+            raise ValueError(f"the {robot} needs gravity: scene {scene.file!r} has [plant] gravity = 0")
+        down = scene.get("plant.down")
+        self.hanging = np.array([down, 0.0, 0.0, 0.0])
+        self.goal = np.array([down + np.pi, 0.0, 0.0, 0.0])
+        noise = _INITIAL_NOISE[task] if initial_noise is None else float(initial_noise)
+        self.initial_noise = noise
+        self.torque_limit = scene.torque_limit
+        self.steps = scene.steps
+
+    def initial(self, rng, n):
+        """`n` initial states, ``(n, 4)``, drawn from `rng`."""
+        start = self.goal if self.task == "balance" else self.hanging
+        states = np.tile(start, (n, 1))
+        if self.initial_noise:
+            states[:, :2] += rng.uniform(-self.initial_noise, self.initial_noise, size=(n, 2))
+        return states
+
+    def torques(self, actions):
+        """The motors' commands ``(n, 2)`` (joint 1's, joint 2's) for actions ``(n, 1)``."""
+        t = np.zeros((len(actions), 2))
+        t[:, self.motor] = np.clip(actions[:, 0], -1.0, 1.0) * self.torque_limit
+        return t
+
+    def errors(self, states):
+        """The states' errors from the goal, angles wrapped, ``(n, 4)``."""
+        e = np.asarray(states, dtype=np.float64) - self.goal
+        e[:, :2] = _wrap(e[:, :2])
+        return e
+
+    def observations(self, measured):
+        return self.errors(measured)
+
+    def rewards(self, states, torques, final):
+        """Minus dfki's cost of each step; `final` where the run ends."""
+        e = self.errors(states)
+        u = torques[:, self.motor]
+        r = -(_quadratic(e, _Q) + _R * u**2) / self.steps
+        return r - np.where(final, _quadratic(e, _QF), 0.0)
+
+
+class DoublePendulumEnv(gymnasium.Env):
+    """The pendubot or the acrobot, one arm; see the module's documentation."""
+
+    metadata = {"render_modes": _RENDER_MODES}
+
+    def __init__(
+        self,
+        scene,
+        robot,
+        task="swingup",
+        initial_noise=None,
+        render_mode=None,
+        render_size=(640, 480),
+    ):
+        scene = _scene(scene)
+        self.pendulum = _Pendulum(scene, robot, task, initial_noise)
+        self.sim = Sim(scene)
+        self.task = task
+        self.action_space = _action_space(False)
+        self.observation_space = spaces.Box(_PENDULUM_LOW, _PENDULUM_HIGH, dtype=np.float64)
+        self.measurement = None
+        self.render_mode = _render_mode(render_mode)
+        self.metadata = {**self.metadata, "render_fps": 1.0 / scene.control_period}
+        self.render_size = tuple(int(x) for x in render_size)
+        self._renderer = None
+        self._window = None
+        if self.render_mode is not None:
+            self._renderer = _underarm.Renderer(*self.render_size)
+        if self.render_mode == "human":
+            self._window = _Window(f"underarm: {scene.name} ({robot}, {task})")
+
+    @property
+    def state(self):
+        """The true state (phi, psi, phi_dot, psi_dot)."""
+        return self.sim.state
+
+    @property
+    def goal(self):
+        """The upright goal (phi, psi, phi_dot, psi_dot)."""
+        return tuple(self.pendulum.goal)
+
+    def _obs(self):
+        m = self.measurement
+        obs = self.pendulum.observations([[m.phi, m.psi, m.phi_dot, m.psi_dot]])[0]
+        return np.clip(obs, _PENDULUM_LOW, _PENDULUM_HIGH)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        sensor_seed = int(self.np_random.integers(2**62))
+        state = tuple(float(x) for x in self.pendulum.initial(self.np_random, 1)[0])
+        self.measurement = self.sim.reset(state, seed=sensor_seed)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), {}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64).reshape(1, -1)
+        torques = self.pendulum.torques(a)
+        terminated = False
+        try:
+            self.measurement = self.sim.step(float(torques[0, 0]), "release", float(torques[0, 1]))
+        except Diverged:
+            terminated = True
+        truncated = self.sim.done and not terminated
+        reward = self.pendulum.rewards([self.sim.state], torques, np.array([truncated]))[0]
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), float(reward), terminated, truncated, {"t": self.sim.t}
+
+    def render(self):
+        """The arm now (``rgb_array``: the RGB array; ``human``: shown in the window)."""
+        if self.render_mode is None:
+            gymnasium.logger.warn(_NO_MODE)
+            return None
+        frame = self._renderer.frame(self.sim, tuple(self.pendulum.goal[:2]))
+        if self.render_mode == "human":
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+
+class DoublePendulumVectorEnv(VectorEnv):
+    """`num_envs` pendubots or acrobots of one scene, stepped together in Rust; autoreset on the
+    next step."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": _RENDER_MODES}
+
+    def __init__(
+        self,
+        num_envs,
+        scene,
+        robot,
+        task="swingup",
+        initial_noise=None,
+        render_mode=None,
+        render_size=(320, 240),
+    ):
+        scene = _scene(scene)
+        self.pendulum = _Pendulum(scene, robot, task, initial_noise)
+        self.sims = VecSim(scene, num_envs)
+        self.num_envs = num_envs
+        self.task = task
+        self.single_action_space = _action_space(False)
+        self.single_observation_space = spaces.Box(
+            _PENDULUM_LOW, _PENDULUM_HIGH, dtype=np.float64
+        )
+        self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
+        self.observation_space = gymnasium.vector.utils.batch_space(
+            self.single_observation_space, num_envs
+        )
+        self._needs_reset = np.zeros(num_envs, dtype=bool)
+        self._release = np.zeros(num_envs, dtype=bool)
+        self.render_mode = _render_mode(render_mode)
+        self.metadata = {**self.metadata, "render_fps": 1.0 / scene.control_period}
+        self.render_size = tuple(int(x) for x in render_size)
+        self._renderer = None
+        self._window = None
+        if self.render_mode is not None:
+            self._renderer = _underarm.Renderer(*self.render_size)
+        if self.render_mode == "human":
+            self._window = _Window(f"underarm: {scene.name} ({robot}, {task}) x {num_envs}")
+
+    def render(self):
+        """Every arm now (``rgb_array``: a tuple of RGB arrays, one per arm; ``human``: side by
+        side in the window)."""
+        if self.render_mode is None:
+            gymnasium.logger.warn(_NO_MODE)
+            return None
+        goals = np.tile(self.pendulum.goal[:2], (self.num_envs, 1))
+        frames = tuple(self._renderer.frames(self.sims, goals))
+        if self.render_mode == "human":
+            self._window.show(_tiled(frames))
+            return None
+        return frames
+
+    def close_extras(self, **kwargs):
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+    def _obs(self, measured):
+        return np.clip(self.pendulum.observations(measured), _PENDULUM_LOW, _PENDULUM_HIGH)
+
+    def _initial(self, which):
+        states = self.sims.initial_states()
+        states[which] = self.pendulum.initial(self.np_random, int(which.sum()))
+        return states
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        everyone = np.ones(self.num_envs, dtype=bool)
+        seeds = self.np_random.integers(2**62, size=self.num_envs)
+        measured = self.sims.reset(self._initial(everyone), everyone, seeds)
+        self._needs_reset[:] = False
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(measured), {}
+
+    def step(self, actions):
+        a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+        torques = self.pendulum.torques(a)
+        again = self._needs_reset.copy()
+        if again.any():
+            seeds = self.np_random.integers(2**62, size=self.num_envs)
+            self.sims.reset(self._initial(again), again, seeds)
+        measured, diverged = self.sims.step(
+            np.ascontiguousarray(torques[:, 0]),
+            self._release,
+            ~again,
+            np.ascontiguousarray(torques[:, 1]),
+        )
+        terminated = diverged & ~again
+        truncated = self.sims.done() & ~terminated & ~again
+        rewards = self.pendulum.rewards(self.sims.states(), torques, truncated)
+        rewards = np.where(again, 0.0, rewards)
+        self._needs_reset = terminated | truncated
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(measured), rewards, terminated, truncated, {}
+
+
+def _make_pendulum_vec(num_envs=1, **kwargs):
+    return DoublePendulumVectorEnv(num_envs, **kwargs)
+
+
 def _make_vec(num_envs=1, **kwargs):
     return ArmVectorEnv(num_envs, **kwargs)
 
@@ -336,4 +666,16 @@ gymnasium.register(
     entry_point=ArmEnv,
     vector_entry_point=_make_vec,
     kwargs={"brake": True},
+)
+gymnasium.register(
+    "underarm/Pendubot-v0",
+    entry_point=DoublePendulumEnv,
+    vector_entry_point=_make_pendulum_vec,
+    kwargs={"robot": "pendubot"},
+)
+gymnasium.register(
+    "underarm/Acrobot-v0",
+    entry_point=DoublePendulumEnv,
+    vector_entry_point=_make_pendulum_vec,
+    kwargs={"robot": "acrobot"},
 )
