@@ -71,14 +71,14 @@ fn rates(b: &Benchmark, family: Family) -> Vec<f64> {
 fn zero_perturbation_succeeds_every_run_for_both_papers() {
     let zero: Vec<(Family, &[f64])> = Family::ALL.iter().map(|&f| (f, &[0.0][..])).collect();
     let (b, _) = bench(ptp(), &zero, 3, 2);
-    assert_eq!(b.cells.len(), 9);
+    assert_eq!(b.cells.len(), 11);
     assert!(
         b.cells.iter().all(|c| c.runs == 3 && c.successes == 3),
         "{:?}",
         b.cells
     );
     assert_eq!(b.score(), 1.0);
-    // Fig. 7 has no brake: its families are the other seven.
+    // Fig. 7 has no brake: its families are the other nine.
     let no_brake: Vec<(Family, &[f64])> = zero
         .into_iter()
         .filter(|(f, _)| !matches!(f, Family::BrakeLag | Family::HoldingTorque))

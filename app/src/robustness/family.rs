@@ -2,6 +2,7 @@
 //! its default levels and the unit it is reported in.
 
 use crate::scene::Scene;
+use crate::scene::controller::Scoring;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -35,11 +36,31 @@ pub enum Family {
     ControlDelay,
     /// The initial joint angles, each off by the level (rad), its sign drawn.
     InitialState,
+    /// Viscous friction added to both joints, N m s/rad (dfki's `b1`, `b2`).
+    Damping,
+    /// Coulomb friction added to both joints, N m (dfki's `cf1`, `cf2`).
+    Coulomb,
 }
 
 impl Family {
     /// Every family, in the benchmark's order.
-    pub const ALL: [Family; 9] = [
+    pub const ALL: [Family; 11] = [
+        Family::Masses,
+        Family::Friction,
+        Family::BrakeLag,
+        Family::HoldingTorque,
+        Family::EncoderNoise,
+        Family::TorqueNoise,
+        Family::TorqueLag,
+        Family::ControlDelay,
+        Family::InitialState,
+        Family::Damping,
+        Family::Coulomb,
+    ];
+
+    /// The default for the papers' kinds (and any other not scored as dfki's): the families
+    /// the benchmark had before [`Family::DFKI`].
+    pub const PAPERS: [Family; 9] = [
         Family::Masses,
         Family::Friction,
         Family::BrakeLag,
@@ -50,6 +71,29 @@ impl Family {
         Family::ControlDelay,
         Family::InitialState,
     ];
+
+    /// The families of dfki's robustness benchmark, the default for the kinds it scores
+    /// ([`crate::scene::controller::Scoring::Goal`]): its model parameters (masses, COMs,
+    /// inertias; damping; Coulomb friction), measurement noise (here on the encoders' angles,
+    /// the rates by backward difference), torque noise, torque response and delay.
+    pub const DFKI: [Family; 7] = [
+        Family::Masses,
+        Family::Damping,
+        Family::Coulomb,
+        Family::EncoderNoise,
+        Family::TorqueNoise,
+        Family::TorqueLag,
+        Family::ControlDelay,
+    ];
+
+    /// The families run where `[robustness] families` does not say: [`Family::DFKI`] for the
+    /// kinds scored as dfki's ([`Scoring::Goal`]), else [`Family::PAPERS`].
+    pub(crate) fn defaults(scene: &Scene) -> &'static [Family] {
+        match scene.controller.scoring() {
+            Scoring::Goal(_) => &Family::DFKI,
+            _ => &Family::PAPERS,
+        }
+    }
 
     /// The family's name in the benchmark's files and messages.
     pub fn name(self) -> &'static str {
@@ -63,6 +107,8 @@ impl Family {
             Family::TorqueLag => "torque_lag",
             Family::ControlDelay => "control_delay",
             Family::InitialState => "initial_state",
+            Family::Damping => "damping",
+            Family::Coulomb => "coulomb",
         }
     }
 
@@ -78,6 +124,8 @@ impl Family {
             Family::TorqueLag => "torque lag",
             Family::ControlDelay => "control delay",
             Family::InitialState => "initial angles",
+            Family::Damping => "joint damping added",
+            Family::Coulomb => "joint Coulomb friction added",
         }
     }
 
@@ -93,6 +141,9 @@ impl Family {
             Family::TorqueLag => vec![0.0, 0.001, 0.003, 0.01, 0.03],
             Family::ControlDelay => vec![0.0, 1.0, 2.0, 5.0, 10.0],
             Family::InitialState => vec![0.0, 0.001, 0.01, 0.03, 0.1],
+            // dfki's ranges: |b| <= 0.1 N m s/rad, |cf| <= 0.2 N m
+            Family::Damping => vec![0.0, 0.01, 0.02, 0.05, 0.1],
+            Family::Coulomb => vec![0.0, 0.02, 0.05, 0.1, 0.2],
         }
     }
 
@@ -107,6 +158,8 @@ impl Family {
             Family::TorqueNoise => ("N m", 1.0),
             Family::ControlDelay => ("periods", 1.0),
             Family::InitialState => ("± rad", 1.0),
+            Family::Damping => ("N m s/rad", 1.0),
+            Family::Coulomb => ("N m", 1.0),
         }
     }
 
@@ -195,6 +248,14 @@ impl Family {
                 for q in [&mut scene.initial.phi, &mut scene.initial.psi] {
                     *q += sign() * level;
                 }
+            }
+            Family::Damping => {
+                scene.arm.joint1.viscous += level;
+                scene.arm.joint2.viscous += level;
+            }
+            Family::Coulomb => {
+                scene.arm.joint1.coulomb += level;
+                scene.arm.joint2.coulomb += level;
             }
         }
     }

@@ -80,7 +80,7 @@ mod tests {
                 }
             }
         }
-        // level 0 of all nine families is one plant; joint 2's zero friction takes two of
+        // level 0 of all eleven families is one plant; joint 2's zero friction takes two of
         // friction's four signs out; initial_state draws two signs, masses six
         let nominal_key = RunKey::of(&plant(&nominal, None, 5));
         assert!(plants.contains_key(&nominal_key));

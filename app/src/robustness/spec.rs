@@ -15,7 +15,7 @@ pub(crate) const DEFAULT_RUNS: usize = 20;
 pub struct RobustnessSpec {
     /// Runs per level, each with its own seed (`seed`, `seed + 1`, ...).
     pub runs: Option<usize>,
-    /// The families run, in this order (default: every family that applies to the scene).
+    /// The families run, in this order (default: [`Family::defaults`], those that apply).
     pub families: Option<Vec<Family>>,
     /// Levels per family, replacing its defaults.
     #[serde(default)]
@@ -56,7 +56,7 @@ impl RobustnessSpec {
     pub(crate) fn plan(&self, scene: &Scene, runs: Option<usize>) -> Plan {
         let mut families = Vec::new();
         let mut skipped = Vec::new();
-        for &family in self.families.as_deref().unwrap_or(&Family::ALL) {
+        for &family in self.families.as_deref().unwrap_or(Family::defaults(scene)) {
             if let Some(why) = family.inapplicable(scene) {
                 skipped.push((family, why));
                 continue;

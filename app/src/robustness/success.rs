@@ -5,7 +5,7 @@ use super::spec::Band;
 use crate::experiment::RunResult;
 use crate::scene::Scene;
 use crate::scene::controller::{Finished, Score, Scoring};
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 use underarm_control::{ArmState, ReportValue};
 
@@ -29,6 +29,12 @@ pub enum Criterion {
     },
     /// `hong_averaging`: the controller's `averaged_model_holds`.
     Averaging,
+    /// `lqr`, and `trajectory` with `then = "lqr"`: the final state within [`GOAL_BAND`] of the
+    /// goal, angles wrapped (dfki's criterion).
+    Goal {
+        /// The state the controller brings the arm to and holds.
+        goal: ArmState,
+    },
     /// Any other kind (`open_loop`, `pd`): the final angles within `band` of the unperturbed
     /// run with the same seed.
     Reference {
@@ -61,6 +67,14 @@ impl Verdict {
 /// The joint-2 band of the Hong tests: the landing Hong reports, 1e-3 rad.
 const HONG_PSI_BAND: f64 = 1e-3;
 
+/// dfki's tolerance on the final state's error from the goal, `[phi, psi, phi', psi']` (rad,
+/// rad/s): `eps = [0.1, 0.1, 0.5, 0.5]` of their benchmark
+/// (`leaderboard/pendubot/robustness_v1/benchmark_controller.py`, `benchmarker.check_goal_success`
+/// in `src/python/double_pendulum/analysis/benchmark.py`, github.com/dfki-ric-underactuated-lab/
+/// double_pendulum at commit 1e8544e6), read on the final state as their
+/// `check_only_final_state = True` does.
+pub const GOAL_BAND: [f64; 4] = [0.1, 0.1, 0.5, 0.5];
+
 /// An encoder's count, rad (the default encoder's where the scene's is ideal).
 fn count(scene: &Scene, joint: usize) -> f64 {
     let cpr = match scene.sensors.counts_per_rev[joint] {
@@ -88,6 +102,7 @@ impl Criterion {
             }
             Scoring::HongLanded => Criterion::Hong { psi: HONG_PSI_BAND },
             Scoring::AveragedModel => Criterion::Averaging,
+            Scoring::Goal(goal) => Criterion::Goal { goal },
             Scoring::Reference => Criterion::Reference {
                 band: band.unwrap_or(Band {
                     phi: count(scene, 0),
@@ -116,6 +131,13 @@ impl Criterion {
                 )
             }
             Criterion::Averaging => "the controller's `averaged_model_holds`".into(),
+            Criterion::Goal { .. } => {
+                let [p, q, v, w] = GOAL_BAND;
+                format!(
+                    "the final state within |phi| < {p} rad, |psi| < {q} rad, |phi'| < {v} rad/s, \
+                     |psi'| < {w} rad/s of the goal, angles wrapped (dfki's benchmark)"
+                )
+            }
             Criterion::Reference { band } => format!(
                 "final angles within |phi| <= {:.3e} rad, |psi| <= {:.3e} rad of the unperturbed run",
                 band.phi, band.psi
@@ -136,6 +158,7 @@ impl Criterion {
             Criterion::Arai { band } => arai(r, band),
             Criterion::Hong { psi } => hong(r, psi),
             Criterion::Averaging => averaging(r),
+            Criterion::Goal { goal } => at_goal(r, &goal),
             Criterion::Reference { band } => match reference {
                 Some(end) => near_reference(r, end, band),
                 None => Verdict::failed("no_reference", "the unperturbed run did not finish"),
@@ -260,5 +283,36 @@ fn near_reference(r: &RunResult, end: &ArmState, band: Band) -> Verdict {
     Verdict {
         failure: outside(error, band).map(|why| ("missed", why)),
         error,
+    }
+}
+
+/// `x` to [-pi, pi).
+fn wrapped(x: f64) -> f64 {
+    (x + PI).rem_euclid(TAU) - PI
+}
+
+fn at_goal(r: &RunResult, goal: &ArmState) -> Verdict {
+    let s = r.final_state;
+    let e = [
+        wrapped(s.phi - goal.phi),
+        wrapped(s.psi - goal.psi),
+        s.phi_dot - goal.phi_dot,
+        s.psi_dot - goal.psi_dot,
+    ];
+    let names = ["phi", "psi", "phi'", "psi'"];
+    let units = ["rad", "rad", "rad/s", "rad/s"];
+    let failure = (0..4).find(|&i| !(e[i].abs() < GOAL_BAND[i])).map(|i| {
+        let why = format!(
+            "|{} error| {:.3e} {} >= {} at the end",
+            names[i],
+            e[i].abs(),
+            units[i],
+            GOAL_BAND[i]
+        );
+        ("missed", why)
+    });
+    Verdict {
+        failure,
+        error: [Some(e[0]), Some(e[1])],
     }
 }

@@ -116,7 +116,7 @@ impl ControllerSettings for LqrSpec {
     }
 
     fn scoring(&self) -> Scoring {
-        Scoring::Arrival
+        Scoring::Goal(self.goal.state())
     }
 
     fn targets(&self) -> Targets {

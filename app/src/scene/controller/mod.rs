@@ -64,6 +64,9 @@ pub enum Scoring {
     HongLanded,
     /// The controller's `averaged_model_holds` report.
     AveragedModel,
+    /// The final state within dfki's tolerance of a goal state (the vertical arm's balance and
+    /// swing-up).
+    Goal(ArmState),
     /// The final angles within a band of the unperturbed run with the same seed.
     #[default]
     Reference,

@@ -6,8 +6,8 @@ use super::lqr::{actuation, check_weights, weights};
 use super::{Context, ControllerSettings, Goal, Scoring, trajectory_file};
 use crate::scene::{FieldError, Refusal, Scene, non_negative, positive};
 use serde::Deserialize;
-use underarm_control::Controller;
 use underarm_control::lqr::{Feedback, LqrError, Reference, Tracking};
+use underarm_control::{ArmState, Controller};
 
 /// `[controller]` for `kind = "trajectory"`.
 #[derive(Deserialize, Clone, Debug)]
@@ -158,7 +158,13 @@ impl ControllerSettings for TrajectorySpec {
 
     fn scoring(&self) -> Scoring {
         if self.then.is_some() {
-            Scoring::Arrival
+            let [phi, psi, phi_dot, psi_dot] = self.reference.x.last().copied().unwrap_or_default();
+            Scoring::Goal(ArmState {
+                phi,
+                psi,
+                phi_dot,
+                psi_dot,
+            })
         } else {
             Scoring::Reference
         }
