@@ -13,8 +13,8 @@ cannot drift), and one of two jobs (`job`):
   of `repeats`, and phi, psi after every step of the last repeat.
 - "work_precision": for each case (the arm's keys, initial, hold: the torque's hold in s,
   torque: one value a hold) and each setting (integrator, n: steps a hold), MuJoCo's C rollout
-  on one thread: psi at the end of every hold, and the cost per simulated second (the best of
-  `batches` rollouts of enough copies to take `min_wall` s, in one call each).
+  on one thread: psi at the end of every hold, and the cost per simulated second in CPU time
+  (the best of `batches` rollouts of enough copies to take `min_cpu` s, in one call each).
 
 The arm's keys: link1/link2 ({length, mass, com, inertia about the COM}), rotor_inertia,
 friction ([[viscous, coulomb]] per joint), gravity, down, torque_limit. Run by `underarm bench`
@@ -164,17 +164,17 @@ def work_precision_job(s):
             # The full-physics state is (time, qpos, qvel, ...): psi is qpos[1].
             state, _ = rollout.rollout(model, data, state0[None, :], control)
             psi = state[0, n - 1 :: n, 2]
-            start = time.perf_counter()
+            start = time.process_time()
             rollout.rollout(model, data, state0[None, :], control)
-            once = time.perf_counter() - start
-            copies = max(1, min(1000, math.ceil(s["min_wall"] / max(once, 1e-9))))
+            once = time.process_time() - start
+            copies = max(1, min(1000, math.ceil(s["min_cpu"] / max(once, 1e-9))))
             initial = np.tile(state0, (copies, 1))
             controls = np.tile(control, (copies, 1, 1))
             best = float("inf")
             for _ in range(s["batches"]):
-                start = time.perf_counter()
+                start = time.process_time()
                 rollout.rollout(model, data, initial, controls)
-                best = min(best, time.perf_counter() - start)
+                best = min(best, time.process_time() - start)
             seconds = case["hold"] * len(case["torque"])
             results.append({"psi": psi.tolist(), "cost": best / (copies * seconds)})
         out["cases"].append(results)

@@ -19,7 +19,7 @@ pub struct WorkPoint {
     pub label: String,
     /// Max |psi error| against the reference, rad.
     pub error: f64,
-    /// Wall-clock seconds per simulated second.
+    /// Seconds (of CPU or wall clock) per simulated second.
     pub cost: f64,
 }
 
@@ -170,7 +170,7 @@ impl Figure for WorkPrecision {
                 &area,
                 "",
                 (&x, "max |psi error| against the reference [rad]"),
-                (&y, "cost [s per simulated s]"),
+                (&y, "CPU time [s per simulated s]"),
                 &layers.text,
                 TickLabels {
                     x: Some(&power),

@@ -4,7 +4,8 @@
 //! underarm's Rapier plant (1, 2, 4, 8 substeps x 1, 2, 4, 8 solver iterations) and analytic
 //! plant (RK4 at several steps), and MuJoCo's Euler, implicitfast and RK4 at several steps
 //! through its C `rollout` on one thread (the fastest path MuJoCo offers a user: no Python in
-//! the loop). The torque is held over [`HOLD`] on every engine, so all integrate the same
+//! the loop). Cost is CPU time (both engines run on one thread), steadier than the wall clock
+//! on a shared machine. The torque is held over [`HOLD`] on every engine, so all integrate the same
 //! problem; psi is compared at the end of every hold.
 
 use super::mujoco;
@@ -104,13 +105,41 @@ pub(crate) struct Measured {
 /// How long and how often each setting is timed.
 #[derive(Clone, Copy)]
 pub(crate) struct Timing {
-    /// Runs are repeated to take at least this long, s.
-    pub(crate) min_wall: f64,
+    /// Runs are repeated to take at least this much CPU time, s.
+    pub(crate) min_cpu: f64,
     /// The best of this many such batches.
     pub(crate) batches: usize,
 }
 
-/// Seconds per simulated second of `make()`'s plant on `case`, the best of the batches.
+/// The process's CPU time, s (on a shared machine steadier than the wall clock: the runs timed
+/// are single-threaded, on both engines); the wall clock where there is none.
+#[cfg(unix)]
+// `unsafe`: the libc clock call, with its SAFETY below; std has no CPU clock.
+#[allow(unsafe_code)]
+fn cpu_seconds() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid timespec to write; the clock id is a constant libc defines.
+    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } != 0 {
+        return wall_seconds();
+    }
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
+
+#[cfg(not(unix))]
+fn cpu_seconds() -> f64 {
+    wall_seconds()
+}
+
+/// Seconds of wall clock since the first call.
+fn wall_seconds() -> f64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// CPU seconds per simulated second of `make()`'s plant on `case`, the best of the batches.
 fn cost<P: Plant>(case: &Case, timing: Timing, make: impl Fn() -> P) -> f64 {
     let run = || {
         let mut p = make();
@@ -119,17 +148,17 @@ fn cost<P: Plant>(case: &Case, timing: Timing, make: impl Fn() -> P) -> f64 {
         }
         std::hint::black_box(p.state());
     };
-    let start = Instant::now();
+    let start = cpu_seconds();
     run();
-    let once = start.elapsed().as_secs_f64();
-    let copies = ((timing.min_wall / once.max(1e-9)).ceil() as usize).clamp(1, 1000);
+    let once = cpu_seconds() - start;
+    let copies = ((timing.min_cpu / once.max(1e-9)).ceil() as usize).clamp(1, 1000);
     let best = (0..timing.batches)
         .map(|_| {
-            let start = Instant::now();
+            let start = cpu_seconds();
             for _ in 0..copies {
                 run();
             }
-            start.elapsed().as_secs_f64()
+            cpu_seconds() - start
         })
         .fold(f64::INFINITY, f64::min);
     best / (copies as f64 * case.seconds())
@@ -248,7 +277,7 @@ pub(crate) fn mujoco(
             .iter()
             .map(|(integrator, n)| serde_json::json!({"integrator": integrator, "n": n}))
             .collect::<Vec<_>>(),
-        "min_wall": timing.min_wall,
+        "min_cpu": timing.min_cpu,
         "batches": timing.batches,
     });
     let v = mujoco::run("work-precision", mujoco::ARM, &[], &input)?;
@@ -306,12 +335,12 @@ pub(crate) fn run(
     let seconds = if quick { 0.4 } else { 3.0 };
     let timing = if quick {
         Timing {
-            min_wall: 1e-3,
+            min_cpu: 1e-3,
             batches: 1,
         }
     } else {
         Timing {
-            min_wall: 0.03,
+            min_cpu: 0.03,
             batches: 5,
         }
     };
@@ -344,7 +373,7 @@ pub(crate) fn run(
         let frontier = frontier_of(points);
         println!(
             "  {:<56} {:>8}  {:>13}  {:>12}  frontier",
-            "engine, setting", "step", "max |psi err|", "cost [s/s]"
+            "engine, setting", "step", "max |psi err|", "CPU [s/s]"
         );
         for (i, m) in points.iter().enumerate() {
             let p = &m.point;
@@ -515,7 +544,7 @@ mod tests {
             0.4,
         );
         let timing = Timing {
-            min_wall: 0.0,
+            min_cpu: 0.0,
             batches: 1,
         };
         let mut measured = Vec::new();
