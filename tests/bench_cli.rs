@@ -25,8 +25,14 @@ fn quick_bench_without_mujoco_writes_the_diagram_and_says_how_to_get_mujoco() {
     assert!(said.contains("run scripts/mujoco-venv"), "{said}");
     assert!(!said.contains("NOT at the top"), "{said}");
     assert!(said.contains("the bench's files: bench"), "{said}");
-    for file in ["work_precision.png", "work_precision.svg", "work_precision.csv"] {
-        let len = std::fs::metadata(dir.join("bench").join(file)).unwrap().len();
+    for file in [
+        "work_precision.png",
+        "work_precision.svg",
+        "work_precision.csv",
+    ] {
+        let len = std::fs::metadata(dir.join("bench").join(file))
+            .unwrap()
+            .len();
         assert!(len > 1000, "{file}: {len} bytes");
     }
     // One row per underarm setting and case: 16 Rapier and 5 analytic, two cases.
