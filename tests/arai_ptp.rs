@@ -151,3 +151,64 @@ fn a_tiny_tau_max_is_refused_cleanly() {
         .expect("refused");
     assert!(why.to_string().contains("raise tau_max"), "{why}");
 }
+
+/// Runs `scene`'s controller, planned for its `[initial]` state, on a plant started at
+/// `start` (as the robustness benchmark's `initial_state` family does).
+fn run_from(scene: &Scene, start: underarm_control::ArmState) -> underarm::experiment::RunResult {
+    let mut e = underarm::experiment::Experiment::new(scene).unwrap();
+    e.set_state(start);
+    let r = e.run();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    r
+}
+
+#[test]
+fn ptp_plans_from_the_measured_start() {
+    use underarm_control::{ArmState, ReportValue};
+    // The plan made for (0, 0) with the arm 0.01 or 0.03 rad off lost the move (0 % of the
+    // robustness benchmark's initial-angle family at these levels): the first reading is a
+    // count or more off the nominal start, and the move is planned from it.
+    for name in ["ptp.toml", "ptp_min_time.toml"] {
+        for (phi, psi) in [(0.01, -0.01), (-0.03, 0.03)] {
+            let start = ArmState {
+                phi,
+                psi,
+                ..ArmState::default()
+            };
+            let r = run_from(&scene(name), start);
+            let arrival = r.arrival;
+            assert!(
+                arrival.is_some() && r.first_slip.is_none(),
+                "{name} from ({phi}, {psi}): arrival {arrival:?}, slip {:?}",
+                r.first_slip
+            );
+            let Some(ReportValue::Map(from)) = r.report.get("replanned_from") else {
+                panic!("{name} from ({phi}, {psi}): not re-planned");
+            };
+            assert!((number(from, "phi") - phi).abs() <= PHI_COUNT);
+            assert!((number(from, "psi") - psi).abs() <= PSI_COUNT);
+        }
+    }
+    // From the nominal start the nominal plan is kept.
+    let r = run(&scene("ptp.toml"));
+    assert!(r.report.get("replanned_from").is_none());
+    // A start whose move cannot be made is refused with the reason, the arm left where it is:
+    // joint 2 at 2.25 rad starts where |M21| is under the controllability margin (M21 vanishes
+    // at 2.30 rad).
+    let start = ArmState {
+        psi: 2.25,
+        ..ArmState::default()
+    };
+    let r = run_from(&scene("ptp.toml"), start);
+    match r.report.get("refused") {
+        Some(ReportValue::Text(why)) => assert!(why.contains("controllability margin"), "{why}"),
+        other => panic!("not refused: {other:?}"),
+    }
+    assert!(r.arrival.is_none() && r.first_slip.is_none());
+    assert!(r.trace.samples.iter().all(|s| s.phase == "refused"));
+    let end = r.final_state;
+    assert!(
+        end.phi.abs() < 1e-9 && (end.psi - 2.25).abs() < 1e-9,
+        "{end:?}"
+    );
+}

@@ -13,7 +13,8 @@ use underarm_control::{ArmState, ReportValue};
 #[derive(Clone, Debug)]
 pub enum Criterion {
     /// `arai_ptp`: the run's `arrival` (both joints within the controller's arrival band, the
-    /// brake holding, from some instant to the end of the run) and no brake slip.
+    /// brake holding, from some instant to the end of the run) and no brake slip; a move
+    /// re-planned from the measured start and refused there (`refused`) fails with its reason.
     Arrival,
     /// `arai_step`, `arai_track` (no arrival of their own): the final errors within `band`
     /// (joint 1 only where the controller has a joint-1 target) and no brake slip.
@@ -187,7 +188,12 @@ fn custom(r: &RunResult, score: &dyn Score) -> Verdict {
 
 fn arrival(r: &RunResult) -> Verdict {
     let error = [final_error(r, "phi"), final_error(r, "psi")];
-    let failure = if let Some(t) = r.first_slip {
+    let failure = if let Some(ReportValue::Text(why)) = r.report.get("refused") {
+        Some((
+            "refused",
+            format!("plan refused at the measured start: {why}"),
+        ))
+    } else if let Some(t) = r.first_slip {
         Some(("slipped", format!("the brake slipped at t = {t:.3} s")))
     } else if r.arrival.is_none() {
         let band = r.aim.map_or(String::new(), |a| {

@@ -11,7 +11,9 @@ use crate::scene::{FieldError, Refusal, Scene, finite, positive};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 use underarm_control::Controller;
-use underarm_control::arai::{PlanError, PtpController, PtpPlan, PtpRequest, min_time, plan};
+use underarm_control::arai::{
+    MeasuredStart, PlanError, PtpController, PtpPlan, PtpRequest, Replan, min_time, plan,
+};
 use underarm_control::model::ArmModel;
 
 /// `[controller.target]`: where the PTP move ends.
@@ -123,6 +125,17 @@ fn paper_plan(
     best.map_or(first, Ok)
 }
 
+/// How far a first reading may lie from the scene's start before the move is planned from the
+/// reading, `[phi, psi]` rad: one count of each encoder (a reading puts the joint within a count
+/// of it, so a start within a count is as good as the reading), or, for an ideal encoder, which
+/// reads the angle itself, 1e-9 rad (rounding).
+fn encoder_counts(scene: &Scene) -> [f64; 2] {
+    scene
+        .sensors
+        .counts_per_rev
+        .map(|c| if c > 0 { TAU / c as f64 } else { 1e-9 })
+}
+
 fn default_pole() -> f64 {
     41.5
 }
@@ -138,40 +151,10 @@ impl AraiPtpSpec {
         let c = scene.sensors.counts_per_rev;
         [count(c[0], 200_000), count(c[1], 24_000)]
     }
-}
 
-impl ControllerSettings for AraiPtpSpec {
-    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
-        finite("target.phi", self.target.phi.0)?;
-        finite("target.psi", self.target.psi.0)?;
-        if let Some(t) = self.tau_max {
-            if self.plan != PlanSpec::Paper {
-                return Err(FieldError::new(
-                    "tau_max",
-                    "expected only with plan = \"paper\" (the minimum-time plan bounds \
-                     torque_bound)",
-                ));
-            }
-            positive("tau_max", t)?;
-        }
-        check_pole(self.pole)?;
-        if let Some(b) = self.torque_bound {
-            if self.plan != PlanSpec::MinTime {
-                return Err(FieldError::new(
-                    "torque_bound",
-                    "expected only with plan = \"min_time\" (the paper's plan bounds tau_max)",
-                ));
-            }
-            positive("torque_bound", b)?;
-        }
-        if let Some(b) = self.arrival_band {
-            positive("arrival_band.phi", b.phi.0)?;
-            positive("arrival_band.psi", b.psi.0)?;
-        }
-        check_h2(self.h2)
-    }
-
-    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+    /// The move from the scene's `[initial]` state (which the encoders' first reading may
+    /// replace: [`MeasuredStart`]).
+    fn ptp(&self, scene: &Scene) -> Result<PtpController, Refusal> {
         super::arm_needs::papers_arm(scene, "arai_ptp")?;
         let brake = match scene.brake {
             Some(b) if b.initially == BrakeInitially::Holding => b,
@@ -226,13 +209,61 @@ impl ControllerSettings for AraiPtpSpec {
                 ),
             ));
         }
-        Ok(Box::new(PtpController::new(
+        Ok(PtpController::new(
             model,
             plan,
             law(self.law, self.h2),
             schedule(self.gains, &model, s.psi, self.pole),
             self.pole,
             self.band(scene),
+        ))
+    }
+}
+
+impl ControllerSettings for AraiPtpSpec {
+    fn check(&mut self, _: &Context) -> Result<(), FieldError> {
+        finite("target.phi", self.target.phi.0)?;
+        finite("target.psi", self.target.psi.0)?;
+        if let Some(t) = self.tau_max {
+            if self.plan != PlanSpec::Paper {
+                return Err(FieldError::new(
+                    "tau_max",
+                    "expected only with plan = \"paper\" (the minimum-time plan bounds \
+                     torque_bound)",
+                ));
+            }
+            positive("tau_max", t)?;
+        }
+        check_pole(self.pole)?;
+        if let Some(b) = self.torque_bound {
+            if self.plan != PlanSpec::MinTime {
+                return Err(FieldError::new(
+                    "torque_bound",
+                    "expected only with plan = \"min_time\" (the paper's plan bounds tau_max)",
+                ));
+            }
+            positive("torque_bound", b)?;
+        }
+        if let Some(b) = self.arrival_band {
+            positive("arrival_band.phi", b.phi.0)?;
+            positive("arrival_band.psi", b.psi.0)?;
+        }
+        check_h2(self.h2)
+    }
+
+    fn build(&self, scene: &Scene) -> Result<Box<dyn Controller>, Refusal> {
+        let nominal = self.ptp(scene)?;
+        let (spec, from) = (self.clone(), scene.clone());
+        let replan: Replan = Box::new(move |phi, psi| {
+            let mut from = from.clone();
+            from.initial.phi = phi;
+            from.initial.psi = psi;
+            spec.ptp(&from).map_err(|r| r.reason().to_string())
+        });
+        Ok(Box::new(MeasuredStart::new(
+            nominal,
+            encoder_counts(scene),
+            replan,
         )))
     }
 
