@@ -27,8 +27,8 @@ fn all_42_targets_within_1_3e_3() {
 }
 
 #[test]
-fn min_time_arrives_everywhere_within_1_15_x_of_each_limit() {
-    // Issue 11: every target arrives within one count, within 1.15 x of its own limit, at the
+fn min_time_arrives_everywhere_within_1_10_x_of_each_limit() {
+    // Issues 11 and 24: every target arrives within one count, within 1.10 x of its own limit, at the
     // four corners of the paper's brake lags (release 10-20 ms, engage 20-50 ms), no slip.
     let base = arai_support::scene("grid_min_time.toml");
     let model = base.arm.model();
@@ -83,14 +83,15 @@ fn min_time_arrives_everywhere_within_1_15_x_of_each_limit() {
                 let arrival = get("arrival").unwrap_or_else(|| panic!("{at}: never arrives"));
                 let ratio = arrival / limit;
                 assert!(
-                    ratio <= 1.15,
+                    ratio <= 1.10,
                     "{at}: arrival {arrival} s, limit {limit:.4} s ({ratio:.3} x)"
                 );
                 assert_eq!(get("brake_slipped"), Some(0.0), "{at}");
                 ratios.push(ratio);
             }
             ratios.sort_by(f64::total_cmp);
-            // Measured: worst 1.09-1.12 x, median 1.05-1.06 x.
+            // Measured: worst 1.086-1.095 x, median 1.043-1.045 x (1.092-1.120 x and
+            // 1.050-1.062 x before period (i)'s and (iii)'s arcs were held per period by their mean).
             println!(
                 "grid, min_time, lags {release} / {engage} s: arrival / limit worst {:.3}, \
                  median {:.3}",

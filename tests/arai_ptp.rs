@@ -80,8 +80,9 @@ fn plans_near_the_singular_configuration_are_refused() {
 #[test]
 fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
     // Issue 11's limits (direct multiple shooting; control/src/arai/min_time.rs checks that the
-    // planner's own limit matches them): 0.675 s at 19.3 N m, 0.971 s at 12 N m.
-    for (bound, limit) in [(19.3, 0.675), (12.0, 0.971)] {
+    // planner's own limit matches them): 0.675 s at 19.3 N m, 0.625 s at 21.8 N m (underarm's
+    // Fig. 8 peak), 0.971 s at 12 N m.
+    for (bound, limit) in [(19.3, 0.675), (21.8, 0.625), (12.0, 0.971)] {
         for release_lag in [0.010, 0.020] {
             for engage_lag in [0.020, 0.050] {
                 let mut s = scene("ptp_min_time.toml");
@@ -102,8 +103,10 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
                 // The plan: within the feedback's 3 % headroom and the rounding to periods.
                 let plan = number(&r.report, "positioning_time");
                 assert!(plan <= 1.05 * limit, "{at}: plan {plan} s");
-                // Issue 11: arrival measured on the arm within 1.10 x the limit (0.743 s and
-                // 1.068 s). Measured: 1.02 x at 19.3 N m, 1.04-1.05 x at 12 N m.
+                // Issues 11 and 24: arrival measured on the arm within 1.10 x the limit.
+                // Measured: 1.02 x at 19.3 N m, 1.02-1.03 x at 21.8 N m (1.22-1.25 x at the
+                // 10 ms release lag before period (i)'s arcs were held per period by their
+                // mean), 1.05 x at 12 N m.
                 assert!(arrival <= 1.10 * limit, "{at}: arrival {arrival} s");
                 println!(
                     "{at}: plan {plan} s, arrival {arrival} s ({:.3} x)",

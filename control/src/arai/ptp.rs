@@ -125,7 +125,15 @@ impl PtpController {
     /// difference sees it.
     fn joint1_torque(&mut self, path: Joint1Path, t: f64, m: &Measurement) -> f64 {
         let dt = self.plan.request.dt;
-        let d = path.at(t);
+        let mut d = path.at(t);
+        if let Joint1Path::BangBang(_) = path {
+            // The arcs switch inside a period, but the command is held over the whole of it:
+            // its acceleration is the plan's mean over the period (its change of rate), so
+            // the held torque gives the arm the plan's impulse. The first arc's alone left
+            // joint 1 up to 0.03 rad/s fast at T1 (Fig. 8 at 21.8 N m), a kick to joint 2 when
+            // the brake lets go early in the release window.
+            d.phi_dd = (path.at(t + dt).phi_dot - d.phi_dot) / dt;
+        }
         let rate_seen = if t >= dt {
             (d.phi - path.at(t - dt).phi) / dt
         } else {
