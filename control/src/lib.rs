@@ -16,6 +16,7 @@ pub mod lqr;
 pub mod model;
 pub mod open_loop;
 pub mod pd;
+pub mod rest;
 pub mod swing_up;
 
 pub use interface::{

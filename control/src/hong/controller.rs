@@ -11,6 +11,7 @@ use super::unfilter::Unfilter;
 use super::vibration::Vibration;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
+use crate::rest;
 use std::f64::consts::{PI, TAU};
 
 /// Joint-1 tracking `u = theta1d'' + kv (theta1d' - theta1') + kp (theta1d - theta1)`
@@ -445,8 +446,13 @@ impl Controller for HongVibration {
                 let s = &self.plan.settings;
                 landed &= psi_error.abs() <= s.tolerance;
                 if self.plan.passive {
-                    landed &= end.psi_dot.abs() < 1e-4;
-                    fields.push("at_rest", ReportValue::Bool(end.psi_dot.abs() < 1e-4));
+                    // at rest as a user checks it on the arm (crate::rest): within the
+                    // tolerance of the landing over the run's last window
+                    let at_rest = rest::held(truth, control_period, s.tolerance, |x| {
+                        wrap(x.psi - landing)
+                    });
+                    landed &= at_rest;
+                    fields.push("at_rest", ReportValue::Bool(at_rest));
                 } else {
                     landed &= velocity.abs() <= s.rest_rate;
                 }
