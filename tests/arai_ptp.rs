@@ -80,8 +80,9 @@ fn plans_near_the_singular_configuration_are_refused() {
 #[test]
 fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
     // Issue 11's limits (direct multiple shooting; control/src/arai/min_time.rs checks that the
-    // planner's own limit matches them): 0.675 s at 19.3 N m, 0.971 s at 12 N m.
-    for (bound, limit) in [(19.3, 0.675), (12.0, 0.971)] {
+    // planner's own limit matches them): 0.675 s at 19.3 N m, 0.625 s at 21.8 N m (underarm's
+    // Fig. 8 peak), 0.971 s at 12 N m.
+    for (bound, limit) in [(19.3, 0.675), (21.8, 0.625), (12.0, 0.971)] {
         for release_lag in [0.010, 0.020] {
             for engage_lag in [0.020, 0.050] {
                 let mut s = scene("ptp_min_time.toml");
@@ -102,8 +103,10 @@ fn min_time_arrives_at_every_corner_of_the_lags_without_slip() {
                 // The plan: within the feedback's 3 % headroom and the rounding to periods.
                 let plan = number(&r.report, "positioning_time");
                 assert!(plan <= 1.05 * limit, "{at}: plan {plan} s");
-                // Issue 11: arrival measured on the arm within 1.10 x the limit (0.743 s and
-                // 1.068 s). Measured: 1.02 x at 19.3 N m, 1.04-1.05 x at 12 N m.
+                // Issues 11 and 24: arrival measured on the arm within 1.10 x the limit.
+                // Measured: 1.02 x at 19.3 N m, 1.02-1.03 x at 21.8 N m (1.22-1.25 x at the
+                // 10 ms release lag before period (i)'s arcs were held per period by their
+                // mean), 1.05 x at 12 N m.
                 assert!(arrival <= 1.10 * limit, "{at}: arrival {arrival} s");
                 println!(
                     "{at}: plan {plan} s, arrival {arrival} s ({:.3} x)",
@@ -150,4 +153,65 @@ fn a_tiny_tau_max_is_refused_cleanly() {
         .err()
         .expect("refused");
     assert!(why.to_string().contains("raise tau_max"), "{why}");
+}
+
+/// Runs `scene`'s controller, planned for its `[initial]` state, on a plant started at
+/// `start` (as the robustness benchmark's `initial_state` family does).
+fn run_from(scene: &Scene, start: underarm_control::ArmState) -> underarm::experiment::RunResult {
+    let mut e = underarm::experiment::Experiment::new(scene).unwrap();
+    e.set_state(start);
+    let r = e.run();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    r
+}
+
+#[test]
+fn ptp_plans_from_the_measured_start() {
+    use underarm_control::{ArmState, ReportValue};
+    // The plan made for (0, 0) with the arm 0.01 or 0.03 rad off lost the move (0 % of the
+    // robustness benchmark's initial-angle family at these levels): the first reading is a
+    // count or more off the nominal start, and the move is planned from it.
+    for name in ["ptp.toml", "ptp_min_time.toml"] {
+        for (phi, psi) in [(0.01, -0.01), (-0.03, 0.03)] {
+            let start = ArmState {
+                phi,
+                psi,
+                ..ArmState::default()
+            };
+            let r = run_from(&scene(name), start);
+            let arrival = r.arrival;
+            assert!(
+                arrival.is_some() && r.first_slip.is_none(),
+                "{name} from ({phi}, {psi}): arrival {arrival:?}, slip {:?}",
+                r.first_slip
+            );
+            let Some(ReportValue::Map(from)) = r.report.get("replanned_from") else {
+                panic!("{name} from ({phi}, {psi}): not re-planned");
+            };
+            assert!((number(from, "phi") - phi).abs() <= PHI_COUNT);
+            assert!((number(from, "psi") - psi).abs() <= PSI_COUNT);
+        }
+    }
+    // From the nominal start the nominal plan is kept.
+    let r = run(&scene("ptp.toml"));
+    assert!(r.report.get("replanned_from").is_none());
+    // A start whose move cannot be made is refused with the reason, the arm left where it is:
+    // joint 2 at 2.25 rad starts where |M21| is under the controllability margin (M21 vanishes
+    // at 2.30 rad).
+    let start = ArmState {
+        psi: 2.25,
+        ..ArmState::default()
+    };
+    let r = run_from(&scene("ptp.toml"), start);
+    match r.report.get("refused") {
+        Some(ReportValue::Text(why)) => assert!(why.contains("controllability margin"), "{why}"),
+        other => panic!("not refused: {other:?}"),
+    }
+    assert!(r.arrival.is_none() && r.first_slip.is_none());
+    assert!(r.trace.samples.iter().all(|s| s.phase == "refused"));
+    let end = r.final_state;
+    assert!(
+        end.phi.abs() < 1e-9 && (end.psi - 2.25).abs() < 1e-9,
+        "{end:?}"
+    );
 }
