@@ -8,6 +8,7 @@ use super::error::PlanError;
 use super::estimate::Tracking;
 use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
+use super::reach::Crossing;
 use super::vibration::whole_period;
 use crate::model::sign;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -268,7 +269,9 @@ impl Machine {
         self.index = 0;
         self.omega = self.s.omega1;
         // #2 crosses the centre once, on `alpha1`, before the cruise
-        self.alpha = if p.base == Base::Two {
+        self.alpha = if p.base == Base::Two && self.friction() != [0.0; 2] {
+            self.reachable_on_friction(x, self.s.alpha1)
+        } else if p.base == Base::Two {
             self.reachable(x, self.s.alpha1)
         } else {
             self.s.alpha1
@@ -437,13 +440,7 @@ impl Machine {
     /// and the cruise starts over.
     fn reachable(&self, x: [f64; 2], alpha: f64) -> f64 {
         let reach = REACH * self.s.alpha_max;
-        // the target's averaged image moves with the frequency (by the ripple's offset, 0.1 rad
-        // at `omega1` near 1.3): take the one nearer the centre, the harder to stop at
-        let yd = [self.omega, self.s.omega2]
-            .map(|w| self.phase(reach, w).to_averaged([self.target[0], 0.0]))
-            .into_iter()
-            .min_by(|a, b| a[0].cos().abs().total_cmp(&b[0].cos().abs()))
-            .expect("two images");
+        let yd = self.target_image(reach);
         let mut cap = alpha;
         for _ in 0..3 {
             let y = self.phase(cap, self.omega).to_averaged(x);
@@ -454,6 +451,40 @@ impl Machine {
             cap = alpha.min((2.0 * budget).sqrt() / (self.d() * y[0].cos().abs()));
         }
         cap
+    }
+
+    /// The target's averaged image under `alpha`: it moves with the frequency (by the ripple's
+    /// offset, 0.1 rad at `omega1` near 1.3), so the one nearer the centre, the harder to stop
+    /// at.
+    fn target_image(&self, alpha: f64) -> [f64; 2] {
+        [self.omega, self.s.omega2]
+            .map(|w| self.phase(alpha, w).to_averaged([self.target[0], 0.0]))
+            .into_iter()
+            .min_by(|a, b| a[0].cos().abs().total_cmp(&b[0].cos().abs()))
+            .expect("two images")
+    }
+
+    /// [`Machine::reachable`] on a joint with friction (#2's one crossing): the friction takes
+    /// energy on the way to the centre and beyond it, so eq. 33's cap leaves the crossing too
+    /// slow, a creep (0.2 -> 1.7 on Hong's passive arm: `alpha1` 0.09, 0.18 rad in 40 s). The cap
+    /// is the largest amplitude whose averaged crossing (eq. 38, the model's friction) is no
+    /// faster than the one from which `REACH * alpha_max` turns joint 2 on the target's nearer
+    /// image (aimed at `omega2`'s, where the landing stops it, the crossings came too fast:
+    /// 0.4 -> 1.8, 0.5 -> 1.9 and 0.5 -> 2.0 ran past the target under `alpha_max`).
+    fn reachable_on_friction(&self, x: [f64; 2], alpha: f64) -> f64 {
+        let reach = REACH * self.s.alpha_max;
+        let yd = self.target_image(reach)[0];
+        let centre = (yd / PI).floor() * PI + FRAC_PI_2;
+        let [f_v, f_c] = self.friction();
+        let j = Crossing {
+            d: self.d(),
+            f_v,
+            f_c,
+        };
+        let rate = j.stop_rate(reach, centre, yd);
+        j.cap(alpha, rate, centre, |a| {
+            self.phase(a, self.omega).to_averaged(x)
+        })
     }
 
     fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), PlanError> {

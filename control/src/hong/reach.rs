@@ -1,0 +1,107 @@
+//! Where one centre crossing takes a passive joint (Hong's Pattern #2): the averaged motion of
+//! eq. 38 with the model's friction, from rest on one side of a centre `pi/2 + k pi` over it to a
+//! rest target on the other. Free, eq. 33's invariant carries the crossing's energy to the
+//! target; with friction the crossing must be faster (the friction takes its share on both
+//! sides).
+
+use super::averaging::Averaged;
+use crate::model::sign;
+
+/// The averaged motion's integration step (RK4), s: the slow motion takes seconds.
+const H: f64 = 0.01;
+
+/// The longest averaged motion followed, s: a crossing slower than this is a creep no run waits
+/// for (the papers' runs are 20-40 s).
+const HORIZON: f64 = 60.0;
+
+/// Bisection passes (2^-40 of the bracket).
+const BISECTIONS: usize = 40;
+
+/// Joint 2's averaged dynamics (eq. 38) at the model's coupling and friction, followed over a
+/// centre crossing.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Crossing {
+    pub d: f64,
+    pub f_v: f64,
+    pub f_c: f64,
+}
+
+impl Crossing {
+    fn at(self, alpha: f64) -> Averaged {
+        Averaged {
+            d: self.d,
+            alpha,
+            f_v: self.f_v,
+            f_c: self.f_c,
+        }
+    }
+
+    /// The rate at which joint 2, from the averaged state `y`, crosses `centre` under `alpha`;
+    /// `None` if it does not within [`HORIZON`].
+    fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
+        let sys = self.at(alpha);
+        let side = sign(y[0] - centre);
+        for _ in 0..(HORIZON / H) as usize {
+            y = sys.step(y, H);
+            if sign(y[0] - centre) != side {
+                return Some(y[1].abs());
+            }
+        }
+        None
+    }
+
+    /// Where joint 2 turns after crossing `centre` at `rate` (signed: the way it moves) under
+    /// `alpha`.
+    fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
+        let sys = self.at(alpha);
+        let mut y = [centre, rate];
+        for _ in 0..(HORIZON / H) as usize {
+            let next = sys.step(y, H);
+            if next[1] * rate <= 0.0 {
+                return next[0];
+            }
+            y = next;
+        }
+        y[0]
+    }
+
+    /// The crossing rate at which `alpha` turns joint 2 at `yd` beyond `centre`.
+    pub(super) fn stop_rate(self, alpha: f64, centre: f64, yd: f64) -> f64 {
+        let way = sign(yd - centre);
+        let past = |rate: f64| way * (self.turn(alpha, centre, way * rate) - yd) > 0.0;
+        let mut hi = 1.0;
+        while !past(hi) && hi < 1e3 {
+            hi *= 2.0;
+        }
+        let mut lo = 0.0;
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (lo + hi);
+            if past(m) { hi = m } else { lo = m }
+        }
+        lo
+    }
+
+    /// The largest amplitude up to `ceiling` whose crossing of `centre`, from the averaged
+    /// state `start(alpha)`, is no faster than `rate`.
+    pub(super) fn cap(
+        self,
+        ceiling: f64,
+        rate: f64,
+        centre: f64,
+        start: impl Fn(f64) -> [f64; 2],
+    ) -> f64 {
+        let fast = |a: f64| {
+            self.crossing_rate(a, start(a), centre)
+                .is_some_and(|r| r > rate)
+        };
+        if !fast(ceiling) {
+            return ceiling;
+        }
+        let (mut lo, mut hi) = (0.0, ceiling);
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (lo + hi);
+            if fast(m) { hi = m } else { lo = m }
+        }
+        lo
+    }
+}
