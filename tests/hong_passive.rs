@@ -150,3 +150,72 @@ fn passive_moves_over_the_reachable_range_land_at_rest() {
     }
     assert!(missed.is_empty(), "{missed:?}");
 }
+
+/// Passive moves over the centre (Hong's Pattern #2), each landing at rest within the scene's
+/// tolerance or refused up front by the plan with its reason (`reach::check`: the fastest
+/// crossing the start and the plan's cap allow, eq. 38 with the model's friction, turns joint 2
+/// more than `delta` short of the target whatever the amplitude). 2.9 -> 1.45, 0.4 -> 1.8 and
+/// 2.7 -> 1.4 crept or turned short under eq. 33's frictionless cap on `alpha1` and land on the
+/// cap the friction asks for; 1.7 -> 0.3 and 1.8 -> 0.35 start too near the centre to reach
+/// a target that far beyond it. The others are a grid over the range, both ways, near and far
+/// from the centre: the refusal rule accepts them, and they land (1.8 -> 0.8 turns 0.14 rad
+/// short, within `delta`, and lands on the round after).
+#[test]
+fn passive_moves_over_the_centre_land_or_are_refused() {
+    const LAND: [(f64, f64); 11] = [
+        (2.9, 1.45),
+        (0.4, 1.8),
+        (2.7, 1.4),
+        (0.3, 1.85),
+        (0.3, 2.75),
+        (0.9, 2.3),
+        (1.35, 1.85),
+        (1.8, 1.3),
+        (1.8, 0.8),
+        (2.25, 0.35),
+        (2.8, 1.3),
+    ];
+    const REFUSED: [(f64, f64); 2] = [(1.7, 0.3), (1.8, 0.35)];
+    let path = "scenes/hong/passive_0p6_1p2.toml";
+    let scene = |from: f64, to: f64| {
+        let mut scene = load(path);
+        for (key, value) in [
+            ("initial.psi", from),
+            ("controller.target.psi", to),
+            ("duration", 40.0),
+        ] {
+            scene.set(key, value).expect("the key is the scene's");
+        }
+        scene
+    };
+    for (from, to) in REFUSED {
+        let e = underarm::experiment::Experiment::new(&scene(from, to))
+            .err()
+            .unwrap_or_else(|| panic!("{from} -> {to} is not refused"));
+        assert_eq!(e.code(), "out_of_reach", "{from} -> {to}: {e}");
+        let underarm::experiment::ExperimentError::Refused(scene_error) = &e;
+        assert_eq!(
+            scene_error.key.as_deref(),
+            Some("controller.target.psi"),
+            "{e}"
+        );
+        // located: the file and the line of the key
+        assert!(e.to_string().contains(&format!("{path}:34:")), "{e}");
+        println!("{from} -> {to}: {e}");
+    }
+    let mut missed = Vec::new();
+    for (from, to) in LAND {
+        let r = run_scene(&scene(from, to), path);
+        let e = number(&r, &["final_error", "psi"]);
+        let landed = flag(&r, &["landed"]) && flag(&r, &["at_rest"]);
+        println!(
+            "{from} -> {to}: landed {landed}, psi error {e:.2e} rad at rest, {} rounds, {:.2} s",
+            number(&r, &["rounds"]),
+            number(&r, &["time_to_target"])
+        );
+        if !landed || e.abs() > 1e-4 {
+            missed.push((from, to, e));
+        }
+    }
+    assert!(missed.is_empty(), "{missed:?}");
+}

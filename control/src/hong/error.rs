@@ -38,6 +38,26 @@ pub enum PlanError {
         /// The target `(theta2, theta2')`, rad and rad/s.
         to: [f64; 2],
     },
+    /// A passive joint's rest target over its well's centre that no centre crossing from the
+    /// start comes within `delta` of against the friction (Hong eq. 33 with eq. 38's friction;
+    /// [`crate::hong::reach::check`]).
+    #[error(
+        "joint 2 may cross the centre at {rate:.4} rad/s at most (the fastest from rest at \
+         {from:.4} rad under amplitudes up to alpha_max, or from which 0.9 alpha_max stops it on \
+         the target's image; Hong eq. 33, 38 with the model's friction), and from there no \
+         amplitude up to alpha_max carries it past {furthest:.4} rad against its friction, more \
+         than delta short of the target {to:.4} rad"
+    )]
+    OutOfReach {
+        /// Joint 2's rest start, rad.
+        from: f64,
+        /// The rest target, rad.
+        to: f64,
+        /// The fastest centre crossing the start and the plan allow, rad/s.
+        rate: f64,
+        /// The furthest turn beyond the centre from that crossing, rad.
+        furthest: f64,
+    },
 }
 
 impl PlanError {
@@ -47,6 +67,7 @@ impl PlanError {
             PlanError::NearSaddle { .. } => "near_saddle",
             PlanError::NearCentre { .. } => "near_centre",
             PlanError::NoOrbit { .. } => "no_orbit",
+            PlanError::OutOfReach { .. } => "out_of_reach",
         }
     }
 }

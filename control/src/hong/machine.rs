@@ -132,7 +132,7 @@ const LEARN_SLIDE: f64 = 10.0;
 
 /// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
 /// [`Machine::reachable`]); the rest is headroom for the cruise's re-aims and the landing's braking.
-const REACH: f64 = 0.9;
+pub(super) const REACH: f64 = 0.9;
 
 /// What the next period does.
 #[derive(Clone, Copy, Debug, PartialEq)]

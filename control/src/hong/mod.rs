@@ -9,7 +9,7 @@ mod landing;
 mod linearization;
 mod machine;
 mod patterns;
-mod reach;
+pub mod reach;
 mod side_by_side;
 mod unfilter;
 mod vibration;
