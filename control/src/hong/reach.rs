@@ -179,3 +179,31 @@ pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Free, the rate that turns joint 2 at `yd` is eq. 33's: `I = (d^2 alpha^2 / 2) cos^2 yd`
+    /// at the turn is `rate^2` at the centre. With friction the crossing must be faster.
+    #[test]
+    fn the_stop_rate_is_eq33s_without_friction_and_faster_with_it() {
+        let (alpha, centre) = (1.5, FRAC_PI_2);
+        for yd in [1.7f64, 2.2, 1.2, 0.4] {
+            let free = Crossing {
+                d: 1.0,
+                f_v: 0.0,
+                f_c: 0.0,
+            };
+            let eq33 = alpha * yd.cos().abs() / 2f64.sqrt();
+            let rate = free.stop_rate(alpha, centre, yd);
+            assert!((rate - eq33).abs() < 1e-4 * eq33, "{yd}: {rate} vs {eq33}");
+            let passive = Crossing {
+                d: 1.0,
+                f_v: 0.05,
+                f_c: 0.05,
+            };
+            assert!(passive.stop_rate(alpha, centre, yd) > rate, "{yd}");
+        }
+    }
+}
