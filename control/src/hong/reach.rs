@@ -1,0 +1,209 @@
+//! Where one centre crossing takes a passive joint (Hong's Pattern #2): the averaged motion of
+//! eq. 38 with the model's friction, from rest on one side of a centre `pi/2 + k pi` over it to a
+//! rest target on the other. Free, eq. 33's invariant carries the crossing's energy to the
+//! target; with friction the crossing must be faster (the friction takes its share on both
+//! sides).
+
+use super::averaging::{Averaged, Phase};
+use super::error::PlanError;
+use super::machine::{REACH, Settings};
+use super::patterns::{Base, Pattern};
+use super::vibration::whole_period;
+use crate::model::sign;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The averaged motion's integration step (RK4), s: the slow motion takes seconds.
+const H: f64 = 0.01;
+
+/// The longest averaged motion followed, s: a crossing slower than this is a creep no run waits
+/// for (the papers' runs are 20-40 s).
+const HORIZON: f64 = 60.0;
+
+/// Amplitudes tried, from 0 to `alpha_max`, for the fastest crossing and the furthest turn.
+const AMPLITUDES: usize = 40;
+
+/// Bisection passes (2^-40 of the bracket).
+const BISECTIONS: usize = 40;
+
+/// Joint 2's averaged dynamics (eq. 38) at the model's coupling and friction, followed over a
+/// centre crossing.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Crossing {
+    pub d: f64,
+    pub f_v: f64,
+    pub f_c: f64,
+}
+
+impl Crossing {
+    fn at(self, alpha: f64) -> Averaged {
+        Averaged {
+            d: self.d,
+            alpha,
+            f_v: self.f_v,
+            f_c: self.f_c,
+        }
+    }
+
+    /// The rate at which joint 2, from the averaged state `y`, crosses `centre` under `alpha`;
+    /// `None` if it does not within [`HORIZON`].
+    fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
+        let sys = self.at(alpha);
+        let side = sign(y[0] - centre);
+        for _ in 0..(HORIZON / H) as usize {
+            y = sys.step(y, H);
+            if sign(y[0] - centre) != side {
+                return Some(y[1].abs());
+            }
+        }
+        None
+    }
+
+    /// Where joint 2 turns after crossing `centre` at `rate` (signed: the way it moves) under
+    /// `alpha`.
+    fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
+        let sys = self.at(alpha);
+        let mut y = [centre, rate];
+        for _ in 0..(HORIZON / H) as usize {
+            let next = sys.step(y, H);
+            if next[1] * rate <= 0.0 {
+                return next[0];
+            }
+            y = next;
+        }
+        y[0]
+    }
+
+    /// The crossing rate at which `alpha` turns joint 2 at `yd` beyond `centre`.
+    pub(super) fn stop_rate(self, alpha: f64, centre: f64, yd: f64) -> f64 {
+        let way = sign(yd - centre);
+        let past = |rate: f64| way * (self.turn(alpha, centre, way * rate) - yd) > 0.0;
+        let mut hi = 1.0;
+        while !past(hi) && hi < 1e3 {
+            hi *= 2.0;
+        }
+        let mut lo = 0.0;
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (lo + hi);
+            if past(m) { hi = m } else { lo = m }
+        }
+        lo
+    }
+
+    /// The largest amplitude up to `ceiling` whose crossing of `centre`, from the averaged
+    /// state `start(alpha)`, is no faster than `rate`.
+    pub(super) fn cap(
+        self,
+        ceiling: f64,
+        rate: f64,
+        centre: f64,
+        start: impl Fn(f64) -> [f64; 2],
+    ) -> f64 {
+        let fast = |a: f64| {
+            self.crossing_rate(a, start(a), centre)
+                .is_some_and(|r| r > rate)
+        };
+        if !fast(ceiling) {
+            return ceiling;
+        }
+        let (mut lo, mut hi) = (0.0, ceiling);
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (lo + hi);
+            if fast(m) { hi = m } else { lo = m }
+        }
+        lo
+    }
+}
+
+/// Refuses a rest move of a passive joint over its well's centre (Pattern #2) that one
+/// crossing cannot make. The crossing may be no faster than the start allows (from rest at
+/// `psi0` under any amplitude up to `alpha_max`, eq. 38) nor than the plan's cap allows (the rate
+/// from which `REACH * alpha_max` turns joint 2 on the target's nearer image, as
+/// [`Machine`](super::machine) caps `alpha1`); from the slower of the two, no amplitude up to
+/// `alpha_max`, nor none at all (the bare slide on the friction), may turn it more than `delta`
+/// short of the target: within `delta` the landing at `omega2` takes over, and a turn short of
+/// the target starts over from there (1.8 -> 0.8 turns 0.14 rad short and lands on the round
+/// after); a turn further out leaves the round after no better placed. A free joint, or any
+/// other pattern, passes.
+pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
+    if s.f_v == 0.0 && s.f_c == 0.0 {
+        return Ok(());
+    }
+    let p = Pattern::table1(psi0, target);
+    if p.base != Base::Two {
+        return Ok(());
+    }
+    let target = p.landing_angle(psi0, target);
+    let centre = (psi0 / PI).floor() * PI + FRAC_PI_2;
+    let j = Crossing {
+        d: s.d,
+        f_v: s.f_v,
+        f_c: s.f_c,
+    };
+    let phase = |alpha: f64, omega: f64| Phase {
+        d: s.d,
+        alpha,
+        omega: whole_period(omega, s.control_period).1,
+        tau: 0.0,
+    };
+    let start = (1..=AMPLITUDES)
+        .map(|i| {
+            let alpha = s.alpha_max * i as f64 / AMPLITUDES as f64;
+            let y = phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
+            j.crossing_rate(alpha, y, centre).unwrap_or(0.0)
+        })
+        .fold(0.0, f64::max);
+    let reach = REACH * s.alpha_max;
+    let image = [s.omega1, s.omega2]
+        .map(|w| phase(reach, w).to_averaged([target, 0.0])[0])
+        .into_iter()
+        .min_by(|a, b| a.cos().abs().total_cmp(&b.cos().abs()))
+        .expect("two images");
+    let rate = start.min(j.stop_rate(reach, centre, image));
+    let way = sign(target - centre);
+    let furthest = (0..=AMPLITUDES)
+        .map(|i| {
+            j.turn(
+                s.alpha_max * i as f64 / AMPLITUDES as f64,
+                centre,
+                way * rate,
+            )
+        })
+        .fold(centre, |a, b| if way * (b - a) > 0.0 { b } else { a });
+    if way * (furthest - target) < -s.delta {
+        return Err(PlanError::OutOfReach {
+            from: psi0,
+            to: target,
+            rate,
+            furthest,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Free, the rate that turns joint 2 at `yd` is eq. 33's: `I = (d^2 alpha^2 / 2) cos^2 yd`
+    /// at the turn is `rate^2` at the centre. With friction the crossing must be faster.
+    #[test]
+    fn the_stop_rate_is_eq33s_without_friction_and_faster_with_it() {
+        let (alpha, centre) = (1.5, FRAC_PI_2);
+        for yd in [1.7f64, 2.2, 1.2, 0.4] {
+            let free = Crossing {
+                d: 1.0,
+                f_v: 0.0,
+                f_c: 0.0,
+            };
+            let eq33 = alpha * yd.cos().abs() / 2f64.sqrt();
+            let rate = free.stop_rate(alpha, centre, yd);
+            assert!((rate - eq33).abs() < 1e-4 * eq33, "{yd}: {rate} vs {eq33}");
+            let passive = Crossing {
+                d: 1.0,
+                f_v: 0.05,
+                f_c: 0.05,
+            };
+            assert!(passive.stop_rate(alpha, centre, yd) > rate, "{yd}");
+        }
+    }
+}
