@@ -160,3 +160,82 @@ fn a_run_that_never_lands_writes_time_to_target_as_null() {
         "{summary}"
     );
 }
+
+/// What the Rapier plant does that the controller's model does not, at its default 4 solver
+/// iterations (substeps of `h = 0.25` ms), measured at the same joint-1 torque against the
+/// analytic plant, both put in the state the Rapier run of 0.5 -> 1.3 had at the start of each
+/// `omega2` period of its landing (joint 1 at rest there) and driven through the period by the
+/// torque that run applied:
+/// - both joints' angles lead by `(h/2)` times their rate change since the period's start, to
+///   5e-6 rad where the lead at `theta1'`'s peak is 1.8e-4 rad: Rapier's semi-implicit substeps
+///   put the angles half a substep ahead of the rates. It is one time shift of both readings, so the boundary
+///   fit (which sees joint 1 and joint 2 through it alike) is blind to it: removed from both
+///   readings, or from joint 1's alone, the landing's rate after the stop moved from 2.9e-4 to
+///   2.6-2.7e-4 rad/s (measured with a one-off build).
+/// - joint 2's momentum `theta2' + (1 + d cos theta2) theta1'` gains 1.3e-5-1.8e-5 rad/s a
+///   period more than the model's at `alpha` 1.44-1.61 (2.1e-4 rad/s^2, whatever `theta2`
+///   between 1.30 and 1.47, where the drive itself changes threefold): over the landing's 17
+///   periods 2.4e-4 rad/s, against which the fit, shooting the model, ends 3.3e-4 rad/s off at
+///   the stop, and joint 2 keeps 2.9e-4 rad/s after it (the landing this test's scene shows).
+#[test]
+fn rapier_at_4_iterations_leads_by_half_a_substep_and_drives_joint_2_harder() {
+    use underarm::plant::{Plant, PlantInput, analytic::AnalyticPlant, rapier::RapierPlant};
+    use underarm_control::ArmState;
+    let path = "scenes/hong/free_0p5_1p3.toml";
+    let mut scene = load(path);
+    scene.plant.solver_iterations = 4;
+    let r = run_scene(&scene, path);
+    let cfg = scene.plant_config();
+    let h = cfg.control_period / cfg.solver_iterations as f64;
+    let s = &r.trace.samples;
+    let channel = |name: &str| r.trace.channel(name).expect("a Hong channel");
+    let (boundary, alpha, omega) = (channel("boundary"), channel("alpha"), channel("omega"));
+    let starts: Vec<usize> = (0..s.len() - 1)
+        .filter(|&k| boundary[k] == 1.0 && omega[k + 1] > 90.0)
+        .collect();
+    let p = |x: &ArmState| x.psi_dot + (1.0 + x.psi.cos()) * x.phi_dot;
+    let (mut rapier, mut analytic) = (RapierPlant::new(&cfg), AnalyticPlant::new(&cfg));
+    let (mut excess, mut periods) = (0.0, 0);
+    for w in starts.windows(2) {
+        let start = s[w[0]].truth;
+        rapier.set_state(start);
+        analytic.set_state(start);
+        let (mut worst, mut peak): (f64, f64) = (0.0, 0.0);
+        for k in w[0]..w[1] {
+            let input = PlantInput {
+                torque: s[k].tau,
+                ..Default::default()
+            };
+            rapier.step(&input);
+            analytic.step(&input);
+            let (x, y) = (rapier.state(), analytic.state());
+            let lead = [
+                0.5 * h * (y.phi_dot - start.phi_dot),
+                0.5 * h * (y.psi_dot - start.psi_dot),
+            ];
+            worst = worst
+                .max((x.phi - y.phi - lead[0]).abs())
+                .max((x.psi - y.psi - lead[1]).abs());
+            peak = peak.max(lead[0].abs());
+        }
+        let alpha = alpha[w[0] + 1];
+        let gained = p(&rapier.state()) - p(&analytic.state());
+        println!(
+            "t {:.3} alpha {alpha:.3} psi {:.4}: angles off the lead by {worst:.1e} rad (lead \
+             {peak:.1e}), momentum {gained:+.2e} rad/s",
+            r.trace.time(w[0]),
+            start.psi
+        );
+        // the lead's residue: 3.6e-6-5.0e-6 rad, a fiftieth of a joint-2 count
+        assert!(worst < 6e-6, "{worst} against {peak}");
+        if alpha > 1.4 {
+            // the lead at `theta1'`'s peak, `alpha`
+            assert!((peak / (0.5 * h * alpha) - 1.0).abs() < 0.03, "{peak}");
+            assert!((1.2e-5..2.0e-5).contains(&gained), "{gained}");
+            excess += gained;
+            periods += 1;
+        }
+    }
+    println!("{periods} periods at alpha > 1.4: {excess:.2e} rad/s");
+    assert!(periods >= 15 && excess > 2e-4, "{periods}: {excess}");
+}
