@@ -201,9 +201,9 @@ fn rapier_at_4_iterations_leads_by_half_a_substep_and_drives_joint_2_harder() {
         rapier.set_state(start);
         analytic.set_state(start);
         let (mut worst, mut peak): (f64, f64) = (0.0, 0.0);
-        for k in w[0]..w[1] {
+        for sample in &s[w[0]..w[1]] {
             let input = PlantInput {
-                torque: s[k].tau,
+                torque: sample.tau,
                 ..Default::default()
             };
             rapier.step(&input);
