@@ -301,16 +301,18 @@ fn at_goal(r: &RunResult, goal: &ArmState) -> Verdict {
     ];
     let names = ["phi", "psi", "phi'", "psi'"];
     let units = ["rad", "rad", "rad/s", "rad/s"];
-    let failure = (0..4).find(|&i| !(e[i].abs() < GOAL_BAND[i])).map(|i| {
-        let why = format!(
-            "|{} error| {:.3e} {} >= {} at the end",
-            names[i],
-            e[i].abs(),
-            units[i],
-            GOAL_BAND[i]
-        );
-        ("missed", why)
-    });
+    let failure = (0..4)
+        .find(|&i| e[i].is_nan() || e[i].abs() >= GOAL_BAND[i])
+        .map(|i| {
+            let why = format!(
+                "|{} error| {:.3e} {} >= {} at the end",
+                names[i],
+                e[i].abs(),
+                units[i],
+                GOAL_BAND[i]
+            );
+            ("missed", why)
+        });
     Verdict {
         failure,
         error: [Some(e[0]), Some(e[1])],
