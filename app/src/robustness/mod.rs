@@ -19,8 +19,8 @@ mod tables;
 pub use family::Family;
 pub(crate) use plot::SuccessCurves;
 pub use spec::{Band, Plan, RobustnessSpec};
-pub use success::{Criterion, GOAL_BAND};
 pub(crate) use success::Verdict;
+pub use success::{Criterion, GOAL_BAND};
 pub(crate) use tables::{PLANT_COLUMNS, write_json, write_markdown};
 
 use crate::plot::PlotError;

@@ -15,7 +15,8 @@ pub(crate) const DEFAULT_RUNS: usize = 20;
 pub struct RobustnessSpec {
     /// Runs per level, each with its own seed (`seed`, `seed + 1`, ...).
     pub runs: Option<usize>,
-    /// The families run, in this order (default: [`Family::defaults`], those that apply).
+    /// The families run, in this order (default: those that apply of [`Family::DFKI`] for the
+    /// kinds scored as dfki's, of [`Family::PAPERS`] for the others).
     pub families: Option<Vec<Family>>,
     /// Levels per family, replacing its defaults.
     #[serde(default)]
