@@ -121,6 +121,46 @@ fn every_arm_of_a_batch_moves_as_in_a_world_of_its_own() {
     );
 }
 
+#[test]
+fn a_held_arm_stays_where_it_is_and_steps_on_as_alone() {
+    // Each arm is held for some periods (the brake and the gear's spring mid-motion included),
+    // one joins half-way: each against a plant of its own that is not stepped while held.
+    let arms = arms();
+    let mut batch = RapierBatch::new(&arms[0].0);
+    let mut ids: Vec<_> = arms.iter().map(|(c, _)| batch.add(c).unwrap()).collect();
+    let mut alone: Vec<RapierPlant> = arms.iter().map(|(c, _)| RapierPlant::new(c)).collect();
+    let mut taken = vec![0usize; arms.len()];
+    for k in 0..600 {
+        if k == 300 {
+            batch.remove(ids[1]).unwrap();
+            ids[1] = batch.add(&arms[1].0).unwrap();
+            alone[1] = RapierPlant::new(&arms[1].0);
+            taken[1] = 0;
+        }
+        let held: Vec<_> = (0..arms.len())
+            .filter(|i| (k + 13 * i) % 9 < 3)
+            .map(|i| ids[i])
+            .collect();
+        let before: Vec<_> = ids.iter().map(|&id| batch.state(id).unwrap()).collect();
+        for (i, (_, drive)) in arms.iter().enumerate() {
+            if !held.contains(&ids[i]) {
+                batch.set_input(ids[i], &drive(taken[i])).unwrap();
+                alone[i].step(&drive(taken[i]));
+                taken[i] += 1;
+            }
+        }
+        batch.step_holding(&held).unwrap();
+        // The run-away arm is left out once it is not finite.
+        for i in 0..arms.len() - 1 {
+            let state = batch.state(ids[i]).unwrap();
+            assert_eq!(bits(state), bits(alone[i].state()), "arm {i} at step {k}");
+            if held.contains(&ids[i]) {
+                assert_eq!(bits(state), bits(before[i]), "held arm {i} at step {k}");
+            }
+        }
+    }
+}
+
 /// The sweep's rows, and each point run on a plant of its own, as text (NaN equal to NaN).
 fn rows(text: &str, threads: usize) -> (String, String) {
     let base = scene(text);

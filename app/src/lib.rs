@@ -50,6 +50,7 @@ pub mod actuator;
 pub mod angle;
 pub mod brake;
 mod builtin;
+pub mod commanded;
 pub mod experiment;
 pub mod kinematics;
 pub mod limits;

@@ -27,6 +27,18 @@ pub fn experiment(
     initial: Option<ArmState>,
     seed: Option<u64>,
 ) -> Experiment {
+    Experiment::builder(&variant(scene, initial, seed))
+        .controller(Box::new(External))
+        .build()
+        .expect("a caller's controller refuses no plan")
+}
+
+/// `scene` started from `initial` (default: its `[initial]`) with `seed` (default: its `seed`).
+pub fn variant(
+    scene: &underarm::scene::Scene,
+    initial: Option<ArmState>,
+    seed: Option<u64>,
+) -> underarm::scene::Scene {
     let mut s = scene.clone();
     if let Some(state) = initial {
         s.initial = state;
@@ -34,10 +46,7 @@ pub fn experiment(
     if let Some(seed) = seed {
         s.timing.seed = seed;
     }
-    Experiment::builder(&s)
-        .controller(Box::new(External))
-        .build()
-        .expect("a caller's controller refuses no plan")
+    s
 }
 
 /// The brake command a scene starts with: engage where its brake starts holding.

@@ -1,37 +1,84 @@
-//! `underarm.VecSim`: many arms of one scene, stepped together in Rust (in parallel, the GIL
-//! released), for vectorized environments.
+//! `underarm.VecSim`: many arms of one scene, stepped together in Rust: in lockstep on shared
+//! Rapier worlds (one a thread, in parallel, the GIL released), each arm bit for bit as a `Sim`
+//! of its own given the same calls.
 
 use crate::controller::PyMeasurement;
 use crate::scene::Scene;
-use crate::sim::{arm_state, experiment};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use crate::sim::{External, arm_state, variant};
+use crate::trace;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rayon::prelude::*;
+use underarm::commanded::{World, world_sizes};
 use underarm::experiment::Experiment;
 use underarm_control::{BrakeCommand, Command, Measurement};
 
 /// Every arm's measurement `(n, 4)` and whether it has diverged.
 type Stepped<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
 
+/// What the bindings keep of an arm beside its experiment.
+#[derive(Clone, Copy)]
 struct Arm {
-    exp: Experiment,
     measured: Measurement,
     diverged: bool,
 }
 
-impl Arm {
-    fn new(scene: &underarm::scene::Scene, initial: Option<[f64; 4]>, seed: Option<u64>) -> Arm {
-        let mut exp = experiment(
+/// Arms on one world: the world's runs and, in the same order, what is kept of each.
+struct Group {
+    world: World,
+    arms: Vec<Arm>,
+}
+
+impl Group {
+    fn new(scene: &underarm::scene::Scene, n: usize) -> Group {
+        let mut world = World::new(scene);
+        let arms = (0..n)
+            .map(|i| {
+                world
+                    .push(scene, Box::new(External))
+                    .expect("a caller's controller refuses no plan");
+                Arm {
+                    measured: world.get_mut(i).sense(),
+                    diverged: false,
+                }
+            })
+            .collect();
+        Group { world, arms }
+    }
+
+    /// Restarts arm `i` from `initial` with `seed`.
+    fn restart(
+        &mut self,
+        i: usize,
+        scene: &underarm::scene::Scene,
+        initial: [f64; 4],
+        seed: Option<u64>,
+    ) {
+        let s = variant(
             scene,
-            initial.map(|s| arm_state((s[0], s[1], s[2], s[3]))),
+            Some(arm_state((initial[0], initial[1], initial[2], initial[3]))),
             seed,
         );
-        let measured = exp.sense();
-        Arm {
-            exp,
-            measured,
+        self.world
+            .replace(i, &s, Box::new(External))
+            .expect("a caller's controller refuses no plan");
+        self.arms[i] = Arm {
+            measured: self.world.get_mut(i).sense(),
             diverged: false,
+        };
+    }
+
+    /// One period for the arms given a command; the others held where they are.
+    fn apply(&mut self, commands: &[Option<Command>]) {
+        let results = self.world.apply(commands);
+        for (i, (result, cmd)) in results.into_iter().zip(commands).enumerate() {
+            match result {
+                Ok(()) if cmd.is_some() => self.arms[i].measured = self.world.get_mut(i).sense(),
+                Ok(()) => {}
+                Err(_) => self.arms[i].diverged = true,
+            }
         }
     }
 }
@@ -39,7 +86,21 @@ impl Arm {
 #[pyclass(module = "underarm._underarm", name = "VecSim", unsendable)]
 pub struct VecSim {
     scene: Scene,
-    arms: Vec<Arm>,
+    /// The arms in order, in worlds of consecutive arms.
+    groups: Vec<Group>,
+    n: usize,
+}
+
+/// The `(n, 4)` array of `rows`.
+fn rows_array<'py>(
+    py: Python<'py>,
+    rows: impl Iterator<Item = [f64; 4]>,
+) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.flatten().collect();
+    let n = flat.len() / 4;
+    PyArray1::from_vec(py, flat)
+        .reshape([n, 4])
+        .expect("4 values a row")
 }
 
 fn check_len(name: &str, got: usize, n: usize) -> PyResult<()> {
@@ -55,14 +116,20 @@ fn check_len(name: &str, got: usize, n: usize) -> PyResult<()> {
 #[pymethods]
 impl VecSim {
     #[new]
-    fn new(scene: PyRef<'_, Scene>, n: usize) -> VecSim {
+    fn new(py: Python<'_>, scene: PyRef<'_, Scene>, n: usize) -> VecSim {
         let scene = scene.clone();
-        let arms = (0..n).map(|_| Arm::new(&scene.scene, None, None)).collect();
-        VecSim { scene, arms }
+        let sizes: Vec<usize> = world_sizes(n, rayon::current_num_threads()).collect();
+        let groups = py.detach(|| {
+            sizes
+                .into_par_iter()
+                .map(|size| Group::new(&scene.scene, size))
+                .collect()
+        });
+        VecSim { scene, groups, n }
     }
 
     fn __len__(&self) -> usize {
-        self.arms.len()
+        self.n
     }
 
     #[getter]
@@ -73,8 +140,8 @@ impl VecSim {
     /// The scene's `[initial]` state for every arm, `(n, 4)`.
     fn initial_states<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let s = self.scene.scene.initial;
-        let row = vec![s.phi, s.psi, s.phi_dot, s.psi_dot];
-        PyArray2::from_vec2(py, &vec![row; self.arms.len()]).expect("rows of equal length")
+        let row = [s.phi, s.psi, s.phi_dot, s.psi_dot];
+        rows_array(py, std::iter::repeat_n(row, self.n))
     }
 
     /// Restarts the arms where `which` is true from `states` (`(n, 4)`), their sensors seeded
@@ -87,7 +154,7 @@ impl VecSim {
         which: PyReadonlyArray1<'py, bool>,
         seeds: Option<PyReadonlyArray1<'py, i64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = self.arms.len();
+        let n = self.n;
         let states = states.as_array();
         let which = which.as_slice()?;
         check_len("states", states.nrows(), n)?;
@@ -104,18 +171,27 @@ impl VecSim {
             .map(|r| [r[0], r[1], r[2], r[3]])
             .collect();
         let scene = &self.scene.scene;
+        let starts = starts(&self.groups);
         py.detach(|| {
-            self.arms.par_iter_mut().enumerate().for_each(|(i, arm)| {
-                if which[i] {
-                    *arm = Arm::new(scene, Some(rows[i]), seeds.as_ref().map(|s| s[i] as u64));
-                }
-            })
+            self.groups
+                .par_iter_mut()
+                .zip(starts)
+                .for_each(|(group, start)| {
+                    for j in 0..group.arms.len() {
+                        let i = start + j;
+                        if which[i] {
+                            let seed = seeds.as_ref().map(|s| s[i] as u64);
+                            group.restart(j, scene, rows[i], seed);
+                        }
+                    }
+                })
         });
         Ok(self.measurements(py))
     }
 
     /// One control period for the arms where `active` is true: `torques` (N m) and `brakes`
-    /// (true: engage). Returns every arm's measurement `(n, 4)` and whether it has diverged.
+    /// (true: engage); every other arm (and one that has diverged) stays exactly where it is.
+    /// Returns every arm's measurement `(n, 4)` and whether it has diverged.
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -123,78 +199,108 @@ impl VecSim {
         brakes: PyReadonlyArray1<'py, bool>,
         active: PyReadonlyArray1<'py, bool>,
     ) -> PyResult<Stepped<'py>> {
-        let n = self.arms.len();
+        let n = self.n;
         let (torques, brakes, active) =
             (torques.as_slice()?, brakes.as_slice()?, active.as_slice()?);
         check_len("torques", torques.len(), n)?;
         check_len("brakes", brakes.len(), n)?;
         check_len("active", active.len(), n)?;
+        let starts = starts(&self.groups);
         py.detach(|| {
-            self.arms.par_iter_mut().enumerate().for_each(|(i, arm)| {
-                if !active[i] || arm.diverged {
-                    return;
-                }
-                let brake = if brakes[i] {
-                    BrakeCommand::Engage
-                } else {
-                    BrakeCommand::Release
-                };
-                match arm.exp.apply(Command {
-                    torque: torques[i],
-                    torque2: 0.0,
-                    brake,
-                }) {
-                    Ok(()) => arm.measured = arm.exp.sense(),
-                    Err(_) => arm.diverged = true,
-                }
-            })
+            self.groups
+                .par_iter_mut()
+                .zip(starts)
+                .for_each(|(group, start)| {
+                    let commands: Vec<Option<Command>> = (start..start + group.arms.len())
+                        .map(|i| {
+                            (active[i] && !group.arms[i - start].diverged)
+                                .then(|| command(torques[i], brakes[i]))
+                        })
+                        .collect();
+                    group.apply(&commands);
+                })
         });
-        let diverged: Vec<bool> = self.arms.iter().map(|a| a.diverged).collect();
-        Ok((self.measurements(py), PyArray1::from_vec(py, diverged)))
+        let diverged = PyArray1::from_iter(py, self.arms().map(|a| a.diverged));
+        Ok((self.measurements(py), diverged))
     }
 
     /// Every arm's true state, `(n, 4)`.
     fn states<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> = self
-            .arms
-            .iter()
-            .map(|a| {
-                let s = a.exp.state();
-                vec![s.phi, s.psi, s.phi_dot, s.psi_dot]
-            })
-            .collect();
-        PyArray2::from_vec2(py, &rows).expect("rows of equal length")
+        let rows = self.experiments().into_iter().map(|e| {
+            let s = e.state();
+            [s.phi, s.psi, s.phi_dot, s.psi_dot]
+        });
+        rows_array(py, rows)
     }
 
     /// Whether each arm has run the scene's duration.
     fn done<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_iter(py, self.arms.iter().map(|a| a.exp.is_done()))
+        PyArray1::from_iter(py, self.experiments().into_iter().map(Experiment::is_done))
     }
 
     /// The measurement of arm `i`.
     fn measurement(&self, i: usize) -> PyResult<PyMeasurement> {
-        self.arms
-            .get(i)
+        self.arms()
+            .nth(i)
             .map(|a| PyMeasurement::from(&a.measured))
-            .ok_or_else(|| PyValueError::new_err(format!("no arm {i} of {}", self.arms.len())))
+            .ok_or_else(|| no_arm(i, self.n))
     }
+
+    /// `trace.csv`'s columns for arm `i`'s steps since its last reset (`Sim.trace`'s).
+    fn trace<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
+        let exps = self.experiments();
+        let exp = exps.get(i).ok_or_else(|| no_arm(i, self.n))?;
+        trace::columns(py, exp.trace())
+    }
+}
+
+fn no_arm(i: usize, n: usize) -> PyErr {
+    PyValueError::new_err(format!("no arm {i} of {n}"))
+}
+
+/// The command of a period: `torque` held, the brake engaged where `brake`.
+fn command(torque: f64, brake: bool) -> Command {
+    Command {
+        torque,
+        torque2: 0.0,
+        brake: if brake {
+            BrakeCommand::Engage
+        } else {
+            BrakeCommand::Release
+        },
+    }
+}
+
+/// The index of each group's first arm.
+fn starts(groups: &[Group]) -> Vec<usize> {
+    groups
+        .iter()
+        .scan(0, |next, g| {
+            let start = *next;
+            *next += g.arms.len();
+            Some(start)
+        })
+        .collect()
 }
 
 impl VecSim {
     /// The arms' experiments, in order (for the renderer).
     pub(crate) fn experiments(&self) -> Vec<&Experiment> {
-        self.arms.iter().map(|a| &a.exp).collect()
+        self.groups
+            .iter()
+            .flat_map(|g| (0..g.arms.len()).map(|j| g.world.get(j)))
+            .collect()
+    }
+
+    fn arms(&self) -> impl Iterator<Item = &Arm> {
+        self.groups.iter().flat_map(|g| &g.arms)
     }
 
     fn measurements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> = self
-            .arms
-            .iter()
-            .map(|a| {
-                let m = a.measured;
-                vec![m.phi, m.psi, m.phi_dot, m.psi_dot]
-            })
-            .collect();
-        PyArray2::from_vec2(py, &rows).expect("rows of equal length")
+        let rows = self.arms().map(|a| {
+            let m = a.measured;
+            [m.phi, m.psi, m.phi_dot, m.psi_dot]
+        });
+        rows_array(py, rows)
     }
 }

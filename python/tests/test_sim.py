@@ -1,5 +1,6 @@
 """`underarm.Sim`: a scene stepped from Python, sense then apply."""
 
+import numpy as np
 import pytest
 
 import underarm
@@ -65,3 +66,56 @@ def test_apply_without_a_brake_command_commands_the_scenes_brake(scenes, initial
     assert sim.trace()["brake_cmd"].tolist() == [brake] * 3
     sim.apply(0.5, "release" if brake == "engage" else "engage")
     assert sim.trace()["brake_cmd"][-1] != brake
+
+
+VEC_SCENE = """
+name = "vec-arms"
+duration = 0.4
+[sensors]
+phi_noise = 1e-4
+psi_noise = 1e-4
+[brake]
+holding_torque = 0.2
+"""
+
+
+@pytest.mark.parametrize("plant", ["rapier", "analytic"])
+def test_vec_sim_arms_held_or_reset_move_as_each_alone(plant):
+    # Five arms stepped together, each held (inactive) for some periods and arm 2 restarted
+    # half-way from another state and seed: every arm's readings, state and trace bit for bit
+    # those of a Sim of its own given the same calls, a held arm exactly where it was.
+    scene = underarm.Scene.from_toml(VEC_SCENE + f'[plant]\nengine = "{plant}"\ngravity = 9.81\n')
+    n, steps = 5, 300
+    rng = np.random.default_rng(7)
+    torques = rng.uniform(-3, 3, size=(steps, n))
+    brakes = rng.uniform(size=(steps, n)) < 0.3
+    vec = underarm.VecSim(scene, n)
+    alone = [underarm.Sim(scene) for _ in range(n)]
+    for sim in alone:
+        sim.reset()
+    restart = (0.3, -0.2, 0.1, 0.0)
+    for k in range(steps):
+        if k == 150:
+            which = np.arange(n) == 2
+            states = np.tile(restart, (n, 1))
+            vec.reset(states, which, np.full(n, 99))
+            alone[2].reset(state=restart, seed=99)
+        active = (k + 3 * np.arange(n)) % 7 >= 2
+        before = vec.states()
+        measured, diverged = vec.step(torques[k], brakes[k], active)
+        assert not diverged.any()
+        after = vec.states()
+        for i, sim in enumerate(alone):
+            if active[i]:
+                sim.apply(float(torques[k, i]), "engage" if brakes[k, i] else "release")
+            m = sim.sense()
+            assert measured[i].tobytes() == np.array([m.phi, m.psi, m.phi_dot, m.psi_dot]).tobytes()
+            assert after[i].tobytes() == np.array(sim.state).tobytes(), (k, i)
+            if not active[i]:
+                assert after[i].tobytes() == before[i].tobytes(), (k, i)
+    for i, sim in enumerate(alone):
+        got, expected = vec.trace(i), sim.trace()
+        assert list(got) == list(expected)
+        assert len(expected["t"]) > 100
+        for c in expected:
+            assert got[c].tobytes() == expected[c].tobytes(), (i, c)

@@ -138,6 +138,21 @@ impl RapierBatch {
             self.world.step();
         }
     }
+
+    /// Advances every arm but those of `held` one control period; the held arms stay exactly
+    /// as they were (bit for bit, their next step as if this one had not been).
+    pub fn step_holding(&mut self, held: &[ArmId]) -> Result<(), BatchError> {
+        let kept = held
+            .iter()
+            .map(|&id| Ok((id, self.arm(id)?.hold(&self.world))))
+            .collect::<Result<Vec<_>, BatchError>>()?;
+        self.step();
+        for (id, h) in kept {
+            let arm = self.arms[id.0].as_ref().ok_or(BatchError::NoArm(id.0))?;
+            arm.put_back(&mut self.world, h);
+        }
+        Ok(())
+    }
 }
 
 /// A batch shared by the experiments whose arms it steps (on one thread).
@@ -162,6 +177,11 @@ impl BatchArm {
             batch: Arc::clone(batch),
             id,
         })
+    }
+
+    /// The arm's id in its batch.
+    pub(crate) fn id(&self) -> ArmId {
+        self.id
     }
 }
 

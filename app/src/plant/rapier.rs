@@ -38,6 +38,9 @@ pub(crate) struct Arm {
     couples: [f64; 3],
 }
 
+/// An arm's multibody (its joints' coordinates and rates), copied out of its world.
+pub(crate) struct Held(Multibody);
+
 /// A world with `cfg`'s gravity stepping `cfg`'s physics steps.
 pub(crate) fn world_for(cfg: &PlantConfig) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
@@ -263,6 +266,23 @@ impl Arm {
             body.add_torque(couple, true);
             *last = couple;
         }
+    }
+
+    /// The arm's multibody as it is now, for [`Arm::put_back`].
+    pub(crate) fn hold(&self, world: &PhysicsWorld) -> Held {
+        Held(self.multibody(world).clone())
+    }
+
+    /// Puts back what [`Arm::hold`] took: the arm as it was before the world's steps since
+    /// (its bodies' poses and mass properties follow the multibody's links, as a step leaves
+    /// them).
+    pub(crate) fn put_back(&self, world: &mut PhysicsWorld, held: Held) {
+        let (mb, _) = world
+            .multibody_joints
+            .get_mut_internal(self.joint)
+            .expect("joint 2 exists");
+        *mb = held.0;
+        mb.update_rigid_bodies(&mut world.bodies, true);
     }
 
     /// Takes the arm's bodies (and with them its multibody) out of `world`.
