@@ -90,8 +90,9 @@ pub fn sweep_len(py: Python<'_>, scene: &Scene) -> PyResult<usize> {
     Ok(scenes(py, scene)?.len())
 }
 
-/// Runs `start..end` of the sweep's runs one after another (a Ray task's share), each as
-/// `underarm sweep` runs a point: a refused or diverged run is a row with its status.
+/// Runs `start..end` of the sweep's runs on one thread (a Ray task's share), as `underarm
+/// sweep` runs them: Rapier runs in lockstep on shared worlds, each row that of the run on a
+/// plant of its own; a refused or diverged run is a row with its status.
 #[pyfunction]
 pub fn sweep_rows(py: Python<'_>, scene: &Scene, start: usize, end: usize) -> PyResult<Vec<PyRow>> {
     let mut runs = scenes(py, scene)?;
@@ -101,12 +102,14 @@ pub fn sweep_rows(py: Python<'_>, scene: &Scene, start: usize, end: usize) -> Py
             "runs {start}..{end} of a sweep of {n}"
         )));
     }
-    let rows = py.detach(|| {
-        runs.drain(start..end)
-            .map(|(s, row)| to_py(sweep::run_point(&s, row)))
-            .collect()
-    });
-    Ok(rows)
+    let share: Vec<_> = runs.drain(start..end).collect();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| PyValueError::new_err(format!("cannot start the worker thread: {e}")))?;
+    let result =
+        py.detach(|| one.install(|| sweep::run_scenes(share, &underarm::progress::Silent)));
+    Ok(result.rows.into_iter().map(to_py).collect())
 }
 
 /// The sweep's table from the rows of all its runs, in order.

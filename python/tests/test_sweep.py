@@ -69,13 +69,25 @@ def test_a_local_sweep_gives_the_clis_summary_csv(grid):
     assert result.aggregates["peak_torque"]["max"] == max(ok_peaks)
 
 
+def test_a_ray_tasks_shares_give_the_clis_rows_each_run_in_lockstep_as_alone(grid):
+    # What each Ray task runs (`sweep_rows` of its range, the Rapier runs of a range in
+    # lockstep on one world), here without Ray: shares of 4 and 2 runs, then 1 each.
+    scene, expected = grid
+    n = underarm._underarm.sweep_len(scene)
+    for cuts in ([0, 4, n], list(range(n + 1))):
+        rows = []
+        for start, end in zip(cuts, cuts[1:]):
+            rows += underarm._underarm.sweep_rows(scene, start, end)
+        assert underarm._underarm.sweep_collect(scene, rows).to_csv() == expected, cuts
+
+
 def test_a_ray_sweep_gives_the_clis_summary_csv_row_for_row(grid):
     ray = pytest.importorskip("ray")
     scene, expected = grid
     ray.init(num_cpus=2, _node_ip_address="127.0.0.1", include_dashboard=False,
              log_to_driver=False)
     try:
-        result = underarm.sweep(scene, backend="ray", runs_per_task=1)
+        result = underarm.sweep(scene, backend="ray", runs_per_task=4)
     finally:
         ray.shutdown()
     assert result.to_csv() == expected
