@@ -3,7 +3,7 @@
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList};
 use underarm::record::{Sample, TRACE_COLUMNS, Trace};
 
 type Number = fn(&Sample) -> f64;
@@ -42,22 +42,20 @@ pub fn columns<'py>(py: Python<'py>, trace: &Trace) -> PyResult<Bound<'py, PyDic
     }
     let array = py.import("numpy")?.getattr("array")?;
     for (name, f) in words {
-        // One Python string per distinct word, shared by the rows.
-        let mut interned: Vec<(&str, Bound<PyString>)> = Vec::new();
-        let list = PyList::empty(py);
-        for sample in s {
-            let w = f(sample);
-            let item = match interned.iter().find(|(k, _)| *k == w) {
-                Some((_, v)) => v.clone(),
-                None => {
-                    let v = PyString::new(py, w);
-                    interned.push((w, v.clone()));
-                    v
-                }
-            };
-            list.append(item)?;
-        }
-        out.set_item(name, array.call1((list, "U"))?)?;
+        // The few distinct words as an array, indexed by each row's (one numpy gather).
+        let mut distinct: Vec<&str> = Vec::new();
+        let codes: Vec<usize> = s
+            .iter()
+            .map(|sample| {
+                let w = f(sample);
+                distinct.iter().position(|d| *d == w).unwrap_or_else(|| {
+                    distinct.push(w);
+                    distinct.len() - 1
+                })
+            })
+            .collect();
+        let words = array.call1((PyList::new(py, &distinct)?, "U"))?;
+        out.set_item(name, words.get_item(PyArray1::from_vec(py, codes))?)?;
     }
     for (name, f) in motors {
         out.set_item(name, number(f))?;
