@@ -1,0 +1,159 @@
+"""A step loop written in Python, underarm's `Sim` against MuJoCo's `mj_step`, at equal accuracy,
+measured in one run on this machine.
+
+The run: bench.py's PD on joint 1 (Table I's arm, joint-1 viscous friction 2.2 N m s/rad with
+Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the controller in Python once per 1 ms control period on the true state,
+the torque held over the period. Each engine's max |psi error| over the run is taken against
+the exact reference, underarm's analytic plant (RK4 with exact stick/slip) at 64 substeps
+(its own error: the difference from 16 substeps, printed). underarm runs its default plant
+(Rapier, 4 solver iterations, 1 substep) and the analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at
+1, 0.5, 0.25 and 0.125 ms (a control period of several steps holds the torque). The MuJoCo
+setting compared is the cheapest whose error is at most 1.25 times underarm's: equal accuracy. The ratio is
+underarm's time over that setting's (aim: 0.5); each loop keeps every period's state (underarm
+in its trace, read at the end; MuJoCo in a numpy array).
+
+    target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
+
+Each timing is the best of `--repeats`, alternated so that both see the same load.
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+import underarm
+
+KP, KD, SETPOINT = 60.0, 8.0, 1.0
+VISCOUS, TORQUE_LIMIT = 2.2, 12.0
+PERIOD = 1e-3
+# Joint 1's Coulomb friction, N m: Table I's, and none (MuJoCo's `frictionloss` is a soft
+# constraint that no step size brings to the exact stick/slip: without it both engines converge).
+COULOMBS = [4.3, 0.0]
+
+SCENE = f"""
+name = "bench-python-loop"
+duration = {{duration}}
+[arm.joint1]
+viscous = {VISCOUS}
+coulomb = {{coulomb}}
+[actuator]
+torque_limit = {TORQUE_LIMIT}
+[initial]
+psi = "pi/6"
+[plant]
+engine = "{{engine}}"
+substeps = {{substeps}}
+"""
+
+MJCF = f"""
+<mujoco model="underarm-table1">
+  <option timestep="{{timestep}}" integrator="{{integrator}}" gravity="0 0 0"/>
+  <worldbody>
+    <body name="link1">
+      <joint name="j1" type="hinge" axis="0 0 1" damping="{VISCOUS}" frictionloss="{{coulomb}}"/>
+      <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.24 0.24 0.4675"/>
+      <body name="link2" pos="0.3 0 0">
+        <joint name="j2" type="hinge" axis="0 0 1"/>
+        <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.004 0.004 0.0075"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator><motor joint="j1" ctrllimited="true" ctrlrange="-{TORQUE_LIMIT} {TORQUE_LIMIT}"/></actuator>
+</mujoco>
+"""
+
+
+def scene(duration, coulomb, engine="rapier", substeps=1):
+    text = SCENE.format(duration=duration, coulomb=coulomb, engine=engine, substeps=substeps)
+    return underarm.Scene.from_toml(text)
+
+
+def underarm_loop(s):
+    """What a user writes with `Sim`: read the state, command, step; the trace at the end."""
+    start = time.perf_counter()
+    sim = underarm.Sim(s)
+    sim.reset()
+    for _ in range(s.steps):
+        phi, _, phi_dot, _ = sim.state
+        sim.apply(KP * (SETPOINT - phi) - KD * phi_dot, "release")
+    psi = sim.trace()["psi"]
+    return time.perf_counter() - start, np.append(psi, sim.state[1])
+
+
+def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
+    """What a MuJoCo user writes: the state, the controller, mj_step for the period, logged."""
+    start = time.perf_counter()
+    xml = MJCF.format(coulomb=coulomb, integrator=integrator, timestep=timestep)
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    data.qpos[1] = np.pi / 6
+    per_period = round(PERIOD / timestep)
+    log = np.empty((steps + 1, 4))
+    for k in range(steps):
+        phi, phi_dot = data.qpos[0], data.qvel[0]
+        log[k] = (phi, data.qpos[1], phi_dot, data.qvel[1])
+        data.ctrl[0] = KP * (SETPOINT - phi) - KD * phi_dot
+        mujoco.mj_step(model, data, nstep=per_period)
+    log[steps] = (data.qpos[0], data.qpos[1], data.qvel[0], data.qvel[1])
+    return time.perf_counter() - start, log[:, 1]
+
+
+UNDERARM = [("Rapier, 4 iterations, 1 substep (default)", "rapier"), ("analytic, 1 substep", "analytic")]
+# Errors within this factor count as equal (MuJoCo's RK4 at 1 ms and the analytic plant, both RK4
+# at 1 ms on the same equations, differ in the last digits).
+SAME = 1.25
+MUJOCO = [(i, h) for i in ["Euler", "implicitfast", "RK4"] for h in [1e-3, 5e-4, 2.5e-4, 1.25e-4]]
+
+
+def case(mujoco, duration, coulomb, repeats):
+    steps = scene(duration, coulomb).steps
+    _, reference = underarm_loop(scene(duration, coulomb, "analytic", 64))
+    _, coarser = underarm_loop(scene(duration, coulomb, "analytic", 16))
+    print(f"joint-1 Coulomb friction {coulomb} N m; reference: analytic, 64 substeps (against 16:"
+          f" {np.max(np.abs(coarser - reference)):.1e} rad)")
+    ours = []
+    for label, engine in UNDERARM:
+        s = scene(duration, coulomb, engine)
+        t, psi = underarm_loop(s)
+        error = np.max(np.abs(psi - reference))
+        ours.append((label, s, error))
+        print(f"  underarm {label:<42} max |psi error| {error:.2e} rad  {t:6.3f} s")
+    theirs = []
+    for integrator, h in MUJOCO:
+        t, psi = mujoco_loop(mujoco, steps, coulomb, integrator, h)
+        error = np.max(np.abs(psi - reference))
+        theirs.append((t, error, integrator, h))
+        print(f"  MuJoCo {integrator:<12} {1e3 * h:5.3f} ms{'':<26} max |psi error| {error:.2e} rad"
+              f"  {t:6.3f} s")
+    for label, s, error in ours:
+        equal = [m for m in theirs if m[1] <= SAME * error]
+        if not equal:
+            print(f"  {label}: no MuJoCo setting reaches its {error:.1e} rad: no ratio")
+            continue
+        _, m_error, integrator, h = min(equal)
+        u, m = [], []
+        for _ in range(repeats):
+            u.append(underarm_loop(s)[0])
+            m.append(mujoco_loop(mujoco, steps, coulomb, integrator, h)[0])
+        u, m = min(u), min(m)
+        print(f"  equal accuracy: underarm {label} ({error:.1e} rad) {1e6 * u / steps:.2f} us/period,"
+              f" MuJoCo {integrator} {1e3 * h:g} ms ({m_error:.1e} rad) {1e6 * m / steps:.2f}"
+              f" us/period: ratio {u / m:.2f}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--duration", type=float, default=30.0, help="s of the run (default: 30)")
+    p.add_argument("--repeats", type=int, default=3, help="timings a side (default: 3)")
+    args = p.parse_args()
+    import mujoco
+
+    print(f"{args.duration:.0f} s PD run, free elbow, 1 ms control period, the step loop in Python;"
+          f" MuJoCo {mujoco.__version__}, best of {args.repeats}")
+    for coulomb in COULOMBS:
+        case(mujoco, args.duration, coulomb, args.repeats)
+
+
+if __name__ == "__main__":
+    main()
