@@ -99,7 +99,8 @@ impl World {
 
     /// One control period: run `i` applies `commands[i]` ([`Experiment::apply`]), or is held
     /// where it is where that is `None` (then its result is `Ok`). A run whose command is
-    /// refused (a non-finite torque or reading) is held too.
+    /// refused (a non-finite torque or reading) is held too. Panics unless `commands` has one
+    /// slot a run.
     pub fn apply(&mut self, commands: &[Option<Command>]) -> Vec<Result<(), StepError>> {
         assert_eq!(commands.len(), self.runs.len(), "one command slot a run");
         let mut results: Vec<Result<(), StepError>> = Vec::with_capacity(self.runs.len());
