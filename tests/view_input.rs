@@ -238,10 +238,15 @@ fn the_window_takes_a_slider_edit_a_pull_a_save_and_a_reload() {
     assert!(pulled, "no pull recorded in the trace");
 
     // 3. A reload: the file changes on disk and the window takes it (its edits give way).
+    // Saved until the window has taken it: under load the file watch may take seconds.
     std::fs::write(&scene, SCENE.replace("kd = 2.0", "kd = 3.5")).unwrap();
-    std::thread::sleep(Duration::from_secs(2));
+    let mut text = String::new();
+    wait_for("the reload", || {
+        std::thread::sleep(Duration::from_millis(400));
+        text = save();
+        text.contains("kd = 3.5")
+    });
     let shot3 = screenshot(3);
-    let text = save();
     assert!(
         text.contains("kd = 3.5") && text.contains("kp = 20.0"),
         "{text}"
