@@ -19,6 +19,7 @@ mod run_info;
 mod schedule;
 pub mod series;
 pub mod stick;
+mod sweep_line;
 mod sweep_map;
 mod sweep_plots;
 
@@ -36,6 +37,7 @@ pub use run_info::RunInfo;
 pub use schedule::AmplitudeSchedule;
 pub use series::{Marks, TimeSeries, Window};
 pub(crate) use stick::{StickDiagram, sample_every};
+pub use sweep_line::ErrorLine;
 pub use sweep_map::ErrorMap;
 pub use sweep_plots::{write_sweep_plots, write_sweep_plots_sized};
 

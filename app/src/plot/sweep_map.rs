@@ -78,7 +78,7 @@ impl ErrorMap {
 }
 
 /// The tick label at `v` on an axis of `names`: the name at a centre, nothing between.
-fn category(names: &[String], v: f64) -> String {
+pub(crate) fn category(names: &[String], v: f64) -> String {
     let i = v.round();
     if (v - i).abs() < 1e-6 && i >= 0.0 {
         names.get(i as usize).cloned().unwrap_or_default()

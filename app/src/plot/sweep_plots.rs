@@ -1,7 +1,8 @@
-//! The plots `underarm sweep` writes: for a two-key grid the error map of each final error, and
-//! for several runs the histogram of each (Arai's grid and 100 repetitions).
+//! The plots `underarm sweep` writes: for a one-key grid the error line of each final error,
+//! for a two-key grid its error map, and for several runs its histogram (Arai's grid and 100
+//! repetitions).
 
-use super::{ErrorMap, Histogram, PlotError, Sizing, write_sized};
+use super::{ErrorLine, ErrorMap, Histogram, PlotError, Sizing, write_sized};
 use crate::scene::sweep::GridValue;
 use crate::sweep::SweepResult;
 use std::path::{Path, PathBuf};
@@ -9,8 +10,9 @@ use std::path::{Path, PathBuf};
 /// The columns plotted, with the names their files take.
 const ERRORS: &[(&str, &str)] = &[("final_error.psi", "psi"), ("final_error.phi", "phi")];
 
-/// Writes `error_map_<joint>` (two-key grids) and `histogram_<joint>` (five runs or more), PNG
-/// and SVG, for each final error the runs report; returns the paths written.
+/// Writes `error_line_<joint>` (one-key grids of two values or more), `error_map_<joint>`
+/// (two-key grids) and `histogram_<joint>` (five runs or more), PNG and SVG, for each final
+/// error the runs report; returns the paths written.
 pub fn write_sweep_plots(dir: &Path, r: &SweepResult) -> Result<Vec<PathBuf>, PlotError> {
     write_sweep_plots_sized(dir, r, &Sizing::default())
 }
@@ -36,6 +38,14 @@ pub fn write_sweep_plots_sized(
                     .map_or(f64::NAN, |(_, v)| v.abs())
             })
             .collect();
+        if let Some(line) = error_line(r, &errors, column) {
+            out.extend(write_sized(
+                &line,
+                dir,
+                &format!("error_line_{joint}"),
+                sizing,
+            )?);
+        }
         if let Some(map) = error_map(r, &errors, column) {
             out.extend(write_sized(
                 &map,
@@ -96,6 +106,30 @@ fn error_map(r: &SweepResult, errors: &[f64], column: &str) -> Option<ErrorMap> 
         y: y.centres,
         error,
         floor: if floor.is_finite() { floor } else { 1e-9 },
+    })
+}
+
+/// Each run's error against the key, when the sweep varies exactly one key over two values or
+/// more (several runs a value where it has seeds).
+fn error_line(r: &SweepResult, errors: &[f64], column: &str) -> Option<ErrorLine> {
+    let first = r.rows.first()?;
+    if first.point.len() != 1 {
+        return None;
+    }
+    let x = GridAxis::of(r, 0);
+    if x.centres.len() < 2 {
+        return None;
+    }
+    let mut runs = vec![Vec::new(); x.centres.len()];
+    for (row, e) in r.rows.iter().zip(errors) {
+        runs[x.position(&row.point[0].1)?].push(*e);
+    }
+    Some(ErrorLine {
+        title: format!("{}: |{column}|", r.scene),
+        x_label: first.point[0].0.clone(),
+        x_categories: x.labels(),
+        x: x.centres,
+        errors: runs,
     })
 }
 
@@ -247,5 +281,41 @@ mod tests {
         assert_eq!(map.x_categories, ["per_period", "none"]);
         assert_eq!(map.y_categories, ["true", "false"]);
         assert_eq!(map.error, vec![1.0, 2.0, 3.0, 4.0]);
+    }
+
+    #[test]
+    fn a_one_key_grid_gives_a_line_of_each_values_runs() {
+        let rows = ["none", "per_period", "none", "per_period"]
+            .iter()
+            .enumerate()
+            .map(|(i, word)| Row {
+                point: vec![(
+                    "controller.feedback".into(),
+                    GridValue::Word(word.to_string()),
+                )],
+                values: vec![("final_error.psi".into(), 1e-4 * (1 + i) as f64)],
+                ..Row::default()
+            })
+            .collect();
+        let r = SweepResult {
+            scene: "feedback".into(),
+            rows,
+            columns: vec!["final_error.psi".into()],
+            aggregates: vec![],
+        };
+        let line = error_line(&r, &[1e-4, 2e-4, 3e-4, 4e-4], "final_error.psi").unwrap();
+        assert_eq!(line.x, [0.0, 1.0]);
+        assert_eq!(line.x_categories, ["none", "per_period"]);
+        assert_eq!(line.errors, [vec![1e-4, 3e-4], vec![2e-4, 4e-4]]);
+        assert!(error_map(&r, &[1e-4; 4], "final_error.psi").is_none());
+        let dir = std::env::temp_dir().join(format!("underarm-sweep-line-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = write_sweep_plots(&dir, &r).unwrap();
+        let names: Vec<_> = files
+            .iter()
+            .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, ["error_line_psi.png", "error_line_psi.svg"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
