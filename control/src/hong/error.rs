@@ -40,7 +40,7 @@ pub enum PlanError {
     },
     /// A passive joint's rest target over its well's centre that no centre crossing from the
     /// start comes within `delta` of against the friction (Hong eq. 33 with eq. 38's friction;
-    /// [`crate::hong::reach::check`]).
+    /// [`crate::hong::out_of_reach::check`]).
     #[error(
         "joint 2 may cross the centre at {rate:.4} rad/s at most (the fastest from rest at \
          {from:.4} rad under amplitudes up to alpha_max, or from which 0.9 alpha_max stops it on \

@@ -8,7 +8,7 @@ use super::error::PlanError;
 use super::estimate::Tracking;
 use super::landing::{self, Joint2};
 use super::patterns::{Base, Pattern, approach_direction};
-use super::reach::Crossing;
+use super::reach::{Crossing, REACH};
 use super::vibration::whole_period;
 use crate::model::sign;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -129,10 +129,6 @@ const NUDGES: usize = 6;
 /// boundary and the reading's count, not friction (measured:
 /// docs/hong.md#the-closed-loops-constants-measured).
 const LEARN_SLIDE: f64 = 10.0;
-
-/// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
-/// [`Machine::reachable`]); the rest is headroom for the cruise's re-aims and the landing's braking.
-pub(super) const REACH: f64 = 0.9;
 
 /// What the next period does.
 #[derive(Clone, Copy, Debug, PartialEq)]

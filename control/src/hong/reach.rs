@@ -4,13 +4,12 @@
 //! target; with friction the crossing must be faster (the friction takes its share on both
 //! sides).
 
-use super::averaging::{Averaged, Phase};
-use super::error::PlanError;
-use super::machine::{REACH, Settings};
-use super::patterns::{Base, Pattern};
-use super::vibration::whole_period;
+use super::averaging::Averaged;
 use crate::model::sign;
-use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The share of `alpha_max` the cruise may need to stop joint 2 on the target (see
+/// `Machine::reachable`); the rest is headroom for the cruise's re-aims and the landing's braking.
+pub(super) const REACH: f64 = 0.9;
 
 /// The averaged motion's integration step (RK4), s: the slow motion takes seconds.
 const H: f64 = 0.01;
@@ -18,9 +17,6 @@ const H: f64 = 0.01;
 /// The longest averaged motion followed, s: a crossing slower than this is a creep no run waits
 /// for (the papers' runs are 20-40 s).
 const HORIZON: f64 = 60.0;
-
-/// Amplitudes tried, from 0 to `alpha_max`, for the fastest crossing and the furthest turn.
-const AMPLITUDES: usize = 40;
 
 /// Bisection passes (2^-40 of the bracket).
 const BISECTIONS: usize = 40;
@@ -46,7 +42,7 @@ impl Crossing {
 
     /// The rate at which joint 2, from the averaged state `y`, crosses `centre` under `alpha`;
     /// `None` if it does not within [`HORIZON`].
-    fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
+    pub(super) fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
         let sys = self.at(alpha);
         let side = sign(y[0] - centre);
         for _ in 0..(HORIZON / H) as usize {
@@ -60,7 +56,7 @@ impl Crossing {
 
     /// Where joint 2 turns after crossing `centre` at `rate` (signed: the way it moves) under
     /// `alpha`.
-    fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
+    pub(super) fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
         let sys = self.at(alpha);
         let mut y = [centre, rate];
         for _ in 0..(HORIZON / H) as usize {
@@ -114,75 +110,10 @@ impl Crossing {
     }
 }
 
-/// Refuses a rest move of a passive joint over its well's centre (Pattern #2) that one
-/// crossing cannot make. The crossing may be no faster than the start allows (from rest at
-/// `psi0` under any amplitude up to `alpha_max`, eq. 38) nor than the plan's cap allows (the rate
-/// from which `REACH * alpha_max` turns joint 2 on the target's nearer image, as
-/// [`Machine`](super::machine) caps `alpha1`); from the slower of the two, no amplitude up to
-/// `alpha_max`, nor none at all (the bare slide on the friction), may turn it more than `delta`
-/// short of the target: within `delta` the landing at `omega2` takes over, and a turn short of
-/// the target starts over from there (1.8 -> 0.8 turns 0.14 rad short and lands on the round
-/// after); a turn further out leaves the round after no better placed. A free joint, or any
-/// other pattern, passes.
-pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
-    if s.f_v == 0.0 && s.f_c == 0.0 {
-        return Ok(());
-    }
-    let p = Pattern::table1(psi0, target);
-    if p.base != Base::Two {
-        return Ok(());
-    }
-    let target = p.landing_angle(psi0, target);
-    let centre = (psi0 / PI).floor() * PI + FRAC_PI_2;
-    let j = Crossing {
-        d: s.d,
-        f_v: s.f_v,
-        f_c: s.f_c,
-    };
-    let phase = |alpha: f64, omega: f64| Phase {
-        d: s.d,
-        alpha,
-        omega: whole_period(omega, s.control_period).1,
-        tau: 0.0,
-    };
-    let start = (1..=AMPLITUDES)
-        .map(|i| {
-            let alpha = s.alpha_max * i as f64 / AMPLITUDES as f64;
-            let y = phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
-            j.crossing_rate(alpha, y, centre).unwrap_or(0.0)
-        })
-        .fold(0.0, f64::max);
-    let reach = REACH * s.alpha_max;
-    let image = [s.omega1, s.omega2]
-        .map(|w| phase(reach, w).to_averaged([target, 0.0])[0])
-        .into_iter()
-        .min_by(|a, b| a.cos().abs().total_cmp(&b.cos().abs()))
-        .expect("two images");
-    let rate = start.min(j.stop_rate(reach, centre, image));
-    let way = sign(target - centre);
-    let furthest = (0..=AMPLITUDES)
-        .map(|i| {
-            j.turn(
-                s.alpha_max * i as f64 / AMPLITUDES as f64,
-                centre,
-                way * rate,
-            )
-        })
-        .fold(centre, |a, b| if way * (b - a) > 0.0 { b } else { a });
-    if way * (furthest - target) < -s.delta {
-        return Err(PlanError::OutOfReach {
-            from: psi0,
-            to: target,
-            rate,
-            furthest,
-        });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     /// Free, the rate that turns joint 2 at `yd` is eq. 33's: `I = (d^2 alpha^2 / 2) cos^2 yd`
     /// at the turn is `rate^2` at the centre. With friction the crossing must be faster.

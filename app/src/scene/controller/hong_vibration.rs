@@ -10,7 +10,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
 use underarm_control::hong::error::REST_MARGIN;
 use underarm_control::hong::{
-    Compensation, Feedback, Gains, HongVibration, Plan, PlanError, Settings, reach,
+    Compensation, Feedback, Gains, HongVibration, Plan, PlanError, Settings, out_of_reach,
 };
 
 /// `[controller]` for `kind = "hong_vibration"`: Hong's vibrational steering of joint 2
@@ -246,7 +246,7 @@ impl ControllerSettings for HongVibrationSpec {
             joint1_stick: model.joint1.coulomb / (self.kp * model.m11(self.target.psi.0)),
         };
         if self.target.psi_dot == 0.0 && scene.joints[1] == JointMode::Passive {
-            reach::check(&settings, scene.initial.psi, self.target.psi.0)
+            out_of_reach::check(&settings, scene.initial.psi, self.target.psi.0)
                 .map_err(|e| Refusal::new(Some("controller.target.psi".into()), e))?;
         }
         let plan = Plan {
