@@ -3,7 +3,7 @@
 
 use super::averaging::{Phase, frequency_warning};
 use super::error::PlanError;
-use super::estimate::{BoundaryFit, Sample, Tracking};
+use super::estimate::{BoundaryFit, Reference, Sample, Tracking};
 use super::landing::Joint2;
 use super::linearization::torque;
 use super::machine::{Decision, Feedback, Machine, Settings, Step};
@@ -11,6 +11,7 @@ use super::unfilter::Unfilter;
 use super::vibration::Vibration;
 use crate::interface::{BrakeCommand, Command, Controller, Measurement, Report, ReportValue};
 use crate::model::{ArmModel, ArmState};
+use std::collections::VecDeque;
 use std::f64::consts::{PI, TAU};
 
 /// Joint-1 tracking `u = theta1d'' + kv (theta1d' - theta1') + kp (theta1d - theta1)`
@@ -45,6 +46,10 @@ pub struct Plan {
     /// The cut-off of a first-order low-pass on the angle sensors that the controller undoes
     /// (`None`: readings are taken as they come).
     pub unfilter_hz: Option<f64>,
+    /// Control periods from a command to its application on the plant (the scene's `[actuator]
+    /// delay`, known to the controller): the boundary fit reads the plant against the reference
+    /// this many periods back ([`super::estimate::BoundaryFit::fit`]).
+    pub delay: usize,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -54,6 +59,15 @@ struct Switch {
     alpha: f64,
     omega: f64,
 }
+
+/// Joint 1's reference at rest (before the vibration and after it stops).
+const REST: Reference = Reference {
+    rate: 0.0,
+    alpha: 0.0,
+    phase: 0.0,
+    omega: 0.0,
+    boundary: false,
+};
 
 /// How long after the vibration stops the summary watches joint 2 stay put, s.
 const HOLD: f64 = 10.0;
@@ -97,6 +111,13 @@ pub struct HongVibration {
     warnings: Vec<String>,
     /// Why the machine could not start (the report's `failure`).
     failure: Option<PlanError>,
+    /// Joint 1's reference offset `theta1 - theta1d` and reference at each of the last
+    /// `delay + 1` control instants, oldest first: the one the plant follows now, then those
+    /// it has yet to.
+    followed: VecDeque<(f64, Reference)>,
+    /// The reference offset and its backward-difference rate the tracking loop gave at each of
+    /// the last `delay + 1` control instants, oldest first.
+    tracked: VecDeque<[f64; 2]>,
     // the last step's values, for the trace
     phi_ref: f64,
     u: f64,
@@ -131,6 +152,8 @@ impl HongVibration {
             schedule: Vec::new(),
             warnings: Vec::new(),
             failure: None,
+            followed: std::iter::repeat_n((0.0, REST), plan.delay).collect(),
+            tracked: std::iter::repeat_n([0.0; 2], plan.delay).collect(),
             phi_ref: plan.phi_d,
             u: 0.0,
             at_boundary: false,
@@ -151,17 +174,31 @@ impl HongVibration {
         }
     }
 
-    /// The reading the boundary fit takes at this instant (see [`super::estimate`]).
-    fn sample(&self, m: &Measurement, boundary: bool) -> Sample {
+    /// Records this instant's reference (a period starting here with `boundary`) and returns
+    /// the one the plant follows now, `delay` periods back.
+    fn follow(&mut self, boundary: bool) -> (f64, Reference) {
         let v = &self.vibration;
-        Sample {
-            psi: m.psi,
-            e1: m.phi - (self.plan.phi_d + v.offset()),
+        let at = Reference {
             rate: v.rate(),
             alpha: v.alpha,
             phase: v.phase(),
             omega: v.omega,
             boundary,
+        };
+        self.followed.push_back((v.offset(), at));
+        if self.followed.len() > self.plan.delay + 1 {
+            self.followed.pop_front();
+        }
+        self.followed[0]
+    }
+
+    /// The reading the boundary fit takes at this instant (see [`super::estimate`]).
+    fn sample(&mut self, m: &Measurement, boundary: bool) -> Sample {
+        let (offset, at) = self.follow(boundary);
+        Sample {
+            psi: m.psi,
+            e1: m.phi - (self.plan.phi_d + offset),
+            at,
         }
     }
 
@@ -170,7 +207,8 @@ impl HongVibration {
     fn boundary_state(&mut self, m: &Measurement) -> [f64; 2] {
         let per_period = self.plan.settings.feedback == Feedback::PerPeriod;
         let j2 = self.joint2();
-        match self.fit.fit(&j2, per_period) {
+        let ahead: Vec<Reference> = self.followed.iter().skip(1).map(|f| f.1).collect();
+        match self.fit.fit(&j2, per_period, &ahead) {
             Some(fit) => {
                 if per_period {
                     self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
@@ -297,11 +335,13 @@ impl Controller for HongVibration {
         self.at_boundary = false;
         if self.started.is_none() && self.k >= self.k_start {
             self.start(m);
-            self.fit.push(self.sample(m, true));
+            let s = self.sample(m, true);
+            self.fit.push(s);
             self.fit.restart([m.psi, m.psi_dot]);
             self.at_boundary = true;
         } else if self.vibrating() {
-            self.fit.push(self.sample(m, self.boundary_due));
+            let s = self.sample(m, self.boundary_due);
+            self.fit.push(s);
             if self.boundary_due {
                 // a nudge starts at rest and needs no fit: the landing has ended
                 let nudging = self.machine.as_ref().is_some_and(Machine::nudging);
@@ -327,14 +367,28 @@ impl Controller for HongVibration {
                 self.at_boundary = true;
             }
         } else {
+            self.follow(false);
             self.after_stop(m);
         }
         let v = &self.vibration;
         let g = self.plan.gains;
         self.phi_ref = self.plan.phi_d + v.offset();
+        // A plant `D` periods behind receives this feedforward `D` periods late, at the
+        // reference it then follows, so its joint 1 reads against the reference `D` periods
+        // back. Compared with the current one instead, the loop would read the lag `alpha D dt
+        // sin(omega t)` as an error and drive joint 1 with `kv alpha omega D dt cos(omega t)`
+        // (5.6 rad/s^2 at `omega2`, 2 ms: 8 % of the vibration's acceleration). Against the
+        // delayed reference the error `e = theta1 - theta1_ref(t - D)` follows `e'' = -kv e'(t -
+        // D) - kp e(t - D)`, the undelayed loop with its feedback `D` late (the 2/kv = 50 ms time
+        // constant loses under 10 degrees of phase at 3 ms), driven by the model's error alone.
+        self.tracked.push_back([v.offset(), v.rate_backward()]);
+        if self.tracked.len() > self.plan.delay + 1 {
+            self.tracked.pop_front();
+        }
+        let [offset, rate] = self.tracked[0];
         self.u = v.acceleration()
-            + g.kv * (v.rate_backward() - m.phi_dot)
-            + g.kp * (self.phi_ref - m.phi);
+            + g.kv * (rate - m.phi_dot)
+            + g.kp * (self.plan.phi_d + offset - m.phi);
         let s = ArmState {
             phi: m.phi,
             psi: m.psi,
@@ -597,6 +651,7 @@ pub(super) mod tests_support {
             settings,
             passive: false,
             unfilter_hz: None,
+            delay: 0,
         };
         let mut c = HongVibration::new(plan, 1e-3);
         let truth = sim::run(

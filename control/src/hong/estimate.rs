@@ -16,12 +16,18 @@ use super::landing::{Joint1Error, Joint2};
 use crate::model::sign;
 use std::collections::VecDeque;
 
-/// One control period's reading and reference.
+/// One control period's reading and the reference the plant is following at it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Sample {
     pub psi: f64,
     /// Joint 1's tracking error `theta1 - theta1_ref`, measured.
     pub e1: f64,
+    pub at: Reference,
+}
+
+/// Joint 1's reference at one control instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Reference {
     /// The reference's `theta1'`, the vibration's amplitude, phase `omega t` and frequency.
     pub rate: f64,
     pub alpha: f64,
@@ -206,6 +212,9 @@ pub(super) struct BoundaryFit {
     dt: f64,
     /// Joint 1's tracking gains `(kp, kv)`.
     loop_gains: [f64; 2],
+    /// The reference the plant has yet to follow, after the last reading's, up to the boundary
+    /// the fit is asked for (empty without a delay; see [`BoundaryFit::fit`]).
+    ahead: Vec<Reference>,
 }
 
 impl BoundaryFit {
@@ -221,7 +230,13 @@ impl BoundaryFit {
             max_samples: (span / dt).round() as usize,
             dt,
             loop_gains,
+            ahead: Vec::new(),
         }
+    }
+
+    /// The reference at every reading of the window, then [`BoundaryFit::ahead`].
+    fn references(&self) -> impl Iterator<Item = &Reference> {
+        self.samples.iter().map(|s| &s.at).chain(&self.ahead)
     }
 
     /// Starts a window at the last reading (a boundary whose state is `x`).
@@ -237,17 +252,17 @@ impl BoundaryFit {
         self.samples.push_back(s);
     }
 
-    /// The model `j2` shot from `x0` through the window's first `rates.len()` readings, joint 1
-    /// at the rates `rates`: the simulated angle at each reading and the state `(theta2,
-    /// theta2', theta1')` at each boundary. One RK4 step per control period (see [`STEPS`]).
+    /// The model `j2` shot from `x0` through the window's first `rates.len()` references (its
+    /// readings', then those ahead), joint 1 at the rates `rates`: the simulated angle at each
+    /// and the state `(theta2, theta2', theta1')` at each boundary. One RK4 step per control period (see [`STEPS`]).
     fn shoot(&self, j2: &Joint2, x0: [f64; 2], rates: &[f64], out: &mut Vec<f64>) -> Vec<[f64; 3]> {
         out.clear();
         let mut boundaries = Vec::new();
         let mut s = [x0[0], x0[1], rates[0]];
         let h = self.dt / STEPS as f64;
-        for (k, sample) in self.samples.iter().take(rates.len()).enumerate() {
+        for (k, at) in self.references().take(rates.len()).enumerate() {
             out.push(s[0]);
-            if sample.boundary {
+            if at.boundary {
                 boundaries.push(s);
             }
             if k + 1 == rates.len() {
@@ -291,8 +306,8 @@ impl BoundaryFit {
         }
     }
 
-    /// Joint 1's rate at each reading, and what is left of its tracking error: the reference
-    /// plus the least-squares `e1 = c0 + c1 tau + sum_i c_i g_i`, where each `g_i` is the
+    /// Joint 1's rate at each reading and ahead, and what is left of its tracking error at each
+    /// reading: the reference plus the least-squares `e1 = c0 + c1 tau + sum_i c_i g_i`, where each `g_i` is the
     /// tracking loop's response (`g'' + kv g' + kp g = w`) to a disturbance `w`: the vibration's
     /// `alpha sin(omega t)` and `alpha cos(omega t)` at each frequency in the window (the
     /// partial feedback linearization of a wrong model errs in proportion to the reference's
@@ -304,34 +319,36 @@ impl BoundaryFit {
     fn tracked_joint1(&self) -> Option<(Vec<f64>, Vec<f64>, Tracking)> {
         let mut omegas: Vec<f64> = Vec::new();
         for s in &self.samples {
-            if s.rate != 0.0 && !omegas.contains(&s.omega) {
-                omegas.push(s.omega);
+            if s.at.rate != 0.0 && !omegas.contains(&s.at.omega) {
+                omegas.push(s.at.omega);
             }
         }
         let n = self.samples.len();
+        let total = n + self.ahead.len();
         let cols = 4 + 2 * omegas.len();
         let t_end = (n - 1) as f64 * self.dt;
         let [kp, kv] = self.loop_gains;
-        // each column's value and rate at each reading, the loop stepped semi-implicitly
+        // each column's value and rate at each reading and ahead, the loop stepped
+        // semi-implicitly
         let mut g = vec![[0.0; 2]; cols];
         g[2] = [1.0, 0.0];
         g[3] = [0.0, 1.0];
-        let (mut value, mut rate) = (vec![0.0; n * cols], vec![0.0; n * cols]);
+        let (mut value, mut rate) = (vec![0.0; total * cols], vec![0.0; total * cols]);
         let rows = value
             .chunks_exact_mut(cols)
             .zip(rate.chunks_exact_mut(cols));
-        for ((k, s), (value, rate)) in self.samples.iter().enumerate().zip(rows) {
+        for ((k, at), (value, rate)) in self.references().enumerate().zip(rows) {
             g[0] = [1.0, 0.0];
             g[1] = [k as f64 * self.dt - t_end, 1.0];
             for ((v, r), gi) in value.iter_mut().zip(rate.iter_mut()).zip(&g) {
                 (*v, *r) = (gi[0], gi[1]);
             }
-            let (sn, cs) = s.phase.sin_cos();
-            let j = omegas.iter().position(|&w| w == s.omega);
+            let (sn, cs) = at.phase.sin_cos();
+            let j = omegas.iter().position(|&w| w == at.omega);
             for (i, gi) in g.iter_mut().enumerate().skip(2) {
                 let w = match j {
-                    Some(j) if i == 4 + 2 * j => s.alpha * sn,
-                    Some(j) if i == 5 + 2 * j => s.alpha * cs,
+                    Some(j) if i == 4 + 2 * j => at.alpha * sn,
+                    Some(j) if i == 5 + 2 * j => at.alpha * cs,
                     _ => 0.0,
                 };
                 gi[1] += self.dt * (w - kv * gi[1] - kp * gi[0]);
@@ -345,10 +362,9 @@ impl BoundaryFit {
         let c = normal.solve()?;
         let dot = |r: &[f64]| r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
         let rates = self
-            .samples
-            .iter()
+            .references()
             .zip(rate.chunks_exact(cols))
-            .map(|(s, r)| s.rate + dot(r))
+            .map(|(at, r)| at.rate + dot(r))
             .collect();
         let left = self
             .samples
@@ -356,7 +372,7 @@ impl BoundaryFit {
             .zip(value.chunks_exact(cols))
             .map(|(s, r)| s.e1 - dot(r))
             .collect();
-        // the loop's part of `e1` at the last reading, and the disturbance at each frequency
+        // the loop's part of `e1` at the boundary, and the disturbance at each frequency
         let end = |r: &[f64]| {
             r[2..]
                 .iter()
@@ -369,64 +385,82 @@ impl BoundaryFit {
             *d = (w, [c[4 + 2 * j], c[5 + 2 * j]]);
         }
         let tracking = Tracking {
-            state: [end(&value[(n - 1) * cols..]), end(&rate[(n - 1) * cols..])],
+            state: [
+                end(&value[(total - 1) * cols..]),
+                end(&rate[(total - 1) * cols..]),
+            ],
             loop_gains: self.loop_gains,
             disturbance,
         };
         Some((rates, left, tracking))
     }
 
-    /// Joint 1's rate at each reading, and what is left of its tracking error: the reference
-    /// plus the least-squares `e1 = c0 + c1 tau + alpha (a sin(omega t) + b cos(omega t))`, with
+    /// Joint 1's rate at each reading and ahead, and what is left of its tracking error at each
+    /// reading: the reference plus the least-squares `e1 = c0 + c1 tau + alpha (a sin(omega t) + b cos(omega t))`, with
     /// `a` and `b` for each frequency in the window. The harmonic is the tracking loop's response
     /// to the vibration, linear in its amplitude: a window whose amplitude changes at one
     /// frequency (a turn back at 0.25, a cruise at 1.2) misfits it with a fixed `a`, `b`.
     fn joint1(&self) -> Option<(Vec<f64>, Vec<f64>)> {
         let mut omegas: Vec<f64> = Vec::new();
         for s in &self.samples {
-            if s.rate != 0.0 && !omegas.contains(&s.omega) {
-                omegas.push(s.omega);
+            if s.at.rate != 0.0 && !omegas.contains(&s.at.omega) {
+                omegas.push(s.at.omega);
             }
         }
         let cols = 2 + 2 * omegas.len();
         let t_end = (self.samples.len() - 1) as f64 * self.dt;
         let mut r = vec![0.0; cols];
-        let row = |k: usize, s: &Sample, r: &mut [f64]| {
+        let row = |k: usize, at: &Reference, r: &mut [f64]| {
             r.fill(0.0);
             r[0] = 1.0;
             r[1] = k as f64 * self.dt - t_end;
-            if let Some(j) = omegas.iter().position(|&w| w == s.omega) {
-                let (sn, cs) = s.phase.sin_cos();
-                r[2 + 2 * j] = s.alpha * sn;
-                r[3 + 2 * j] = s.alpha * cs;
+            if let Some(j) = omegas.iter().position(|&w| w == at.omega) {
+                let (sn, cs) = at.phase.sin_cos();
+                r[2 + 2 * j] = at.alpha * sn;
+                r[3 + 2 * j] = at.alpha * cs;
             }
         };
         let mut normal = Normal::new(cols);
         for (k, s) in self.samples.iter().enumerate() {
-            row(k, s, &mut r);
+            row(k, &s.at, &mut r);
             normal.add(&r, s.e1);
         }
         let c = normal.solve()?;
-        let mut rates = Vec::with_capacity(self.samples.len());
+        let mut rates = Vec::with_capacity(self.samples.len() + self.ahead.len());
         let mut left = Vec::with_capacity(self.samples.len());
-        for (k, s) in self.samples.iter().enumerate() {
-            row(k, s, &mut r);
-            let harmonic = omegas.iter().position(|&w| w == s.omega).map_or(0.0, |j| {
-                let (sn, cs) = s.phase.sin_cos();
-                s.alpha * s.omega * (c[2 + 2 * j] * cs - c[3 + 2 * j] * sn)
+        for (k, at) in self.references().enumerate() {
+            row(k, at, &mut r);
+            let harmonic = omegas.iter().position(|&w| w == at.omega).map_or(0.0, |j| {
+                let (sn, cs) = at.phase.sin_cos();
+                at.alpha * at.omega * (c[2 + 2 * j] * cs - c[3 + 2 * j] * sn)
             });
-            rates.push(s.rate + c[1] + harmonic);
-            left.push(s.e1 - r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>());
+            rates.push(at.rate + c[1] + harmonic);
+            if let Some(s) = self.samples.get(k) {
+                left.push(s.e1 - r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>());
+            }
         }
         Some((rates, left))
     }
 
-    /// The fit at the last reading (a boundary), on the model `j2`; with `free`, `d` and the
-    /// friction scale are fitted as well, and joint 1's tracking error is taken as its loop's
-    /// response. Where the free fit finds the model right to within what the fit tells on the
-    /// right model ([`D_BAND`], [`FRICTION_BAND`]), the model stands and the boundary is
-    /// fitted as without feedback (the open loop's estimate, from the same readings).
-    pub(super) fn fit(&mut self, j2: &Joint2, free: bool) -> Option<Fit> {
+    /// The fit at the boundary that ends the references `ahead` (at the last reading where
+    /// there are none), on the model `j2`; with `free`, `d` and the friction scale are fitted as
+    /// well, and joint 1's tracking error is taken as its loop's response. Where the free fit
+    /// finds the model right to within what the fit tells on the right model ([`D_BAND`],
+    /// [`FRICTION_BAND`]), the model stands and the boundary is fitted as without feedback (the
+    /// open loop's estimate, from the same readings).
+    ///
+    /// A plant that applies each command `D` control periods after it is given follows the
+    /// reference `D` periods late: each reading is paired with the reference the plant is
+    /// following then, and the decision made now starts the plant's next period `D` periods
+    /// from now, at the boundary that ends `ahead` (the reference's last `D` instants). Joint 1
+    /// moves there as the reference plus the fitted tracking error, both known, so the fitted
+    /// state is carried to that boundary by the same model. Paired with the current reference
+    /// instead, joint 1 reads `alpha D dt sin(omega t)` off it at a vibration's phase, which
+    /// the fit takes for tracking error and for joint 2's motion, and the state it returns is
+    /// `D` periods short of the boundary where its decision acts.
+    pub(super) fn fit(&mut self, j2: &Joint2, free: bool, ahead: &[Reference]) -> Option<Fit> {
+        self.ahead.clear();
+        self.ahead.extend_from_slice(ahead);
         let n = self.samples.len();
         if n < 8 {
             return None;
@@ -436,18 +470,19 @@ impl BoundaryFit {
         if n > self.max_samples {
             let excess = n - self.max_samples;
             // the last boundary among them, the new first reading
-            if let Some(b) = (1..=excess).rev().find(|&k| self.samples[k].boundary) {
+            if let Some(b) = (1..=excess).rev().find(|&k| self.samples[k].at.boundary) {
                 let count = self
                     .samples
                     .iter()
                     .take(b + 1)
-                    .filter(|s| s.boundary)
+                    .filter(|s| s.at.boundary)
                     .count();
                 // the free fit takes its state from its own last motion (`boundaries`); the
                 // open loop shoots the model to it from the old one on the reference's rates
                 if !free {
                     let model = self.model(j2, [self.d, self.friction_scale]);
-                    let rates: Vec<f64> = self.samples.iter().take(b + 1).map(|s| s.rate).collect();
+                    let rates: Vec<f64> =
+                        self.samples.iter().take(b + 1).map(|s| s.at.rate).collect();
                     let [x, v, _] = *self.shoot(&model, guess, &rates, &mut Vec::new()).last()?;
                     guess = [x, v];
                 }

@@ -261,6 +261,7 @@ impl ControllerSettings for HongVibrationSpec {
             t_start: self.t_start,
             settings,
             passive: scene.joints[1] == JointMode::Passive,
+            delay: scene.actuator.response.delay,
             unfilter_hz: match (self.unfilter, scene.sensors.lowpass_hz) {
                 (false, _) => None,
                 (true, fc) if fc > 0.0 => Some(fc),
