@@ -454,8 +454,9 @@ impl Controller for HongVibration {
                 .machine
                 .as_ref()
                 .is_some_and(|m| m.rounds <= self.plan.settings.max_rounds);
+        // the plant's vibration ends `delay` periods after the controller's stop
         let (k_stop, t_stop) = match self.stopped {
-            Some(s) => s,
+            Some((k, t)) => (k + self.plan.delay, t),
             None => (truth.len().saturating_sub(1), f64::NAN),
         };
         let mut landed = ended;
