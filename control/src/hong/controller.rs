@@ -49,7 +49,7 @@ pub struct Plan {
     pub unfilter_hz: Option<f64>,
     /// Control periods from a command to its application on the plant (the scene's `[actuator]
     /// delay`, known to the controller): the boundary fit reads the plant against the reference
-    /// this many periods back ([`super::estimate::BoundaryFit::fit`]).
+    /// this many periods back (`BoundaryFit::fit`).
     pub delay: usize,
 }
 

@@ -1,5 +1,5 @@
 //! The plan's refusal of a passive move that one centre crossing cannot make (Hong's Pattern #2
-//! on a joint with friction), from the averaged motion of [`super::reach`].
+//! on a joint with friction), from the averaged motion of the crossing (`reach`).
 
 use super::averaging::Phase;
 use super::error::PlanError;
@@ -17,7 +17,7 @@ const AMPLITUDES: usize = 40;
 /// crossing cannot make. The crossing may be no faster than the start allows (from rest at
 /// `psi0` under any amplitude up to `alpha_max`, eq. 38) nor than the plan's cap allows (the rate
 /// from which `REACH * alpha_max` turns joint 2 on the target's nearer image, as
-/// [`Machine`](super::machine) caps `alpha1`); from the slower of the two, no amplitude up to
+/// the machine caps `alpha1`); from the slower of the two, no amplitude up to
 /// `alpha_max`, nor none at all (the bare slide on the friction), may turn it more than `delta`
 /// short of the target: within `delta` the landing at `omega2` takes over, and a turn short of
 /// the target starts over from there (1.8 -> 0.8 turns 0.14 rad short and lands on the round
