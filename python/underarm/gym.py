@@ -174,6 +174,22 @@ def _initial(sim, rng, noise):
     return (phi, psi, phi_dot, psi_dot)
 
 
+def _set_up_rendering(env, render_mode, render_size, control_period, title):
+    """Sets ``env``'s ``render_mode``, ``metadata["render_fps"]`` (one frame a control period),
+    ``render_size``, its off-screen renderer (either mode) and its window (``human`` only)."""
+    env.render_mode = _render_mode(render_mode)
+    env.metadata = {**env.metadata, "render_fps": 1.0 / control_period}
+    env.render_size = tuple(int(x) for x in render_size)
+    env._renderer = None if env.render_mode is None else _underarm.Renderer(*env.render_size)
+    env._window = _Window(title) if env.render_mode == "human" else None
+
+
+def _close_window(env):
+    if env._window is not None:
+        env._window.close()
+        env._window = None
+
+
 class ArmEnv(gymnasium.Env):
     """One arm; see the module's documentation."""
 
@@ -200,15 +216,10 @@ class ArmEnv(gymnasium.Env):
         self.action_space = _action_space(brake)
         self.observation_space = spaces.Box(_LOW, _HIGH, dtype=np.float64)
         self.measurement = None
-        self.render_mode = _render_mode(render_mode)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / self.sim.scene.control_period}
-        self._renderer = None
-        self._window = None
-        self.render_size = tuple(int(x) for x in render_size)
-        if self.render_mode is not None:
-            self._renderer = _underarm.Renderer(*self.render_size)
-        if self.render_mode == "human":
-            self._window = _Window(f"underarm: {self.sim.scene.name}")
+        _set_up_rendering(
+            self, render_mode, render_size, self.sim.scene.control_period,
+            f"underarm: {self.sim.scene.name}",
+        )
 
     @property
     def state(self):
@@ -259,9 +270,7 @@ class ArmEnv(gymnasium.Env):
         return frame
 
     def close(self):
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        _close_window(self)
 
 
 class ArmVectorEnv(VectorEnv):
@@ -294,15 +303,10 @@ class ArmVectorEnv(VectorEnv):
             self.single_observation_space, num_envs
         )
         self._needs_reset = np.zeros(num_envs, dtype=bool)
-        self.render_mode = _render_mode(render_mode)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / scene.control_period}
-        self.render_size = tuple(int(x) for x in render_size)
-        self._renderer = None
-        self._window = None
-        if self.render_mode is not None:
-            self._renderer = _underarm.Renderer(*self.render_size)
-        if self.render_mode == "human":
-            self._window = _Window(f"underarm: {scene.name} x {num_envs}")
+        _set_up_rendering(
+            self, render_mode, render_size, scene.control_period,
+            f"underarm: {scene.name} x {num_envs}",
+        )
 
     def render(self):
         """Every arm now (``rgb_array``: a tuple of RGB arrays, one per arm; ``human``: side by
@@ -317,9 +321,7 @@ class ArmVectorEnv(VectorEnv):
         return frames
 
     def close_extras(self, **kwargs):
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        _close_window(self)
 
     def _obs(self, measured):
         return np.concatenate([measured, self.target], axis=1)
@@ -482,15 +484,10 @@ class DoublePendulumEnv(gymnasium.Env):
         self.action_space = _action_space(False)
         self.observation_space = spaces.Box(_PENDULUM_LOW, _PENDULUM_HIGH, dtype=np.float64)
         self.measurement = None
-        self.render_mode = _render_mode(render_mode)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / scene.control_period}
-        self.render_size = tuple(int(x) for x in render_size)
-        self._renderer = None
-        self._window = None
-        if self.render_mode is not None:
-            self._renderer = _underarm.Renderer(*self.render_size)
-        if self.render_mode == "human":
-            self._window = _Window(f"underarm: {scene.name} ({robot}, {task})")
+        _set_up_rendering(
+            self, render_mode, render_size, scene.control_period,
+            f"underarm: {scene.name} ({robot}, {task})",
+        )
 
     @property
     def state(self):
@@ -542,9 +539,7 @@ class DoublePendulumEnv(gymnasium.Env):
         return frame
 
     def close(self):
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        _close_window(self)
 
 
 class DoublePendulumVectorEnv(VectorEnv):
@@ -578,15 +573,10 @@ class DoublePendulumVectorEnv(VectorEnv):
         )
         self._needs_reset = np.zeros(num_envs, dtype=bool)
         self._release = np.zeros(num_envs, dtype=bool)
-        self.render_mode = _render_mode(render_mode)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / scene.control_period}
-        self.render_size = tuple(int(x) for x in render_size)
-        self._renderer = None
-        self._window = None
-        if self.render_mode is not None:
-            self._renderer = _underarm.Renderer(*self.render_size)
-        if self.render_mode == "human":
-            self._window = _Window(f"underarm: {scene.name} ({robot}, {task}) x {num_envs}")
+        _set_up_rendering(
+            self, render_mode, render_size, scene.control_period,
+            f"underarm: {scene.name} ({robot}, {task}) x {num_envs}",
+        )
 
     def render(self):
         """Every arm now (``rgb_array``: a tuple of RGB arrays, one per arm; ``human``: side by
@@ -602,9 +592,7 @@ class DoublePendulumVectorEnv(VectorEnv):
         return frames
 
     def close_extras(self, **kwargs):
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        _close_window(self)
 
     def _obs(self, measured):
         return np.clip(self.pendulum.observations(measured), _PENDULUM_LOW, _PENDULUM_HIGH)
