@@ -374,22 +374,34 @@ mod tests {
         }
     }
 
+    /// The tests' step, s.
+    const DT: f64 = 0.01;
+
+    /// The driven cart 1 m from rest to rest in `steps` of [`DT`], effort alone costed, its
+    /// input within `u_limit`.
+    fn one_metre(
+        step: &dyn Fn(&Vector4<f64>, f64) -> Vector4<f64>,
+        steps: usize,
+        u_limit: f64,
+    ) -> Problem<'_> {
+        Problem {
+            step,
+            start: Vector4::zeros(),
+            goal: Vector4::new(1.0, 0.0, 0.0, 0.0),
+            steps,
+            dt: DT,
+            q: Vector4::zeros(),
+            r: 1.0,
+            u_limit,
+        }
+    }
+
     /// With the box active: 1 m in 2.5 s needs a peak of 0.96 without it (`6 x / T^2`) and a
     /// bang-bang 0.64 (`4 x / T^2`); a limit of 0.7 leaves a plan, saturated at both ends.
     #[test]
     fn clamps_to_the_box_where_it_binds() {
-        let dt = 0.01;
-        let step = double_integrator(dt);
-        let problem = Problem {
-            step: &step,
-            start: Vector4::zeros(),
-            goal: Vector4::new(1.0, 0.0, 0.0, 0.0),
-            steps: 250,
-            dt,
-            q: Vector4::zeros(),
-            r: 1.0,
-            u_limit: 0.7,
-        };
+        let step = double_integrator(DT);
+        let problem = one_metre(&step, 250, 0.7);
         let s = solve(&problem, &vec![0.0; 250], &Settings::default()).unwrap();
         assert!((s.states[250] - problem.goal).amax() < 1e-8);
         assert!(s.inputs.iter().all(|u| u.abs() <= 0.7));
@@ -402,18 +414,8 @@ mod tests {
     /// to the goal and stop; the other starts and stays at rest.
     #[test]
     fn moves_a_double_integrator_to_rest_within_the_box() {
-        let dt = 0.01;
-        let step = double_integrator(dt);
-        let problem = Problem {
-            step: &step,
-            start: Vector4::zeros(),
-            goal: Vector4::new(1.0, 0.0, 0.0, 0.0),
-            steps: 300,
-            dt,
-            q: Vector4::zeros(),
-            r: 1.0,
-            u_limit: 1.0,
-        };
+        let step = double_integrator(DT);
+        let problem = one_metre(&step, 300, 1.0);
         let s = solve(&problem, &vec![0.0; 300], &Settings::default()).unwrap();
         assert!((s.states[300] - problem.goal).amax() < 1e-8);
         assert!(s.inputs.iter().all(|u| u.abs() <= 1.0));
