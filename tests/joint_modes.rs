@@ -159,6 +159,45 @@ fn each_motor_gets_its_torque_limited_and_an_undriven_joint_none() {
     assert!(r.final_state.psi > 0.1, "{:?}", r.final_state);
 }
 
+/// Commands `torque` to joint 1 and `torque2` to joint 2.
+struct Split(f64, f64);
+
+impl Controller for Split {
+    fn step(&mut self, _: &Measurement) -> Command {
+        Command {
+            torque: self.0,
+            torque2: self.1,
+            brake: BrakeCommand::Release,
+        }
+    }
+}
+
+#[test]
+fn a_non_finite_command_stops_a_run_only_on_a_driven_joint() {
+    let acrobot = "[arm.joint1]\nmode = \"free\"\n[arm.joint2]\nmode = \"motor\"";
+    let run = |extra: &str, torque: f64, torque2: f64| {
+        let s = scene(extra).unwrap();
+        Experiment::builder(&s)
+            .controller(Box::new(Split(torque, torque2)))
+            .build()
+            .unwrap()
+            .run()
+    };
+    // what an undriven joint is told is never applied, a NaN included
+    for (extra, t1, t2) in [("", 0.1, f64::NAN), (acrobot, f64::NAN, 0.1)] {
+        let r = run(extra, t1, t2);
+        assert!(r.stopped.is_none(), "{extra:?}: {:?}", r.stopped);
+        assert_eq!(r.steps, 500);
+    }
+    // on a driven joint it ends the run at once
+    for (extra, t1, t2) in [("", f64::NAN, 0.0), (acrobot, 0.0, f64::INFINITY)] {
+        let r = run(extra, t1, t2);
+        let d = r.divergence().expect("diverged");
+        assert_eq!(d.t, 0.0, "{extra:?}");
+        assert_eq!(r.steps, 0);
+    }
+}
+
 #[test]
 fn a_joint2_motor_moves_both_plants_alike() {
     // The acrobot in gravity under a constant 0.2 N m at joint 2 (a rotor on its DoF) for 0.5 s:

@@ -477,8 +477,8 @@ impl Experiment {
     /// The second half of a step: `cmd` (torque and brake) held for one control period, and
     /// the period recorded. Senses first if [`Experiment::sense`] was not called. A step whose
     /// command did not come from `Experiment::command` records NaN for the controller's
-    /// channels and the phase `external`. A non-finite reading or torque is a divergence, and
-    /// the plant is not stepped.
+    /// channels and the phase `external`. A non-finite reading, or torque on a driven joint, is a
+    /// divergence, and the plant is not stepped.
     pub fn apply(&mut self, cmd: Command) -> Result<(), StepError> {
         let period = self.prepare(cmd)?;
         self.input_to_plant(&period);
@@ -500,7 +500,7 @@ impl Experiment {
         if !finite(&pending.measured) {
             return Err(stop(Cause::Reading(pending.measured)).into());
         }
-        if !cmd.torque.is_finite() {
+        if self.scene.joints[0].is_driven() && !cmd.torque.is_finite() {
             return Err(stop(Cause::Torque(cmd.torque)).into());
         }
         if self.scene.joints[1].is_driven() && !cmd.torque2.is_finite() {
