@@ -11,6 +11,10 @@ cannot drift), and one of two jobs (`job`):
   goal)), repeats, mjcf (where to write the model), log (where to write the CSV). Prints the
   version, `loop_s` (the loop alone) and `total_s` (the loop and the CSV written), each the best
   of `repeats`, and phi, psi after every step of the last repeat.
+- "sine": the free elbow under the open-loop sine `amplitude sin(2 pi frequency_hz t)` at joint
+  1 for `steps` steps of `dt` from `initial`, in a Python loop as a MuJoCo user writes it, every
+  step logged and the CSV written to `log`, once with each of `integrators`. Prints `seconds`
+  (the loop and the CSV, best of `repeats`, per integrator).
 - "work_precision": for each case (the arm's keys, initial, hold: the torque's hold in s,
   torque: one value a hold) and each setting (integrator, n: steps a hold), MuJoCo's C rollout
   on one thread: psi at the end of every hold, and the cost per simulated second in CPU time
@@ -142,6 +146,32 @@ def swing_job(s):
     }
 
 
+def sine_job(s):
+    dt, steps, limit = s["dt"], s["steps"], s["torque_limit"]
+    amplitude, w = s["amplitude"], 2 * math.pi * s["frequency_hz"]
+    seconds = {}
+    for integrator in s["integrators"]:
+        model = mujoco.MjModel.from_xml_string(mjcf(s, dt, integrator))
+        data = mujoco.MjData(model)
+        best = float("inf")
+        for _ in range(s["repeats"]):
+            start = time.perf_counter()
+            mujoco.mj_resetData(model, data)
+            data.qpos[:] = s["initial"][:2]
+            data.qvel[:] = s["initial"][2:]
+            qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+            log = []
+            for k in range(steps):
+                u = min(max(amplitude * math.sin(w * k * dt), -limit), limit)
+                ctrl[0] = u
+                log.append((k * dt, qpos[0], qpos[1], qvel[0], qvel[1], u))
+                mujoco.mj_step(model, data)
+            write(s["log"], log)
+            best = min(best, time.perf_counter() - start)
+        seconds[integrator] = best
+    return {"version": mujoco.__version__, "seconds": seconds}
+
+
 def work_precision_job(s):
     import numpy as np
     from mujoco import rollout
@@ -184,7 +214,7 @@ def work_precision_job(s):
 def main():
     with open(sys.argv[1]) as f:
         s = json.load(f)
-    job = {"swing": swing_job, "work_precision": work_precision_job}[s["job"]]
+    job = {"swing": swing_job, "sine": sine_job, "work_precision": work_precision_job}[s["job"]]
     print(json.dumps(job(s)))
 
 

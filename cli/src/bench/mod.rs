@@ -18,9 +18,6 @@ use underarm::scene::{Engine, Scene};
 use underarm::staging::Staging;
 use underarm::sweep::{self, Row};
 
-/// What MuJoCo's Python bindings took here for the 300 s free-elbow run, written every step (s).
-const MUJOCO_300S_RUN: f64 = 2.75;
-
 /// The free elbow under a sine: the former default scene.
 fn sine_scene() -> Scene {
     Scene::parse(
@@ -81,14 +78,27 @@ pub(crate) fn run(quick: bool, out: &Path) -> Result<(), Error> {
         "end to end, a {} s free-elbow run at 1 ms, every step written:",
         long.timing.duration
     );
+    let mujoco = mujoco_sine(&long, &scratch.join("mujoco-sine.csv"));
+    if let Ok((version, seconds)) = &mujoco {
+        for (integrator, secs) in seconds {
+            println!(
+                "  MuJoCo {version} {integrator:<5} {secs:.3} s  (a Python loop, as its users write it)"
+            );
+        }
+    }
     for (engine, secs) in &rows {
-        let per_300 = secs * 300.0 / long.timing.duration;
-        println!(
-            "  {:<8} {:.3} s  ({:.2} of MuJoCo's {MUJOCO_300S_RUN} s for 300 s; aim: under 0.5)",
-            format!("{engine:?}").to_lowercase(),
-            secs,
-            per_300 / MUJOCO_300S_RUN
-        );
+        let name = format!("{engine:?}").to_lowercase();
+        match &mujoco {
+            Ok((_, seconds)) => {
+                let of = seconds
+                    .iter()
+                    .map(|(i, m)| format!("{:.2} of {i}'s", secs / m))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                println!("  {name:<8} {secs:.3} s  ({of}; aim: under 0.5)");
+            }
+            Err(e) => println!("  {name:<8} {secs:.3} s  (no MuJoCo to compare: {e})"),
+        }
     }
 
     sweep_against_mujoco(&scene, if quick { 20 } else { 200 });
@@ -239,6 +249,39 @@ fn mujoco_rollout(runs: usize, steps: usize, threads: usize) -> Result<MuJoCo, S
         euler: run("euler")?,
         rk4: run("rk4")?,
     })
+}
+
+/// MuJoCo's version and seconds (best of three, per integrator) for `scene`'s free-elbow sine run
+/// in a Python loop, every step logged and written as CSV to `log`.
+fn mujoco_sine(scene: &Scene, log: &Path) -> Result<(String, Vec<(String, f64)>), String> {
+    let _ = std::fs::create_dir_all(log.parent().unwrap_or(Path::new(".")));
+    let initial = scene.initial;
+    let input = mujoco::arm(
+        &scene.arm,
+        scene.actuator.torque_limit,
+        serde_json::json!({
+            "job": "sine",
+            "dt": scene.timing.control_period,
+            "steps": scene.steps(),
+            "amplitude": 0.5,
+            "frequency_hz": 1.5,
+            "initial": [initial.phi, initial.psi, initial.phi_dot, initial.psi_dot],
+            "integrators": ["Euler", "RK4"],
+            "repeats": 3,
+            "log": log,
+        }),
+    );
+    let v = mujoco::run("sine", mujoco::ARM, &[], &input)?;
+    let seconds = ["Euler", "RK4"]
+        .into_iter()
+        .map(|i| {
+            v["seconds"][i]
+                .as_f64()
+                .map(|s| (i.to_string(), s))
+                .ok_or_else(|| format!("no `seconds.{i}` in MuJoCo's output"))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok((v["version"].as_str().unwrap_or("?").to_string(), seconds))
 }
 
 const MUJOCO_SCRIPT: &str = include_str!("../../../scripts/mujoco_rollout.py");
