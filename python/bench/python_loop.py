@@ -5,12 +5,15 @@ The run: bench.py's PD on joint 1 (Table I's arm, joint-1 viscous friction 2.2 N
 Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the controller in Python once per 1 ms control period on the true state,
 the torque held over the period. Each engine's max |psi error| over the run is taken against
 the exact reference, underarm's analytic plant (RK4 with exact stick/slip) at 64 substeps
-(its own error: the difference from 16 substeps, printed). underarm runs its default plant
-(Rapier, 4 solver iterations, 1 substep) and the analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at
-1, 0.5, 0.25 and 0.125 ms (a control period of several steps holds the torque). The MuJoCo
-setting compared is the cheapest whose error is at most 1.25 times underarm's: equal accuracy. The ratio is
-underarm's time over that setting's (aim: 0.5); each loop keeps every period's state (underarm
-in its trace, read at the end; MuJoCo in a numpy array).
+(its own error: the difference from 16 substeps, printed). underarm runs Rapier at 1, 2, 4 (its
+default) and 8 solver iterations a 1-substep step (Rapier's multibody takes each iteration as a
+substep: its error is first order in the control period over iterations x substeps) and the
+analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at 1, 0.5, 0.25
+and 0.125 ms (a control period of several steps holds the torque). For each underarm setting
+the MuJoCo setting compared is the cheapest whose error is at most 1.25 times underarm's: equal
+accuracy. The ratio is underarm's time over that setting's (aim: 0.5); each loop keeps every
+period's state (underarm in its trace, read at the end; MuJoCo in a numpy array). The load
+average is printed at the start and the end.
 
     target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
 
@@ -18,6 +21,7 @@ Each timing is the best of `--repeats`, alternated so that both see the same loa
 """
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -44,6 +48,7 @@ psi = "pi/6"
 [plant]
 engine = "{{engine}}"
 substeps = {{substeps}}
+solver_iterations = {{iterations}}
 """
 
 MJCF = f"""
@@ -64,8 +69,10 @@ MJCF = f"""
 """
 
 
-def scene(duration, coulomb, engine="rapier", substeps=1):
-    text = SCENE.format(duration=duration, coulomb=coulomb, engine=engine, substeps=substeps)
+def scene(duration, coulomb, engine="rapier", substeps=1, iterations=4):
+    text = SCENE.format(
+        duration=duration, coulomb=coulomb, engine=engine, substeps=substeps, iterations=iterations
+    )
     return underarm.Scene.from_toml(text)
 
 
@@ -99,7 +106,12 @@ def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
     return time.perf_counter() - start, log[:, 1]
 
 
-UNDERARM = [("Rapier, 4 iterations, 1 substep (default)", "rapier"), ("analytic, 1 substep", "analytic")]
+# (label, engine, solver iterations): Rapier's default is 4 iterations, 1 substep.
+UNDERARM = [
+    *[(f"Rapier, {i} iteration{'s' * (i > 1)}, 1 substep{' (default)' * (i == 4)}", "rapier", i)
+      for i in [1, 2, 4, 8]],
+    ("analytic, 1 substep", "analytic", 4),
+]
 # Errors within this factor count as equal (MuJoCo's RK4 at 1 ms and the analytic plant, both RK4
 # at 1 ms on the same equations, differ in the last digits).
 SAME = 1.25
@@ -113,8 +125,8 @@ def case(mujoco, duration, coulomb, repeats):
     print(f"joint-1 Coulomb friction {coulomb} N m; reference: analytic, 64 substeps (against 16:"
           f" {np.max(np.abs(coarser - reference)):.1e} rad)")
     ours = []
-    for label, engine in UNDERARM:
-        s = scene(duration, coulomb, engine)
+    for label, engine, iterations in UNDERARM:
+        s = scene(duration, coulomb, engine, iterations=iterations)
         t, psi = underarm_loop(s)
         error = np.max(np.abs(psi - reference))
         ours.append((label, s, error))
@@ -150,9 +162,15 @@ def main():
     import mujoco
 
     print(f"{args.duration:.0f} s PD run, free elbow, 1 ms control period, the step loop in Python;"
-          f" MuJoCo {mujoco.__version__}, best of {args.repeats}")
+          f" MuJoCo {mujoco.__version__}, best of {args.repeats}; load average {load()}")
     for coulomb in COULOMBS:
         case(mujoco, args.duration, coulomb, args.repeats)
+    print(f"load average {load()}")
+
+
+def load():
+    """The 1, 5 and 15 minute load averages, for the record of what the timings shared."""
+    return " ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
 if __name__ == "__main__":
