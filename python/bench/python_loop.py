@@ -17,7 +17,9 @@ average is printed at the start and the end.
 
     target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
 
-Each timing is the best of `--repeats`, alternated so that both see the same load.
+Every setting of both engines is timed once a round, `--repeats` rounds: each time is its
+setting's best round, so that both engines see the same load, and MuJoCo's cheapest setting at
+an accuracy is picked by those best times.
 """
 
 import argparse
@@ -124,34 +126,41 @@ def case(mujoco, duration, coulomb, repeats):
     _, coarser = underarm_loop(scene(duration, coulomb, "analytic", 16))
     print(f"joint-1 Coulomb friction {coulomb} N m; reference: analytic, 64 substeps (against 16:"
           f" {np.max(np.abs(coarser - reference)):.1e} rad)")
-    ours = []
-    for label, engine, iterations in UNDERARM:
-        s = scene(duration, coulomb, engine, iterations=iterations)
-        t, psi = underarm_loop(s)
-        error = np.max(np.abs(psi - reference))
-        ours.append((label, s, error))
-        print(f"  underarm {label:<42} max |psi error| {error:.2e} rad  {t:6.3f} s")
-    theirs = []
-    for integrator, h in MUJOCO:
-        t, psi = mujoco_loop(mujoco, steps, coulomb, integrator, h)
-        error = np.max(np.abs(psi - reference))
-        theirs.append((t, error, integrator, h))
-        print(f"  MuJoCo {integrator:<12} {1e3 * h:5.3f} ms{'':<26} max |psi error| {error:.2e} rad"
-              f"  {t:6.3f} s")
-    for label, s, error in ours:
-        equal = [m for m in theirs if m[1] <= SAME * error]
+    ours = [(label, scene(duration, coulomb, engine, iterations=iterations))
+            for label, engine, iterations in UNDERARM]
+    # Every setting of both engines timed once a round, the rounds repeated: each setting's
+    # time is its best round, and its error (the same every round) is the first round's.
+    times = {}
+    errors = {}
+    for _ in range(repeats):
+        for label, s in ours:
+            t, psi = underarm_loop(s)
+            times.setdefault(label, []).append(t)
+            errors.setdefault(label, np.max(np.abs(psi - reference)))
+        for setting in MUJOCO:
+            t, psi = mujoco_loop(mujoco, steps, coulomb, *setting)
+            times.setdefault(setting, []).append(t)
+            errors.setdefault(setting, np.max(np.abs(psi - reference)))
+    best = {k: min(v) for k, v in times.items()}
+    for label, _ in ours:
+        print(f"  underarm {label:<42} max |psi error| {errors[label]:.2e} rad"
+              f"  {1e6 * best[label] / steps:6.2f} us/period")
+    for setting in MUJOCO:
+        integrator, h = setting
+        print(f"  MuJoCo {integrator:<12} {1e3 * h:5.3f} ms{'':<26} max |psi error|"
+              f" {errors[setting]:.2e} rad  {1e6 * best[setting] / steps:6.2f} us/period")
+    for label, _ in ours:
+        error = errors[label]
+        equal = [m for m in MUJOCO if errors[m] <= SAME * error]
         if not equal:
             print(f"  {label}: no MuJoCo setting reaches its {error:.1e} rad: no ratio")
             continue
-        _, m_error, integrator, h = min(equal)
-        u, m = [], []
-        for _ in range(repeats):
-            u.append(underarm_loop(s)[0])
-            m.append(mujoco_loop(mujoco, steps, coulomb, integrator, h)[0])
-        u, m = min(u), min(m)
+        cheapest = min(equal, key=best.get)
+        integrator, h = cheapest
+        u, m = best[label], best[cheapest]
         print(f"  equal accuracy: underarm {label} ({error:.1e} rad) {1e6 * u / steps:.2f} us/period,"
-              f" MuJoCo {integrator} {1e3 * h:g} ms ({m_error:.1e} rad) {1e6 * m / steps:.2f}"
-              f" us/period: ratio {u / m:.2f}")
+              f" MuJoCo {integrator} {1e3 * h:g} ms ({errors[cheapest]:.1e} rad)"
+              f" {1e6 * m / steps:.2f} us/period: ratio {u / m:.2f}")
 
 
 def main():
