@@ -17,9 +17,10 @@ average is printed at the start and the end.
 
     target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
 
-Every setting of both engines is timed once a round, `--repeats` rounds: each time is its
-setting's best round, so that both engines see the same load, and MuJoCo's cheapest setting at
-an accuracy is picked by those best times.
+A time is the CPU time of the loop's thread (`time.thread_time`: on a loaded machine the wall
+time is mostly other processes' turns). Every setting of both engines is timed once a round,
+`--repeats` rounds: each time is its setting's best round, so that both engines see the same
+load, and MuJoCo's cheapest setting at an accuracy is picked by those best times.
 """
 
 import argparse
@@ -80,19 +81,19 @@ def scene(duration, coulomb, engine="rapier", substeps=1, iterations=4):
 
 def underarm_loop(s):
     """What a user writes with `Sim`: read the state, command, step; the trace at the end."""
-    start = time.perf_counter()
+    start = time.thread_time()
     sim = underarm.Sim(s)
     sim.reset()
     for _ in range(s.steps):
         phi, _, phi_dot, _ = sim.state
         sim.apply(KP * (SETPOINT - phi) - KD * phi_dot, "release")
     psi = sim.trace()["psi"]
-    return time.perf_counter() - start, np.append(psi, sim.state[1])
+    return time.thread_time() - start, np.append(psi, sim.state[1])
 
 
 def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
     """What a MuJoCo user writes: the state, the controller, mj_step for the period, logged."""
-    start = time.perf_counter()
+    start = time.thread_time()
     xml = MJCF.format(coulomb=coulomb, integrator=integrator, timestep=timestep)
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
@@ -105,7 +106,7 @@ def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
         data.ctrl[0] = KP * (SETPOINT - phi) - KD * phi_dot
         mujoco.mj_step(model, data, nstep=per_period)
     log[steps] = (data.qpos[0], data.qpos[1], data.qvel[0], data.qvel[1])
-    return time.perf_counter() - start, log[:, 1]
+    return time.thread_time() - start, log[:, 1]
 
 
 # (label, engine, solver iterations): Rapier's default is 4 iterations, 1 substep.
