@@ -5,9 +5,9 @@ The run: bench.py's PD on joint 1 (Table I's arm, joint-1 viscous friction 2.2 N
 Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the controller in Python once per 1 ms control period on the true state,
 the torque held over the period. Each engine's max |psi error| over the run is taken against
 the exact reference, underarm's analytic plant (RK4 with exact stick/slip) at 64 substeps
-(its own error: the difference from 16 substeps, printed). underarm runs Rapier at 1, 2, 4 (its
-default) and 8 solver iterations a 1-substep step (Rapier's multibody takes each iteration as a
-substep: its error is first order in the control period over iterations x substeps) and the
+(its own error: the difference from 16 substeps, printed). underarm runs Rapier at 1 substep
+with 1, 2, 4 (its default) and 8 solver iterations (Rapier's multibody takes each iteration as
+a substep: its error is first order in the control period over iterations x substeps) and the
 analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at 1, 0.5, 0.25
 and 0.125 ms (a control period of several steps holds the torque). For each underarm setting
 the MuJoCo setting compared is the cheapest whose error is at most 1.25 times underarm's: equal
@@ -15,7 +15,7 @@ accuracy. The ratio is underarm's time over that setting's (aim: 0.5); each loop
 period's state (underarm in its trace, read at the end; MuJoCo in a numpy array). The load
 average is printed at the start and the end.
 
-    target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
+    python python/bench/python_loop.py [--duration 30] [--repeats 3]   # with `mujoco` installed
 
 A time is the CPU time of the loop's thread (`time.thread_time`: on a loaded machine the wall
 time is mostly other processes' turns). Every setting of both engines is timed once a round,
@@ -109,10 +109,12 @@ def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
     return time.thread_time() - start, log[:, 1]
 
 
-# (label, engine, solver iterations): Rapier's default is 4 iterations, 1 substep.
+# (label, engine, solver iterations), each at 1 substep; the analytic plant has no iterations.
 UNDERARM = [
-    *[(f"Rapier, {i} iteration{'s' * (i > 1)}, 1 substep{' (default)' * (i == 4)}", "rapier", i)
-      for i in [1, 2, 4, 8]],
+    ("Rapier, 1 iteration, 1 substep", "rapier", 1),
+    ("Rapier, 2 iterations, 1 substep", "rapier", 2),
+    ("Rapier, 4 iterations, 1 substep (default)", "rapier", 4),
+    ("Rapier, 8 iterations, 1 substep", "rapier", 8),
     ("analytic, 1 substep", "analytic", 4),
 ]
 # Errors within this factor count as equal (MuJoCo's RK4 at 1 ms and the analytic plant, both RK4
