@@ -5,19 +5,26 @@ The run: bench.py's PD on joint 1 (Table I's arm, joint-1 viscous friction 2.2 N
 Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the controller in Python once per 1 ms control period on the true state,
 the torque held over the period. Each engine's max |psi error| over the run is taken against
 the exact reference, underarm's analytic plant (RK4 with exact stick/slip) at 64 substeps
-(its own error: the difference from 16 substeps, printed). underarm runs its default plant
-(Rapier, 4 solver iterations, 1 substep) and the analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at
-1, 0.5, 0.25 and 0.125 ms (a control period of several steps holds the torque). The MuJoCo
-setting compared is the cheapest whose error is at most 1.25 times underarm's: equal accuracy. The ratio is
-underarm's time over that setting's (aim: 0.5); each loop keeps every period's state (underarm
-in its trace, read at the end; MuJoCo in a numpy array).
+(its own error: the difference from 16 substeps, printed). underarm runs Rapier at 1 substep
+with 1, 2, 4 (its default) and 8 solver iterations (Rapier's multibody takes each iteration as
+a substep: its error is first order in the control period over iterations x substeps) and the
+analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at 1, 0.5, 0.25
+and 0.125 ms (a control period of several steps holds the torque). For each underarm setting
+the MuJoCo setting compared is the cheapest whose error is at most 1.25 times underarm's: equal
+accuracy. The ratio is underarm's time over that setting's (aim: 0.5); each loop keeps every
+period's state (underarm in its trace, read at the end; MuJoCo in a numpy array). The load
+average is printed at the start and the end.
 
-    target/bench-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
+    python python/bench/python_loop.py [--duration 30] [--repeats 3]   # with `mujoco` installed
 
-Each timing is the best of `--repeats`, alternated so that both see the same load.
+A time is the CPU time of the loop's thread (`time.thread_time`: on a loaded machine the wall
+time is mostly other processes' turns). Every setting of both engines is timed once a round,
+`--repeats` rounds: each time is its setting's best round, so that both engines see the same
+load, and MuJoCo's cheapest setting at an accuracy is picked by those best times.
 """
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -44,6 +51,7 @@ psi = "pi/6"
 [plant]
 engine = "{{engine}}"
 substeps = {{substeps}}
+solver_iterations = {{iterations}}
 """
 
 MJCF = f"""
@@ -64,26 +72,28 @@ MJCF = f"""
 """
 
 
-def scene(duration, coulomb, engine="rapier", substeps=1):
-    text = SCENE.format(duration=duration, coulomb=coulomb, engine=engine, substeps=substeps)
+def scene(duration, coulomb, engine="rapier", substeps=1, iterations=4):
+    text = SCENE.format(
+        duration=duration, coulomb=coulomb, engine=engine, substeps=substeps, iterations=iterations
+    )
     return underarm.Scene.from_toml(text)
 
 
 def underarm_loop(s):
     """What a user writes with `Sim`: read the state, command, step; the trace at the end."""
-    start = time.perf_counter()
+    start = time.thread_time()
     sim = underarm.Sim(s)
     sim.reset()
     for _ in range(s.steps):
         phi, _, phi_dot, _ = sim.state
         sim.apply(KP * (SETPOINT - phi) - KD * phi_dot, "release")
     psi = sim.trace()["psi"]
-    return time.perf_counter() - start, np.append(psi, sim.state[1])
+    return time.thread_time() - start, np.append(psi, sim.state[1])
 
 
 def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
     """What a MuJoCo user writes: the state, the controller, mj_step for the period, logged."""
-    start = time.perf_counter()
+    start = time.thread_time()
     xml = MJCF.format(coulomb=coulomb, integrator=integrator, timestep=timestep)
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
@@ -96,10 +106,17 @@ def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
         data.ctrl[0] = KP * (SETPOINT - phi) - KD * phi_dot
         mujoco.mj_step(model, data, nstep=per_period)
     log[steps] = (data.qpos[0], data.qpos[1], data.qvel[0], data.qvel[1])
-    return time.perf_counter() - start, log[:, 1]
+    return time.thread_time() - start, log[:, 1]
 
 
-UNDERARM = [("Rapier, 4 iterations, 1 substep (default)", "rapier"), ("analytic, 1 substep", "analytic")]
+# (label, engine, solver iterations), each at 1 substep; the analytic plant has no iterations.
+UNDERARM = [
+    ("Rapier, 1 iteration, 1 substep", "rapier", 1),
+    ("Rapier, 2 iterations, 1 substep", "rapier", 2),
+    ("Rapier, 4 iterations, 1 substep (default)", "rapier", 4),
+    ("Rapier, 8 iterations, 1 substep", "rapier", 8),
+    ("analytic, 1 substep", "analytic", 4),
+]
 # Errors within this factor count as equal (MuJoCo's RK4 at 1 ms and the analytic plant, both RK4
 # at 1 ms on the same equations, differ in the last digits).
 SAME = 1.25
@@ -112,34 +129,41 @@ def case(mujoco, duration, coulomb, repeats):
     _, coarser = underarm_loop(scene(duration, coulomb, "analytic", 16))
     print(f"joint-1 Coulomb friction {coulomb} N m; reference: analytic, 64 substeps (against 16:"
           f" {np.max(np.abs(coarser - reference)):.1e} rad)")
-    ours = []
-    for label, engine in UNDERARM:
-        s = scene(duration, coulomb, engine)
-        t, psi = underarm_loop(s)
-        error = np.max(np.abs(psi - reference))
-        ours.append((label, s, error))
-        print(f"  underarm {label:<42} max |psi error| {error:.2e} rad  {t:6.3f} s")
-    theirs = []
-    for integrator, h in MUJOCO:
-        t, psi = mujoco_loop(mujoco, steps, coulomb, integrator, h)
-        error = np.max(np.abs(psi - reference))
-        theirs.append((t, error, integrator, h))
-        print(f"  MuJoCo {integrator:<12} {1e3 * h:5.3f} ms{'':<26} max |psi error| {error:.2e} rad"
-              f"  {t:6.3f} s")
-    for label, s, error in ours:
-        equal = [m for m in theirs if m[1] <= SAME * error]
+    ours = [(label, scene(duration, coulomb, engine, iterations=iterations))
+            for label, engine, iterations in UNDERARM]
+    # Every setting of both engines timed once a round, the rounds repeated: each setting's
+    # time is its best round, and its error (the same every round) is the first round's.
+    times = {}
+    errors = {}
+    for _ in range(repeats):
+        for label, s in ours:
+            t, psi = underarm_loop(s)
+            times.setdefault(label, []).append(t)
+            errors.setdefault(label, np.max(np.abs(psi - reference)))
+        for setting in MUJOCO:
+            t, psi = mujoco_loop(mujoco, steps, coulomb, *setting)
+            times.setdefault(setting, []).append(t)
+            errors.setdefault(setting, np.max(np.abs(psi - reference)))
+    best = {k: min(v) for k, v in times.items()}
+    for label, _ in ours:
+        print(f"  underarm {label:<42} max |psi error| {errors[label]:.2e} rad"
+              f"  {1e6 * best[label] / steps:6.2f} us/period")
+    for setting in MUJOCO:
+        integrator, h = setting
+        print(f"  MuJoCo {integrator:<12} {1e3 * h:5.3f} ms{'':<26} max |psi error|"
+              f" {errors[setting]:.2e} rad  {1e6 * best[setting] / steps:6.2f} us/period")
+    for label, _ in ours:
+        error = errors[label]
+        equal = [m for m in MUJOCO if errors[m] <= SAME * error]
         if not equal:
             print(f"  {label}: no MuJoCo setting reaches its {error:.1e} rad: no ratio")
             continue
-        _, m_error, integrator, h = min(equal)
-        u, m = [], []
-        for _ in range(repeats):
-            u.append(underarm_loop(s)[0])
-            m.append(mujoco_loop(mujoco, steps, coulomb, integrator, h)[0])
-        u, m = min(u), min(m)
+        cheapest = min(equal, key=best.get)
+        integrator, h = cheapest
+        u, m = best[label], best[cheapest]
         print(f"  equal accuracy: underarm {label} ({error:.1e} rad) {1e6 * u / steps:.2f} us/period,"
-              f" MuJoCo {integrator} {1e3 * h:g} ms ({m_error:.1e} rad) {1e6 * m / steps:.2f}"
-              f" us/period: ratio {u / m:.2f}")
+              f" MuJoCo {integrator} {1e3 * h:g} ms ({errors[cheapest]:.1e} rad)"
+              f" {1e6 * m / steps:.2f} us/period: ratio {u / m:.2f}")
 
 
 def main():
@@ -150,9 +174,15 @@ def main():
     import mujoco
 
     print(f"{args.duration:.0f} s PD run, free elbow, 1 ms control period, the step loop in Python;"
-          f" MuJoCo {mujoco.__version__}, best of {args.repeats}")
+          f" MuJoCo {mujoco.__version__}, best of {args.repeats}; load average {load()}")
     for coulomb in COULOMBS:
         case(mujoco, args.duration, coulomb, args.repeats)
+    print(f"load average {load()}")
+
+
+def load():
+    """The 1, 5 and 15 minute load averages, for the record of what the timings shared."""
+    return " ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
 if __name__ == "__main__":
