@@ -108,6 +108,34 @@ fn zero_perturbation_succeeds_for_hong_closed_loop() {
     }
 }
 
+/// Hong's closed loop on Fig. 11 (Rapier) under 2 control periods of delay: known to the
+/// controller (`known_delay`, which tracks and fits against the reference the plant follows,
+/// `tests/hong_delay.rs`) it lands at rest within `tolerance` as without one; unknown
+/// (`control_delay`) it fits joint 1's lag behind the reference, `alpha D dt` at a vibration's
+/// phase, for joint 2's motion and comes to rest 1.8e-3 rad off. Both rows' plants have the
+/// 2 periods.
+#[test]
+fn the_closed_loop_lands_under_a_known_delay_not_an_unknown_one() {
+    let path = "scenes/hong/passive_20_30_per_period.toml";
+    let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (b, csv) = bench(
+        s,
+        &[(Family::KnownDelay, &[2.0]), (Family::ControlDelay, &[2.0])],
+        1,
+        2,
+    );
+    assert_eq!(rates(&b, Family::KnownDelay), [1.0], "{csv}");
+    assert_eq!(rates(&b, Family::ControlDelay), [0.0], "{csv}");
+    // the unperturbed run (the reference every benchmark makes), then one run each
+    assert_eq!(b.runs_made, 3);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let delay = header.iter().position(|h| *h == "actuator.delay").unwrap();
+    for row in csv.lines().skip(1) {
+        assert_eq!(row.split(',').nth(delay), Some("2.0"), "{row}");
+    }
+}
+
 /// A delay or a lag of the torque takes phase from the feedback loops (`omega tau` at their
 /// 41.5 rad/s poles): small ones (1-2 ms, 0.04-0.08 rad) leave the move as it was, 10 ms
 /// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) the move itself:
@@ -264,6 +292,16 @@ fn bad_robustness_and_actuator_values_are_named_by_line_and_key() {
             "[robustness]\nfamilies = [\"brake_lag\"]\n",
             "robustness.families",
             "no [brake]",
+        ),
+        (
+            "[robustness]\nfamilies = [\"known_delay\"]\n",
+            "robustness.families",
+            "does not read [actuator] delay",
+        ),
+        (
+            "[robustness]\nlevels = { known_delay = [1.5] }\n",
+            "robustness.levels.known_delay",
+            "whole numbers",
         ),
         (
             "[robustness]\nfamilies = [\"mass\"]\n",

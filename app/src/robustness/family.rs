@@ -1,8 +1,8 @@
-//! The perturbation families: what each changes in the plant (never in the controller's model),
-//! its default levels and the unit it is reported in.
+//! The perturbation families: what each changes in the plant (in the controller's model too for
+//! [`Family::KnownDelay`] alone), its default levels and the unit it is reported in.
 
 use crate::scene::Scene;
-use crate::scene::controller::Scoring;
+use crate::scene::controller::{HongVibrationSpec, Scoring};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -32,7 +32,7 @@ pub enum Family {
     /// A first-order lag of the torque's response, s (added to `[actuator] torque_lag`).
     TorqueLag,
     /// Control periods from the controller's command to its application (added to
-    /// `[actuator] delay`).
+    /// `[actuator] delay`), unknown to the controller.
     ControlDelay,
     /// The initial joint angles, each off by the level (rad), its sign drawn.
     InitialState,
@@ -40,11 +40,14 @@ pub enum Family {
     Damping,
     /// Coulomb friction added to both joints, N m (dfki's `cf1`, `cf2`).
     Coulomb,
+    /// Control periods added to `[actuator] delay` of the plant and of the scene the controller
+    /// is built from: a delay the controller knows.
+    KnownDelay,
 }
 
 impl Family {
     /// Every family, in the benchmark's order.
-    pub const ALL: [Family; 11] = [
+    pub const ALL: [Family; 12] = [
         Family::Masses,
         Family::Friction,
         Family::BrakeLag,
@@ -56,10 +59,13 @@ impl Family {
         Family::InitialState,
         Family::Damping,
         Family::Coulomb,
+        Family::KnownDelay,
     ];
 
     /// The default for the papers' kinds (and any other not scored as dfki's): the families
-    /// the benchmark had before [`Family::DFKI`].
+    /// the benchmark had before [`Family::DFKI`]. [`Family::KnownDelay`] runs where
+    /// `[robustness] families` names it (the score stays one of delays the controller is not
+    /// told of, as dfki's).
     pub const PAPERS: [Family; 9] = [
         Family::Masses,
         Family::Friction,
@@ -106,6 +112,7 @@ impl Family {
             Family::TorqueNoise => "torque_noise",
             Family::TorqueLag => "torque_lag",
             Family::ControlDelay => "control_delay",
+            Family::KnownDelay => "known_delay",
             Family::InitialState => "initial_state",
             Family::Damping => "damping",
             Family::Coulomb => "coulomb",
@@ -123,6 +130,7 @@ impl Family {
             Family::TorqueNoise => "torque noise",
             Family::TorqueLag => "torque lag",
             Family::ControlDelay => "control delay",
+            Family::KnownDelay => "known control delay",
             Family::InitialState => "initial angles",
             Family::Damping => "joint damping added",
             Family::Coulomb => "joint Coulomb friction added",
@@ -140,6 +148,7 @@ impl Family {
             Family::TorqueNoise => vec![0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0],
             Family::TorqueLag => vec![0.0, 0.001, 0.003, 0.01, 0.03],
             Family::ControlDelay => vec![0.0, 1.0, 2.0, 5.0, 10.0],
+            Family::KnownDelay => vec![0.0, 1.0, 2.0, 3.0, 5.0, 10.0],
             Family::InitialState => vec![0.0, 0.001, 0.01, 0.03, 0.1],
             // dfki's ranges: |b| <= 0.1 N m s/rad, |cf| <= 0.2 N m
             Family::Damping => vec![0.0, 0.01, 0.02, 0.05, 0.1],
@@ -156,7 +165,7 @@ impl Family {
             Family::TorqueLag => ("ms", 1000.0),
             Family::EncoderNoise => ("counts", 1.0),
             Family::TorqueNoise => ("N m", 1.0),
-            Family::ControlDelay => ("periods", 1.0),
+            Family::ControlDelay | Family::KnownDelay => ("periods", 1.0),
             Family::InitialState => ("± rad", 1.0),
             Family::Damping => ("N m s/rad", 1.0),
             Family::Coulomb => ("N m", 1.0),
@@ -172,9 +181,11 @@ impl Family {
             Family::Masses | Family::HoldingTorque if level >= 1.0 => Err(format!(
                 "expected fractions below 1 (a mass or torque stays positive), got {level}"
             )),
-            Family::ControlDelay if level.fract() != 0.0 || level > 1e6 => Err(format!(
-                "expected whole numbers of control periods, got {level}"
-            )),
+            Family::ControlDelay | Family::KnownDelay if level.fract() != 0.0 || level > 1e6 => {
+                Err(format!(
+                    "expected whole numbers of control periods, got {level}"
+                ))
+            }
             _ => Ok(()),
         }
     }
@@ -188,13 +199,24 @@ impl Family {
             Family::EncoderNoise if scene.sensors.counts_per_rev == [0, 0] => {
                 Some("both encoders are ideal (no count to scale the noise by)")
             }
+            // the one kind whose controller reads `[actuator] delay`; to any other a known
+            // delay is `control_delay`
+            Family::KnownDelay if scene.controller.settings::<HongVibrationSpec>().is_none() => {
+                Some("the controller does not read [actuator] delay (hong_vibration's does)")
+            }
             _ => None,
         }
     }
 
-    /// Perturbs the plant side of `scene` (the controller is built from the scene as written) by
-    /// `level`, with signs drawn from `seed`: the same seed draws the same signs at every level,
-    /// so a run's perturbation grows along one direction as the level grows.
+    /// Whether the family perturbs the scene the controller is built from as well as the plant.
+    pub(crate) fn reaches_controller(self) -> bool {
+        self == Family::KnownDelay
+    }
+
+    /// Perturbs the plant side of `scene` by `level` (the controller is built from the scene as
+    /// written, or so perturbed where [`Family::reaches_controller`]), with signs drawn from
+    /// `seed`: the same seed draws the same signs at every level, so a run's perturbation grows
+    /// along one direction as the level grows.
     pub(crate) fn apply(self, scene: &mut Scene, level: f64, seed: u64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         // stream 0 is the sensors', 1 a sweep's draws, 2 the actuator's noise
@@ -243,7 +265,9 @@ impl Family {
                 a.response.torque_noise = a.response.torque_noise.hypot(level);
             }
             Family::TorqueLag => scene.actuator.response.torque_lag += level,
-            Family::ControlDelay => scene.actuator.response.delay += level as usize,
+            Family::ControlDelay | Family::KnownDelay => {
+                scene.actuator.response.delay += level as usize
+            }
             Family::InitialState => {
                 for q in [&mut scene.initial.phi, &mut scene.initial.psi] {
                     *q += sign() * level;

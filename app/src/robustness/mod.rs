@@ -2,7 +2,7 @@
 //! departs from its model, at several levels (the dfki `double_pendulum` benchmark's scheme).
 //!
 //! Each [`Family`] perturbs the plant only: the controller is built from the scene as written,
-//! so it keeps its model and plan. Every run is scored by its kind's [`Criterion`]; refused
+//! so it keeps its model and plan (`known_delay` alone gives its delay to the controller too). Every run is scored by its kind's [`Criterion`]; refused
 //! plans, divergences and panics are failures with their reason, never an abort. Runs go to the
 //! rayon pool in chunks (Rapier runs in lockstep worlds, `runs`) and their rows are written in
 //! order as each chunk finishes: memory stays flat in the number of runs, and `robustness.csv`
@@ -177,10 +177,8 @@ pub fn run(
         let (family, level) = cells[j / runs];
         (level != 0.0).then_some((family, level))
     };
-    let key = |j: usize| {
-        perturbation(j).map(|p| RunKey::of(&reuse::plant(nominal, Some(p), seed(j % runs))))
-    };
-    let nominal_key = RunKey::of(&reuse::plant(nominal, None, seed(0)));
+    let key = |j: usize| perturbation(j).map(|p| RunKey::of_run(nominal, Some(p), seed(j % runs)));
+    let nominal_key = RunKey::of_run(nominal, None, seed(0));
     let base_runs = if nominal_key.is_noisy() { runs } else { 1 };
     // The runs to make, decided before any is made: the base, then every noisy row and the
     // first row of every other key.

@@ -1,6 +1,7 @@
 //! The benchmark's plot: success rate against level, one panel per family.
 
-use super::{Benchmark, tables::shown};
+use super::Benchmark;
+use super::tables::{runs_shown, shown};
 use crate::plot::{DrawError, Figure, Layers, Range, TickLabels, chart_with, rgb};
 use crate::style;
 use plotters::coord::Shift;
@@ -48,10 +49,7 @@ impl SuccessCurves {
                 "{} ({}): success rate, {} per level; score {:.1} %",
                 b.scene,
                 b.controller,
-                match b.plan.runs {
-                    1 => "1 run".to_string(),
-                    n => format!("{n} runs"),
-                },
+                runs_shown(b.plan.runs),
                 100.0 * b.score()
             ),
             panels,

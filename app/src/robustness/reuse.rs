@@ -1,7 +1,8 @@
-//! Which rows of the benchmark need a run of their own. A run is decided by the nominal scene
-//! (the controller's model), the perturbed plant and, where that plant draws noise, the seed:
-//! the seed reaches only the sensors' and the actuator's noise (and the families' signs, which
-//! are in the plant). Rows whose plants agree bit for bit and draw no noise are one run: every
+//! Which rows of the benchmark need a run of their own. A run is decided by the scene its
+//! controller is built from (the nominal scene, or for `known_delay` that scene with the delay),
+//! the perturbed plant and, where that plant draws noise, the seed: the seed reaches only the
+//! sensors' and the actuator's noise (and the families' signs, which are in the plant). Rows
+//! whose controllers' scenes and plants agree bit for bit and draw no noise are one run: every
 //! family's level 0, the 4 sign patterns of `initial_state` at a level, the at most 16 of
 //! `friction`, every run of a deterministic family on a noise-free scene.
 
@@ -14,16 +15,33 @@ use crate::scene::Scene;
 pub(super) struct RunKey {
     /// The perturbed plant's [`PLANT_COLUMNS`] (every value a family changes), as bits.
     plant: [Option<u64>; PLANT_COLUMNS.len()],
+    /// The same of the scene the controller is built from.
+    model: [Option<u64>; PLANT_COLUMNS.len()],
     /// The run's seed, where the plant draws noise (`None`: the seed changes nothing).
     seed: Option<u64>,
 }
 
 impl RunKey {
-    pub(super) fn of(plant: &Scene) -> RunKey {
+    /// The key of a run on `plant` whose controller is built from `model`.
+    pub(super) fn of(plant: &Scene, model: &Scene) -> RunKey {
+        let bits = |s: &Scene| plant_values(s).map(|v| v.map(f64::to_bits));
         RunKey {
-            plant: plant_values(plant).map(|v| v.map(f64::to_bits)),
+            plant: bits(plant),
+            model: bits(model),
             seed: draws_noise(plant).then_some(plant.timing.seed),
         }
+    }
+
+    /// The key of the run with seed `seed` of `nominal` perturbed by `perturbation`.
+    pub(super) fn of_run(
+        nominal: &Scene,
+        perturbation: Option<(Family, f64)>,
+        seed: u64,
+    ) -> RunKey {
+        RunKey::of(
+            &plant(nominal, perturbation, seed),
+            &model(nominal, perturbation, seed),
+        )
     }
 
     /// Whether the run draws noise: its result is its own, shared with no other row.
@@ -46,6 +64,16 @@ pub(super) fn plant(nominal: &Scene, perturbation: Option<(Family, f64)>, seed: 
     plant
 }
 
+/// The scene the controller of a run with seed `seed` is built from: `nominal`, perturbed only
+/// by a family that [reaches the controller](Family::reaches_controller).
+pub(super) fn model(nominal: &Scene, perturbation: Option<(Family, f64)>, seed: u64) -> Scene {
+    plant(
+        nominal,
+        perturbation.filter(|(f, _)| f.reaches_controller()),
+        seed,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,8 +87,8 @@ mod tests {
         Scene::parse("x.toml", text, std::path::Path::new(".")).unwrap()
     }
 
-    /// Rows with one key have one plant: the key holds everything a family changes, and the
-    /// seed wherever noise is drawn.
+    /// Rows with one key have one plant and one controller's scene: the key holds everything a
+    /// family changes in either, and the seed wherever noise is drawn.
     #[test]
     fn one_key_is_one_plant() {
         let nominal = scene();
@@ -69,37 +97,60 @@ mod tests {
         for family in Family::ALL {
             for level in family.default_levels() {
                 for seed in 0..16 {
-                    let mut p = plant(&nominal, Some((family, level)), seed);
-                    let key = RunKey::of(&p);
+                    let perturbation = Some((family, level));
+                    let mut p = plant(&nominal, perturbation, seed);
+                    let mut m = model(&nominal, perturbation, seed);
+                    let key = RunKey::of(&p, &m);
                     if !key.is_noisy() {
                         p.timing.seed = 0;
+                        m.timing.seed = 0;
                     }
-                    let seen = plants.entry(key).or_insert_with(|| format!("{p:?}"));
-                    assert_eq!(*seen, format!("{p:?}"), "{family:?} {level} {seed}");
+                    let run = format!("{p:?} {m:?}");
+                    let seen = plants.entry(key).or_insert_with(|| run.clone());
+                    assert_eq!(*seen, run, "{family:?} {level} {seed}");
                     rows += 1;
                 }
             }
         }
-        // level 0 of all eleven families is one plant; joint 2's zero friction takes two of
+        // level 0 of all twelve families is one plant; joint 2's zero friction takes two of
         // friction's four signs out; initial_state draws two signs, masses six
-        let nominal_key = RunKey::of(&plant(&nominal, None, 5));
+        let nominal_key = RunKey::of_run(&nominal, None, 5);
         assert!(plants.contains_key(&nominal_key));
         let distinct = plants.len();
         assert!(distinct < rows / 2, "{distinct} of {rows}");
         let friction = (0..16)
-            .map(|s| RunKey::of(&plant(&nominal, Some((Family::Friction, 0.5)), s)))
+            .map(|s| RunKey::of_run(&nominal, Some((Family::Friction, 0.5)), s))
             .collect::<std::collections::HashSet<_>>();
         assert_eq!(friction.len(), 4);
+    }
+
+    /// A known delay and an unknown one of the same length share the plant, not the run: the
+    /// one controller is built with the delay, the other without.
+    #[test]
+    fn a_known_delay_is_not_the_unknown_one() {
+        let nominal = scene();
+        let known = Some((Family::KnownDelay, 2.0));
+        let unknown = Some((Family::ControlDelay, 2.0));
+        assert_eq!(
+            plant_values(&plant(&nominal, known, 1)),
+            plant_values(&plant(&nominal, unknown, 1))
+        );
+        assert_eq!(model(&nominal, known, 1).actuator.response.delay, 2);
+        assert_eq!(model(&nominal, unknown, 1).actuator.response.delay, 0);
+        assert_ne!(
+            RunKey::of_run(&nominal, known, 1),
+            RunKey::of_run(&nominal, unknown, 1)
+        );
     }
 
     #[test]
     fn noise_keeps_every_seed_its_own() {
         let nominal = scene();
-        let a = RunKey::of(&plant(&nominal, Some((Family::TorqueNoise, 0.1)), 1));
-        let b = RunKey::of(&plant(&nominal, Some((Family::TorqueNoise, 0.1)), 2));
+        let a = RunKey::of_run(&nominal, Some((Family::TorqueNoise, 0.1)), 1);
+        let b = RunKey::of_run(&nominal, Some((Family::TorqueNoise, 0.1)), 2);
         assert!(a.is_noisy() && a != b);
-        let c = RunKey::of(&plant(&nominal, Some((Family::TorqueLag, 0.01)), 1));
-        let d = RunKey::of(&plant(&nominal, Some((Family::TorqueLag, 0.01)), 2));
+        let c = RunKey::of_run(&nominal, Some((Family::TorqueLag, 0.01)), 1);
+        let d = RunKey::of_run(&nominal, Some((Family::TorqueLag, 0.01)), 2);
         assert!(!c.is_noisy() && c == d);
     }
 }

@@ -30,7 +30,7 @@ pub(super) struct Job {
 type Outcome = Result<Result<RunResult, String>, Panic>;
 
 /// The runs of `jobs`, in order, each of the plant `nominal` perturbed as its job says, its
-/// controller built from `nominal` itself.
+/// controller built from `nominal` itself ([`reuse::model`]: with the delay of `known_delay`).
 pub(super) fn make(
     nominal: &Scene,
     jobs: Vec<Job>,
@@ -71,8 +71,7 @@ fn together(
         let start = Instant::now();
         let mut live = Vec::with_capacity(jobs.len());
         for ((job, plant), end) in jobs.iter().zip(&plants).zip(&mut ends) {
-            let experiment = match catch_unwind(AssertUnwindSafe(|| controller(nominal, job.seed)))
-            {
+            let experiment = match catch_unwind(AssertUnwindSafe(|| controller(nominal, job))) {
                 Ok(Ok(c)) => BatchArm::join(&batch, &plant.plant_config())
                     .ok()
                     .and_then(|arm| {
@@ -113,10 +112,10 @@ fn together(
         .collect()
 }
 
-/// The controller of the run with seed `seed`: `nominal`'s, which may refuse its plan.
-fn controller(nominal: &Scene, seed: u64) -> Result<Box<dyn Controller>, String> {
-    let mut model = nominal.clone();
-    model.timing.seed = seed;
+/// The controller of `job`: built from `nominal` (with a known delay, [`reuse::model`]), which
+/// may refuse its plan.
+fn controller(nominal: &Scene, job: &Job) -> Result<Box<dyn Controller>, String> {
+    let model = reuse::model(nominal, job.perturbation, job.seed);
     model
         .controller
         .build(&model)
@@ -131,7 +130,7 @@ fn alone(
     criterion: &Criterion,
 ) -> (Verdict, Option<ArmState>) {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let controller = controller(nominal, job.seed)?;
+        let controller = controller(nominal, job)?;
         Ok(Experiment::with_controller(plant, controller).run())
     }));
     judge(outcome, job, criterion)
@@ -187,6 +186,7 @@ mod tests {
             Some((Family::TorqueNoise, 3.0)),
             Some((Family::EncoderNoise, 5.0)),
             Some((Family::ControlDelay, 2.0)),
+            Some((Family::KnownDelay, 2.0)),
             Some((Family::BrakeLag, 0.03)),
         ];
         let base = Job {

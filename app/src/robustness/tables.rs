@@ -156,14 +156,22 @@ pub(super) fn shown(family: Family, level: f64) -> String {
     format!("{}", (level * scale * 1e6).round() / 1e6)
 }
 
+/// "1 run", "20 runs".
+pub(super) fn runs_shown(runs: usize) -> String {
+    match runs {
+        1 => "1 run".to_string(),
+        n => format!("{n} runs"),
+    }
+}
+
 /// `robustness.md`: one row per family, the success at each level, then the score.
 pub(crate) fn write_markdown(w: &mut dyn Write, b: &Benchmark) -> io::Result<()> {
     writeln!(
         w,
-        "Robustness of `{}` (`{}`), {} runs per level; success: {}.\n",
+        "Robustness of `{}` (`{}`), {} per level; success: {}.\n",
         b.scene,
         b.controller,
-        b.plan.runs,
+        runs_shown(b.plan.runs),
         b.criterion.description()
     )?;
     writeln!(w, "| family | unit | success at each level |")?;
