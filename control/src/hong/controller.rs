@@ -356,6 +356,9 @@ impl Controller for HongVibration {
                     machine.learn(self.scales[0], self.scales[1], self.tracking);
                 }
                 let decision = machine.on_boundary(m.t, x);
+                if let Some(x) = machine.take_restart() {
+                    self.fit.restart(x);
+                }
                 let v = &self.vibration;
                 self.y = Phase {
                     d: self.plan.model.d(),

@@ -246,6 +246,7 @@ pub fn plan(
     tolerance: f64,
     e1: Option<Joint1Error>,
     left: Option<usize>,
+    end_rate: Option<f64>,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -273,7 +274,7 @@ pub fn plan(
             let a_rest = ((2.0 * s - v * period) / (period * period * mf * (mf + 1.0))).max(0.0);
             [(v / period - mf * a_rest).max(0.0) / c, a_rest / c]
         };
-        if let Some(a2) = solve(j2, x, target, guess, m, n, dt, e1) {
+        if let Some(a2) = solve(j2, x, target, guess, m, n, dt, e1, end_rate) {
             if m == 0 && periods == 1 && a2[0] < 0.0 {
                 return None;
             }
@@ -306,7 +307,17 @@ pub fn nudge(
     // one period of the drive near the target
     let v = (2.0 * j2.f_c * s).sqrt() + j2.f_v * s;
     let c = 0.25 * j2.d * j2.d * (2.0 * aim).sin().abs();
-    let a2 = solve(j2, [psi, 0.0], aim, [v / period / c, 0.0], 0, n, dt, e1)?;
+    let a2 = solve(
+        j2,
+        [psi, 0.0],
+        aim,
+        [v / period / c, 0.0],
+        0,
+        n,
+        dt,
+        e1,
+        None,
+    )?;
     (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
 }
 
@@ -369,7 +380,8 @@ fn bisect(mut lo: f64, mut hi: f64, halvings: usize, below: impl Fn(f64) -> bool
     0.5 * (lo + hi)
 }
 
-/// Newton on the amplitudes squared: the end at `(target, 0)` (for `m = 0`, one of the two).
+/// Newton on the amplitudes squared: the end at `(target, end_rate)` (for `m = 0`, one of the
+/// two); `end_rate` by default the `MARGIN` of the rate at `x`.
 #[allow(clippy::too_many_arguments)]
 fn solve(
     j2: &Joint2,
@@ -380,8 +392,9 @@ fn solve(
     n: usize,
     dt: f64,
     e1: Option<Joint1Error>,
+    end_rate: Option<f64>,
 ) -> Option<[f64; 2]> {
-    let end_rate = MARGIN * x[1];
+    let end_rate = end_rate.unwrap_or(MARGIN * x[1]);
     // a passive joint slides on after the stop
     let slide = |v: f64| {
         if j2.passive() {
@@ -463,7 +476,7 @@ mod tests {
         // approaching from the centre's side, moving left, 0.05 rad out
         let mut x = [target + 0.05, -0.2];
         let mut periods = 0;
-        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None) {
+        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None, None) {
             x = j2.period(x, l.alpha, n, dt);
             periods += 1;
             if (x[0] - target).abs() < 1e-4 && x[1].abs() < 1e-6 {
@@ -501,7 +514,7 @@ mod tests {
                     return Ok(target - rest);
                 }
                 let left = last.filter(|_| keep).map(|l| l.periods - 1);
-                last = plan(&j2, x, target, omega, dt, 20, 1.67, tol, None, left);
+                last = plan(&j2, x, target, omega, dt, 20, 1.67, tol, None, left, None);
                 x = j2.period(x, last.ok_or(x)?.alpha, n, dt);
             }
         };

@@ -112,6 +112,42 @@ pub enum Feedback {
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
+/// A free joint's landing comes in two stages ([`Stage`]). The boundary fit shoots the model
+/// through 3 s of readings, and what the plant's drive does beyond the model's over them, an
+/// acceleration `a` (on Rapier at 4 solver iterations about 1e-4 rad/s^2 per (rad/s)^2 of
+/// `alpha^2` near 1.3 rad, 2e-4 rad/s^2 at `alpha_max`: docs/hong.md#landing-at-rest), the fit
+/// puts into the start state: its rate at the window's end is `a T / 2` off, 3e-4 rad/s over
+/// `T = 3` s, three times `rest_rate`. The drive scales with `alpha^2`, so that excess is
+/// negligible at the amplitudes that stop a joint already slow (under 0.15: 2e-6 rad/s^2). The
+/// first stage therefore stops short of the target by `SHORT`, rad, still moving on towards it at
+/// `SHORT_RATE` (the fit's error on the rate there, 3e-4 rad/s, cannot turn it back towards the
+/// centre, where the drive cannot brake it: the averaged drive, Hong eq. 32, always points at the
+/// centre); the second starts the fit's window afresh and lands from there on small amplitudes,
+/// its fit free of the first stage's large ones.
+const SHORT: f64 = 2e-3;
+
+/// The rate the first stage leaves, rad/s (see [`SHORT`]).
+const SHORT_RATE: f64 = 2e-3;
+
+/// The periods of the fit's fresh window before the second stage may stop: a window of a few
+/// small-amplitude periods fixes the rate to no better than `rest_rate`.
+const SETTLE: usize = 6;
+
+/// The most periods the second stage's plan looks ahead (at `omega2 = 30 pi`, 2.7 s).
+const TRIM_PERIODS: usize = 40;
+
+/// Where a free joint's landing is ([`Machine::fine`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// On the way to `SHORT` before the target at `SHORT_RATE`.
+    Approach,
+    /// The approach's last period is under way.
+    Last,
+    /// From there onto the target, this many periods since the boundary fit's window started
+    /// afresh (at `SHORT_RATE` over `SHORT`, 2 s of uniform braking, 30 `omega2` periods).
+    Trim(usize),
+}
+
 /// The share of the miss a nudge from rest aims to take ([`Machine::nudge`]): the plant's
 /// Coulomb friction may be half the model's, and a slide on it goes as `1 / f_c`, so a nudge
 /// aimed at the whole miss may slide past the target to where the drive cannot push back; aimed
@@ -174,6 +210,10 @@ pub struct Machine {
     tracking: Option<Tracking>,
     /// The landing plan of the period under way.
     pub landing: Option<landing::Landing>,
+    /// A free joint's landing stage, and the boundary state the fit's window is to start afresh
+    /// from (taken by the controller, [`Machine::take_restart`]).
+    stage: Stage,
+    restart: Option<[f64; 2]>,
     /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
     /// slide to rest starts there).
     stop: Option<[f64; 2]>,
@@ -212,6 +252,8 @@ impl Machine {
             scales: [1.0; 3],
             tracking: None,
             landing: None,
+            stage: Stage::Approach,
+            restart: None,
             stop: None,
             nudges: 0,
             nudging: false,
@@ -263,6 +305,7 @@ impl Machine {
         self.pattern = Some(p);
         self.history.push(p);
         self.index = 0;
+        self.stage = Stage::Approach;
         self.omega = self.s.omega1;
         // #2 crosses the centre once, on `alpha1`, before the cruise
         self.alpha = if p.base == Base::Two && self.friction() != [0.0; 2] {
@@ -310,6 +353,11 @@ impl Machine {
             self.scales = [drive, friction.max(0.0), friction.max(0.0)];
             self.tracking = tracking;
         }
+    }
+
+    /// The boundary state from which the fit's window is to start afresh, once.
+    pub fn take_restart(&mut self) -> Option<[f64; 2]> {
+        self.restart.take()
     }
 
     /// Whether the period under way is a nudge from rest (no boundary fit: it starts at rest).
@@ -602,8 +650,9 @@ impl Machine {
 
     /// Within `delta`, at `omega2`. A rest target is landed on: the periods are planned to end on
     /// it at rest ([`landing::plan`]), re-planned every boundary, until a boundary finds joint 2
-    /// within `tolerance` and `rest_rate`; far out, eq. 34 re-aims. A joint that has run past
-    /// the target, or turned short of it, starts over.
+    /// within `tolerance` and `rest_rate`; far out, eq. 34 re-aims. A free joint is landed in two
+    /// stages (see [`SHORT`]). A joint that has run past the target, or turned short of it,
+    /// starts over.
     fn fine(&mut self, t: f64, x: [f64; 2]) {
         if self.target[1] != 0.0 {
             return self.fine_moving(x);
@@ -630,28 +679,80 @@ impl Machine {
         let remaining = self.approach * (self.target[0] - returned);
         self.stop = Some([returned, x[1]]);
         let rest = returned + sign(x[1]) * j2.coast(x[1]);
+        let settling = matches!(self.stage, Stage::Approach | Stage::Last)
+            || matches!(self.stage, Stage::Trim(k) if k < SETTLE);
         let at_rest = if j2.passive() {
             toward >= 0.0
                 && j2.coast(x[1]) <= 0.5 * tol
                 && (self.target[0] - rest).abs() <= 0.5 * tol
         } else {
-            remaining.abs() <= tol && x[1].abs() <= 0.5 * self.s.rest_rate
+            !settling && remaining.abs() <= tol && x[1].abs() <= 0.5 * self.s.rest_rate
         };
         if at_rest {
             self.index += 1;
             return;
         }
+        if !j2.passive() {
+            match self.stage {
+                Stage::Approach => {
+                    let aim = self.target[0] - self.approach * SHORT;
+                    let l = landing::plan(
+                        &j2,
+                        x,
+                        aim,
+                        self.omega,
+                        self.s.control_period,
+                        LANDING_PERIODS,
+                        self.s.alpha_max,
+                        tol,
+                        e1,
+                        self.landing.map(|l| l.periods - 1),
+                        Some(self.approach * SHORT_RATE),
+                    );
+                    if let Some(l) = l {
+                        self.landing = Some(l);
+                        self.alpha = l.alpha;
+                        if l.periods == 1 {
+                            self.stage = Stage::Last;
+                        }
+                        return;
+                    }
+                    if toward > 0.0 && remaining > 2.0 * SHORT {
+                        // too far out for a plan yet
+                        return self.reaim(x);
+                    }
+                    if toward > 0.0 && remaining > 0.0 {
+                        // nearer than the approach's end: on to the target
+                        self.stage = Stage::Trim(0);
+                        self.restart = Some(x);
+                        self.landing = None;
+                    }
+                }
+                Stage::Last => {
+                    self.stage = Stage::Trim(0);
+                    self.restart = Some(x);
+                    self.landing = None;
+                }
+                Stage::Trim(k) => self.stage = Stage::Trim(k + 1),
+            }
+        }
+        let periods = if j2.passive() {
+            LANDING_PERIODS
+        } else {
+            TRIM_PERIODS
+        };
         self.landing = landing::plan(
             &j2,
             x,
             self.target[0],
             self.omega,
             self.s.control_period,
-            LANDING_PERIODS,
+            periods,
             self.s.alpha_max,
             tol,
             e1,
             self.landing.map(|l| l.periods - 1),
+            None,
         );
         if let Some(l) = self.landing {
             self.alpha = l.alpha;

@@ -1,0 +1,129 @@
+//! Free-joint landings on the default plant (issue 24): 26 moves of a free joint 2 across the
+//! well `(0, pi)` and its mirror, both ways, near and across the centre `pi/2`, short and long,
+//! from one base scene (`scenes/hong/free_grid.toml`: Rapier at its default 4 solver iterations
+//! and 1 substep, the default encoders). Each must land within the scene's `tolerance` (1e-4
+//! rad) and `rest_rate`, and stay within 1e-3 rad of the target for the 10 s after the stop. The
+//! README's table is the one this test measures (it fails, printing the table, where they differ).
+
+#![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
+
+mod hong_support;
+use hong_support::*;
+use underarm::scene::Override;
+
+/// `(initial psi, target psi)`, rad.
+const MOVES: [(f64, f64); 26] = [
+    (0.2, 1.0),
+    (0.3, 1.45),
+    (0.4, 0.7854),
+    (0.5, 1.3),
+    (0.6, 0.9),
+    (1.0, 0.4),
+    (0.8, 0.3),
+    (1.2, 1.4),
+    (1.4, 1.2),
+    (1.3, 1.85),
+    (1.85, 1.3),
+    (0.9, 1.9),
+    (1.0, 2.2),
+    (2.4, 1.0),
+    (2.3, 0.8),
+    (0.3, 2.6),
+    (2.8, 0.5),
+    (1.1, 2.7),
+    (2.0, 2.5),
+    (2.6, 2.1),
+    (2.2, 2.9),
+    (2.5, 2.8),
+    (-0.5, -1.3),
+    (-1.0, -2.0),
+    (-1.8, -1.4),
+    (-2.6, -0.4),
+];
+
+/// What a landing is held to after the stop: `tolerance` plus `rest_rate` (9e-5 rad/s) over the
+/// 10 s watched, rounded up.
+const HOLD: f64 = 1e-3;
+
+struct Row {
+    from: f64,
+    to: f64,
+    landed: bool,
+    error: f64,
+    rate: f64,
+    hold: f64,
+    hold_time: f64,
+    time: f64,
+}
+
+fn land(from: f64, to: f64) -> Row {
+    let path = "scenes/hong/free_grid.toml";
+    let mut scene = load(path);
+    scene
+        .apply(&[
+            Override::new("initial.psi", from),
+            Override::new("controller.target.psi", to),
+        ])
+        .expect("both are keys");
+    let r = run_scene(&scene, path);
+    Row {
+        from,
+        to,
+        landed: flag(&r, &["landed"]),
+        error: number(&r, &["final_error", "psi"]),
+        rate: number(&r, &["landing_velocity"]),
+        hold: number(&r, &["hold_error"]),
+        hold_time: number(&r, &["hold_time"]),
+        time: number(&r, &["time_to_target"]),
+    }
+}
+
+/// The README's table of these moves.
+fn table(rows: &[Row]) -> String {
+    let mut t = String::from(
+        "| move, rad | final error, rad | rate after, rad/s | max drift in 10 s, rad | landed at, s |\n\
+         |---|---|---|---|---|\n",
+    );
+    for r in rows {
+        t += &format!(
+            "| {:?} -> {:?} | {:.1e} | {:.1e} | {:.1e} | {:.1} |\n",
+            r.from, r.to, r.error, r.rate, r.hold, r.time
+        );
+    }
+    t
+}
+
+#[test]
+fn free_joint_moves_land_and_hold_on_the_default_plant() {
+    let half = MOVES.len() / 2;
+    let rows: Vec<Row> = std::thread::scope(|s| {
+        let first = s.spawn(|| MOVES[..half].iter().map(|&(a, b)| land(a, b)).collect());
+        let second: Vec<Row> = MOVES[half..].iter().map(|&(a, b)| land(a, b)).collect();
+        let mut rows: Vec<Row> = first.join().unwrap();
+        rows.extend(second);
+        rows
+    });
+    let measured = table(&rows);
+    println!("{measured}");
+    for r in &rows {
+        let m = format!("{:?} -> {:?}", r.from, r.to);
+        assert!(
+            r.landed,
+            "{m}: not landed ({:.1e} rad, {:.1e} rad/s)",
+            r.error, r.rate
+        );
+        assert!(r.error.abs() <= 1e-4 && r.rate.abs() <= 9e-5, "{m}");
+        assert!(
+            r.hold_time >= 10.0,
+            "{m}: the run ends {} s after",
+            r.hold_time
+        );
+        assert!(r.hold <= HOLD, "{m}: drifts {:.1e} rad", r.hold);
+    }
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(
+        readme.contains(&measured),
+        "the README's free-joint grid is not the measured one:\n{measured}"
+    );
+}
