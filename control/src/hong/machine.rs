@@ -129,6 +129,11 @@ const SHORT: f64 = 2e-3;
 /// The rate the first stage leaves, rad/s (see [`SHORT`]).
 const SHORT_RATE: f64 = 2e-3;
 
+/// The fastest joint the second stage starts on where the first cannot reach its end, rad/s:
+/// four times `SHORT_RATE`, stopped over `2 SHORT` by amplitudes under 0.25 (where the
+/// plant's excess, with `alpha^2`, is under 1e-5 rad/s^2).
+const TRIM_RATE: f64 = 8e-3;
+
 /// The periods of the fit's fresh window before the second stage may stop: a window of a few
 /// small-amplitude periods fixes the rate to no better than `rest_rate`.
 const SETTLE: usize = 6;
@@ -459,11 +464,17 @@ impl Machine {
     /// The amplitude that puts the averaged orbit through the target, with the change of
     /// variables at a period boundary taken for that amplitude (a few fixed-point passes).
     /// The amplitude is limited to `alpha_max` (the orbit then runs past the target).
-    fn aim(&self, x: [f64; 2], omega: f64, compensation: Compensation) -> Option<f64> {
+    fn aim(
+        &self,
+        x: [f64; 2],
+        to: [f64; 2],
+        omega: f64,
+        compensation: Compensation,
+    ) -> Option<f64> {
         let mut alpha = self.alpha;
         for _ in 0..4 {
             let ph = self.phase(alpha, omega);
-            let (y, yd) = (ph.to_averaged(x), ph.to_averaged(self.target));
+            let (y, yd) = (ph.to_averaged(x), ph.to_averaged(to));
             let next = match (compensation, self.orbit) {
                 (Compensation::Eq40, Some(orbit)) => orbit.amplitude(y, yd),
                 _ => amplitude(self.d(), y, yd),
@@ -533,7 +544,7 @@ impl Machine {
 
     fn start_cruise(&mut self, x: [f64; 2]) -> Result<(), PlanError> {
         let alpha0 = self
-            .aim(x, self.omega, Compensation::Eq34)
+            .aim(x, self.target, self.omega, Compensation::Eq34)
             .ok_or(PlanError::NoOrbit {
                 from: x,
                 to: self.target,
@@ -641,8 +652,13 @@ impl Machine {
 
     /// Re-computes the amplitude, unless it is held.
     fn reaim(&mut self, x: [f64; 2]) {
+        self.reaim_at(x, self.target);
+    }
+
+    /// [`Machine::reaim`] onto `to`.
+    fn reaim_at(&mut self, x: [f64; 2], to: [f64; 2]) {
         if self.s.compensation != Compensation::None
-            && let Some(alpha) = self.aim(x, self.omega, self.s.compensation)
+            && let Some(alpha) = self.aim(x, to, self.omega, self.s.compensation)
         {
             self.alpha = alpha;
         }
@@ -679,8 +695,8 @@ impl Machine {
         let remaining = self.approach * (self.target[0] - returned);
         self.stop = Some([returned, x[1]]);
         let rest = returned + sign(x[1]) * j2.coast(x[1]);
-        let settling = matches!(self.stage, Stage::Approach | Stage::Last)
-            || matches!(self.stage, Stage::Trim(k) if k < SETTLE);
+        let settling =
+            self.stage == Stage::Last || matches!(self.stage, Stage::Trim(k) if k < SETTLE);
         let at_rest = if j2.passive() {
             toward >= 0.0
                 && j2.coast(x[1]) <= 0.5 * tol
@@ -718,15 +734,17 @@ impl Machine {
                         return;
                     }
                     if toward > 0.0 && remaining > 2.0 * SHORT {
-                        // too far out for a plan yet
-                        return self.reaim(x);
+                        // too far out for a plan yet: on the orbit through the approach's end
+                        return self.reaim_at(x, [aim, 0.0]);
                     }
-                    if toward > 0.0 && remaining > 0.0 {
+                    if toward > 0.0 && remaining > 0.0 && x[1].abs() <= TRIM_RATE {
                         // nearer than the approach's end: on to the target
                         self.stage = Stage::Trim(0);
                         self.restart = Some(x);
                         self.landing = None;
                     }
+                    // else too fast for the second stage: a landing in one stage, as planned
+                    // below (the fit's error at its stop is the first stage's)
                 }
                 Stage::Last => {
                     self.stage = Stage::Trim(0);
