@@ -113,3 +113,124 @@ fn the_fit_drifts_off_the_rate_on_rapier_at_4_iterations() {
         assert!(e.abs() < 1.5e-5, "{e}");
     }
 }
+
+/// `int f dt` over samples `dt` apart: Simpson's rule, its 3/8 rule on the last three intervals
+/// where their number is odd.
+fn integral(f: &[f64], dt: f64) -> f64 {
+    let n = f.len() - 1;
+    let simpson = |g: &[f64]| {
+        let inner: f64 = g[1..g.len() - 1]
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if i % 2 == 0 { 4.0 * v } else { 2.0 * v })
+            .sum();
+        dt / 3.0 * (g[0] + g[g.len() - 1] + inner)
+    };
+    if n.is_multiple_of(2) {
+        return simpson(f);
+    }
+    let m = n - 3;
+    let w = &f[m..];
+    let rest = if m > 0 { simpson(&f[..=m]) } else { 0.0 };
+    rest + 3.0 * dt / 8.0 * (w[0] + 3.0 * w[1] + 3.0 * w[2] + w[3])
+}
+
+/// What joint 2's momentum `p = theta2' + (1 + d cos theta2) theta1'` gains over each vibration
+/// period of the run beyond what Hong eq. 35b says along the plant's own motion, `p' = -d sin
+/// theta2 theta1' (theta1' + theta2')` (a free joint), read off the true state at every control
+/// period, rad/s^2, with the period's frequency. The rule errs by about 3e-4 rad/s^2 on
+/// `omega2`'s 1 ms samples (joint 1's acceleration is a staircase at `omega2`), alike on every
+/// plant that moves alike: only differences between plants mean anything.
+fn drive_beyond_the_model(scene: &Scene, path: &str) -> Vec<(f64, f64)> {
+    let r = run_scene(scene, path);
+    let d = scene.arm.model().d();
+    let dt = r.trace.control_period;
+    let (boundary, alpha, omega) = (
+        r.trace.channel("boundary").unwrap(),
+        r.trace.channel("alpha").unwrap(),
+        r.trace.channel("omega").unwrap(),
+    );
+    let s = &r.trace.samples;
+    let p: Vec<f64> = s
+        .iter()
+        .map(|x| x.truth.psi_dot + (1.0 + d * x.truth.psi.cos()) * x.truth.phi_dot)
+        .collect();
+    let f: Vec<f64> = s
+        .iter()
+        .map(|x| {
+            let x = x.truth;
+            -d * x.psi.sin() * x.phi_dot * (x.phi_dot + x.psi_dot)
+        })
+        .collect();
+    let starts: Vec<usize> = (0..s.len()).filter(|&k| boundary[k] == 1.0).collect();
+    starts
+        .windows(2)
+        .filter(|w| alpha[w[0]] > 0.0)
+        .map(|w| {
+            let gained = p[w[1]] - p[w[0]] - integral(&f[w[0]..=w[1]], dt);
+            (omega[w[0]], gained / ((w[1] - w[0]) as f64 * dt))
+        })
+        .collect()
+}
+
+/// Where the fit's walk comes from: on Rapier joint 2 itself does not move as eq. 35b says
+/// under joint 1's motion, whatever the controller reads. 0.5 -> 1.3 on the analytic plant and
+/// on Rapier at 4 and 16 iterations (their motions agree over the first 4 `omega2` periods of
+/// the landing, `alpha` 1.466-1.49, and the first 7 `omega1` periods, `alpha` 1.3): Rapier's
+/// momentum gains, beyond the analytic plant's,
+/// - at `omega2` +3.4e-4-3.5e-4 rad/s^2 at 4 iterations (the 2.8e-4 the fit's `y2` walks by in
+///   the landing), under 1.3e-5 at 16: the substep's square or faster;
+/// - at `omega1` -6.7e-5 to -2.5e-4 rad/s^2 at 4 (mean -1.8e-4), a quarter of that at 16 (mean
+///   -4.8e-5): first order in the substep (the fit's `omega1` bias).
+#[test]
+fn rapier_adds_a_drive_that_eq_35b_lacks() {
+    let path = "scenes/hong/free_0p5_1p3.toml";
+    let runs: Vec<Vec<(f64, f64)>> = [
+        (Engine::Analytic, 8),
+        (Engine::Rapier, 4),
+        (Engine::Rapier, 16),
+    ]
+    .into_iter()
+    .map(|(engine, iterations)| {
+        let mut scene = load(path);
+        scene.plant.engine = engine;
+        scene.plant.solver_iterations = iterations;
+        scene.timing.duration = 10.0;
+        drive_beyond_the_model(&scene, path)
+    })
+    .collect();
+    let at = |run: &[(f64, f64)], fast: bool, count: usize| -> Vec<f64> {
+        run.iter()
+            .filter(|(w, _)| (*w > 90.0) == fast)
+            .take(count)
+            .map(|x| x.1)
+            .collect()
+    };
+    for (fast, count) in [(true, 4), (false, 7)] {
+        let (an, r4, r16) = (
+            at(&runs[0], fast, count),
+            at(&runs[1], fast, count),
+            at(&runs[2], fast, count),
+        );
+        for k in 0..count {
+            let (e4, e16) = (r4[k] - an[k], r16[k] - an[k]);
+            println!(
+                "{} period {k}: Rapier beyond the analytic plant {e4:+.2e} rad/s^2 at 4 iterations, {e16:+.2e} at 16",
+                if fast { "omega2" } else { "omega1" }
+            );
+        }
+        let (e4, e16): (Vec<f64>, Vec<f64>) =
+            (0..count).map(|k| (r4[k] - an[k], r16[k] - an[k])).unzip();
+        if fast {
+            for (a, b) in e4.iter().zip(&e16) {
+                assert!((3.0e-4..4.0e-4).contains(a) && b.abs() < 2e-5, "{a} {b}");
+            }
+        } else {
+            let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
+            let (m4, m16) = (mean(&e4), mean(&e16));
+            println!("omega1: mean {m4:+.2e} at 4 iterations, {m16:+.2e} at 16");
+            assert!((-3e-4..-5e-5).contains(&m4), "{m4}");
+            assert!((0.2..0.32).contains(&(m16 / m4)), "{m16} against {m4}");
+        }
+    }
+}
