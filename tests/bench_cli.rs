@@ -29,6 +29,8 @@ fn quick_bench_without_mujoco_writes_the_diagram_and_says_how_to_get_mujoco() {
         "work_precision.png",
         "work_precision.svg",
         "work_precision.csv",
+        "work_precision_rapier_patch.png",
+        "work_precision_rapier_patch.svg",
     ] {
         let len = std::fs::metadata(dir.join("bench").join(file))
             .unwrap()

@@ -1,6 +1,7 @@
 //! `underarm bench`: plant and end-to-end speed, measured in one run on this machine.
 
 mod mujoco;
+mod rapier_patch;
 mod swing_up;
 mod work_precision;
 

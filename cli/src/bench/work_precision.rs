@@ -8,7 +8,7 @@
 //! on a shared machine. The torque is held over [`HOLD`] on every engine, so all integrate the same
 //! problem; psi is compared at the end of every hold.
 
-use super::mujoco;
+use super::{mujoco, rapier_patch};
 use std::path::Path;
 use std::time::Instant;
 use underarm::plant::analytic::AnalyticPlant;
@@ -325,7 +325,8 @@ const ACCURACIES: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
 const AIM: f64 = 2.0;
 
 /// Measures both cases, prints the table and the aim's outcome, and writes
-/// `work_precision.{csv,png,svg}` into `dir`.
+/// `work_precision.{csv,png,svg}` into `dir`, and `work_precision_rapier_patch.{png,svg}`:
+/// the points measured with Rapier patched ([`rapier_patch`]).
 pub(crate) fn run(
     sine: &Scene,
     pendubot: &Scene,
@@ -398,7 +399,42 @@ pub(crate) fn run(
     let path = dir.join("work_precision.csv");
     std::fs::write(&path, csv).map_err(|source| underarm::plot::PlotError::Io { path, source })?;
     underarm::plot::write(&figure, dir, "work_precision")?;
+    match patched_diagram(sine, pendubot) {
+        Ok(patched) => {
+            underarm::plot::write(&patched, dir, "work_precision_rapier_patch")?;
+            println!(
+                "  Rapier + patch (docs/upstream/rapier-second-order-multibody.patch), as \
+                 scripts/rapier-patch-bench measured it: work_precision_rapier_patch.png"
+            );
+        }
+        Err(why) => println!("  Rapier + patch: not drawn: {why}"),
+    }
     Ok(())
+}
+
+/// The diagram of the points `scripts/rapier-patch-bench` measured with Rapier patched, on the
+/// cases at that run's length.
+fn patched_diagram(sine: &Scene, pendubot: &Scene) -> Result<WorkPrecision, String> {
+    let panels = cases(sine, pendubot, rapier_patch::SECONDS)
+        .iter()
+        .map(|c| {
+            Ok(WorkPanel {
+                caption: c.caption.clone(),
+                points: rapier_patch::points(c.name)?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(WorkPrecision {
+        title:
+            "Work-precision: Rapier + patch against MuJoCo (one run of scripts/rapier-patch-bench)"
+                .into(),
+        panels,
+        band: Some((
+            ACCURACIES[ACCURACIES.len() - 1],
+            ACCURACIES[0],
+            "the aim's accuracies".into(),
+        )),
+    })
 }
 
 /// The diagram of `measured` (one list per case).
@@ -531,6 +567,58 @@ mod tests {
             .find(|m| m.point.family.contains(family) && m.point.label == label)
             .map(|m| m.point.error)
             .unwrap()
+    }
+
+    /// The error of the patched Rapier's setting `label` in `points`.
+    fn patched(points: &[WorkPoint], label: &str) -> f64 {
+        points
+            .iter()
+            .find(|p| p.family.starts_with("Rapier + patch") && p.label == label)
+            .map(|p| p.error)
+            .unwrap()
+    }
+
+    #[test]
+    fn the_patched_rapier_points_are_second_order_and_drawn() {
+        let dir = std::env::temp_dir().join(format!("underarm-wp-patch-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let figure = patched_diagram(
+            &super::super::sine_scene(),
+            &super::super::swing_up::scene(&dir),
+        )
+        .unwrap();
+        assert_eq!(figure.panels.len(), 2);
+        for panel in &figure.panels {
+            let p = &panel.points;
+            // What scripts/rapier-patch-bench measured: with the patch, doubling the substeps
+            // (1 iteration) divides Rapier's error by 4, second order; and its solver iterations
+            // still act as substeps (s x 2i has the error of 2s x i).
+            for s in [1, 2, 4] {
+                let ratio = patched(p, &format!("{s}x1")) / patched(p, &format!("{}x1", 2 * s));
+                assert!(
+                    (3.6..4.4).contains(&ratio),
+                    "{}: {s}x1 {ratio}",
+                    panel.caption
+                );
+                for i in [1, 2, 4] {
+                    let (a, b) = (
+                        patched(p, &format!("{s}x{}", 2 * i)),
+                        patched(p, &format!("{}x{i}", 2 * s)),
+                    );
+                    assert!((a / b - 1.0).abs() < 1e-2, "{}: {a:e} {b:e}", panel.caption);
+                }
+            }
+        }
+        assert_eq!(underarm::plot::lint(&figure), Vec::<String>::new());
+        for path in underarm::plot::write(&figure, &dir, "work_precision_rapier_patch").unwrap() {
+            assert!(
+                std::fs::metadata(&path).unwrap().len() > 1000,
+                "{}",
+                path.display()
+            );
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
