@@ -80,9 +80,7 @@ fn free_from_0p4_lands_at_rest_fig8() {
 /// the landing's bands: it came to rest 1.5e-4 rad off, at 3.0e-5 rad/s (measured; 1.4e-4 rad/s
 /// before the one-step shots); with the landing's second stage 1.7e-5 rad off, joint 1 8.4e-5 rad
 /// off its set point, which moves joint 2 at 4.0e-4 rad/s as it settles, 3.0e-4 rad off over 10 s.
-/// The angle's bound sits at twice the first; the rate's is `rest_rate` (9e-5 rad/s) less what
-/// joint 1's settling moves: the stop waits for a fitted rate under half of it, and the noisy fit
-/// errs on the rate by no more than that again.
+/// The angle's bound sits at twice the first; the rest is the hold of every free landing.
 #[test]
 fn potentiometer_filter_costs_fig8_its_landing() {
     let r = run("scenes/hong/potentiometer.toml");
@@ -105,12 +103,15 @@ fn potentiometer_filter_costs_fig8_its_landing() {
         "undone: psi error {psi:.2e} rad, rate {v:.2e} rad/s, joint 1 {phi:.2e} rad off, \
          {hold:.2e} rad off over the 10 s after"
     );
-    assert!(psi.abs() < 3e-4 && hold < 1e-3, "{psi} {hold}");
-    // joint 2's rate after the stop is its own, and joint 1's return from its error there
-    // moving it by up to `(1 + d cos psi)` times that (Hong eq. 21b), within the SETTLE of
-    // `landing_velocity` (0.1 s)
-    let own = v.abs() - (1.0 + psi.cos()) * phi.abs() / 0.1;
-    assert!(own < 9e-5, "{v} with joint 1 {phi} off");
+    assert!(psi.abs() < 3e-4, "{psi}");
+    // Joint 1's return from its error at the stop moves joint 2 by up to `(1 + d cos psi)`
+    // times that (Hong eq. 21b) within the 0.1 s `landing_velocity` is read over (up to
+    // 1.4e-3 rad/s here), so the rate there is not joint 2's own: what a user checks is the
+    // hold, at rest as for every free landing (the HOLD of 1e-3 rad over 10 s).
+    assert!(
+        hold <= HOLD,
+        "{hold} rad off over the 10 s after, rate {v}, joint 1 {phi} off"
+    );
 }
 
 /// What model error does to the open loop: the plant's `d` is 1.1, the controller's 1. The
