@@ -47,15 +47,16 @@ fn bias(errors: &[[f64; 2]]) -> (f64, f64) {
     (mean, errors.last().unwrap()[1])
 }
 
-/// 0.5 -> 1.3, the move that lands at 8 solver iterations and not at 4: the fit's `y2` at the
-/// landing's boundaries drifts from the truth by about 1.9e-5 rad/s a period on Rapier at 4
-/// iterations and ends 3.2e-4 rad/s off at the stop (the rate joint 2 keeps, 2.9e-4), against
-/// 6e-5 at 8, 7e-6 at 16 and 2e-5 on the analytic plant: a bias that falls as `h^2` or faster
-/// with the substep `h`, on the rate, which the encoders leave as it is.
+/// 0.5 -> 1.3, the move that landed at 8 solver iterations and not at 4 in one stage: the fit's
+/// `y2`, shooting the model through 3 s of readings, walked off the truth by about 1.9e-5 rad/s a
+/// period on Rapier at 4 iterations and ended 3.2e-4 rad/s off at the stop (the rate joint 2
+/// kept). The landing's second stage (a fresh window, amplitudes under 0.2, where Rapier's extra
+/// drive is negligible) stops on a fit within 1.2e-5 rad/s of the truth on every plant and
+/// sensor here (measured); the bound is a third of `rest_rate` (9e-5 rad/s), what the stop's
+/// test of half of it leaves. The first stage still carries the walk (its mean, printed).
 #[test]
-fn the_fit_drifts_off_the_rate_on_rapier_at_4_iterations() {
+fn the_fit_at_the_stop_is_true_to_a_third_of_rest_rate_on_every_plant() {
     let path = "scenes/hong/free_0p5_1p3.toml";
-    let mut at_stop = Vec::new();
     for (engine, iterations) in [
         ("analytic", 8),
         ("rapier", 4),
@@ -74,43 +75,14 @@ fn the_fit_drifts_off_the_rate_on_rapier_at_4_iterations() {
             let errors = landing_errors(&scene, path);
             let (mean, last) = bias(&errors);
             let y1 = errors.iter().map(|e| e[0].abs()).fold(0.0, f64::max);
+            let sensors = if exact { "exact" } else { "encoders" };
             println!(
-                "{engine} {iterations:2} {}: {} boundaries at omega2, y2 mean {mean:+.1e} rad/s, \
-                 at the stop {last:+.1e}; |y1| up to {y1:.1e} rad",
-                if exact { "exact" } else { "encoders" },
+                "{engine} {iterations:2} {sensors}: {} boundaries at omega2, y2 mean {mean:+.1e} \
+                 rad/s, at the stop {last:+.1e}; |y1| up to {y1:.1e} rad",
                 errors.len()
             );
-            at_stop.push(last);
+            assert!(last.abs() < 3e-5, "{engine} {iterations} {sensors}: {last}");
         }
-    }
-    let [
-        an_exact,
-        an_enc,
-        r4_exact,
-        r4_enc,
-        r8_exact,
-        r8_enc,
-        r16_exact,
-        r16_enc,
-    ] = at_stop[..]
-    else {
-        unreachable!()
-    };
-    // the analytic plant: the fit's own error, under a tenth of `rest_rate` (9e-5 rad/s)
-    assert!(
-        an_exact.abs() < 1e-5 && an_enc.abs() < 3e-5,
-        "{an_exact} {an_enc}"
-    );
-    // Rapier at 4: 3.2e-4 rad/s with either sensor
-    for e in [r4_exact, r4_enc] {
-        assert!((-3.6e-4..-2.8e-4).contains(&e), "{e}");
-    }
-    // at 8 and 16: a fifth and a fiftieth of it
-    for e in [r8_exact, r8_enc] {
-        assert!((-8e-5..-4e-5).contains(&e), "{e}");
-    }
-    for e in [r16_exact, r16_enc] {
-        assert!(e.abs() < 1.5e-5, "{e}");
     }
 }
 
