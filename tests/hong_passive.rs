@@ -7,6 +7,7 @@ mod hong_support;
 use hong_support::*;
 use underarm::scene::Scene;
 use underarm::scene::controller::{CompensationSpec, HongVibrationSpec};
+use underarm_control::ReportValue;
 
 fn compensation(scene: &mut Scene) -> &mut CompensationSpec {
     let kind = scene.controller.kind();
@@ -109,12 +110,11 @@ fn eq40_compensates_twice_the_friction_where_eq34_does_not() {
 /// 7.2e-3 and 5.5e-3 rad short while the landing re-planned itself a constant 17-19 periods out).
 #[test]
 fn passive_moves_over_the_reachable_range_land_at_rest() {
-    const MOVES: [(f64, f64); 14] = [
+    const MOVES: [(f64, f64); 13] = [
         (0.3, 0.9),
         (0.8, 1.5),
         (1.0, 0.4),
         (1.2, 0.6),
-        (1.4, 2.2),
         (2.0, 1.2),
         (2.5, 1.8),
         (1.2, 2.0),
@@ -151,33 +151,60 @@ fn passive_moves_over_the_reachable_range_land_at_rest() {
     assert!(missed.is_empty(), "{missed:?}");
 }
 
-/// Passive moves over the centre (Hong's Pattern #2), each landing at rest within the scene's
-/// tolerance or refused up front by the plan with its reason (`reach::check`: the fastest
-/// crossing the start and the plan's cap allow, eq. 38 with the model's friction, turns joint 2
-/// more than `delta` short of the target whatever the amplitude). 2.9 -> 1.45, 0.4 -> 1.8 and
-/// 2.7 -> 1.4 crept or turned short under eq. 33's frictionless cap on `alpha1` and land on the
-/// cap the friction asks for; 1.7 -> 0.3 and 1.8 -> 0.35 start too near the centre to reach
-/// a target that far beyond it. The others are a grid over the range, both ways, near and far
-/// from the centre: the refusal rule accepts them, and they land (1.8 -> 0.8 turns 0.14 rad
-/// short, within `delta`, and lands on the round after).
+/// What a passive move must do: land at rest within the scene's tolerance, or be refused up
+/// front with this reason.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Outcome {
+    Lands,
+    Refused(&'static str),
+}
+
+/// A grid of passive moves on Fig. 11's arm and friction, both ways, near the centre and across
+/// it, the five and 1.35 -> 2.75 among them: each lands at rest within the scene's
+/// tolerance or is refused up front by the plan with its reason (`out_of_reach::check`, on the
+/// averaged motion of eq. 38 with the model's friction of the crossing the plan makes), and
+/// none does neither. Refused: 1.7 -> 0.3, 1.7 -> 1.45 and 0.1 -> 2.0 (`no_crossing`: from 1.7
+/// the crossing turns back within the samples' lead of the centre, from 0.1 the start's image
+/// lies over the saddle); 1.35 -> 2.75, 1.8 -> 0.8, 1.8 -> 0.35, 1.4 -> 2.2 and 0.2 -> 1.65
+/// (`out_of_reach`: the first pass turns short of the target; 1.8 -> 0.8 and 1.4 -> 2.2 landed on
+/// a second pass, which the rule does not count on); 0.2 -> 1.7 and 0.4 -> 1.8
+/// (`landing_band`: the landing takes over at the crossing; from 0.2, 0.7 and 1.3 the move to
+/// 1.8 did not land, from 0.4, 1.0 and 1.45 it did). Across the centre, 2.9 -> 1.45 and
+/// 2.7 -> 1.4 land on the crossing capped by the friction (under eq. 33's frictionless cap on
+/// `alpha1` they crept or turned short).
 #[test]
-fn passive_moves_over_the_centre_land_or_are_refused() {
-    const LAND: [(f64, f64); 11] = [
-        (2.9, 1.45),
-        (0.4, 1.8),
-        (2.7, 1.4),
-        (0.3, 1.85),
-        (0.3, 2.75),
-        (0.9, 2.3),
-        (1.35, 1.85),
-        (1.8, 1.3),
-        (1.8, 0.8),
-        (2.25, 0.35),
-        (2.8, 1.3),
+fn passive_moves_land_or_are_refused_with_the_reason() {
+    use Outcome::*;
+    const GRID: [(f64, f64, Outcome); 24] = [
+        (0.2, 1.7, Refused("landing_band")),
+        (2.9, 1.45, Lands),
+        (0.4, 1.8, Refused("landing_band")),
+        (2.7, 1.4, Lands),
+        (1.7, 0.3, Refused("no_crossing")),
+        (1.35, 2.75, Refused("out_of_reach")),
+        (1.8, 0.35, Refused("out_of_reach")),
+        (1.8, 0.8, Refused("out_of_reach")),
+        (1.4, 2.2, Refused("out_of_reach")),
+        (0.2, 1.65, Refused("out_of_reach")),
+        (1.7, 1.45, Refused("no_crossing")),
+        (0.1, 2.0, Refused("no_crossing")),
+        (0.3, 1.85, Lands),
+        (0.3, 2.75, Lands),
+        (0.9, 2.3, Lands),
+        (1.35, 1.85, Lands),
+        (1.3, 2.3, Lands),
+        (1.0, 2.6, Lands),
+        (0.2, 2.0, Lands),
+        (1.8, 1.3, Lands),
+        (2.25, 0.35, Lands),
+        (2.8, 1.3, Lands),
+        (2.7, 1.5, Lands),
+        (2.9, 0.85, Lands),
     ];
-    const REFUSED: [(f64, f64); 2] = [(1.7, 0.3), (1.8, 0.35)];
-    let path = "scenes/hong/passive_0p6_1p2.toml";
-    let scene = |from: f64, to: f64| {
+    let path = "scenes/hong/passive_20_30.toml";
+    let mut wrong = Vec::new();
+    println!("| move | outcome | final psi error (rad) or reason |\n|---|---|---|");
+    for (from, to, expected) in GRID {
         let mut scene = load(path);
         for (key, value) in [
             ("initial.psi", from),
@@ -186,36 +213,40 @@ fn passive_moves_over_the_centre_land_or_are_refused() {
         ] {
             scene.set(key, value).expect("the key is the scene's");
         }
-        scene
-    };
-    for (from, to) in REFUSED {
-        let e = underarm::experiment::Experiment::new(&scene(from, to))
-            .err()
-            .unwrap_or_else(|| panic!("{from} -> {to} is not refused"));
-        assert_eq!(e.code(), "out_of_reach", "{from} -> {to}: {e}");
-        let underarm::experiment::ExperimentError::Refused(scene_error) = &e;
-        assert_eq!(
-            scene_error.key.as_deref(),
-            Some("controller.target.psi"),
-            "{e}"
-        );
-        // located: the file and the line of the key
-        assert!(e.to_string().contains(&format!("{path}:34:")), "{e}");
-        println!("{from} -> {to}: {e}");
-    }
-    let mut missed = Vec::new();
-    for (from, to) in LAND {
-        let r = run_scene(&scene(from, to), path);
-        let e = number(&r, &["final_error", "psi"]);
-        let landed = flag(&r, &["landed"]) && flag(&r, &["at_rest"]);
-        println!(
-            "{from} -> {to}: landed {landed}, psi error {e:.2e} rad at rest, {} rounds, {:.2} s",
-            number(&r, &["rounds"]),
-            number(&r, &["time_to_target"])
-        );
-        if !landed || e.abs() > 1e-4 {
-            missed.push((from, to, e));
+        let (got, what) = match underarm::experiment::Experiment::new(&scene) {
+            Err(e) => {
+                let underarm::experiment::ExperimentError::Refused(scene_error) = &e;
+                // located: the file, the line and the key
+                assert_eq!(
+                    scene_error.key.as_deref(),
+                    Some("controller.target.psi"),
+                    "{e}"
+                );
+                assert!(e.to_string().contains(&format!("{path}:37:")), "{e}");
+                (e.code().to_string(), e.to_string())
+            }
+            Ok(experiment) => {
+                let r = experiment.run();
+                let e = number(&r, &["final_error", "psi"]);
+                let landed = flag(&r, &["landed"]) && flag(&r, &["at_rest"]) && e.abs() <= 1e-4;
+                let what = match value(&r, &["time_to_target"]) {
+                    ReportValue::Number(t) => {
+                        format!("{e:.1e}, {} start-overs, {t:.1} s", number(&r, &["rounds"]))
+                    }
+                    _ => format!("{e:.1e}, not landed"),
+                };
+                let got = if landed { "lands" } else { "NEITHER" };
+                (got.to_string(), what)
+            }
+        };
+        println!("| {from} -> {to} | {got} | {what} |");
+        let expected = match expected {
+            Lands => "lands",
+            Refused(code) => code,
+        };
+        if got != expected {
+            wrong.push((from, to, got));
         }
     }
-    assert!(missed.is_empty(), "{missed:?}");
+    assert!(wrong.is_empty(), "{wrong:?}");
 }

@@ -38,25 +38,57 @@ pub enum PlanError {
         /// The target `(theta2, theta2')`, rad and rad/s.
         to: [f64; 2],
     },
-    /// A passive joint's rest target over its well's centre that no centre crossing from the
-    /// start comes within `delta` of against the friction (Hong eq. 33 with eq. 38's friction;
+    /// A passive joint's rest move over its well's centre whose crossing, as the plan makes
+    /// it, does not come or is not seen ([`crate::hong::out_of_reach::check`]).
+    #[error(
+        "under alpha1 capped to {alpha:.4} (so that 0.9 alpha_max can stop the crossing on the \
+         target's image), joint 2 from rest at {from:.4} rad does not cross the centre within 60 \
+         s, or turns back within (alpha/omega1) of it, where the boundary samples never show the \
+         crossing (Hong eq. 38 with the model's friction)"
+    )]
+    NoCrossing {
+        /// Joint 2's rest start, rad.
+        from: f64,
+        /// The crossing amplitude, rad/s.
+        alpha: f64,
+    },
+    /// A passive joint's rest target over its well's centre that the plan's first pass does not
+    /// reach against the friction (Hong eq. 33 with eq. 38's friction;
     /// [`crate::hong::out_of_reach::check`]).
     #[error(
-        "joint 2 may cross the centre at {rate:.4} rad/s at most (the fastest from rest at \
-         {from:.4} rad under amplitudes up to alpha_max, or from which 0.9 alpha_max stops it on \
-         the target's image; Hong eq. 33, 38 with the model's friction), and from there no \
-         amplitude up to alpha_max carries it past {furthest:.4} rad against its friction, more \
-         than delta short of the target {to:.4} rad"
+        "joint 2 crosses the centre at {rate:.4} rad/s (alpha1 from rest at {from:.4} rad, capped \
+         so that 0.9 alpha_max stops it on the target's image; Hong eq. 33, 38 with the model's \
+         friction), and from there no amplitude up to alpha_max carries it past {furthest:.4} \
+         rad against its friction, short of {image:.4} rad, the image at omega2 of the target \
+         {to:.4} rad (the first pass must reach it: a start-over is not counted on)"
     )]
     OutOfReach {
         /// Joint 2's rest start, rad.
         from: f64,
         /// The rest target, rad.
         to: f64,
-        /// The fastest centre crossing the start and the plan allow, rad/s.
+        /// The plan's centre crossing, rad/s.
         rate: f64,
         /// The furthest turn beyond the centre from that crossing, rad.
         furthest: f64,
+        /// The target's averaged image at `omega2`, rad.
+        image: f64,
+    },
+    /// A passive joint's rest target whose `omega1` image lies within `delta` of the centre, so
+    /// that the landing takes over at the crossing ([`crate::hong::out_of_reach::check`]).
+    #[error(
+        "the target {to:.4} rad has its omega1 image, where the crossing is capped to stop, at \
+         {image:.4} rad, within delta = {delta} of the centre: the landing at omega2 takes over at \
+         the crossing and must carry joint 2 further out than the crossing was capped for, \
+         against its friction (Hong eq. 33, 38)"
+    )]
+    LandingBand {
+        /// The rest target, rad.
+        to: f64,
+        /// Its averaged image at `omega1`, rad.
+        image: f64,
+        /// `delta`, rad.
+        delta: f64,
     },
 }
 
@@ -67,7 +99,9 @@ impl PlanError {
             PlanError::NearSaddle { .. } => "near_saddle",
             PlanError::NearCentre { .. } => "near_centre",
             PlanError::NoOrbit { .. } => "no_orbit",
+            PlanError::NoCrossing { .. } => "no_crossing",
             PlanError::OutOfReach { .. } => "out_of_reach",
+            PlanError::LandingBand { .. } => "landing_band",
         }
     }
 }

@@ -1,5 +1,5 @@
-//! The plan's refusal of a passive move that one centre crossing cannot make (Hong's Pattern #2
-//! on a joint with friction), from the averaged motion of the crossing (`reach`).
+//! The plan's refusal of a passive move that its one centre crossing cannot make (Hong's
+//! Pattern #2 on a joint with friction), from the averaged motion of that crossing (`reach`).
 
 use super::averaging::Phase;
 use super::error::PlanError;
@@ -10,19 +10,25 @@ use super::vibration::whole_period;
 use crate::model::sign;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Amplitudes tried, from 0 to `alpha_max`, for the fastest crossing and the furthest turn.
-const AMPLITUDES: usize = 40;
-
-/// Refuses a rest move of a passive joint over its well's centre (Pattern #2) that one
-/// crossing cannot make. The crossing may be no faster than the start allows (from rest at
-/// `psi0` under any amplitude up to `alpha_max`, eq. 38) nor than the plan's cap allows (the rate
-/// from which `REACH * alpha_max` turns joint 2 on the target's nearer image, as
-/// the machine caps `alpha1`); from the slower of the two, no amplitude up to
-/// `alpha_max`, nor none at all (the bare slide on the friction), may turn it more than `delta`
-/// short of the target: within `delta` the landing at `omega2` takes over, and a turn short of
-/// the target starts over from there (1.8 -> 0.8 turns 0.14 rad short and lands on the round
-/// after); a turn further out leaves the round after no better placed. A free joint, or any
-/// other pattern, passes.
+/// Refuses a rest move of a passive joint over its well's centre (Pattern #2) that the plan's
+/// first pass cannot make, on the averaged motion (eq. 38, the model's friction) of the crossing
+/// the plan makes: `alpha1`, capped as the machine caps it (no faster a crossing than the one
+/// from which `REACH * alpha_max` turns joint 2 on the target's image nearer the centre). A
+/// start-over from a short turn is not counted on: it begins at rest beside the target and must
+/// cross the centre twice more against the friction. Refused are:
+/// - a crossing that does not come, or that the plan does not see: the boundary samples lead
+///   the averaged motion by `(alpha / omega1)(1 + d cos theta2)`, so a joint moving left that
+///   turns within that of the centre is read as never crossing it (1.7 -> 1.45 swung about the
+///   focus for 40 s);
+/// - a target beyond the furthest turn any amplitude up to `alpha_max`, held, gives from that
+///   crossing, measured at the target's image at `omega2`, where the landing stops joint 2;
+/// - a target whose `omega1` image, the one the crossing was capped on, lies within `delta` of
+///   the centre while its `omega2` image lies further out: the landing (`omega2`) takes over at
+///   the crossing and must carry joint 2 further than the cap planned for, under an amplitude
+///   that leaves it to its friction (0.2 -> 1.7: 0.71 where the cap planned 1.5; it crept and
+///   turned 0.034 rad short), while a crossing capped on the `omega2` image ran past the target.
+///
+/// A free joint, or any other pattern, passes.
 pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
     if s.f_v == 0.0 && s.f_c == 0.0 {
         return Ok(());
@@ -38,42 +44,46 @@ pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
         f_v: s.f_v,
         f_c: s.f_c,
     };
+    let omega1 = whole_period(s.omega1, s.control_period).1;
     let phase = |alpha: f64, omega: f64| Phase {
         d: s.d,
         alpha,
         omega: whole_period(omega, s.control_period).1,
         tau: 0.0,
     };
-    let start = (1..=AMPLITUDES)
-        .map(|i| {
-            let alpha = s.alpha_max * i as f64 / AMPLITUDES as f64;
-            let y = phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
-            j.crossing_rate(alpha, y, centre).unwrap_or(0.0)
-        })
-        .fold(0.0, f64::max);
     let reach = REACH * s.alpha_max;
-    let image = [s.omega1, s.omega2]
-        .map(|w| phase(reach, w).to_averaged([target, 0.0])[0])
-        .into_iter()
-        .min_by(|a, b| a.cos().abs().total_cmp(&b.cos().abs()))
-        .expect("two images");
-    let rate = start.min(j.stop_rate(reach, centre, image));
+    let [image1, image2] =
+        [s.omega1, s.omega2].map(|w| phase(reach, w).to_averaged([target, 0.0])[0]);
+    let near = if image1.cos().abs() <= image2.cos().abs() {
+        image1
+    } else {
+        image2
+    };
+    let start = |alpha: f64| phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
+    let alpha = j.cap(s.alpha1, j.stop_rate(reach, centre, near), centre, start);
     let way = sign(target - centre);
-    let furthest = (0..=AMPLITUDES)
-        .map(|i| {
-            j.turn(
-                s.alpha_max * i as f64 / AMPLITUDES as f64,
-                centre,
-                way * rate,
-            )
-        })
-        .fold(centre, |a, b| if way * (b - a) > 0.0 { b } else { a });
-    if way * (furthest - target) < -s.delta {
+    let seen_past = centre - alpha / omega1;
+    let Some(rate) = j
+        .crossing_rate(alpha, start(alpha), centre)
+        .filter(|&r| way * (j.turn(alpha, centre, way * r) - seen_past) > 0.0)
+    else {
+        return Err(PlanError::NoCrossing { from: psi0, alpha });
+    };
+    let (furthest, _) = j.furthest(s.alpha_max, [centre, way * rate]);
+    if way * (furthest - image2) < 0.0 {
         return Err(PlanError::OutOfReach {
             from: psi0,
             to: target,
             rate,
             furthest,
+            image: image2,
+        });
+    }
+    if near == image1 && image1 != image2 && (image1 - centre).abs() < s.delta {
+        return Err(PlanError::LandingBand {
+            to: target,
+            image: image1,
+            delta: s.delta,
         });
     }
     Ok(())

@@ -21,6 +21,9 @@ const HORIZON: f64 = 60.0;
 /// Bisection passes (2^-40 of the bracket).
 const BISECTIONS: usize = 40;
 
+/// Amplitudes tried, from 0 to `alpha_max`, for the furthest turn.
+const AMPLITUDES: usize = 40;
+
 /// Joint 2's averaged dynamics (eq. 38) at the model's coupling and friction, followed over a
 /// centre crossing.
 #[derive(Clone, Copy, Debug)]
@@ -57,8 +60,13 @@ impl Crossing {
     /// Where joint 2 turns after crossing `centre` at `rate` (signed: the way it moves) under
     /// `alpha`.
     pub(super) fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
+        self.turn_from(alpha, [centre, rate])
+    }
+
+    /// Where joint 2, from the averaged state `y`, turns under `alpha` held.
+    pub(super) fn turn_from(self, alpha: f64, mut y: [f64; 2]) -> f64 {
         let sys = self.at(alpha);
-        let mut y = [centre, rate];
+        let rate = y[1];
         for _ in 0..(HORIZON / H) as usize {
             let next = sys.step(y, H);
             if next[1] * rate <= 0.0 {
@@ -67,6 +75,24 @@ impl Crossing {
             y = next;
         }
         y[0]
+    }
+
+    /// The furthest turn from the averaged state `y` under one amplitude held, of
+    /// [`AMPLITUDES`] + 1 from 0 to `alpha_max`, and that amplitude. Beyond the centre the drive
+    /// only brakes, but under a ripple `R = alpha (1 + d cos y1)` larger than the rate Coulomb
+    /// friction averages to `(2/pi) asin(y2 / R)` of itself (eq. 38), so a small amplitude
+    /// carries joint 2 further than none (0.21 on Hong's passive arm near the centre).
+    pub(super) fn furthest(self, alpha_max: f64, y: [f64; 2]) -> (f64, f64) {
+        let way = sign(y[1]);
+        (0..=AMPLITUDES)
+            .map(|i| {
+                let alpha = alpha_max * i as f64 / AMPLITUDES as f64;
+                (self.turn_from(alpha, y), alpha)
+            })
+            .fold(
+                (y[0], 0.0),
+                |a, b| if way * (b.0 - a.0) > 0.0 { b } else { a },
+            )
     }
 
     /// The crossing rate at which `alpha` turns joint 2 at `yd` beyond `centre`.
