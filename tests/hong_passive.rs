@@ -223,7 +223,9 @@ fn passive_moves_land_or_are_refused_with_the_reason() {
                     "{e}"
                 );
                 assert!(e.to_string().contains(&format!("{path}:37:")), "{e}");
-                (e.code().to_string(), e.to_string())
+                let reason = e.to_string();
+                let reason = reason.split("plan refused: ").last().unwrap_or(&reason);
+                (e.code().to_string(), reason.to_string())
             }
             Ok(experiment) => {
                 let r = experiment.run();
@@ -239,7 +241,7 @@ fn passive_moves_land_or_are_refused_with_the_reason() {
                 (got.to_string(), what)
             }
         };
-        println!("| {from} -> {to} | {got} | {what} |");
+        println!("| {from:.2} -> {to:.2} | {got} | {what} |");
         let expected = match expected {
             Lands => "lands",
             Refused(code) => code,
