@@ -52,6 +52,23 @@ pub enum PlanError {
         /// The crossing amplitude, rad/s.
         alpha: f64,
     },
+    /// A passive joint's rest move over its well's centre whose first pass takes longer than
+    /// the run ([`crate::hong::out_of_reach::check`]).
+    #[error(
+        "the first pass takes {pass:.1} s (the crossing under alpha1 capped to {alpha:.4} from \
+         rest at {from:.4} rad, then the turn under 0.9 alpha_max; Hong eq. 38 with the model's \
+         friction), more than the {time:.1} s the run leaves the vibration"
+    )]
+    OutOfTime {
+        /// Joint 2's rest start, rad.
+        from: f64,
+        /// The crossing amplitude, rad/s.
+        alpha: f64,
+        /// The first pass's duration, s.
+        pass: f64,
+        /// The run's duration after `t_start`, s.
+        time: f64,
+    },
     /// A passive joint's rest target over its well's centre that the plan's first pass does not
     /// reach against the friction (Hong eq. 33 with eq. 38's friction;
     /// [`crate::hong::out_of_reach::check`]).
@@ -100,6 +117,7 @@ impl PlanError {
             PlanError::NearCentre { .. } => "near_centre",
             PlanError::NoOrbit { .. } => "no_orbit",
             PlanError::NoCrossing { .. } => "no_crossing",
+            PlanError::OutOfTime { .. } => "out_of_time",
             PlanError::OutOfReach { .. } => "out_of_reach",
             PlanError::LandingBand { .. } => "landing_band",
         }

@@ -26,10 +26,13 @@ use std::f64::consts::{FRAC_PI_2, PI};
 ///   the centre while its `omega2` image lies further out: the landing (`omega2`) takes over at
 ///   the crossing and must carry joint 2 further than the cap planned for, under an amplitude
 ///   that leaves it to its friction (0.2 -> 1.7: 0.71 where the cap planned 1.5; it crept and
-///   turned 0.034 rad short), while a crossing capped on the `omega2` image ran past the target.
+///   turned 0.034 rad short), while a crossing capped on the `omega2` image ran past the target;
+/// - a first pass, the crossing and the turn under `REACH * alpha_max` after it, longer than
+///   the `time` the run leaves the vibration (3.0 -> 1.45: `alpha1` capped to 0.47 crosses after
+///   44 s).
 ///
 /// A free joint, or any other pattern, passes.
-pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
+pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), PlanError> {
     if s.f_v == 0.0 && s.f_c == 0.0 {
         return Ok(());
     }
@@ -63,9 +66,9 @@ pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
     let alpha = j.cap(s.alpha1, j.stop_rate(reach, centre, near), centre, start);
     let way = sign(target - centre);
     let seen_past = centre - alpha / omega1;
-    let Some(rate) = j
-        .crossing_rate(alpha, start(alpha), centre)
-        .filter(|&r| way * (j.turn(alpha, centre, way * r) - seen_past) > 0.0)
+    let Some((rate, crossing)) = j
+        .crossing(alpha, start(alpha), centre)
+        .filter(|&(r, _)| way * (j.turn(alpha, centre, way * r) - seen_past) > 0.0)
     else {
         return Err(PlanError::NoCrossing { from: psi0, alpha });
     };
@@ -84,6 +87,15 @@ pub fn check(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
             to: target,
             image: image1,
             delta: s.delta,
+        });
+    }
+    let pass = crossing + j.turn_timed(reach, [centre, way * rate]).1;
+    if pass > time {
+        return Err(PlanError::OutOfTime {
+            from: psi0,
+            alpha,
+            pass,
+            time,
         });
     }
     Ok(())

@@ -45,13 +45,18 @@ impl Crossing {
 
     /// The rate at which joint 2, from the averaged state `y`, crosses `centre` under `alpha`;
     /// `None` if it does not within [`HORIZON`].
-    pub(super) fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
+    pub(super) fn crossing_rate(self, alpha: f64, y: [f64; 2], centre: f64) -> Option<f64> {
+        self.crossing(alpha, y, centre).map(|(rate, _)| rate)
+    }
+
+    /// [`Crossing::crossing_rate`] and the time it takes, s.
+    pub(super) fn crossing(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<(f64, f64)> {
         let sys = self.at(alpha);
         let side = sign(y[0] - centre);
-        for _ in 0..(HORIZON / H) as usize {
+        for k in 1..=(HORIZON / H) as usize {
             y = sys.step(y, H);
             if sign(y[0] - centre) != side {
-                return Some(y[1].abs());
+                return Some((y[1].abs(), k as f64 * H));
             }
         }
         None
@@ -64,17 +69,22 @@ impl Crossing {
     }
 
     /// Where joint 2, from the averaged state `y`, turns under `alpha` held.
-    pub(super) fn turn_from(self, alpha: f64, mut y: [f64; 2]) -> f64 {
+    pub(super) fn turn_from(self, alpha: f64, y: [f64; 2]) -> f64 {
+        self.turn_timed(alpha, y).0
+    }
+
+    /// [`Crossing::turn_from`] and the time it takes, s (at most [`HORIZON`]).
+    pub(super) fn turn_timed(self, alpha: f64, mut y: [f64; 2]) -> (f64, f64) {
         let sys = self.at(alpha);
         let rate = y[1];
-        for _ in 0..(HORIZON / H) as usize {
+        for k in 1..=(HORIZON / H) as usize {
             let next = sys.step(y, H);
             if next[1] * rate <= 0.0 {
-                return next[0];
+                return (next[0], k as f64 * H);
             }
             y = next;
         }
-        y[0]
+        (y[0], HORIZON)
     }
 
     /// The furthest turn from the averaged state `y` under one amplitude held, of
