@@ -169,9 +169,8 @@ enum Outcome {
 /// (`out_of_reach`: the first pass turns short of the target; 1.8 -> 0.8 and 1.4 -> 2.2 landed on
 /// a second pass, which the rule does not count on); 3.0 -> 1.45 (`out_of_time`: its crossing,
 /// capped for a target near the centre, comes after 44 s of the 40 s run); 0.2 -> 1.7 and
-/// 0.4 -> 1.8
-/// (`landing_band`: the landing takes over at the crossing; from 0.2, 0.7 and 1.3 the move to
-/// 1.8 did not land, from 0.4, 1.0 and 1.45 it did). Across the centre, 2.9 -> 1.45 and
+/// 0.4 -> 1.8 (`landing_band`: the landing takes over at the crossing; from 0.2, 0.7 and 1.3
+/// the move to 1.8 did not land, from 0.4, 1.0 and 1.45 it did). Across the centre, 2.9 -> 1.45 and
 /// 2.7 -> 1.4 land on the crossing capped by the friction (under eq. 33's frictionless cap on
 /// `alpha1` they crept or turned short).
 #[test]
