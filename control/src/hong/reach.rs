@@ -21,6 +21,9 @@ const HORIZON: f64 = 60.0;
 /// Bisection passes (2^-40 of the bracket).
 const BISECTIONS: usize = 40;
 
+/// Amplitudes tried, from 0 to `alpha_max`, for the furthest turn.
+const AMPLITUDES: usize = 40;
+
 /// Joint 2's averaged dynamics (eq. 38) at the model's coupling and friction, followed over a
 /// centre crossing.
 #[derive(Clone, Copy, Debug)]
@@ -42,13 +45,18 @@ impl Crossing {
 
     /// The rate at which joint 2, from the averaged state `y`, crosses `centre` under `alpha`;
     /// `None` if it does not within [`HORIZON`].
-    pub(super) fn crossing_rate(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<f64> {
+    pub(super) fn crossing_rate(self, alpha: f64, y: [f64; 2], centre: f64) -> Option<f64> {
+        self.crossing(alpha, y, centre).map(|(rate, _)| rate)
+    }
+
+    /// [`Crossing::crossing_rate`] and the time it takes, s.
+    pub(super) fn crossing(self, alpha: f64, mut y: [f64; 2], centre: f64) -> Option<(f64, f64)> {
         let sys = self.at(alpha);
         let side = sign(y[0] - centre);
-        for _ in 0..(HORIZON / H) as usize {
+        for k in 1..=(HORIZON / H) as usize {
             y = sys.step(y, H);
             if sign(y[0] - centre) != side {
-                return Some(y[1].abs());
+                return Some((y[1].abs(), k as f64 * H));
             }
         }
         None
@@ -57,16 +65,44 @@ impl Crossing {
     /// Where joint 2 turns after crossing `centre` at `rate` (signed: the way it moves) under
     /// `alpha`.
     pub(super) fn turn(self, alpha: f64, centre: f64, rate: f64) -> f64 {
+        self.turn_from(alpha, [centre, rate])
+    }
+
+    /// Where joint 2, from the averaged state `y`, turns under `alpha` held.
+    pub(super) fn turn_from(self, alpha: f64, y: [f64; 2]) -> f64 {
+        self.turn_timed(alpha, y).0
+    }
+
+    /// [`Crossing::turn_from`] and the time it takes, s (at most [`HORIZON`]).
+    pub(super) fn turn_timed(self, alpha: f64, mut y: [f64; 2]) -> (f64, f64) {
         let sys = self.at(alpha);
-        let mut y = [centre, rate];
-        for _ in 0..(HORIZON / H) as usize {
+        let rate = y[1];
+        for k in 1..=(HORIZON / H) as usize {
             let next = sys.step(y, H);
             if next[1] * rate <= 0.0 {
-                return next[0];
+                return (next[0], k as f64 * H);
             }
             y = next;
         }
-        y[0]
+        (y[0], HORIZON)
+    }
+
+    /// The furthest turn from the averaged state `y` under one amplitude held, of
+    /// [`AMPLITUDES`] + 1 from 0 to `alpha_max`, and that amplitude. Beyond the centre the drive
+    /// only brakes, but under a ripple `R = alpha (1 + d cos y1)` larger than the rate Coulomb
+    /// friction averages to `(2/pi) asin(y2 / R)` of itself (eq. 38), so a small amplitude
+    /// carries joint 2 further than none (0.21 on Hong's passive arm near the centre).
+    pub(super) fn furthest(self, alpha_max: f64, y: [f64; 2]) -> (f64, f64) {
+        let way = sign(y[1]);
+        (0..=AMPLITUDES)
+            .map(|i| {
+                let alpha = alpha_max * i as f64 / AMPLITUDES as f64;
+                (self.turn_from(alpha, y), alpha)
+            })
+            .fold(
+                (y[0], 0.0),
+                |a, b| if way * (b.0 - a.0) > 0.0 { b } else { a },
+            )
     }
 
     /// The crossing rate at which `alpha` turns joint 2 at `yd` beyond `centre`.
