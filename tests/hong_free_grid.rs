@@ -127,3 +127,29 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
         "the README's free-joint grid is not the measured one:\n{measured}"
     );
 }
+
+/// Free-joint moves near the centre that `check` refuses (`fast_turn_back`,
+/// `out_of_reach::turn_back`): the first `omega1` boundary after the turn under `alpha_max` finds
+/// joint 2 coming back faster than `alpha_max` can stop on the target's image at `omega2` (eq. 33,
+/// 34). Run, 0.5 -> 1.5 (0.07 rad from the centre) overshot four rounds running, and so did
+/// 0.5 -> 1.40; 2.9 -> 1.74 and -2.6 -> -1.74 are refused on both sides of the centre and in
+/// both wells. The refusal is located at the target's line.
+#[test]
+fn free_joint_targets_too_near_the_centre_for_the_turn_back_are_refused() {
+    let path = "scenes/hong/free_grid.toml";
+    for (from, to) in [(0.5, 1.5), (0.5, 1.4), (2.9, 1.74), (-2.6, -1.74)] {
+        let mut scene = load(path);
+        scene
+            .apply(&[
+                Override::new("initial.psi", from),
+                Override::new("controller.target.psi", to),
+            ])
+            .expect("both are keys");
+        let Err(e) = underarm::experiment::Experiment::new(&scene) else {
+            panic!("{from} -> {to}: not refused");
+        };
+        println!("{from} -> {to}: {e}");
+        assert_eq!(e.code(), "fast_turn_back", "{from} -> {to}: {e}");
+        assert!(e.to_string().contains(&format!("{path}:31:")), "{e}");
+    }
+}

@@ -1,14 +1,15 @@
 //! The plan's refusal of a passive move that its one centre crossing cannot make (Hong's
-//! Pattern #2 on a joint with friction), from the averaged motion of that crossing (`reach`).
+//! Pattern #2 on a joint with friction), from the averaged motion of that crossing (`reach`),
+//! and of a free joint's Pattern #1 whose turn back comes too fast to be stopped on the target.
 
-use super::averaging::Phase;
+use super::averaging::{Averaged, Phase, invariant};
 use super::error::PlanError;
 use super::machine::Settings;
 use super::patterns::{Base, Pattern};
-use super::reach::{Crossing, REACH};
+use super::reach::{Crossing, HORIZON, REACH};
 use super::vibration::whole_period;
 use crate::model::sign;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Refuses a rest move of a passive joint over its well's centre (Pattern #2) that the plan's
 /// first pass cannot make, on the averaged motion (eq. 38, the model's friction) of the crossing
@@ -31,10 +32,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 ///   the `time` the run leaves the vibration (3.0 -> 1.45: `alpha1` capped to 0.47 crosses after
 ///   44 s).
 ///
-/// A free joint, or any other pattern, passes.
+/// A joint without friction is checked by [`turn_back`]; any other pattern passes.
 pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), PlanError> {
     if s.f_v == 0.0 && s.f_c == 0.0 {
-        return Ok(());
+        return turn_back(s, psi0, target);
     }
     let p = Pattern::table1(psi0, target);
     if p.base != Base::Two {
@@ -97,6 +98,74 @@ pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), Plan
             pass,
             time,
         });
+    }
+    Ok(())
+}
+
+/// RK4 steps an `omega1` period in [`turn_back`]'s averaged motion.
+const PERIOD_STEPS: usize = 32;
+
+/// Refuses a free joint's Pattern #1 (over the centre, turn beyond it under `alpha_max`, back
+/// over it, cruise) whose turn back no amplitude can stop on the target. The machine sees the
+/// turn at the first `omega1` boundary after it, up to a period late, when joint 2 already comes
+/// back under `alpha_max`; from there eq. 33's invariant under any turn-back amplitude is at
+/// least `y2^2`, the rate at which it crosses the centre again. `alpha_max` stops joint 2 on the
+/// target's image `yd` at `omega2` (where the landing stops it) only from a crossing under
+/// `(d alpha_max / sqrt 2) |cos yd|` (eq. 34): a target that near the centre, seen that late, is
+/// refused. The boundaries are followed on the averaged motion (eq. 31's change of variables at
+/// each switch); a start-over is not counted on (0.5 -> 1.5, 0.07 rad from the centre, came back
+/// at 0.27 rad/s where 0.11 stops it, and overshot four rounds running).
+pub fn turn_back(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
+    let p = Pattern::table1(psi0, target);
+    if p.base != Base::One {
+        return Ok(());
+    }
+    let target = p.landing_angle(psi0, target);
+    let omega1 = whole_period(s.omega1, s.control_period).1;
+    let phase = |alpha: f64, omega: f64| Phase {
+        d: s.d,
+        alpha,
+        omega: whole_period(omega, s.control_period).1,
+        tau: 0.0,
+    };
+    let image = phase(s.alpha_max, s.omega2).to_averaged([target, 0.0])[0];
+    let stop = invariant(s.d, s.alpha_max, [image, 0.0]).sqrt();
+    let h = TAU / omega1 / PERIOD_STEPS as f64;
+    let [mut alpha, mut x, mut way] = [s.alpha1, psi0, 0.0];
+    let mut y = phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
+    for _ in 0..(HORIZON * omega1 / TAU) as usize {
+        let sys = Averaged {
+            d: s.d,
+            alpha,
+            f_v: 0.0,
+            f_c: 0.0,
+        };
+        for _ in 0..PERIOD_STEPS {
+            y = sys.step(y, h);
+        }
+        let full = phase(alpha, s.omega1).to_full(y);
+        let last = x;
+        x = full[0];
+        let moved = x - last;
+        if way == 0.0 {
+            if ((last - FRAC_PI_2) / PI).floor() != ((x - FRAC_PI_2) / PI).floor() {
+                way = sign(moved);
+                alpha = s.alpha_max;
+                y = phase(alpha, s.omega1).to_averaged(full);
+            }
+        } else if moved * way < 0.0 {
+            let rate = phase(s.alpha3, s.omega1).to_averaged(full)[1].abs();
+            if rate >= stop {
+                return Err(PlanError::FastTurnBack {
+                    from: psi0,
+                    to: target,
+                    rate,
+                    stop,
+                    image,
+                });
+            }
+            return Ok(());
+        }
     }
     Ok(())
 }

@@ -16,7 +16,7 @@ const H: f64 = 0.01;
 
 /// The longest averaged motion followed, s: a crossing slower than this is a creep no run waits
 /// for (the papers' runs are 20-40 s).
-const HORIZON: f64 = 60.0;
+pub(super) const HORIZON: f64 = 60.0;
 
 /// Bisection passes (2^-40 of the bracket).
 const BISECTIONS: usize = 40;

@@ -245,7 +245,9 @@ impl ControllerSettings for HongVibrationSpec {
             },
             joint1_stick: model.joint1.coulomb / (self.kp * model.m11(self.target.psi.0)),
         };
-        if self.target.psi_dot == 0.0 && scene.joints[1] == JointMode::Passive {
+        if self.target.psi_dot == 0.0
+            && matches!(scene.joints[1], JointMode::Passive | JointMode::Free)
+        {
             let time = scene.timing.duration - self.t_start;
             out_of_reach::check(&settings, scene.initial.psi, self.target.psi.0, time)
                 .map_err(|e| Refusal::new(Some("controller.target.psi".into()), e))?;
