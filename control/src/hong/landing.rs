@@ -250,7 +250,13 @@ pub fn plan(
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
-    let (s, v) = (target - x[0], x[1]);
+    // a free joint's way left is from where it ends once joint 1 is held (a passive one slides)
+    let from = if j2.passive() {
+        x[0]
+    } else {
+        j2.returned(x[0], e1)
+    };
+    let (s, v) = (target - from, x[1]);
     let toward = v * sign(s) > 0.0 || (s.abs() <= tolerance && v != 0.0);
     if !toward {
         return None;

@@ -788,6 +788,18 @@ impl Machine {
         } else if toward <= 0.0 {
             // turned within the tolerance: as near rest as a one-way flow allows
             self.index += 1;
+        } else if e1.is_some()
+            && !j2.passive()
+            && remaining <= 2.0 * SHORT
+            && braked_by_drive(self.target[0], x[1])
+        {
+            // with feedback, a free joint near the target that no plan lands within
+            // `TRIM_PERIODS`: braked onto it at the rate the drive allows, not on the last
+            // (large) amplitude, which turns it within a period (model_error_grid_free.toml's
+            // corner 17: from 1.2e-3 rad/s 1.3e-3 rad out, 1.42 kept took it to 0.037 rad/s the
+            // other way)
+            self.alpha = braking_amplitude(&j2, self.target[0], x[1], remaining.max(tol))
+                .min(self.s.alpha_max);
         } else {
             self.reaim(x);
         }
@@ -803,4 +815,18 @@ impl Machine {
             self.index += 1;
         }
     }
+}
+
+/// Whether the averaged drive brakes joint 2 moving at `v` near `target`: it points at the
+/// centre `pi/2` (Hong eq. 32), so it brakes a joint moving away from it.
+fn braked_by_drive(target: f64, v: f64) -> bool {
+    let centre = ((target - FRAC_PI_2) / PI).round() * PI + FRAC_PI_2;
+    v * (centre - target) < 0.0
+}
+
+/// The amplitude whose averaged drive near `target`, `c alpha^2` with `c = d^2 |sin 2 target| / 4`
+/// (Hong eq. 32 at the target), stops joint 2 from the rate `v` over `s` at uniform deceleration.
+fn braking_amplitude(j2: &Joint2, target: f64, v: f64, s: f64) -> f64 {
+    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
+    (v * v / (2.0 * s * c)).sqrt()
 }
