@@ -9,7 +9,7 @@
 
 mod hong_support;
 use hong_support::*;
-use underarm::scene::Override;
+use underarm::scene::{Override, Scene};
 
 /// `(initial psi, target psi)`, rad.
 const MOVES: [(f64, f64); 26] = [
@@ -56,16 +56,22 @@ struct Row {
     time: f64,
 }
 
-fn land(from: f64, to: f64) -> Row {
-    let path = "scenes/hong/free_grid.toml";
-    let mut scene = load(path);
+const GRID: &str = "scenes/hong/free_grid.toml";
+
+/// The grid's base scene moved from `from` to `to`.
+fn moved(from: f64, to: f64) -> Scene {
+    let mut scene = load(GRID);
     scene
         .apply(&[
             Override::new("initial.psi", from),
             Override::new("controller.target.psi", to),
         ])
         .expect("both are keys");
-    let r = run_scene(&scene, path);
+    scene
+}
+
+fn land(from: f64, to: f64) -> Row {
+    let r = run_scene(&moved(from, to), GRID);
     Row {
         from,
         to,
@@ -136,20 +142,12 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
 /// both wells. The refusal is located at the target's line.
 #[test]
 fn free_joint_targets_too_near_the_centre_for_the_turn_back_are_refused() {
-    let path = "scenes/hong/free_grid.toml";
     for (from, to) in [(0.5, 1.5), (0.5, 1.4), (2.9, 1.74), (-2.6, -1.74)] {
-        let mut scene = load(path);
-        scene
-            .apply(&[
-                Override::new("initial.psi", from),
-                Override::new("controller.target.psi", to),
-            ])
-            .expect("both are keys");
-        let Err(e) = underarm::experiment::Experiment::new(&scene) else {
+        let Err(e) = underarm::experiment::Experiment::new(&moved(from, to)) else {
             panic!("{from} -> {to}: not refused");
         };
         println!("{from} -> {to}: {e}");
         assert_eq!(e.code(), "fast_turn_back", "{from} -> {to}: {e}");
-        assert!(e.to_string().contains(&format!("{path}:31:")), "{e}");
+        assert!(e.to_string().contains(&format!("{GRID}:31:")), "{e}");
     }
 }

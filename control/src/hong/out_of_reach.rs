@@ -49,12 +49,7 @@ pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), Plan
         f_c: s.f_c,
     };
     let omega1 = whole_period(s.omega1, s.control_period).1;
-    let phase = |alpha: f64, omega: f64| Phase {
-        d: s.d,
-        alpha,
-        omega: whole_period(omega, s.control_period).1,
-        tau: 0.0,
-    };
+    let phase = |alpha: f64, omega: f64| phase_at(s, alpha, omega);
     let reach = REACH * s.alpha_max;
     let [image1, image2] =
         [s.omega1, s.omega2].map(|w| phase(reach, w).to_averaged([target, 0.0])[0]);
@@ -122,12 +117,7 @@ pub fn turn_back(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> 
     }
     let target = p.landing_angle(psi0, target);
     let omega1 = whole_period(s.omega1, s.control_period).1;
-    let phase = |alpha: f64, omega: f64| Phase {
-        d: s.d,
-        alpha,
-        omega: whole_period(omega, s.control_period).1,
-        tau: 0.0,
-    };
+    let phase = |alpha: f64, omega: f64| phase_at(s, alpha, omega);
     let image = phase(s.alpha_max, s.omega2).to_averaged([target, 0.0])[0];
     let stop = invariant(s.d, s.alpha_max, [image, 0.0]).sqrt();
     let h = TAU / omega1 / PERIOD_STEPS as f64;
@@ -168,4 +158,15 @@ pub fn turn_back(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> 
         }
     }
     Ok(())
+}
+
+/// The change of variables (eq. 31) at a boundary of the vibration `alpha` at `omega` as the plan
+/// runs it (a whole number of control periods).
+fn phase_at(s: &Settings, alpha: f64, omega: f64) -> Phase {
+    Phase {
+        d: s.d,
+        alpha,
+        omega: whole_period(omega, s.control_period).1,
+        tau: 0.0,
+    }
 }
