@@ -429,12 +429,17 @@ fn patched_diagram(sine: &Scene, pendubot: &Scene) -> Result<WorkPrecision, Stri
             "Work-precision: Rapier + patch against MuJoCo (one run of scripts/rapier-patch-bench)"
                 .into(),
         panels,
-        band: Some((
-            ACCURACIES[ACCURACIES.len() - 1],
-            ACCURACIES[0],
-            "the aim's accuracies".into(),
-        )),
+        band: Some(aim_band()),
     })
+}
+
+/// The band the aim's accuracies span, shaded on both diagrams.
+fn aim_band() -> (f64, f64, String) {
+    (
+        ACCURACIES[ACCURACIES.len() - 1],
+        ACCURACIES[0],
+        "the aim's accuracies".into(),
+    )
 }
 
 /// The diagram of `measured` (one list per case).
@@ -456,11 +461,7 @@ fn diagram(cases: &[Case], measured: &[Vec<Measured>], quick: bool) -> WorkPreci
                 points: points.iter().map(|m| m.point.clone()).collect(),
             })
             .collect(),
-        band: Some((
-            ACCURACIES[ACCURACIES.len() - 1],
-            ACCURACIES[0],
-            "the aim's accuracies".into(),
-        )),
+        band: Some(aim_band()),
     }
 }
 
@@ -569,6 +570,19 @@ mod tests {
             .unwrap()
     }
 
+    /// `figure` passes the plot lint and is written as `name` into `dir`, each file more than a
+    /// header.
+    fn assert_drawn(figure: &WorkPrecision, dir: &Path, name: &str) {
+        assert_eq!(underarm::plot::lint(figure), Vec::<String>::new());
+        for path in underarm::plot::write(figure, dir, name).unwrap() {
+            assert!(
+                std::fs::metadata(&path).unwrap().len() > 1000,
+                "{}",
+                path.display()
+            );
+        }
+    }
+
     /// The error of the patched Rapier's setting `label` in `points`.
     fn patched(points: &[WorkPoint], label: &str) -> f64 {
         points
@@ -610,14 +624,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(underarm::plot::lint(&figure), Vec::<String>::new());
-        for path in underarm::plot::write(&figure, &dir, "work_precision_rapier_patch").unwrap() {
-            assert!(
-                std::fs::metadata(&path).unwrap().len() > 1000,
-                "{}",
-                path.display()
-            );
-        }
+        assert_drawn(&figure, &dir, "work_precision_rapier_patch");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -677,14 +684,7 @@ mod tests {
             measured.push(points);
         }
         let figure = diagram(&cases, &measured, true);
-        assert_eq!(underarm::plot::lint(&figure), Vec::<String>::new());
-        for path in underarm::plot::write(&figure, &dir, "work_precision").unwrap() {
-            assert!(
-                std::fs::metadata(&path).unwrap().len() > 1000,
-                "{}",
-                path.display()
-            );
-        }
+        assert_drawn(&figure, &dir, "work_precision");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

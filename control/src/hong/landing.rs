@@ -69,6 +69,12 @@ impl Joint2 {
         }
     }
 
+    /// The size of the averaged drive at `psi` per unit amplitude squared, `d^2 |sin 2 psi| / 4`
+    /// (Hong eq. 32).
+    pub fn drive_per_alpha2(&self, psi: f64) -> f64 {
+        0.25 * self.d * self.d * (2.0 * psi).sin().abs()
+    }
+
     /// How far joint 2 slides from the rate `v` once joint 1 is held, on its friction alone
     /// (`theta2'' = -f_v theta2' - f_c sgn(theta2')`); infinite for a free joint.
     pub fn coast(&self, v: f64) -> f64 {
@@ -263,7 +269,7 @@ pub fn plan(
     }
     let s = if s * v > 0.0 { s } else { 0.0 };
     // the drive near the target per unit amplitude squared, for the first guess
-    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
+    let c = j2.drive_per_alpha2(target);
     let fresh = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
     let kept = left.filter(|&k| k >= 2);
     let fresh = (fresh <= max_periods).then_some([fresh, fresh + 1]);
@@ -312,7 +318,7 @@ pub fn nudge(
     // the first guess: the rate that slides `s` (Coulomb friction alone, or viscous), gained in
     // one period of the drive near the target
     let v = (2.0 * j2.f_c * s).sqrt() + j2.f_v * s;
-    let c = 0.25 * j2.d * j2.d * (2.0 * aim).sin().abs();
+    let c = j2.drive_per_alpha2(aim);
     let a2 = solve(
         j2,
         [psi, 0.0],

@@ -824,9 +824,8 @@ fn braked_by_drive(target: f64, v: f64) -> bool {
     v * (centre - target) < 0.0
 }
 
-/// The amplitude whose averaged drive near `target`, `c alpha^2` with `c = d^2 |sin 2 target| / 4`
-/// (Hong eq. 32 at the target), stops joint 2 from the rate `v` over `s` at uniform deceleration.
+/// The amplitude whose averaged drive near `target` (Hong eq. 32 at the target) stops joint 2
+/// from the rate `v` over `s` at uniform deceleration.
 fn braking_amplitude(j2: &Joint2, target: f64, v: f64, s: f64) -> f64 {
-    let c = 0.25 * j2.d * j2.d * (2.0 * target).sin().abs();
-    (v * v / (2.0 * s * c)).sqrt()
+    (v * v / (2.0 * s * j2.drive_per_alpha2(target))).sqrt()
 }
