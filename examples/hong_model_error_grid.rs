@@ -128,6 +128,7 @@ fn run(out: &Path) -> Result<(), String> {
             ("per_period".into(), closed.iter().map(outcome).collect()),
         ],
         band: BAND,
+        hollow: "not at rest".into(),
     };
     plot::write(&figure, out, "model_error_grid").map_err(|e| e.to_string())?;
     print!("{md}");

@@ -56,6 +56,7 @@ fn run(out: &Path) -> Result<(), String> {
         x_label: "corner of model_error_grid_free.toml".into(),
         series: vec![("per_period".into(), points)],
         band: BAND,
+        hollow: format!("not held within the band for {HOLD:.0} s"),
     };
     plot::write(&figure, out, "model_error_grid_free").map_err(|e| e.to_string())?;
     println!(

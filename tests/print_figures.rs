@@ -182,6 +182,7 @@ fn every_figure_in_a_column_has_text_of_8_pt_or_more() {
             ),
         ],
         band: 1e-3,
+        hollow: "not at rest".into(),
     };
     problems.extend(plot::lint_sized(&figure, &column));
     let dir = fresh(&out.join("corners"));

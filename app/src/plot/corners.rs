@@ -1,6 +1,7 @@
 //! One final error per grid point for several controllers, on a log scale, with a band: Hong's
 //! open loop against `feedback = "per_period"` over the corners of `model_error_grid.toml`
-//! (`examples/hong_model_error_grid.rs`).
+//! (`examples/hong_model_error_grid.rs`), and `per_period` on a free joint over those of
+//! `model_error_grid_free.toml` (`examples/hong_model_error_grid_free.rs`).
 
 use super::legend::{self, Entry, Swatch};
 use super::{DrawError, Figure, Layers, Range, TickLabels, chart_with, rgb};
@@ -18,9 +19,11 @@ pub struct CornerErrors {
     pub title: String,
     /// The x axis's label.
     pub x_label: String,
-    /// Each controller's caption and, per grid point, `|error|` (rad) and whether the joint came
-    /// to rest; a point not at rest is drawn hollow.
+    /// Each controller's caption and, per grid point, `|error|` (rad) and whether the point
+    /// meets the figure's test (at rest, say); a point that does not is drawn hollow.
     pub series: Vec<(String, Vec<(f64, bool)>)>,
+    /// What a hollow point has failed, for the legend ("not at rest": "hollow: not at rest").
+    pub hollow: String,
     /// The band an error must be within, rad (a dashed line).
     pub band: f64,
 }
@@ -62,7 +65,7 @@ impl CornerErrors {
                 Entry::new(caption.as_str(), Swatch::Dot(COLOURS[i % COLOURS.len()]))
             })
             .collect();
-        e.push(Entry::new("hollow: not at rest", Swatch::None));
+        e.push(Entry::new(format!("hollow: {}", self.hollow), Swatch::None));
         e.push(Entry::new(
             format!("band {:.0e} rad", self.band),
             Swatch::Dashed(style::MARK),
@@ -115,8 +118,8 @@ impl Figure for CornerErrors {
             let colour = rgb(COLOURS[i % COLOURS.len()]);
             // side by side within a grid point
             let dx = 0.25 * (i as f64 - 0.5 * (n - 1.0));
-            c.draw_series(points.iter().enumerate().map(|(k, &(e, rest))| {
-                let style = if rest {
+            c.draw_series(points.iter().enumerate().map(|(k, &(e, met))| {
+                let style = if met {
                     colour.filled()
                 } else {
                     colour.stroke_width(2)
@@ -139,6 +142,7 @@ mod tests {
         let f = CornerErrors {
             series: vec![("a".into(), vec![(2e-5, true), (0.5, false)])],
             band: 1e-3,
+            hollow: "not at rest".into(),
             ..Default::default()
         };
         let (x, y) = f.ranges();
