@@ -26,12 +26,17 @@ fn lookup(pairs: &[(String, f64)], key: &str) -> f64 {
         .map_or(f64::NAN, |(_, v)| *v)
 }
 
+/// Joint 2's rate under which it is at rest at the end of the run, rad/s, as
+/// `tests/hong_model_error.rs` reads it (the summary's `at_rest` asks for the controller's
+/// `tolerance` about the target, 1e-4 rad, not the band).
+const REST_RATE: f64 = 1e-4;
+
 /// What the sweep's row says of a corner: `|final_error.psi|` and whether joint 2 came to rest.
 fn outcome(row: &Row) -> (f64, bool) {
     match row.status {
         Status::Ok => (
             lookup(&row.values, "final_error.psi").abs(),
-            lookup(&row.values, "at_rest") == 1.0,
+            lookup(&row.values, "final_state.psi_dot").abs() < REST_RATE,
         ),
         _ => (f64::NAN, false),
     }
