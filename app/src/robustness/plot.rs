@@ -7,8 +7,8 @@ use crate::style;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// Panels side by side in rows of [`COLUMNS`] (one a row in a figure laid out for a printed
-/// column).
+/// Panels side by side in rows of at most [`COLUMNS`] (one a row in a figure laid out for a
+/// printed column).
 const COLUMNS: usize = 3;
 
 /// One panel's data: its title, the x label and the points (level shown in its unit, success %).
@@ -56,8 +56,13 @@ impl SuccessCurves {
         }
     }
 
+    /// Columns for the families present: [`COLUMNS`], or fewer where there are fewer panels.
+    fn columns(&self) -> usize {
+        self.panels.len().clamp(1, COLUMNS)
+    }
+
     fn rows(&self) -> usize {
-        self.panels.len().div_ceil(COLUMNS).max(1)
+        self.panels.len().div_ceil(self.columns()).max(1)
     }
 }
 
@@ -67,7 +72,7 @@ impl Figure for SuccessCurves {
     }
 
     fn print_ems(&self, wide: f64) -> f64 {
-        let columns = crate::plot::columns_for(COLUMNS, wide);
+        let columns = crate::plot::columns_for(self.columns(), wide);
         let rows = self.panels.len().div_ceil(columns).max(1);
         crate::plot::PRINT_TITLE_EMS
             + rows as f64 * (crate::plot::CAPTION_EMS + crate::plot::PRINT_PANEL_EMS)
@@ -93,9 +98,9 @@ impl Figure for SuccessCurves {
         let body = crate::plot::page(root, &self.title, layers)?;
         let wide = f64::from(body.dim_in_pixel().0) / crate::plot::Text::em(layers.text.small);
         let columns = if layers.print {
-            crate::plot::columns_for(COLUMNS, wide)
+            crate::plot::columns_for(self.columns(), wide)
         } else {
-            COLUMNS
+            self.columns()
         };
         let rows = self.panels.len().div_ceil(columns).max(1);
         let areas = body.split_evenly((rows, columns));
@@ -132,5 +137,32 @@ fn short(v: &f64) -> String {
     match s.trim_end_matches('0').trim_end_matches('.') {
         "-0" => "0".to_string(),
         t => t.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curves(panels: usize) -> SuccessCurves {
+        let panel = Panel {
+            title: "a family".into(),
+            x_label: "level".into(),
+            points: vec![(0.0, 100.0), (1.0, 50.0)],
+        };
+        SuccessCurves {
+            title: "success".into(),
+            panels: vec![panel; panels],
+        }
+    }
+
+    #[test]
+    fn the_panels_fill_their_columns() {
+        // Two families take two columns (no blank third), four take two rows of three.
+        let layout = |n: usize| (curves(n).columns(), curves(n).rows());
+        assert_eq!(layout(1), (1, 1));
+        assert_eq!(layout(2), (2, 1));
+        assert_eq!(layout(4), (3, 2));
+        assert_eq!(crate::plot::lint(&curves(2)), Vec::<String>::new());
     }
 }
