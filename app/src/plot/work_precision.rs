@@ -143,6 +143,72 @@ fn power(v: &f64) -> String {
     format!("{:.0e}", 10f64.powf(*v))
 }
 
+/// A point's radius, px.
+const MARKER: i32 = 5;
+
+/// A box of pixels, `[left, top, right, bottom]`.
+type PixelBox = [i32; 4];
+
+/// The pixels two boxes share.
+fn overlap(a: PixelBox, b: PixelBox) -> i64 {
+    let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0);
+    let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0);
+    i64::from(w) * i64::from(h)
+}
+
+/// Where the labels of the points at `at` (px) go, as the offset of each label's box (`sizes[i]`
+/// px) from its point: each in turn takes the first place free of the labels placed before it,
+/// of every point (`marker` px about it) and of the outside of `inside`: at `right` (where a
+/// label goes when nothing is near), level with it on the left of the point, one label higher
+/// or lower on the right, then on the left, then over or under the point; where none is free,
+/// the one that overlaps least.
+fn place_labels(
+    at: &[(i32, i32)],
+    sizes: &[(i32, i32)],
+    right: (i32, i32),
+    marker: i32,
+    inside: PixelBox,
+) -> Vec<(i32, i32)> {
+    let markers: Vec<PixelBox> = at
+        .iter()
+        .map(|&(x, y)| [x - marker, y - marker, x + marker, y + marker])
+        .collect();
+    let mut placed: Vec<PixelBox> = Vec::new();
+    let mut offsets = Vec::new();
+    for (&(x, y), &(w, h)) in at.iter().zip(sizes) {
+        let (r, dy) = right;
+        let l = -r - w;
+        let candidates = [
+            (r, dy),
+            (l, dy),
+            (r, dy - h),
+            (r, dy + h),
+            (l, dy - h),
+            (l, dy + h),
+            (-w / 2, -marker - h),
+            (-w / 2, marker),
+        ];
+        let cost = |&(dx, dy): &(i32, i32)| {
+            let b = [x + dx, y + dy, x + dx + w, y + dy + h];
+            let outside = i64::from(w) * i64::from(h) - overlap(b, inside);
+            outside
+                + placed
+                    .iter()
+                    .chain(&markers)
+                    .map(|&o| overlap(b, o))
+                    .sum::<i64>()
+        };
+        let (dx, dy) = candidates
+            .iter()
+            .copied()
+            .min_by_key(cost)
+            .unwrap_or(candidates[0]);
+        placed.push([x + dx, y + dy, x + dx + w, y + dy + h]);
+        offsets.push((dx, dy));
+    }
+    offsets
+}
+
 impl Figure for WorkPrecision {
     fn size(&self) -> (u32, u32) {
         (1100 * self.panels.len().max(1) as u32 + 420, 1000)
@@ -208,18 +274,34 @@ impl Figure for WorkPrecision {
             }
             let font = (FONT, layers.text.small).into_font().color(&BLACK);
             let em = super::Text::em(layers.text.small);
-            for p in panel
+            let shown: Vec<&WorkPoint> = panel
                 .points
                 .iter()
                 .filter(|p| p.error > 0.0 && p.cost > 0.0)
-            {
+                .collect();
+            // A label's box is its ink: a digit's, as this font draws it, from 0.15 em above
+            // the text's anchor to 0.65 em below (measured); labels are digits and units.
+            let (lift, ink) = ((0.15 * em) as i32, (0.8 * em) as i32);
+            let gap = (0.5 * em) as i32;
+            let mut at = Vec::new();
+            let mut sizes = Vec::new();
+            for p in &shown {
                 let k = families.iter().position(|f| *f == p.family).unwrap_or(0);
                 let colour = rgb(FAMILIES[k % FAMILIES.len()]);
-                c.draw_series([Circle::new(log(p), 5, colour.filled())])?;
+                c.draw_series([Circle::new(log(p), MARKER, colour.filled())])?;
+                at.push(c.backend_coord(&log(p)));
+                let (w, _) = area.estimate_text_size(&p.label, &font)?;
+                sizes.push((w as i32, ink));
+            }
+            let (xs, ys) = c.plotting_area().get_pixel_range();
+            let inside = [xs.start, ys.start, xs.end, ys.end];
+            let right = (gap, -gap - lift);
+            let offsets = place_labels(&at, &sizes, right, MARKER + 1, inside);
+            for (p, (dx, dy)) in shown.iter().zip(offsets) {
                 c.draw_series([EmptyElement::at(log(p))
                     + plotters::element::Text::new(
                         p.label.clone(),
-                        ((0.5 * em) as i32, -(0.5 * em) as i32),
+                        (dx, dy + lift),
                         font.clone(),
                     )])?;
             }
@@ -243,5 +325,33 @@ mod tests {
             (f64::NAN, 0.1),
         ];
         assert_eq!(pareto(&points), vec![0, 3]);
+    }
+
+    #[test]
+    fn labels_of_coinciding_points_do_not_overlap() {
+        // Two points 3 px apart (MuJoCo's Euler and implicitfast at one step), a third alone,
+        // and one at the right edge: the lone label stays right of its point, the second of
+        // the pair goes left of its own, the edge's goes left.
+        let at = [(100, 100), (100, 97), (300, 100), (395, 200)];
+        let sizes = [(40, 16); 4];
+        let offsets = place_labels(&at, &sizes, (8, -8), 6, [0, 0, 400, 300]);
+        assert_eq!(offsets, [(8, -8), (-48, -8), (8, -8), (-48, -8)]);
+        let boxes: Vec<PixelBox> = at
+            .iter()
+            .zip(&offsets)
+            .map(|(&(x, y), &(dx, dy))| [x + dx, y + dy, x + dx + 40, y + dy + 16])
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                assert_eq!(overlap(*a, *b), 0, "{a:?} {b:?}");
+            }
+            for &(x, y) in &at {
+                assert_eq!(
+                    overlap(*a, [x - 6, y - 6, x + 6, y + 6]),
+                    0,
+                    "{a:?} ({x}, {y})"
+                );
+            }
+        }
     }
 }
