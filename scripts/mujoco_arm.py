@@ -1,6 +1,6 @@
 """MuJoCo's side of `underarm bench` on an arm of the scene's values: the MJCF made here from
 them (read with everything else from the JSON file named by the first argument, so the two
-cannot drift), and one of two jobs (`job`):
+cannot drift), and one of three jobs (`job`):
 
 - "swing": the pendubot swing-up in a Python loop, RK4 at the scene's control period, the same
   controller (the feedforward and time-varying LQR gains underarm computed, then its LQR at the
@@ -22,7 +22,8 @@ cannot drift), and one of two jobs (`job`):
 
 The arm's keys: link1/link2 ({length, mass, com, inertia about the COM}), rotor_inertia,
 friction ([[viscous, coulomb]] per joint), gravity, down, torque_limit. Run by `underarm bench`
-(see `scripts/mujoco-venv` for a Python that has MuJoCo)."""
+(see `scripts/mujoco-venv` for a Python that has MuJoCo), and its `mjcf` by
+`python/bench/bench.py`."""
 import json
 import math
 import sys
@@ -31,7 +32,7 @@ import time
 import mujoco
 
 ARM = """<mujoco model="pendubot">
-  <!-- Written by scripts/mujoco_pendubot.py from the scene's values. -->
+  <!-- Written by scripts/mujoco_arm.py from the scene's values. -->
   <option timestep="{dt!r}" integrator="{integrator}" gravity="{gx!r} 0 {gz!r}">
     <flag contact="disable"/>
   </option>
@@ -218,4 +219,5 @@ def main():
     print(json.dumps(job(s)))
 
 
-main()
+if __name__ == "__main__":
+    main()

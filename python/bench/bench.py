@@ -5,25 +5,30 @@
 2. The 300 s experiment (1 ms steps, PD on joint 1, free elbow) driven from Python through
    `underarm.run`, against a MuJoCo user's Python `mj_step` loop with the same controller on the
    same arm (Arai & Tachi's Table I), each recording every step in memory; then the same with
-   the trace written to CSV. The ratio is underarm's time over MuJoCo's (aim: 0.5).
+   the trace written to CSV. The ratio is underarm's time over MuJoCo's (aim: 0.5). MuJoCo's
+   model is the scene's arm as `scripts/mujoco_arm.py` writes it for `underarm bench`.
 
-    pip install ./python mujoco && python python/bench/bench.py [--quick]
+    scripts/mujoco-venv                                   # target/mujoco-venv, with MuJoCo
+    target/mujoco-venv/bin/pip install ./python
+    target/mujoco-venv/bin/python python/bench/bench.py [--quick]
 
 Each timing is the best of `--repeats` runs, alternated so that both see the same machine load.
 """
 
 import argparse
 import os
+import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 import underarm
 
 KP, KD, SETPOINT = 60.0, 8.0, 1.0
-# Table I's joint-1 friction (N m s/rad, N m) and a 12 N m actuator, written into both models
-# rather than left to underarm's defaults.
+# Table I's joint-1 friction (N m s/rad, N m) and a 12 N m actuator, written into the scene
+# rather than left to underarm's defaults (MuJoCo's model is written from the scene).
 VISCOUS, COULOMB, TORQUE_LIMIT = 2.2, 4.3, 12.0
 
 SCENE = f"""
@@ -45,24 +50,34 @@ kp = {KP}
 kd = {KD}
 """
 
-# Arai & Tachi's Table I arm (underarm's default links) in MJCF: a horizontal plane (no
-# gravity), the joint-1 friction and torque limit above, a free elbow, RK4 at 1 ms.
-MJCF = f"""
-<mujoco model="underarm-table1">
-  <option timestep="0.001" integrator="RK4" gravity="0 0 0"/>
-  <worldbody>
-    <body name="link1">
-      <joint name="j1" type="hinge" axis="0 0 1" damping="{VISCOUS}" frictionloss="{COULOMB}"/>
-      <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.24 0.24 0.4675"/>
-      <body name="link2" pos="0.3 0 0">
-        <joint name="j2" type="hinge" axis="0 0 1"/>
-        <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.004 0.004 0.0075"/>
-      </body>
-    </body>
-  </worldbody>
-  <actuator><motor joint="j1" ctrllimited="true" ctrlrange="-{TORQUE_LIMIT} {TORQUE_LIMIT}"/></actuator>
-</mujoco>
-"""
+# The MJCF is written from the scene by the writer `underarm bench` runs MuJoCo with, so that
+# the two models cannot disagree.
+SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
+
+
+def mjcf(scene):
+    """The scene's arm in MJCF, as `scripts/mujoco_arm.py` writes it: its links, joint-1 rotor
+    inertia, both joints' friction, gravity and the motor's torque limit, RK4 at the scene's
+    control period."""
+    sys.path.insert(0, str(SCRIPTS))
+    import mujoco_arm
+
+    def link(i):
+        return {k: scene.get(f"arm.link{i}.{k}") for k in ("length", "mass", "com", "inertia")}
+
+    arm = {
+        "link1": link(1),
+        "link2": link(2),
+        "rotor_inertia": scene.get("arm.joint1.rotor_inertia"),
+        "friction": [
+            [scene.get(f"arm.joint{j}.viscous"), scene.get(f"arm.joint{j}.coulomb")]
+            for j in (1, 2)
+        ],
+        "gravity": scene.get("plant.gravity"),
+        "down": scene.get("plant.down"),
+        "torque_limit": scene.get("actuator.torque_limit"),
+    }
+    return mujoco_arm.mjcf(arm, scene.get("control_period"), "RK4")
 
 
 def pd(m):
@@ -86,12 +101,12 @@ def underarm_builtin(scene):
     return elapsed
 
 
-def mujoco_loop(mujoco, steps, out=None):
+def mujoco_loop(mujoco, xml, initial, steps, out=None):
     """What a MuJoCo user writes: the controller in Python, mj_step, every step logged."""
     start = time.perf_counter()
-    model = mujoco.MjModel.from_xml_string(MJCF)
+    model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
-    data.qpos[1] = np.pi / 6
+    data.qpos[:] = initial
     log = np.empty((steps, 6))
     for k in range(steps):
         phi, phi_dot = data.qpos[0], data.qvel[0]
@@ -128,8 +143,10 @@ def main():
     try:
         import mujoco
     except ImportError:
-        print("MuJoCo is not installed (pip install mujoco): no comparison")
+        print("MuJoCo is not installed (scripts/mujoco-venv makes a venv with it): no comparison")
         return
+    xml = mjcf(scene)
+    initial = [scene.get("initial.phi"), scene.get("initial.psi")]
     with tempfile.TemporaryDirectory() as tmp:
         rows = []
         for label, out_u, out_m in [
@@ -139,7 +156,7 @@ def main():
             u, m = [], []
             for _ in range(r):
                 u.append(underarm_run(scene, out_u))
-                m.append(mujoco_loop(mujoco, steps, out_m))
+                m.append(mujoco_loop(mujoco, xml, initial, steps, out_m))
             rows.append((label, min(u), min(m)))
     print(f"against MuJoCo {mujoco.__version__}'s Python mj_step loop, the same PD in Python:")
     for label, u, m in rows:
