@@ -8,9 +8,9 @@ hinges, 5 steps of 10 ms an env step) vectorized by Gymnasium (`sync`: one proce
 `--async` also `async`, a process an env), each given seeded uniform random actions, autoresetting as its
 episodes end. The ratio is underarm's steps per second over MuJoCo's fastest mode's (aim: 2).
 
-    python3 -m venv target/bench-venv
-    target/bench-venv/bin/pip install "gymnasium[mujoco]" "./python[gym]"
-    target/bench-venv/bin/python python/bench/vec_env.py [--steps 1000] [--repeats 3]
+    scripts/mujoco-venv                                   # target/mujoco-venv, with MuJoCo
+    target/mujoco-venv/bin/pip install "./python[gym]" "gymnasium[mujoco]"
+    target/mujoco-venv/bin/python python/bench/vec_env.py [--steps 1000] [--repeats 3]
 
 Each timing is the best of `--repeats`, alternated so that every side sees the same load.
 """
