@@ -55,10 +55,10 @@ kd = {KD}
 SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
 
 
-def mjcf(scene):
+def mjcf(scene, timestep, integrator):
     """The scene's arm in MJCF, as `scripts/mujoco_arm.py` writes it: its links, joint-1 rotor
-    inertia, both joints' friction, gravity and the motor's torque limit, RK4 at the scene's
-    control period."""
+    inertia, both joints' friction, gravity and the motor's torque limit, `integrator` at steps
+    of `timestep` s."""
     sys.path.insert(0, str(SCRIPTS))
     import mujoco_arm
 
@@ -77,7 +77,7 @@ def mjcf(scene):
         "down": scene.get("plant.down"),
         "torque_limit": scene.get("actuator.torque_limit"),
     }
-    return mujoco_arm.mjcf(arm, scene.get("control_period"), "RK4")
+    return mujoco_arm.mjcf(arm, timestep, integrator)
 
 
 def pd(m):
@@ -145,7 +145,7 @@ def main():
     except ImportError:
         print("MuJoCo is not installed (scripts/mujoco-venv makes a venv with it): no comparison")
         return
-    xml = mjcf(scene)
+    xml = mjcf(scene, scene.get("control_period"), "RK4")
     initial = [scene.get("initial.phi"), scene.get("initial.psi")]
     with tempfile.TemporaryDirectory() as tmp:
         rows = []

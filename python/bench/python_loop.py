@@ -2,8 +2,9 @@
 measured in one run on this machine.
 
 The run: bench.py's PD on joint 1 (Table I's arm, joint-1 viscous friction 2.2 N m s/rad with
-Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the controller in Python once per 1 ms control period on the true state,
-the torque held over the period. Each engine's max |psi error| over the run is taken against
+Table I's Coulomb 4.3 N m and without, a 12 N m limit, the elbow free from psi = pi/6), the
+controller in Python once per 1 ms control period on the true state, the torque held over the
+period. Each engine's max |psi error| over the run is taken against
 the exact reference, underarm's analytic plant (RK4 with exact stick/slip) at 64 substeps
 (its own error: the difference from 16 substeps, printed). underarm runs Rapier at 1 substep
 with 1, 2, 4 (its default) and 8 solver iterations (Rapier's multibody takes each iteration as
@@ -12,10 +13,14 @@ analytic plant at 1 substep; MuJoCo runs each of Euler, implicitfast and RK4 at 
 and 0.125 ms (a control period of several steps holds the torque). For each underarm setting
 the MuJoCo setting compared is the cheapest whose error is at most 1.25 times underarm's: equal
 accuracy. The ratio is underarm's time over that setting's (aim: 0.5); each loop keeps every
-period's state (underarm in its trace, read at the end; MuJoCo in a numpy array). The load
-average is printed at the start and the end.
+period's state (underarm in its trace, read at the end; MuJoCo in a numpy array). MuJoCo's
+model is the scene's arm as `scripts/mujoco_arm.py` writes it for `underarm bench` (bench.py's
+`mjcf`), started from the scene's initial angles. The load average is printed at the start and
+the end.
 
-    python python/bench/python_loop.py [--duration 30] [--repeats 3]   # with `mujoco` installed
+    scripts/mujoco-venv                                   # target/mujoco-venv, with MuJoCo
+    target/mujoco-venv/bin/pip install ./python
+    target/mujoco-venv/bin/python python/bench/python_loop.py [--duration 30] [--repeats 3]
 
 A time is the CPU time of the loop's thread (`time.thread_time`: on a loaded machine the wall
 time is mostly other processes' turns). Every setting of both engines is timed once a round,
@@ -30,6 +35,7 @@ import time
 import numpy as np
 
 import underarm
+from bench import mjcf
 
 KP, KD, SETPOINT = 60.0, 8.0, 1.0
 VISCOUS, TORQUE_LIMIT = 2.2, 12.0
@@ -54,23 +60,6 @@ substeps = {{substeps}}
 solver_iterations = {{iterations}}
 """
 
-MJCF = f"""
-<mujoco model="underarm-table1">
-  <option timestep="{{timestep}}" integrator="{{integrator}}" gravity="0 0 0"/>
-  <worldbody>
-    <body name="link1">
-      <joint name="j1" type="hinge" axis="0 0 1" damping="{VISCOUS}" frictionloss="{{coulomb}}"/>
-      <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.24 0.24 0.4675"/>
-      <body name="link2" pos="0.3 0 0">
-        <joint name="j2" type="hinge" axis="0 0 1"/>
-        <inertial pos="0.15 0 0" mass="1.0" diaginertia="0.004 0.004 0.0075"/>
-      </body>
-    </body>
-  </worldbody>
-  <actuator><motor joint="j1" ctrllimited="true" ctrlrange="-{TORQUE_LIMIT} {TORQUE_LIMIT}"/></actuator>
-</mujoco>
-"""
-
 
 def scene(duration, coulomb, engine="rapier", substeps=1, iterations=4):
     text = SCENE.format(
@@ -91,14 +80,15 @@ def underarm_loop(s):
     return time.thread_time() - start, np.append(psi, sim.state[1])
 
 
-def mujoco_loop(mujoco, steps, coulomb, integrator, timestep):
+def mujoco_loop(mujoco, s, integrator, timestep):
     """What a MuJoCo user writes: the state, the controller, mj_step for the period, logged."""
+    xml = mjcf(s, timestep, integrator)
     start = time.thread_time()
-    xml = MJCF.format(coulomb=coulomb, integrator=integrator, timestep=timestep)
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
-    data.qpos[1] = np.pi / 6
+    data.qpos[:] = [s.get("initial.phi"), s.get("initial.psi")]
     per_period = round(PERIOD / timestep)
+    steps = s.steps
     log = np.empty((steps + 1, 4))
     for k in range(steps):
         phi, phi_dot = data.qpos[0], data.qvel[0]
@@ -124,7 +114,8 @@ MUJOCO = [(i, h) for i in ["Euler", "implicitfast", "RK4"] for h in [1e-3, 5e-4,
 
 
 def case(mujoco, duration, coulomb, repeats):
-    steps = scene(duration, coulomb).steps
+    base = scene(duration, coulomb)
+    steps = base.steps
     _, reference = underarm_loop(scene(duration, coulomb, "analytic", 64))
     _, coarser = underarm_loop(scene(duration, coulomb, "analytic", 16))
     print(f"joint-1 Coulomb friction {coulomb} N m; reference: analytic, 64 substeps (against 16:"
@@ -141,7 +132,7 @@ def case(mujoco, duration, coulomb, repeats):
             times.setdefault(label, []).append(t)
             errors.setdefault(label, np.max(np.abs(psi - reference)))
         for setting in MUJOCO:
-            t, psi = mujoco_loop(mujoco, steps, coulomb, *setting)
+            t, psi = mujoco_loop(mujoco, base, *setting)
             times.setdefault(setting, []).append(t)
             errors.setdefault(setting, np.max(np.abs(psi - reference)))
     best = {k: min(v) for k, v in times.items()}
