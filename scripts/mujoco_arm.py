@@ -23,7 +23,7 @@ cannot drift), and one of three jobs (`job`):
 The arm's keys: link1/link2 ({length, mass, com, inertia about the COM}), rotor_inertia,
 friction ([[viscous, coulomb]] per joint), gravity, down, torque_limit. Run by `underarm bench`
 (see `scripts/mujoco-venv` for a Python that has MuJoCo), and its `mjcf` by
-`python/bench/bench.py`."""
+`python/bench/bench.py` and, through it, `python/bench/python_loop.py`."""
 import json
 import math
 import sys
