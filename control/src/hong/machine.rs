@@ -780,6 +780,34 @@ impl Machine {
             // ends on the same last periods of the same model, and misses as far (the grid:
             // 4 of 32 corners within 1e-3 rad with the start-over, 19 without)
             self.index += 1;
+        } else if e1.is_some()
+            && matches!(self.stage, Stage::Trim(k) if k < SETTLE)
+            && remaining.abs() <= 2.0 * SHORT
+            && x[1].abs() <= TRIM_RATE
+            && (remaining < -tol
+                || (toward <= 0.0 && remaining > tol)
+                || (toward > 0.0 && remaining <= tol))
+        {
+            // with feedback, a free joint near the target read past it or turned back while the
+            // fit's fresh window is unsettled: no start-over yet. The second stage's first
+            // boundary reads the first stage's window, whose joint-1 fit has just seen the
+            // amplitude fall 6-25 times, and the next few a window of one to five small periods
+            // (model_error_grid_free.toml, COM -20 %: corner 2 read +2.4e-4 rad/s for the true
+            // -4.9e-4, corner 27 -3.5e-3 for -6.3e-4 and joint 2 about 2e-3 rad nearer the
+            // target than it was, both still moving on towards it); braked gently meanwhile,
+            // as over `SHORT` at least
+            self.alpha = braking_amplitude(&j2, self.target[0], x[1], remaining.abs().max(SHORT))
+                .min(self.s.alpha_max);
+        } else if e1.is_some()
+            && !j2.passive()
+            && toward > 0.0
+            && remaining.abs() <= tol
+            && x[1].abs() <= self.s.rest_rate
+        {
+            // with feedback, a free joint on the target, too slow for a plan within
+            // `TRIM_PERIODS` and not yet under `rest_rate / 2`: braked over the tolerance, not
+            // started over
+            self.alpha = braking_amplitude(&j2, self.target[0], x[1], tol).min(self.s.alpha_max);
         } else if remaining < -tol || (toward > 0.0 && remaining <= tol) {
             // past the target, or on it too fast for `alpha_max` to stop it
             self.start_over(x, t, Event::Overshoot);
