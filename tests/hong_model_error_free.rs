@@ -21,9 +21,9 @@ const BAND: f64 = 1e-3;
 const HOLD: f64 = 10.0;
 
 /// The corners that land and hold (docs/hong.md#the-free-joint-against-a-wrong-model).
-const HOLDING: [usize; 29] = [
-    0, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 21, 22, 23, 24, 25, 26, 27, 28,
-    29, 30, 31,
+const HOLDING: [usize; 31] = [
+    0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26,
+    27, 28, 29, 30, 31,
 ];
 
 fn lookup(row: &Row, key: &str) -> f64 {

@@ -126,7 +126,8 @@ const LANDING_PERIODS: usize = 20;
 /// its fit free of the first stage's large ones.
 const SHORT: f64 = 2e-3;
 
-/// The rate the first stage leaves, rad/s (see [`SHORT`]).
+/// The rate the first stage leaves, rad/s (see [`SHORT`]); with feedback, a round's measured
+/// arrival may raise it for the next (`Machine::short_rate`).
 const SHORT_RATE: f64 = 2e-3;
 
 /// The fastest joint the second stage starts on where the first cannot reach its end, rad/s:
@@ -219,6 +220,9 @@ pub struct Machine {
     /// from (taken by the controller, [`Machine::take_restart`]).
     stage: Stage,
     restart: Option<[f64; 2]>,
+    /// The rate the first stage plans to leave ([`SHORT_RATE`], or more as learned with
+    /// feedback: [`Machine::fine`]).
+    short_rate: f64,
     /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
     /// slide to rest starts there).
     stop: Option<[f64; 2]>,
@@ -259,6 +263,7 @@ impl Machine {
             landing: None,
             stage: Stage::Approach,
             restart: None,
+            short_rate: SHORT_RATE,
             stop: None,
             nudges: 0,
             nudging: false,
@@ -723,7 +728,7 @@ impl Machine {
                         tol,
                         e1,
                         self.landing.map(|l| l.periods - 1),
-                        Some(self.approach * SHORT_RATE),
+                        Some(self.approach * self.short_rate),
                     );
                     if let Some(l) = l {
                         self.landing = Some(l);
@@ -751,7 +756,21 @@ impl Machine {
                     self.restart = Some(x);
                     self.landing = None;
                 }
-                Stage::Trim(k) => self.stage = Stage::Trim(k + 1),
+                Stage::Trim(k) => {
+                    self.stage = Stage::Trim(k + 1);
+                    if e1.is_some() && k + 1 == SETTLE {
+                        // with feedback, what the first stage left, read once the fresh window
+                        // has settled, sets the rate the next round's first stage plans to
+                        // leave: `SHORT_RATE` and what this one fell short by (under a wrong
+                        // model the first stage's fit may read joint 2 1e-3-3e-3 rad/s faster
+                        // towards the target than it is, and it stalls or turns short of it:
+                        // docs/hong.md#the-free-joint-against-a-wrong-model), at most
+                        // `TRIM_RATE / 2`, which the second stage stops over `SHORT` at uniform
+                        // deceleration on an amplitude of about 0.13 / d
+                        let short = self.short_rate - toward;
+                        self.short_rate = (SHORT_RATE + short).clamp(SHORT_RATE, 0.5 * TRIM_RATE);
+                    }
+                }
             }
         }
         let periods = if j2.passive() {
