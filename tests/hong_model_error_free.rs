@@ -2,7 +2,7 @@
 //! corners of `scenes/hong/model_error_grid_free.toml` (0.5 rad -> pi/4; link-2 inertia, mass
 //! and COM each 20 % off and joint 1's viscous and Coulomb friction each 50 % off, in the plant
 //! only; Rapier at its default solver settings). Prints the table docs/hong.md shows and holds
-//! the corners that land within 1e-3 rad and stay there for 10 s after the stop.
+//! every corner to land within 1e-3 rad and stay there for 10 s after the stop.
 
 #![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 
@@ -19,12 +19,6 @@ const BAND: f64 = 1e-3;
 
 /// How long a landing is held to the band after the stop, s.
 const HOLD: f64 = 10.0;
-
-/// The corners that land and hold (docs/hong.md#the-free-joint-against-a-wrong-model).
-const HOLDING: [usize; 31] = [
-    0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26,
-    27, 28, 29, 30, 31,
-];
 
 fn lookup(row: &Row, key: &str) -> f64 {
     row.values
@@ -84,7 +78,7 @@ fn per_period_feedback_lands_free_joint_corners_of_the_grid() {
         );
     }
     println!("holding: {} of {}: {holding:?}", holding.len(), rows.len());
-    for c in HOLDING {
-        assert!(holding.contains(&c), "corner {c} no longer holds");
+    for c in 0..rows.len() {
+        assert!(holding.contains(&c), "corner {c} does not hold");
     }
 }

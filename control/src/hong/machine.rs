@@ -126,8 +126,8 @@ const LANDING_PERIODS: usize = 20;
 /// its fit free of the first stage's large ones.
 const SHORT: f64 = 2e-3;
 
-/// The rate the first stage leaves, rad/s (see [`SHORT`]); with feedback, a round's measured
-/// arrival may raise it for the next (`Machine::short_rate`).
+/// The rate the first stage leaves, rad/s (see [`SHORT`]); with feedback, doubled for the next
+/// rounds after a second stage turned back short of the target (`Machine::short_rate`).
 const SHORT_RATE: f64 = 2e-3;
 
 /// The fastest joint the second stage starts on where the first cannot reach its end, rad/s:
@@ -220,8 +220,8 @@ pub struct Machine {
     /// from (taken by the controller, [`Machine::take_restart`]).
     stage: Stage,
     restart: Option<[f64; 2]>,
-    /// The rate the first stage plans to leave ([`SHORT_RATE`], or more as learned with
-    /// feedback: [`Machine::fine`]).
+    /// The rate the first stage plans to leave: [`SHORT_RATE`], with feedback twice that after
+    /// a second stage turned back short of the target ([`Machine::fine`]).
     short_rate: f64,
     /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
     /// slide to rest starts there).
@@ -756,21 +756,7 @@ impl Machine {
                     self.restart = Some(x);
                     self.landing = None;
                 }
-                Stage::Trim(k) => {
-                    self.stage = Stage::Trim(k + 1);
-                    if e1.is_some() && k + 1 == SETTLE {
-                        // with feedback, what the first stage left, read once the fresh window
-                        // has settled, sets the rate the next round's first stage plans to
-                        // leave: `SHORT_RATE` and what this one fell short by (under a wrong
-                        // model the first stage's fit may read joint 2 1e-3-3e-3 rad/s faster
-                        // towards the target than it is, and it stalls or turns short of it:
-                        // docs/hong.md#the-free-joint-against-a-wrong-model), at most
-                        // `TRIM_RATE / 2`, which the second stage stops over `SHORT` at uniform
-                        // deceleration on an amplitude of about 0.13 / d
-                        let short = self.short_rate - toward;
-                        self.short_rate = (SHORT_RATE + short).clamp(SHORT_RATE, 0.5 * TRIM_RATE);
-                    }
-                }
+                Stage::Trim(k) => self.stage = Stage::Trim(k + 1),
             }
         }
         let periods = if j2.passive() {
@@ -820,17 +806,30 @@ impl Machine {
         } else if e1.is_some()
             && !j2.passive()
             && toward > 0.0
-            && remaining.abs() <= tol
+            && remaining >= -2.0 * tol
+            && remaining <= tol
             && x[1].abs() <= self.s.rest_rate
         {
-            // with feedback, a free joint on the target, too slow for a plan within
-            // `TRIM_PERIODS` and not yet under `rest_rate / 2`: braked over the tolerance, not
-            // started over
+            // with feedback, a free joint on the target (or read past it by no more than a
+            // tolerance more: at the second stage's amplitudes the fitted angle jumps by up to
+            // 1.6e-4 rad between boundaries, model_error_grid_free.toml's corner 3), too slow
+            // for a plan within `TRIM_PERIODS` and not yet under `rest_rate / 2`: braked over
+            // the tolerance, not started over
             self.alpha = braking_amplitude(&j2, self.target[0], x[1], tol).min(self.s.alpha_max);
         } else if remaining < -tol || (toward > 0.0 && remaining <= tol) {
             // past the target, or on it too fast for `alpha_max` to stop it
             self.start_over(x, t, Event::Overshoot);
         } else if toward <= 0.0 && remaining > tol {
+            if e1.is_some() && matches!(self.stage, Stage::Trim(_)) {
+                // with feedback, a second stage that finds joint 2 turned back short of the
+                // target had it left too slow by the first: under a wrong model the first
+                // stage's fit may read joint 2 faster towards the target than it is by more
+                // than `SHORT_RATE` (by 1e-3-3e-3 rad/s on model_error_grid_free.toml's COM
+                // -20 % corners). The next rounds' first stage leaves twice as much,
+                // `TRIM_RATE / 2`, which the second stage stops over `SHORT` at uniform
+                // deceleration on an amplitude of about 0.13 / d
+                self.short_rate = 0.5 * TRIM_RATE;
+            }
             self.start_over(x, t, Event::ShortTurn);
         } else if toward <= 0.0 {
             // turned within the tolerance: as near rest as a one-way flow allows
