@@ -126,7 +126,8 @@ const LANDING_PERIODS: usize = 20;
 /// its fit free of the first stage's large ones.
 const SHORT: f64 = 2e-3;
 
-/// The rate the first stage leaves, rad/s (see [`SHORT`]).
+/// The rate the first stage leaves, rad/s (see [`SHORT`]); with feedback, doubled for the next
+/// rounds after a second stage turned back short of the target (`Machine::short_rate`).
 const SHORT_RATE: f64 = 2e-3;
 
 /// The fastest joint the second stage starts on where the first cannot reach its end, rad/s:
@@ -219,6 +220,9 @@ pub struct Machine {
     /// from (taken by the controller, [`Machine::take_restart`]).
     stage: Stage,
     restart: Option<[f64; 2]>,
+    /// The rate the first stage plans to leave: [`SHORT_RATE`], with feedback twice that after
+    /// a second stage turned back short of the target ([`Machine::fine`]).
+    short_rate: f64,
     /// Joint 2 as the last boundary of the landing found it, once joint 1 has returned (the
     /// slide to rest starts there).
     stop: Option<[f64; 2]>,
@@ -259,6 +263,7 @@ impl Machine {
             landing: None,
             stage: Stage::Approach,
             restart: None,
+            short_rate: SHORT_RATE,
             stop: None,
             nudges: 0,
             nudging: false,
@@ -723,7 +728,7 @@ impl Machine {
                         tol,
                         e1,
                         self.landing.map(|l| l.periods - 1),
-                        Some(self.approach * SHORT_RATE),
+                        Some(self.approach * self.short_rate),
                     );
                     if let Some(l) = l {
                         self.landing = Some(l);
@@ -780,10 +785,51 @@ impl Machine {
             // ends on the same last periods of the same model, and misses as far (the grid:
             // 4 of 32 corners within 1e-3 rad with the start-over, 19 without)
             self.index += 1;
+        } else if e1.is_some()
+            && matches!(self.stage, Stage::Trim(k) if k < SETTLE)
+            && remaining.abs() <= 2.0 * SHORT
+            && x[1].abs() <= TRIM_RATE
+            && (remaining < -tol
+                || (toward <= 0.0 && remaining > tol)
+                || (toward > 0.0 && remaining <= tol))
+        {
+            // with feedback, a free joint near the target read past it or turned back while the
+            // fit's fresh window is unsettled: no start-over yet. The second stage's first
+            // boundary reads the first stage's window, whose joint-1 fit has just seen the
+            // amplitude fall 6-25 times, and the next few a window of one to five small periods
+            // (model_error_grid_free.toml, COM -20 %: corner 2 read +2.4e-4 rad/s for the true
+            // -4.9e-4, corner 27 -3.5e-3 for -6.3e-4 and joint 2 about 2e-3 rad nearer the
+            // target than it was, both still moving on towards it); braked gently meanwhile,
+            // as over `SHORT` at least
+            self.alpha = braking_amplitude(&j2, self.target[0], x[1], remaining.abs().max(SHORT))
+                .min(self.s.alpha_max);
+        } else if e1.is_some()
+            && !j2.passive()
+            && toward > 0.0
+            && remaining >= -2.0 * tol
+            && remaining <= tol
+            && x[1].abs() <= self.s.rest_rate
+        {
+            // with feedback, a free joint on the target (or read past it by no more than a
+            // tolerance more: at the second stage's amplitudes the fitted angle jumps by up to
+            // 1.6e-4 rad between boundaries, model_error_grid_free.toml's corner 3), too slow
+            // for a plan within `TRIM_PERIODS` and not yet under `rest_rate / 2`: braked over
+            // the tolerance, not started over
+            self.alpha = braking_amplitude(&j2, self.target[0], x[1], tol).min(self.s.alpha_max);
         } else if remaining < -tol || (toward > 0.0 && remaining <= tol) {
             // past the target, or on it too fast for `alpha_max` to stop it
             self.start_over(x, t, Event::Overshoot);
         } else if toward <= 0.0 && remaining > tol {
+            if e1.is_some() && matches!(self.stage, Stage::Trim(_)) {
+                // with feedback, a second stage that finds joint 2 turned back short of the
+                // target had it left too slow by the first: under a wrong model the first
+                // stage's fit may read joint 2 faster towards the target than it is by more
+                // than `SHORT_RATE` (by 1e-3-3e-3 rad/s on model_error_grid_free.toml's COM
+                // -20 % corners). The next rounds' first stage leaves twice as much,
+                // `TRIM_RATE / 2`, which the second stage stops over `SHORT` at uniform
+                // deceleration on an amplitude of about 0.13 / d
+                self.short_rate = 0.5 * TRIM_RATE;
+            }
             self.start_over(x, t, Event::ShortTurn);
         } else if toward <= 0.0 {
             // turned within the tolerance: as near rest as a one-way flow allows
