@@ -168,9 +168,10 @@ enum Outcome {
 /// lies over the saddle); 1.35 -> 2.75, 1.8 -> 0.8, 1.8 -> 0.35, 1.4 -> 2.2 and 0.2 -> 1.65
 /// (`out_of_reach`: the first pass turns short of the target; 1.8 -> 0.8 and 1.4 -> 2.2 landed on
 /// a second pass, which the rule does not count on); 3.0 -> 1.45 (`out_of_time`: its crossing,
-/// capped for a target near the centre, comes after 44 s of the 40 s run); 0.2 -> 1.7 and
-/// 0.4 -> 1.8 (`landing_band`: the landing takes over at the crossing; from 0.2, 0.7 and 1.3
-/// the move to 1.8 did not land, from 0.4, 1.0 and 1.45 it did). Across the centre, 2.9 -> 1.45 and
+/// capped for a target near the centre, comes after 44 s of the 40 s run); 0.2 -> 1.7
+/// (`landing_band`: the landing takes over at the crossing, whose rate slides joint 2 on the
+/// friction alone 0.043 of the 0.115 rad out to the target). 0.4 -> 1.8 lands (its crossing
+/// slides it 0.31 of 0.22 rad: the landing only brakes). Across the centre, 2.9 -> 1.45 and
 /// 2.7 -> 1.4 land on the crossing capped by the friction (under eq. 33's frictionless cap on
 /// `alpha1` they crept or turned short).
 #[test]
@@ -179,7 +180,7 @@ fn passive_moves_land_or_are_refused_with_the_reason() {
     const GRID: [(f64, f64, Outcome); 25] = [
         (0.2, 1.7, Refused("landing_band")),
         (2.9, 1.45, Lands),
-        (0.4, 1.8, Refused("landing_band")),
+        (0.4, 1.8, Lands),
         (2.7, 1.4, Lands),
         (1.7, 0.3, Refused("no_crossing")),
         (1.35, 2.75, Refused("out_of_reach")),

@@ -92,12 +92,15 @@ pub enum PlanError {
         image: f64,
     },
     /// A passive joint's rest target whose `omega1` image lies within `delta` of the centre, so
-    /// that the landing takes over at the crossing ([`crate::hong::out_of_reach::check`]).
+    /// that the landing takes over at the crossing, and which the crossing's rate does not carry
+    /// to on the friction alone ([`crate::hong::out_of_reach::check`]).
     #[error(
         "the target {to:.4} rad has its omega1 image, where the crossing is capped to stop, at \
          {image:.4} rad, within delta = {delta} of the centre: the landing at omega2 takes over at \
-         the crossing and must carry joint 2 further out than the crossing was capped for, \
-         against its friction (Hong eq. 33, 38)"
+         the crossing, at {rate:.4} rad/s, from which joint 2 slides {slide:.4} rad on its \
+         friction alone, short of the {needed:.4} rad out to the target's omega2 image: the \
+         landing would have to carry it on the ripple's relief of the friction, where the \
+         averaged drive brakes it too (Hong eq. 32, 38)"
     )]
     LandingBand {
         /// The rest target, rad.
@@ -106,6 +109,12 @@ pub enum PlanError {
         image: f64,
         /// `delta`, rad.
         delta: f64,
+        /// The plan's centre crossing, rad/s.
+        rate: f64,
+        /// How far joint 2 slides from that rate on its friction alone, rad.
+        slide: f64,
+        /// How far the target's `omega2` image lies from the centre, rad.
+        needed: f64,
     },
     /// A free joint's Pattern #1 whose turn back, seen at the first boundary after the turn,
     /// already comes back faster than the landing can stop on the target

@@ -4,6 +4,7 @@
 
 use super::averaging::{Averaged, Phase, invariant};
 use super::error::PlanError;
+use super::landing::Joint2;
 use super::machine::Settings;
 use super::patterns::{Base, Pattern};
 use super::reach::{Crossing, HORIZON, REACH};
@@ -24,10 +25,14 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// - a target beyond the furthest turn any amplitude up to `alpha_max`, held, gives from that
 ///   crossing, measured at the target's image at `omega2`, where the landing stops joint 2;
 /// - a target whose `omega1` image, the one the crossing was capped on, lies within `delta` of
-///   the centre while its `omega2` image lies further out: the landing (`omega2`) takes over at
-///   the crossing and must carry joint 2 further than the cap planned for, under an amplitude
-///   that leaves it to its friction (0.2 -> 1.7: 0.71 where the cap planned 1.5; it crept and
-///   turned 0.034 rad short), while a crossing capped on the `omega2` image ran past the target;
+///   the centre while its `omega2` image lies further out, and whose `omega2` image the crossing's
+///   rate does not reach on the friction alone (joint 1 held, [`Joint2::coast`]): the landing
+///   (`omega2`) takes over at the crossing and would have to carry joint 2 the rest of the way on
+///   the ripple's relief of the Coulomb friction, under amplitudes whose averaged drive brakes it
+///   too (0.2 -> 1.7: 0.067 rad/s slides 0.043 rad of the 0.115 needed; eq. 40 held `alpha_max`
+///   and turned it 0.03 rad short; from none of 14 starts 0.2-1.45 did 1.7 land), while a
+///   crossing that slides past the image leaves the landing only braking (to 1.8, 0.187 rad/s
+///   sliding 0.31 of 0.22 rad, 9 of the 14 land, 0.4 -> 1.8 among them: docs/hong.md);
 /// - a first pass, the crossing and the turn under `REACH * alpha_max` after it, longer than
 ///   the `time` the run leaves the vibration (3.0 -> 1.45: `alpha1` capped to 0.47 crosses after
 ///   44 s).
@@ -78,11 +83,21 @@ pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), Plan
             image: image2,
         });
     }
-    if near == image1 && image1 != image2 && (image1 - centre).abs() < s.delta {
+    let slide = Joint2 {
+        d: s.d,
+        f_v: s.f_v,
+        f_c: s.f_c,
+    }
+    .coast(rate);
+    let needed = (image2 - centre).abs();
+    if near == image1 && image1 != image2 && (image1 - centre).abs() < s.delta && slide < needed {
         return Err(PlanError::LandingBand {
             to: target,
             image: image1,
             delta: s.delta,
+            rate,
+            slide,
+            needed,
         });
     }
     let pass = crossing + j.turn_timed(reach, [centre, way * rate]).1;
