@@ -109,6 +109,17 @@ pub enum Feedback {
     PerPeriod,
 }
 
+/// Amplitudes tried from 0 up to the re-aim's for the one that carries a passive joint furthest
+/// ([`Machine::coast_on_friction`]), and bisection passes onto the target from there.
+const COAST_AMPLITUDES: usize = 40;
+const COAST_BISECTIONS: usize = 30;
+
+/// How many times the way left the friction alone must slide joint 2 for eq. 40's braking to
+/// stand ([`Machine::coast_on_friction`]): at 1 the cruise of 1.0 -> 2.9 was still braked short
+/// (0.25 rad of slide for 0.22 left at 0.17 rad/s), Fig. 11's cruise (2.1 rad for 0.78) is
+/// left to eq. 40.
+const SLIDE_PAST: f64 = 2.0;
+
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
@@ -657,11 +668,80 @@ impl Machine {
 
     /// [`Machine::reaim`] onto `to`.
     fn reaim_at(&mut self, x: [f64; 2], to: [f64; 2]) {
-        if self.s.compensation != Compensation::None
-            && let Some(alpha) = self.aim(x, to, self.omega, self.s.compensation)
-        {
-            self.alpha = alpha;
+        if self.s.compensation != Compensation::None {
+            // no orbit through the target from here: the amplitude is kept
+            let alpha = self
+                .aim(x, to, self.omega, self.s.compensation)
+                .unwrap_or(self.alpha);
+            self.alpha = self.coast_on_friction(x, to[0], alpha);
         }
+    }
+
+    /// Eq. 40's `alpha`, or less, on a passive joint beyond the centre on its way out to a rest
+    /// target, where the averaged drive only brakes it (Hong eq. 32), open loop, once its
+    /// friction alone would slide it less than [`SLIDE_PAST`] times the way left: the amplitude
+    /// whose averaged turn with the model's friction (eq. 38, held) comes on the target's image,
+    /// where `alpha`'s turns short of it; where none reaches it, the one that carries joint 2
+    /// furthest. Eq. 40's frictionless orbit through the lifted point brakes it from the start,
+    /// and near a saddle, where the ripple `alpha (1 + d cos theta2)` is under the rate and no
+    /// longer relieves the Coulomb friction, what it braked is not given back: 1.0 -> 2.9 was
+    /// braked to 0.14 rad/s 0.17 rad out and turned 0.014 rad short three rounds running; coasting
+    /// it lands (docs/hong.md#passive-moves-land-or-are-refused). The coast leans on the model's
+    /// friction: with `feedback = "per_period"` on the model-error grid (one fitted scale for
+    /// both frictions) it left a corner with the Coulomb friction +50 % 0.011 rad off, so the
+    /// closed loop keeps eq. 40.
+    fn coast_on_friction(&self, x: [f64; 2], target: f64, alpha: f64) -> f64 {
+        let [f_v, f_c] = self.friction();
+        if (f_v == 0.0 && f_c == 0.0)
+            || self.s.compensation != Compensation::Eq40
+            || self.s.feedback != Feedback::None
+            || self.target[1] != 0.0
+            || self.approach * x[1] <= 0.0
+            || !braked_by_drive(target, x[1])
+        {
+            return alpha;
+        }
+        // a joint its friction alone slides well past the target is eq. 40's to brake
+        let slide = Joint2 {
+            d: self.d(),
+            f_v,
+            f_c,
+        }
+        .coast(x[1]);
+        if slide >= SLIDE_PAST * self.approach * (target - x[0]) {
+            return alpha;
+        }
+        let j = Crossing {
+            d: self.d(),
+            f_v,
+            f_c,
+        };
+        // how far past the target's image joint 2 turns under `a` held (negative: short)
+        let past = |a: f64| {
+            let ph = self.phase(a, self.omega);
+            let image = ph.to_averaged([target, 0.0])[0];
+            self.approach * (j.turn_from(a, ph.to_averaged(x)) - image)
+        };
+        if past(alpha) >= -self.s.tolerance {
+            return alpha;
+        }
+        let (mut lo, mut best) = (0.0, f64::NEG_INFINITY);
+        for i in 0..=COAST_AMPLITUDES {
+            let a = alpha * i as f64 / COAST_AMPLITUDES as f64;
+            let p = past(a);
+            if p > best {
+                (lo, best) = (a, p);
+            }
+        }
+        if best <= 0.0 {
+            return lo;
+        }
+        let mut hi = alpha;
+        for _ in 0..COAST_BISECTIONS {
+            let m = 0.5 * (lo + hi);
+            if past(m) > 0.0 { lo = m } else { hi = m }
+        }
+        lo
     }
 
     /// Within `delta`, at `omega2`. A rest target is landed on: the periods are planned to end on
