@@ -134,6 +134,59 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
     );
 }
 
+/// Free-joint moves near the centre whose turn back, seen at the boundary after the turn, came
+/// too fast to stop (they ran out of rounds, overshooting each): the next boundary, predicted on
+/// the averaged motion, would find joint 2 coming back faster than the cap on the target's
+/// nearer image allows, so the period before it is braked to put the turn on that boundary
+/// (`Machine::before_turn`). Each lands in one pass within `tolerance` and `rest_rate` and holds
+/// for 10 s; 2.1 -> 1.66 (0.09 rad from the centre, its `omega1` image 0.017 rad) turns back
+/// on 0.09 and lands at 37 s, so the runs last 50 s.
+#[test]
+fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
+    const NEAR: [(f64, f64); 6] = [
+        (0.2, 1.46),
+        (-0.5, -1.34),
+        (2.6, 1.70),
+        (2.6, 1.74),
+        (2.1, 1.66),
+        (2.1, 1.70),
+    ];
+    let land_within = |(from, to): (f64, f64)| {
+        let mut scene = moved(from, to);
+        scene
+            .apply(&[Override::new("duration", 50.0)])
+            .expect("a key");
+        let r = run_scene(&scene, GRID);
+        Row {
+            from,
+            to,
+            landed: flag(&r, &["landed"]),
+            error: number(&r, &["final_error", "psi"]),
+            rate: number(&r, &["landing_velocity"]),
+            hold: number(&r, &["hold_error"]),
+            hold_time: number(&r, &["hold_time"]),
+            time: number(&r, &["time_to_target"]),
+        }
+    };
+    let rows: Vec<Row> = std::thread::scope(|s| {
+        let first = s.spawn(|| NEAR[..3].iter().map(|&m| land_within(m)).collect());
+        let mut rows: Vec<Row> = first.join().unwrap();
+        rows.extend(NEAR[3..].iter().map(|&m| land_within(m)));
+        rows
+    });
+    println!("{}", table(&rows));
+    for r in &rows {
+        let m = format!("{:?} -> {:?}", r.from, r.to);
+        assert!(r.landed, "{m}: not landed ({:.1e} rad)", r.error);
+        assert!(r.error.abs() <= 1e-4 && r.rate.abs() <= 9e-5, "{m}");
+        assert!(
+            r.hold_time >= 10.0 && r.hold <= HOLD,
+            "{m}: drifts {:.1e} rad",
+            r.hold
+        );
+    }
+}
+
 /// Free-joint moves near the centre that `check` refuses (`fast_turn_back`,
 /// `out_of_reach::turn_back`): the first `omega1` boundary after the turn under `alpha_max` finds
 /// joint 2 coming back faster than `alpha_max` can stop on the target's image at `omega2` (eq. 33,

@@ -109,6 +109,9 @@ pub enum Feedback {
     PerPeriod,
 }
 
+/// Bisection passes for [`Machine::brake`]'s amplitude (2^-30 of `alpha_max`).
+const BRAKE_BISECTIONS: usize = 30;
+
 /// The most periods a landing plan looks ahead (at `omega2 = 30 pi`, 1.3 s).
 const LANDING_PERIODS: usize = 20;
 
@@ -226,6 +229,9 @@ pub struct Machine {
     nudges: usize,
     nudging: bool,
     nudged: Option<landing::Nudged>,
+    /// The period under way brakes a free joint's #1 onto its turn ([`Machine::before_turn`]):
+    /// the turn back starts at its end.
+    braked: bool,
     /// The patterns followed, the Table I one first and one more for each start-over.
     pub history: Vec<Pattern>,
     pub rounds: usize,
@@ -263,6 +269,7 @@ impl Machine {
             nudges: 0,
             nudging: false,
             nudged: None,
+            braked: false,
             history: Vec::new(),
             rounds: 0,
             events: Vec::new(),
@@ -311,6 +318,7 @@ impl Machine {
         self.history.push(p);
         self.index = 0;
         self.stage = Stage::Approach;
+        self.braked = false;
         self.omega = self.s.omega1;
         // #2 crosses the centre once, on `alpha1`, before the cruise
         self.alpha = if p.base == Base::Two && self.friction() != [0.0; 2] {
@@ -495,17 +503,59 @@ impl Machine {
     /// and the cruise starts over.
     fn reachable(&self, x: [f64; 2], alpha: f64) -> f64 {
         let reach = REACH * self.s.alpha_max;
-        let yd = self.target_image(reach);
-        let mut cap = alpha;
-        for _ in 0..3 {
-            let y = self.phase(cap, self.omega).to_averaged(x);
-            let budget = invariant(self.d(), reach, yd) - y[1] * y[1];
-            if budget <= 0.0 {
-                return alpha;
-            }
-            cap = alpha.min((2.0 * budget).sqrt() / (self.d() * y[0].cos().abs()));
+        self.capped(
+            x,
+            alpha,
+            invariant(self.d(), reach, self.target_image(reach)),
+        )
+        .unwrap_or(alpha)
+    }
+
+    /// `alpha`, or less: the largest amplitude whose averaged orbit from the boundary state `x`
+    /// has eq. 33's invariant at most `bound` (the square of its rate over the centre); `None`
+    /// where the rate at `x` alone exceeds it.
+    fn capped(&self, x: [f64; 2], alpha: f64, bound: f64) -> Option<f64> {
+        cap_on_invariant(self.d(), self.omega, self.s.control_period, x, alpha, bound)
+    }
+
+    /// At a boundary of a free joint's #1 under `alpha_max` before the turn is seen: the turn
+    /// comes within a period, up to a period before the boundary that sees it (`moved` of the
+    /// samples), and joint 2 comes back under `alpha_max` meanwhile; from there eq. 33's invariant
+    /// under any turn-back amplitude is at least `y2^2`, the rate at which it crosses the centre
+    /// again. Where the next boundary (predicted on the averaged motion) would find it too fast
+    /// for [`Machine::reachable`]'s cap (2.6 -> 1.74 came back at 0.116 rad/s where 0.11 stops at
+    /// the target's `omega1` image), the turn back starts now if joint 2 already comes back, and
+    /// otherwise this period is braked so that the turn falls on the next boundary
+    /// ([`Machine::brake`]), where the turn back starts from rest.
+    fn before_turn(&mut self, x: [f64; 2]) {
+        let way = self.crossing_direction;
+        let next = self.predict(x, self.alpha);
+        let reach = REACH * self.s.alpha_max;
+        let bound = invariant(self.d(), reach, self.target_image(reach));
+        if next[1] * way >= 0.0 || self.capped(next, self.s.alpha3, bound).is_some() {
+            return;
         }
-        cap
+        if x[1] * way <= 0.0 {
+            return self.next_step(x);
+        }
+        self.alpha = self.brake(x);
+        self.braked = true;
+    }
+
+    /// The amplitude under which joint 2, from the boundary state `x` moving away from the
+    /// centre, comes to rest at the next boundary (predicted on the averaged motion; bisection
+    /// between none and `alpha_max`, which turns it within the period).
+    fn brake(&self, x: [f64; 2]) -> f64 {
+        let [mut lo, mut hi] = [0.0, self.s.alpha_max];
+        for _ in 0..BRAKE_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if self.predict(x, mid)[1] * self.crossing_direction > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
     }
 
     /// The target's averaged image under `alpha`: it moves with the frequency (by the ripple's
@@ -557,13 +607,14 @@ impl Machine {
         Ok(())
     }
 
-    /// The sample one period ahead, by the averaged system (with the model's friction).
-    fn predict(&self, x: [f64; 2]) -> f64 {
-        let ph = self.phase(self.alpha, self.omega);
+    /// The boundary state one period of `alpha` ahead, by the averaged system (with the model's
+    /// friction).
+    fn predict(&self, x: [f64; 2], alpha: f64) -> [f64; 2] {
+        let ph = self.phase(alpha, self.omega);
         let [f_v, f_c] = self.friction();
         let sys = Averaged {
             d: self.d(),
-            alpha: self.alpha,
+            alpha,
             f_v,
             f_c,
         };
@@ -572,7 +623,7 @@ impl Machine {
         for _ in 0..20 {
             y = sys.step(y, period / 20.0);
         }
-        ph.to_full(y)[0]
+        ph.to_full(y)
     }
 
     fn next_step(&mut self, x: [f64; 2]) {
@@ -622,7 +673,16 @@ impl Machine {
                 self.crossing_direction = sign(moved);
                 self.next_step(x);
             }
-            Step::AlphaMax if moved * self.crossing_direction < 0.0 => self.next_step(x),
+            Step::AlphaMax if moved * self.crossing_direction < 0.0 || self.braked => {
+                self.braked = false;
+                self.next_step(x);
+            }
+            Step::AlphaMax
+                if self.friction() == [0.0; 2]
+                    && self.pattern.is_some_and(|p| p.base == Base::One) =>
+            {
+                self.before_turn(x)
+            }
             Step::Cruise => {
                 let remaining = self.approach * (self.target[0] - x[0]);
                 if rest_target && remaining < 0.0 {
@@ -810,11 +870,41 @@ impl Machine {
     fn fine_moving(&mut self, x: [f64; 2]) {
         self.reaim(x);
         let remaining = self.approach * (self.target[0] - x[0]);
-        let next = self.approach * (self.target[0] - self.predict(x));
+        let next = self.approach * (self.target[0] - self.predict(x, self.alpha)[0]);
         if next.abs() >= remaining.abs() {
             self.index += 1;
         }
     }
+}
+
+/// `alpha`, or less: the largest amplitude under which the averaged orbit from the boundary state
+/// `x` (eq. 31's change of variables at `omega`, a whole number of control periods of `dt`) has
+/// eq. 33's invariant `I(y; alpha)` at most `bound`; `None` where `y2^2` alone exceeds it. The
+/// change of variables moves with the amplitude: a few fixed-point passes.
+pub(super) fn cap_on_invariant(
+    d: f64,
+    omega: f64,
+    dt: f64,
+    x: [f64; 2],
+    alpha: f64,
+    bound: f64,
+) -> Option<f64> {
+    let mut cap = alpha;
+    for _ in 0..3 {
+        let phase = Phase {
+            d,
+            alpha: cap,
+            omega: whole_period(omega, dt).1,
+            tau: 0.0,
+        };
+        let y = phase.to_averaged(x);
+        let budget = bound - y[1] * y[1];
+        if budget <= 0.0 {
+            return None;
+        }
+        cap = alpha.min((2.0 * budget).sqrt() / (d * y[0].cos().abs()));
+    }
+    Some(cap)
 }
 
 /// Whether the averaged drive brakes joint 2 moving at `v` near `target`: it points at the
