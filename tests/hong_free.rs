@@ -161,10 +161,11 @@ fn a_target_near_the_centre_lands_in_one_pass() {
 #[test]
 fn a_run_that_never_lands_writes_time_to_target_as_null() {
     // Issue 25, reproducer 09c: docs/hong.md says null; summary.json said "NaN". Fig. 7's run
-    // cut to 3 s ends vibrating.
+    // cut to 8 s ends vibrating (it lands at 10.5 s; cut under its first pass, 6.3 s, `check`
+    // refuses it: `slow_turn_back`).
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hong/pattern1.toml");
     let mut scene = underarm::scene::Scene::load(&path).unwrap();
-    scene.timing.duration = 3.0;
+    scene.timing.duration = 8.0;
     scene.plant.engine = underarm::scene::Engine::Analytic;
     let r = underarm::experiment::Experiment::new(&scene).unwrap().run();
     let summary = underarm::output::summary(&r);

@@ -135,21 +135,26 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
 }
 
 /// Free-joint moves near the centre whose turn back, seen at the boundary after the turn, came
-/// too fast to stop (they ran out of rounds, overshooting each): the next boundary, predicted on
-/// the averaged motion, would find joint 2 coming back faster than the cap on the target's
-/// nearer image allows, so the period before it is braked to put the turn on that boundary
-/// (`Machine::before_turn`). Each lands in one pass within `tolerance` and `rest_rate` and holds
-/// for 10 s; 2.1 -> 1.66 (0.09 rad from the centre, its `omega1` image 0.017 rad) turns back
-/// on 0.09 and lands at 37 s, so the runs last 50 s.
+/// too fast to stop: the first six ran out of rounds, overshooting each, and `check` refused the
+/// last three (`fast_turn_back`, on that late boundary). Now the next boundary, predicted on the
+/// averaged motion, would find joint 2 coming back faster than the cap on the target's nearer
+/// image allows, so the period before it is braked to put the turn on that boundary
+/// (`Machine::before_turn`), or the turn back starts where joint 2 already comes back. Each lands
+/// in one pass within `tolerance` and `rest_rate` and holds for 10 s; 2.1 -> 1.66 (0.09 rad from
+/// the centre, its `omega1` image 0.017 rad) turns back on 0.09 and lands at 37 s, so the runs
+/// last 50 s.
 #[test]
 fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
-    const NEAR: [(f64, f64); 6] = [
+    const NEAR: [(f64, f64); 9] = [
         (0.2, 1.46),
         (-0.5, -1.34),
         (2.6, 1.70),
         (2.6, 1.74),
         (2.1, 1.66),
         (2.1, 1.70),
+        (0.5, 1.5),
+        (0.5, 1.4),
+        (2.9, 1.74),
     ];
     let land_within = |(from, to): (f64, f64)| {
         let mut scene = moved(from, to);
@@ -169,9 +174,11 @@ fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
         }
     };
     let rows: Vec<Row> = std::thread::scope(|s| {
-        let first = s.spawn(|| NEAR[..3].iter().map(|&m| land_within(m)).collect());
+        let half = NEAR.len() / 2;
+        let first = s.spawn(move || NEAR[..half].iter().map(|&m| land_within(m)).collect());
+        let second: Vec<Row> = NEAR[half..].iter().map(|&m| land_within(m)).collect();
         let mut rows: Vec<Row> = first.join().unwrap();
-        rows.extend(NEAR[3..].iter().map(|&m| land_within(m)));
+        rows.extend(second);
         rows
     });
     println!("{}", table(&rows));
@@ -187,20 +194,20 @@ fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
     }
 }
 
-/// Free-joint moves near the centre that `check` refuses (`fast_turn_back`,
-/// `out_of_reach::turn_back`): the first `omega1` boundary after the turn under `alpha_max` finds
-/// joint 2 coming back faster than `alpha_max` can stop on the target's image at `omega2` (eq. 33,
-/// 34). Run, 0.5 -> 1.5 (0.07 rad from the centre) overshot four rounds running, and so did
-/// 0.5 -> 1.40; 2.9 -> 1.74 and -2.6 -> -1.74 are refused on both sides of the centre and in
-/// both wells. The refusal is located at the target's line.
+/// Free-joint moves near the centre that `check` refuses (`slow_turn_back`,
+/// `out_of_reach::turn_back`): the turn back that lets `0.9 alpha_max` stop joint 2 on the
+/// target's image nearer the centre (eq. 33, 34) is so small an amplitude (0.03-0.05) that the
+/// averaged motion under it, from the turn, crosses the centre after the run's 45 s. Run with the
+/// refusal lifted, none of them had crossed back by the end; 2.1 -> 1.66 (predicted 37 s) is
+/// accepted and lands (above). The refusal is located at the target's line.
 #[test]
-fn free_joint_targets_too_near_the_centre_for_the_turn_back_are_refused() {
-    for (from, to) in [(0.5, 1.5), (0.5, 1.4), (2.9, 1.74), (-2.6, -1.74)] {
+fn free_joint_targets_whose_turn_back_crosses_after_the_run_are_refused() {
+    for (from, to) in [(-0.5, -1.46), (-0.5, -1.5), (2.6, 1.66), (2.9, 1.66)] {
         let Err(e) = underarm::experiment::Experiment::new(&moved(from, to)) else {
             panic!("{from} -> {to}: not refused");
         };
         println!("{from} -> {to}: {e}");
-        assert_eq!(e.code(), "fast_turn_back", "{from} -> {to}: {e}");
+        assert_eq!(e.code(), "slow_turn_back", "{from} -> {to}: {e}");
         assert!(e.to_string().contains(&format!("{GRID}:31:")), "{e}");
     }
 }

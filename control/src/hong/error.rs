@@ -107,28 +107,33 @@ pub enum PlanError {
         /// `delta`, rad.
         delta: f64,
     },
-    /// A free joint's Pattern #1 whose turn back, seen at the first boundary after the turn,
-    /// already comes back faster than the landing can stop on the target
+    /// A free joint's Pattern #1 whose turn back, on the amplitude that lets the landing stop it
+    /// on the target, crosses the centre after the run's end
     /// ([`crate::hong::out_of_reach::turn_back`]).
     #[error(
-        "from rest at {from:.4} rad, joint 2 turns beyond the centre under alpha_max and the first \
-         omega1 boundary after the turn finds it coming back at {rate:.4} rad/s, the least rate at \
-         which any turn-back amplitude brings it over the centre again (Hong eq. 33); alpha_max \
-         stops on the target {to:.4} rad (its image at omega2, {image:.4} rad) only a crossing under \
-         {stop:.4} rad/s (eq. 34): the target is too near the centre (a start-over is not \
-         counted on)"
+        "from rest at {from:.4} rad, joint 2 turns beyond the centre under alpha_max at \
+         {turn:.4} rad; to cross the centre again under {rate:.4} rad/s, the fastest that 0.9 \
+         alpha_max stops on the target {to:.4} rad (its image nearer the centre, {image:.4} rad; \
+         Hong eq. 33, 34), it turns back on {alpha:.4}, and that first pass takes {pass:.1} s, \
+         more than the {time:.1} s the run leaves the vibration: the target is too near the centre"
     )]
-    FastTurnBack {
+    SlowTurnBack {
         /// Joint 2's rest start, rad.
         from: f64,
         /// The rest target, rad.
         to: f64,
-        /// Joint 2's averaged rate where the turn back starts, rad/s.
-        rate: f64,
-        /// The fastest crossing `alpha_max` stops on the target's image, rad/s.
-        stop: f64,
-        /// The target's averaged image at `omega2`, rad.
+        /// The target's averaged image nearer the centre, rad.
         image: f64,
+        /// The fastest crossing `0.9 alpha_max` stops on that image, rad/s.
+        rate: f64,
+        /// Where joint 2 turns under `alpha_max` (averaged), rad.
+        turn: f64,
+        /// The turn back's amplitude, rad/s.
+        alpha: f64,
+        /// The first pass's duration, s.
+        pass: f64,
+        /// The run's duration after `t_start`, s.
+        time: f64,
     },
 }
 
@@ -143,7 +148,7 @@ impl PlanError {
             PlanError::OutOfTime { .. } => "out_of_time",
             PlanError::OutOfReach { .. } => "out_of_reach",
             PlanError::LandingBand { .. } => "landing_band",
-            PlanError::FastTurnBack { .. } => "fast_turn_back",
+            PlanError::SlowTurnBack { .. } => "slow_turn_back",
         }
     }
 }

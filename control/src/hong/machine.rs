@@ -881,7 +881,7 @@ impl Machine {
 /// `x` (eq. 31's change of variables at `omega`, a whole number of control periods of `dt`) has
 /// eq. 33's invariant `I(y; alpha)` at most `bound`; `None` where `y2^2` alone exceeds it. The
 /// change of variables moves with the amplitude: a few fixed-point passes.
-pub(super) fn cap_on_invariant(
+fn cap_on_invariant(
     d: f64,
     omega: f64,
     dt: f64,

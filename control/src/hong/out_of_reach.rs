@@ -1,6 +1,7 @@
 //! The plan's refusal of a passive move that its one centre crossing cannot make (Hong's
 //! Pattern #2 on a joint with friction), from the averaged motion of that crossing (`reach`),
-//! and of a free joint's Pattern #1 whose turn back comes too fast to be stopped on the target.
+//! and of a free joint's Pattern #1 whose turn back, slow enough to be stopped on the target,
+//! comes too late.
 
 use super::averaging::{Averaged, Phase, invariant};
 use super::error::PlanError;
@@ -35,7 +36,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// A joint without friction is checked by [`turn_back`]; any other pattern passes.
 pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), PlanError> {
     if s.f_v == 0.0 && s.f_c == 0.0 {
-        return turn_back(s, psi0, target);
+        return turn_back(s, psi0, target, time);
     }
     let p = Pattern::table1(psi0, target);
     if p.base != Base::Two {
@@ -101,16 +102,18 @@ pub fn check(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), Plan
 const PERIOD_STEPS: usize = 32;
 
 /// Refuses a free joint's Pattern #1 (over the centre, turn beyond it under `alpha_max`, back
-/// over it, cruise) whose turn back no amplitude can stop on the target. The machine sees the
-/// turn at the first `omega1` boundary after it, up to a period late, when joint 2 already comes
-/// back under `alpha_max`; from there eq. 33's invariant under any turn-back amplitude is at
-/// least `y2^2`, the rate at which it crosses the centre again. `alpha_max` stops joint 2 on the
-/// target's image `yd` at `omega2` (where the landing stops it) only from a crossing under
-/// `(d alpha_max / sqrt 2) |cos yd|` (eq. 34): a target that near the centre, seen that late, is
-/// refused. The boundaries are followed on the averaged motion (eq. 31's change of variables at
-/// each switch); a start-over is not counted on (0.5 -> 1.5, 0.07 rad from the centre, came back
-/// at 0.27 rad/s where 0.11 stops it, and overshot four rounds running).
-pub fn turn_back(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> {
+/// over it, cruise) whose turn back comes too late. The machine turns joint 2 back from rest at
+/// the turn (`Machine::before_turn` brakes the period before it where the boundary after would
+/// already find it coming back too fast) on an amplitude capped so that joint 2 crosses the
+/// centre no faster than `REACH * alpha_max` stops it on the target's image nearer the centre
+/// (eq. 33, 34): from the turn `y_t`, `cap = sqrt(2 I(yd)) / (d |cos y_t|)`. The averaged motion
+/// under `cap` is slow as `1 / (d cap)` (a quarter swing from `y_t` takes about `2.4 / cap` s),
+/// and a target whose image lies near the centre needs a small one (2.6 -> 1.66: the `omega1`
+/// image 0.017 rad from it, `cap` 0.043, the turn back still under way after 45 s). Refused
+/// where that first pass, to the turn under `alpha_max` and back over the centre under `cap`
+/// (followed on the averaged motion, eq. 31's change of variables at each switch), takes longer
+/// than the `time` the run leaves the vibration.
+pub fn turn_back(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), PlanError> {
     let p = Pattern::table1(psi0, target);
     if p.base != Base::One {
         return Ok(());
@@ -118,43 +121,62 @@ pub fn turn_back(s: &Settings, psi0: f64, target: f64) -> Result<(), PlanError> 
     let target = p.landing_angle(psi0, target);
     let omega1 = whole_period(s.omega1, s.control_period).1;
     let phase = |alpha: f64, omega: f64| phase_at(s, alpha, omega);
-    let image = phase(s.alpha_max, s.omega2).to_averaged([target, 0.0])[0];
-    let stop = invariant(s.d, s.alpha_max, [image, 0.0]).sqrt();
+    let reach = REACH * s.alpha_max;
+    let image = [s.omega1, s.omega2]
+        .map(|w| phase(reach, w).to_averaged([target, 0.0])[0])
+        .into_iter()
+        .min_by(|a, b| a.cos().abs().total_cmp(&b.cos().abs()))
+        .expect("two images");
+    let bound = invariant(s.d, reach, [image, 0.0]);
+    let centre = (psi0 / PI).floor() * PI + FRAC_PI_2;
     let h = TAU / omega1 / PERIOD_STEPS as f64;
     let [mut alpha, mut x, mut way] = [s.alpha1, psi0, 0.0];
     let mut y = phase(alpha, s.omega1).to_averaged([psi0, 0.0]);
-    for _ in 0..(HORIZON * omega1 / TAU) as usize {
+    for k in 0..(HORIZON * omega1 / TAU) as usize {
         let sys = Averaged {
             d: s.d,
             alpha,
             f_v: 0.0,
             f_c: 0.0,
         };
-        for _ in 0..PERIOD_STEPS {
+        for j in 1..=PERIOD_STEPS {
             y = sys.step(y, h);
+            if way != 0.0 && y[1] * way <= 0.0 {
+                let turned = (k * PERIOD_STEPS + j) as f64 * h;
+                let cap = s
+                    .alpha3
+                    .min((2.0 * bound).sqrt() / (s.d * y[0].cos().abs()));
+                let free = Crossing {
+                    d: s.d,
+                    f_v: 0.0,
+                    f_c: 0.0,
+                };
+                let pass = turned
+                    + free
+                        .crossing(cap, [y[0], 0.0], centre)
+                        .map_or(HORIZON, |(_, t)| t);
+                if pass > time {
+                    return Err(PlanError::SlowTurnBack {
+                        from: psi0,
+                        to: target,
+                        image,
+                        rate: bound.sqrt(),
+                        turn: y[0],
+                        alpha: cap,
+                        pass,
+                        time,
+                    });
+                }
+                return Ok(());
+            }
         }
         let full = phase(alpha, s.omega1).to_full(y);
         let last = x;
         x = full[0];
-        let moved = x - last;
-        if way == 0.0 {
-            if ((last - FRAC_PI_2) / PI).floor() != ((x - FRAC_PI_2) / PI).floor() {
-                way = sign(moved);
-                alpha = s.alpha_max;
-                y = phase(alpha, s.omega1).to_averaged(full);
-            }
-        } else if moved * way < 0.0 {
-            let rate = phase(s.alpha3, s.omega1).to_averaged(full)[1].abs();
-            if rate >= stop {
-                return Err(PlanError::FastTurnBack {
-                    from: psi0,
-                    to: target,
-                    rate,
-                    stop,
-                    image,
-                });
-            }
-            return Ok(());
+        if way == 0.0 && ((last - FRAC_PI_2) / PI).floor() != ((x - FRAC_PI_2) / PI).floor() {
+            way = sign(x - last);
+            alpha = s.alpha_max;
+            y = phase(alpha, s.omega1).to_averaged(full);
         }
     }
     Ok(())
