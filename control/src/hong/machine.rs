@@ -518,9 +518,9 @@ impl Machine {
         cap_on_invariant(self.d(), self.omega, self.s.control_period, x, alpha, bound)
     }
 
-    /// At a boundary of a free joint's #1 under `alpha_max` before the turn is seen: the turn
-    /// comes within a period, up to a period before the boundary that sees it (`moved` of the
-    /// samples), and joint 2 comes back under `alpha_max` meanwhile; from there eq. 33's invariant
+    /// At a boundary of a free joint's #1 under `alpha_max` before the turn is seen: the boundary
+    /// that sees it (by the samples' `moved`) comes up to two periods after it (0.2 -> 1.46), and
+    /// joint 2 comes back under `alpha_max` meanwhile; from there eq. 33's invariant
     /// under any turn-back amplitude is at least `y2^2`, the rate at which it crosses the centre
     /// again. Where the next boundary (predicted on the averaged motion) would find it too fast
     /// for [`Machine::reachable`]'s cap (2.6 -> 1.74 came back at 0.116 rad/s where 0.11 stops at
