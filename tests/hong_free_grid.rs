@@ -140,12 +140,15 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
 /// averaged motion, would find joint 2 coming back faster than the cap on the target's nearer
 /// image allows, so the period before it is braked to put the turn on that boundary
 /// (`Machine::before_turn`), or the turn back starts where joint 2 already comes back. Each lands
-/// in one pass within `tolerance` and `rest_rate` and holds for 10 s; 2.1 -> 1.66 (0.09 rad from
-/// the centre, its `omega1` image 0.017 rad) turns back on 0.09 and lands at 37 s, so the runs
-/// last 50 s.
+/// within `tolerance` and `rest_rate` and holds for 10 s; 2.1 -> 1.66 (0.09 rad from the centre,
+/// its `omega1` image 0.017 rad) turns back on 0.09 and lands at 37 s, so the runs last 50 s.
+/// The last three reach the first landing stage's end too fast for a plan onto it (0.023-0.028
+/// rad/s on -1.70, -1.74): landed in one stage on that stage's 3 s window they kept 1.1e-4-5.1e-4
+/// rad/s; the second stage's fresh window lands -1.66 in one pass and the other two in the second
+/// round (the first overshoots).
 #[test]
 fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
-    const NEAR: [(f64, f64); 9] = [
+    const NEAR: [(f64, f64); 12] = [
         (0.2, 1.46),
         (-0.5, -1.34),
         (2.6, 1.70),
@@ -155,6 +158,9 @@ fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
         (0.5, 1.5),
         (0.5, 1.4),
         (2.9, 1.74),
+        (-2.6, -1.66),
+        (-2.6, -1.70),
+        (-2.6, -1.74),
     ];
     let land_within = |(from, to): (f64, f64)| {
         let mut scene = moved(from, to);

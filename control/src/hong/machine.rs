@@ -132,11 +132,6 @@ const SHORT: f64 = 2e-3;
 /// The rate the first stage leaves, rad/s (see [`SHORT`]).
 const SHORT_RATE: f64 = 2e-3;
 
-/// The fastest joint the second stage starts on where the first cannot reach its end, rad/s:
-/// four times `SHORT_RATE`, stopped over `2 SHORT` by amplitudes under 0.25 (where the
-/// plant's excess, with `alpha^2`, is under 1e-5 rad/s^2).
-const TRIM_RATE: f64 = 8e-3;
-
 /// The periods of the fit's fresh window before the second stage may stop: a window of a few
 /// small-amplitude periods fixes the rate to no better than `rest_rate`.
 const SETTLE: usize = 6;
@@ -797,14 +792,15 @@ impl Machine {
                         // too far out for a plan yet: on the orbit through the approach's end
                         return self.reaim_at(x, [aim, 0.0]);
                     }
-                    if toward > 0.0 && remaining > 0.0 && x[1].abs() <= TRIM_RATE {
-                        // nearer than the approach's end: on to the target
+                    if toward > 0.0 && remaining > 0.0 {
+                        // nearer than the approach's end, however fast: on to the target on a
+                        // fresh window, whose bias `a T / 2` is over its few periods, not the 3 s
+                        // of amplitudes near `alpha_max` a one-stage stop kept (-2.6 -> -1.70,
+                        // 0.023 rad/s 3.8e-3 rad out: 5.1e-4 rad/s left)
                         self.stage = Stage::Trim(0);
                         self.restart = Some(x);
                         self.landing = None;
                     }
-                    // else too fast for the second stage: a landing in one stage, as planned
-                    // below (the fit's error at its stop is the first stage's)
                 }
                 Stage::Last => {
                     self.stage = Stage::Trim(0);
@@ -845,6 +841,15 @@ impl Machine {
             self.start_over(x, t, Event::Overshoot);
         } else if toward <= 0.0 && remaining > tol {
             self.start_over(x, t, Event::ShortTurn);
+        } else if toward <= 0.0 && settling && !j2.passive() && e1.is_none() {
+            // turned within the tolerance on a window that may hold the large amplitudes'
+            // excess drive: joint 1 held, the fit's window starts afresh on periods with no drive
+            // (open loop only: with feedback, model_error_grid_free.toml's corner 28 ran away)
+            if self.alpha != 0.0 {
+                self.stage = Stage::Trim(0);
+                self.restart = Some(x);
+            }
+            self.alpha = 0.0;
         } else if toward <= 0.0 {
             // turned within the tolerance: as near rest as a one-way flow allows
             self.index += 1;
