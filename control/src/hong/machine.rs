@@ -144,9 +144,9 @@ const SHORT: f64 = 2e-3;
 /// rounds after a second stage turned back short of the target (`Machine::short_rate`).
 const SHORT_RATE: f64 = 2e-3;
 
-/// With feedback, the fastest joint near the target, rad/s, that the second stage brakes rather
-/// than starts over while its window settles; half of it is the first stage's end rate after a
-/// short turn (`Machine::short_rate`). Four times `SHORT_RATE`: stopped over `2 SHORT` by
+/// With feedback, the fastest joint the second stage starts on (a faster one is landed in one
+/// stage) and brakes rather than starts over while its window settles; half of it is the first
+/// stage's end rate after a short turn (`Machine::short_rate`), rad/s. Four times `SHORT_RATE`: stopped over `2 SHORT` by
 /// amplitudes under 0.25, where the plant's excess drive, with `alpha^2`, is under 1e-5 rad/s^2.
 const TRIM_RATE: f64 = 8e-3;
 
@@ -883,11 +883,14 @@ impl Machine {
                         // too far out for a plan yet: on the orbit through the approach's end
                         return self.reaim_at(x, [aim, 0.0]);
                     }
-                    if toward > 0.0 && remaining > 0.0 {
-                        // nearer than the approach's end, however fast: on to the target on a
-                        // fresh window, whose bias `a T / 2` is over its few periods, not the 3 s
-                        // of amplitudes near `alpha_max` a one-stage stop kept (-2.6 -> -1.70,
-                        // 0.023 rad/s 3.8e-3 rad out: 5.1e-4 rad/s left)
+                    if toward > 0.0 && remaining > 0.0 && (e1.is_none() || x[1].abs() <= TRIM_RATE)
+                    {
+                        // nearer than the approach's end: on to the target on a fresh window,
+                        // open loop however fast, whose bias `a T / 2` is over its few periods,
+                        // not the 3 s of amplitudes near `alpha_max` a one-stage stop kept
+                        // (-2.6 -> -1.70, 0.023 rad/s 3.8e-3 rad out: 5.1e-4 rad/s left); with
+                        // feedback one faster than `TRIM_RATE` lands in one stage (on to the
+                        // second, model_error_grid_free.toml's corner 19 ran out of rounds)
                         self.stage = Stage::Trim(0);
                         self.restart = Some(x);
                         self.landing = None;
