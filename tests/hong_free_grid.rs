@@ -71,7 +71,12 @@ fn moved(from: f64, to: f64) -> Scene {
 }
 
 fn land(from: f64, to: f64) -> Row {
-    let r = run_scene(&moved(from, to), GRID);
+    row(from, to, &moved(from, to))
+}
+
+/// One run of `scene`, the move `from` -> `to`.
+fn row(from: f64, to: f64, scene: &Scene) -> Row {
+    let r = run_scene(scene, GRID);
     Row {
         from,
         to,
@@ -167,17 +172,7 @@ fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
         scene
             .apply(&[Override::new("duration", 50.0)])
             .expect("a key");
-        let r = run_scene(&scene, GRID);
-        Row {
-            from,
-            to,
-            landed: flag(&r, &["landed"]),
-            error: number(&r, &["final_error", "psi"]),
-            rate: number(&r, &["landing_velocity"]),
-            hold: number(&r, &["hold_error"]),
-            hold_time: number(&r, &["hold_time"]),
-            time: number(&r, &["time_to_target"]),
-        }
+        row(from, to, &scene)
     };
     let rows: Vec<Row> = std::thread::scope(|s| {
         let half = NEAR.len() / 2;
