@@ -27,7 +27,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 ///   crossing, measured at the target's image at `omega2`, where the landing stops joint 2;
 /// - a target whose `omega1` image, the one the crossing was capped on, lies within `delta` of
 ///   the centre while its `omega2` image lies further out, and whose `omega2` image the crossing's
-///   rate does not reach on the friction alone (joint 1 held, [`Joint2::coast`]): the landing
+///   rate does not reach on the friction alone (joint 1 held, `Joint2::coast`): the landing
 ///   (`omega2`) takes over at the crossing and would have to carry joint 2 the rest of the way on
 ///   the ripple's relief of the Coulomb friction, under amplitudes whose averaged drive brakes it
 ///   too (0.2 -> 1.7: 0.067 rad/s slides 0.043 rad of the 0.115 needed; eq. 40 held `alpha_max`
