@@ -71,14 +71,17 @@ fn rates(b: &Benchmark, family: Family) -> Vec<f64> {
 fn zero_perturbation_succeeds_every_run_for_both_papers() {
     let zero: Vec<(Family, &[f64])> = Family::ALL.iter().map(|&f| (f, &[0.0][..])).collect();
     let (b, _) = bench(ptp(), &zero, 3, 2);
+    // every family but known_delay, which Arai's controller (it reads no delay) skips
     assert_eq!(b.cells.len(), 11);
+    assert_eq!(b.plan.skipped.len(), 1);
+    assert_eq!(b.plan.skipped[0].0, Family::KnownDelay);
     assert!(
         b.cells.iter().all(|c| c.runs == 3 && c.successes == 3),
         "{:?}",
         b.cells
     );
     assert_eq!(b.score(), 1.0);
-    // Fig. 7 has no brake: its families are the other nine.
+    // Fig. 7 has no brake: its families are the other ten (known_delay applies to Hong alone).
     let no_brake: Vec<(Family, &[f64])> = zero
         .into_iter()
         .filter(|(f, _)| !matches!(f, Family::BrakeLag | Family::HoldingTorque))
