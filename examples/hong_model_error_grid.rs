@@ -18,14 +18,6 @@ const SCENE: &str = "scenes/hong/model_error_grid.toml";
 /// The band for a wrong model: at rest within 1e-3 rad of the target.
 const BAND: f64 = 1e-3;
 
-/// The value under `key` in a row's `(key, value)` pairs; NaN where it is missing.
-fn lookup(pairs: &[(String, f64)], key: &str) -> f64 {
-    pairs
-        .iter()
-        .find(|(k, _)| k == key)
-        .map_or(f64::NAN, |(_, v)| *v)
-}
-
 /// Joint 2's rate under which it is at rest at the end of the run, rad/s, as
 /// `tests/hong_model_error.rs` reads it (the summary's `at_rest` asks for the controller's
 /// `tolerance` about the target, 1e-4 rad, not the band).
@@ -35,8 +27,8 @@ const REST_RATE: f64 = 1e-4;
 fn outcome(row: &Row) -> (f64, bool) {
     match row.status {
         Status::Ok => (
-            lookup(&row.values, "final_error.psi").abs(),
-            lookup(&row.values, "final_state.psi_dot").abs() < REST_RATE,
+            row.value("final_error.psi").unwrap_or(f64::NAN).abs(),
+            row.value("final_state.psi_dot").unwrap_or(f64::NAN).abs() < REST_RATE,
         ),
         _ => (f64::NAN, false),
     }

@@ -21,23 +21,17 @@ const BAND: f64 = 1e-3;
 /// How long a landing is held to the band after the stop, s.
 const HOLD: f64 = 10.0;
 
-fn lookup(row: &Row, key: &str) -> f64 {
-    row.values
-        .iter()
-        .find(|(k, _)| k == key)
-        .map_or(f64::NAN, |(_, v)| *v)
-}
-
 /// The worst `|psi error|` over the stop and the 10 s after it (`hold_error`; the final error
 /// where the vibration never stopped), and whether the corner holds the band for the 10 s.
 fn outcome(row: &Row) -> (f64, bool) {
     if !matches!(row.status, Status::Ok) {
         return (f64::NAN, false);
     }
-    let e = lookup(row, "final_error.psi").abs();
-    let hold = lookup(row, "hold_error");
+    let value = |key: &str| row.value(key).unwrap_or(f64::NAN);
+    let e = value("final_error.psi").abs();
+    let hold = value("hold_error");
     let worst = if hold.is_nan() { e } else { hold.max(e) };
-    let held = lookup(row, "hold_time") >= HOLD - 1e-9;
+    let held = value("hold_time") >= HOLD - 1e-9;
     (worst, held && worst <= BAND)
 }
 

@@ -20,22 +20,9 @@ const BAND: f64 = 1e-3;
 /// How long a landing is held to the band after the stop, s.
 const HOLD: f64 = 10.0;
 
-fn lookup(row: &Row, key: &str) -> f64 {
-    row.values
-        .iter()
-        .find(|(k, _)| k == key)
-        .map_or(f64::NAN, |(_, v)| *v)
-}
-
 /// The corner's plant value under `key`, in percent off the controller's model.
 fn off(row: &Row, key: &str, nominal: f64) -> f64 {
-    let v = row
-        .point
-        .iter()
-        .find(|(p, _)| p == key)
-        .and_then(|(_, v)| v.as_f64())
-        .unwrap();
-    100.0 * (v / nominal - 1.0)
+    100.0 * (row.value(key).unwrap() / nominal - 1.0)
 }
 
 #[test]
@@ -57,9 +44,10 @@ fn per_period_feedback_lands_free_joint_corners_of_the_grid() {
     let mut holding = Vec::new();
     for row in &rows {
         assert!(matches!(row.status, Status::Ok), "corner {}", row.run);
-        let e = lookup(row, "final_error.psi").abs();
-        let drift = lookup(row, "hold_error");
-        let held = lookup(row, "hold_time") >= HOLD - 1e-9;
+        let value = |key: &str| row.value(key).unwrap_or(f64::NAN);
+        let e = value("final_error.psi").abs();
+        let drift = value("hold_error");
+        let held = value("hold_time") >= HOLD - 1e-9;
         let ok = e <= BAND && drift <= BAND && held;
         if ok {
             holding.push(row.run);
@@ -72,8 +60,8 @@ fn per_period_feedback_lands_free_joint_corners_of_the_grid() {
             "| {} | {} | {e:.1e} | {drift:.1e} | {:.1e} | {} | {} |",
             row.run,
             pct.join(" | "),
-            lookup(row, "landing_velocity"),
-            lookup(row, "rounds"),
+            value("landing_velocity"),
+            value("rounds"),
             if ok { "✓" } else { "" }
         );
     }

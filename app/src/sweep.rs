@@ -37,6 +37,22 @@ pub struct Row {
     pub values: Vec<(String, f64)>,
 }
 
+impl Row {
+    /// The run's number in `column`: a grid key's (where it is a number), a draw's or a
+    /// result's (`final_error.psi`, ...); `None` where the run has none.
+    pub fn value(&self, column: &str) -> Option<f64> {
+        match grid_value(self, column) {
+            Some(v) => v.as_f64(),
+            None => self
+                .drawn
+                .iter()
+                .chain(&self.values)
+                .find(|(k, _)| k == column)
+                .map(|(_, v)| *v),
+        }
+    }
+}
+
 /// How a sweep's run ended. Only `Ok` runs enter the statistics; the others are counted.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum Status {
@@ -430,7 +446,7 @@ pub fn collect(name: String, rows: Vec<Row>) -> SweepResult {
             let xs: Vec<f64> = rows
                 .iter()
                 .filter(|r| r.status == Status::Ok)
-                .filter_map(|r| value(r, c))
+                .filter_map(|r| r.value(c))
                 .collect();
             aggregate(&xs).map(|a| (c.clone(), a))
         })
@@ -469,19 +485,6 @@ fn row_of(row: Row, result: Result<RunResult, ExperimentError>) -> Row {
 /// The run's value of a grid key, if `column` is one.
 fn grid_value<'a>(r: &'a Row, column: &str) -> Option<&'a GridValue> {
     r.point.iter().find(|(k, _)| k == column).map(|(_, v)| v)
-}
-
-/// The run's number in `column`: a grid key's (where it is a number), a draw's or a result's.
-fn value(r: &Row, column: &str) -> Option<f64> {
-    match grid_value(r, column) {
-        Some(v) => v.as_f64(),
-        None => r
-            .drawn
-            .iter()
-            .chain(&r.values)
-            .find(|(k, _)| k == column)
-            .map(|(_, v)| *v),
-    }
 }
 
 /// A run's numbers: the runner's (how the run ended: its final state and, where an aim is
@@ -718,7 +721,7 @@ pub fn write_csv(w: &mut dyn io::Write, r: &SweepResult) -> io::Result<()> {
                 Some(GridValue::Bool(b)) => line.push_str(if *b { "true" } else { "false" }),
                 Some(GridValue::Word(w)) => line.push_str(&csv_text(w)),
                 None => {
-                    if let Some(v) = value(row, c) {
+                    if let Some(v) = row.value(c) {
                         line.push_str(num.format(v));
                     }
                 }
@@ -821,7 +824,7 @@ mod tests {
     }
 
     fn column(r: &SweepResult, row: usize, key: &str) -> Option<f64> {
-        value(&r.rows[row], key)
+        r.rows[row].value(key)
     }
 
     #[test]
@@ -896,8 +899,8 @@ mod tests {
         );
         assert_eq!(keys[10], "aim_error.psi");
         for joint in ["phi", "psi"] {
-            let ours = value(&row, &format!("aim_error.{joint}")).unwrap();
-            let paper = value(&row, &format!("final_error.{joint}")).unwrap();
+            let ours = row.value(&format!("aim_error.{joint}")).unwrap();
+            let paper = row.value(&format!("final_error.{joint}")).unwrap();
             assert_eq!(ours, paper, "{joint}");
         }
         // Open loop aims at nothing: the final state only.

@@ -31,12 +31,7 @@ pub fn write_sweep_plots_sized(
         let errors: Vec<f64> = r
             .rows
             .iter()
-            .map(|row| {
-                row.values
-                    .iter()
-                    .find(|(k, _)| k == column)
-                    .map_or(f64::NAN, |(_, v)| v.abs())
-            })
+            .map(|row| row.value(column).map_or(f64::NAN, f64::abs))
             .collect();
         if let Some(line) = error_line(r, &errors, column) {
             out.extend(write_sized(

@@ -146,8 +146,9 @@ const SHORT_RATE: f64 = 2e-3;
 
 /// With feedback, the fastest joint the second stage starts on (a faster one is landed in one
 /// stage) and brakes rather than starts over while its window settles; half of it is the first
-/// stage's end rate after a short turn (`Machine::short_rate`), rad/s. Four times `SHORT_RATE`: stopped over `2 SHORT` by
-/// amplitudes under 0.25, where the plant's excess drive, with `alpha^2`, is under 1e-5 rad/s^2.
+/// stage's end rate after a short turn (`Machine::short_rate`), rad/s. Four times `SHORT_RATE`:
+/// stopped over `2 SHORT` by amplitudes under 0.25, where the plant's excess drive, with
+/// `alpha^2`, is under 1e-5 rad/s^2.
 const TRIM_RATE: f64 = 8e-3;
 
 /// The periods of the fit's fresh window before the second stage may stop: a window of a few
@@ -530,9 +531,19 @@ impl Machine {
 
     /// `alpha`, or less: the largest amplitude whose averaged orbit from the boundary state `x`
     /// has eq. 33's invariant at most `bound` (the square of its rate over the centre); `None`
-    /// where the rate at `x` alone exceeds it.
+    /// where the rate at `x` alone exceeds it. The change of variables moves with the amplitude:
+    /// a few fixed-point passes.
     fn capped(&self, x: [f64; 2], alpha: f64, bound: f64) -> Option<f64> {
-        cap_on_invariant(self.d(), self.omega, self.s.control_period, x, alpha, bound)
+        let mut cap = alpha;
+        for _ in 0..3 {
+            let y = self.phase(cap, self.omega).to_averaged(x);
+            let budget = bound - y[1] * y[1];
+            if budget <= 0.0 {
+                return None;
+            }
+            cap = alpha.min((2.0 * budget).sqrt() / (self.d() * y[0].cos().abs()));
+        }
+        Some(cap)
     }
 
     /// At a boundary of a free joint's #1 under `alpha_max` before the turn is seen: the boundary
@@ -1015,36 +1026,6 @@ impl Machine {
             self.index += 1;
         }
     }
-}
-
-/// `alpha`, or less: the largest amplitude under which the averaged orbit from the boundary state
-/// `x` (eq. 31's change of variables at `omega`, a whole number of control periods of `dt`) has
-/// eq. 33's invariant `I(y; alpha)` at most `bound`; `None` where `y2^2` alone exceeds it. The
-/// change of variables moves with the amplitude: a few fixed-point passes.
-fn cap_on_invariant(
-    d: f64,
-    omega: f64,
-    dt: f64,
-    x: [f64; 2],
-    alpha: f64,
-    bound: f64,
-) -> Option<f64> {
-    let mut cap = alpha;
-    for _ in 0..3 {
-        let phase = Phase {
-            d,
-            alpha: cap,
-            omega: whole_period(omega, dt).1,
-            tau: 0.0,
-        };
-        let y = phase.to_averaged(x);
-        let budget = bound - y[1] * y[1];
-        if budget <= 0.0 {
-            return None;
-        }
-        cap = alpha.min((2.0 * budget).sqrt() / (d * y[0].cos().abs()));
-    }
-    Some(cap)
 }
 
 /// Whether the averaged drive brakes joint 2 moving at `v` near `target`: it points at the
