@@ -2,7 +2,7 @@
 
 #![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 mod cli_support;
 use cli_support::{scratch, underarm};
 
@@ -300,6 +300,18 @@ fn bad_input_is_named_by_file_line_and_key() {
     }
 }
 
+/// Shipped sweeps of every move over a range of starts and targets (`tests/hong_move_sweeps.rs`):
+/// `check` refuses the moves the plan cannot make, each at its sweep point with the reason, and
+/// nothing else.
+const MOVE_SWEEPS: [&str; 6] = [
+    "scenes/hong/passive_over_centre_up.toml",
+    "scenes/hong/passive_over_centre_down.toml",
+    "scenes/hong/free_near_centre_low.toml",
+    "scenes/hong/free_near_centre_high.toml",
+    "scenes/hong/free_near_centre_low_mirror.toml",
+    "scenes/hong/free_near_centre_high_mirror.toml",
+];
+
 #[test]
 fn check_accepts_every_shipped_scene() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -316,6 +328,24 @@ fn check_accepts_every_shipped_scene() {
         }
     }
     scenes.sort();
+    let move_sweeps: Vec<PathBuf> = MOVE_SWEEPS.iter().map(|s| root.join(s)).collect();
+    scenes.retain(|p| !move_sweeps.contains(p));
+    for sweep in &move_sweeps {
+        let o = underarm(&["check", sweep.to_str().unwrap()], root);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            matches!(o.status.code(), Some(0 | 2)),
+            "{}: {err}",
+            sweep.display()
+        );
+        for line in err.lines() {
+            let refusal = line.starts_with("error: at sweep point [")
+                && line.contains(&format!("{}:", sweep.display()))
+                && line.contains("`controller.target.psi`: plan refused: ");
+            let more = line.starts_with("error: ... and ") && line.ends_with(" more");
+            assert!(refusal || more, "{}: {line}", sweep.display());
+        }
+    }
     let args: Vec<&str> = std::iter::once("check")
         .chain(scenes.iter().map(|p| p.to_str().unwrap()))
         .collect();
