@@ -174,11 +174,13 @@ enum Outcome {
 /// slides it 0.31 of 0.22 rad: the landing only brakes). Across the centre, 2.9 -> 1.45 and
 /// 2.7 -> 1.4 land on the crossing capped by the friction (under eq. 33's frictionless cap on
 /// `alpha1` they crept or turned short); 1.0 -> 2.9 on the cruise's coast near the saddle
-/// (`Machine::coast_on_friction`: eq. 40 braked it short three rounds running).
+/// (`Machine::coast_on_friction`: eq. 40 braked it short three rounds running); 0.85 -> 2.9
+/// on a short turn once its landing has stalled at rest short of the target (it waited there to
+/// the end of the run).
 #[test]
 fn passive_moves_land_or_are_refused_with_the_reason() {
     use Outcome::*;
-    const GRID: [(f64, f64, Outcome); 26] = [
+    const GRID: [(f64, f64, Outcome); 27] = [
         (0.2, 1.7, Refused("landing_band")),
         (2.9, 1.45, Lands),
         (0.4, 1.8, Lands),
@@ -205,6 +207,7 @@ fn passive_moves_land_or_are_refused_with_the_reason() {
         (2.7, 1.5, Lands),
         (2.9, 0.85, Lands),
         (1.0, 2.9, Lands),
+        (0.85, 2.9, Lands),
     ];
     let path = "scenes/hong/passive_20_30.toml";
     let mut wrong = Vec::new();

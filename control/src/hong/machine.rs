@@ -1011,6 +1011,16 @@ impl Machine {
             // other way)
             self.alpha = braking_amplitude(&j2, self.target[0], x[1], remaining.max(tol))
                 .min(self.s.alpha_max);
+        } else if j2.passive()
+            && e1.is_none()
+            && braked_by_drive(self.target[0], x[1])
+            && x[1].abs() <= 0.5 * self.s.rest_rate
+        {
+            // open loop, a passive joint more than the tolerance short, read under half
+            // `rest_rate` (the fit's error on the rate, up to 5e-5 rad/s), where the drive only
+            // brakes it and no plan moves it on: it has turned short of the target, however long
+            // the vibration goes on (docs/hong.md#passive-moves-land-or-are-refused)
+            self.start_over(x, t, Event::ShortTurn);
         } else {
             self.reaim(x);
         }
