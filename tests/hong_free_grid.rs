@@ -150,11 +150,16 @@ fn free_joint_moves_land_and_hold_on_the_default_plant() {
 /// The last three reach the first landing stage's end too fast for a plan onto it (0.023-0.028
 /// rad/s on -1.70, -1.74): landed in one stage on that stage's 3 s window they kept 1.1e-4-5.1e-4
 /// rad/s; the second stage's fresh window lands -1.66 in one pass and the other two in the second
-/// round (the first overshoots).
+/// round (the first overshoots). 0.2 -> 1.5 (0.07 rad from the centre) turned short four rounds
+/// running: its crossing, seen an `omega1` period late, 0.017 rad past the centre, left no
+/// landing plan under `alpha_max`, and the trim braked 0.02 rad/s on amplitudes near 1 from a
+/// window of a few periods; now it crosses at `omega2` and the first stage plans onto its end in
+/// fewer periods than uniform deceleration's (`Machine::cross_at_omega2`, `landing::plan`).
 #[test]
 fn free_joint_turn_backs_too_fast_to_see_late_are_braked_and_land() {
-    const NEAR: [(f64, f64); 12] = [
+    const NEAR: [(f64, f64); 13] = [
         (0.2, 1.46),
+        (0.2, 1.5),
         (-0.5, -1.34),
         (2.6, 1.70),
         (2.6, 1.74),

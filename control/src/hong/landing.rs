@@ -240,6 +240,10 @@ const MARGIN: f64 = 0.03;
 /// plan shrinks `s` and `v` alike, and the joint closes in geometrically. On a passive joint
 /// beyond the centre that is a stall: the drive there only brakes, and the friction outgrows the
 /// ever smaller deceleration wanted (measured: docs/hong.md#landing-at-rest).
+///
+/// `sooner`: the braking is at its bound (a free joint's first stage, eq. 34 past `REACH *
+/// alpha_max`), and the counts under uniform deceleration's are tried too, where the drive grows
+/// along the way (docs/hong.md#free-moves-near-the-centre-land-or-are-refused).
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -253,6 +257,7 @@ pub fn plan(
     e1: Option<Joint1Error>,
     left: Option<usize>,
     end_rate: Option<f64>,
+    sooner: bool,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -270,14 +275,26 @@ pub fn plan(
     let s = if s * v > 0.0 { s } else { 0.0 };
     // the drive near the target per unit amplitude squared, for the first guess
     let c = j2.drive_per_alpha2(target);
-    let fresh = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
+    let uniform = ((2.0 * s / (v * period)).abs().round() as usize).max(1);
     let kept = left.filter(|&k| k >= 2);
-    let fresh = (fresh <= max_periods).then_some([fresh, fresh + 1]);
-    if kept.is_none() && fresh.is_none() {
+    let fresh = (uniform <= max_periods).then_some([uniform, uniform + 1]);
+    // `sooner`, on a way where the drive grows (Hong eq. 32, `|sin 2 psi|`, away from the
+    // centre): under a bounded amplitude the braking comes late and the landing takes fewer
+    // periods than uniform deceleration's; the counts under it, nearest first
+    let sooner = if sooner && j2.drive_per_alpha2(from) < j2.drive_per_alpha2(target) {
+        2..uniform.min(max_periods + 1)
+    } else {
+        0..0
+    };
+    if kept.is_none() && fresh.is_none() && sooner.is_empty() {
         return None;
     }
     let (s, v) = (s.abs(), v.abs());
-    for periods in kept.into_iter().chain(fresh.into_iter().flatten()) {
+    let counts = kept
+        .into_iter()
+        .chain(fresh.into_iter().flatten())
+        .chain(sooner.rev());
+    for periods in counts {
         let m = periods - 1;
         let guess = if m == 0 {
             [v / period / c, 0.0]
@@ -488,7 +505,9 @@ mod tests {
         // approaching from the centre's side, moving left, 0.05 rad out
         let mut x = [target + 0.05, -0.2];
         let mut periods = 0;
-        while let Some(l) = plan(&j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None, None) {
+        while let Some(l) = plan(
+            &j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None, None, false,
+        ) {
             x = j2.period(x, l.alpha, n, dt);
             periods += 1;
             if (x[0] - target).abs() < 1e-4 && x[1].abs() < 1e-6 {
@@ -526,7 +545,9 @@ mod tests {
                     return Ok(target - rest);
                 }
                 let left = last.filter(|_| keep).map(|l| l.periods - 1);
-                last = plan(&j2, x, target, omega, dt, 20, 1.67, tol, None, left, None);
+                last = plan(
+                    &j2, x, target, omega, dt, 20, 1.67, tol, None, left, None, false,
+                );
                 x = j2.period(x, last.ok_or(x)?.alpha, n, dt);
             }
         };

@@ -570,6 +570,27 @@ impl Machine {
         self.braked = true;
     }
 
+    /// Whether this is a free joint's Pattern #1.
+    fn free_one(&self) -> bool {
+        self.friction() == [0.0; 2] && self.pattern.is_some_and(|p| p.base == Base::One)
+    }
+
+    /// At a boundary of a free joint's turn back at `omega1`: where the next one (predicted on the
+    /// averaged motion) is past the centre and within `delta` of the target, the period starts at
+    /// `omega2`, on the same amplitude. The crossing is seen at the boundary after it, and the
+    /// landing's amplitude switched on there, off the centre, adds `(d alpha cos y1)^2 / 2` to
+    /// eq. 33's invariant that the turn back's cap left for `REACH * alpha_max` to stop: seen up
+    /// to an `omega1` period late (0.2 -> 1.5 crossing at 0.094 rad/s: 0.017 rad past, `omega2`'s
+    /// `y1` 0.035 from the centre) it took 18 % of it, and the landing needed `alpha_max` all the
+    /// way; an `omega2` period is a fifth as long.
+    fn cross_at_omega2(&mut self, x: [f64; 2]) {
+        let next = self.predict(x, self.alpha);
+        let past = ((x[0] - FRAC_PI_2) / PI).floor() != ((next[0] - FRAC_PI_2) / PI).floor();
+        if past && (self.target[0] - next[0]).abs() < self.s.delta {
+            self.omega = self.s.omega2;
+        }
+    }
+
     /// The amplitude under which joint 2, from the boundary state `x` moving away from the
     /// centre, comes to rest at the next boundary (predicted on the averaged motion; bisection
     /// between none and `alpha_max`, which turns it within the period).
@@ -700,17 +721,22 @@ impl Machine {
             Step::Alpha1 | Step::Escape | Step::TurnBack if crossed => {
                 self.crossing_direction = sign(moved);
                 self.next_step(x);
+                let remaining = self.approach * (self.target[0] - x[0]);
+                if self.step() == Step::Cruise
+                    && self.omega == self.s.omega2
+                    && remaining.abs() < self.s.delta
+                {
+                    // crossed at `omega2` ([`Machine::cross_at_omega2`]), already within `delta`
+                    self.index += 1;
+                    self.fine(t, x);
+                }
             }
+            Step::TurnBack if rest_target && self.free_one() => self.cross_at_omega2(x),
             Step::AlphaMax if moved * self.crossing_direction < 0.0 || self.braked => {
                 self.braked = false;
                 self.next_step(x);
             }
-            Step::AlphaMax
-                if self.friction() == [0.0; 2]
-                    && self.pattern.is_some_and(|p| p.base == Base::One) =>
-            {
-                self.before_turn(x)
-            }
+            Step::AlphaMax if self.free_one() => self.before_turn(x),
             Step::Cruise => {
                 let remaining = self.approach * (self.target[0] - x[0]);
                 if rest_target && remaining < 0.0 {
@@ -869,6 +895,11 @@ impl Machine {
             match self.stage {
                 Stage::Approach => {
                     let aim = self.target[0] - self.approach * SHORT;
+                    // eq. 34 onto the approach's end past `REACH * alpha_max`: the braking is at
+                    // its bound, and comes late (0.2 -> 1.5, `landing::plan`)
+                    let bound = self
+                        .aim(x, [aim, 0.0], self.omega, Compensation::Eq34)
+                        .is_none_or(|a| a > REACH * self.s.alpha_max);
                     let l = landing::plan(
                         &j2,
                         x,
@@ -881,6 +912,7 @@ impl Machine {
                         e1,
                         self.landing.map(|l| l.periods - 1),
                         Some(self.approach * self.short_rate),
+                        bound,
                     );
                     if let Some(l) = l {
                         self.landing = Some(l);
@@ -932,6 +964,7 @@ impl Machine {
             e1,
             self.landing.map(|l| l.periods - 1),
             None,
+            false,
         );
         if let Some(l) = self.landing {
             self.alpha = l.alpha;
