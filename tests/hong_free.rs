@@ -7,10 +7,6 @@
 mod hong_support;
 use hong_support::*;
 
-/// What a free joint's landing is held to: the scene's `tolerance` (1e-4 rad) at the stop,
-/// `rest_rate` (9e-5 rad/s) after it, and so 1e-3 rad over the 10 s watched after the stop.
-const HOLD: f64 = 1e-3;
-
 /// Runs the scene at `path` and checks that its free joint landed and stayed at rest ([`HOLD`]).
 pub fn landed_at_rest(path: &str) -> RunResult {
     let r = run(path);

@@ -41,10 +41,6 @@ const MOVES: [(f64, f64); 26] = [
     (-2.6, -0.4),
 ];
 
-/// What a landing is held to after the stop: `tolerance` plus `rest_rate` (9e-5 rad/s) over the
-/// 10 s watched, rounded up.
-const HOLD: f64 = 1e-3;
-
 struct Row {
     from: f64,
     to: f64,

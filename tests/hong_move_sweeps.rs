@@ -17,6 +17,8 @@
 
 #![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 
+mod hong_support;
+use hong_support::HOLD;
 use std::path::Path;
 use underarm::progress::Silent;
 use underarm::scene::Scene;
@@ -47,10 +49,6 @@ const OPEN: [(&str, f64, f64); 8] = [
     ("passive_over_centre_down.toml", 2.85, 0.70),
     ("passive_over_centre_down.toml", 3.00, 0.70),
 ];
-
-/// What a free joint's landing is held to after the stop (`tests/hong_free_grid.rs`):
-/// `tolerance` plus `rest_rate` (9e-5 rad/s) over the 10 s watched, rounded up.
-const HOLD: f64 = 1e-3;
 
 /// How long a free joint's landing is watched after the stop, s.
 const HOLD_TIME: f64 = 10.0;

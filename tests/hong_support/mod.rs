@@ -6,6 +6,10 @@ pub use underarm::experiment::{Experiment, RunResult};
 use underarm::scene::Scene;
 use underarm_control::ReportValue;
 
+/// What a free joint's landing is held to after its stop: the scene's `tolerance` (1e-4 rad) plus
+/// `rest_rate` (9e-5 rad/s) over the 10 s watched, rounded up.
+pub const HOLD: f64 = 1e-3;
+
 pub fn load(path: &str) -> Scene {
     Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).expect("scene loads")
 }

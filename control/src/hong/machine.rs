@@ -7,7 +7,7 @@ use super::compensation::TargetOrbit;
 use super::error::PlanError;
 use super::estimate::Tracking;
 use super::landing::{self, Joint2};
-use super::patterns::{Base, Pattern, approach_direction};
+use super::patterns::{Base, Pattern, approach_direction, crosses_centre};
 use super::reach::{Crossing, REACH};
 use super::vibration::whole_period;
 use crate::model::sign;
@@ -579,14 +579,11 @@ impl Machine {
     /// averaged motion) is past the centre and within `delta` of the target, the period starts at
     /// `omega2`, on the same amplitude. The crossing is seen at the boundary after it, and the
     /// landing's amplitude switched on there, off the centre, adds `(d alpha cos y1)^2 / 2` to
-    /// eq. 33's invariant that the turn back's cap left for `REACH * alpha_max` to stop: seen up
-    /// to an `omega1` period late (0.2 -> 1.5 crossing at 0.094 rad/s: 0.017 rad past, `omega2`'s
-    /// `y1` 0.035 from the centre) it took 18 % of it, and the landing needed `alpha_max` all the
-    /// way; an `omega2` period is a fifth as long.
+    /// eq. 33's invariant that the turn back's cap left for `REACH * alpha_max` to stop; an
+    /// `omega2` period is a fifth as long (docs/hong.md#free-moves-near-the-centre-land-or-are-refused).
     fn cross_at_omega2(&mut self, x: [f64; 2]) {
         let next = self.predict(x, self.alpha);
-        let past = ((x[0] - FRAC_PI_2) / PI).floor() != ((next[0] - FRAC_PI_2) / PI).floor();
-        if past && (self.target[0] - next[0]).abs() < self.s.delta {
+        if crosses_centre(x[0], next[0]) && (self.target[0] - next[0]).abs() < self.s.delta {
             self.omega = self.s.omega2;
         }
     }
@@ -714,17 +711,16 @@ impl Machine {
     /// The decision at a period boundary at time `t`, given the joint's state `x` there.
     pub fn on_boundary(&mut self, t: f64, x: [f64; 2]) -> Decision {
         let moved = x[0] - self.last;
-        let crossed = ((self.last - FRAC_PI_2) / PI).floor() != ((x[0] - FRAC_PI_2) / PI).floor();
+        let crossed = crosses_centre(self.last, x[0]);
         self.last = x[0];
         let rest_target = self.target[1] == 0.0;
         match self.step() {
             Step::Alpha1 | Step::Escape | Step::TurnBack if crossed => {
                 self.crossing_direction = sign(moved);
                 self.next_step(x);
-                let remaining = self.approach * (self.target[0] - x[0]);
                 if self.step() == Step::Cruise
                     && self.omega == self.s.omega2
-                    && remaining.abs() < self.s.delta
+                    && (self.target[0] - x[0]).abs() < self.s.delta
                 {
                     // crossed at `omega2` ([`Machine::cross_at_omega2`]), already within `delta`
                     self.index += 1;
@@ -896,7 +892,7 @@ impl Machine {
                 Stage::Approach => {
                     let aim = self.target[0] - self.approach * SHORT;
                     // eq. 34 onto the approach's end past `REACH * alpha_max`: the braking is at
-                    // its bound, and comes late (0.2 -> 1.5, `landing::plan`)
+                    // its bound, and comes late (`landing::plan`'s `sooner`)
                     let bound = self
                         .aim(x, [aim, 0.0], self.omega, Compensation::Eq34)
                         .is_none_or(|a| a > REACH * self.s.alpha_max);
@@ -1050,7 +1046,7 @@ impl Machine {
             && x[1].abs() <= 0.5 * self.s.rest_rate
         {
             // open loop, a passive joint more than the tolerance short, read under half
-            // `rest_rate` (the fit's error on the rate, up to 5e-5 rad/s), where the drive only
+            // `rest_rate` (over the fit's error on the rate), where the drive only
             // brakes it and no plan moves it on: it has turned short of the target, however long
             // the vibration goes on (docs/hong.md#passive-moves-land-or-are-refused)
             self.start_over(x, t, Event::ShortTurn);

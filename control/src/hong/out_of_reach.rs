@@ -7,7 +7,7 @@ use super::averaging::{Averaged, Phase, invariant};
 use super::error::PlanError;
 use super::landing::Joint2;
 use super::machine::Settings;
-use super::patterns::{Base, Pattern};
+use super::patterns::{Base, Pattern, crosses_centre};
 use super::reach::{Crossing, HORIZON, REACH};
 use super::vibration::whole_period;
 use crate::model::sign;
@@ -188,7 +188,7 @@ pub fn turn_back(s: &Settings, psi0: f64, target: f64, time: f64) -> Result<(), 
         let full = phase(alpha, s.omega1).to_full(y);
         let last = x;
         x = full[0];
-        if way == 0.0 && ((last - FRAC_PI_2) / PI).floor() != ((x - FRAC_PI_2) / PI).floor() {
+        if way == 0.0 && crosses_centre(last, x) {
             way = sign(x - last);
             alpha = s.alpha_max;
             y = phase(alpha, s.omega1).to_averaged(full);

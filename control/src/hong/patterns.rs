@@ -92,6 +92,11 @@ pub(super) fn approach_direction(theta2d: f64) -> f64 {
     }
 }
 
+/// Whether joint 2 went over a centre `pi/2 + k pi` between the angles `a` and `b`.
+pub(super) fn crosses_centre(a: f64, b: f64) -> bool {
+    ((a - FRAC_PI_2) / PI).floor() != ((b - FRAC_PI_2) / PI).floor()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
