@@ -1,5 +1,5 @@
 //! Issue 24, item 3, over grids of moves rather than lists: every move of six sweeps either lands
-//! or is refused up front by the plan with its reason, but the open ones below. The passive joint:
+//! or is refused up front by the plan with its reason. The passive joint:
 //! Pattern #2 on Fig. 11's arm and friction (`passive_20_30.toml`, eq. 40, 40 s runs), up over
 //! the centre (`passive_over_centre_up.toml`: starts 0.10-1.45 rad to targets 1.65-2.90) and down
 //! over it (`passive_over_centre_down.toml`: starts 1.70-3.00 to targets 0.25-1.50), 100 moves
@@ -10,10 +10,6 @@
 //! one under `rest_rate`) and a free joint stays within 1e-3 rad of the target over the 10 s after
 //! the stop (as `tests/hong_free_grid.rs` holds it); it is refused where the plan's refusal has a
 //! code and is located at the scene's target. Prints every move's row.
-//!
-//! Issue 24's item 3 is not done: the moves of [`OPEN`] do neither today (docs/hong.md says why,
-//! measured). The test holds the sweeps to exactly that: a move that does neither and is not
-//! listed fails it, and so does a listed one that lands or is refused (strike it from the list).
 
 #![allow(clippy::unwrap_used)] // a test crate, helpers included, may unwrap
 
@@ -33,21 +29,6 @@ const SWEEPS: [(&str, bool); 6] = [
     ("scenes/hong/free_near_centre_high.toml", true),
     ("scenes/hong/free_near_centre_low_mirror.toml", true),
     ("scenes/hong/free_near_centre_high_mirror.toml", true),
-];
-
-/// `(scene, start, target)` of the moves that neither land nor are refused today (issue 24, item
-/// 3, open): seven inward passive moves that stop 1.03e-4-1.24e-4 rad off on the open-loop fit's
-/// bias from Rapier's unmodelled joint-2 acceleration, and an outward one whose landing finds no
-/// plan, overshoots and turns short (docs/hong.md, "Passive moves: land or are refused").
-const OPEN: [(&str, f64, f64); 8] = [
-    ("passive_over_centre_up.toml", 1.30, 1.80),
-    ("passive_over_centre_down.toml", 2.25, 0.85),
-    ("passive_over_centre_down.toml", 2.40, 0.85),
-    ("passive_over_centre_down.toml", 2.55, 0.85),
-    ("passive_over_centre_down.toml", 2.70, 1.15),
-    ("passive_over_centre_down.toml", 2.85, 0.55),
-    ("passive_over_centre_down.toml", 2.85, 0.70),
-    ("passive_over_centre_down.toml", 3.00, 0.70),
 ];
 
 /// How long a free joint's landing is watched after the stop, s.
@@ -150,14 +131,8 @@ fn every_swept_move_lands_or_is_refused_but_the_open_ones() {
     for c in &counts {
         println!("{c}");
     }
-    let mut open: Vec<String> = OPEN
-        .iter()
-        .map(|(name, from, to)| format!("{name}: {from:.2} -> {to:.2}"))
-        .collect();
-    open.sort();
-    neither.sort();
-    assert_eq!(
-        neither, open,
-        "the moves that neither land nor are refused (left) are not issue 24's open ones (right)"
+    assert!(
+        neither.is_empty(),
+        "moves that neither land nor are refused: {neither:?}"
     );
 }

@@ -4,7 +4,7 @@
 use super::averaging::{Phase, frequency_warning};
 use super::error::PlanError;
 use super::estimate::{BoundaryFit, Reference, Sample, Tracking};
-use super::landing::Joint2;
+use super::landing::{Joint1Offset, Joint2};
 use super::linearization::torque;
 use super::machine::{Decision, Feedback, Machine, Settings, Step};
 use super::unfilter::Unfilter;
@@ -95,6 +95,8 @@ pub struct HongVibration {
     scales: [f64; 2],
     /// Joint 1's tracking error last fitted (feedback only).
     tracking: Option<Tracking>,
+    /// Joint 1's error at the boundary last fitted (open loop only).
+    joint1: Option<Joint1Offset>,
     machine: Option<Machine>,
     /// Control periods so far.
     k: usize,
@@ -135,11 +137,13 @@ impl HongVibration {
             fit: BoundaryFit::new(
                 control_period,
                 FIT_SPAN,
+                plan.settings.psi_count,
                 plan.model.d(),
                 [plan.gains.kp, plan.gains.kv],
             ),
             scales: [1.0, 1.0],
             tracking: None,
+            joint1: None,
             machine: None,
             k: 0,
             k_start,
@@ -215,6 +219,7 @@ impl HongVibration {
                     self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
                     self.tracking = fit.tracking;
                 }
+                self.joint1 = fit.joint1;
                 fit.x
             }
             None => [m.psi, m.psi_dot],
@@ -354,6 +359,7 @@ impl Controller for HongVibration {
                 let machine = self.machine.as_mut().expect("vibrating");
                 if !nudging {
                     machine.learn(self.scales[0], self.scales[1], self.tracking);
+                    machine.learn_joint1(self.joint1);
                 }
                 let decision = machine.on_boundary(m.t, x);
                 if let Some(x) = machine.take_restart() {
@@ -620,6 +626,7 @@ pub(super) mod tests_support {
             rest_rate: 1e-4,
             feedback: crate::hong::machine::Feedback::None,
             joint1_stick: 0.0,
+            psi_count: TAU / 24_000.0,
         }
     }
 

@@ -11,8 +11,14 @@
 //! second. What the fit leaves of `e1` moves joint 2 by `-(1 + d cos theta2) e1` (the kinematic
 //! part of Hong eq. 21b) and is taken off the readings. With `feedback = "per_period"` the
 //! coupling `d` and the scale of the friction are fitted too (the ripple alone fixes `d`).
+//!
+//! Open loop on a passive joint, where joint 1 follows its reference as the model says, two
+//! departures of the Rapier plant are read off the fit and corrected
+//! (docs/hong.md#passive-moves-land-or-are-refused): an acceleration of joint 2 the model lacks,
+//! which bends the readings off the fitted motion at the window's end ([`EndResidual`]), and
+//! joint 1's error at the boundary, which follows the amplitude ([`Joint1Offset`]).
 
-use super::landing::{Joint1Error, Joint2};
+use super::landing::{Joint1Error, Joint1Offset, Joint2};
 use crate::model::sign;
 use std::collections::VecDeque;
 
@@ -49,7 +55,40 @@ pub(super) struct Fit {
     pub rms: f64,
     /// Joint 1's tracking loop as fitted (with `free` only).
     pub tracking: Option<Tracking>,
+    /// Joint 1's error at the boundary per unit amplitude at the last period's frequency (open
+    /// loop, where joint 1 follows its reference as the model says: [`TRACKS`]).
+    pub joint1: Option<Joint1Offset>,
 }
+
+/// The readings' departure from the fitted motion over the window's last [`END_SPAN`]: a line
+/// fitted to the residuals there, at the last reading, and the residuals' RMS about it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct EndResidual {
+    offset: f64,
+    rms: f64,
+}
+
+/// A fit, the state at the window's first reading, joint 2's momentum form at each boundary of
+/// the window, and the readings' end residual.
+type Solved = (Fit, [f64; 2], Vec<[f64; 2]>, EndResidual);
+
+/// The span of readings at the window's end whose residuals [`EndResidual`] reads, s: a steady
+/// acceleration `a` the model lacks leaves the fitted angle `a T^2 / 12` off at the end of a
+/// window of `T`, and a line over the last `w` reads that end to within `a w^2 / 12`, 36 times
+/// less at `w = T / 6`.
+const END_SPAN: f64 = 0.5;
+
+/// Where joint 1 misses its reference's amplitude `alpha / omega` at the boundary by no more than
+/// this fraction, joint 1 moves as the model says and the fit reads what is left in joint 2's
+/// readings as joint 2's own motion. A delay or a torque lag the model lacks misses by several
+/// times more, and the fit's misfit of it is not joint 2's (measured:
+/// docs/hong.md#passive-moves-land-or-are-refused).
+const TRACKS: f64 = 0.02;
+
+/// The end residual is joint 2's own motion only where the readings scatter about its line no
+/// more than this times their quantization does (one count over `sqrt 12`); noise on the
+/// readings would otherwise move the fitted angle by the line's own error.
+const QUIET: f64 = 1.5;
 
 /// Joint 1's tracking error at a boundary and the disturbance that drives it
 /// (`BoundaryFit::tracked_joint1`), for the landing to predict it by.
@@ -210,6 +249,8 @@ pub(super) struct BoundaryFit {
     friction_scale: f64,
     max_samples: usize,
     dt: f64,
+    /// Joint 2's encoder count, rad.
+    count: f64,
     /// Joint 1's tracking gains `(kp, kv)`.
     loop_gains: [f64; 2],
     /// The reference the plant has yet to follow, after the last reading's, up to the boundary
@@ -218,9 +259,9 @@ pub(super) struct BoundaryFit {
 }
 
 impl BoundaryFit {
-    /// Keeps the whole periods of at most `span` seconds of readings; joint 1 tracks its
-    /// reference with the gains `(kp, kv)`.
-    pub(super) fn new(dt: f64, span: f64, d: f64, loop_gains: [f64; 2]) -> Self {
+    /// Keeps the whole periods of at most `span` seconds of readings from joint 2's encoder of
+    /// `count` rad; joint 1 tracks its reference with the gains `(kp, kv)`.
+    pub(super) fn new(dt: f64, span: f64, count: f64, d: f64, loop_gains: [f64; 2]) -> Self {
         BoundaryFit {
             samples: VecDeque::new(),
             start: None,
@@ -229,6 +270,7 @@ impl BoundaryFit {
             friction_scale: 1.0,
             max_samples: (span / dt).round() as usize,
             dt,
+            count,
             loop_gains,
             ahead: Vec::new(),
         }
@@ -395,12 +437,14 @@ impl BoundaryFit {
         Some((rates, left, tracking))
     }
 
-    /// Joint 1's rate at each reading and ahead, and what is left of its tracking error at each
-    /// reading: the reference plus the least-squares `e1 = c0 + c1 tau + alpha (a sin(omega t) + b cos(omega t))`, with
-    /// `a` and `b` for each frequency in the window. The harmonic is the tracking loop's response
-    /// to the vibration, linear in its amplitude: a window whose amplitude changes at one
-    /// frequency (a turn back at 0.25, a cruise at 1.2) misfits it with a fixed `a`, `b`.
-    fn joint1(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+    /// Joint 1's rate at each reading and ahead, what is left of its tracking error at each
+    /// reading, and its error at a boundary per unit amplitude (`b` at the last reading's
+    /// frequency) where it is within [`TRACKS`]: the reference plus the least-squares `e1 = c0 +
+    /// c1 tau + alpha (a sin(omega t) + b cos(omega t))`, with `a` and `b` for each frequency in
+    /// the window. The harmonic is the tracking loop's response to the vibration, linear in its
+    /// amplitude: a window whose amplitude changes at one frequency (a turn back at 0.25, a
+    /// cruise at 1.2) misfits it with a fixed `a`, `b`.
+    fn joint1(&self) -> Option<(Vec<f64>, Vec<f64>, Option<Joint1Offset>)> {
         let mut omegas: Vec<f64> = Vec::new();
         for s in &self.samples {
             if s.at.rate != 0.0 && !omegas.contains(&s.at.omega) {
@@ -439,7 +483,16 @@ impl BoundaryFit {
                 left.push(s.e1 - r.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>());
             }
         }
-        Some((rates, left))
+        let last = self.samples.back()?.at;
+        let joint1 = omegas
+            .iter()
+            .position(|&w| w == last.omega)
+            .map(|j| Joint1Offset {
+                omega: last.omega,
+                per_alpha: c[3 + 2 * j],
+            })
+            .filter(|o| o.per_alpha.abs() * o.omega <= TRACKS);
+        Some((rates, left, joint1))
     }
 
     /// The fit at the boundary that ends the references `ahead` (at the last reading where
@@ -495,7 +548,7 @@ impl BoundaryFit {
         let model = [j2.d, 1.0];
         let (fit, start, boundaries) = if free {
             let guess = self.boundaries.first().copied().unwrap_or(guess);
-            let (fitted, start, boundaries) =
+            let (fitted, start, boundaries, _) =
                 self.solve(j2, guess, [self.d, self.friction_scale], true)?;
             // carried to the next boundary's free fit, whichever fit is used here
             self.d = fitted.d;
@@ -504,12 +557,25 @@ impl BoundaryFit {
             let stands = (fitted.d / j2.d - 1.0).abs() <= D_BAND
                 && (!friction || (fitted.friction_scale - 1.0).abs() <= FRICTION_BAND);
             if stands {
-                self.solve(j2, start, model, false)?
+                let (fit, start, boundaries, _) = self.solve(j2, start, model, false)?;
+                (
+                    Fit {
+                        joint1: None,
+                        ..fit
+                    },
+                    start,
+                    boundaries,
+                )
             } else {
                 (fitted, start, boundaries)
             }
         } else {
-            self.solve(j2, guess, model, false)?
+            let (mut fit, start, boundaries, end) = self.solve(j2, guess, model, false)?;
+            let quiet = end.rms <= QUIET * self.count / 12f64.sqrt();
+            if j2.passive() && fit.joint1.is_some() && quiet {
+                fit.x[0] += end.offset;
+            }
+            (fit, start, boundaries)
         };
         self.start = Some(start);
         self.boundaries = boundaries;
@@ -518,25 +584,18 @@ impl BoundaryFit {
 
     /// Gauss-Newton from `guess` and the parameters `p = (d, friction scale)` (fitted with
     /// `free`, else held), joint 1 by [`BoundaryFit::tracked_joint1`] with `free`, else by
-    /// [`BoundaryFit::joint1`]; the fit, the state at the window's first reading, and joint 2's
-    /// momentum form at each boundary of the window. With `free`, `guess` is in momentum form:
+    /// [`BoundaryFit::joint1`]: [`Solved`]. With `free`, `guess` is in momentum form:
     /// joint 1 runs up to 0.16 rad/s off its reference at a boundary on a wrong model (link-2
     /// inertia, mass +20 %, COM -20 %), and `theta2'` there depends on how the window's fit of
     /// joint 1 places that rate, the momentum does not.
-    fn solve(
-        &self,
-        j2: &Joint2,
-        guess: [f64; 2],
-        params: [f64; 2],
-        free: bool,
-    ) -> Option<(Fit, [f64; 2], Vec<[f64; 2]>)> {
+    fn solve(&self, j2: &Joint2, guess: [f64; 2], params: [f64; 2], free: bool) -> Option<Solved> {
         let n = self.samples.len();
-        let (rates, left, tracking) = if free {
+        let (rates, left, tracking, joint1) = if free {
             let (rates, left, tracking) = self.tracked_joint1()?;
-            (rates, left, Some(tracking))
+            (rates, left, Some(tracking), None)
         } else {
-            let (rates, left) = self.joint1()?;
-            (rates, left, None)
+            let (rates, left, joint1) = self.joint1()?;
+            (rates, left, None, joint1)
         };
         let q: Vec<f64> = self
             .samples
@@ -562,6 +621,7 @@ impl BoundaryFit {
         let states = self.shoot(&model, [p[0], p[1]], &rates, &mut sim);
         let squares = q.iter().zip(&sim).map(|(q, y)| (q - y) * (q - y));
         let rms = (squares.sum::<f64>() / n as f64).sqrt();
+        let residual = self.end_residual(&q, &sim);
         // the last reading is a boundary; joint 2 keeps the momentum `theta2' + (1 + d cos
         // theta2) theta1'` once joint 1 is held there
         let momentum = |s: &[f64; 3]| [s[0], s[1] + (1.0 + model.d * s[0].cos()) * s[2]];
@@ -572,9 +632,29 @@ impl BoundaryFit {
             friction_scale: if free { p[3].max(0.0) } else { p[3] },
             rms,
             tracking,
+            joint1,
         };
         let boundaries = states.iter().map(momentum).collect();
-        Some((fit, [p[0], p[1]], boundaries))
+        Some((fit, [p[0], p[1]], boundaries, residual))
+    }
+
+    /// The residuals `q - sim` over the window's last [`END_SPAN`], as [`EndResidual`].
+    fn end_residual(&self, q: &[f64], sim: &[f64]) -> EndResidual {
+        let n = q.len();
+        let w = ((END_SPAN / self.dt).round() as usize).clamp(2, n);
+        let points = || (n - w..n).map(|k| ((k as f64 - (n - 1) as f64) * self.dt, q[k] - sim[k]));
+        let wf = w as f64;
+        let (st, sr) = points().fold((0.0, 0.0), |(a, b), (t, r)| (a + t, b + r));
+        let (stt, str) = points().fold((0.0, 0.0), |(a, b), (t, r)| (a + t * t, b + t * r));
+        let slope = (wf * str - st * sr) / (wf * stt - st * st);
+        let offset = (sr - slope * st) / wf;
+        let squares: f64 = points()
+            .map(|(t, r)| (r - offset - slope * t).powi(2))
+            .sum();
+        EndResidual {
+            offset,
+            rms: (squares / wf).sqrt(),
+        }
     }
 
     /// Up to three Gauss-Newton steps of the first `N` of `p = (theta2(0), theta2'(0), d,

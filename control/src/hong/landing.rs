@@ -181,6 +181,24 @@ impl Joint2 {
     }
 }
 
+/// Joint 1's error at the boundary that ends a period at `omega`, in proportion to its amplitude
+/// (the open loop's fit of joint 1's harmonic, [`super::estimate`]): where the next periods'
+/// amplitude differs, joint 1 ends them elsewhere, and joint 2 moves by `-(1 + d cos theta2)`
+/// times that (the kinematic part of Hong eq. 21b).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint1Offset {
+    pub omega: f64,
+    /// rad per rad of amplitude.
+    pub per_alpha: f64,
+}
+
+impl Joint1Offset {
+    /// Joint 2's move at `psi` as the amplitude goes from `now` to `last`.
+    fn shift(&self, j2: &Joint2, psi: f64, now: f64, last: f64) -> f64 {
+        -(1.0 + j2.d * psi.cos()) * self.per_alpha * (last - now)
+    }
+}
+
 /// Joint 1's tracking error `e1 = theta1 - theta1_ref` as the boundary fit found it
 /// ([`super::estimate`]): the loop `e1'' + kv e1' + kp e1 = alpha (b_s sin(omega t) + b_c
 /// cos(omega t))` at the landing's frequency, stepped as the fit steps it.
@@ -244,6 +262,9 @@ const MARGIN: f64 = 0.03;
 /// `sooner`: the braking is at its bound (a free joint's first stage, eq. 34 past `REACH *
 /// alpha_max`), and the counts under uniform deceleration's are tried too, where the drive grows
 /// along the way (docs/hong.md#free-moves-near-the-centre-land-or-are-refused).
+///
+/// `offset`: joint 1's error at the boundary and the amplitude `x` was reached at: the landing
+/// ends where joint 1's error at its last amplitude leaves joint 2.
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -258,6 +279,7 @@ pub fn plan(
     left: Option<usize>,
     end_rate: Option<f64>,
     sooner: bool,
+    offset: Option<(Joint1Offset, f64)>,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -303,7 +325,7 @@ pub fn plan(
             let a_rest = ((2.0 * s - v * period) / (period * period * mf * (mf + 1.0))).max(0.0);
             [(v / period - mf * a_rest).max(0.0) / c, a_rest / c]
         };
-        if let Some(a2) = solve(j2, x, target, guess, m, n, dt, e1, end_rate) {
+        if let Some(a2) = solve(j2, x, target, guess, m, n, dt, e1, end_rate, offset) {
             if m == 0 && periods == 1 && a2[0] < 0.0 {
                 return None;
             }
@@ -345,6 +367,7 @@ pub fn nudge(
         n,
         dt,
         e1,
+        None,
         None,
     )?;
     (a2[0] > 0.0 && a2[0].sqrt() <= alpha_max).then(|| a2[0].sqrt())
@@ -422,6 +445,7 @@ fn solve(
     dt: f64,
     e1: Option<Joint1Error>,
     end_rate: Option<f64>,
+    offset: Option<(Joint1Offset, f64)>,
 ) -> Option<[f64; 2]> {
     let end_rate = end_rate.unwrap_or(MARGIN * x[1]);
     // a passive joint slides on after the stop
@@ -434,7 +458,9 @@ fn solve(
     };
     let residual = |a2: [f64; 2]| {
         let e = j2.periods(x, a2, m, n, dt, e1);
-        [e[0] + slide(e[1]) - target, e[1] - end_rate]
+        let last = if m == 0 { a2[0] } else { a2[1] };
+        let moved = offset.map_or(0.0, |(o, now)| o.shift(j2, e[0], now, last.max(0.0).sqrt()));
+        [e[0] + moved + slide(e[1]) - target, e[1] - end_rate]
     };
     // one period fixes one of the two: a free joint keeps its rate, so that; a passive joint
     // keeps where it slides to, so that (its rate then goes in the slide)
@@ -506,7 +532,7 @@ mod tests {
         let mut x = [target + 0.05, -0.2];
         let mut periods = 0;
         while let Some(l) = plan(
-            &j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None, None, false,
+            &j2, x, target, omega, dt, 20, 1.67, 1e-4, None, None, None, false, None,
         ) {
             x = j2.period(x, l.alpha, n, dt);
             periods += 1;
@@ -546,7 +572,7 @@ mod tests {
                 }
                 let left = last.filter(|_| keep).map(|l| l.periods - 1);
                 last = plan(
-                    &j2, x, target, omega, dt, 20, 1.67, tol, None, left, None, false,
+                    &j2, x, target, omega, dt, 20, 1.67, tol, None, left, None, false, None,
                 );
                 x = j2.period(x, last.ok_or(x)?.alpha, n, dt);
             }

@@ -6,7 +6,7 @@ use super::averaging::{Averaged, Phase, amplitude, invariant};
 use super::compensation::TargetOrbit;
 use super::error::PlanError;
 use super::estimate::Tracking;
-use super::landing::{self, Joint2};
+use super::landing::{self, Joint1Offset, Joint2};
 use super::patterns::{Base, Pattern, approach_direction, crosses_centre};
 use super::reach::{Crossing, REACH};
 use super::vibration::whole_period;
@@ -97,6 +97,8 @@ pub struct Settings {
     /// How far from its set point joint 1 stays once held: the hold's PD torque `kp M11 e1`
     /// falls to joint 1's Coulomb friction at `f_c1 / (kp M11)` (3.5e-4 rad on Hong's arm), rad.
     pub joint1_stick: f64,
+    /// Joint 2's encoder count, rad.
+    pub psi_count: f64,
 }
 
 /// What the vibration learns from the arm while it runs.
@@ -230,6 +232,8 @@ pub struct Machine {
     scales: [f64; 3],
     /// Joint 1's tracking error as last fitted (feedback `per_period` only).
     tracking: Option<Tracking>,
+    /// Joint 1's error at the boundary as last fitted (open loop only).
+    joint1: Option<Joint1Offset>,
     /// The landing plan of the period under way.
     pub landing: Option<landing::Landing>,
     /// A free joint's landing stage, and the boundary state the fit's window is to start afresh
@@ -279,6 +283,7 @@ impl Machine {
             orbit: None,
             scales: [1.0; 3],
             tracking: None,
+            joint1: None,
             landing: None,
             stage: Stage::Approach,
             restart: None,
@@ -383,6 +388,13 @@ impl Machine {
         if self.s.feedback == Feedback::PerPeriod && drive > 0.0 {
             self.scales = [drive, friction.max(0.0), friction.max(0.0)];
             self.tracking = tracking;
+        }
+    }
+
+    /// Takes joint 1's error at the boundary into the passive joint's landing (open loop).
+    pub fn learn_joint1(&mut self, joint1: Option<Joint1Offset>) {
+        if self.s.feedback == Feedback::None {
+            self.joint1 = joint1;
         }
     }
 
@@ -909,6 +921,7 @@ impl Machine {
                         self.landing.map(|l| l.periods - 1),
                         Some(self.approach * self.short_rate),
                         bound,
+                        None,
                     );
                     if let Some(l) = l {
                         self.landing = Some(l);
@@ -948,6 +961,11 @@ impl Machine {
         } else {
             TRIM_PERIODS
         };
+        let omega = whole_period(self.omega, self.s.control_period).1;
+        let offset = self
+            .joint1
+            .filter(|o| j2.passive() && (o.omega - omega).abs() < 1e-9)
+            .map(|o| (o, self.alpha));
         self.landing = landing::plan(
             &j2,
             x,
@@ -961,6 +979,7 @@ impl Machine {
             self.landing.map(|l| l.periods - 1),
             None,
             false,
+            offset,
         );
         if let Some(l) = self.landing {
             self.alpha = l.alpha;
