@@ -14,7 +14,7 @@
 //!
 //! Open loop on a passive joint, where joint 1 follows its reference as the model says, two
 //! departures of the Rapier plant are read off the fit and corrected
-//! (docs/hong.md#passive-moves-land-or-are-refused): an acceleration of joint 2 the model lacks,
+//! (docs/hong.md#what-lands-the-last-eight): an acceleration of joint 2 the model lacks,
 //! which bends the readings off the fitted motion at the window's end ([`EndResidual`]), and
 //! joint 1's error at the boundary, which follows the amplitude ([`Joint1Offset`]).
 
@@ -82,7 +82,7 @@ const END_SPAN: f64 = 0.5;
 /// this fraction, joint 1 moves as the model says and the fit reads what is left in joint 2's
 /// readings as joint 2's own motion. A delay or a torque lag the model lacks misses by several
 /// times more, and the fit's misfit of it is not joint 2's (measured:
-/// docs/hong.md#passive-moves-land-or-are-refused).
+/// docs/hong.md#what-lands-the-last-eight).
 const TRACKS: f64 = 0.02;
 
 /// The end residual is joint 2's own motion only where the readings scatter about its line no
@@ -558,14 +558,7 @@ impl BoundaryFit {
                 && (!friction || (fitted.friction_scale - 1.0).abs() <= FRICTION_BAND);
             if stands {
                 let (fit, start, boundaries, _) = self.solve(j2, start, model, false)?;
-                (
-                    Fit {
-                        joint1: None,
-                        ..fit
-                    },
-                    start,
-                    boundaries,
-                )
+                (fit, start, boundaries)
             } else {
                 (fitted, start, boundaries)
             }

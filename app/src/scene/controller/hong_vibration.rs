@@ -140,6 +140,7 @@ pub(super) fn default_kp() -> f64 {
 pub(super) fn default_kv() -> f64 {
     40.0
 }
+
 /// Joint 2's encoder count, rad: the scene's, or the paper's 24 000 P/R where it is ideal (the fit
 /// reads the readings' scatter against it).
 fn psi_count(scene: &Scene) -> f64 {
