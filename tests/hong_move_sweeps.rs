@@ -84,7 +84,7 @@ fn outcome(row: &Row, free: bool, tolerance: f64, path: &str) -> (Outcome, Strin
 }
 
 #[test]
-fn every_swept_move_lands_or_is_refused_but_the_open_ones() {
+fn every_swept_move_lands_or_is_refused() {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()

@@ -139,6 +139,29 @@ fn the_closed_loop_lands_under_a_known_delay_not_an_unknown_one() {
     }
 }
 
+/// Hong's open loop on Fig. 11's passive joint lands under 2 periods of control delay it is not
+/// told of and a 1 ms torque lag, as the closed loop does not: there joint 1 misses its
+/// reference's amplitude by several percent, and the boundary fit leaves joint 2's readings and
+/// joint 1's boundary error as the model has them (`estimate::TRACKS`; without that gate both
+/// were lost, docs/hong.md#what-lands-the-last-eight).
+#[test]
+fn the_open_loop_lands_under_an_unknown_delay_and_a_torque_lag() {
+    let path = "scenes/hong/passive_20_30.toml";
+    let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (b, csv) = bench(
+        s,
+        &[
+            (Family::ControlDelay, &[2.0]),
+            (Family::TorqueLag, &[0.001]),
+        ],
+        1,
+        2,
+    );
+    assert_eq!(rates(&b, Family::ControlDelay), [1.0], "{csv}");
+    assert_eq!(rates(&b, Family::TorqueLag), [1.0], "{csv}");
+}
+
 /// A delay or a lag of the torque takes phase from the feedback loops (`omega tau` at their
 /// 41.5 rad/s poles): small ones (1-2 ms, 0.04-0.08 rad) leave the move as it was, 10 ms
 /// (0.4 rad) costs the brake's bite its accuracy, and a 30 ms lag (1.2 rad) the move itself:

@@ -44,6 +44,16 @@ impl Default for Settings {
 const JOINTS: [&str; 2] = ["phi", "psi"];
 
 impl Settings {
+    /// Joint `joint`'s encoder count, rad (0: `phi`, 1: `psi`): the default encoder's where the
+    /// scene's is ideal.
+    pub fn count_or_default(&self, joint: usize) -> f64 {
+        let counts = match self.counts_per_rev[joint] {
+            0 => Settings::default().counts_per_rev[joint],
+            n => n,
+        };
+        TAU / counts as f64
+    }
+
     /// Checks the values for a run sampled every `control_period` s.
     pub(crate) fn check(&self, control_period: f64) -> Result<(), FieldError> {
         for (j, n) in JOINTS.iter().zip(self.counts_per_rev) {

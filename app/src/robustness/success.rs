@@ -76,15 +76,6 @@ const HONG_PSI_BAND: f64 = 1e-3;
 /// `check_only_final_state = True` does.
 pub const GOAL_BAND: [f64; 4] = [0.1, 0.1, 0.5, 0.5];
 
-/// An encoder's count, rad (the default encoder's where the scene's is ideal).
-fn count(scene: &Scene, joint: usize) -> f64 {
-    let cpr = match scene.sensors.counts_per_rev[joint] {
-        0 => [200_000, 24_000][joint],
-        n => n,
-    };
-    TAU / cpr as f64
-}
-
 impl Criterion {
     /// The criterion for `scene`'s controller; `band` replaces the reference band's default of
     /// one count of each encoder.
@@ -97,7 +88,7 @@ impl Criterion {
                 Criterion::Arai {
                     band: Band {
                         phi: 5e-4,
-                        psi: 2.0 * count(scene, 1),
+                        psi: 2.0 * scene.sensors.count_or_default(1),
                     },
                 }
             }
@@ -106,8 +97,8 @@ impl Criterion {
             Scoring::Goal(goal) => Criterion::Goal { goal },
             Scoring::Reference => Criterion::Reference {
                 band: band.unwrap_or(Band {
-                    phi: count(scene, 0),
-                    psi: count(scene, 1),
+                    phi: scene.sensors.count_or_default(0),
+                    psi: scene.sensors.count_or_default(1),
                 }),
             },
             Scoring::Custom(score) => Criterion::Custom(score),

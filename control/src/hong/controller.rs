@@ -51,6 +51,9 @@ pub struct Plan {
     /// delay`, known to the controller): the boundary fit reads the plant against the reference
     /// this many periods back (`BoundaryFit::fit`).
     pub delay: usize,
+    /// Joint 2's encoder count, rad (the default encoder's where the scene's is ideal): the
+    /// boundary fit reads its readings' scatter against it.
+    pub psi_count: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -137,7 +140,7 @@ impl HongVibration {
             fit: BoundaryFit::new(
                 control_period,
                 FIT_SPAN,
-                plan.settings.psi_count,
+                plan.psi_count,
                 plan.model.d(),
                 [plan.gains.kp, plan.gains.kv],
             ),
@@ -219,10 +222,13 @@ impl HongVibration {
                     self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
                     self.tracking = fit.tracking;
                 }
-                self.joint1 = fit.joint1;
+                self.joint1 = fit.joint1.filter(|_| !per_period);
                 fit.x
             }
-            None => [m.psi, m.psi_dot],
+            None => {
+                self.joint1 = None;
+                [m.psi, m.psi_dot]
+            }
         }
     }
 
@@ -626,7 +632,6 @@ pub(super) mod tests_support {
             rest_rate: 1e-4,
             feedback: crate::hong::machine::Feedback::None,
             joint1_stick: 0.0,
-            psi_count: TAU / 24_000.0,
         }
     }
 
@@ -669,6 +674,7 @@ pub(super) mod tests_support {
             passive: false,
             unfilter_hz: None,
             delay: 0,
+            psi_count: std::f64::consts::TAU / 24_000.0,
         };
         let mut c = HongVibration::new(plan, 1e-3);
         let truth = sim::run(

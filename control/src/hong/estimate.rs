@@ -490,6 +490,7 @@ impl BoundaryFit {
             .map(|j| Joint1Offset {
                 omega: last.omega,
                 per_alpha: c[3 + 2 * j],
+                alpha: last.alpha,
             })
             .filter(|o| o.per_alpha.abs() * o.omega <= TRACKS);
         Some((rates, left, joint1))
@@ -638,8 +639,8 @@ impl BoundaryFit {
         let points = || (n - w..n).map(|k| ((k as f64 - (n - 1) as f64) * self.dt, q[k] - sim[k]));
         let wf = w as f64;
         let (st, sr) = points().fold((0.0, 0.0), |(a, b), (t, r)| (a + t, b + r));
-        let (stt, str) = points().fold((0.0, 0.0), |(a, b), (t, r)| (a + t * t, b + t * r));
-        let slope = (wf * str - st * sr) / (wf * stt - st * st);
+        let (stt, str_) = points().fold((0.0, 0.0), |(a, b), (t, r)| (a + t * t, b + t * r));
+        let slope = (wf * str_ - st * sr) / (wf * stt - st * st);
         let offset = (sr - slope * st) / wf;
         let squares: f64 = points()
             .map(|(t, r)| (r - offset - slope * t).powi(2))
@@ -686,5 +687,40 @@ impl BoundaryFit {
             f_v: j2.f_v * p[1],
             f_c: j2.f_c * p[1],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// A steady acceleration `a` the fit lacks leaves the readings `(a / 2)(t^2 - T t + T^2 / 6)`
+    /// off its best line over a window of `T`: at the end `a T^2 / 12`, of which the line over
+    /// the last `w` reads all but `a w^2 / 12` (the same bend over `w`).
+    #[test]
+    fn end_residual_reads_a_steady_accelerations_bend() {
+        let (dt, span, a) = (1e-3, 3.0, 1e-4);
+        let fit = BoundaryFit::new(dt, span, TAU / 24_000.0, 1.0, [400.0, 40.0]);
+        let n = (span / dt).round() as usize + 1;
+        let t_end = (n - 1) as f64 * dt;
+        let q: Vec<f64> = (0..n)
+            .map(|k| {
+                let t = k as f64 * dt;
+                0.5 * a * (t * t - t_end * t + t_end * t_end / 6.0)
+            })
+            .collect();
+        let end = fit.end_residual(&q, &vec![0.0; n]);
+        let expected = a * (t_end * t_end - END_SPAN * END_SPAN) / 12.0;
+        assert!(
+            (end.offset - expected).abs() < 1e-3 * expected,
+            "{end:?} {expected}"
+        );
+        // a parabola's scatter about its best line over `w`: `(a / 2) w^2 / sqrt 180`
+        let scatter = 0.5 * a * END_SPAN * END_SPAN / 180f64.sqrt();
+        assert!(
+            (end.rms - scatter).abs() < 1e-2 * scatter,
+            "{end:?} {scatter}"
+        );
     }
 }

@@ -190,12 +190,14 @@ pub struct Joint1Offset {
     pub omega: f64,
     /// rad per rad of amplitude.
     pub per_alpha: f64,
+    /// The amplitude of the period that ended at the boundary.
+    pub alpha: f64,
 }
 
 impl Joint1Offset {
-    /// Joint 2's move at `psi` as the amplitude goes from `now` to `last`.
-    fn shift(&self, j2: &Joint2, psi: f64, now: f64, last: f64) -> f64 {
-        -(1.0 + j2.d * psi.cos()) * self.per_alpha * (last - now)
+    /// Joint 2's move at `psi` once a period at `last` ends the landing.
+    fn shift(&self, j2: &Joint2, psi: f64, last: f64) -> f64 {
+        -(1.0 + j2.d * psi.cos()) * self.per_alpha * (last - self.alpha)
     }
 }
 
@@ -263,8 +265,8 @@ const MARGIN: f64 = 0.03;
 /// alpha_max`), and the counts under uniform deceleration's are tried too, where the drive grows
 /// along the way (docs/hong.md#free-moves-near-the-centre-land-or-are-refused).
 ///
-/// `offset`: joint 1's error at the boundary and the amplitude `x` was reached at: the landing
-/// ends where joint 1's error at its last amplitude leaves joint 2.
+/// `offset`: joint 1's error at the boundary: the landing ends where joint 1's error at its last
+/// amplitude leaves joint 2.
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     j2: &Joint2,
@@ -279,7 +281,7 @@ pub fn plan(
     left: Option<usize>,
     end_rate: Option<f64>,
     sooner: bool,
-    offset: Option<(Joint1Offset, f64)>,
+    offset: Option<Joint1Offset>,
 ) -> Option<Landing> {
     let (n, omega) = whole_period(omega, dt);
     let period = TAU / omega;
@@ -445,7 +447,7 @@ fn solve(
     dt: f64,
     e1: Option<Joint1Error>,
     end_rate: Option<f64>,
-    offset: Option<(Joint1Offset, f64)>,
+    offset: Option<Joint1Offset>,
 ) -> Option<[f64; 2]> {
     let end_rate = end_rate.unwrap_or(MARGIN * x[1]);
     // a passive joint slides on after the stop
@@ -459,7 +461,7 @@ fn solve(
     let residual = |a2: [f64; 2]| {
         let e = j2.periods(x, a2, m, n, dt, e1);
         let last = if m == 0 { a2[0] } else { a2[1] };
-        let moved = offset.map_or(0.0, |(o, now)| o.shift(j2, e[0], now, last.max(0.0).sqrt()));
+        let moved = offset.map_or(0.0, |o| o.shift(j2, e[0], last.max(0.0).sqrt()));
         [e[0] + moved + slide(e[1]) - target, e[1] - end_rate]
     };
     // one period fixes one of the two: a free joint keeps its rate, so that; a passive joint

@@ -97,8 +97,6 @@ pub struct Settings {
     /// How far from its set point joint 1 stays once held: the hold's PD torque `kp M11 e1`
     /// falls to joint 1's Coulomb friction at `f_c1 / (kp M11)` (3.5e-4 rad on Hong's arm), rad.
     pub joint1_stick: f64,
-    /// Joint 2's encoder count, rad.
-    pub psi_count: f64,
 }
 
 /// What the vibration learns from the arm while it runs.
@@ -964,8 +962,7 @@ impl Machine {
         let omega = whole_period(self.omega, self.s.control_period).1;
         let offset = self
             .joint1
-            .filter(|o| j2.passive() && (o.omega - omega).abs() < 1e-9)
-            .map(|o| (o, self.alpha));
+            .filter(|o| j2.passive() && (o.omega - omega).abs() < 1e-9);
         self.landing = landing::plan(
             &j2,
             x,

@@ -147,9 +147,7 @@ impl AraiPtpSpec {
         if let Some(b) = self.arrival_band {
             return [b.phi.0, b.psi.0];
         }
-        let count = |counts: u64, paper: u64| TAU / if counts > 0 { counts } else { paper } as f64;
-        let c = scene.sensors.counts_per_rev;
-        [count(c[0], 200_000), count(c[1], 24_000)]
+        [0, 1].map(|j| scene.sensors.count_or_default(j))
     }
 
     /// The move from the scene's `[initial]` state (which the encoders' first reading may

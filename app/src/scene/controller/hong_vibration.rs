@@ -6,7 +6,7 @@ use super::{Context, ControllerSettings, Goal, Scoring, Targets};
 use crate::scene::angle::Angle;
 use crate::scene::{FieldError, JointMode, Refusal, Scene, finite, non_negative, positive};
 use serde::Deserialize;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI};
 use underarm_control::Controller;
 use underarm_control::hong::error::REST_MARGIN;
 use underarm_control::hong::{
@@ -141,16 +141,6 @@ pub(super) fn default_kv() -> f64 {
     40.0
 }
 
-/// Joint 2's encoder count, rad: the scene's, or the paper's 24 000 P/R where it is ideal (the fit
-/// reads the readings' scatter against it).
-fn psi_count(scene: &Scene) -> f64 {
-    let counts = match scene.sensors.counts_per_rev[1] {
-        0 => 24_000,
-        c => c,
-    };
-    TAU / counts as f64
-}
-
 fn default_max_rounds() -> usize {
     3
 }
@@ -255,7 +245,6 @@ impl ControllerSettings for HongVibrationSpec {
                 FeedbackSpec::PerPeriod => Feedback::PerPeriod,
             },
             joint1_stick: model.joint1.coulomb / (self.kp * model.m11(self.target.psi.0)),
-            psi_count: psi_count(scene),
         };
         if self.target.psi_dot == 0.0
             && matches!(scene.joints[1], JointMode::Passive | JointMode::Free)
@@ -277,6 +266,7 @@ impl ControllerSettings for HongVibrationSpec {
             settings,
             passive: scene.joints[1] == JointMode::Passive,
             delay: scene.actuator.response.delay,
+            psi_count: scene.sensors.count_or_default(1),
             unfilter_hz: match (self.unfilter, scene.sensors.lowpass_hz) {
                 (false, _) => None,
                 (true, fc) if fc > 0.0 => Some(fc),
