@@ -15,9 +15,13 @@ use underarm::robustness::{Benchmark, Family, RobustnessSpec};
 use underarm::scene::{Engine, Scene};
 use underarm_control::ReportValue;
 
+/// The scene at `path` as written (on Rapier, the default engine).
+fn rapier(path: &str) -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap_or_else(|e| panic!("{e}"))
+}
+
 fn scene(path: &str) -> Scene {
-    let mut s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut s = rapier(path);
     s.plant.engine = Engine::Analytic;
     s
 }
@@ -104,9 +108,7 @@ fn zero_perturbation_succeeds_for_hong_closed_loop() {
         "scenes/hong/pattern1_per_period.toml",
         "scenes/hong/passive_20_30_per_period.toml",
     ] {
-        let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-            .unwrap_or_else(|e| panic!("{e}"));
-        let (b, _) = bench(s, &zero, 1, 2);
+        let (b, _) = bench(rapier(path), &zero, 1, 2);
         assert_eq!(b.score(), 1.0, "{path}: {:?}", b.cells);
     }
 }
@@ -119,11 +121,8 @@ fn zero_perturbation_succeeds_for_hong_closed_loop() {
 /// 2 periods.
 #[test]
 fn the_closed_loop_lands_under_a_known_delay_not_an_unknown_one() {
-    let path = "scenes/hong/passive_20_30_per_period.toml";
-    let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap_or_else(|e| panic!("{e}"));
     let (b, csv) = bench(
-        s,
+        rapier("scenes/hong/passive_20_30_per_period.toml"),
         &[(Family::KnownDelay, &[2.0]), (Family::ControlDelay, &[2.0])],
         1,
         2,
@@ -146,11 +145,8 @@ fn the_closed_loop_lands_under_a_known_delay_not_an_unknown_one() {
 /// were lost, docs/hong.md#what-lands-the-last-eight).
 #[test]
 fn the_open_loop_lands_under_an_unknown_delay_and_a_torque_lag() {
-    let path = "scenes/hong/passive_20_30.toml";
-    let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap_or_else(|e| panic!("{e}"));
     let (b, csv) = bench(
-        s,
+        rapier("scenes/hong/passive_20_30.toml"),
         &[
             (Family::ControlDelay, &[2.0]),
             (Family::TorqueLag, &[0.001]),
