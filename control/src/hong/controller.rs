@@ -98,7 +98,7 @@ pub struct HongVibration {
     scales: [f64; 2],
     /// Joint 1's tracking error last fitted (feedback only).
     tracking: Option<Tracking>,
-    /// Joint 1's error at the boundary last fitted (open loop only).
+    /// Joint 1's error at the boundary last fitted (the machine takes it open loop only).
     joint1: Option<Joint1Offset>,
     machine: Option<Machine>,
     /// Control periods so far.
@@ -222,7 +222,7 @@ impl HongVibration {
                     self.scales = [(fit.d / self.d()).powi(2), fit.friction_scale];
                     self.tracking = fit.tracking;
                 }
-                self.joint1 = fit.joint1.filter(|_| !per_period);
+                self.joint1 = fit.joint1;
                 fit.x
             }
             None => {

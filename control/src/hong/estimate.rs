@@ -58,6 +58,8 @@ pub(super) struct Fit {
     /// Joint 1's error at the boundary per unit amplitude at the last period's frequency (open
     /// loop, where joint 1 follows its reference as the model says: [`TRACKS`]).
     pub joint1: Option<Joint1Offset>,
+    /// The readings' end residual.
+    end: EndResidual,
 }
 
 /// The readings' departure from the fitted motion over the window's last [`END_SPAN`]: a line
@@ -67,10 +69,6 @@ struct EndResidual {
     offset: f64,
     rms: f64,
 }
-
-/// A fit, the state at the window's first reading, joint 2's momentum form at each boundary of
-/// the window, and the readings' end residual.
-type Solved = (Fit, [f64; 2], Vec<[f64; 2]>, EndResidual);
 
 /// The span of readings at the window's end whose residuals [`EndResidual`] reads, s: a steady
 /// acceleration `a` the model lacks leaves the fitted angle `a T^2 / 12` off at the end of a
@@ -549,7 +547,7 @@ impl BoundaryFit {
         let model = [j2.d, 1.0];
         let (fit, start, boundaries) = if free {
             let guess = self.boundaries.first().copied().unwrap_or(guess);
-            let (fitted, start, boundaries, _) =
+            let (fitted, start, boundaries) =
                 self.solve(j2, guess, [self.d, self.friction_scale], true)?;
             // carried to the next boundary's free fit, whichever fit is used here
             self.d = fitted.d;
@@ -558,16 +556,15 @@ impl BoundaryFit {
             let stands = (fitted.d / j2.d - 1.0).abs() <= D_BAND
                 && (!friction || (fitted.friction_scale - 1.0).abs() <= FRICTION_BAND);
             if stands {
-                let (fit, start, boundaries, _) = self.solve(j2, start, model, false)?;
-                (fit, start, boundaries)
+                self.solve(j2, start, model, false)?
             } else {
                 (fitted, start, boundaries)
             }
         } else {
-            let (mut fit, start, boundaries, end) = self.solve(j2, guess, model, false)?;
-            let quiet = end.rms <= QUIET * self.count / 12f64.sqrt();
+            let (mut fit, start, boundaries) = self.solve(j2, guess, model, false)?;
+            let quiet = fit.end.rms <= QUIET * self.count / 12f64.sqrt();
             if j2.passive() && fit.joint1.is_some() && quiet {
-                fit.x[0] += end.offset;
+                fit.x[0] += fit.end.offset;
             }
             (fit, start, boundaries)
         };
@@ -578,11 +575,18 @@ impl BoundaryFit {
 
     /// Gauss-Newton from `guess` and the parameters `p = (d, friction scale)` (fitted with
     /// `free`, else held), joint 1 by [`BoundaryFit::tracked_joint1`] with `free`, else by
-    /// [`BoundaryFit::joint1`]: [`Solved`]. With `free`, `guess` is in momentum form:
+    /// [`BoundaryFit::joint1`]; the fit, the state at the window's first reading, and joint 2's
+    /// momentum form at each boundary of the window. With `free`, `guess` is in momentum form:
     /// joint 1 runs up to 0.16 rad/s off its reference at a boundary on a wrong model (link-2
     /// inertia, mass +20 %, COM -20 %), and `theta2'` there depends on how the window's fit of
     /// joint 1 places that rate, the momentum does not.
-    fn solve(&self, j2: &Joint2, guess: [f64; 2], params: [f64; 2], free: bool) -> Option<Solved> {
+    fn solve(
+        &self,
+        j2: &Joint2,
+        guess: [f64; 2],
+        params: [f64; 2],
+        free: bool,
+    ) -> Option<(Fit, [f64; 2], Vec<[f64; 2]>)> {
         let n = self.samples.len();
         let (rates, left, tracking, joint1) = if free {
             let (rates, left, tracking) = self.tracked_joint1()?;
@@ -615,7 +619,6 @@ impl BoundaryFit {
         let states = self.shoot(&model, [p[0], p[1]], &rates, &mut sim);
         let squares = q.iter().zip(&sim).map(|(q, y)| (q - y) * (q - y));
         let rms = (squares.sum::<f64>() / n as f64).sqrt();
-        let residual = self.end_residual(&q, &sim);
         // the last reading is a boundary; joint 2 keeps the momentum `theta2' + (1 + d cos
         // theta2) theta1'` once joint 1 is held there
         let momentum = |s: &[f64; 3]| [s[0], s[1] + (1.0 + model.d * s[0].cos()) * s[2]];
@@ -627,9 +630,10 @@ impl BoundaryFit {
             rms,
             tracking,
             joint1,
+            end: self.end_residual(&q, &sim),
         };
         let boundaries = states.iter().map(momentum).collect();
-        Some((fit, [p[0], p[1]], boundaries, residual))
+        Some((fit, [p[0], p[1]], boundaries))
     }
 
     /// The residuals `q - sim` over the window's last [`END_SPAN`], as [`EndResidual`].
